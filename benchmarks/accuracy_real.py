@@ -167,11 +167,14 @@ def _freq_errors(verdict: str, evidence: list[dict], classical: dict, corrected:
     return out
 
 
+OPTIONS: dict[str, Any] = {}  # analyze() options from --opt (ablations)
+
+
 def run_tool(rec, bearing) -> dict[str, Any]:
     from bearingdiag.diagnose.pipeline import analyze
 
     t0 = time.perf_counter()
-    res = analyze(rec, bearing, keep_artifacts=False)
+    res = analyze(rec, bearing, keep_artifacts=False, **OPTIONS)
     dt = time.perf_counter() - t0
     ev = [evidence_doc(e) for e in res.evidence]
     cl = {k: finite(v) for k, v in res.frequencies["classical"].items() if k.endswith("_hz")}
@@ -484,9 +487,15 @@ def main(argv: list[str] | None = None) -> int:
         metavar=("F1", "F2"),
         help="fixed demodulation band of the baseline (Hz); default the full band 0–fs/2",
     )
+    ap.add_argument(
+        "--opt", action="append", metavar="KEY=VALUE", help="analyze() option (ablations)"
+    )
     args = ap.parse_args(argv)
+    from accuracy_sim import parse_options
+
     import bearingdiag
 
+    OPTIONS.update(parse_options(args.opt))
     dirs = args.data or [default_data_dir()]
     todo = []
     for d in dirs:

@@ -120,6 +120,25 @@ def _freq_err(verdict: str, evs: list[dict], classical: dict, corrected: dict) -
     return out
 
 
+def parse_options(items: list[str] | None) -> dict[str, Any]:
+    """``KEY=VALUE`` pairs (VALUE parsed as YAML) for ``analyze(**options)`` ablations;
+    ``detection.FIELD=VALUE`` sets a field of the DetectionConfig."""
+    import yaml
+
+    out: dict[str, Any] = {}
+    for it in items or []:
+        k, sep, v = it.partition("=")
+        if not sep:
+            raise SystemExit(f"--opt {it!r}: expected KEY=VALUE")
+        out[k.strip()] = yaml.safe_load(v)
+    det = {k[len("detection.") :]: out.pop(k) for k in list(out) if k.startswith("detection.")}
+    if det:
+        from bearingdiag.diagnose.detect import DetectionConfig
+
+        out["detection"] = DetectionConfig(**det)
+    return out
+
+
 def run_case(case: dict[str, Any]) -> dict[str, Any]:
     """Simulate one case and diagnose it with both methods (runs in a worker process)."""
     from bearingdiag.bearing.corrected import corrected_frequencies
@@ -168,6 +187,7 @@ def run_case(case: dict[str, Any]) -> dict[str, Any]:
             radial_load_n=case["load_n"],
             clearance_um=case["clearance_um"],
             keep_artifacts=False,
+            **case.get("options", {}),
         )
         evs = [evidence_doc(e) for e in res.evidence]
         tcl = {k: float(v) for k, v in res.frequencies["classical"].items() if k.endswith("_hz")}
@@ -370,6 +390,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--duration", type=float, help="override the record length (s)")
     ap.add_argument("--snr", type=float, nargs="+", help="override the SNR levels (dB)")
     ap.add_argument("--faults", nargs="+", choices=FAULTS, help="fault types (default all)")
+    ap.add_argument(
+        "--opt", action="append", metavar="KEY=VALUE", help="analyze() option (ablations)"
+    )
     args = ap.parse_args(argv)
     import bearingdiag
 
@@ -385,6 +408,9 @@ def main(argv: list[str] | None = None) -> int:
         for c in cases:
             by.setdefault(c["fault"], []).append(c)
         cases = [c for v in by.values() for c in v[: args.limit]]
+    options = parse_options(args.opt)
+    if options:
+        cases = [{**c, "options": options} for c in cases]
     t0 = time.perf_counter()
     docs: list[dict] = []
     n = len(cases)

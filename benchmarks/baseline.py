@@ -89,9 +89,10 @@ def baseline_diagnose(
         Relative shaft-speed uncertainty for the shaft-harmonic mask (0.3 %, the pipeline's
         value for an unrefined speed).
     cfg : DetectionConfig, optional
-        Decision-rule parameters (default: the library's defaults).
+        Decision-rule parameters (default: the library's defaults with the per-line §4.6
+        rule, ``statistic="rule"``: the baseline keeps the simple method).
     """
-    cfg = cfg or detect.DetectionConfig()
+    cfg = cfg or detect.DetectionConfig(statistic="rule")
     x = np.asarray(x, dtype=np.float64)
     x = x - x.mean()
     band = (0.0, fs / 2) if band_hz is None else (float(band_hz[0]), float(band_hz[1]))

@@ -19,6 +19,16 @@ detection:                 # documentation only (physics.md §4.6, normative)
   n_sidebands: 3
   shaft_guard_bins: 1.0
   harmonic_consistency: 0.005
+  statistic: joint         # one harmonic-sum test per family (diagnose/joint.py); "rule": §4.6
+  joint:                   # the joint test (docs/methods.md §6)
+    n_harmonics: 4         # harmonics 1..4 pooled
+    sideband_harmonics: 2  # ±1 sidebands of harmonics 1..2 (inner ±f_s, ball ±FTF)
+    confirm_p: 0.01        # the sum without its strongest line, and the harmonics alone
+    beta_max: 2.0          # Weibull shape of the local floor capped at Rayleigh
+    floor_fraction: 0.1
+    min_floor_bins: 30
+    mirror_ratio: 0.25     # a line near n*f_s with a mirror image >= 1/4 of its power is the shaft's
+    mirror_window: 0.02
 
 severity:
   # ---- raw severity: SES content H_{K,M} (physics.md §5.2) -------------------------------

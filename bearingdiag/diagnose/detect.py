@@ -10,11 +10,12 @@ MSSP 25 (2011) 485 (SES, slip, sidebands); Smith & Randall, MSSP 64–65 (2015) 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from bearingdiag.report.result import FamilyEvidence, HarmonicTest
+from bearingdiag.diagnose.joint import JointConfig, JointStatistic, joint_test
+from bearingdiag.report.result import FamilyEvidence, HarmonicTest, _clean
 
 LN2 = math.log(2.0)
 
@@ -47,6 +48,12 @@ class DetectionConfig:
     harmonic_consistency : float
         Harmonic k must lie within ``guard_bins + k·harmonic_consistency·f`` of k × the
         found fundamental (one slip for all harmonics).
+    statistic : {"joint", "rule"}
+        ``"joint"`` (default): one harmonic-sum test per family against a robust local null
+        (:mod:`bearingdiag.diagnose.joint`); ``"rule"``: the per-line Rayleigh rule of
+        physics.md §4.6 ("h1 and one of h2–h3"), kept for the baseline and comparisons.
+    joint : JointConfig
+        Parameters of the joint test.
     """
 
     p_fa: float = 1e-3
@@ -58,6 +65,23 @@ class DetectionConfig:
     n_sidebands: int = 3
     shaft_guard_bins: float = 1.0
     harmonic_consistency: float = 0.005
+    statistic: str = "joint"
+    joint: JointConfig = field(default_factory=JointConfig)
+
+
+@dataclass(frozen=True)
+class JointEvidence(FamilyEvidence):
+    """A family's evidence with its joint statistic and the level it was tested at."""
+
+    joint: JointStatistic | None = None
+    p_level: float = 0.0
+
+    def to_dict(self) -> dict:
+        d = {k: v for k, v in self.__dict__.items() if k not in ("joint",)}
+        d["harmonics"] = [h.to_dict() for h in self.harmonics]
+        d["sidebands"] = [s.to_dict() for s in self.sidebands]
+        d["joint"] = self.joint.to_dict() if self.joint is not None else None
+        return _clean(d)
 
 
 def rayleigh_threshold(n_bins: int, p_fa: float) -> float:
@@ -288,6 +312,44 @@ def evaluate_family(
     )
     ratio1 = 10 ** (h1.margin_db / 20) if math.isfinite(h1.margin_db) else 0.0
     notes = tuple(f"harmonic {h.k}: {h.masked_by}" for h in harmonics if h.masked_by)
+    if cfg.statistic == "joint":
+        jt = joint_test(
+            view.res,
+            view.amp,
+            fault=spec.fault,
+            f_hz=spec.f_hz,
+            f_mod_hz=spec.f_mod_hz,
+            tolerance=cfg.tolerance,
+            guard_bins=cfg.guard_bins,
+            exclude=other_windows,
+            shaft=shaft,
+            cfg=cfg.joint,
+            shaft_hz=shaft_hz,
+        )
+        det = jt.passes(p_fa, cfg.joint.confirm_p)
+        found = h1.found_hz
+        if jt.f0_hz is not None and (found is None or abs(found - jt.f0_hz) > 2 * view.res):
+            found = jt.f0_hz
+        slip = None
+        if found is not None and spec.slip_gain != 0:
+            slip = (found / spec.f_hz - 1.0) / spec.slip_gain
+        return JointEvidence(
+            fault=spec.fault,
+            expected_hz=spec.f_hz,
+            found_hz=found,
+            apparent_slip=slip,
+            margin_db=h1.margin_db,
+            p_value=jt.p_value,
+            detected=bool(det),
+            score_db=significance_db(jt.log10_p) if det else 0.0,
+            band_method=band_method,
+            harmonics=tuple(harmonics),
+            sidebands=tuple(sidebands),
+            sidebands_confirmed=confirmed,
+            notes=notes,
+            joint=jt,
+            p_level=p_fa,
+        )
     return FamilyEvidence(
         fault=spec.fault,
         expected_hz=spec.f_hz,
@@ -305,7 +367,30 @@ def evaluate_family(
     )
 
 
-def family_lines(ev: FamilyEvidence, spec: FamilySpec, k_max: int = 6) -> list[float]:
+def significance_db(log10_p: float) -> float:
+    """−10·log10(p): a family's significance on a dB-like scale (p = 1e-6 → 60 dB)."""
+    return float(-10.0 * log10_p)
+
+
+def confidence(winner: FamilyEvidence, others: list[FamilyEvidence]) -> float:
+    """Confidence of a fault verdict from the joint statistics.
+
+    ``(1 − p)`` of the winner times its posterior share against the strongest other detected
+    family, taking each family's significance −log10 p as its log-likelihood ratio against
+    the null (equal priors): ``1 / (1 + 10^((s₂ − s₁)/10))`` with s in dB
+    (:func:`significance_db`). The calibration is checked on the simulated grid
+    (``benchmarks/accuracy_sim.py``: of the calls at ≥ 0.9, the share that is right).
+    """
+    conf = 1.0 - min(max(winner.p_value, 0.0), 1.0)
+    if others:
+        s2 = max(o.score_db for o in others)
+        conf /= 1.0 + 10.0 ** ((s2 - winner.score_db) / 10.0)
+    return float(round(min(max(conf, 0.0), 1.0), 4))
+
+
+def family_lines(
+    ev: FamilyEvidence, spec: FamilySpec, k_max: int = 6, ftf_hz: float | None = None
+) -> list[float]:
     """Frequencies a detected family explains: harmonics and their ±1..3 sidebands.
 
     A ball defect rides the cage in and out of the load zone, so the ball family also
@@ -313,6 +398,9 @@ def family_lines(ev: FamilyEvidence, spec: FamilySpec, k_max: int = 6) -> list[f
     """
     f = ev.found_hz if ev.found_hz else spec.f_hz
     lines = [k * f for k in range(1, k_max + 1)]
+    if ftf_hz:
+        # cage-rate modulation (load, cage unbalance) puts ±m·FTF sidebands on any family
+        lines += [k * f + m * ftf_hz for k in range(1, 4) for m in (-3, -2, -1, 1, 2, 3)]
     if spec.f_mod_hz:
         lines += [k * f + m * spec.f_mod_hz for k in range(1, 4) for m in (-3, -2, -1, 1, 2, 3)]
         if spec.fault == "ball":
@@ -326,6 +414,7 @@ def explains(
     b: FamilyEvidence,
     resolution_hz: float,
     cfg: DetectionConfig,
+    ftf_hz: float | None = None,
 ) -> bool:
     """True when family ``a`` explains ``b``: ``b``'s fundamental lies on one of ``a``'s lines
     and ``a`` is at least as strong (a weaker family never explains a stronger one away).
@@ -347,7 +436,7 @@ def explains(
         and not (pattern_wins)
     ):
         return False
-    lines = np.array(family_lines(a, a_spec))
+    lines = np.array(family_lines(a, a_spec, ftf_hz=ftf_hz))
     tol = cfg.guard_bins * resolution_hz + 0.005 * b.found_hz
     return bool(lines.size and np.min(np.abs(lines - b.found_hz)) <= tol)
 
@@ -358,6 +447,7 @@ def explain_away(
     stronger_spec: FamilySpec,
     resolution_hz: float,
     cfg: DetectionConfig,
+    ftf_hz: float | None = None,
 ) -> FamilyEvidence:
     """Drop harmonics of ``weaker`` that coincide with lines of ``stronger`` (§4.6 rule 6).
 
@@ -365,7 +455,9 @@ def explain_away(
     of a line the stronger family explains is not independent evidence; the harmonic rule is
     then re-applied to what remains.
     """
-    lines = np.array(family_lines(stronger, stronger_spec))
+    lines = np.array(family_lines(stronger, stronger_spec, ftf_hz=ftf_hz))
+    if isinstance(weaker, JointEvidence) and weaker.joint is not None:
+        return _explain_away_joint(weaker, stronger, lines, resolution_hz, cfg)
     kept = []
     for h in weaker.harmonics:
         if h.passed and h.found_hz is not None and lines.size:
@@ -382,6 +474,47 @@ def explain_away(
         detected=False,
         score_db=0.0,
         explained_by=stronger.fault if weaker.detected else weaker.explained_by,
+    )
+
+
+def _explain_away_joint(
+    weaker: JointEvidence,
+    stronger: FamilyEvidence,
+    lines: np.ndarray,
+    resolution_hz: float,
+    cfg: DetectionConfig,
+) -> FamilyEvidence:
+    """The joint test of ``weaker`` without its lines that ``stronger`` explains."""
+    jt = weaker.joint
+    assert jt is not None
+    drop = set()
+    for i, ln in enumerate(jt.lines):
+        if ln.at_hz is None or ln.masked or not lines.size:
+            continue
+        tol = cfg.guard_bins * resolution_hz + 0.005 * ln.at_hz
+        if np.min(np.abs(lines - ln.at_hz)) <= tol:
+            drop.add(i)
+    if not drop:
+        return weaker
+    jt2 = jt.without(drop)
+    det = jt2.passes(weaker.p_level, cfg.joint.confirm_p)
+    note = f"{len(drop)} line(s) explained by {stronger.fault}"
+    if det:
+        return replace(
+            weaker,
+            joint=jt2,
+            p_value=jt2.p_value,
+            score_db=significance_db(jt2.log10_p),
+            notes=(*weaker.notes, note),
+        )
+    return replace(
+        weaker,
+        joint=jt2,
+        p_value=jt2.p_value,
+        detected=False,
+        score_db=0.0,
+        explained_by=stronger.fault if weaker.detected else weaker.explained_by,
+        notes=(*weaker.notes, note),
     )
 
 
@@ -450,6 +583,9 @@ def decide(
     winner : FamilyEvidence or None
     """
     spec_of = {s.fault: s for s in specs}
+    # the joint statistic's explanation also covers cage-rate sidebands of every family
+    ftf = next((s.f_mod_hz for s in specs if s.fault == "ball"), None)
+    ftf = ftf if cfg.statistic == "joint" else None
     detected = sorted((e for e in best.values() if e.detected), key=lambda e: -e.score_db)
     if not detected:
         return {"fault": "none", "also_detected": []}, [best[f] for f in spec_of], None
@@ -459,8 +595,8 @@ def decide(
             if a_ev is b_ev:
                 continue
             a_spec, b_spec = spec_of[a_ev.fault], spec_of[b_ev.fault]
-            if explains(a_ev, a_spec, b_ev, resolution_hz, cfg) and not explains(
-                b_ev, b_spec, a_ev, resolution_hz, cfg
+            if explains(a_ev, a_spec, b_ev, resolution_hz, cfg, ftf) and not explains(
+                b_ev, b_spec, a_ev, resolution_hz, cfg, ftf
             ):
                 explained_by.setdefault(b_ev.fault, a_ev.fault)
     primary = [e for e in detected if e.fault not in explained_by] or detected
@@ -469,7 +605,7 @@ def decide(
     final = {}
     for fam, ev in best.items():
         if fam != winner.fault and ev.detected:
-            ev = explain_away(ev, winner, spec_of[winner.fault], resolution_hz, cfg)
+            ev = explain_away(ev, winner, spec_of[winner.fault], resolution_hz, cfg, ftf)
             if ev.detected and fam in explained_by:
                 ev = replace(ev, detected=False, score_db=0.0, explained_by=explained_by[fam])
         final[fam] = ev

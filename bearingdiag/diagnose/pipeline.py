@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -52,6 +52,11 @@ class AnalysisOptions:
         Antoni 2011 recommend demodulating away from the discrete-dominated region). On
         the simulated healthy bearing a factor of 10 still lets the VC harmonics
         (15–22 × BPFO) into the kurtogram band; 15 keeps them out.
+    cpw_low_band : bool
+        The cepstrally pre-whitened band starts above the highest cyclic frequency examined
+        (4 × the highest fault frequency + 4 f_s) instead of at ``min_band_factor``: whitening
+        has already removed the discrete part (shaft harmonics, varying-compliance lines) whose
+        beating the floor keeps out of the kurtogram band (issue 14, docs/methods.md).
     kurtogram_max_samples : int
         The kurtogram (band *selection*) sees at most this many samples (5.2 s at 50 kHz).
     segment_max_samples : int
@@ -73,6 +78,7 @@ class AnalysisOptions:
     detection: detect.DetectionConfig = field(default_factory=detect.DetectionConfig)
     impulsive_z: float = 3.0
     min_band_factor: float = 15.0
+    cpw_low_band: bool = True
     kurtogram_max_samples: int = 2**18
     segment_max_samples: int = 2**19
     speed_tolerance: float = 0.01
@@ -287,9 +293,7 @@ def _decide(
         for name, evs in per_band.items():
             ev = next(e for e in evs if e.fault == fam)
             if not bands[name].z >= opts.impulsive_z and ev.detected:
-                ev = FamilyEvidence(
-                    **{**ev.__dict__, "detected": False, "score_db": 0.0},
-                )
+                ev = replace(ev, detected=False, score_db=0.0)
                 ev = _with_note(ev, f"band '{name}' is not impulsive (z = {bands[name].z:.1f})")
             cands.append(ev)
         cands.sort(key=lambda e: (e.detected, e.score_db, e.margin_db), reverse=True)
@@ -298,7 +302,11 @@ def _decide(
     if winner is None:
         diag["confidence"] = _none_confidence(best)
         return diag, final, None
-    diag["confidence"] = _confidence(winner, [e for e in final if e.fault in diag["also_detected"]])
+    others = [e for e in final if e.fault in diag["also_detected"]]
+    if isinstance(winner, detect.JointEvidence):
+        diag["confidence"] = detect.confidence(winner, others)
+    else:
+        diag["confidence"] = _confidence(winner, others)
     return diag, final, winner.band_method
 
 
@@ -307,7 +315,7 @@ def _resolution(bands: dict[str, Band], best: dict[str, FamilyEvidence]) -> floa
 
 
 def _with_note(ev: FamilyEvidence, note: str) -> FamilyEvidence:
-    return FamilyEvidence(**{**ev.__dict__, "notes": (*ev.notes, note)})
+    return replace(ev, notes=(*ev.notes, note))
 
 
 def _confidence(winner: FamilyEvidence, others: list[FamilyEvidence]) -> float:
@@ -432,13 +440,19 @@ def analyze(
     alpha_max = 4.0 * f_max + (opts.detection.n_sidebands + 1) * float(fr.shaft_hz)
     n = x.size
     spec = sfft.rfft(x)
-    spec[: math.ceil(f_lo * n / fs)] = 0.0  # the demodulation region only (see min_band_factor)
+    i_lo = math.ceil(f_lo * n / fs)  # the kurtogram's demodulation region (min_band_factor)
+    # The pre-whitened band has no discrete part left to beat (every line is flattened to the
+    # noise level), so it may start right above the cyclic frequencies the rule examines.
+    f_lo_cpw = min(alpha_max, f_lo) if opts.cpw_low_band else f_lo
     bands: dict[str, Band] = {}
     kg = None
     for name in opts.bands:
         if name == "kurtogram":
             n_k = min(n, opts.kurtogram_max_samples)
-            xk = sfft.irfft(spec, n=n)[:n_k]
+            hp = spec.copy()
+            hp[:i_lo] = 0.0
+            xk = sfft.irfft(hp, n=n)[:n_k]
+            del hp
             if opts.drs:
                 from bearingdiag.dsp.whitening import discrete_random_separation
 
@@ -446,7 +460,7 @@ def analyze(
             bands[name], kg = _kurtogram_band(xk, spec, n, fs, f_max, alpha_max, opts, f_lo)
             del xk
         elif name == "cpw":
-            bands[name] = _cpw_band(spec, n, fs, f_lo, alpha_max)
+            bands[name] = _cpw_band(spec, n, fs, f_lo_cpw, alpha_max)
         else:
             raise ParameterError(f"unknown band method {name!r} (kurtogram, cpw)")
     del spec

@@ -1,0 +1,406 @@
+"""One detection statistic per fault family: a harmonic-sum test against a robust local null.
+
+A localized defect makes a train of impacts, so its squared envelope spectrum (SES) holds a
+*series* of lines: harmonics k·f of the fault rate and, for a modulated defect, their
+sidebands. Testing each line on its own (physics.md §4.6: "h1 and one of h2–h3") throws power
+away when the lines are individually weak. This module pools them into one statistic, the
+classical harmonic sum / generalised likelihood ratio for a line series of unknown (slipping)
+fundamental in noise of known local scale:
+
+1. **Local null per line.** Around each line the SES floor (±10 % of its frequency, ≥ 30 bins
+   a side, without the line's own search range, the other families' windows and the bins
+   attributed to shaft harmonics) is fitted by a Weibull law through two robust quantiles
+   (median and 90 %). Band-limited Gaussian noise gives Rayleigh SES magnitudes (Weibull shape
+   β = 2); a real floor with shaft, gear and varying-compliance lines is heavier-tailed
+   (β < 2). The shape is capped at 2, so the null is never lighter-tailed than Gaussian noise,
+   and each bin is normalised to z = (a/λ)^β, which is Exp(1) under the fitted null.
+2. **Harmonic sum.** For every candidate fundamental f_c on a grid across the slip window
+   (step: half a bin at the highest line), each line contributes the normalised power of the
+   two bins straddling its exact position k·f_c + m·f_mod (a line between bins keeps ≥ 81 % of
+   its power in those two), and S(f_c) is their sum. All harmonics share one fundamental, so
+   the gap of harmonic k to a shaft harmonic grows as k times the fundamental's — the series
+   test that a shaft-locked comb fails.
+3. **Null distribution.** Under H0 the 2L normalised bins of L lines are independent Exp(1),
+   so S ~ Gamma(2L, 1) at one f_c; the maximum over the grid is Bonferroni-corrected by the
+   number of distinct bin positions the fastest line visits. The family's p-value is therefore
+   ``min(1, n_eff · Q(2L, S_max))`` with Q the regularised upper incomplete gamma function.
+4. **Not one line alone.** An impact train never makes a single line, a discrete component
+   often does: the family is detected only when, in addition, the sum without its strongest
+   line is significant on its own (``confirm_p``, at the fundamental already found).
+
+The family-wise false-alarm rate ``p_fa`` is the user's knob; the pipeline divides it among the
+families and candidate bands (Bonferroni), so testing more bands does not raise it. The
+achieved rate is verified on simulated healthy bearings (many geometries, loads, speeds and
+interference) and on the healthy real records (docs/validation.md).
+
+References
+----------
+J. Antoni, P. Borghesani, "A statistical methodology for the design of condition indicators",
+MSSP 114 (2019) 290–327 (indicators from likelihood ratios of the SES under a Gaussian null);
+harmonic summing as the GLRT for a periodic signal of unknown fundamental: J.D. Wise,
+J.R. Caprio, T.W. Parks, "Maximum likelihood pitch estimation", IEEE TASSP 24 (1976) 418–423;
+W.A. Smith, R.B. Randall, MSSP 64–65 (2015) 100–131 (the benchmark's SES line series and sidebands);
+R.B. Randall, J. Antoni, MSSP 25 (2011) 485–520 (slip, sidebands, SES).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.special import gammaincc
+
+LN2 = math.log(2.0)
+#: ln(ln 10 / ln 2): the Weibull shape is this over ln(q90/median)
+_LOGRATIO = math.log(math.log(10.0) / LN2)
+
+
+@dataclass(frozen=True)
+class JointConfig:
+    """Parameters of the joint family test (defaults documented in docs/methods.md).
+
+    Attributes
+    ----------
+    n_harmonics : int
+        Harmonics 1…K pooled (K = 4; fewer when they pass the top of the SES).
+    sideband_harmonics : int
+        Harmonics whose ±1 sidebands (±f_s inner race, ±FTF ball) are pooled too.
+    confirm_p : float
+        p-value the sum without its strongest line must reach (at the found fundamental).
+    beta_max : float
+        Cap on the fitted Weibull shape of the floor (2 = Rayleigh, Gaussian band noise).
+    floor_fraction, min_floor_bins : float, int
+        Floor region: ±10 % of the line frequency and at least 30 bins a side.
+    mirror_ratio, mirror_window : float
+        Mirror test (:func:`_mirrored`): a line within ``mirror_window`` (relative) of a shaft
+        harmonic is the shaft's when its mirror image holds ≥ ``mirror_ratio`` of its power
+        (6 dB below it).
+    """
+
+    n_harmonics: int = 4
+    sideband_harmonics: int = 2
+    confirm_p: float = 0.01
+    beta_max: float = 2.0
+    floor_fraction: float = 0.10
+    min_floor_bins: int = 30
+    mirror_ratio: float = 0.25
+    mirror_window: float = 0.02
+
+
+@dataclass(frozen=True)
+class LineTerm:
+    """One line of a family in the harmonic sum.
+
+    ``multiple`` is the harmonic (k; 0.5 for the ball-spin line), ``order`` the sideband order
+    (0 = the harmonic itself), ``power`` the normalised power of its two bins at the found
+    fundamental (2 on average under the null), ``beta`` the fitted floor shape.
+    """
+
+    multiple: float
+    order: int
+    expected_hz: float
+    at_hz: float | None
+    power: float
+    beta: float
+    masked: bool
+
+    def to_dict(self) -> dict:
+        return {
+            "multiple": self.multiple,
+            "order": self.order,
+            "expected_hz": self.expected_hz,
+            "at_hz": self.at_hz,
+            "power": self.power,
+            "beta": self.beta,
+            "masked": self.masked,
+        }
+
+
+@dataclass(frozen=True)
+class JointStatistic:
+    """The family's harmonic-sum test.
+
+    Attributes
+    ----------
+    statistic : float
+        S at the best fundamental (sum of normalised line powers).
+    dof : int
+        2L: the number of Exp(1) bins summed (two per unmasked line), the Gamma shape under H0.
+    n_eff : float
+        Bonferroni factor of the slip-grid search.
+    p_value : float
+        Family p-value (with the grid correction).
+    p_without_strongest : float
+        p-value of the sum without its strongest line, at the found fundamental.
+    p_harmonics : float
+        p-value of the harmonics alone (sidebands left out) without the strongest of them, at
+        the found fundamental: an impact train makes a series of harmonics, a modulated
+        discrete line makes sidebands without one.
+    f0_hz : float or None
+        Best fundamental.
+    lines : tuple of LineTerm
+    """
+
+    statistic: float
+    dof: int
+    n_eff: float
+    p_value: float
+    p_without_strongest: float
+    p_harmonics: float
+    f0_hz: float | None
+    lines: tuple[LineTerm, ...]
+    log10_p: float = 0.0
+
+    def to_dict(self) -> dict:
+        return {
+            "statistic": self.statistic,
+            "dof": self.dof,
+            "n_eff": self.n_eff,
+            "p_value": self.p_value,
+            "p_without_strongest": self.p_without_strongest,
+            "p_harmonics": self.p_harmonics,
+            "log10_p": self.log10_p,
+            "f0_hz": self.f0_hz,
+            "lines": [ln.to_dict() for ln in self.lines],
+        }
+
+    def passes(self, p_level: float, confirm_p: float) -> bool:
+        """Significant at ``p_level`` and confirmed without the strongest line and by its
+        harmonics (``confirm_p``)."""
+        return (
+            self.p_value < p_level
+            and self.p_without_strongest < confirm_p
+            and self.p_harmonics < confirm_p
+        )
+
+    def without(self, drop: set[int]) -> JointStatistic:
+        """The test re-evaluated without the lines at the given indices (explained elsewhere)."""
+        keep = [ln for i, ln in enumerate(self.lines) if i not in drop]
+        return _summarise(keep, self.n_eff, self.f0_hz)
+
+
+def log10_gamma_sf(s: float, dof: int) -> float:
+    """log10 of :func:`gamma_sf`, finite where the tail underflows (asymptotic series
+    Q(a, s) ≈ s^(a−1)·e^(−s)/Γ(a)·(1 + (a−1)/s), Abramowitz & Stegun 6.5.32)."""
+    q = gamma_sf(s, dof)
+    if q > 1e-280:
+        return math.log10(q)
+    a = float(dof)
+    ln_q = (a - 1) * math.log(s) - s - math.lgamma(a) + math.log1p((a - 1) / s)
+    return ln_q / math.log(10.0)
+
+
+def gamma_sf(s: float, dof: int) -> float:
+    """P(Gamma(dof, 1) > s): the upper tail of a sum of ``dof`` independent Exp(1) variables."""
+    if dof <= 0:
+        return 1.0
+    return float(gammaincc(dof, max(s, 0.0)))
+
+
+def _loo(powers: list[float]) -> float:
+    """p-value of a sum of 2-bin line powers without its strongest line."""
+    if len(powers) < 2:
+        return 1.0
+    return gamma_sf(sum(powers) - max(powers), 2 * (len(powers) - 1))
+
+
+def _summarise(lines: list[LineTerm], n_eff: float, f0: float | None) -> JointStatistic:
+    live = [ln for ln in lines if not ln.masked]
+    s = float(sum(ln.power for ln in live))
+    dof = 2 * len(live)
+    p = min(1.0, n_eff * gamma_sf(s, dof)) if live else 1.0
+    p_loo = _loo([ln.power for ln in live])
+    p_h = _loo([ln.power for ln in live if ln.order == 0])
+    lp = min(0.0, math.log10(n_eff) + log10_gamma_sf(s, dof)) if live else 0.0
+    return JointStatistic(
+        s, dof, float(n_eff), float(p), float(p_loo), float(p_h), f0, tuple(lines), lp
+    )
+
+
+def weibull_floor(vals: np.ndarray, beta_max: float = 2.0) -> tuple[float, float]:
+    """Scale λ and shape β of a Weibull law through the median and 90 % quantile of ``vals``.
+
+    P(A > a) = exp(−(a/λ)^β): the median m gives (m/λ)^β = ln 2, the 90 % quantile q gives
+    (q/λ)^β = ln 10, so β = ln(ln10/ln2)/ln(q/m). The shape is capped at ``beta_max`` (2, the
+    Rayleigh law of Gaussian band noise) and floored at 0.5.
+    """
+    vals = vals[np.isfinite(vals) & (vals > 0)]
+    if vals.size < 8:
+        return float("nan"), float("nan")
+    m, q = np.quantile(vals, [0.5, 0.9])
+    if not (m > 0 and q > m):
+        beta = beta_max
+    else:
+        beta = min(beta_max, max(0.5, _LOGRATIO / math.log(q / m)))
+    lam = float(m) / LN2 ** (1.0 / beta)
+    return lam, float(beta)
+
+
+def family_lines(fault: str, n_harm: int, n_sb_harm: int) -> list[tuple[float, int]]:
+    """(multiple, sideband order) of the lines pooled for a family.
+
+    Outer race and cage: harmonics 1…K. Inner race: also ±1 shaft-rate sidebands of the first
+    harmonics (the defect rotates through the load zone). Ball: also ±1 cage-rate sidebands
+    (the ball carries its defect around with the cage) and the ball-spin line BSF = BDF/2 (a
+    defect striking the two races alternately with unequal force).
+    """
+    out: list[tuple[float, int]] = [(float(k), 0) for k in range(1, n_harm + 1)]
+    if fault in ("inner", "ball"):
+        out += [(float(k), sgn) for k in range(1, n_sb_harm + 1) for sgn in (-1, 1)]
+    if fault == "ball":
+        out.append((0.5, 0))
+    return out
+
+
+def joint_test(
+    alpha_res_hz: float,
+    amplitude: np.ndarray,
+    *,
+    fault: str,
+    f_hz: float,
+    f_mod_hz: float | None,
+    tolerance: float,
+    guard_bins: int,
+    exclude: np.ndarray,
+    shaft: np.ndarray,
+    cfg: JointConfig,
+    shaft_hz: float = 0.0,
+) -> JointStatistic:
+    """The harmonic-sum test of one family in one SES.
+
+    Parameters
+    ----------
+    alpha_res_hz : float
+        SES bin spacing (Hz).
+    amplitude : ndarray
+        SES amplitude per bin (bin i at i·alpha_res_hz).
+    fault : str
+        Family name (decides the lines pooled, :func:`family_lines`).
+    f_hz : float
+        Predicted fundamental.
+    f_mod_hz : float or None
+        Sideband spacing (shaft rate for inner, FTF for ball).
+    tolerance, guard_bins : float, int
+        Slip window of the fundamental: f·(1 ± tolerance) ± guard bins.
+    exclude : ndarray of bool
+        Bins kept out of the floor (the other families' windows).
+    shaft : ndarray of bool
+        Bins attributed to shaft harmonics: normalised power 1 (no evidence) and out of the floor.
+    cfg : JointConfig
+    shaft_hz : float
+        Shaft rate for the mirror test (0: no test).
+
+    Returns
+    -------
+    JointStatistic
+    """
+    res = float(alpha_res_hz)
+    n = amplitude.size
+    f_lo = f_hz * (1 - tolerance) - guard_bins * res
+    f_hi = f_hz * (1 + tolerance) + guard_bins * res
+    top = (n - 3) * res
+    mod = float(f_mod_hz or 0.0)
+    specs = []
+    for mult, order in family_lines(fault, cfg.n_harmonics, cfg.sideband_harmonics):
+        lo_hz = mult * f_lo + order * mod
+        hi_hz = mult * f_hi + order * mod
+        if lo_hz <= 2 * res or hi_hz >= top:
+            continue
+        specs.append((mult, order, lo_hz, hi_hz))
+    if not specs:
+        return JointStatistic(0.0, 0, 1.0, 1.0, 1.0, 1.0, None, ())
+    k_max = max(s[0] for s in specs)
+    step = res / (2.0 * k_max)
+    grid = np.arange(f_lo, f_hi + step / 2, step)
+    n_eff = max(1.0, max((s[3] - s[2]) / res + 1.0 for s in specs))
+    contrib = []
+    metas = []
+    avoid = exclude | shaft
+    for mult, order, lo_hz, hi_hz in specs:
+        i_lo = max(math.floor(lo_hz / res) - 1, 1)
+        i_hi = min(math.ceil(hi_hz / res) + 2, n - 1)
+        centre = 0.5 * (lo_hz + hi_hz)
+        half = max(cfg.floor_fraction * centre, 0.0)
+        r_lo = max(1, min(int((centre - half) / res), i_lo - cfg.min_floor_bins))
+        r_hi = min(n - 1, max(int((centre + half) / res), i_hi + cfg.min_floor_bins))
+        sel = np.zeros(n, dtype=bool)
+        sel[r_lo : r_hi + 1] = True
+        sel[i_lo : i_hi + 1] = False
+        floor_vals = amplitude[sel & ~avoid]
+        if floor_vals.size < 16:
+            floor_vals = amplitude[sel]
+        lam, beta = weibull_floor(floor_vals, cfg.beta_max)
+        seg = amplitude[i_lo : i_hi + 2]
+        if not (lam > 0):
+            z = np.ones(seg.size)
+        else:
+            z = (seg / lam) ** beta
+        zm = shaft[i_lo : i_hi + 2]
+        z = np.where(zm, 1.0, z)
+        pos = (mult * grid + order * mod) / res
+        j = np.floor(pos).astype(int) - i_lo
+        j = np.clip(j, 0, seg.size - 2)
+        contrib.append(z[j] + z[j + 1])
+        all_masked = bool(np.all(zm[np.clip(j, 0, seg.size - 1)]))
+        metas.append((mult, order, beta, all_masked))
+    live = [c for c, m in zip(contrib, metas, strict=True) if not m[3]]
+    total = np.sum(live, axis=0) if live else np.zeros(grid.size)
+    ib = int(np.argmax(total))
+    f0 = float(grid[ib])
+    lines = []
+    for c, (mult, order, beta, masked) in zip(contrib, metas, strict=True):
+        at = mult * f0 + order * mod
+        if not masked and shaft_hz > 0 and _mirrored(amplitude, res, at, shaft_hz, c[ib], cfg):
+            masked = True
+        lines.append(
+            LineTerm(
+                multiple=mult,
+                order=order,
+                expected_hz=mult * f_hz + order * mod,
+                at_hz=at,
+                power=float(c[ib]),
+                beta=beta,
+                masked=masked,
+            )
+        )
+    return _summarise(lines, n_eff, f0)
+
+
+def _mirrored(
+    amplitude: np.ndarray, res: float, at_hz: float, shaft_hz: float, power: float, cfg
+) -> bool:
+    """True when a line near a shaft harmonic n·f_s has a mirror partner at 2n·f_s − f.
+
+    Amplitude or phase modulation of a shaft line (speed fluctuation, electrical pole-pass
+    modulation of a motor) puts *symmetric* sidebands around n·f_s; a bearing line near a
+    shaft harmonic has no partner on the other side. A line within the slip window of a shaft
+    harmonic whose mirror holds at least ``mirror_ratio`` of its power (and is itself above
+    the noise) is therefore the shaft's, not evidence for the family.
+    """
+    n_ord = round(at_hz / shaft_hz)
+    if n_ord < 1:
+        return False
+    gap = at_hz - n_ord * shaft_hz
+    if abs(gap) < 1.5 * res or abs(gap) > cfg.mirror_window * at_hz + 2 * res:
+        return False
+    m = n_ord * shaft_hz - gap
+    i = math.floor(m / res)
+    j = math.floor(at_hz / res)
+    if i < 1 or i + 1 >= amplitude.size or j + 1 >= amplitude.size:
+        return False
+    # the mirror's power on the line's own floor scale: the ratio of the two bin pairs
+    a_line = float(amplitude[j] ** 2 + amplitude[j + 1] ** 2)
+    a_mir = float(amplitude[i] ** 2 + amplitude[i + 1] ** 2)
+    return a_line > 0 and a_mir >= cfg.mirror_ratio * a_line and power > 0
+
+
+__all__ = [
+    "JointConfig",
+    "JointStatistic",
+    "LineTerm",
+    "family_lines",
+    "gamma_sf",
+    "joint_test",
+    "weibull_floor",
+]
