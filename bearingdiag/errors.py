@@ -28,4 +28,16 @@ class AnalysisError(BearingDiagError):
     """A recording cannot be analysed as asked (too short, fs too low for the band, ...)."""
 
 
-__all__ = ["AnalysisError", "BearingDiagError", "ConfigError", "InputError", "ParameterError"]
+def one_line(text: object) -> str:
+    """An error message on one line: whitespace runs (newlines too) become one space."""
+    return " ".join(str(text).split()) or "error"
+
+
+__all__ = [
+    "AnalysisError",
+    "BearingDiagError",
+    "ConfigError",
+    "InputError",
+    "ParameterError",
+    "one_line",
+]

@@ -15,6 +15,7 @@ import time
 from pathlib import Path
 
 import pytest
+import yaml
 
 from bearingdiag import batch as bt
 from bearingdiag.errors import ConfigError
@@ -340,6 +341,68 @@ def test_batch_usage_errors_exit_2(
     assert message in res.stderr and "Traceback" not in res.stderr
 
 
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["line1", "--jobs", "0"],
+        ["line1", "--rpm", "abc"],
+        ["line1", "--bogus-option"],
+    ],
+)
+def test_batch_bad_option_values_are_one_line_exit_2(
+    fleet: Path, tmp_path: Path, args: list[str]
+) -> None:
+    res = _cli(*args, "--out", str(tmp_path / "o"), cwd=fleet, timeout=60)
+    assert res.returncode == 2, res.stderr
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("bearingdiag: "), res.stderr
+    assert "╭" not in res.stderr and "internal error" not in res.stderr
+
+
+#: One recording of each data set whose sidecar describes its bearing inline (``bearing:``).
+REAL_SUBSET = (
+    "cwru_130_de",
+    "mfpt_outer_vload_1",
+    "ims_t1_20031022-120624_b3x",
+    "adi_1800_hor_gs_balo_wa_00lb_y",
+)
+
+
+def test_batch_on_sidecars_with_a_bearing_mapping(real_data_dir: Path, tmp_path: Path) -> None:
+    """A folder laid out like shared/data/real: sidecars with inline ``bearing:`` mappings, a
+    data-description index.csv and a README. Every recording is analysed with no option
+    (as ``analyze`` does), the index is skipped with a note, each error is printed once."""
+    src = tmp_path / "real"
+    src.mkdir()
+    picked = [s for s in REAL_SUBSET if (real_data_dir / f"{s}.wav").is_file()]
+    assert len(picked) >= 3, picked
+    for stem in picked:
+        for ext in (".wav", ".yaml"):
+            shutil.copyfile(real_data_dir / f"{stem}{ext}", src / f"{stem}{ext}")
+        assert isinstance(yaml.safe_load((src / f"{stem}.yaml").read_text())["bearing"], dict)
+    for name in ("index.csv", "README.md"):
+        shutil.copyfile(real_data_dir / name, src / name)
+    out = tmp_path / "out"
+    res = _cli(str(src), "--out", str(out), "--jobs", "1", "--no-html", cwd=tmp_path, timeout=600)
+    assert res.returncode in (0, 1), res.stderr  # 1: a fault crossed the alarm line
+    rows = {Path(r["file"]).stem: r for r in _summary(out / "summary.csv")}
+    assert set(rows) == set(picked), res.stderr
+    for stem, r in rows.items():
+        assert r["error"] == "", (stem, r["error"])
+        assert r["rpm_source"].startswith(("sidecar", "file")), r
+    assert "index.csv: skipped" in res.stderr
+    # CWRU 130: the 0.007" outer-race defect at 6 o'clock, a Smith & Randall (2015) Y1 record
+    if "cwru_130_de" in rows:
+        assert rows["cwru_130_de"]["fault"] == "outer"
+
+
+def test_each_batch_error_is_printed_once(fleet: Path, tmp_path: Path) -> None:
+    res = _cli("bad/corrupt.wav", "line1/healthy.wav", "--out", str(tmp_path / "o"), "-j", "1",
+               "--no-html", cwd=fleet)  # fmt: skip
+    assert res.returncode == 3, res.stderr
+    assert res.stderr.count("corrupt.wav:") == 1, res.stderr
+
+
 def test_same_outputs_whatever_the_worker_count(fleet: Path, tmp_path: Path) -> None:
     files = bt.discover([fleet / "line1", fleet / "line2", fleet / "bad"]).files
     tasks = bt.plan(files, manifest=bt.load_manifest(fleet / "fleet.csv"), html=False)
@@ -512,13 +575,13 @@ def test_exit_code_rules() -> None:
     assert bt.exit_code([ok, fault], "fault") == 1
 
 
-def crashing_analyzer(recording: object, bearing: object, **kw: object) -> object:
+def crashing_analyzer(recording: object, **kw: object) -> object:
     """An analyzer whose worker process dies on any file named crash*: a segfault stand-in."""
     if Path(recording.source).name.startswith("crash"):
         os._exit(3)
     from bearingdiag.diagnose.pipeline import analyze
 
-    return analyze(recording, bearing, **kw)
+    return analyze(recording, **kw)
 
 
 def test_a_worker_that_dies_costs_only_its_own_recording(fleet: Path, tmp_path: Path) -> None:
@@ -528,7 +591,7 @@ def test_a_worker_that_dies_costs_only_its_own_recording(fleet: Path, tmp_path: 
         names, ("outer", "inner", "healthy", "ball", "healthy", "outer"), strict=True
     ):
         _copy_sample(sample, src / f"{name}.wav")
-    tasks = bt.plan(bt.discover([src]).files, html=False, analyzer=f"{__name__}:crashing_analyzer")
+    tasks = bt.plan(bt.discover([src]).files, html=False, analyzer=crashing_analyzer)
     outcome = bt.run(tasks, tmp_path / "out", jobs=2)
     by_name = {Path(r.file).stem: r for r in outcome.rows}
     assert by_name["crash"].error_kind == "internal" and "died" in by_name["crash"].error

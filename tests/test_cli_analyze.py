@@ -82,6 +82,11 @@ def _fault_wav(tmp_path: Path, fs: float = 50_000.0, duration_s: float = 1.0) ->
         ("corrupt wav", ["analyze", "{corrupt}", "-b", "skf-6205", "--rpm", "1797"], "corrupt.wav"),
         ("fs too low", ["analyze", "{low}", "-b", "skf-6205", "--rpm", "1797"], "fs"),
         ("too short", ["analyze", "{short}", "-b", "skf-6205", "--rpm", "1797"], "shorter"),
+        ("rpm text", ["analyze", "{rec}", "-b", "skf-6205", "--rpm", "abc"], "--rpm"),
+        ("unknown option", ["analyze", "{rec}", "--no-such-option"], "--no-such-option"),
+        ("plot format", ["analyze", "{rec}", "--plot", "{tmp}/out.xyz"], "xyz"),
+        ("plot folder", ["analyze", "{rec}", "--plot", "{tmp}/nodir/p.png"], "nodir"),
+        ("html folder", ["analyze", "{rec}", "--html", "{tmp}/nodir/r.html"], "nodir"),
     ],
 )  # fmt: skip
 def test_bad_input_one_line_exit_2(tmp_path, case, args, needle):
@@ -101,6 +106,7 @@ def test_bad_input_one_line_exit_2(tmp_path, case, args, needle):
     assert len(lines) == 1, lines
     assert needle in lines[0]
     assert "Traceback" not in r.stderr and r.stdout == ""
+    assert "internal error" not in r.stderr and "╭" not in r.stderr  # no typer box, no "bug"
 
 
 def test_speed_is_estimated_when_absent(tmp_path):
@@ -114,6 +120,6 @@ def test_speed_is_estimated_when_absent(tmp_path):
     r = run("analyze", str(p), "-b", "skf-6205", "--unit", "m/s^2", "--json")
     assert r.returncode == 0, r.stderr
     d = json.loads(r.stdout)
-    assert d["operating"]["rpm_source"] == "estimated from signal"
+    assert d["operating"]["rpm_source"] == "estimated"
     assert d["operating"]["rpm"] == pytest.approx(1800, rel=0.005)
     assert d["diagnosis"]["fault"] == "outer"

@@ -31,7 +31,7 @@ def test_every_real_wav_matches_its_yaml(real_data_dir):
         assert rec.unit == "g" and rec.channel == str(truth["channel"])
         assert rec.meta["provenance"]["fs"] == "sidecar"
         assert rec.meta["rpm"] == pytest.approx(truth["shaft_speed_rpm"])
-        assert rec.meta["rpm_source"] == "sidecar"
+        assert rec.meta["provenance"]["rpm"] == "sidecar"
         assert rec.meta["bearing"]["n_balls"] == truth["bearing"]["n_balls"]
         assert rec.meta["fault"] == truth["fault"]
         assert rec.meta["warnings"] == [], (wav.name, rec.meta["warnings"])

@@ -201,7 +201,7 @@ def test_write_sidecar_then_read_uses_it(tmp_path, signal):
         20.0,
     )
     assert m["asset_id"] == "bogie-3/axle-12" and m["truth"]["fault"] == "inner"
-    assert m["provenance"]["rpm"] == "sidecar" and m["rpm_source"] == "sidecar"
+    assert m["provenance"]["rpm"] == "sidecar"
     assert m["sidecar"] == str(side)
 
 
@@ -223,7 +223,7 @@ def test_cwru_style_mat_v5(tmp_path, signal):
     rec = read(p, fs=12000)
     np.testing.assert_array_equal(rec.x, signal)
     assert rec.channel == "DE" and rec.fs == 12000 and rec.unit == "g"
-    assert rec.meta["rpm"] == 1797.0 and rec.meta["rpm_source"] == "file"
+    assert rec.meta["rpm"] == 1797.0 and rec.meta["provenance"]["rpm"] == "file"
     fe = read(p, fs=12000, channel="FE")
     np.testing.assert_array_equal(fe.x, 0.5 * signal)
 

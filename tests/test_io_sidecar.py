@@ -49,7 +49,7 @@ def test_real_style_sidecar(wav):
     assert rec.fs == 48000 and rec.unit == "g" and rec.channel == "DE"
     # The speed seen in the signal wins over the stated one, and provenance says so.
     assert m["rpm"] == 1772.5 and m["rpm_stated"] == 1797.0 and m["rpm_suspect"] is True
-    assert m["provenance"]["rpm"] == "sidecar" and m["rpm_source"] == "sidecar"
+    assert m["provenance"]["rpm"] == "sidecar"
     assert "shaft_speed_rpm_from_signal" in m["provenance_detail"]["rpm"]
     assert m["radial_load_n"] == pytest.approx(150.0 * 4.4482216152605, rel=1e-12)
     assert m["bearing"]["n_balls"] == 9 and m["fault"] == {"type": "inner"}
@@ -126,7 +126,6 @@ def test_file_fs_and_unit_when_no_sidecar(wav):
     assert rec.meta["provenance"] == {"fs": "file", "unit": "file", "channel": "file"}
     for key in (
         "rpm",
-        "rpm_source",
         "bearing",
         "radial_load_n",
         "axial_load_n",

@@ -7,6 +7,7 @@ inside the command body, so ``bearingdiag --help`` stays fast.
 from __future__ import annotations
 
 import sys
+from typing import Any
 
 import typer
 
@@ -49,14 +50,44 @@ app.add_typer(bearings_app, name="bearings", help="The built-in bearing catalog.
 
 
 def main(argv: list[str] | None = None) -> None:
-    """Run the CLI (console-script entry point)."""
+    """Run the CLI (console-script entry point).
+
+    Every user mistake — a bad option value, an unknown option, a missing argument, a library
+    :class:`~bearingdiag.errors.BearingDiagError` — ends as one line on stderr and exit code 2
+    (click's boxed usage block is not shown); ``--help`` and a bare command print help.
+    """
+    click_exc = _click_exceptions()
+
     _common.STATE.debug = "--debug" in (argv if argv is not None else sys.argv[1:])
     from bearingdiag._memory import limit_heap_growth
 
     limit_heap_growth()
     try:
-        app(args=argv, prog_name="bearingdiag", standalone_mode=True)
+        code = app(args=argv, prog_name="bearingdiag", standalone_mode=False)
+    except click_exc.NoArgsIsHelpError as exc:
+        exc.show()
+        raise SystemExit(exc.exit_code) from None
+    except click_exc.ClickException as exc:
+        _common.usage_error(exc)
+    except click_exc.Abort:
+        _common.err("aborted")
+        raise SystemExit(130) from None
     except SystemExit:
         raise
     except BaseException as exc:
         _common.exit_on_exception(exc)
+    else:
+        raise SystemExit(code if isinstance(code, int) else 0)
+
+
+def _click_exceptions() -> Any:
+    """The exception module of the click typer runs on (typer ≥ 0.20 vendors its own)."""
+    try:
+        from typer._click import exceptions
+    except ImportError:  # an older typer on the click package
+        from click import exceptions
+    if not hasattr(exceptions, "Abort"):
+        import typer
+
+        exceptions.Abort = typer.Abort  # type: ignore[attr-defined]
+    return exceptions

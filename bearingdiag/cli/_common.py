@@ -11,6 +11,8 @@ from typing import Any, TypeVar
 
 import typer
 
+from bearingdiag.errors import one_line as _one_line
+
 F = TypeVar("F", bound=Callable[..., Any])
 
 EXIT_OK = 0
@@ -56,8 +58,12 @@ def exit_on_exception(exc: BaseException) -> None:
     raise SystemExit(EXIT_BUG) from None
 
 
-def _one_line(text: str) -> str:
-    return " ".join(text.split()) or "error"
+def usage_error(exc: Any) -> None:
+    """A click usage error (bad option value, unknown option …) → one line, exit code 2."""
+    ctx = getattr(exc, "ctx", None)
+    where = f" (see '{ctx.command_path} --help')" if ctx is not None else ""
+    err(_one_line(f"{exc.format_message()}{where}"))
+    raise SystemExit(EXIT_USAGE) from None
 
 
 def command(func: F) -> F:

@@ -64,7 +64,7 @@ def analyze(
 ) -> None:
     """Diagnose one recording: fault family, frequencies found vs expected, margins, severity."""
     from bearingdiag.diagnose.pipeline import analyze as run
-    from bearingdiag.errors import ConfigError, ParameterError
+    from bearingdiag.errors import ParameterError
     from bearingdiag.io import read
 
     if clear_cache:
@@ -80,17 +80,14 @@ def analyze(
         sev["defect_width_mm"] = defect_width
     if defect_angle is not None:
         sev["defect_angle_deg"] = defect_angle
+    for opt, target in (("--plot", plot), ("--html", html)):
+        if target is not None:
+            _check_output(opt, target)
     rec = read(file, fs=fs, channel=channel, unit=unit, sensitivity=sensitivity)
-    b = bearing or rec.meta.get("bearing")
-    if b is None:
-        raise ConfigError(f"{file}: no bearing given (use --bearing NAME|PATH or a sidecar)")
-    if bearing is None:
-        from bearingdiag.bearing.geometry import bearing_from_sidecar
-
-        b = bearing_from_sidecar(b, f"{file} (sidecar)")
+    # bearing, speed, loads and clearance: resolve_context() inside the pipeline, as in batch
     res = run(
         rec,
-        b,
+        bearing,
         rpm=rpm,
         radial_load_n=radial_load,
         axial_load_n=axial_load,
@@ -116,3 +113,24 @@ def analyze(
     render_result(res, timings=timings)
     for w in res.warnings:
         err(f"warning: {w}")
+
+
+def _check_output(option: str, path: Path) -> None:
+    """Refuse an output path that cannot be written before spending time on the analysis."""
+    from bearingdiag.errors import ParameterError
+
+    parent = path.parent if str(path.parent) else Path(".")
+    if not parent.is_dir():
+        raise ParameterError(f"{option} {path}: folder {parent} does not exist")
+    if path.is_dir():
+        raise ParameterError(f"{option} {path}: is a folder, not a file")
+    if option == "--plot":
+        from matplotlib.backend_bases import FigureCanvasBase
+
+        kinds = FigureCanvasBase.get_supported_filetypes()
+        suffix = path.suffix.lower().lstrip(".")
+        if suffix not in kinds:
+            raise ParameterError(
+                f"--plot {path}: unknown figure format {path.suffix or '(no suffix)'!r} "
+                f"(use one of {', '.join('.' + k for k in sorted(kinds))})"
+            )

@@ -179,8 +179,7 @@ def batch(
 
     rows = outcome.rows
     bad = [r for r in rows if r.error is not None and r.error_kind != "interrupted"]
-    for r in bad:
-        err(f"error: {r.error}")
+    # each error was printed once as its row arrived (on_row)
     for r in rows:
         if r.report_error:
             err(f"{r.file}: {r.report_error}")
@@ -212,7 +211,7 @@ batch.__doc__ = _HELP
 def _row_line(row: object) -> str:
     file = getattr(row, "file", "")
     if getattr(row, "error", None) is not None:
-        return f"{file}: error: {row.error}"  # type: ignore[attr-defined]
+        return f"error: {row.error}"  # type: ignore[attr-defined]  (the error names the file)
     parts = [f"{file}: {row.fault}"]  # type: ignore[attr-defined]
     conf = getattr(row, "confidence", None)
     if conf is not None:

@@ -16,8 +16,9 @@ from typing import Any
 import numpy as np
 
 from bearingdiag.bearing.corrected import corrected_frequencies
-from bearingdiag.bearing.geometry import Bearing, load_bearing
+from bearingdiag.bearing.geometry import Bearing
 from bearingdiag.diagnose import detect
+from bearingdiag.diagnose.context import Context, Overrides, Source, resolve_context, rpm_to_hz
 from bearingdiag.errors import AnalysisError, ParameterError
 from bearingdiag.report.result import Artifacts, FamilyEvidence, Result
 
@@ -118,24 +119,14 @@ def _to_ms2(rec: Any) -> tuple[np.ndarray, str | None]:
 def _resolve_speed(
     x: np.ndarray,
     fs: float,
-    rpm: float | None,
-    meta: dict[str, Any],
+    ctx: Context,
     opts: AnalysisOptions,
     warnings: list[str],
 ) -> dict[str, Any]:
-    """Speed from argument, sidecar/file, or the signal; checked against the signal."""
+    """The nominal speed of the context, checked against (or, if absent, taken from) the signal."""
     from bearingdiag.dsp.speed import estimate_shaft_speed
 
-    source = None
-    if rpm is not None:
-        source = "given"
-    elif meta.get("rpm") is not None:
-        rpm = float(meta["rpm"])
-        source = meta.get("provenance", {}).get("rpm") or meta.get("rpm_source") or "sidecar"
-    if rpm is not None and (not math.isfinite(rpm) or rpm <= 0 or rpm > 200_000):
-        raise ParameterError(f"rpm must be in (0, 200000], got {rpm}")
-    if rpm is not None and rpm / 60.0 * 3 > fs / 2:
-        raise ParameterError(f"rpm {rpm:g} is absurd for fs = {fs:g} Hz (3x shaft above Nyquist)")
+    rpm, source = ctx.rpm, ctx.rpm_source
     est = None
     # A constant speed is resolved to ~0.01 % by 2^19 samples (10 s at 50 kHz) with peak
     # interpolation; longer records only cost memory.
@@ -149,13 +140,13 @@ def _resolve_speed(
             est = estimate_shaft_speed(x, fs, rpm_range=(rpm_min, 6000.0))
     except ParameterError:
         est = None
-    out: dict[str, Any] = {"rpm_given": rpm}
+    out: dict[str, Any] = {"rpm_given": rpm, "rpm_refined": False}
     if rpm is None:
         if est is None or not est.f_shaft_hz > 0:
             raise AnalysisError(
                 "no shaft speed given and none could be estimated from the signal: pass --rpm"
             )
-        out.update(rpm=est.rpm, rpm_source="estimated from signal", rpm_estimated=est.rpm)
+        out.update(rpm=est.rpm, rpm_source=Source.ESTIMATED, rpm_estimated=est.rpm)
         out["rpm_confidence"] = est.confidence
         warnings.append(
             f"shaft speed estimated from the signal: {est.rpm:.1f} rpm "
@@ -178,7 +169,7 @@ def _resolve_speed(
         elif abs(dis) <= opts.speed_tolerance and est.confidence >= 0.5:
             # refine the nominal value with the signal's line (physics.md §4.5, §4.7)
             out["rpm"] = est.rpm
-            out["rpm_source"] = f"{source}, refined from signal"
+            out["rpm_refined"] = True
     return out
 
 
@@ -340,11 +331,13 @@ def _none_confidence(best: dict[str, FamilyEvidence]) -> float:
 
 def analyze(
     recording: Any,
-    bearing: Bearing | str,
+    bearing: Bearing | str | None = None,
     rpm: float | None = None,
     radial_load_n: float | None = None,
     axial_load_n: float | None = None,
     clearance_um: float | None = None,
+    *,
+    context: Context | None = None,
     **options: Any,
 ) -> Result:
     """Diagnose one recording.
@@ -353,13 +346,17 @@ def analyze(
     ----------
     recording : Recording
         From :func:`bearingdiag.read` (``x``, ``fs``, ``unit``, ``meta``).
-    bearing : Bearing or str
-        Geometry, a catalog name or a YAML path.
+    bearing : Bearing or str, optional
+        Geometry, a catalog name or a YAML path; default from the sidecar.
     rpm : float, optional
         Shaft speed; default from the sidecar/file, else estimated from the signal.
     radial_load_n, axial_load_n, clearance_um : float, optional
         Operating point for the corrected frequencies and severity; default from the
         sidecar, else unknown (clearance: the bearing class middle).
+    context : Context, optional
+        The recording's context already resolved by
+        :func:`bearingdiag.diagnose.context.resolve_context` (batch: with its manifest);
+        exclusive with ``bearing``, ``rpm``, loads and clearance.
     **options
         Fields of :class:`AnalysisOptions`.
 
@@ -377,7 +374,19 @@ def analyze(
     t0 = time.perf_counter()
     timings: dict[str, float] = {}
     opts = AnalysisOptions(**options) if options else AnalysisOptions()
-    b = load_bearing(bearing)
+    given = Overrides(
+        bearing=bearing,
+        rpm=rpm,
+        radial_load_n=radial_load_n,
+        axial_load_n=axial_load_n,
+        clearance_um=clearance_um,
+    )
+    if context is None:
+        context = resolve_context(recording, given)
+    elif given != Overrides():
+        raise ParameterError("pass either context= or bearing/rpm/loads/clearance, not both")
+    ctx = context
+    b = ctx.bearing
     meta = dict(getattr(recording, "meta", {}) or {})
     warnings: list[str] = list(meta.get("warnings", []))
     fs = float(recording.fs)
@@ -389,21 +398,15 @@ def analyze(
     if not np.all(np.isfinite(x)):
         raise AnalysisError(f"{_src(recording)}: recording contains NaN or Inf")
     x = x - x.mean()
-    if radial_load_n is None and meta.get("radial_load_n") is not None:
-        radial_load_n = float(meta["radial_load_n"])
-    if axial_load_n is None and meta.get("axial_load_n") is not None:
-        axial_load_n = float(meta["axial_load_n"])
-    clearance_given = clearance_um is not None
-    if clearance_um is None and meta.get("clearance_um") is not None:
-        clearance_um = float(meta["clearance_um"])
-    speed = _resolve_speed(x, fs, rpm, meta, opts, warnings)
+    radial_load_n, axial_load_n = ctx.radial_load_n, ctx.axial_load_n
+    speed = _resolve_speed(x, fs, ctx, opts, warnings)
     timings["speed"] = time.perf_counter() - t0
     freqs = corrected_frequencies(
         b,
         speed["rpm"],
         radial_load_n=radial_load_n,
         axial_load_n=axial_load_n,
-        clearance_um=clearance_um,
+        clearance_um=ctx.clearance_um,
     )
     fr = freqs.corrected
     f_max = max(float(fr.bpfi_hz), float(fr.bdf_hz), float(fr.bpfo_hz))
@@ -464,7 +467,7 @@ def analyze(
     cfg = opts.detection
     p_eff = cfg.p_fa / (len(specs) * len(bands))
     shaft_hz = float(fr.shaft_hz)
-    shaft_unc = shaft_hz * (0.001 if "refined" in str(speed.get("rpm_source")) else 0.003)
+    shaft_unc = shaft_hz * (0.001 if speed["rpm_refined"] else 0.003)
     per_band: dict[str, list[FamilyEvidence]] = {}
     for name, band in bands.items():
         view = detect.SESView(band.alpha_hz, band.amplitude, band.resolution_hz)
@@ -513,15 +516,13 @@ def analyze(
     }
     operating = {
         **speed,
-        "shaft_hz": speed["rpm"] / 60.0,
+        "shaft_hz": rpm_to_hz(speed["rpm"]),
         "radial_load_n": radial_load_n,
+        "radial_load_source": ctx.radial_load_source,
         "axial_load_n": axial_load_n,
+        "axial_load_source": ctx.axial_load_source,
         "clearance_um": freqs.clearance_um,
-        "clearance_source": (
-            "given"
-            if clearance_given
-            else ("sidecar" if clearance_um is not None else freqs.clearance_source)
-        ),
+        "clearance_source": ctx.clearance_source or freqs.clearance_source,
     }
     t4 = time.perf_counter()
     from bearingdiag.diagnose.severity import assess
@@ -535,7 +536,11 @@ def analyze(
         ses_dc=shown.dc,
         frequencies=freqs.as_dict(),
         bearing=b,
-        operating=operating,
+        # severity tells a stated clearance ("given") from a default one, whoever stated it
+        operating={
+            **operating,
+            "clearance_source": "given" if ctx.clearance_source else freqs.clearance_source,
+        },
         iso_zone=iso.get("zone"),
         options=dict(opts.severity) if opts.severity else None,
         x=None if unit_warn else x[: opts.segment_max_samples],
@@ -566,7 +571,7 @@ def analyze(
             "unit": getattr(recording, "unit", "m/s^2"),
             "n_samples": int(x.size),
             "duration_s": dur,
-            "asset_id": meta.get("asset_id"),
+            "asset_id": ctx.asset_id,
         },
         bearing=b.summary(),
         operating=operating,

@@ -14,6 +14,7 @@ import numpy as np
 import numpy.typing as npt
 
 from bearingdiag.errors import InputError, ParameterError
+from bearingdiag.errors import one_line as _one_line
 
 
 @dataclass
@@ -66,10 +67,6 @@ def fail(path: Path | str, problem: str) -> InputError:
 def bad_param(path: Path | str, problem: str) -> ParameterError:
     """Build a :class:`ParameterError` whose one-line message names the file and the problem."""
     return ParameterError(_one_line(f"{path}: {problem}"))
-
-
-def _one_line(text: str) -> str:
-    return " ".join(str(text).split())
 
 
 def short(value: Any, limit: int = 40) -> str:

@@ -653,3 +653,37 @@ def _fs_from_time(
     if r > 0 and abs(fs - r) <= FS_SNAP_REL * fs:
         fs = float(r)
     return fs, worst_dev * scale
+
+
+def holds_samples(path: Path | str) -> bool:
+    """Whether a text table looks like a recording: numeric sample columns, at most one text one.
+
+    A recording's CSV holds sample columns (and perhaps one time-stamp column written as
+    text); a table that *describes* recordings (an ``index.csv`` of ids, data sets, file
+    names and a few numbers) has several text columns. A column counts as numeric when every
+    examined data cell of it is a number. Used by batch discovery to skip description tables
+    with a note instead of failing on them; when the file cannot be examined the reader is
+    left to say why.
+
+    Parameters
+    ----------
+    path : Path or str
+        A ``.csv`` / ``.txt`` file.
+
+    Returns
+    -------
+    bool
+        False when the examined data rows have no numeric column or more than one text column.
+    """
+    try:
+        lay = _sniff(Path(path))
+    except (InputError, OSError):
+        return True
+    rows = [_split(line, lay.sep) for line in lay.sample[:50]]
+    if not rows:
+        return True
+    n_cols = max(len(r) for r in rows)
+    numeric = sum(
+        all(i < len(r) and _is_number(r[i], lay.decimal) for r in rows) for i in range(n_cols)
+    )
+    return numeric >= 1 and n_cols - numeric <= 1

@@ -79,7 +79,7 @@ def read(
     -------
     Recording
         ``x`` float64, ``fs`` Hz, ``unit``, ``channel``, ``source`` and ``meta`` with ``rpm``,
-        ``rpm_source``, ``bearing``, ``radial_load_n``, ``axial_load_n``, ``clearance_um``,
+        ``bearing``, ``radial_load_n``, ``axial_load_n``, ``clearance_um``,
         ``sensor``, ``asset_id``, ``warnings`` and ``provenance`` (field → "given" / "sidecar" /
         "file" / "default"), plus whatever else the sidecar holds.
 
@@ -233,8 +233,6 @@ def _assemble(
                 if key in sc.detail:
                     detail[key] = f"sidecar key {sc.detail[key]}"
             meta[key] = value
-    if meta.get("rpm") is not None:
-        meta["rpm_source"] = prov.get("rpm", "file")
 
     # Sampling rate.
     fs_file = raw.fs

@@ -118,7 +118,7 @@ class Recording:
     source : str
         Path of the file it was read from (empty when built in memory).
     meta : dict
-        What the file or its sidecar said: ``rpm``, ``rpm_source``, ``bearing``, ``radial_load_n``,
+        What the file or its sidecar said: ``rpm``, ``bearing``, ``radial_load_n``,
         ``axial_load_n``, ``clearance_um``, ``sensor``, ``asset_id``, ``warnings`` (list of str),
         ``provenance`` (field → "given" / "sidecar" / "file" / "default") and anything else found
         (``truth`` for a simulator sidecar).

@@ -26,7 +26,6 @@ N_PER_LBF = 0.45359237 * STANDARD_GRAVITY_MS2
 #: Operating fields every Recording's meta carries (None when nothing says them).
 META_FIELDS = (
     "rpm",
-    "rpm_source",
     "bearing",
     "radial_load_n",
     "axial_load_n",

@@ -1,0 +1,283 @@
+"""Where tasks run: in this process, a local process pool, or a Dask cluster.
+
+Rows are written by the parent as they arrive and sorted by input path, so the outputs are
+byte-identical whatever the number of workers or the order they finish in.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any
+
+from bearingdiag.batch.outputs import remove_stale_temporaries, write_row_outputs
+from bearingdiag.batch.task import Row, Task, analyze_one
+from bearingdiag.errors import ConfigError, ParameterError, one_line
+
+
+@dataclass
+class Outcome:
+    """The rows of a run, sorted by file, and whether it was interrupted.
+
+    Attributes
+    ----------
+    rows : list of Row
+        One per task (unfinished tasks of an interrupted run have ``error_kind="interrupted"``).
+    interrupted : bool
+    backend : str
+        ``"in-process"``, ``"processes:N"`` or ``"dask:ADDRESS"``.
+    wall_s : float
+    """
+
+    rows: list[Row]
+    interrupted: bool = False
+    backend: str = ""
+    wall_s: float = 0.0
+
+
+ProgressCallback = Callable[[Row, int, int], None]
+
+
+def run(
+    tasks: Sequence[Task],
+    out_dir: str | os.PathLike[str] | None,
+    *,
+    jobs: int | None = None,
+    scheduler: str | None = None,
+    on_row: ProgressCallback | None = None,
+    scheduler_timeout_s: float = 20.0,
+) -> Outcome:
+    """Run the tasks and write each recording's outputs to ``out_dir`` as it finishes.
+
+    Parameters
+    ----------
+    tasks : sequence of Task
+    out_dir : path or None
+        Where ``STEM.json`` / ``STEM.html`` go (written atomically); None writes nothing.
+    jobs : int, optional
+        Local worker processes (default ``os.cpu_count()``); 1 runs in this process.
+    scheduler : str, optional
+        Address of a Dask ``distributed`` scheduler (``tcp://host:8786``); the workers need
+        bearingdiag installed and the recordings at the same paths.
+    on_row : callable, optional
+        ``on_row(row, n_done, n_total)`` after each row (for progress display).
+    scheduler_timeout_s : float
+        How long to try to reach the scheduler.
+
+    Returns
+    -------
+    Outcome
+        Rows sorted by file. On ``KeyboardInterrupt`` the workers are stopped, the finished
+        outputs are kept and the unfinished tasks become ``interrupted`` rows.
+
+    Raises
+    ------
+    ParameterError
+        ``jobs`` < 1.
+    ConfigError
+        Dask is not installed, or the scheduler cannot be reached.
+    """
+    t0 = time.perf_counter()
+    out = Path(out_dir) if out_dir is not None else None
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
+        remove_stale_temporaries(out)
+    done: dict[int, Row] = {}
+    total = len(tasks)
+
+    def finish(i: int, row: Row) -> None:
+        if out is not None:
+            row = write_row_outputs(row, out)
+        row = replace(row, json_text=None, html_text=None)
+        done[i] = row
+        if on_row is not None:
+            on_row(row, len(done), total)
+
+    interrupted = False
+    if scheduler:
+        backend = f"dask:{scheduler}"
+        runner: Callable[..., None] = _run_dask
+        arg: Any = (scheduler, scheduler_timeout_s)
+    else:
+        n = (os.cpu_count() or 1) if jobs is None else int(jobs)
+        if n < 1:
+            raise ParameterError(f"--jobs must be at least 1, got {jobs}")
+        n = min(n, max(total, 1))
+        backend = "in-process" if n == 1 else f"processes:{n}"
+        runner = _run_serial if n == 1 else _run_pool
+        arg = n
+    try:
+        runner(tasks, arg, finish)
+    except KeyboardInterrupt:
+        interrupted = True
+    rows = [
+        done.get(i)
+        or Row(
+            file=t.file,
+            stem=t.stem,
+            asset=t.params.asset,
+            error=f"{t.file}: not analysed (batch interrupted)",
+            error_kind="interrupted",
+        )
+        for i, t in enumerate(tasks)
+    ]
+    rows.sort(key=lambda r: r.file)
+    return Outcome(
+        rows=rows, interrupted=interrupted, backend=backend, wall_s=time.perf_counter() - t0
+    )
+
+
+def _run_serial(tasks: Sequence[Task], _n: int, finish: Callable[[int, Row], None]) -> None:
+    for i, t in enumerate(tasks):
+        finish(i, analyze_one(t))
+
+
+def _worker_init() -> None:
+    """Worker start-up: leave Ctrl-C to the parent; one thread per worker process."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"):
+        os.environ.setdefault(var, "1")
+    _exit_with_parent()
+
+
+def _exit_with_parent() -> None:
+    """End this worker when the parent dies (SIGKILL, OOM killer): a pool worker holds both
+    ends of its task queue, so it would otherwise wait for work forever."""
+    import multiprocessing
+    import threading
+
+    parent = multiprocessing.parent_process()
+    if parent is None:
+        return
+
+    def watch() -> None:
+        parent.join()
+        os._exit(1)
+
+    threading.Thread(target=watch, name="bearingdiag-parent-watch", daemon=True).start()
+
+
+def _run_pool(tasks: Sequence[Task], n: int, finish: Callable[[int, Row], None]) -> None:
+    """Run on ``n`` worker processes, surviving workers that die.
+
+    A worker that dies (segfault, out-of-memory kill) breaks the whole pool: every unfinished
+    task fails with ``BrokenProcessPool``. Tasks start in submission order, so the culprit is
+    among the first ``n + 1`` unfinished ones; those are rerun one at a time on a single
+    worker (each crash there names its task exactly), and the rest go back to ``n`` workers.
+    """
+    queue = list(range(len(tasks)))
+    while queue:
+        broken = _pool_round(tasks, queue, n, finish)
+        suspects, queue = broken[: n + 1], broken[n + 1 :]
+        while suspects:
+            left = _pool_round(tasks, suspects, 1, finish)
+            if left:
+                crash = RuntimeError("the worker process died analysing it")
+                finish(left[0], _crash_row(tasks[left[0]], crash))
+            suspects = left[1:]
+
+
+def _pool_round(
+    tasks: Sequence[Task], indices: Sequence[int], n: int, finish: Callable[[int, Row], None]
+) -> list[int]:
+    """Run ``indices`` on a fresh pool; return those left unfinished by a broken pool, in order."""
+    import multiprocessing as mp
+    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+    from concurrent.futures.process import BrokenProcessPool
+
+    # spawn: workers start clean (no inherited threads or locks) on every platform
+    ex = ProcessPoolExecutor(
+        max_workers=max(1, min(n, len(indices))),
+        mp_context=mp.get_context("spawn"),
+        initializer=_worker_init,
+    )
+    broken: list[int] = []
+    try:
+        futs = {ex.submit(analyze_one, tasks[i]): i for i in indices}
+        todo = set(futs)
+        while todo:
+            ready, todo = wait(todo, return_when=FIRST_COMPLETED)
+            for f in sorted(ready, key=lambda f: futs[f]):
+                i = futs.pop(f)  # drop the future: it holds the rendered report
+                try:
+                    row = f.result()
+                except BrokenProcessPool:
+                    broken.append(i)
+                    continue
+                except Exception as exc:  # pickling or worker-side failure outside the task
+                    row = _crash_row(tasks[i], exc)
+                finish(i, row)
+    except BaseException:
+        _stop_pool(ex)
+        raise
+    ex.shutdown(wait=True)
+    return sorted(broken)
+
+
+def _stop_pool(ex: Any) -> None:
+    """Cancel queued tasks and terminate the workers now (do not wait for running ones)."""
+    import contextlib
+
+    # take the worker handles first: shutdown() forgets them
+    procs = list((getattr(ex, "_processes", None) or {}).values())
+    for proc in procs:
+        with contextlib.suppress(Exception):
+            proc.terminate()
+    for proc in procs:
+        with contextlib.suppress(Exception):
+            proc.join(timeout=5)
+    ex.shutdown(wait=True, cancel_futures=True)
+
+
+def _crash_row(task: Task, exc: BaseException) -> Row:
+    return Row(
+        file=task.file,
+        stem=task.stem,
+        asset=task.params.asset,
+        error=f"{task.file}: {one_line(f'{type(exc).__name__}: {exc}')}",
+        error_kind="internal",
+    )
+
+
+def _run_dask(
+    tasks: Sequence[Task], target: tuple[str, float], finish: Callable[[int, Row], None]
+) -> None:
+    address, timeout_s = target
+    try:
+        from distributed import Client, as_completed
+    except ImportError:
+        raise ConfigError(
+            "--scheduler needs Dask distributed: pip install 'bearingdiag[cluster]'"
+        ) from None
+    try:
+        client = Client(address, timeout=timeout_s, set_as_default=False)
+    except (OSError, TimeoutError) as exc:
+        raise ConfigError(f"cannot reach the Dask scheduler at {address} ({exc})") from None
+    futs: list[Any] = []
+    try:
+        futs = client.map(analyze_one, list(tasks), pure=False)
+        index = {f.key: i for i, f in enumerate(futs)}
+        for f in as_completed(futs, loop=client.loop):
+            i = index[f.key]
+            try:
+                row = f.result()
+            except Exception as exc:  # the worker died (KilledWorker) or the task could not run
+                row = _crash_row(tasks[i], exc)
+            finish(i, row)
+            f.release()
+    except BaseException:
+        import contextlib
+
+        with contextlib.suppress(Exception):
+            client.cancel(futs)
+        raise
+    finally:
+        import contextlib
+
+        with contextlib.suppress(Exception):
+            client.close(timeout=10)
