@@ -49,15 +49,12 @@ IDS = [
 # Known misses, kept visible: the test still runs, and a strict xfail turns into a failure
 # the day the record passes, so the mark cannot outlive the miss unnoticed.
 # Evidence: `python benchmarks/detectability.py --ids ID` (docs/validation.md, "Known misses").
-_BALL_WEAK = (
-    "ball fault without a ball signature the joint test can separate from the null: "
-    "detectability.py finds no cell of the 126-band scan where the ball family passes"
-)
 _SHAFT_COMB = (
-    "healthy bearing, machine fault: lines at n*f_s - delta with delta inside the BPFI slip "
-    "window (an inner-race-like comb at 4.92-4.95 orders from the motor), which neither the "
-    "mirror test nor the series test separates from an inner-race fault yet"
+    "healthy bearing, machine fault: an inner-race-like comb at 4.92-4.95 shaft orders (lines "
+    "at n*f_s - delta, delta inside the BPFI slip window) passes the joint test, and neither the "
+    "mirror test nor the series test separates it from an inner-race fault yet"
 )
+_DT = "benchmarks/detectability.py (p_fa 1e-3): "
 KNOWN_MISSES = {
     "adi_1800_hbf_gs_balo_wa_00lb_y": (
         "ball fault without a ball signature: the ball family passes the rule in none of 126 "
@@ -65,18 +62,28 @@ KNOWN_MISSES = {
         "recover it while the healthy ADI 2400 record alarms from p_fa 0.01, and the impacts "
         "are not periodic at 2xBSF (Rayleigh phase test p 0.02 before 6-way correction)"
     ),
-    "adi_3000_hbf_gs_balo_wa_00lb_y": _BALL_WEAK + "; cage-rate lines alone give 'cage'",
-    "adi_0600_lbf_gs_balo_wa_00lb_y": _BALL_WEAK + "; 2xBSF within 0.4 bin of 4x shaft",
-    "adi_2400_lbf_gs_balo_wa_00lb_y": _BALL_WEAK,
-    "cwru_118_de": "Smith & Randall grade N1: the record shows a clear BPFO series (27.7 dB)",
-    "cwru_122_de": "48 kHz ball record: a BPFO comb, the ball lines below the demodulation floor",
-    "cwru_119_de": "Smith & Randall grade N1: no impulsive band carries the ball family",
-    "cwru_185_de": "Smith & Randall grade P2: only cage-rate lines pass ('cage')",
-    "cwru_282_fe": _BALL_WEAK,
-    "cwru_293_fe": _BALL_WEAK + "; an inner-race-like comb passes instead",
+    "adi_3000_hbf_gs_balo_wa_00lb_y": _DT + "ball passes in 0 of 126 cells (best 11.9/5.7/11.0 "
+    "dB vs 12.4), impacts not periodic at 2xBSF (p 0.24); cage-rate lines alone give 'cage'",
+    "adi_0600_lbf_gs_balo_wa_00lb_y": _DT + "ball passes in 0 of 126 cells (best h2/h3 7.6/4.7 "
+    "dB), 8 envelope events only, raw 2xBSF 2.9 dB; 2xBSF within 0.4 bin of 4x shaft",
+    "adi_2400_lbf_gs_balo_wa_00lb_y": _DT + "ball passes only in 9 low cells (0-1250 Hz, best "
+    "18.8/19.5/13.2 dB) where the raw 4x shaft line (17.5 dB) sits 0.4 % from 2xBSF; the "
+    "impulsive bands carry no ball family (phase test p 0.47)",
+    "cwru_118_de": "Smith & Randall grade N1. " + _DT + "the best comb in any cell is BPFO "
+    "(27.6/21.2/21.7 dB): the record shows an outer-race series, not a ball one",
+    "cwru_122_de": _DT + "ball passes only in 13 of 126 cells, a BPFO comb (26.8 dB) is "
+    "stronger; impacts locked to the cage (Z 7.9) as a ball defect's are",
+    "cwru_119_de": "Smith & Randall grade N1. " + _DT + "ball passes in 17 cells without "
+    "harmonic 3 (-inf), impacts locked to the cage (Z 5.8), kurtogram band not impulsive",
+    "cwru_185_de": "Smith & Randall grade P2. " + _DT + "ball passes in 0 of 126 cells (best "
+    "22.2/5.9/12.8 dB); only cage-rate lines pass (impacts locked to the cage, Z 6.8): 'cage'",
+    "cwru_282_fe": _DT + "ball passes in 2 of 126 cells (best 9.6/7.9/12.6 dB vs 12.7); "
+    "impacts locked to the cage (Z 7.2)",
+    "cwru_293_fe": _DT + "ball passes in 3 of 126 cells (best 23.6/18.2/15.8 dB at "
+    "4125-4500 Hz); an inner-race-like comb passes instead in the tool's bands",
     "adi_1200_gob_bs_balo_wa_00lb_y": _SHAFT_COMB,
     "adi_1800_gob_bs_balo_wa_00lb_y": _SHAFT_COMB,
-    "adi_3000_gob_bs_balo_wa_00lb_y": _SHAFT_COMB,
+    "adi_3000_gob_gs_vhil_wa_00lb_y": _SHAFT_COMB,
     "adi_3000_gob_gs_balo_ma_11lb_y": _SHAFT_COMB,
     "adi_3000_gob_gs_vlil_wa_11lb_y": _SHAFT_COMB,
 }
