@@ -2,7 +2,8 @@ fs: 50000.0
 unit: m/s^2
 rpm: 1797.0
 bearing: skf-6205
-radial_load_n: 1000.0
+radial_load_n: 1032.00694427
+external_radial_load_n: 1000.0
 axial_load_n: 0.0
 clearance_um: 20.0
 generator: bearingdiag simulate 0.1.0

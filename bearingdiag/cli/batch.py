@@ -43,7 +43,9 @@ def batch(
         None, "--bearing", "-b", help="Bearing for every recording (catalog name or YAML path)."
     ),
     rpm: float | None = typer.Option(None, "--rpm", help="Shaft speed in rpm for every recording."),
-    radial_load: float | None = typer.Option(None, "--radial-load", help="Radial load in N."),
+    radial_load: float | None = typer.Option(
+        None, "--radial-load", help="Radial load the bearing carries (N), shaft weight included."
+    ),
     axial_load: float | None = typer.Option(None, "--axial-load", help="Axial load in N."),
     clearance: float | None = typer.Option(
         None, "--clearance", help="Diametral radial clearance in µm."

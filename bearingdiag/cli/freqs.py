@@ -11,7 +11,9 @@ from bearingdiag.cli._common import command, print_json
 def freqs(
     bearing: str = typer.Option(..., "--bearing", "-b", help="Catalog name or YAML path."),
     rpm: float = typer.Option(..., "--rpm", help="Shaft (inner-ring) speed in rpm."),
-    radial_load: float | None = typer.Option(None, "--radial-load", help="Radial load in N."),
+    radial_load: float | None = typer.Option(
+        None, "--radial-load", help="Radial load the bearing carries (N), shaft weight included."
+    ),
     axial_load: float | None = typer.Option(None, "--axial-load", help="Axial load in N."),
     clearance: float | None = typer.Option(
         None, "--clearance", help="Diametral radial clearance P_d in µm (default: class mid)."

@@ -37,7 +37,8 @@ def simulate(
         None,
         "--radial-load",
         "--load",
-        help="External radial load (N); default from the preset (1000).",
+        help="External radial load F_r on the shaft (N), default from the preset (1000); the "
+        "bearing carries F_r + the shaft weight, written to the sidecar as radial_load_n.",
     ),
     duration: float = typer.Option(1.0, "--duration", help="Record length (s)."),
     fs: float = typer.Option(50000.0, "--fs", help="Output sampling rate (Hz)."),

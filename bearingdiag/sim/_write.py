@@ -106,7 +106,12 @@ def _sidecar(path: Path, mapping: dict[str, Any]) -> None:
 
 
 def sidecar_mapping(result: Any, bearing_label: str) -> dict[str, Any]:
-    """The sidecar contract: fs, unit, rpm, bearing, loads, clearance, generator, truth."""
+    """The sidecar contract: fs, unit, rpm, bearing, loads, clearance, generator, truth.
+
+    ``radial_load_n`` is the radial load the bearing carries (the static solution, F_r plus the
+    shaft weight for the k_s = 0 presets), as ``analyze`` reads it; ``external_radial_load_n``
+    is the external F_r given to ``simulate``.
+    """
     from bearingdiag import __version__
 
     t = result.truth
@@ -116,7 +121,10 @@ def sidecar_mapping(result: Any, bearing_label: str) -> dict[str, Any]:
             "unit": result.unit,
             "rpm": t["rpm"],
             "bearing": bearing_label,
-            "radial_load_n": t["radial_load_n"],
+            # the load the bearing carries (F_r + shaft weight): what analyze reads as the
+            # radial load; the model's external F_r (physics.md §3.1) is kept beside it
+            "radial_load_n": t["static"]["bearing_load_n"],
+            "external_radial_load_n": t["radial_load_n"],
             "axial_load_n": 0.0,
             "clearance_um": t["clearance_um"],
             "generator": f"bearingdiag simulate {__version__}",

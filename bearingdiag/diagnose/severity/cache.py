@@ -1,0 +1,251 @@
+"""On-disk cache of simulated transmission quantities G (physics.md §5.3 (a)).
+
+Entries are JSON files keyed by a SHA-256 of every input (bearing geometry, speed, loads,
+clearance, defect, simulator preset and parameters, code version and a hash of the simulator
+sources), each with a checksum of its own content: a corrupt entry is detected, removed and
+recomputed, never trusted.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import hashlib
+import json
+import math
+import os
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+#: Environment variable naming the cache folder (default ``~/.cache/bearingdiag``).
+CACHE_ENV = "BEARINGDIAG_CACHE"
+#: Format tag of an entry; bump when the entry layout changes.
+ENTRY_FORMAT = "bearingdiag.gcache/1"
+#: Sub-folder holding the transmission-factor entries.
+SUBDIR = "transmission"
+
+_SIM_SOURCE_HASH: str | None = None
+
+
+def cache_dir() -> Path:
+    """The cache folder: ``$BEARINGDIAG_CACHE`` if set, else ``~/.cache/bearingdiag``.
+
+    ``$XDG_CACHE_HOME/bearingdiag`` is used when ``XDG_CACHE_HOME`` is set and the
+    bearingdiag variable is not.
+    """
+    env = os.environ.get(CACHE_ENV)
+    if env:
+        return Path(env).expanduser()
+    xdg = os.environ.get("XDG_CACHE_HOME")
+    if xdg:
+        return Path(xdg).expanduser() / "bearingdiag"
+    return Path.home() / ".cache" / "bearingdiag"
+
+
+def simulator_source_hash() -> str:
+    """SHA-256 over the simulator's source files, so that editing the model invalidates G."""
+    global _SIM_SOURCE_HASH
+    if _SIM_SOURCE_HASH is None:
+        import bearingdiag.sim as sim_pkg
+
+        h = hashlib.sha256()
+        root = Path(sim_pkg.__file__).resolve().parent
+        for p in sorted(root.glob("*.py")):
+            h.update(p.name.encode())
+            h.update(p.read_bytes())
+        _SIM_SOURCE_HASH = h.hexdigest()
+    return _SIM_SOURCE_HASH
+
+
+def _canonical(obj: Any) -> str:
+    """Deterministic JSON text (sorted keys, floats by repr) used for keys and checksums."""
+
+    def fix(v: Any) -> Any:
+        if isinstance(v, dict):
+            return {str(k): fix(x) for k, x in v.items()}
+        if isinstance(v, list | tuple):
+            return [fix(x) for x in v]
+        if hasattr(v, "item") and not isinstance(v, str | bytes):  # numpy scalar
+            v = v.item()
+        if isinstance(v, float) and not math.isfinite(v):
+            return repr(v)
+        return v
+
+    return json.dumps(fix(obj), sort_keys=True, separators=(",", ":"), allow_nan=False)
+
+
+def make_key(inputs: dict[str, Any]) -> str:
+    """Cache key: SHA-256 of the canonical JSON of ``inputs``."""
+    return hashlib.sha256(_canonical(inputs).encode()).hexdigest()
+
+
+def _checksum(key: str, inputs: dict[str, Any], value: dict[str, Any]) -> str:
+    body = {"format": ENTRY_FORMAT, "key": key, "inputs": inputs, "value": value}
+    return hashlib.sha256(_canonical(body).encode()).hexdigest()
+
+
+@dataclass
+class CacheStats:
+    """Counters of one process (tests and the closing note read them)."""
+
+    hits: int = 0
+    misses: int = 0
+    corrupt: int = 0
+    writes: int = 0
+    write_errors: int = 0
+
+    def as_dict(self) -> dict[str, int]:
+        """Plain mapping."""
+        return dict(self.__dict__)
+
+
+STATS = CacheStats()
+
+
+@dataclass
+class CacheCounters:
+    """What one transmission-factor computation did (run facts, kept out of the result)."""
+
+    hits: int = 0
+    misses: int = 0
+    corrupt: int = 0
+    simulations: int = 0
+    folder: str | None = None
+    elapsed_s: float = 0.0
+
+    def as_dict(self) -> dict[str, Any]:
+        """Plain mapping (``runtime["cache"]`` of :func:`assess`)."""
+        return dict(self.__dict__)
+
+
+class GCache:
+    """A folder of checksummed JSON entries.
+
+    Parameters
+    ----------
+    root : path, optional
+        Cache folder; default :func:`cache_dir`.
+    enabled : bool
+        ``False`` turns every lookup into a miss and writes nothing.
+    """
+
+    def __init__(self, root: str | Path | None = None, *, enabled: bool = True) -> None:
+        self.root = Path(root) if root is not None else cache_dir()
+        self.enabled = enabled
+
+    @property
+    def folder(self) -> Path:
+        """Where the transmission entries live."""
+        return self.root / SUBDIR
+
+    def path(self, key: str) -> Path:
+        """The file of one entry."""
+        return self.folder / f"{key}.json"
+
+    def get(self, key: str, inputs: dict[str, Any]) -> tuple[dict[str, Any] | None, str]:
+        """Look an entry up.
+
+        Returns
+        -------
+        value : dict or None
+            The stored value, or ``None`` on a miss or a corrupt entry.
+        status : {"hit", "miss", "corrupt", "disabled"}
+            A corrupt entry (unparsable, wrong checksum, key or inputs) is deleted.
+        """
+        if not self.enabled:
+            return None, "disabled"
+        p = self.path(key)
+        try:
+            data = p.read_bytes()
+        except OSError:  # absent or unreadable
+            STATS.misses += 1
+            return None, "miss"
+        try:
+            doc = json.loads(data.decode("utf-8"))
+            ok = (
+                isinstance(doc, dict)
+                and doc.get("format") == ENTRY_FORMAT
+                and doc.get("key") == key
+                and isinstance(doc.get("value"), dict)
+                and _canonical(doc.get("inputs")) == _canonical(inputs)
+                and doc.get("checksum") == _checksum(key, doc["inputs"], doc["value"])
+            )
+        except (ValueError, TypeError, KeyError, UnicodeDecodeError):
+            ok = False
+        if not ok:
+            STATS.corrupt += 1
+            with contextlib.suppress(OSError):
+                p.unlink()
+            return None, "corrupt"
+        STATS.hits += 1
+        return doc["value"], "hit"
+
+    def put(self, key: str, inputs: dict[str, Any], value: dict[str, Any]) -> bool:
+        """Store an entry atomically (temporary file + rename); ``False`` if it could not."""
+        if not self.enabled:
+            return False
+        doc = {
+            "format": ENTRY_FORMAT,
+            "key": key,
+            "inputs": json.loads(_canonical(inputs)),
+            "value": json.loads(_canonical(value)),
+        }
+        doc["checksum"] = _checksum(key, doc["inputs"], doc["value"])
+        try:
+            self.folder.mkdir(parents=True, exist_ok=True)
+            fd, tmp = tempfile.mkstemp(dir=self.folder, prefix=".tmp-", suffix=".json")
+            try:
+                with os.fdopen(fd, "w", encoding="utf-8") as fh:
+                    json.dump(doc, fh, indent=1, sort_keys=True)
+                os.replace(tmp, self.path(key))
+            except BaseException:
+                with contextlib.suppress(OSError):
+                    os.unlink(tmp)
+                raise
+        except OSError:
+            STATS.write_errors += 1
+            return False
+        STATS.writes += 1
+        return True
+
+    def entries(self) -> list[Path]:
+        """The entry files present."""
+        if not self.folder.is_dir():
+            return []
+        return sorted(self.folder.glob("*.json"))
+
+
+def clear_cache(root: str | Path | None = None) -> int:
+    """Delete every cached transmission entry; returns how many files were removed.
+
+    Parameters
+    ----------
+    root : path, optional
+        Cache folder; default :func:`cache_dir` (``$BEARINGDIAG_CACHE`` or
+        ``~/.cache/bearingdiag``).
+    """
+    c = GCache(root)
+    n = 0
+    if not c.folder.is_dir():
+        return 0
+    for p in list(c.folder.glob("*.json")) + list(c.folder.glob(".tmp-*")):
+        try:
+            p.unlink()
+            n += 1
+        except OSError:
+            pass
+    return n
+
+
+__all__ = [
+    "CACHE_ENV",
+    "STATS",
+    "CacheCounters",
+    "CacheStats",
+    "GCache",
+    "cache_dir",
+    "clear_cache",
+    "make_key",
+    "simulator_source_hash",
+]
