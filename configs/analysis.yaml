@@ -62,11 +62,14 @@ severity:
   # watch   : a family is detected, cyclic fraction η below eta_warning
   # warning : η ≥ eta_warning (or ISO zone C)
   # alarm   : η ≥ eta_alarm (or ISO zone D)
-  # η = (compensated H_{K,M}/SES DC) / ceiling. The ceiling is the same ratio for the
-  # noise-free model at the reference clearance and this operating point (computed with T);
-  # with only the fault's impacts in the band, η = 1. For Gaussian background of power P_n and
-  # fault impacts of power P_s in the band, SES lines scale with P_s and the DC with P_s + P_n,
-  # so η ≈ P_s/(P_s + P_n): the share of the band's envelope power carried by the fault.
+  # η_op = (H_{K,M}/SES DC) / ceiling. The ceiling is the same ratio for the noise-free model
+  # at this operating point and clearance (computed with T); with only the fault's impacts in
+  # the band, η_op = 1. For Gaussian background of power P_n and fault impacts of power P_s in
+  # the band, SES lines scale with P_s and the DC with P_s + P_n, so η_op ≈ P_s/(P_s + P_n):
+  # the share of the band's envelope power carried by the fault. Clearance changes P_s (by the
+  # model's T_dc; outer race: T_dc = T, inner/ball: T_dc ≈ 1) but not the background, so the
+  # classes act on the share at the reference clearance, η = η_op/(η_op + T_dc·(1 − η_op)):
+  # one defect gets one η whatever its clearance (tests/test_severity.py).
   # eta_warning = 1/4 : the fault carries a quarter of the band power (background 3× the fault)
   # eta_alarm   = 1/2 : the fault dominates the band (background no larger than the fault)
   # These are trend-style boundaries for one machine and sensor; they say nothing about the

@@ -14,15 +14,19 @@ import numpy as np
 import pytest
 
 from bearingdiag.bearing.geometry import load_bearing
-from bearingdiag.diagnose import cache as gcache
 from bearingdiag.diagnose.severity import (
     CLASSES,
+    CacheCounters,
+    Severity,
+    SeverityConfig,
     assess,
     family_content,
     load_config,
     quasi_static_g_outer,
+    share_at_reference,
     transmission_factor,
 )
+from bearingdiag.diagnose.severity import cache as gcache
 from bearingdiag.dsp.envelope import squared_envelope_spectrum
 from bearingdiag.errors import ConfigError, ParameterError
 from bearingdiag.report.result import FamilyEvidence
@@ -68,8 +72,8 @@ def _frequencies(truth: dict) -> dict:
     }
 
 
-def _measured(fault: str, pd: float, seed: int, load: float = 1000.0):
-    """A noisy 0.5 s record of the model (default noise 0.01 m/s²) and its §3.8-band SES."""
+def _measured(fault: str, pd: float, seed: int, load: float = 1000.0, noise=None):
+    """A 0.5 s record of the model (default noise 0.01 m/s²) and its §3.8-band SES."""
     from bearingdiag.sim.run import simulate
 
     r = simulate(
@@ -81,20 +85,24 @@ def _measured(fault: str, pd: float, seed: int, load: float = 1000.0):
         radial_load_n=load,
         seed=seed,
         defect_width_mm=W_MM,
+        noise_rms=noise,
     )
     ses = squared_envelope_spectrum(r.x, r.fs, (10e3, 20e3))
     return r, ses
 
 
-def _assess_sim(fault: str, pd: float, seed: int, runtime: dict | None = None, **opts):
-    r, ses = _measured(fault, pd, seed)
-    f0 = {"outer": "bpfo", "inner": "bpfi"}[fault]
-    op = {
+def _operating(r, pd: float) -> dict:
+    """The record's true operating point: speed, the load its bearing carries, clearance."""
+    return {
         "rpm": RPM,
         "radial_load_n": r.truth["static"]["bearing_load_n"],
         "clearance_um": pd,
         "clearance_source": "given",
     }
+
+
+def _assess_ses(fault, r, ses, pd, runtime=None, **opts) -> Severity:
+    f0 = {"outer": "bpfo", "inner": "bpfi"}[fault]
     return assess(
         fault=fault,
         evidence=_evidence(fault, r.truth["expected_hz"][f0]),
@@ -103,11 +111,16 @@ def _assess_sim(fault: str, pd: float, seed: int, runtime: dict | None = None, *
         ses_dc=ses.dc,
         frequencies=_frequencies(r.truth),
         bearing=B,
-        operating=op,
+        operating=_operating(r, pd),
         iso_zone="A",
         options={"defect_width_mm": W_MM, "defect_angle_deg": 0.0, **opts},
         runtime=runtime,
     )
+
+
+def _assess_sim(fault: str, pd: float, seed: int, runtime: dict | None = None, **opts):
+    r, ses = _measured(fault, pd, seed)
+    return _assess_ses(fault, r, ses, pd, runtime, **opts)
 
 
 # ---- SES content --------------------------------------------------------------------------
@@ -124,8 +137,8 @@ def test_am_oracle_normalised_content():
     )
     assert c.m == 0 and c.k == 2
     assert ses.dc == pytest.approx(1 + m * m / 2, rel=1e-9)
-    assert c.lines[0]["amplitude"] / ses.dc == pytest.approx(2 * m / (1 + m * m / 2), rel=1e-6)
-    assert c.lines[1]["amplitude"] == pytest.approx(m * m / 2, rel=1e-6)
+    assert c.lines[0].amplitude / ses.dc == pytest.approx(2 * m / (1 + m * m / 2), rel=1e-6)
+    assert c.lines[1].amplitude == pytest.approx(m * m / 2, rel=1e-6)
 
 
 def test_net_content_ignores_the_noise_floor():
@@ -138,7 +151,7 @@ def test_net_content_ignores_the_noise_floor():
         amp[round(f / 0.5)] = a
     c = family_content(alpha, amp, 100.0, "outer", 100.0, None)
     assert c.h_gross > c.h_net
-    assert [ln["significant"] for ln in c.lines] == [True, True, False]
+    assert [ln.significant for ln in c.lines] == [True, True, False]
     # net amplitude removes the mean noise power: close to the true 70
     assert c.h_net == pytest.approx(70.0, rel=0.02)
     assert c.normalised == pytest.approx(c.h_net / 100.0)
@@ -175,64 +188,160 @@ def test_quasi_static_or_matches_physics_numbers():
 
 def test_t_is_one_at_the_reference_exactly(cache_env):
     for fault in ("outer", "inner"):
-        r = transmission_factor(B, RPM, fault, P_REF, radial_load_n=1032.0, spread=False)
-        assert r["value"] == 1.0
-        assert r["reference_clearance_um"] == B.reference_clearance() == P_REF
-    q = transmission_factor(B, RPM, "outer", P_REF, method="quasi_static", spread=False)
-    assert q["value"] == 1.0 and q["cache"]["simulations"] == 0
+        r = transmission_factor(B, RPM, fault, P_REF, bearing_load_n=1032.0, spread=False)
+        assert (r.value, r.t_normalised, r.t_dc) == (1.0, 1.0, 1.0)
+        assert r.reference_clearance_um == B.reference_clearance() == P_REF
+    c = CacheCounters()
+    q = transmission_factor(B, RPM, "outer", P_REF, method="quasi_static", spread=False, counters=c)
+    assert q.value == 1.0 and c.simulations == 0
     with pytest.raises(ParameterError):
         transmission_factor(B, RPM, "inner", 20.0, method="quasi_static")
 
 
 def test_simulator_t_agrees_with_quasi_static_for_outer(cache_env):
     for pd in (0.0, 40.0):
-        r = transmission_factor(B, RPM, "outer", pd, radial_load_n=1032.0, spread=False)
-        assert r["value"] == pytest.approx(r["quasi_static"], rel=0.015)
-        assert r["assumed"] == [
+        r = transmission_factor(B, RPM, "outer", pd, bearing_load_n=1032.0, spread=False)
+        assert r.value == pytest.approx(r.quasi_static, rel=0.015)
+        assert r.assumed == (
             "defect width 0.1778 mm",
             "outer-race defect at 0.0° from the load line",
-        ]
+        )
+
+
+def test_what_depends_on_clearance_in_the_model(cache_env):
+    """T = T_n·T_dc; which of the two carries the clearance dependence (physics.md §5.3).
+
+    Outer race: lines and SES DC both scale with the force drop ΔQ(ψ_d)² (the quasi-static
+    G of §5.3 (b)), so the DC-normalised content does not depend on clearance (T_n = 1) and
+    the fault's band power carries all of T. Inner race: the defect meets every shaft angle,
+    so its mean band power hardly changes (T_dc ≈ 1) while the narrower load zone deepens
+    the modulation and moves the power into the sidebands that H_{3,3} counts (T_n ≈ T).
+    """
+    for pd in (0.0, 40.0):
+        o = transmission_factor(B, RPM, "outer", pd, bearing_load_n=1032.0, spread=False)
+        i = transmission_factor(B, RPM, "inner", pd, bearing_load_n=1032.0, spread=False)
+        for r in (o, i):
+            assert r.value == pytest.approx(r.t_normalised * r.t_dc, rel=1e-12)
+        assert o.t_normalised == pytest.approx(1.0, abs=1e-3)
+        assert o.t_dc == pytest.approx(o.quasi_static, rel=0.015)
+        assert abs(o.value - 1.0) > 0.05  # the absolute content does move (+22 % 0 → 40 µm)
+        assert i.t_dc == pytest.approx(1.0, abs=0.015)
+        assert i.t_normalised == pytest.approx(i.value, rel=0.02)
+        assert i.bearing_radial_load_n == 1032.0
+        # the model's shaft carries F_r = bearing load − m_s·g of the preset (physics.md §3.5)
+        assert i.model_external_load_n == pytest.approx(1032.0 - 3.2638 * 9.80665, abs=0.01)
 
 
 def test_spread_over_the_class_band(cache_env):
     r = transmission_factor(
-        B, RPM, "outer", 20.5, radial_load_n=1032.0, clearance_source="bearing class C3 (mid)"
+        B, RPM, "outer", 20.5, bearing_load_n=1032.0, clearance_source="bearing class C3 (mid)"
     )
-    sp = r["spread"]
-    assert sp["class"] == "C3" and sp["range_um"] == [13.0, 28.0]
-    assert sp["t_min"] < r["value"] < sp["t_max"]
+    sp = r.spread
+    assert sp.clearance_class == "C3" and sp.range_um == (13.0, 28.0)
+    assert sp.t_min < r.value < sp.t_max
     # second-order correction (physics.md §5.3): C3 band spans a few percent, not 35–42 %
-    assert 1.0 < sp["t_max"] < 1.12 and 0.95 < sp["t_min"] < 1.02
+    assert 1.0 < sp.t_max < 1.12 and 0.95 < sp.t_min < 1.02
 
 
 # ---- acceptance: compensation from the model ----------------------------------------------
 
 
+def _sweep(fault: str, noise_rms: float | None, seed: int = 3):
+    """One defect (same seed: same slip schedule) at each clearance, assessed with its truth."""
+    out = []
+    for pd in CLEARANCES:
+        r, ses = _measured(fault, pd, seed, noise=noise_rms)
+        out.append((r, ses, _assess_ses(fault, r, ses, pd)))
+    return out
+
+
+@pytest.mark.parametrize(("fault", "duration_s"), [("outer", 0.5), ("inner", 1.0)])
+def test_eta_is_the_fault_share_and_flat_over_clearance(fault, duration_s, cache_env):
+    """Issue 12.6: η of one defect does not depend on the clearance it is analysed at.
+
+    Truth: the record's fault share of the band's envelope power is DC(clean)/DC(noisy) of its
+    §3.8-band SES (the fault's impacts and the Gaussian background add in power), and the
+    same defect at the reference clearance carries DC(clean)/T_dc of band power against the
+    same background. Records as long as the model runs behind T (30 line spacings, at least
+    0.5 s), so that both SES resolve the lines alike.
+    """
+    from bearingdiag.sim.run import simulate
+
+    rows = []
+    for pd in CLEARANCES:
+        r = simulate(
+            B,
+            RPM,
+            fault,
+            duration_s=duration_s,
+            clearance_um=pd,
+            seed=3,
+            noise_rms=0.0,
+            defect_width_mm=W_MM,
+        )
+        clean = squared_envelope_spectrum(r.x, r.fs, (10e3, 20e3))
+        s0 = _assess_ses(fault, r, clean, pd)
+        rng = np.random.default_rng(11)  # the same background at every clearance
+        x = r.x + rng.normal(0.0, 1.0, r.x.size)  # 1 m/s²: a background of the fault's size
+        noisy = squared_envelope_spectrum(x, r.fs, (10e3, 20e3))
+        s1 = _assess_ses(fault, r, noisy, pd)
+        rows.append((s0, s1, clean.dc / noisy.dc))
+    eta_clean = np.array([s0.eta for s0, _, _ in rows])
+    eta = np.array([s1.eta for _, s1, _ in rows])
+    eta_op = np.array([s1.cyclic_fraction.eta_operating for _, s1, _ in rows])
+    share = np.array([sh for _, _, sh in rows])
+    t_dc = np.array([s1.transmission.t_dc for _, s1, _ in rows])
+    # only the fault in the band: η = 1 (within the model's slip-to-slip scatter)
+    assert np.all(np.abs(eta_clean - 1.0) < 0.03)
+    # η is the fault's share; at the operating clearance it is the record's share (a little
+    # low: weak sidebands under their floor are not counted in the net content)
+    assert eta_op == pytest.approx(share, rel=0.06)
+    assert np.all(eta_op <= share * 1.01)
+    # ... brought to the reference clearance, the same share for every clearance (±3 %)
+    assert eta.max() / eta.min() - 1 < 0.03
+    ref = share / (share + t_dc * (1 - share))
+    assert eta == pytest.approx(ref, rel=0.06)
+    assert 0.1 < eta.mean() < 0.6  # the background matters here
+    # the absolute compensated content H/T is flat too
+    comp = np.array([s1.compensated.h_km for _, s1, _ in rows])
+    assert comp.max() / comp.min() - 1 < 0.03
+    if fault == "outer":  # the share itself grows with clearance: the fault is stronger
+        assert eta_op[-1] / eta_op[0] - 1 > 0.08
+
+
 @pytest.mark.parametrize("fault", ["outer", "inner"])
 def test_compensation_removes_most_of_the_clearance_dependence(fault, cache_env):
-    """Issue 6 acceptance: compensated varies < 1/3 of the raw variation over 0–40 µm."""
-    raw, comp, t = [], [], []
-    for i, pd in enumerate(CLEARANCES):
-        s = _assess_sim(fault, pd, seed=20 + i)
-        raw.append(s["raw"]["h_km"])
-        comp.append(s["compensated"]["h_km"])
-        t.append(s["transmission_factor"]["value"])
-        assert s["raw"]["lines_significant"] == (3 if fault == "outer" else 21)
-    raw, comp = np.array(raw), np.array(comp)
+    """Compensated content varies < 1/3 of the raw variation over 0–40 µm (noisy records)."""
+    raw, comp, t, first = [], [], [], []
+    for _r, _ses, s in _sweep(fault, None):
+        raw.append(s.raw.content.h_net)
+        comp.append(s.compensated.h_km)
+        t.append(s.transmission.value)
+        lines = s.raw.content.lines
+        first.append(sum(ln.net for ln in lines if ln.k == 1))
+        # physics.md §3.8: the OR harmonics stand ≈5000× above the floor, the IR sidebands
+        # up to ±3 f_s at ≥ 0.28 of a carrier hundreds of times above it: all of them count
+        if fault == "outer":
+            assert [ln.significant for ln in lines] == [True] * 3
+        else:
+            assert all(ln.significant for ln in lines if ln.k == 1)
+    raw, comp, first = np.array(raw), np.array(comp), np.array(first)
     var_raw = raw.max() / raw.min() - 1
     var_comp = comp.max() / comp.min() - 1
     assert var_comp < var_raw / 3
     # the content grows with clearance (no attenuation), and so does T
     assert raw[-1] > raw[0] and all(b > a for a, b in itertools.pairwise(t))
-    assert var_raw == pytest.approx(0.22 if fault == "outer" else 0.15, abs=0.06)
+    # physics.md §6.13 / §3.8: OR SES(BPFO) +22 % ± 5 %, IR carrier ±3 sidebands +15 %, 0 → 40 µm
+    assert first[-1] / first[0] - 1 == pytest.approx(0.22 if fault == "outer" else 0.15, abs=0.05)
 
 
 def test_inner_carrier_flat_sidebands_carry_the_change(cache_env):
-    r0 = transmission_factor(B, RPM, "inner", 0.0, radial_load_n=1032.0, spread=False)
-    r40 = transmission_factor(B, RPM, "inner", 40.0, radial_load_n=1032.0, spread=False)
+    r0 = transmission_factor(B, RPM, "inner", 0.0, bearing_load_n=1032.0, spread=False)
+    r40 = transmission_factor(B, RPM, "inner", 40.0, bearing_load_n=1032.0, spread=False)
     # carrier alone is flat within ±2 % (physics.md §3.8): T_carrier ≈ 1 while T moves
-    assert abs(r0["t_carrier"] - 1) < 0.02 and abs(r40["t_carrier"] - 1) < 0.02
-    assert r40["value"] / r0["value"] - 1 == pytest.approx(0.15, abs=0.05)
+    assert abs(r0.t_carrier - 1) < 0.02 and abs(r40.t_carrier - 1) < 0.02
+    # physics.md §3.8: carrier plus ±3 sidebands +15 % from 0 to 40 µm
+    assert r40.value / r0.value - 1 == pytest.approx(0.15, abs=0.05)
 
 
 # ---- cache ---------------------------------------------------------------------------------
@@ -249,13 +358,13 @@ def test_second_assessment_runs_no_simulation(cache_env):
     assert c2["simulations"] == 0 and c2["misses"] == 0 and c2["hits"] == c1["misses"]
     assert c2["folder"].startswith(str(cache_env))
     # cold and warm give the same, deterministic object (run-time facts stay in `runtime`)
-    assert s2 == s1
-    assert rt2["elapsed_s"] > 0 and "cache" not in s2["transmission_factor"]
+    assert s2 == s1 and s2.to_dict() == s1.to_dict()
+    assert rt2["elapsed_s"] > 0 and "cache" not in s2.to_dict()["transmission_factor"]
 
 
 @pytest.mark.parametrize("damage", ["truncate", "value", "checksum", "garbage"])
 def test_corrupt_entry_is_detected_and_recomputed(damage, cache_env):
-    kw = {"radial_load_n": 1032.0, "spread": False}
+    kw = {"bearing_load_n": 1032.0, "spread": False}
     r1 = transmission_factor(B, RPM, "outer", 30.0, **kw)
     files = gcache.GCache().entries()
     assert len(files) == 2
@@ -272,15 +381,17 @@ def test_corrupt_entry_is_detected_and_recomputed(damage, cache_env):
         else:
             doc["checksum"] = "0" * 64
         p.write_text(json.dumps(doc))
-    r2 = transmission_factor(B, RPM, "outer", 30.0, **kw)
-    assert r2["cache"]["corrupt"] == 1 and r2["cache"]["simulations"] == 1
-    assert r2["value"] == r1["value"]
-    r3 = transmission_factor(B, RPM, "outer", 30.0, **kw)  # repaired
-    assert r3["cache"] == {**r3["cache"], "hits": 2, "corrupt": 0, "simulations": 0}
+    c2 = CacheCounters()
+    r2 = transmission_factor(B, RPM, "outer", 30.0, counters=c2, **kw)
+    assert c2.corrupt == 1 and c2.simulations == 1
+    assert r2.value == r1.value
+    c3 = CacheCounters()
+    transmission_factor(B, RPM, "outer", 30.0, counters=c3, **kw)  # repaired
+    assert (c3.hits, c3.corrupt, c3.simulations) == (2, 0, 0)
 
 
 def test_clear_cache_and_key_changes(cache_env):
-    transmission_factor(B, RPM, "outer", 30.0, radial_load_n=1032.0, spread=False)
+    transmission_factor(B, RPM, "outer", 30.0, bearing_load_n=1032.0, spread=False)
     assert gcache.clear_cache() == 2
     assert gcache.GCache().entries() == []
     k1 = gcache.make_key({"a": 1.0, "b": [1, 2]})
@@ -290,8 +401,11 @@ def test_clear_cache_and_key_changes(cache_env):
 
 def test_disabled_cache_writes_nothing(tmp_path):
     c = gcache.GCache(tmp_path, enabled=False)
-    r = transmission_factor(B, RPM, "outer", 30.0, radial_load_n=1032.0, spread=False, cache=c)
-    assert r["cache"]["simulations"] == 2 and not (tmp_path / gcache.SUBDIR).exists()
+    n = CacheCounters()
+    transmission_factor(
+        B, RPM, "outer", 30.0, bearing_load_n=1032.0, spread=False, cache=c, counters=n
+    )
+    assert n.simulations == 2 and not (tmp_path / gcache.SUBDIR).exists()
 
 
 # ---- the severity object -------------------------------------------------------------------
@@ -299,6 +413,7 @@ def test_disabled_cache_writes_nothing(tmp_path):
 
 def test_assess_object_keys_json_and_significance(cache_env):
     s = _assess_sim("outer", 20.0, seed=7)
+    d = s.to_dict()
     for key in (
         "raw",
         "transmission_factor",
@@ -310,18 +425,23 @@ def test_assess_object_keys_json_and_significance(cache_env):
         "significant",
         "load_zone",
         "summary",
+        "class_reasons",
+        "notes",
+        "thresholds",
+        "cyclic_fraction",
     ):
-        assert key in s
-    json.dumps(s, allow_nan=False)
-    assert s["clearance_source"] == "given" and s["class"] in CLASSES
-    t = s["transmission_factor"]
+        assert key in d
+    json.dumps(d, allow_nan=False)
+    assert d["class"] == s.severity_class in CLASSES and d["clearance_source"] == "given"
+    t = s.transmission
+    assert d["transmission_factor"]["bearing_radial_load_n"] == t.bearing_radial_load_n
     # |T − 1| ≈ 0.04 is below a ≥ 1 dB (26 %) uncertainty: not significant, and said so
-    assert s["significant"] is False and abs(t["value"] - 1) < t["uncertainty_rel"]
-    assert any("not significant" in n for n in s["notes"])
-    assert "not significant" in s["summary"]
+    assert s.significant is False and abs(t.value - 1) < t.uncertainty_rel
+    assert any("not significant" in n for n in s.notes)
+    assert "not significant" in s.summary
     # a clean model record is dominated by the fault: cyclic fraction near 1, alarm
-    assert s["cyclic_fraction"]["eta"] == pytest.approx(1.0, abs=0.2)
-    assert s["class"] == "alarm"
+    assert s.eta == pytest.approx(1.0, abs=0.05)
+    assert s.severity_class == "alarm"
 
 
 def test_assess_fault_none_uses_iso_zone(cache_env):
@@ -340,23 +460,54 @@ def test_assess_fault_none_uses_iso_zone(cache_env):
     }
     x = rng.normal(0, 1.0, 20_000)
     s = assess(**base, iso_zone="A", x=x, fs=20_000.0)
-    assert s["class"] == "good" and s["transmission_factor"] is None
-    assert s["summary"].startswith("No bearing fault family detected")
-    env = s["raw"]["envelope_bands"]
+    assert s.severity_class == "good" and s.transmission is None
+    assert s.summary.startswith("No bearing fault family detected")
+    env = s.to_dict()["raw"]["envelope_bands"]
     assert "trend" in env["status"] and env["bands"]["ENV4"]["truncated_by_nyquist"]
-    assert assess(**base, iso_zone="C")["class"] == "warning"
-    assert assess(**base, iso_zone="D")["class"] == "alarm"
-    json.dumps(s, allow_nan=False)
+    assert assess(**base, iso_zone="C").severity_class == "warning"
+    assert assess(**base, iso_zone="D").severity_class == "alarm"
+    json.dumps(s.to_dict(), allow_nan=False)
 
 
-def test_class_thresholds_from_the_config(tmp_path):
+def test_config_is_validated(tmp_path):
     cfg = load_config()
-    assert cfg["classes"]["eta_warning"] == 0.25 and cfg["classes"]["eta_alarm"] == 0.5
-    assert cfg["harmonics"] == 3 and cfg["sidebands"] == 3
-    bad = tmp_path / "a.yaml"
-    bad.write_text("severity:\n  classes: {eta_warning: 0.6, eta_alarm: 0.5}\n")
-    with pytest.raises(ConfigError):
-        load_config(bad)
+    # the shipped file says what the defaults say (m_e is written to 10 digits there)
+    d, d0 = cfg.model_dump(), SeverityConfig().model_dump()
+    assert d["load_zone"].pop("m_e") == pytest.approx(d0["load_zone"].pop("m_e"), rel=1e-9)
+    assert d == d0
+    assert cfg.classes.eta_warning == 0.25 and cfg.classes.eta_alarm == 0.5
+    for text in (
+        "severity:\n  classes: {eta_warning: 0.6, eta_alarm: 0.5}\n",
+        "severity:\n  harmonic: 3\n",  # a misspelt key is an error, not ignored
+        "severity:\n  transmission: {method: simulater}\n",
+        "severity: [1, 2]\n",
+    ):
+        bad = tmp_path / "a.yaml"
+        bad.write_text(text)
+        with pytest.raises(ConfigError, match=r"a\.yaml"):
+            load_config(bad)
+    with pytest.raises(ParameterError, match="unknown severity option"):
+        assess(
+            fault="none",
+            evidence=None,
+            ses_alpha_hz=None,
+            ses_amplitude=None,
+            ses_dc=None,
+            frequencies={},
+            bearing=B,
+            operating={},
+            iso_zone=None,
+            options={"transmision": "none"},
+        )
+
+
+def test_share_at_reference_is_the_power_share():
+    """P_s at P_d is T_dc × P_s at P_ref against the same background P_n."""
+    p_s, p_n, t_dc = 0.6, 1.4, 1.2
+    eta_op = p_s / (p_s + p_n)
+    assert share_at_reference(eta_op, t_dc) == pytest.approx((p_s / t_dc) / (p_s / t_dc + p_n))
+    assert share_at_reference(eta_op, 1.0) == pytest.approx(eta_op)
+    assert share_at_reference(1.0, 1.3) == 1.0  # nothing but the fault: share 1 at any P_d
 
 
 def test_cyclic_fraction_sets_the_class(cache_env):
@@ -376,12 +527,10 @@ def test_cyclic_fraction_sets_the_class(cache_env):
     strong = assess(**kw, ses_amplitude=ses.amplitude, ses_dc=ses.dc)
     # background of 10× the band power: the same lines over an 11× larger DC
     weak = assess(**kw, ses_amplitude=ses.amplitude, ses_dc=11 * ses.dc)
-    assert strong["class"] == "alarm"
-    assert weak["cyclic_fraction"]["eta"] == pytest.approx(
-        strong["cyclic_fraction"]["eta"] / 11, rel=1e-9
-    )
-    assert weak["class"] == "watch"
-    assert strong["clearance_source"] == "default" and strong["transmission_factor"]["value"] == 1
+    assert strong.severity_class == "alarm"
+    assert weak.eta == pytest.approx(strong.eta / 11, rel=1e-9)
+    assert weak.severity_class == "watch"
+    assert strong.clearance_source == "default" and strong.transmission.value == 1
 
 
 # ---- real data: CWRU drive-end inner-race records ----------------------------------------
@@ -409,13 +558,13 @@ def test_cwru_inner_race_severity_orders_defect_size(real_data_dir, cache_env):
         )
         out[rid] = s
         # unknown load and clearance: T at the assumed default is exactly 1, flagged
-        assert s["clearance_source"] == "default" and s["transmission_factor"]["value"] == 1.0
-        assert any("radial load" in a for a in s["transmission_factor"]["assumed"])
+        assert s.clearance_source == "default" and s.transmission.value == 1.0
+        assert any("radial load" in a for a in s.transmission.assumed)
     small, large = out["cwru_105_de"], out["cwru_210_de"]
-    assert large["cyclic_fraction"]["eta"] > small["cyclic_fraction"]["eta"]
-    assert large["raw"]["h_km"] > small["raw"]["h_km"]
-    assert CLASSES.index(large["class"]) >= CLASSES.index(small["class"])
-    assert all(not math.isnan(v["cyclic_fraction"]["eta"]) for v in out.values())
+    assert large.eta > small.eta
+    assert large.raw.content.h_net > small.raw.content.h_net
+    assert CLASSES.index(large.severity_class) >= CLASSES.index(small.severity_class)
+    assert all(not math.isnan(v.eta) for v in out.values())
 
 
 def test_estimated_clearance_only_when_asked(cache_env):
@@ -439,11 +588,33 @@ def test_estimated_clearance_only_when_asked(cache_env):
         "iso_zone": "A",
     }
     plain = assess(**kw, options={"transmission": "none"})
-    assert plain["clearance_source"] == "default" and plain["clearance_um"] == 12.5
-    lz = plain["load_zone"]
+    assert plain.clearance_source == "default" and plain.clearance_um == 12.5
+    lz = plain.to_dict()["load_zone"]
     assert lz["status"].startswith("experimental") and lz["fit"]["ok"]
     lo, hi = lz["clearance_interval_um"]
     assert lo <= 20.0 <= hi
     est = assess(**kw, options={"transmission": "none", "use_estimated_clearance": True})
-    assert est["clearance_source"] == "estimated"
-    assert est["clearance_um"] == pytest.approx(lz["clearance_um"])
+    assert est.clearance_source == "estimated"
+    assert est.clearance_um == pytest.approx(lz["clearance_um"])
+
+
+def test_simulate_and_analyze_agree_on_the_load(tmp_path, cache_env):
+    """`simulate --radial-load` is the external F_r (physics.md §3.1); the bearing carries
+    F_r + m_s·g. Its sidecar gives analyze the bearing's load, and T's model runs at the
+    simulated record's own operating point (same external load, same bearing load)."""
+    import bearingdiag.io
+    from bearingdiag.diagnose.pipeline import analyze
+    from bearingdiag.sim._write import write_simulation
+    from bearingdiag.sim.run import simulate
+
+    r = simulate(B, RPM, "outer", duration_s=1.0, radial_load_n=600.0, clearance_um=30.0, seed=2)
+    wav, _ = write_simulation(r, tmp_path / "o.wav", "skf-6205")
+    rec = bearingdiag.io.read(wav)
+    f_b = r.truth["static"]["bearing_load_n"]
+    assert f_b == pytest.approx(600.0 + 3.2638 * 9.80665, rel=1e-4)  # k_s = 0: F_r + m_s g
+    assert rec.meta["radial_load_n"] == pytest.approx(f_b)
+    res = analyze(rec, "skf-6205")
+    assert res.fault == "outer" and res.operating["radial_load_n"] == pytest.approx(f_b)
+    tf = res.severity["transmission_factor"]
+    assert tf["bearing_radial_load_n"] == pytest.approx(f_b)
+    assert tf["model_external_load_n"] == pytest.approx(600.0, abs=1e-3)

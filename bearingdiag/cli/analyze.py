@@ -26,7 +26,9 @@ def analyze(
     sensitivity: str | None = typer.Option(
         None, "--sensitivity", help="Integer PCM scale, e.g. '100 mV/g' with full-scale volts."
     ),
-    radial_load: float | None = typer.Option(None, "--radial-load", help="Radial load in N."),
+    radial_load: float | None = typer.Option(
+        None, "--radial-load", help="Radial load the bearing carries (N), shaft weight included."
+    ),
     axial_load: float | None = typer.Option(None, "--axial-load", help="Axial load in N."),
     clearance: float | None = typer.Option(
         None, "--clearance", help="Diametral radial clearance in µm."
@@ -68,7 +70,7 @@ def analyze(
     from bearingdiag.io import read
 
     if clear_cache:
-        from bearingdiag.diagnose.cache import clear_cache as _clear
+        from bearingdiag.diagnose.severity.cache import clear_cache as _clear
 
         err(f"cleared {_clear()} cached transmission entries")
     if transmission not in ("simulator", "quasi_static", "none"):

@@ -9,15 +9,18 @@ for this inversion: it is novel and experimental, and is marked so in every outp
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
 
 from bearingdiag.errors import ParameterError
+from bearingdiag.report.result_severity import (
+    LOAD_ZONE_STATUS,
+    LoadZoneEstimate,
+    SidebandRatios,
+)
 
 #: Label carried by every output of this module.
-EXPERIMENTAL = "experimental [N]: physics.md §5.4, no published method; not a measurement"
+EXPERIMENTAL = LOAD_ZONE_STATUS
 #: Exponent m_e of the impact amplitude A ∝ Q^{m_e}. 1/3 is the small-defect limit of the
 #: force drop ΔQ = K[δⁿ − (δ − Δ)ⁿ] ≈ nKδ^{n−1}Δ ∝ Q^{1/3} (n = 3/2); calibrated on the
 #: simulator (6205, W = 0.178 mm, 200 N and 1 kN, P_d = 0–40 µm): RMS error 0.009 on r_1..r_3
@@ -29,7 +32,7 @@ _PSI = np.linspace(0.0, math.pi, 2001)
 _GRID_DEG = np.arange(15.0, 180.0001, 0.25)
 
 
-def _net(a: float, floor: float) -> float:
+def net_amplitude(a: float, floor: float) -> float:
     """Line amplitude with the expected noise power removed (Rician bias, Rayleigh floor).
 
     For Rayleigh bins of median ``floor`` the mean power is floor²/ln 2.
@@ -38,7 +41,7 @@ def _net(a: float, floor: float) -> float:
     return math.sqrt(p) if p > 0 else 0.0
 
 
-def _sigma(floor: float) -> float:
+def noise_std(floor: float) -> float:
     """Std of a line amplitude due to noise: the Rayleigh scale s = median/√(2 ln 2)."""
     return floor / math.sqrt(2.0 * math.log(2.0))
 
@@ -87,29 +90,6 @@ def local_floor(
         if vals.size >= 8:
             return float(np.median(vals))
     return float(np.median(amplitude[lo : hi + 1]))
-
-
-@dataclass(frozen=True)
-class SidebandRatios:
-    """Measured r_m = SES(k·BPFI ± m·f_s)/SES(k·BPFI), mean of ±, noise-corrected."""
-
-    ratios: np.ndarray  # shape (M,)
-    sigma: np.ndarray  # statistical std of each ratio
-    harmonics_used: tuple[int, ...]
-    carrier: float
-    carrier_floor: float
-
-    def as_dict(self) -> dict[str, Any]:
-        """JSON-ready mapping."""
-        return {
-            "ratios": [float(v) for v in self.ratios],
-            "sigma_stat": [float(v) for v in self.sigma],
-            "harmonics_used": list(self.harmonics_used),
-            "carrier": self.carrier,
-            "carrier_over_floor": self.carrier / self.carrier_floor
-            if self.carrier_floor > 0
-            else None,
-        }
 
 
 def sideband_ratios(
@@ -170,8 +150,8 @@ def sideband_ratios(
         flc = local_floor(alpha_hz, amplitude, fc, lines)
         if not (flc > 0 and ac / flc >= min_carrier_snr):
             continue
-        c = _net(ac, flc)
-        sc = _sigma(flc)
+        c = net_amplitude(ac, flc)
+        sc = noise_std(flc)
         r, s = [], []
         for m in range(1, n_sidebands + 1):
             vals, sig = [], []
@@ -179,8 +159,8 @@ def sideband_ratios(
                 f = fc + sgn * m * shaft_hz
                 a, _ = line_amplitude(alpha_hz, amplitude, f, search_bins)
                 fl = local_floor(alpha_hz, amplitude, f, lines)
-                vals.append(_net(a, fl))
-                sig.append(_sigma(fl))
+                vals.append(net_amplitude(a, fl))
+                sig.append(noise_std(fl))
             sb = 0.5 * (vals[0] + vals[1])
             ssb = 0.5 * math.hypot(sig[0], sig[1])
             rm = sb / c
@@ -198,7 +178,9 @@ def sideband_ratios(
     w = 1.0 / np.array(var)
     r = np.sum(w * np.array(est), axis=0) / np.sum(w, axis=0)
     sig = np.sqrt(1.0 / np.sum(w, axis=0))
-    return SidebandRatios(r, sig, tuple(used), car1, fl1)
+    return SidebandRatios(
+        tuple(float(v) for v in r), tuple(float(v) for v in sig), tuple(used), car1, fl1
+    )
 
 
 def model_ratios(
@@ -266,56 +248,6 @@ def clearance_from_half_angle(
     jr = load_integral_jr(round(eps, 12), n)
     d_max = (radial_load_n / (n_elements * k_n * jr)) ** (1.0 / n)
     return d_max * (1.0 - 2.0 * eps) / eps * 1e6
-
-
-@dataclass(frozen=True)
-class LoadZoneEstimate:
-    """Apparent load-zone half-angle from the sideband decay [N, experimental]."""
-
-    half_angle_deg: float
-    interval_deg: tuple[float, float]
-    confidence: float
-    epsilon: float
-    chi2: float
-    dof: int
-    fit_p_value: float
-    fit_ok: bool
-    measured: SidebandRatios
-    model: np.ndarray
-    m_e: float
-    model_sigma: float
-    clearance_um: float | None = None
-    clearance_interval_um: tuple[float, float] | None = None
-    radial_load_n: float | None = None
-    at_grid_edge: bool = False
-    notes: tuple[str, ...] = field(default_factory=tuple)
-
-    def as_dict(self) -> dict[str, Any]:
-        """The ``load_zone`` object of the severity JSON."""
-        return {
-            "status": EXPERIMENTAL,
-            "half_angle_deg": self.half_angle_deg,
-            "half_angle_interval_deg": list(self.interval_deg),
-            "confidence": self.confidence,
-            "epsilon": self.epsilon,
-            "fit": {
-                "chi2": self.chi2,
-                "dof": self.dof,
-                "p_value": self.fit_p_value,
-                "ok": self.fit_ok,
-                "m_e": self.m_e,
-                "model_sigma": self.model_sigma,
-                "model_ratios": [float(v) for v in self.model],
-            },
-            "sidebands": self.measured.as_dict(),
-            "clearance_um": self.clearance_um,
-            "clearance_interval_um": list(self.clearance_interval_um)
-            if self.clearance_interval_um
-            else None,
-            "radial_load_n": self.radial_load_n,
-            "at_grid_edge": self.at_grid_edge,
-            "notes": list(self.notes),
-        }
 
 
 def estimate_load_zone(
@@ -392,8 +324,8 @@ def estimate_load_zone(
         alpha_hz, amplitude, carrier_hz, shaft_hz, n_sidebands=n_sidebands, harmonics=harmonics
     )
     table = _model_table(m_e, load_exponent, sensor_angle_deg, n_sidebands)
-    var = meas.sigma**2 + model_sigma**2
-    chi = np.sum((table - meas.ratios[None, :]) ** 2 / var[None, :], axis=1)
+    var = np.asarray(meas.sigma) ** 2 + model_sigma**2
+    chi = np.sum((table - np.asarray(meas.ratios)[None, :]) ** 2 / var[None, :], axis=1)
     i = int(np.argmin(chi))
     cmin = float(chi[i])
     level = cmin + float(chdtri(1, 1.0 - confidence))
@@ -438,7 +370,7 @@ def estimate_load_zone(
         fit_p_value=p,
         fit_ok=p >= 0.01,
         measured=meas,
-        model=table[i],
+        model=tuple(float(v) for v in table[i]),
         m_e=m_e,
         model_sigma=model_sigma,
         clearance_um=cl,
@@ -471,5 +403,7 @@ __all__ = [
     "line_amplitude",
     "local_floor",
     "model_ratios",
+    "net_amplitude",
+    "noise_std",
     "sideband_ratios",
 ]

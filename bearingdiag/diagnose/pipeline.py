@@ -541,7 +541,7 @@ def analyze(
         x=None if unit_warn else x[: opts.segment_max_samples],
         fs=fs,
         runtime=runtime,
-    )
+    ).to_dict()  # Result.severity is the JSON block until Result is typed (issue 13)
     timings["severity"] = time.perf_counter() - t4
     if "cache" in runtime:
         timings["severity_simulations"] = float(runtime["cache"].get("simulations", 0))
