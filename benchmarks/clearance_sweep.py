@@ -11,6 +11,8 @@ Every table of docs/paper-notes.md comes from one section of this script:
     python benchmarks/clearance_sweep.py --compensation  # raw vs compensated, 5 seed sets
     python benchmarks/clearance_sweep.py --cache       # cold vs warm assessment (ratio)
     python benchmarks/clearance_sweep.py --cwru        # CWRU records through analyze + assess
+    python benchmarks/clearance_sweep.py --real        # severity class of every real record
+    python benchmarks/clearance_sweep.py --eta         # η over clearance for one fixed defect
     python benchmarks/clearance_sweep.py --all
 
 Model runs are noise-free (unless stated), preset cwru6205, 6205, 1797 rpm, W = 0.178 mm
@@ -92,35 +94,37 @@ def sweep() -> None:
     for load in (1000.0, 200.0):
         print(f"### F_r = {load:g} N (bearing carries F_r + m_s g)\n")
         print(
-            "| P_d µm | ψ_l ° | OR SES(BPFO) | OR T sim | OR T q-s | OR H/T | IR BPFI line |"
-            " IR carrier±3 | IR H_{3,3} | IR r_3 | IR T sim | IR H/T |"
+            "| P_d µm | ψ_l ° | OR SES(BPFO) | OR T sim | OR T q-s | OR T_n | OR T_dc | OR H/T |"
+            " IR BPFI line | IR carrier±3 | IR H_{3,3} | IR r_3 | IR T sim | IR T_n | IR T_dc |"
+            " IR H/T |"
         )
-        print("|" + "---|" * 12)
+        print("|" + "---|" * 16)
         rows = []
         for pd in PD:
             ro, so = _sim("outer", pd, load)
             ri, si = _sim("inner", pd, load)
             f_b = ro.truth["static"]["bearing_load_n"]
             lo, li = _lines(ro, so, "outer"), _lines(ri, si, "inner")
-            to = transmission_factor(B, RPM, "outer", pd, radial_load_n=f_b, spread=False)
-            ti = transmission_factor(B, RPM, "inner", pd, radial_load_n=f_b, spread=False)
+            to = transmission_factor(B, RPM, "outer", pd, bearing_load_n=f_b, spread=False)
+            ti = transmission_factor(B, RPM, "inner", pd, bearing_load_n=f_b, spread=False)
             psi = radial_load_distribution(9, K_N, f_b, pd).half_angle_deg
             rows.append((pd, psi, lo, li, to, ti))
         o0, i0 = rows[0][2], rows[0][3]
-        to0, ti0 = rows[0][4]["value"], rows[0][5]["value"]
+        to0, ti0 = rows[0][4].value, rows[0][5].value
         for pd, psi, lo, li, to, ti in rows:
-            oc = lo["h"] / to["value"] / (o0["h"] / to0) - 1
-            ic = li["h"] / ti["value"] / (i0["h"] / ti0) - 1
+            oc = lo["h"] / to.value / (o0["h"] / to0) - 1
+            ic = li["h"] / ti.value / (i0["h"] / ti0) - 1
             print(
-                f"| {pd:g} | {psi:.1f} | {lo['line'] / o0['line'] - 1:+.1%} | {to['value']:.3f} |"
-                f" {to['quasi_static']:.3f} | {oc:+.1%} |"
+                f"| {pd:g} | {psi:.1f} | {lo['line'] / o0['line'] - 1:+.1%} | {to.value:.3f} |"
+                f" {to.quasi_static:.3f} | {to.t_normalised:.4f} | {to.t_dc:.3f} | {oc:+.1%} |"
                 f" {li['line'] / i0['line'] - 1:+.1%} | {li['h1'] / i0['h1'] - 1:+.1%} |"
-                f" {li['h'] / i0['h'] - 1:+.1%} | {li['r3']:.3f} | {ti['value']:.3f} |"
-                f" {ic:+.1%} |"
+                f" {li['h'] / i0['h'] - 1:+.1%} | {li['r3']:.3f} | {ti.value:.3f} |"
+                f" {ti.t_normalised:.3f} | {ti.t_dc:.3f} | {ic:+.1%} |"
             )
         print()
-    print("T is relative to P_ref = 12.5 µm (mid-CN); H/T columns: change of the compensated")
-    print("content against P_d = 0 (0 % = perfect compensation).\n")
+    print("T is relative to P_ref = 12.5 µm (mid-CN), T = T_n·T_dc (T_n: H/DC, T_dc: the")
+    print("fault's band power); H/T columns: change of the compensated content against P_d = 0")
+    print("(0 % = perfect compensation).\n")
 
 
 def paper() -> None:
@@ -132,9 +136,9 @@ def paper() -> None:
         e1 = radial_load_distribution(9, K_N, load, 0.2).epsilon
         e2 = radial_load_distribution(9, K_N, load, 0.5).epsilon
         q = quasi_static_g_outer(B, 0.5, load) / quasi_static_g_outer(B, 0.2, load)
-        kw = {"reference_clearance_um": 0.2, "radial_load_n": load, "spread": False}
-        to = transmission_factor(B, RPM, "outer", 0.5, **kw)["value"]
-        ti = transmission_factor(B, RPM, "inner", 0.5, **kw)["value"]
+        kw = {"reference_clearance_um": 0.2, "bearing_load_n": load, "spread": False}
+        to = transmission_factor(B, RPM, "outer", 0.5, **kw).value
+        ti = transmission_factor(B, RPM, "inner", 0.5, **kw).value
         print(f"| {load:g} | {e1:.4f} | {e2:.4f} | {e1 - e2:.4f} | {q:.4f} | {to:.4f} | {ti:.4f} |")
     print("\nThe paper claims a 35–42 % amplitude reduction for this change (physics.md §7 X3).\n")
 
@@ -147,13 +151,10 @@ def train() -> None:
     print("|---|---|---|---|---|")
     for load in (1000.0, 20000.0, 80000.0):
         for pd in (60.0, 105.0, 145.0):
-            kw = {"radial_load_n": load, "spread": False}
+            kw = {"bearing_load_n": load, "spread": False}
             o = transmission_factor(b, 1200.0, "outer", pd, **kw)
             i = transmission_factor(b, 1200.0, "inner", pd, **kw)
-            print(
-                f"| {load:g} | {pd:g} | {o['value']:.3f} | {o['quasi_static']:.3f} |"
-                f" {i['value']:.3f} |"
-            )
+            print(f"| {load:g} | {pd:g} | {o.value:.3f} | {o.quasi_static:.3f} | {i.value:.3f} |")
     print("\nLumped masses and springs are the cwru6205 preset's (no train-bearing preset).\n")
 
 
@@ -163,8 +164,8 @@ def ceilings() -> None:
     print("| fault | H_{3,M}/DC | dB |")
     print("|---|---|---|")
     for fault in ("outer", "inner", "ball"):
-        tf = transmission_factor(B, RPM, fault, 12.5, radial_load_n=1032.0, spread=False)
-        g = tf["g_normalised_ref"]
+        tf = transmission_factor(B, RPM, fault, 12.5, bearing_load_n=1032.0, spread=False)
+        g = tf.g_normalised_ref
         print(f"| {fault} | {g:.1f} | {10 * math.log10(g):+.1f} |")
     print()
 
@@ -246,9 +247,9 @@ def widths() -> None:
     print("| W mm | T_OR(20.5) | T_OR(40) | T_IR(20.5) | T_IR(40) |")
     print("|---|---|---|---|---|")
     for w in (0.1778, 0.3556, 0.5334):
-        kw = {"radial_load_n": 1032.0, "spread": False, "defect_width_mm": w}
+        kw = {"bearing_load_n": 1032.0, "spread": False, "defect_width_mm": w}
         v = [
-            transmission_factor(B, RPM, f, p, **kw)["value"]
+            transmission_factor(B, RPM, f, p, **kw).value
             for f in ("outer", "inner")
             for p in (20.5, 40.0)
         ]
@@ -341,8 +342,8 @@ def compensation() -> None:
                     iso_zone=None,
                     options={"defect_width_mm": W_MM, "defect_angle_deg": 0.0},
                 )
-                raw.append(out["raw"]["h_km"])
-                comp.append(out["compensated"]["h_km"])
+                raw.append(out.raw.content.h_net)
+                comp.append(out.compensated.h_km)
             vr = max(raw) / min(raw) - 1
             vc = max(comp) / min(comp) - 1
             print(f"| {fault} | {base} | {vr:.3f} | {vc:.3f} | {vc / vr:.3f} |")
@@ -398,7 +399,7 @@ def cwru() -> None:
             bearing=load_bearing(bname),
             operating=res.operating,
             iso_zone=res.iso10816.get("zone"),
-        )
+        ).to_dict()
         raw = s["raw"]
         eta = (s.get("cyclic_fraction") or {}).get("eta")
         lz = s.get("load_zone")
@@ -416,6 +417,87 @@ def cwru() -> None:
     print()
 
 
+def eta_sweep() -> None:
+    """η of one fixed defect (same seed) analysed with its true clearance and load, 0–40 µm."""
+    from bearingdiag.diagnose.severity import assess
+    from bearingdiag.report.result import FamilyEvidence
+
+    print("## η over clearance: one defect, its true clearance and bearing load (1 s, seed 3)\n")
+    print("| family | noise m/s² | P_d µm | T | η | η_op | H/T (m/s²)² |")
+    print("|---|---|---|---|---|---|---|")
+    for fault, key in (("outer", "bpfo"), ("inner", "bpfi")):
+        for noise in (0.0, 0.01, 1.0):
+            for pd in PD:
+                r, s = _sim(fault, pd, 1000.0, dur=1.0, noise=noise, seed=3)
+                e = r.truth["expected_hz"]
+                ev = FamilyEvidence(fault, e[key], e[key], 0.0, 30.0, 0.0, True, 30.0, "fixed")
+                freqs = {"corrected": {f"{k}_hz": e[k] for k in ("bpfo", "bpfi", "bdf", "ftf")}}
+                freqs["corrected"]["shaft_hz"] = e["shaft"]
+                op = {
+                    "rpm": RPM,
+                    "radial_load_n": r.truth["static"]["bearing_load_n"],
+                    "clearance_um": pd,
+                    "clearance_source": "given",
+                }
+                out = assess(
+                    fault=fault,
+                    evidence=ev,
+                    ses_alpha_hz=s.alpha_hz,
+                    ses_amplitude=s.amplitude,
+                    ses_dc=s.dc,
+                    frequencies=freqs,
+                    bearing=B,
+                    operating=op,
+                    iso_zone=None,
+                    options={"defect_width_mm": W_MM, "defect_angle_deg": 0.0},
+                )
+                d = out if isinstance(out, dict) else out.to_dict()
+                cf = d.get("cyclic_fraction") or {}
+                eta_op = cf.get("eta_operating")
+                print(
+                    f"| {fault} | {noise:g} | {pd:g} | {d['transmission_factor']['value']:.4f} |"
+                    f" {cf.get('eta', float('nan')):.4f} |"
+                    f" {'—' if eta_op is None else f'{eta_op:.4f}'} |"
+                    f" {d['compensated']['h_km']:.4g} |"
+                )
+    print()
+
+
+def real_classes() -> None:
+    """Severity class of every real recording through ``analyze`` with its defaults.
+
+    The same reading as ``benchmarks/accuracy_real.py`` (sidecar speed and geometry); prints the
+    verdict, the class and η per record and the class counts.
+    """
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    import accuracy_real as ar
+
+    from bearingdiag.diagnose.pipeline import analyze
+    from bearingdiag.io import read
+
+    d = ar.default_data_dir()
+    if not (d / "index.csv").is_file():
+        print("real data not found; skipped\n")
+        return
+    print("## Severity classes of the real recordings (analyze defaults)\n")
+    print("| record | truth | verdict | class | η |")
+    print("|---|---|---|---|---|")
+    counts: dict[str, int] = {}
+    for row in ar.read_index(d):
+        rec = read(d / f"{row['id']}.wav")
+        res = analyze(rec, ar.bearing_of(row, rec.meta), keep_artifacts=False)
+        sev = res.severity if isinstance(res.severity, dict) else res.severity.to_dict()
+        eta = (sev.get("cyclic_fraction") or {}).get("eta")
+        cls = sev.get("class")
+        counts[cls] = counts.get(cls, 0) + 1
+        truth = row.get("fault_type") or "?"
+        print(
+            f"| {row['id']} | {truth} | {res.fault} | {cls} |"
+            f" {'—' if eta is None else f'{eta:.3f}'} |"
+        )
+    print("\nclasses: " + ", ".join(f"{k} {v}" for k, v in sorted(counts.items())) + "\n")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     names = (
@@ -428,6 +510,8 @@ def main() -> None:
         "compensation",
         "cache",
         "cwru",
+        "real",
+        "eta",
     )
     for name in (*names, "all"):
         ap.add_argument(f"--{name}", action="store_true")
@@ -447,6 +531,8 @@ def main() -> None:
         "compensation": compensation,
         "cache": cache_timing,
         "cwru": cwru,
+        "real": real_classes,
+        "eta": eta_sweep,
     }
     for c in chosen:
         funcs[c]()
