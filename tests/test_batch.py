@@ -252,6 +252,9 @@ def test_batch_good_and_bad_files_exit_codes_and_junit(fleet: Path, tmp_path: Pa
         "severity_class",
         "iso_zone",
         "margin_db",
+        "expected_hz",
+        "found_hz",
+        "also_detected",
         "rpm",
         "rpm_source",
         "error",
@@ -278,6 +281,12 @@ def test_batch_good_and_bad_files_exit_codes_and_junit(fleet: Path, tmp_path: Pa
         assert r["fault"] == fault and r["error"] == ""
         assert (out / f"{r['file']}.json").is_file() and (out / f"{r['file']}.html").is_file()
     assert by_file["line1/outer.wav"]["asset"] == "axle-12"
+    # the simulated outer-race fault's line: BPFO of the 6205 at 1797 rpm, 3.5848 x 29.95 Hz,
+    # within the ±2 % slip window
+    outer = by_file["line1/outer.wav"]
+    assert float(outer["found_hz"]) == pytest.approx(3.5848 * 1797 / 60, rel=0.02)
+    assert float(outer["margin_db"]) > 0 and float(outer["expected_hz"]) > 0
+    assert by_file["line1/healthy.wav"]["found_hz"] == ""
     assert by_file["line1/healthy.wav"]["asset"] == "line-1"
     assert by_file["line1/outer.wav"]["rpm_source"].startswith("manifest")
     assert by_file["line2/inner.wav"]["rpm_source"].startswith("sidecar")

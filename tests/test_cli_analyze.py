@@ -123,3 +123,16 @@ def test_speed_is_estimated_when_absent(tmp_path):
     assert d["operating"]["rpm_source"] == "estimated"
     assert d["operating"]["rpm"] == pytest.approx(1800, rel=0.005)
     assert d["diagnosis"]["fault"] == "outer"
+
+
+def test_simulate_default_duration_lets_analyze_test_the_cage(tmp_path):
+    # 20 cage periods at 1797 rpm: FTF = 0.398 x 29.95 Hz = 11.93 Hz -> 1.68 s
+    out = tmp_path / "sim.wav"
+    s = run("simulate", "--fault", "outer", "--out", str(out))
+    assert s.returncode == 0, s.stderr
+    r = run("analyze", str(out), "--json")
+    assert r.returncode == 0, r.stderr
+    d = json.loads(r.stdout)
+    assert d["source"]["duration_s"] >= 20 / 11.93
+    assert not any("cage periods" in w for w in d["warnings"]), d["warnings"]
+    assert "cage" in {e["fault"] for e in d["evidence"]}

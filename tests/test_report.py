@@ -48,6 +48,9 @@ def _rows() -> list[Row]:
             severity_class="alarm",
             iso_zone="A",
             margin_db=37.557388,
+            expected_hz=107.3648,
+            found_hz=107.2891,
+            also_detected=("inner",),
             rpm=1797.0,
             rpm_source="sidecar",
             html_path="a/outer.wav.html",
@@ -78,7 +81,8 @@ def _rows() -> list[Row]:
 def test_summary_csv_columns_formats_and_order() -> None:
     text = summary.render_summary(_rows())
     assert text.splitlines()[0] == (
-        "file,asset,fault,confidence,severity_class,iso_zone,margin_db,rpm,rpm_source,error"
+        "file,asset,fault,confidence,severity_class,iso_zone,margin_db,expected_hz,found_hz,"
+        "also_detected,rpm,rpm_source,error"
     )
     recs = list(csv.DictReader(io.StringIO(text)))
     assert [r["file"] for r in recs] == sorted(r.file for r in _rows())
@@ -91,6 +95,9 @@ def test_summary_csv_columns_formats_and_order() -> None:
         "severity_class": "alarm",
         "iso_zone": "A",
         "margin_db": "37.56",
+        "expected_hz": "107.365",
+        "found_hz": "107.289",
+        "also_detected": "inner",
         "rpm": "1797.00",
         "rpm_source": "sidecar",
         "error": "",
@@ -454,4 +461,7 @@ def test_report_shows_a_graded_severity(results: dict[str, object]) -> None:
     assert "<th>compensated.margin_db</th><td>31.250</td>" in page
     assert "compensation not significant" in page
     fields = summary_fields(res.to_dict())
-    assert fields["severity_class"] == "alarm" and fields["margin_db"] == 37.5
+    outer = res.family("outer")
+    assert fields["severity_class"] == "alarm"
+    assert fields["margin_db"] == pytest.approx(outer.margin_db)
+    assert fields["found_hz"] == pytest.approx(outer.found_hz)

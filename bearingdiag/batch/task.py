@@ -99,6 +99,10 @@ class Row:
         ISO 10816 zone (A–D).
     margin_db : float or None
         Margin over the SES floor of the diagnosed family (None for ``none``).
+    expected_hz, found_hz : float or None
+        The diagnosed family's predicted and found fundamental in Hz.
+    also_detected : tuple of str
+        Secondary calls: other families that passed the rule.
     rpm : float or None
         Speed used.
     rpm_source : str or None
@@ -130,6 +134,9 @@ class Row:
     severity_class: str | None = None
     iso_zone: str | None = None
     margin_db: float | None = None
+    expected_hz: float | None = None
+    found_hz: float | None = None
+    also_detected: tuple[str, ...] = ()
     rpm: float | None = None
     rpm_source: str | None = None
     error: str | None = None
@@ -277,21 +284,19 @@ def summary_fields(doc: dict[str, Any]) -> dict[str, Any]:
     Returns
     -------
     dict
-        ``fault``, ``confidence``, ``severity_class``, ``iso_zone``, ``margin_db``, ``rpm``,
-        ``rpm_source``.
+        ``fault``, ``confidence``, ``severity_class``, ``iso_zone``, ``margin_db`` (of the
+        diagnosed family's evidence), ``expected_hz`` / ``found_hz`` (its fundamental),
+        ``also_detected`` (secondary calls), ``rpm``, ``rpm_source``.
     """
     diag = doc.get("diagnosis") or {}
     sev = doc.get("severity") or {}
     iso = doc.get("iso10816") or {}
     op = doc.get("operating") or {}
     fault = diag.get("fault")
-    margin = None
-    if fault and fault != "none":
-        margin = sev.get("margin_db")
-        if margin is None:
-            for e in doc.get("evidence") or []:
-                if e.get("fault") == fault:
-                    margin = e.get("margin_db")
+    margin = expected = found = None
+    if fault and fault not in ("none", "unknown"):
+        ev = next((e for e in doc.get("evidence") or [] if e.get("fault") == fault), {})
+        margin, expected, found = ev.get("margin_db"), ev.get("expected_hz"), ev.get("found_hz")
     cls = sev.get("class")
     return {
         "fault": fault,
@@ -299,6 +304,9 @@ def summary_fields(doc: dict[str, Any]) -> dict[str, Any]:
         "severity_class": str(cls) if cls is not None else None,
         "iso_zone": None if iso.get("zone") is None else str(iso.get("zone")),
         "margin_db": margin,
+        "expected_hz": expected,
+        "found_hz": found,
+        "also_detected": tuple(diag.get("also_detected") or ()),
         "rpm": op.get("rpm"),
         "rpm_source": op.get("rpm_source"),
     }

@@ -190,7 +190,7 @@ def batch(
     n_ok = sum(r.error is None for r in rows)
     faults: dict[str, int] = {}
     for r in rows:
-        if r.error is None and r.fault not in (None, "none"):
+        if r.error is None and r.fault not in (None, "none", "unknown"):
             faults[r.fault] = faults.get(r.fault, 0) + 1
     fault_text = ", ".join(f"{n} {f}" for f, n in sorted(faults.items())) or "no faults"
     err(

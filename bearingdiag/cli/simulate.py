@@ -39,7 +39,12 @@ def simulate(
         "--load",
         help="External radial load (N); default from the preset (1000).",
     ),
-    duration: float = typer.Option(1.0, "--duration", help="Record length (s)."),
+    duration: float | None = typer.Option(
+        None,
+        "--duration",
+        help="Record length (s); default: long enough for analyze to test the cage family "
+        "(20 cage periods + 5 %, rounded up to 0.5 s, at least 2 s).",
+    ),
     fs: float = typer.Option(50000.0, "--fs", help="Output sampling rate (Hz)."),
     snr: float | None = typer.Option(
         None, "--snr", help="Noise as a target SNR (dB) instead of the sensor floor."
@@ -66,6 +71,8 @@ def simulate(
 
     if out.suffix.lower() not in (".wav", ".csv"):
         raise ParameterError(f"{out}: --out must end in .wav or .csv")
+    if duration is None:
+        duration = _default_duration_s(bearing, rpm)
     res = run_simulation(
         bearing,
         rpm,
@@ -96,3 +103,17 @@ def simulate(
         f"fault={t['fault']} bearing load {t['static']['bearing_load_n']:.0f} N, "
         f"BPFO {t['expected_hz']['bpfo']:.2f} Hz, BPFI {t['expected_hz']['bpfi']:.2f} Hz"
     )
+
+
+def _default_duration_s(bearing: str, rpm: float) -> float:
+    """Enough cage periods for ``analyze`` to test every family (its MIN_PERIODS), so the
+    default record never triggers the analysis' own "shorter than 20 cage periods" warning."""
+    import math
+
+    from bearingdiag.bearing.geometry import load_bearing
+    from bearingdiag.bearing.kinematics import characteristic_frequencies
+    from bearingdiag.diagnose.context import check_rpm
+    from bearingdiag.diagnose.pipeline import MIN_PERIODS
+
+    ftf_hz = float(characteristic_frequencies(load_bearing(bearing), check_rpm(rpm)).ftf_hz)
+    return max(2.0, math.ceil(1.05 * MIN_PERIODS / ftf_hz * 2.0) / 2.0)

@@ -22,7 +22,20 @@ from bearingdiag.diagnose.context import Context, Overrides, Source, resolve_con
 from bearingdiag.errors import AnalysisError, ParameterError
 from bearingdiag.report.result import Artifacts, FamilyEvidence, Result
 
+#: A verdict needs this many periods of the slowest race fault frequency in the record.
 MIN_PERIODS = 20
+#: Below this many periods the SES cannot resolve the fundamental from DC (it sits fewer than
+#: 5 bins above it): the per-family statistics are not computed at all.
+MIN_RESOLVED_PERIODS = 5
+#: A record must be sampled at least this many times faster than its highest fault frequency:
+#: 3 harmonics and ±3 shaft sidebands (≈ 6 f_max) below Nyquist.
+FS_PER_FAULT_HZ = 12.0
+#: The tacholess speed search spans up to this speed, in rpm.
+RPM_SEARCH_MAX = 6000.0
+#: An estimated shaft speed is trusted from this comb confidence on (as dsp.speed.check_speed).
+SPEED_CONFIDENCE_MIN = 0.3
+#: ... and a given speed is refined from the signal from this one on (a clearly identified comb).
+SPEED_CONFIDENCE_REFINE = 0.5
 
 
 @dataclass(frozen=True)
@@ -132,45 +145,84 @@ def _resolve_speed(
     # interpolation; longer records only cost memory.
     x = x[: opts.segment_max_samples]
     # the slowest speed a record can resolve: its 1x line ≥ 3 bins above DC
-    rpm_min = max(120.0, 1.01 * 180.0 * fs / x.size)
+    rpm_min = _rpm_search_min(fs, x.size)
     try:
         if rpm is not None:
             est = estimate_shaft_speed(x, fs, rpm_nominal=rpm)
-        elif rpm_min < 6000.0:
-            est = estimate_shaft_speed(x, fs, rpm_range=(rpm_min, 6000.0))
+        elif rpm_min < RPM_SEARCH_MAX:
+            est = estimate_shaft_speed(x, fs, rpm_range=(rpm_min, RPM_SEARCH_MAX))
     except ParameterError:
         est = None
-    out: dict[str, Any] = {"rpm_given": rpm, "rpm_refined": False}
+    out: dict[str, Any] = {
+        "rpm_given": rpm,
+        "rpm_refined": False,
+        "rpm_estimated": None,
+        "rpm_confidence": None if est is None else float(est.confidence),
+        "rpm_estimate_note": None,
+    }
+    confident = est is not None and est.f_shaft_hz > 0 and est.confidence >= SPEED_CONFIDENCE_MIN
+    if est is None or not est.f_shaft_hz > 0:
+        out["rpm_estimate_note"] = "no shaft line found in the signal"
+    elif not confident:
+        # a weak comb's peak is anywhere: never shown as a speed that means something
+        out["rpm_estimate_note"] = (
+            f"shaft-line comb too weak: confidence {est.confidence:.2f} < {SPEED_CONFIDENCE_MIN}"
+        )
     if rpm is None:
-        if est is None or not est.f_shaft_hz > 0:
+        if not confident:
+            why = out["rpm_estimate_note"]
             raise AnalysisError(
-                "no shaft speed given and none could be estimated from the signal: pass --rpm"
+                f"no shaft speed given and could not estimate the speed from the signal ({why}): "
+                "pass --rpm"
             )
         out.update(rpm=est.rpm, rpm_source=Source.ESTIMATED, rpm_estimated=est.rpm)
-        out["rpm_confidence"] = est.confidence
         warnings.append(
             f"shaft speed estimated from the signal: {est.rpm:.1f} rpm "
             f"(confidence {est.confidence:.2f}); pass --rpm to override"
         )
         return out
     out.update(rpm=float(rpm), rpm_source=source)
-    if est is not None and est.f_shaft_hz > 0:
-        out["rpm_estimated"] = est.rpm
-        out["rpm_confidence"] = est.confidence
-        dis = est.rpm / rpm - 1.0
-        out["rpm_disagreement_pct"] = 100 * dis
-        # warn from the confidence at which dsp.speed.check_speed trusts an estimate (0.3);
-        # refine only on a clearly identified comb (0.5)
-        if abs(dis) > opts.speed_tolerance and est.confidence >= 0.3:
-            warnings.append(
-                f"speed check: {source} rpm {rpm:g} but the signal's shaft line says "
-                f"{est.rpm:.1f} rpm ({100 * dis:+.2f} %)"
-            )
-        elif abs(dis) <= opts.speed_tolerance and est.confidence >= 0.5:
-            # refine the nominal value with the signal's line (physics.md §4.5, §4.7)
-            out["rpm"] = est.rpm
-            out["rpm_refined"] = True
+    if not confident:
+        warnings.append(
+            f"speed check: could not estimate the speed from the signal "
+            f"({out['rpm_estimate_note']}); the {source} {rpm:g} rpm is not checked"
+        )
+        return out
+    out["rpm_estimated"] = est.rpm
+    dis = est.rpm / rpm - 1.0
+    out["rpm_disagreement_pct"] = 100 * dis
+    if abs(dis) > opts.speed_tolerance:
+        warnings.append(
+            f"speed check: {source} rpm {rpm:g} but the signal's shaft line says "
+            f"{est.rpm:.1f} rpm ({100 * dis:+.2f} %, confidence {est.confidence:.2f})"
+        )
+    elif est.confidence >= SPEED_CONFIDENCE_REFINE:
+        # refine the nominal value with the signal's line (physics.md §4.5, §4.7)
+        out["rpm"] = est.rpm
+        out["rpm_refined"] = True
     return out
+
+
+def _rpm_search_min(fs: float, n: int) -> float:
+    """The slowest speed a record can resolve: its 1x line ≥ 3 bins above DC (≥ 120 rpm)."""
+    return max(120.0, 1.01 * 180.0 * fs / n)
+
+
+def _check_fs_for_any_speed(b: Bearing, fs: float, n: int, src: str) -> None:
+    """With no speed given, refuse a sample rate too low for the bearing's fault frequencies
+    at every speed the tacholess search could find (e.g. a time column in ms read as s)."""
+    from bearingdiag.bearing.kinematics import characteristic_frequencies
+
+    rpm_lo = _rpm_search_min(fs, n)
+    f = characteristic_frequencies(b, rpm_lo)
+    f_max = max(float(f.bpfi_hz), float(f.bdf_hz), float(f.bpfo_hz))
+    if fs < FS_PER_FAULT_HZ * f_max:
+        raise AnalysisError(
+            f"{src}: sample rate too low: fs = {fs:g} Hz cannot carry {b.name}'s fault "
+            f"frequencies at any speed from {rpm_lo:.0f} rpm (highest {f_max:.1f} Hz there; "
+            f"needs fs ≥ {FS_PER_FAULT_HZ * f_max:.0f} Hz); check the time column's unit or "
+            "pass --fs"
+        )
 
 
 def _kurtogram_band(
@@ -399,6 +451,8 @@ def analyze(
         raise AnalysisError(f"{_src(recording)}: recording contains NaN or Inf")
     x = x - x.mean()
     radial_load_n, axial_load_n = ctx.radial_load_n, ctx.axial_load_n
+    if ctx.rpm is None:
+        _check_fs_for_any_speed(b, fs, x.size, _src(recording))
     speed = _resolve_speed(x, fs, ctx, opts, warnings)
     timings["speed"] = time.perf_counter() - t0
     freqs = corrected_frequencies(
@@ -411,20 +465,31 @@ def analyze(
     fr = freqs.corrected
     f_max = max(float(fr.bpfi_hz), float(fr.bdf_hz), float(fr.bpfo_hz))
     f_min_race = min(float(fr.bpfo_hz), float(fr.bpfi_hz), float(fr.bdf_hz))
-    need_fs = 2 * 6 * f_max
+    need_fs = FS_PER_FAULT_HZ * f_max
     if fs < need_fs:
         raise AnalysisError(
-            f"{_src(recording)}: fs = {fs:g} Hz is below twice the band needed "
-            f"({need_fs:.0f} Hz: 3 harmonics and ±3 sidebands of {f_max:.1f} Hz, twice)"
+            f"{_src(recording)}: sample rate too low: fs = {fs:g} Hz is below the "
+            f"{need_fs:.0f} Hz the fault frequencies need (3 harmonics and ±3 sidebands of "
+            f"{f_max:.1f} Hz, twice)"
         )
     dur = x.size / fs
-    if dur < MIN_PERIODS / f_min_race:
-        raise AnalysisError(
-            f"{_src(recording)}: {dur:.3g} s is shorter than {MIN_PERIODS} periods of the "
-            f"slowest fault frequency ({f_min_race:.1f} Hz → {MIN_PERIODS / f_min_race:.2f} s)"
+    # a snapshot too short for a verdict still gets its indicators, ISO zone, kurtosis and, if
+    # the SES resolves the fault lines, the per-family statistics; the verdict is "unknown"
+    short = dur < MIN_PERIODS / f_min_race
+    resolved = dur >= MIN_RESOLVED_PERIODS / f_min_race
+    if short:
+        warnings.append(
+            f"short record: {dur:.3g} s is shorter than {MIN_PERIODS} periods of the slowest "
+            f"fault frequency ({f_min_race:.1f} Hz → {MIN_PERIODS / f_min_race:.2f} s): no "
+            "verdict (fault 'unknown'); indicators, ISO zone and kurtosis are given"
+            + (
+                ", and the per-family statistics for information only"
+                if resolved
+                else f"; fewer than {MIN_RESOLVED_PERIODS} periods: no per-family statistics"
+            )
         )
     test_cage = dur >= MIN_PERIODS / float(fr.ftf_hz)
-    if not test_cage:
+    if not test_cage and not short:
         warnings.append(
             f"record ({dur:.2f} s) shorter than {MIN_PERIODS} cage periods: cage family not tested"
         )
@@ -469,7 +534,7 @@ def analyze(
     shaft_hz = float(fr.shaft_hz)
     shaft_unc = shaft_hz * (0.001 if speed["rpm_refined"] else 0.003)
     per_band: dict[str, list[FamilyEvidence]] = {}
-    for name, band in bands.items():
+    for name, band in bands.items() if resolved else ():
         view = detect.SESView(band.alpha_hz, band.amplitude, band.resolution_hz)
         per_band[name] = [
             detect.evaluate_family(
@@ -484,7 +549,17 @@ def analyze(
             )
             for s in specs
         ]
-    diagnosis, evidence, win_band = _decide(per_band, bands, specs, opts)
+    if resolved:
+        diagnosis, evidence, win_band = _decide(per_band, bands, specs, opts)
+    else:
+        diagnosis, evidence, win_band = {"fault": "none", "also_detected": []}, [], None
+    if short:  # the statistics stay, for information; the verdict is withheld
+        diagnosis = {
+            "fault": "unknown",
+            "also_detected": [],
+            "confidence": None,
+            "reason": f"record shorter than {MIN_PERIODS} periods of the slowest fault frequency",
+        }
     timings["detect"] = time.perf_counter() - t2
     t3 = time.perf_counter()
     from bearingdiag.dsp.indicators import indicators as _indicators
@@ -528,24 +603,28 @@ def analyze(
     from bearingdiag.diagnose.severity import assess
 
     runtime: dict[str, Any] = {}
-    severity = assess(
-        fault=diagnosis["fault"],
-        evidence=next((e for e in evidence if e.fault == diagnosis["fault"]), None),
-        ses_alpha_hz=shown.alpha_hz,
-        ses_amplitude=shown.amplitude,
-        ses_dc=shown.dc,
-        frequencies=freqs.as_dict(),
-        bearing=b,
-        # severity tells a stated clearance ("given") from a default one, whoever stated it
-        operating={
-            **operating,
-            "clearance_source": "given" if ctx.clearance_source else freqs.clearance_source,
-        },
-        iso_zone=iso.get("zone"),
-        options=dict(opts.severity) if opts.severity else None,
-        x=None if unit_warn else x[: opts.segment_max_samples],
-        fs=fs,
-        runtime=runtime,
+    severity = (
+        _not_assessed(iso.get("zone"))
+        if short
+        else assess(
+            fault=diagnosis["fault"],
+            evidence=next((e for e in evidence if e.fault == diagnosis["fault"]), None),
+            ses_alpha_hz=shown.alpha_hz,
+            ses_amplitude=shown.amplitude,
+            ses_dc=shown.dc,
+            frequencies=freqs.as_dict(),
+            bearing=b,
+            # severity tells a stated clearance ("given") from a default one, whoever stated it
+            operating={
+                **operating,
+                "clearance_source": "given" if ctx.clearance_source else freqs.clearance_source,
+            },
+            iso_zone=iso.get("zone"),
+            options=dict(opts.severity) if opts.severity else None,
+            x=None if unit_warn else x[: opts.segment_max_samples],
+            fs=fs,
+            runtime=runtime,
+        )
     )
     timings["severity"] = time.perf_counter() - t4
     if "cache" in runtime:
@@ -587,6 +666,18 @@ def analyze(
         version=bearingdiag.__version__,
         artifacts=art,
     )
+
+
+def _not_assessed(iso_zone: str | None) -> dict[str, Any]:
+    """The severity of a record too short for a verdict: none, and why."""
+    return {
+        "status": "not assessed",
+        "fault": "unknown",
+        "class": None,
+        "iso10816_zone": iso_zone,
+        "summary": "record too short for a verdict: no severity class",
+        "notes": [],
+    }
 
 
 def _most_impulsive(bands: dict[str, Band]) -> Band:

@@ -17,7 +17,8 @@ from typing import Any
 import numpy as np
 
 SCHEMA = "bearingdiag.result/1"
-FAULTS = ("none", "outer", "inner", "ball", "cage")
+#: Verdicts: a fault family, "none", or "unknown" (a record too short for a verdict).
+FAULTS = ("none", "outer", "inner", "ball", "cage", "unknown")
 
 
 def _clean(v: Any) -> Any:
@@ -117,7 +118,7 @@ class Result:
 
     @property
     def fault(self) -> str:
-        """The verdict: one of 'none', 'outer', 'inner', 'ball', 'cage'."""
+        """The verdict: one of 'none', 'outer', 'inner', 'ball', 'cage', 'unknown'."""
         return self.diagnosis["fault"]
 
     def family(self, fault: str) -> FamilyEvidence | None:

@@ -1,8 +1,9 @@
 """The batch summary: ``summary.csv`` and the severity vocabulary shared by every batch output.
 
 A row is any object with the attributes of :class:`bearingdiag.batch.Row` (``file``, ``asset``,
-``fault``, ``confidence``, ``severity_class``, ``iso_zone``, ``margin_db``, ``rpm``,
-``rpm_source``, ``error``); this module renders rows and computes nothing from signals.
+``fault``, ``confidence``, ``severity_class``, ``iso_zone``, ``margin_db``, ``expected_hz``,
+``found_hz``, ``also_detected``, ``rpm``, ``rpm_source``, ``error``); this module renders rows
+and computes nothing from signals.
 """
 
 from __future__ import annotations
@@ -23,6 +24,9 @@ SUMMARY_COLUMNS = (
     "severity_class",
     "iso_zone",
     "margin_db",
+    "expected_hz",
+    "found_hz",
+    "also_detected",
     "rpm",
     "rpm_source",
     "error",
@@ -52,6 +56,10 @@ def effective_class(row: Any) -> str | None:
     return None
 
 
+#: Verdicts that are not a detected fault ("unknown": too short for a verdict).
+NO_FAULT_VERDICTS = ("none", "unknown")
+
+
 def crosses(row: Any, fail_on: str) -> bool:
     """True when an analysed row is at or above the ``--fail-on`` threshold.
 
@@ -59,9 +67,10 @@ def crosses(row: Any, fail_on: str) -> bool:
     ----------
     row : Row-like
     fail_on : {"watch", "warning", "alarm", "fault"}
-        ``fault``: any verdict other than ``none``. A class: the row's class ranks at or above
-        it; a detected fault whose class is unknown counts as crossing (fail closed: a CI gate
-        must not pass a damaged bearing because its severity could not be graded).
+        ``fault``: any verdict other than ``none`` and ``unknown`` (no verdict: a record too
+        short). A class: the row's class ranks at or above it; a detected fault whose class is
+        unknown counts as crossing (fail closed: a CI gate must not pass a damaged bearing
+        because its severity could not be graded).
 
     Returns
     -------
@@ -78,11 +87,13 @@ def crosses(row: Any, fail_on: str) -> bool:
     if getattr(row, "error", None) is not None or getattr(row, "fault", None) is None:
         return False
     fault = row.fault
+    if fault in NO_FAULT_VERDICTS:  # "unknown": a record too short for a verdict
+        return False
     if fail_on == "fault":
-        return fault != "none"
+        return True
     cls = effective_class(row)
     if cls is None:
-        return fault != "none"
+        return True
     return SEVERITY_CLASSES.index(cls) >= SEVERITY_CLASSES.index(fail_on)
 
 
@@ -93,6 +104,8 @@ def severity_sort_key(row: Any) -> tuple[Any, ...]:
     cls = effective_class(row)
     if getattr(row, "error", None) is not None:
         rank = 2.0
+    elif cls is None and getattr(row, "fault", None) == "unknown":
+        rank = 0.5  # no verdict (too short)
     elif cls is None:
         rank = 2.5  # a detected fault without a grade
     else:
@@ -125,6 +138,9 @@ def summary_record(row: Any) -> dict[str, str]:
         "severity_class": _cell(getattr(row, "severity_class", None)),
         "iso_zone": _cell(getattr(row, "iso_zone", None)),
         "margin_db": _cell(getattr(row, "margin_db", None), 2),
+        "expected_hz": _cell(getattr(row, "expected_hz", None), 3),
+        "found_hz": _cell(getattr(row, "found_hz", None), 3),
+        "also_detected": ";".join(getattr(row, "also_detected", None) or ()),
         "rpm": _cell(getattr(row, "rpm", None), 2),
         "rpm_source": _cell(getattr(row, "rpm_source", None)),
         "error": _cell(getattr(row, "error", None)),

@@ -119,6 +119,7 @@ _FAULT_NAMES = {
     "inner": "inner race",
     "ball": "rolling element",
     "cage": "cage",
+    "unknown": "unknown (no verdict)",
 }
 _CLASS_STYLE = {"good": "green", "watch": "yellow", "warning": "dark_orange", "alarm": "bold red"}
 
@@ -128,7 +129,7 @@ def render_result(res: Any, *, timings: bool = False) -> None:
     c = console()
     d = res.diagnosis
     fault = d["fault"]
-    style = "green" if fault == "none" else "bold red"
+    style = {"none": "green", "unknown": "yellow"}.get(fault, "bold red")
     src = res.source.get("file") or "recording"
     op = res.operating
     c.print(
@@ -137,7 +138,7 @@ def render_result(res: Any, *, timings: bool = False) -> None:
     )
     c.print(
         f"verdict: [{style}]{_FAULT_NAMES.get(fault, fault)}[/]  "
-        f"confidence {100 * d['confidence']:.0f} %"
+        + (f"confidence {100 * d['confidence']:.0f} %" if d.get("confidence") is not None else "")
         + (f"  (also: {', '.join(d['also_detected'])})" if d.get("also_detected") else "")
     )
     t = Table(title="evidence per fault family (squared envelope spectrum)")
