@@ -103,6 +103,22 @@ class CacheStats:
 STATS = CacheStats()
 
 
+@dataclass
+class CacheCounters:
+    """What one transmission-factor computation did (run facts, kept out of the result)."""
+
+    hits: int = 0
+    misses: int = 0
+    corrupt: int = 0
+    simulations: int = 0
+    folder: str | None = None
+    elapsed_s: float = 0.0
+
+    def as_dict(self) -> dict[str, Any]:
+        """Plain mapping (``runtime["cache"]`` of :func:`assess`)."""
+        return dict(self.__dict__)
+
+
 class GCache:
     """A folder of checksummed JSON entries.
 
@@ -225,6 +241,7 @@ def clear_cache(root: str | Path | None = None) -> int:
 __all__ = [
     "CACHE_ENV",
     "STATS",
+    "CacheCounters",
     "CacheStats",
     "GCache",
     "cache_dir",
