@@ -81,7 +81,7 @@ def _fault_wav(tmp_path: Path, fs: float = 50_000.0, duration_s: float = 1.0) ->
         ("no bearing", ["analyze", "{rec}", "--rpm", "1797"], "bearing"),
         ("corrupt wav", ["analyze", "{corrupt}", "-b", "skf-6205", "--rpm", "1797"], "corrupt.wav"),
         ("fs too low", ["analyze", "{low}", "-b", "skf-6205", "--rpm", "1797"], "fs"),
-        ("too short", ["analyze", "{short}", "-b", "skf-6205", "--rpm", "1797"], "shorter"),
+        ("too short", ["analyze", "{short}", "-b", "skf-6205", "--rpm", "1797"], "too short"),
         ("rpm text", ["analyze", "{rec}", "-b", "skf-6205", "--rpm", "abc"], "--rpm"),
         ("unknown option", ["analyze", "{rec}", "--no-such-option"], "--no-such-option"),
         ("plot format", ["analyze", "{rec}", "--plot", "{tmp}/out.xyz"], "xyz"),
@@ -98,7 +98,7 @@ def test_bad_input_one_line_exit_2(tmp_path, case, args, needle):
     low = _wav(low_dir / "low.wav", np.random.default_rng(0).normal(size=4000), 1000.0)
     short_dir = tmp_path / "short"
     short_dir.mkdir()
-    short = _wav(short_dir / "short.wav", np.random.default_rng(0).normal(size=5000), 50_000.0)
+    short = _wav(short_dir / "short.wav", np.random.default_rng(0).normal(size=4000), 50_000.0)
     fmt = {"tmp": tmp_path, "rec": rec, "corrupt": corrupt, "low": low, "short": short}
     r = run(*[a.format(**fmt) for a in args])
     assert r.returncode == 2, (case, r.stdout, r.stderr)
@@ -110,17 +110,18 @@ def test_bad_input_one_line_exit_2(tmp_path, case, args, needle):
 
 
 def test_speed_is_estimated_when_absent(tmp_path):
-    # an impulse train has no shaft line: add 1x-3x shaft harmonics (unbalance and
+    # an impulse train has no shaft line: add 1x-5x shaft harmonics (unbalance and
     # misalignment, as on a real machine) so the tacholess estimate has a comb to find
     fs = 50_000.0
     t = np.arange(int(fs)) / fs
-    shaft = sum(a * np.sin(2 * np.pi * h * 30.0 * t) for h, a in ((1, 0.5), (2, 0.3), (3, 0.2)))
+    shaft = sum(0.4 / h * np.sin(2 * np.pi * h * 30.0 * t + h) for h in range(1, 6))
     x = impulse_train(107.36 * 1800 / 1797, fs, 1.0, snr_db=0, seed=2) + shaft
     p = _wav(tmp_path / "x.wav", x, fs)
     r = run("analyze", str(p), "-b", "skf-6205", "--unit", "m/s^2", "--json")
     assert r.returncode == 0, r.stderr
     d = json.loads(r.stdout)
     assert d["operating"]["rpm_source"] == "estimated"
+    assert d["operating"]["rpm_confidence"] >= 0.3  # only a confident estimate is used
     assert d["operating"]["rpm"] == pytest.approx(1800, rel=0.005)
     assert d["diagnosis"]["fault"] == "outer"
 
