@@ -221,11 +221,15 @@ def model_ratios(
     base = np.clip(1.0 - (1.0 - np.cos(psi)) / (2.0 * eps), 0.0, None)
     proj = np.abs(np.cos(psi - math.radians(sensor_angle_deg)))
     g = base ** (2.0 * load_exponent * m_e) * proj**2
-    c0 = np.trapezoid(g, psi, axis=1)
-    out = np.empty((pl.size, n_sidebands))
-    for m in range(1, n_sidebands + 1):
-        cm = np.trapezoid(g * np.cos(m * psi), psi, axis=1)
-        out[:, m - 1] = np.abs(cm) / np.where(c0 > 0, c0, np.nan)
+    # trapezoid rule for C_0..C_M at once: g @ (w·cos mψ), w the trapezoid weights
+    x = psi[0]
+    w = np.empty_like(x)
+    dx = np.diff(x)
+    w[0], w[-1] = 0.5 * dx[0], 0.5 * dx[-1]
+    w[1:-1] = 0.5 * (dx[:-1] + dx[1:])
+    c = g @ (w[:, None] * np.cos(np.arange(n_sidebands + 1)[None, :] * x[:, None]))
+    c0 = c[:, 0]
+    out = np.abs(c[:, 1:]) / np.where(c0 > 0, c0, np.nan)[:, None]
     return out if np.ndim(half_angle_deg) else out[0]
 
 

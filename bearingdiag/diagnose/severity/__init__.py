@@ -10,7 +10,7 @@ Rooms (one job each):
   or the quasi-static force drop (physics.md §5.3, novel [N]), with :mod:`.cache`, the
   checksummed on-disk cache of the model runs;
 - :mod:`.classify` — the cyclic fraction η and the good/watch/warning/alarm class;
-- :mod:`.assess` — :func:`assess`, the chain of the above giving a typed
+- :mod:`.assessment` — :func:`assess`, the chain of the above giving a typed
   :class:`~bearingdiag.report.result_severity.Severity`.
 
 The load-zone estimate (physics.md §5.4, experimental) is :mod:`bearingdiag.diagnose.clearance`.
@@ -21,7 +21,7 @@ sidebands; the seed paper's "35–42 % reduction" is §7 X3.
 
 from __future__ import annotations
 
-from bearingdiag.diagnose.severity.assess import SeverityOptions, assess
+from bearingdiag.diagnose.severity.assessment import SeverityOptions, assess
 from bearingdiag.diagnose.severity.cache import CacheCounters, GCache, clear_cache
 from bearingdiag.diagnose.severity.classify import share_at_reference
 from bearingdiag.diagnose.severity.config import SeverityConfig, config_path, load_config

@@ -305,6 +305,43 @@ def _ratio(a: float, b: float, same: bool) -> float:
     return 1.0 if same else a / b
 
 
+def _simulated(
+    bearing: Bearing,
+    rpm: float,
+    fault: str,
+    points: set[float],
+    at: tuple[float, float],
+    st: _Setup,
+    cfg: SeverityConfig,
+    cache: _cache.GCache | None,
+    counters: _cache.CacheCounters,
+    assumed: list[str],
+) -> tuple[dict[float, float], float, dict[str, Any]]:
+    """G at every clearance, T_n and the model's figures at (P_d, P_ref) from the simulator."""
+    pd, p_ref = at
+    same = pd == p_ref
+    sims, info, ext_n, weight_n = _model_runs(
+        bearing, rpm, fault, points, st, cfg, cache or _cache.GCache(), counters
+    )
+    if st.load_n < weight_n:
+        assumed.append(
+            f"radial load below the preset's shaft weight ({weight_n:.0f} N): "
+            "simulated with no external load"
+        )
+    s, s_ref = sims[pd], sims[p_ref]
+    extra = {
+        "model_external_load_n": ext_n,
+        "g_normalised": s["g_normalised"],
+        "g_normalised_ref": s_ref["g_normalised"],
+        "g_carrier": s["g_carrier"],
+        "g_carrier_ref": s_ref["g_carrier"],
+        "t_carrier": _ratio(s["g_carrier"], s_ref["g_carrier"], same),
+        "simulation": info,
+    }
+    t_n = _ratio(s["g_normalised"], s_ref["g_normalised"], same)
+    return {p: sims[p]["g"] for p in points}, t_n, extra
+
+
 def transmission_factor(
     bearing: Bearing,
     rpm: float,
@@ -398,27 +435,9 @@ def transmission_factor(
         gv = gq
         t_n = 1.0
     else:
-        store = cache or _cache.GCache()
-        sims, info, ext_n, weight_n = _model_runs(
-            bearing, rpm, fault, points, st, cfg, store, counters
+        gv, t_n, extra = _simulated(
+            bearing, rpm, fault, points, (pd, p_ref), st, cfg, cache, counters, assumed
         )
-        if st.load_n < weight_n:
-            assumed.append(
-                f"radial load below the preset's shaft weight ({weight_n:.0f} N): "
-                "simulated with no external load"
-            )
-        gv = {p: sims[p]["g"] for p in points}
-        s, s_ref = sims[pd], sims[p_ref]
-        t_n = _ratio(s["g_normalised"], s_ref["g_normalised"], same)
-        extra = {
-            "model_external_load_n": ext_n,
-            "g_normalised": s["g_normalised"],
-            "g_normalised_ref": s_ref["g_normalised"],
-            "g_carrier": s["g_carrier"],
-            "g_carrier_ref": s_ref["g_carrier"],
-            "t_carrier": _ratio(s["g_carrier"], s_ref["g_carrier"], same),
-            "simulation": info,
-        }
     g, g_ref = gv[pd], gv[p_ref]
     if not g_ref > 0:
         raise ParameterError(

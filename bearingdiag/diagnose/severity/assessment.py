@@ -182,15 +182,18 @@ def _load_zone(
     from bearingdiag.diagnose.clearance import estimate_load_zone
 
     lz = cfg.load_zone
+    load_n = _get(op, "radial_load_n")
     try:
+        # K is needed only to turn the half-angle into a clearance, which needs the load
+        k_n = hertz_constants(bearing).k_total if load_n is not None else None
         return estimate_load_zone(
             np.asarray(alpha, float),
             np.asarray(amp, float),
             content.f0_hz,
             float(content.f_mod_hz or 0.0),
-            radial_load_n=_get(op, "radial_load_n"),
+            radial_load_n=load_n,
             n_elements=bearing.n_elements,
-            k_n=hertz_constants(bearing).k_total,
+            k_n=k_n,
             load_exponent=bearing.load_exponent,
             m_e=lz.m_e,
             sensor_angle_deg=lz.sensor_angle_deg,
@@ -289,6 +292,59 @@ def _compensate(
     return tr, comp, cyclic_fraction(content.normalised, ceiling, source, tr.t_dc)
 
 
+def _raw(
+    fault: str,
+    evidence: Any,
+    ses: tuple[np.ndarray | None, np.ndarray | None, float | None],
+    frequencies: Any,
+    op: Any,
+    cfg: SeverityConfig,
+    signal: tuple[np.ndarray | None, float | None],
+    notes: list[str],
+) -> tuple[RawSeverity, float]:
+    """The raw block (content of the winning band, trend bands) and its uncertainty (dB)."""
+    alpha, amp, dc = ses
+    band_method = getattr(evidence, "band_method", None)
+    content = _content(fault, evidence, alpha, amp, dc, frequencies, op, cfg)
+    unit = None
+    if content is not None:
+        unit = "(m/s^2)^2" if band_method != "cpw" else "relative (pre-whitened band)"
+        if band_method == "cpw":
+            notes.append(
+                "the winning band is the cepstrally pre-whitened one: absolute SES values "
+                "are relative; use the normalised content"
+            )
+    u_db, u_stat = _uncertainty(content, cfg)
+    x, fs = signal
+    raw = RawSeverity(
+        ses_dc=None if dc is None else float(dc),
+        envelope_bands=envelope_trend_bands(x, fs, cfg.envelope_bands_hz)
+        if x is not None and fs
+        else None,
+        content=content,
+        band_method=band_method if content is not None else None,
+        unit=unit,
+        margin_db=getattr(evidence, "margin_db", None) if evidence is not None else None,
+        uncertainty_stat_db=u_stat,
+    )
+    return raw, u_db
+
+
+def _estimated_clearance(
+    est: LoadZoneEstimate | None,
+    clearance: float | None,
+    src: str,
+    opts: SeverityOptions,
+    cfg: SeverityConfig,
+) -> tuple[float | None, str]:
+    """Replace a default clearance by the load-zone estimate, only when asked and it fits."""
+    use = opts.use_estimated_clearance
+    use = cfg.load_zone.use_for_clearance if use is None else use
+    if est is None or not use or src != "default" or est.clearance_um is None or not est.fit_ok:
+        return clearance, src
+    return max(est.clearance_um, 0.0), "estimated"
+
+
 def _replace(tr: Transmission, **kw: Any) -> Transmission:
     from dataclasses import replace
 
@@ -357,39 +413,14 @@ def assess(
     notes: list[str] = []
     clearance, src = _clearance(bearing, operating, notes)
     detected = bool(evidence is not None and getattr(evidence, "detected", False))
-    band_method = getattr(evidence, "band_method", None)
-    content = _content(
-        fault, evidence, ses_alpha_hz, ses_amplitude, ses_dc, frequencies, operating, cfg
-    )
-    unit = None
-    if content is not None:
-        unit = "(m/s^2)^2" if band_method != "cpw" else "relative (pre-whitened band)"
-        if band_method == "cpw":
-            notes.append(
-                "the winning band is the cepstrally pre-whitened one: absolute SES values are "
-                "relative; use the normalised content"
-            )
-    u_db, u_stat = _uncertainty(content, cfg)
-    raw = RawSeverity(
-        ses_dc=None if ses_dc is None else float(ses_dc),
-        envelope_bands=envelope_trend_bands(x, fs, cfg.envelope_bands_hz)
-        if x is not None and fs
-        else None,
-        content=content,
-        band_method=band_method if content is not None else None,
-        unit=unit,
-        margin_db=getattr(evidence, "margin_db", None) if evidence is not None else None,
-        uncertainty_stat_db=u_stat,
-    )
+    ses = (ses_alpha_hz, ses_amplitude, ses_dc)
+    raw, u_db = _raw(fault, evidence, ses, frequencies, operating, cfg, (x, fs), notes)
+    content, unit = raw.content, raw.unit
     est = None
     use_lz = cfg.load_zone.enabled if opts.load_zone is None else opts.load_zone
     if fault == "inner" and content is not None and detected and use_lz:
         est = _load_zone(content, ses_alpha_hz, ses_amplitude, bearing, operating, cfg, notes)
-        use = opts.use_estimated_clearance
-        use = cfg.load_zone.use_for_clearance if use is None else use
-        if est is not None and use and src == "default" and est.clearance_um is not None:
-            if est.fit_ok:
-                clearance, src = max(est.clearance_um, 0.0), "estimated"
+        clearance, src = _estimated_clearance(est, clearance, src, opts, cfg)
     tr = _transmission(fault, bearing, operating, clearance, opts, cfg, notes, runtime)
     comp = eta = None
     if content is not None:
