@@ -74,11 +74,11 @@ def _lines(r, ses, fault: str):
         c = family_content(
             ses.alpha_hz, ses.amplitude, ses.dc, "outer", e["bpfo"], None, line_p_fa=1.0
         )
-        return {"line": c.lines[0]["amplitude"], "h": c.h_gross}
+        return {"line": c.lines[0].amplitude, "h": c.h_gross}
     c = family_content(
         ses.alpha_hz, ses.amplitude, ses.dc, "inner", e["bpfi"], e["shaft"], line_p_fa=1.0
     )
-    first = {ln["m"]: ln["amplitude"] for ln in c.lines if ln["k"] == 1}
+    first = {ln.m: ln.amplitude for ln in c.lines if ln.k == 1}
     car = first[0]
     return {
         "line": car,
