@@ -2,10 +2,15 @@
 
 Computed by :func:`bearingdiag.diagnose.severity.assess` (physics.md §5.2–5.4); this module only
 holds the types (``report.result`` is the lowest layer and imports nothing from ``diagnose``).
-:meth:`Severity.to_dict` gives the JSON block; its keys are documented in
-``docs/methods.md`` and kept stable (``class``, ``summary``, ``class_reasons``, ``notes``,
-``thresholds``, ``raw``, ``transmission_factor``, ``compensated``, ``cyclic_fraction``,
-``load_zone``, …).
+:meth:`Severity.to_dict` gives the JSON block; the keys other tools read are kept (``class``,
+``summary``, ``class_reasons``, ``notes``, ``thresholds``, ``raw``, ``transmission_factor``,
+``compensated``, ``cyclic_fraction``, ``load_zone``, ``clearance_um``, ``clearance_source``).
+
+Changes of the block on 2026-12-16 (issue 12.6): ``transmission_factor.radial_load_n`` is now
+``bearing_radial_load_n`` beside the new ``model_external_load_n``; ``transmission_factor``
+gains ``t_normalised``, ``t_dc`` and ``g_normalised``; ``cyclic_fraction`` gains
+``eta_operating``, and ``cyclic_fraction.eta`` is the fault's share at the reference clearance
+(before, the DC-normalised content divided by T, which is not a share).
 
 Quantities of the clearance compensation (physics.md §5.3, novel [N]) — three ratios of the
 noise-free model at the operating clearance P_d against the reference P_ref, T = T_n · T_dc:
