@@ -237,12 +237,14 @@ def _alias_depth_ok(text: str, where: str) -> None:
     """Refuse YAML alias bombs: many aliases, or aliases of aliases nested deeply."""
     import yaml
 
+    if "*" not in text:
+        return  # an alias is written "*name": without a '*' there is none (issue 16: no parse)
     anchors: dict[str, int] = {}
     n_alias = 0
     try:
         # Track anchor -> nesting depth of aliases it contains.
         stack: list[dict[str, Any]] = []
-        for ev in yaml.parse(text, Loader=yaml.SafeLoader):
+        for ev in yaml.parse(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader)):
             if isinstance(ev, yaml.AliasEvent):
                 n_alias += 1
                 if n_alias > 100:
@@ -304,7 +306,8 @@ def safe_load_yaml(path: str | Path) -> Any:
         raise ConfigError(f"{p}: empty file")
     _alias_depth_ok(text, str(p))
     try:
-        return yaml.safe_load(text)
+        # libyaml's safe loader when present: the same documents, ~10x faster (issue 16)
+        return yaml.load(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
     except yaml.YAMLError as exc:
         raise ConfigError(f"{p}: not valid YAML ({_yaml_msg(exc)})") from None
 

@@ -216,18 +216,27 @@ def model_ratios(
     ndarray, shape (..., M)
     """
     pl = np.atleast_1d(np.asarray(half_angle_deg, float))
-    eps = 0.5 * (1.0 - np.cos(np.radians(pl)))[:, None]
-    psi = np.concatenate([-_PSI[:0:-1], _PSI])[None, :]
-    base = np.clip(1.0 - (1.0 - np.cos(psi)) / (2.0 * eps), 0.0, None)
-    proj = np.abs(np.cos(psi - math.radians(sensor_angle_deg)))
-    g = base ** (2.0 * load_exponent * m_e) * proj**2
-    # trapezoid rule for C_0..C_M at once: g @ (w·cos mψ), w the trapezoid weights
-    x = psi[0]
+    eps = 0.5 * (1.0 - np.cos(np.radians(pl)))
+    # With the sensor on the load line (or opposite) g is even in ψ: the trapezoid sum over
+    # [−π, π] is exactly twice the one over [0, π] (the ψ = 0 node has weight dx in both), and
+    # the factor 2 cancels in the ratios. Rows are done in blocks that stay in cache (issue 16).
+    even = float(sensor_angle_deg) % 180.0 == 0.0
+    x = _PSI if even else np.concatenate([-_PSI[:0:-1], _PSI])
     w = np.empty_like(x)
     dx = np.diff(x)
     w[0], w[-1] = 0.5 * dx[0], 0.5 * dx[-1]
     w[1:-1] = 0.5 * (dx[:-1] + dx[1:])
-    c = g @ (w[:, None] * np.cos(np.arange(n_sidebands + 1)[None, :] * x[:, None]))
+    proj2 = np.cos(x - math.radians(sensor_angle_deg)) ** 2
+    kern = (w * proj2)[:, None] * np.cos(np.arange(n_sidebands + 1)[None, :] * x[:, None])
+    one_minus_cos = 1.0 - np.cos(x)
+    power = 2.0 * load_exponent * m_e
+    c = np.empty((pl.size, n_sidebands + 1))
+    for i in range(0, pl.size, 64):
+        b = 1.0 - one_minus_cos[None, :] / (2.0 * eps[i : i + 64, None])
+        np.clip(b, 0.0, None, out=b)
+        if power != 1.0:
+            np.power(b, power, out=b)
+        c[i : i + 64] = b @ kern
     c0 = c[:, 0]
     out = np.abs(c[:, 1:]) / np.where(c0 > 0, c0, np.nan)[:, None]
     return out if np.ndim(half_angle_deg) else out[0]

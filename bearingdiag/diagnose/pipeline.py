@@ -22,6 +22,14 @@ from bearingdiag.diagnose.context import Context, Overrides, Source, resolve_con
 from bearingdiag.errors import AnalysisError, ParameterError
 from bearingdiag.report.result import Artifacts, FamilyEvidence, Result
 
+# Every analyze needs these stages: imported with this module (scipy.fft, scipy.ndimage, the
+# severity model) rather than inside the first call (issue 16); the CLI imports this module only
+# when a command analyses, so `bearingdiag --help` does not pay for them.
+for _stage in ("bearingdiag.dsp.envelope", "bearingdiag.dsp.kurtogram", "bearingdiag.dsp.speed",
+               "bearingdiag.dsp.indicators", "bearingdiag.dsp.velocity",
+               "bearingdiag.diagnose.severity", "scipy.ndimage"):  # fmt: skip
+    __import__(_stage)
+
 #: A verdict needs this many periods of the slowest race fault frequency in the record.
 MIN_PERIODS = 20
 #: Below this many periods the SES cannot resolve the fundamental from DC (it sits fewer than

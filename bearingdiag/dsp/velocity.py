@@ -153,7 +153,7 @@ def _load(path: str | None) -> dict[str, Any]:
             )
     try:
         with open(path, encoding="utf-8") as fh:
-            data = yaml.safe_load(fh)
+            data = yaml.load(fh, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
     except (OSError, yaml.YAMLError) as exc:
         raise ConfigError(f"cannot read ISO 10816 table {path}: {exc}") from exc
     if not isinstance(data, dict) or not isinstance(data.get("editions"), dict):

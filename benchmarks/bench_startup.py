@@ -1,0 +1,120 @@
+"""Start-up and first call of `analyze` against a floor process (issue 16, part 1).
+
+The *floor process* is a 7-line script that imports numpy, scipy.signal and soundfile, reads the
+same 10 s, 50 kHz WAV and computes one squared envelope spectrum: what any envelope-analysis tool
+written on this stack must pay. Both it and the whole-process ``bearingdiag analyze FILE --json``
+are run N times in pairs (alternating, so both see the same machine load); the medians of their
+wall time and peak RSS (GNU time's %M of the child alone) are compared. A fresh child process then
+times the first ``analyze`` call in a process against a warm one, in-process.
+
+Targets: wall ≤ 1.15× the floor, peak RSS ≤ 1.2× the floor, first call ≤ 1.5× a warm call,
+warm call ≤ 0.1 s. Run: ``python benchmarks/bench_startup.py [N]`` (N = 5 paired runs).
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+FLOOR = """\
+import sys
+import numpy as np
+import scipy.signal
+import soundfile as sf
+x, fs = sf.read(sys.argv[1])
+e = np.abs(scipy.signal.hilbert(x - x.mean())) ** 2
+ses = np.abs(np.fft.rfft(e - e.mean())) / e.size
+"""
+
+MAKE = """\
+import sys
+sys.path.insert(0, sys.argv[2])
+from synth import impulse_train
+from bearingdiag.bearing.geometry import load_bearing
+from bearingdiag.bearing.kinematics import characteristic_frequencies
+from bearingdiag.io import write_sidecar, write_wav
+f = characteristic_frequencies(load_bearing("skf-6205"), 1797)
+x = impulse_train(f.bpfi_hz, 50000.0, 10.0, f_mod=f.shaft_hz, snr_db=-10, seed=1)
+write_wav(sys.argv[1], x, 50000.0, unit="m/s^2")
+"""
+
+# first vs warm call in a fresh process (the CLI's own imports done first, as a CLI run does)
+IN_PROCESS = """\
+import json, sys, time
+from bearingdiag.diagnose.pipeline import analyze
+from bearingdiag.io import read
+rec = read(sys.argv[1])
+t0 = time.perf_counter(); analyze(rec, "skf-6205", rpm=1797.0); t1 = time.perf_counter()
+warm = []
+for _ in range(5):
+    s = time.perf_counter(); analyze(rec, "skf-6205", rpm=1797.0)
+    warm.append(time.perf_counter() - s)
+warm.sort()
+print(json.dumps({"first_s": t1 - t0, "warm_s": warm[2]}))
+"""
+
+
+def _run(cmd: list[str], gnu_time: str | None) -> tuple[float, float, float]:
+    """Wall time (s), CPU time (user + system, s) and peak RSS (MB) of one child process
+    (CPU and RSS NaN without GNU time)."""
+    full = [gnu_time, "-f", "%U %S %M", *cmd] if gnu_time else cmd
+    t0 = time.perf_counter()
+    r = subprocess.run(full, check=True, capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    if not gnu_time:
+        return wall, float("nan"), float("nan")
+    user, system, rss = r.stderr.strip().splitlines()[-1].split()
+    return wall, float(user) + float(system), int(rss) / 1024
+
+
+def main() -> None:
+    n = int(sys.argv[1]) if len(sys.argv) > 1 else 5
+    gnu_time = shutil.which("time") or ("/usr/bin/time" if Path("/usr/bin/time").exists() else None)
+    with tempfile.TemporaryDirectory() as d:
+        wav = Path(d) / "rec.wav"
+        floor = Path(d) / "floor.py"
+        floor.write_text(FLOOR)
+        subprocess.run([sys.executable, "-c", MAKE, str(wav), str(ROOT / "tests")], check=True)
+        tool = [sys.executable, "-m", "bearingdiag", "analyze", str(wav), "-b", "skf-6205",
+                "--rpm", "1797", "--unit", "m/s^2", "--json"]  # fmt: skip
+        base = [sys.executable, str(floor), str(wav)]
+        _run(base, gnu_time), _run(tool, gnu_time)  # warm the page cache and numba's cache
+        fw, fc, fr, tw, tc, tr = [], [], [], [], [], []
+        for _ in range(n):
+            w, c, r = _run(base, gnu_time)
+            fw.append(w), fc.append(c), fr.append(r)
+            w, c, r = _run(tool, gnu_time)
+            tw.append(w), tc.append(c), tr.append(r)
+        out = subprocess.run(
+            [sys.executable, "-c", IN_PROCESS, str(wav)], check=True, capture_output=True, text=True
+        )
+        ip = json.loads(out.stdout.strip().splitlines()[-1])
+    f_w, f_c, f_r = statistics.median(fw), statistics.median(fc), statistics.median(fr)
+    t_w, t_c, t_r = statistics.median(tw), statistics.median(tc), statistics.median(tr)
+    first, warm = ip["first_s"], ip["warm_s"]
+    print(f"10 s at 50 kHz, {n} paired runs (median)")
+    print("                                          wall      CPU (user+sys)  peak RSS")
+    print(f"floor (numpy+scipy.signal+soundfile, SES) {f_w:6.2f} s  {f_c:6.2f} s  {f_r:10.1f} MB")
+    print(f"bearingdiag analyze --json                {t_w:6.2f} s  {t_c:6.2f} s  {t_r:10.1f} MB")
+    print(
+        f"ratio wall {t_w / f_w:5.2f}x (≤ 1.15)   CPU {t_c / f_c:5.2f}x   "
+        f"peak RSS {t_r / f_r:5.2f}x (≤ 1.2)"
+    )
+    print(
+        f"in-process: first call {first:6.3f} s, warm call {warm:6.3f} s, "
+        f"ratio {first / warm:4.2f}x (≤ 1.5); warm ≤ 0.1 s: {'yes' if warm <= 0.1 else 'no'}"
+    )
+    ok = t_w / f_w <= 1.15 and t_r / f_r <= 1.2 and first / warm <= 1.5 and warm <= 0.1
+    print("PASS" if ok else "FAIL", "all four targets")
+
+
+if __name__ == "__main__":
+    main()
