@@ -52,13 +52,15 @@ import json, sys, time
 from bearingdiag.diagnose.pipeline import analyze
 from bearingdiag.io import read
 rec = read(sys.argv[1])
-t0 = time.perf_counter(); analyze(rec, "skf-6205", rpm=1797.0); t1 = time.perf_counter()
-warm = []
+c0 = time.process_time(); t0 = time.perf_counter(); analyze(rec, "skf-6205", rpm=1797.0)
+t1 = time.perf_counter(); c1 = time.process_time()
+warm, warm_cpu = [], []
 for _ in range(5):
-    s = time.perf_counter(); analyze(rec, "skf-6205", rpm=1797.0)
-    warm.append(time.perf_counter() - s)
-warm.sort()
-print(json.dumps({"first_s": t1 - t0, "warm_s": warm[2]}))
+    c = time.process_time(); s = time.perf_counter(); analyze(rec, "skf-6205", rpm=1797.0)
+    warm.append(time.perf_counter() - s); warm_cpu.append(time.process_time() - c)
+warm.sort(); warm_cpu.sort()
+print(json.dumps({"first_s": t1 - t0, "warm_s": warm[2], "first_cpu_s": c1 - c0,
+                  "warm_cpu_s": warm_cpu[2]}))
 """
 
 
@@ -111,6 +113,10 @@ def main() -> None:
     print(
         f"in-process: first call {first:6.3f} s, warm call {warm:6.3f} s, "
         f"ratio {first / warm:4.2f}x (≤ 1.5); warm ≤ 0.1 s: {'yes' if warm <= 0.1 else 'no'}"
+    )
+    print(
+        f"            CPU: first call {ip['first_cpu_s']:6.3f} s, warm call "
+        f"{ip['warm_cpu_s']:6.3f} s (the wall figures on a loaded machine are above these)"
     )
     ok = t_w / f_w <= 1.15 and t_r / f_r <= 1.2 and first / warm <= 1.5 and warm <= 0.1
     print("PASS" if ok else "FAIL", "all four targets")
