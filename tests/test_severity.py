@@ -392,8 +392,11 @@ def test_corrupt_entry_is_detected_and_recomputed(damage, cache_env):
 
 def test_clear_cache_and_key_changes(cache_env):
     transmission_factor(B, RPM, "outer", 30.0, bearing_load_n=1032.0, spread=False)
-    assert gcache.clear_cache() == 2
-    assert gcache.GCache().entries() == []
+    folder = gcache.GCache().folder
+    assert not list(folder.glob(".*"))  # every write completed: no temporary left
+    (folder / ".abc.json.x1y2.tmp").write_text("{")  # what a killed writer leaves
+    assert gcache.clear_cache() == 3
+    assert gcache.GCache().entries() == [] and not list(folder.iterdir())
     k1 = gcache.make_key({"a": 1.0, "b": [1, 2]})
     assert k1 == gcache.make_key({"b": [1, 2], "a": 1.0})
     assert k1 != gcache.make_key({"a": 1.0000001, "b": [1, 2]})

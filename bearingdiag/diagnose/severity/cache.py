@@ -13,7 +13,6 @@ import hashlib
 import json
 import math
 import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -182,7 +181,7 @@ class GCache:
         return doc["value"], "hit"
 
     def put(self, key: str, inputs: dict[str, Any], value: dict[str, Any]) -> bool:
-        """Store an entry atomically (temporary file + rename); ``False`` if it could not."""
+        """Store an entry atomically (``io.write.atomic_path``); ``False`` if it could not."""
         if not self.enabled:
             return False
         doc = {
@@ -192,17 +191,12 @@ class GCache:
             "value": json.loads(_canonical(value)),
         }
         doc["checksum"] = _checksum(key, doc["inputs"], doc["value"])
+        from bearingdiag.io.write import atomic_path
+
         try:
             self.folder.mkdir(parents=True, exist_ok=True)
-            fd, tmp = tempfile.mkstemp(dir=self.folder, prefix=".tmp-", suffix=".json")
-            try:
-                with os.fdopen(fd, "w", encoding="utf-8") as fh:
-                    json.dump(doc, fh, indent=1, sort_keys=True)
-                os.replace(tmp, self.path(key))
-            except BaseException:
-                with contextlib.suppress(OSError):
-                    os.unlink(tmp)
-                raise
+            with atomic_path(self.path(key)) as tmp, open(tmp, "w", encoding="utf-8") as fh:
+                json.dump(doc, fh, indent=1, sort_keys=True)
         except OSError:
             STATS.write_errors += 1
             return False
@@ -229,7 +223,8 @@ def clear_cache(root: str | Path | None = None) -> int:
     n = 0
     if not c.folder.is_dir():
         return 0
-    for p in list(c.folder.glob("*.json")) + list(c.folder.glob(".tmp-*")):
+    # entries, and temporaries a killed writer left (io.write.atomic_path: ".<name>.*.tmp")
+    for p in list(c.folder.glob("*.json")) + list(c.folder.glob(".*.tmp")):
         try:
             p.unlink()
             n += 1
