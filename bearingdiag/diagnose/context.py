@@ -78,7 +78,7 @@ class Context:
         Nominal shaft speed in rpm; ``None`` when nothing gave it (the pipeline estimates it).
     rpm_source : Source or None
     radial_load_n, axial_load_n : float or None
-        Loads in N (``None``: unknown).
+        Loads the bearing carries in N, shaft weight included (``None``: unknown).
     radial_load_source, axial_load_source : Source or None
     clearance_um : float or None
         Diametral clearance in µm (``None``: the bearing's clearance-class middle is used).

@@ -352,7 +352,8 @@ def analyze(
         Shaft speed; default from the sidecar/file, else estimated from the signal.
     radial_load_n, axial_load_n, clearance_um : float, optional
         Operating point for the corrected frequencies and severity; default from the
-        sidecar, else unknown (clearance: the bearing class middle).
+        sidecar, else unknown (clearance: the bearing class middle). The loads are those the
+        bearing carries (N, shaft weight included), as a simulate sidecar records them.
     context : Context, optional
         The recording's context already resolved by
         :func:`bearingdiag.diagnose.context.resolve_context` (batch: with its manifest);
