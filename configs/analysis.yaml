@@ -51,8 +51,10 @@ severity:
                               # T_IR(40 µm) = 1.075 / 1.10 / 1.30 for W = 0.18 / 0.36 / 0.53 mm
                               # (benchmarks/clearance_sweep.py --widths); give it when known
     defect_angle_deg: 0.0     # unknown outer-race defect position: on the load line (ψ_d = 0)
-    assumed_radial_load_n: 1000.0  # unknown load: the cwru6205 preset's F_r (physics.md §3.4);
-                                   # flagged as assumed in the output
+    assumed_radial_load_n: 1000.0  # unknown load: a bearing load of 1000 N (≈ the cwru6205
+                                   # preset's F_r, physics.md §3.4); flagged as assumed. Loads
+                                   # are those the bearing carries; T's model runs at
+                                   # F_r = load − m_s·g of the preset
     band_factor: [0.6667, 1.3333]  # SES band of the simulated signal: f_r·[2/3, 4/3]
                                    # (10–20 kHz for the 15 kHz resonator, physics.md §3.8)
 
