@@ -85,10 +85,15 @@ def analyze(
     for opt, target in (("--plot", plot), ("--html", html)):
         if target is not None:
             _check_output(opt, target)
-    rec = read(file, fs=fs, channel=channel, unit=unit, sensitivity=sensitivity)
+    from bearingdiag.diagnose.streaming import analyze_blocks, open_long
+
+    # a long recording is analysed block-wise, in memory independent of its length (issue 16)
+    src = open_long(file, fs=fs, channel=channel, unit=unit, sensitivity=sensitivity)
+    if src is None:
+        rec = read(file, fs=fs, channel=channel, unit=unit, sensitivity=sensitivity)
     # bearing, speed, loads and clearance: resolve_context() inside the pipeline, as in batch
-    res = run(
-        rec,
+    res = (run if src is None else analyze_blocks)(
+        rec if src is None else src,
         bearing,
         rpm=rpm,
         radial_load_n=radial_load,

@@ -92,6 +92,10 @@ class AnalysisOptions:
     severity : dict, optional
         Options of :func:`bearingdiag.diagnose.severity.assess` (``transmission``,
         ``defect_width_mm``, ``defect_angle_deg``, ``use_cache``, ...).
+    ses_average : callable, optional
+        Long records (:mod:`bearingdiag.diagnose.streaming`): called as ``f(bands, fs)`` once
+        the bands are chosen on the representative block, returns them with their SES averaged
+        over the whole record's blocks.
     """
 
     bands: tuple[str, ...] = ("kurtogram", "cpw")
@@ -108,6 +112,7 @@ class AnalysisOptions:
     iso_support: str = "rigid"
     keep_artifacts: bool = True
     severity: dict[str, Any] | None = None
+    ses_average: Any = None
 
 
 @dataclass(frozen=True)
@@ -540,6 +545,8 @@ def analyze(
             bands[name] = _cpw_band(spec, n, fs, f_lo_cpw, alpha_max)
         else:
             raise ParameterError(f"unknown band method {name!r} (kurtogram, cpw)")
+    if opts.ses_average is not None:  # a long record: spectra averaged over its blocks
+        bands = opts.ses_average(bands, fs)
     del spec
     timings["bands"] = time.perf_counter() - t1
     t2 = time.perf_counter()

@@ -1,0 +1,258 @@
+"""Long recordings in bounded memory: block-wise analysis with averaged spectra (issue 16).
+
+A recording longer than :attr:`StreamConfig.above_samples` is not read whole. One block of
+:attr:`StreamConfig.block_samples` samples from the middle of the record (the representative
+block) goes through :func:`bearingdiag.diagnose.pipeline.analyze` exactly as a short record does:
+speed, corrected frequencies, band selection (kurtogram, pre-whitening floor), ISO zone. The
+squared envelope spectra of the bands it chose are then averaged over every block of the record
+(Welch-style averaging of the SES magnitude over non-overlapping segments, Randall & Antoni 2011
+§3.3; the spectral resolution is that of one block) and the detection and severity run on those
+averages. Time-domain indicators are accumulated block by block (pooled moments over the whole
+record) and reported per block as a trend within the recording. Peak memory depends on the block
+length, not on the record's.
+
+A record at or below the threshold takes the in-memory path unchanged.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+
+from bearingdiag.io.blocks import BlockSource, frames_of, open_blocks
+from bearingdiag.report.result import Result
+
+
+@dataclass(frozen=True)
+class StreamConfig:
+    """When and how a recording is analysed block-wise.
+
+    Attributes
+    ----------
+    above_samples : int
+        Records longer than this are streamed (2²¹: 42 s at 50 kHz, where the in-memory path
+        peaks near 330 MB).
+    block_samples : int
+        Samples per block (2¹⁹: 10.5 s at 50 kHz, the segment the in-memory path already uses
+        for the speed estimate; SES resolution fs / block_samples).
+    """
+
+    above_samples: int = 2**21
+    block_samples: int = 2**19
+
+
+def open_long(
+    path: Any,
+    *,
+    fs: float | None = None,
+    channel: str | int | None = None,
+    unit: str | None = None,
+    sensitivity: Any = None,
+    config: StreamConfig | None = None,
+) -> BlockSource | None:
+    """The recording as a :class:`~bearingdiag.io.blocks.BlockSource` when it is long enough
+    to be streamed (a libsndfile file above ``config.above_samples``), else None.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The recording.
+    fs, channel, unit, sensitivity
+        As :func:`bearingdiag.io.read`.
+    config : StreamConfig, optional
+
+    Returns
+    -------
+    BlockSource or None
+    """
+    cfg = config or StreamConfig()
+    frames = frames_of(path)
+    if frames is None or frames <= cfg.above_samples:
+        return None
+    return open_blocks(
+        path,
+        head_samples=cfg.block_samples,
+        fs=fs,
+        channel=channel,
+        unit=unit,
+        sensitivity=sensitivity,
+    )
+
+
+class _Pooled:
+    """Sums over the whole record for the pooled time-domain indicators."""
+
+    def __init__(self) -> None:
+        self.n = 0
+        self.s1 = self.s2 = self.s3 = self.s4 = self.s_abs = self.s_sqrt = 0.0
+        self.hi, self.lo = -math.inf, math.inf
+        self.crossings = 0
+
+    def add(self, x: np.ndarray) -> None:
+        ax = np.abs(x)
+        x2 = x * x
+        self.n += x.size
+        self.s1 += float(np.sum(x))
+        self.s2 += float(np.sum(x2))
+        self.s3 += float(np.dot(x2, x))
+        self.s4 += float(np.dot(x2, x2))
+        self.s_abs += float(np.sum(ax))
+        self.s_sqrt += float(np.sum(np.sqrt(ax)))
+        self.hi, self.lo = max(self.hi, float(np.max(x))), min(self.lo, float(np.min(x)))
+        self.crossings += int(np.count_nonzero(np.signbit(x[1:]) != np.signbit(x[:-1])))
+
+    def as_dict(self, fs: float) -> dict[str, float]:
+        n = self.n
+        mu = self.s1 / n
+        m2 = self.s2 / n - mu * mu
+        m3 = self.s3 / n - 3 * mu * self.s2 / n + 2 * mu**3
+        m4 = self.s4 / n - 4 * mu * self.s3 / n + 6 * mu * mu * self.s2 / n - 3 * mu**4
+        rms = math.sqrt(max(m2, 0.0))
+        peak = max(self.hi - mu, mu - self.lo)
+        # |x| sums are of the block-wise mean-removed samples (their overall mean is ~0)
+        mean_abs, sqrt_mean = self.s_abs / n, self.s_sqrt / n
+        kurt = m4 / m2**2 if m2 > 0 else float("nan")
+
+        def ratio(a: float, b: float) -> float:
+            return a / b if b > 0 else float("nan")
+
+        return {
+            "rms": rms,
+            "peak": peak,
+            "crest_factor": ratio(peak, rms),
+            "kurtosis": kurt,
+            "excess_kurtosis": kurt - 3.0,
+            "skewness": m3 / m2**1.5 if m2 > 0 else float("nan"),
+            "impulse_factor": ratio(peak, mean_abs),
+            "shape_factor": ratio(rms, mean_abs),
+            "clearance_factor": ratio(peak, sqrt_mean**2),
+            "zero_crossing_rate_hz": self.crossings * fs / n,
+            "mean": mu,
+            "n": n,
+        }
+
+
+class _Averager:
+    """The pipeline's band hook: the chosen bands' SES averaged over every block."""
+
+    def __init__(self, src: BlockSource, block: int, to_ms2: float) -> None:
+        self.src, self.block, self.to_ms2 = src, block, to_ms2
+        self.trend: list[dict[str, float]] = []
+        self.pooled = _Pooled()
+        self.n_blocks = 0
+
+    def __call__(self, bands: dict[str, Any], fs: float) -> dict[str, Any]:
+        import scipy.fft as sfft
+
+        from bearingdiag.dsp.envelope import ses_from_rfft
+        from bearingdiag.dsp.indicators import indicators
+
+        n = self.block
+        sums = {k: np.zeros_like(b.amplitude, dtype=np.float64) for k, b in bands.items()}
+        dcs = dict.fromkeys(bands, 0.0)
+        kurt = dict.fromkeys(bands, 0.0)
+        covered = 0
+        for start, x in self.src.blocks(n):
+            if self.to_ms2 != 1.0:
+                x *= self.to_ms2
+            x -= x.mean()
+            new = x[covered - start :] if start < covered else x  # the last block overlaps
+            self.pooled.add(new)
+            covered = start + n
+            ind = indicators(x, fs)
+            self.trend.append(
+                {
+                    "start_s": start / fs,
+                    "rms": ind.rms,
+                    "peak": ind.peak,
+                    "crest_factor": ind.crest_factor,
+                    "kurtosis": ind.kurtosis,
+                }
+            )
+            spec = sfft.rfft(x)
+            del x
+            for name, b in bands.items():
+                lo, hi = b.center_hz - b.bandwidth_hz / 2, b.center_hz + b.bandwidth_hz / 2
+                if b.method == "cpw":
+                    mag = np.abs(spec)
+                    white = np.divide(spec, mag, out=np.zeros_like(spec), where=mag > 0)
+                    del mag
+                    ses = ses_from_rfft(white, n, fs, (lo, fs / 2), dtype=np.complex64)
+                    del white
+                else:
+                    ses = ses_from_rfft(spec, n, fs, (lo, hi))
+                k = sums[name].size
+                sums[name] += ses.amplitude[:k]
+                dcs[name] += ses.dc
+                kurt[name] += ses.envelope_kurtosis
+            self.n_blocks += 1
+        m = max(self.n_blocks, 1)
+        out = {}
+        for name, b in bands.items():
+            upd: dict[str, Any] = {"amplitude": sums[name] / m, "dc": dcs[name] / m}
+            if b.method == "cpw":  # its impulsiveness is the envelope kurtosis: averaged too
+                upd["kurtosis"] = kurt[name] / m
+            out[name] = replace(b, **upd)
+        return out
+
+
+def analyze_blocks(
+    src: BlockSource,
+    bearing: Any = None,
+    rpm: float | None = None,
+    *,
+    config: StreamConfig | None = None,
+    **kwargs: Any,
+) -> Result:
+    """Diagnose a long recording block by block, in memory independent of its length.
+
+    Parameters
+    ----------
+    src : BlockSource
+        From :func:`open_long`.
+    bearing, rpm
+        As :func:`bearingdiag.diagnose.pipeline.analyze`.
+    config : StreamConfig, optional
+    **kwargs
+        Further arguments of :func:`bearingdiag.diagnose.pipeline.analyze` (loads, clearance,
+        analysis options).
+
+    Returns
+    -------
+    Result
+        As for a short record, with ``source`` describing the whole recording, ``indicators``
+        pooled over it plus ``indicators["blocks"]`` (per-block rms, peak, crest factor,
+        kurtosis: the trend within the recording) and a warning saying how it was analysed.
+
+    References
+    ----------
+    Randall & Antoni, MSSP 25 (2011) 485 (SES averaging); Welch, IEEE Trans. AU-15 (1967) 70.
+    """
+    from bearingdiag.diagnose.pipeline import analyze
+
+    cfg = config or StreamConfig()
+    n = min(cfg.block_samples, src.frames)
+    mid = max((src.frames - n) // 2, 0)
+    rep = replace(src.head, x=src.read(mid, n))
+    to_ms2 = 1.0
+    if src.head.unit == "g":
+        from bearingdiag.io.recording import STANDARD_GRAVITY_MS2
+
+        to_ms2 = STANDARD_GRAVITY_MS2
+    avg = _Averager(src, n, to_ms2)
+    res = analyze(rep, bearing, rpm=rpm, ses_average=avg, **kwargs)
+    fs = src.fs
+    ind = dict(res.indicators)
+    ind.update(avg.pooled.as_dict(fs))
+    ind["blocks"] = avg.trend
+    source = {**res.source, "n_samples": int(src.frames), "duration_s": src.frames / fs}
+    note = (
+        f"long record ({src.frames / fs:.1f} s): analysed in {avg.n_blocks} blocks of "
+        f"{n / fs:.2f} s; speed and bands from the block at {mid / fs:.1f} s, spectra averaged "
+        "over all blocks, indicators pooled (per-block trend in indicators.blocks)"
+    )
+    warnings = tuple(w for w in res.warnings if not w.startswith("sidecar n_samples"))
+    return replace(res, source=source, indicators=ind, warnings=(*warnings, note))

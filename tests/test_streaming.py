@@ -1,0 +1,84 @@
+"""Long recordings analysed block-wise (issue 16): same verdict as the record's own content,
+pooled indicators equal to the whole record's, and the reader's scaling and units kept."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from synth import impulse_train, noise
+
+from bearingdiag.bearing.geometry import load_bearing
+from bearingdiag.bearing.kinematics import characteristic_frequencies
+from bearingdiag.diagnose.streaming import StreamConfig, analyze_blocks, open_long
+from bearingdiag.dsp.indicators import indicators
+from bearingdiag.io import read, write_sidecar, write_wav
+
+FS = 50_000.0
+# small blocks so the tests run fast: 2.6 s blocks, streaming from 5.2 s on
+CFG = StreamConfig(above_samples=2**18, block_samples=2**17)
+
+
+def _inner(duration_s: float) -> np.ndarray:
+    f = characteristic_frequencies(load_bearing("skf-6205"), 1797)
+    return impulse_train(f.bpfi_hz, FS, duration_s, f_mod=f.shaft_hz, snr_db=-10, seed=3)
+
+
+def test_short_record_takes_the_in_memory_path(tmp_path):
+    p = write_wav(tmp_path / "short.wav", _inner(2.0), FS, unit="m/s^2")
+    assert open_long(p, config=CFG) is None  # 1e5 samples ≤ 2^18: read whole, as before
+    assert open_long(tmp_path / "missing.wav", config=CFG) is None  # read() names the problem
+
+
+def test_streamed_inner_fault_is_found_with_the_whole_length_reported(tmp_path):
+    x = _inner(12.0)
+    p = write_wav(tmp_path / "long.wav", x, FS, unit="m/s^2")
+    src = open_long(p, config=CFG)
+    assert src is not None and src.frames == x.size
+    res = analyze_blocks(src, "skf-6205", rpm=1797.0, config=CFG)
+    assert res.fault == "inner"  # the simulated truth
+    assert res.source["n_samples"] == x.size
+    assert res.source["duration_s"] == pytest.approx(12.0)
+    blocks = res.indicators["blocks"]
+    # 600 000 samples in blocks of 131 072: 4 whole ones and a last one ending at the end
+    assert len(blocks) == 5
+    assert blocks[-1]["start_s"] == pytest.approx((x.size - 2**17) / FS)
+    assert any("long record" in w for w in res.warnings)
+
+
+def test_streamed_noise_stays_healthy(tmp_path):
+    p = write_wav(tmp_path / "noise.wav", noise(FS, 8.0, seed=5), FS, unit="m/s^2")
+    res = analyze_blocks(open_long(p, config=CFG), "skf-6205", rpm=1797.0, config=CFG)
+    assert res.fault == "none"
+
+
+def test_pooled_indicators_are_those_of_the_whole_record(tmp_path):
+    x = _inner(6.0)
+    p = write_wav(tmp_path / "long.wav", x, FS, unit="m/s^2")
+    src = open_long(p, config=CFG)
+    res = analyze_blocks(src, "skf-6205", rpm=1797.0, config=CFG)
+    # the pooled moments over the blocks (each block mean-removed, the overlap of the last
+    # block counted once) against indicators() of those same samples in one array
+    b = 2**17
+    starts = [*range(0, x.size - b + 1, b)]
+    parts = [src.read(s, b) for s in starts]
+    parts = [q - q.mean() for q in parts]
+    last = src.read(x.size - b, b)
+    last = last - last.mean()
+    parts.append(last[starts[-1] + b - (x.size - b) :])
+    whole = indicators(np.concatenate(parts), FS)
+    ind = res.indicators
+    for k in ("rms", "peak", "crest_factor", "kurtosis", "skewness"):
+        assert ind[k] == pytest.approx(getattr(whole, k), rel=1e-9, abs=1e-12), k
+    for k in ("shape_factor", "impulse_factor", "zero_crossing_rate_hz"):  # sums of |x|, signs
+        assert ind[k] == pytest.approx(getattr(whole, k), rel=1e-3), k
+    assert ind["n"] == x.size
+
+
+def test_block_reader_scales_integer_pcm_like_read(tmp_path):
+    x = 0.5 * _inner(6.0) / np.max(np.abs(_inner(6.0)))
+    p = write_wav(tmp_path / "pcm.wav", x, FS, unit="counts", subtype="PCM_16")
+    write_sidecar(tmp_path / "pcm.yaml", {"sensitivity": "100 mV/g @ 5 V", "unit": "g"})
+    whole = read(p)
+    src = open_long(p, config=CFG)
+    assert src.head.unit == whole.unit == "g"
+    np.testing.assert_allclose(src.read(1000, 5000), whole.x[1000:6000], rtol=1e-12)
