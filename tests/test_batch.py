@@ -206,7 +206,7 @@ def test_analyze_one_manifest_speed_is_reported_as_manifest(fleet: Path) -> None
     row = bt.analyze_one(task)
     assert row.error is None, row.error
     doc = json.loads(row.json_text)
-    assert doc["schema"] == "bearingdiag.result/1"
+    assert doc["schema"] == "bearingdiag.result/2"
     assert doc["operating"]["rpm_source"].startswith("manifest")
     assert doc["source"]["asset_id"] == "axle-12" and row.asset == "axle-12"
     assert row.fault == doc["diagnosis"]["fault"] == "outer"

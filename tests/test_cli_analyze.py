@@ -35,7 +35,7 @@ def test_json_is_one_document_with_the_schema_keys():
     r = run("analyze", str(SAMPLE / "outer.wav"), "--json")
     assert r.returncode == 0, r.stderr
     d = json.loads(r.stdout)
-    assert d["schema"] == "bearingdiag.result/1"
+    assert d["schema"] == "bearingdiag.result/2"
     assert d["diagnosis"]["fault"] == "outer"
     assert 0 <= d["diagnosis"]["confidence"] <= 1
     assert d["operating"]["rpm"] == pytest.approx(1797, rel=0.01)

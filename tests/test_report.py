@@ -328,8 +328,9 @@ def test_report_page_is_self_contained_with_every_section(results: dict[str, obj
     outer = next(e for e in doc["evidence"] if e["fault"] == "outer")
     assert f"{outer['expected_hz']:.2f}" in page and f"{outer['margin_db']:.1f}" in page
     for k, v in doc["indicators"].items():
-        if isinstance(v, float) and np.isfinite(v):
-            assert f'<th>{k}</th><td class="n">{v:.4f}</td>' in page
+        if isinstance(v, float) and np.isfinite(v):  # every number with its unit (12.4)
+            unit = " m/s²" if k.endswith("_m_s2") else " Hz" if k.endswith("_hz") else ""
+            assert f'<th>{k}</th><td class="n">{v:.4f}{unit}</td>' in page
 
 
 def test_write_report_keeps_the_old_page_when_rendering_fails(

@@ -274,7 +274,7 @@ def _overrides(p: Params) -> Overrides:
 
 
 def summary_fields(doc: dict[str, Any]) -> dict[str, Any]:
-    """The summary columns of a ``bearingdiag.result/1`` document (missing keys → None).
+    """The summary columns of a ``bearingdiag.result/2`` document (missing keys → None).
 
     Parameters
     ----------

@@ -18,26 +18,19 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from enum import StrEnum
 from pathlib import Path
 from typing import Any
 
 from bearingdiag.bearing.geometry import Bearing, bearing_from_sidecar, load_bearing
 from bearingdiag.errors import ConfigError, ParameterError
+from bearingdiag.report.result import ValueSource
 
 #: Largest shaft speed accepted, in rpm (a 200 000 rpm spindle is already exotic).
 RPM_MAX = 200_000.0
 
 
-class Source(StrEnum):
-    """Where a value of the context came from (see the module docstring for the order)."""
-
-    GIVEN = "given"
-    MANIFEST = "manifest"
-    SIDECAR = "sidecar"
-    FILE = "file"
-    ESTIMATED = "estimated"
-    DEFAULT = "default"
+#: Where a value of the context came from (see the module docstring for the order).
+Source = ValueSource
 
 
 @dataclass(frozen=True)
@@ -85,6 +78,8 @@ class Context:
     clearance_source : Source or None
     asset_id : str or None
     asset_source : Source or None
+    point : str or None
+        Measurement point on the asset (a sidecar's ``point``: "horizontal", "DE" …).
     unit : str
         Unit of the samples (``"g"``, ``"m/s^2"`` or ``"counts"``), as read.
     unit_source : str
@@ -103,6 +98,7 @@ class Context:
     clearance_source: Source | None = None
     asset_id: str | None = None
     asset_source: Source | None = None
+    point: str | None = None
     unit: str = "counts"
     unit_source: str = "default"
 
@@ -252,7 +248,10 @@ def resolve_context(
             v = _number(v, key)
         values[key], values[key + "_src"] = v, s
 
-    asset, a_src = _pick(g.asset_id, m.asset_id, meta.get("asset_id"), prov.get("asset_id"))
+    # a data set's sidecar may say 'asset' (run-to-failure series) rather than 'asset_id'
+    asset_meta = meta.get("asset_id") if meta.get("asset_id") is not None else meta.get("asset")
+    asset, a_src = _pick(g.asset_id, m.asset_id, asset_meta, prov.get("asset_id"))
+    point = meta.get("point")
     return Context(
         bearing=bearing,
         bearing_source=b_src,
@@ -266,6 +265,7 @@ def resolve_context(
         clearance_source=values["clearance_um_src"],
         asset_id=None if asset is None else str(asset),
         asset_source=a_src,
+        point=None if point is None or isinstance(point, dict | list) else str(point),
         unit=str(getattr(recording, "unit", "counts")),
         unit_source=str(prov.get("unit", "default")),
     )

@@ -11,16 +11,19 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
+from types import MappingProxyType
 from typing import Any
 
 import numpy as np
 
+from bearingdiag._version import __version__
 from bearingdiag.bearing.corrected import corrected_frequencies
 from bearingdiag.bearing.geometry import Bearing
 from bearingdiag.diagnose import detect
 from bearingdiag.diagnose.context import Context, Overrides, Source, resolve_context, rpm_to_hz
 from bearingdiag.errors import AnalysisError, ParameterError
-from bearingdiag.report.result import Artifacts, FamilyEvidence, Result
+from bearingdiag.report import result as rr
+from bearingdiag.report.result import FamilyEvidence
 
 #: A verdict needs this many periods of the slowest race fault frequency in the record.
 MIN_PERIODS = 20
@@ -391,7 +394,7 @@ def analyze(
     *,
     context: Context | None = None,
     **options: Any,
-) -> Result:
+) -> rr.Result:
     """Diagnose one recording.
 
     Parameters
@@ -421,8 +424,6 @@ def analyze(
     Randall & Antoni, MSSP 25 (2011) 485; Antoni, MSSP 21 (2007) 108; Smith & Randall,
     MSSP 64–65 (2015) 100; physics.md §4.6 for the decision rule.
     """
-    import bearingdiag
-
     t0 = time.perf_counter()
     timings: dict[str, float] = {}
     opts = AnalysisOptions(**options) if options else AnalysisOptions()
@@ -562,51 +563,35 @@ def analyze(
         }
     timings["detect"] = time.perf_counter() - t2
     t3 = time.perf_counter()
-    from bearingdiag.dsp.indicators import indicators as _indicators
-
-    ind = _indicators(x, fs).as_dict()
+    ind = _indicator_block(x, fs, unit_warn is not None)
     iso = _iso(x, fs, opts, unit_warn is not None)
     timings["indicators"] = time.perf_counter() - t3
     shown = bands[win_band] if win_band else _most_impulsive(bands)
-    band_doc = {
-        "method": shown.method,
-        "center_hz": shown.center_hz,
-        "bandwidth_hz": shown.bandwidth_hz,
-        "level": shown.level,
-        "kurtosis": shown.kurtosis,
-        "impulsive_z": shown.z,
-        "impulsive": shown.z >= opts.impulsive_z,
-        "min_band_hz": f_lo,
-        "candidates": [
-            {
-                "method": bd.method,
-                "center_hz": bd.center_hz,
-                "bandwidth_hz": bd.bandwidth_hz,
-                "level": bd.level,
-                "kurtosis": bd.kurtosis,
-                "impulsive_z": bd.z,
-            }
-            for bd in bands.values()
-        ],
-    }
-    operating = {
-        **speed,
-        "shaft_hz": rpm_to_hz(speed["rpm"]),
-        "radial_load_n": radial_load_n,
-        "radial_load_source": ctx.radial_load_source,
-        "axial_load_n": axial_load_n,
-        "axial_load_source": ctx.axial_load_source,
-        "clearance_um": freqs.clearance_um,
-        "clearance_source": ctx.clearance_source or freqs.clearance_source,
-    }
+    operating = rr.Operating(
+        rpm=float(speed["rpm"]),
+        rpm_source=speed["rpm_source"],
+        shaft_hz=rpm_to_hz(speed["rpm"]),
+        rpm_given=speed["rpm_given"],
+        rpm_refined=bool(speed["rpm_refined"]),
+        rpm_estimated=speed["rpm_estimated"],
+        rpm_confidence=speed["rpm_confidence"],
+        rpm_estimate_note=speed["rpm_estimate_note"],
+        rpm_disagreement_pct=speed.get("rpm_disagreement_pct"),
+        radial_load_n=radial_load_n,
+        radial_load_source=ctx.radial_load_source,
+        axial_load_n=axial_load_n,
+        axial_load_source=ctx.axial_load_source,
+        clearance_um=freqs.clearance_um,
+        clearance_source=str(ctx.clearance_source or freqs.clearance_source),
+    )
     t4 = time.perf_counter()
-    from bearingdiag.diagnose.severity import assess
-
     runtime: dict[str, Any] = {}
-    severity = (
-        _not_assessed(iso.get("zone"))
-        if short
-        else assess(
+    if short:
+        severity: Any = _not_assessed(iso.zone)
+    else:
+        from bearingdiag.diagnose.severity import assess
+
+        severity = assess(
             fault=diagnosis["fault"],
             evidence=next((e for e in evidence if e.fault == diagnosis["fault"]), None),
             ses_alpha_hz=shown.alpha_hz,
@@ -616,90 +601,166 @@ def analyze(
             bearing=b,
             # severity tells a stated clearance ("given") from a default one, whoever stated it
             operating={
-                **operating,
+                **operating.to_dict(),
                 "clearance_source": "given" if ctx.clearance_source else freqs.clearance_source,
             },
-            iso_zone=iso.get("zone"),
+            iso_zone=iso.zone,
             options=dict(opts.severity) if opts.severity else None,
             x=None if unit_warn else x[: opts.segment_max_samples],
             fs=fs,
             runtime=runtime,
-        ).to_dict()  # Result.severity is the JSON block until Result is typed (issue 13)
-    )
+        )
     timings["severity"] = time.perf_counter() - t4
     if "cache" in runtime:
         timings["severity_simulations"] = float(runtime["cache"].get("simulations", 0))
     timings["total"] = time.perf_counter() - t0
-    art = Artifacts()
+    art = rr.Artifacts()
     if opts.keep_artifacts:
-        art = Artifacts(
+        filtered, edges = _band_signal(x, fs, shown, opts)
+        art = rr.Artifacts(
             ses_alpha_hz=shown.alpha_hz,
             ses_amplitude=shown.amplitude,
             ses_dc=shown.dc,
             kurtogram=kg,
-            filtered=None,
+            filtered=filtered,
+            filtered_fs=fs,
+            filtered_band_hz=edges,
             raw=x,
             raw_fs=fs,
-            filtered_fs=None,
         )
-    return Result(
-        source={
-            "file": getattr(recording, "source", ""),
-            "channel": getattr(recording, "channel", ""),
-            "fs_hz": fs,
-            "unit": getattr(recording, "unit", "m/s^2"),
-            "n_samples": int(x.size),
-            "duration_s": dur,
-            "asset_id": ctx.asset_id,
-        },
-        bearing=b.summary(),
+    return rr.Result(
+        source=rr.Source(
+            file=str(getattr(recording, "source", "")),
+            channel=str(getattr(recording, "channel", "")),
+            fs_hz=fs,
+            unit=str(getattr(recording, "unit", "m/s^2")),
+            n_samples=int(x.size),
+            duration_s=dur,
+            asset_id=ctx.asset_id,
+            point=ctx.point,
+        ),
+        bearing=MappingProxyType(b.summary()),
         operating=operating,
-        frequencies=freqs.as_dict(),
-        band=band_doc,
-        diagnosis=diagnosis,
+        frequencies=MappingProxyType(freqs.as_dict()),
+        band=_band_block(shown, bands, f_lo, opts),
+        diagnosis=rr.Diagnosis(
+            fault=diagnosis["fault"],
+            confidence=diagnosis.get("confidence"),
+            also_detected=tuple(diagnosis.get("also_detected") or ()),
+            reason=diagnosis.get("reason"),
+        ),
         evidence=tuple(evidence),
         indicators=ind,
         iso10816=iso,
         severity=severity,
         warnings=tuple(dict.fromkeys(warnings)),
         timings_s=timings,
-        version=bearingdiag.__version__,
+        version=__version__,
         artifacts=art,
     )
 
 
-def _not_assessed(iso_zone: str | None) -> dict[str, Any]:
+#: The band-passed signal kept for plots covers at most this many samples (2.6 s at 50 kHz):
+#: a plot shows its first fraction of a second.
+FILTERED_MAX_SAMPLES = 2**17
+
+
+def _band_signal(
+    x: np.ndarray, fs: float, band: Band, opts: AnalysisOptions
+) -> tuple[np.ndarray, tuple[float, float]]:
+    """The start of the record band-passed in ``band`` with the SES's own spectral mask
+    (pre-whitened first for the ``cpw`` band), for the report to draw."""
+    import scipy.fft as sfft
+
+    seg = x[: min(x.size, FILTERED_MAX_SAMPLES)]
+    spec = sfft.rfft(seg)
+    if band.method == "cpw":
+        mag = np.abs(spec)
+        spec = np.divide(spec, mag, out=np.zeros_like(spec), where=mag > 0)
+    lo = max(band.center_hz - band.bandwidth_hz / 2, 0.0)
+    hi = min(band.center_hz + band.bandwidth_hz / 2, fs / 2)
+    f = np.arange(spec.size) * fs / seg.size
+    spec[(f < lo) | (f > hi)] = 0.0
+    return sfft.irfft(spec, n=seg.size), (float(lo), float(hi))
+
+
+def _band_block(shown: Band, bands: dict[str, Band], f_lo: float, opts: AnalysisOptions) -> rr.Band:
+    return rr.Band(
+        method=shown.method,
+        center_hz=shown.center_hz,
+        bandwidth_hz=shown.bandwidth_hz,
+        level=shown.level,
+        kurtosis=shown.kurtosis,
+        impulsive_z=shown.z,
+        impulsive=shown.z >= opts.impulsive_z,
+        min_band_hz=f_lo,
+        candidates=tuple(
+            rr.BandCandidate(
+                method=bd.method,
+                center_hz=bd.center_hz,
+                bandwidth_hz=bd.bandwidth_hz,
+                level=bd.level,
+                kurtosis=bd.kurtosis,
+                impulsive_z=bd.z,
+            )
+            for bd in bands.values()
+        ),
+    )
+
+
+def _indicator_block(x: np.ndarray, fs: float, relative: bool) -> rr.Indicators:
+    """Indicators with their units (dimensional ones None when the unit is unknown)."""
+    from bearingdiag.dsp.indicators import indicators
+
+    i = indicators(x, fs)
+    return rr.Indicators(
+        rms_m_s2=None if relative else float(i.rms),
+        peak_m_s2=None if relative else float(i.peak),
+        mean_m_s2=None if relative else float(i.mean),
+        crest_factor=float(i.crest_factor),
+        kurtosis=float(i.kurtosis),
+        excess_kurtosis=float(i.excess_kurtosis),
+        skewness=float(i.skewness),
+        impulse_factor=float(i.impulse_factor),
+        shape_factor=float(i.shape_factor),
+        clearance_factor=float(i.clearance_factor),
+        zero_crossing_rate_hz=float(i.zero_crossing_rate_hz),
+        n_samples=int(i.n),
+        amplitude_unit="counts" if relative else "m/s^2",
+    )
+
+
+def _not_assessed(iso_zone: str | None) -> rr.SeverityNotAssessed:
     """The severity of a record too short for a verdict: none, and why."""
-    return {
-        "status": "not assessed",
-        "fault": "unknown",
-        "class": None,
-        "iso10816_zone": iso_zone,
-        "summary": "record too short for a verdict: no severity class",
-        "notes": [],
-    }
+    return rr.SeverityNotAssessed(
+        status="not assessed",
+        fault="unknown",
+        iso10816_zone=iso_zone,
+        summary="record too short for a verdict: no severity class",
+    )
 
 
 def _most_impulsive(bands: dict[str, Band]) -> Band:
     return max(bands.values(), key=lambda b: b.z)
 
 
-def _iso(x: np.ndarray, fs: float, opts: AnalysisOptions, relative: bool) -> dict[str, Any]:
+def _iso(x: np.ndarray, fs: float, opts: AnalysisOptions, relative: bool) -> rr.IsoZone:
     from bearingdiag.dsp.velocity import band_velocity, iso10816_zone
 
     if relative:
-        return {"v_rms_mm_s": None, "zone": None, "note": "unit unknown"}
-    v = band_velocity(x, fs, band_hz=(10.0, 1000.0), unit="m/s^2")
+        return rr.IsoZone(v_rms_mm_s=None, zone=None, note="unit unknown")
+    band_hz = (10.0, 1000.0)
+    v = band_velocity(x, fs, band_hz=band_hz, unit="m/s^2")
     v_mm = float(getattr(v, "v_rms_mm_s", v))
     zone = iso10816_zone(v_mm, group=opts.iso_group, support=opts.iso_support)
-    return {
-        "v_rms_mm_s": v_mm,
-        "zone": getattr(zone, "zone", zone),
-        "group": opts.iso_group,
-        "support": opts.iso_support,
-        "band_hz": [10.0, 1000.0],
-        "edition": "ISO 10816-3:2009 Annex A",
-    }
+    return rr.IsoZone(
+        v_rms_mm_s=v_mm,
+        zone=str(getattr(zone, "zone", zone)),
+        group=opts.iso_group,
+        support=opts.iso_support,
+        band_hz=band_hz,
+        edition="ISO 10816-3:2009 Annex A",
+    )
 
 
 def _src(rec: Any) -> str:

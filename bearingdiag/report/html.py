@@ -114,7 +114,7 @@ def report_context(
                 {"name": label, "classical": clas.get(key), "corrected": corr.get(key)}
             )
     indicators = [
-        {"name": k, "value": v}
+        {"name": k, "value": v, "unit": _unit_of(k)}
         for k, v in (doc.get("indicators") or {}).items()
         if isinstance(v, int | float) and not isinstance(v, bool)
     ]
@@ -294,3 +294,11 @@ def write_index(
     with atomic_path(target) as tmp:
         tmp.write_text(text, encoding="utf-8", newline="\n")
     return target
+
+
+def _unit_of(key: str) -> str:
+    """The unit a result key names (``rms_m_s2`` → m/s², ``zero_crossing_rate_hz`` → Hz)."""
+    for suffix, unit in (("_m_s2", "m/s²"), ("_hz", "Hz"), ("_mm_s", "mm/s"), ("_db", "dB")):
+        if key.endswith(suffix):
+            return unit
+    return ""

@@ -1,41 +1,242 @@
-"""The analysis result: frozen dataclasses and their versioned JSON form.
+"""The analysis result: frozen, typed dataclasses and their versioned JSON form.
 
-``Result.to_dict()`` is the ``analyze --json`` document (schema ``bearingdiag.result/1``).
-Keys read by other tools — ``diagnosis.fault``, ``diagnosis.confidence``, ``evidence[]``
-(``fault``, ``expected_hz``, ``found_hz``, ``margin_db``, ``detected``), ``operating.rpm``,
-``operating.rpm_source``, ``frequencies.classical.*``, ``frequencies.corrected.*``,
-``band.*``, ``indicators.*``, ``severity``, ``warnings[]`` — do not change without a schema bump.
+``Result.to_dict()`` is the ``analyze --json`` document, schema :data:`SCHEMA`
+(``bearingdiag.result/2``); :func:`json_schema` generates its JSON Schema from these types.
+Every block is a frozen dataclass whose field names carry their units (``fs_hz``, ``rpm``,
+``rms_m_s2``, ``v_rms_mm_s``); the JSON keys are the field names. Changes from ``/1``
+(README, "JSON result"): indicator keys carry units (``rms_m_s2``, ``peak_m_s2``,
+``mean_m_s2``; ``n`` → ``n_samples``; ``amplitude_unit``), ``operating.rpm_source`` is one of
+:class:`ValueSource` (``refined from signal`` is ``operating.rpm_refined``), a speed estimate
+below its confidence threshold is ``null`` with ``rpm_confidence`` and ``rpm_estimate_note``,
+loads carry their source, ``source.point``, and the verdict may be ``unknown`` (a record too
+short for one).
+
+Each block also reads like a mapping (``res.operating["rpm"]``, ``.get``) for callers written
+against the ``/1`` dictionaries; new code should use the attributes.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
+import types
+import typing
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
+from enum import StrEnum
 from typing import Any
 
 import numpy as np
 
-SCHEMA = "bearingdiag.result/1"
+SCHEMA = "bearingdiag.result/2"
 #: Verdicts: a fault family, "none", or "unknown" (a record too short for a verdict).
 FAULTS = ("none", "outer", "inner", "ball", "cage", "unknown")
 
 
-def _clean(v: Any) -> Any:
-    """JSON-safe copy: numpy scalars to Python, NaN/Inf to None, tuples to lists."""
-    if isinstance(v, dict):
-        return {str(k): _clean(x) for k, x in v.items()}
+def clean_json(v: Any) -> Any:
+    """The JSON sanitiser: a JSON-safe copy of ``v``.
+
+    numpy scalars and arrays become Python numbers and lists, NaN and ±Inf become ``None``,
+    floats are rounded to 10 significant decimals (deterministic bytes across platforms),
+    tuples become lists, enums their value, objects with ``to_dict()`` their mapping.
+    """
+    if hasattr(v, "to_dict") and not isinstance(v, type):
+        v = v.to_dict()
+    if isinstance(v, Mapping):
+        return {str(k): clean_json(x) for k, x in v.items()}
     if isinstance(v, list | tuple):
-        return [_clean(x) for x in v]
+        return [clean_json(x) for x in v]
     if isinstance(v, np.ndarray):
-        return _clean(v.tolist())
+        return clean_json(v.tolist())
     if isinstance(v, np.generic):
         v = v.item()
+    if isinstance(v, StrEnum):
+        return str(v.value)
     if isinstance(v, float):
         if not math.isfinite(v):
             return None
         return float(round(v, 10)) if abs(v) >= 1e-300 else 0.0
     return v
+
+
+_clean = clean_json  # the name other modules of the package used
+
+
+class ValueSource(StrEnum):
+    """Where a value of the analysis came from (precedence: :mod:`bearingdiag.diagnose.context`)."""
+
+    GIVEN = "given"
+    MANIFEST = "manifest"
+    SIDECAR = "sidecar"
+    FILE = "file"
+    ESTIMATED = "estimated"
+    DEFAULT = "default"
+
+
+class _Block(Mapping[str, Any]):
+    """Mixin of the result blocks: ``to_dict()`` and a read-only mapping view of the fields."""
+
+    def to_dict(self) -> dict[str, Any]:
+        """The block's JSON mapping (keys = field names, JSON-safe values)."""
+        return {f.name: clean_json(getattr(self, f.name)) for f in dataclasses.fields(self)}  # type: ignore[arg-type]
+
+    def __getitem__(self, key: str) -> Any:
+        if key in self._names():
+            return getattr(self, key)
+        raise KeyError(key)
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._names())
+
+    def __len__(self) -> int:
+        return len(self._names())
+
+    @classmethod
+    def _names(cls) -> tuple[str, ...]:
+        return tuple(f.name for f in dataclasses.fields(cls))  # type: ignore[arg-type]
+
+
+@dataclass(frozen=True)
+class Source(_Block):
+    """The recording analysed.
+
+    ``unit`` is the unit of the recording's samples as read (``g``, ``m/s^2`` or ``counts``);
+    the analysis itself works in m/s².
+    """
+
+    file: str
+    channel: str
+    fs_hz: float
+    unit: str
+    n_samples: int
+    duration_s: float
+    asset_id: str | None = None
+    point: str | None = None
+
+
+@dataclass(frozen=True)
+class Operating(_Block):
+    """The operating point used: speed with its source and check, loads, clearance.
+
+    ``rpm_estimated`` is the signal's shaft speed when the estimate is confident
+    (``rpm_confidence`` ≥ 0.3), else ``None`` with ``rpm_estimate_note`` saying why;
+    ``rpm_refined`` says the given speed was replaced by the agreeing, confident estimate.
+    ``clearance_source`` is a :class:`ValueSource` or the bearing-class rule used.
+    """
+
+    rpm: float
+    rpm_source: ValueSource
+    shaft_hz: float
+    rpm_given: float | None = None
+    rpm_refined: bool = False
+    rpm_estimated: float | None = None
+    rpm_confidence: float | None = None
+    rpm_estimate_note: str | None = None
+    rpm_disagreement_pct: float | None = None
+    radial_load_n: float | None = None
+    radial_load_source: ValueSource | None = None
+    axial_load_n: float | None = None
+    axial_load_source: ValueSource | None = None
+    clearance_um: float | None = None
+    clearance_source: str | None = None
+
+
+@dataclass(frozen=True)
+class BandCandidate(_Block):
+    """One candidate envelope band (kurtogram or cepstrally pre-whitened full band)."""
+
+    method: str
+    center_hz: float
+    bandwidth_hz: float
+    level: float | None
+    kurtosis: float
+    impulsive_z: float
+
+
+@dataclass(frozen=True)
+class Band(_Block):
+    """The band the diagnosis used (or, with no fault, the most impulsive candidate).
+
+    The band-passed signal of this band, for plots, travels in :attr:`Result.artifacts`
+    (``Artifacts.filtered``): the report draws it and does not filter.
+    """
+
+    method: str
+    center_hz: float
+    bandwidth_hz: float
+    level: float | None
+    kurtosis: float
+    impulsive_z: float
+    impulsive: bool
+    min_band_hz: float
+    candidates: tuple[BandCandidate, ...] = ()
+
+
+@dataclass(frozen=True)
+class Diagnosis(_Block):
+    """The verdict: a fault family, ``none`` or ``unknown`` (``reason`` says why)."""
+
+    fault: str
+    confidence: float | None
+    also_detected: tuple[str, ...] = ()
+    reason: str | None = None
+
+
+@dataclass(frozen=True)
+class Indicators(_Block):
+    """Statistical indicators of the acceleration (mean removed).
+
+    Dimensional ones are in m/s² (``None`` when the recording's unit is unknown, counts);
+    ratios are dimensionless; definitions in :func:`bearingdiag.dsp.indicators.indicators`.
+    """
+
+    rms_m_s2: float | None
+    peak_m_s2: float | None
+    mean_m_s2: float | None
+    crest_factor: float
+    kurtosis: float
+    excess_kurtosis: float
+    skewness: float
+    impulse_factor: float
+    shape_factor: float
+    clearance_factor: float
+    zero_crossing_rate_hz: float
+    n_samples: int
+    amplitude_unit: str = "m/s^2"
+
+
+@dataclass(frozen=True)
+class IsoZone(_Block):
+    """ISO 10816-3 evaluation of the band velocity (``None`` values when the unit is unknown)."""
+
+    v_rms_mm_s: float | None
+    zone: str | None
+    group: int | None = None
+    support: str | None = None
+    band_hz: tuple[float, float] | None = None
+    edition: str | None = None
+    note: str | None = None
+
+
+@dataclass(frozen=True)
+class SeverityNotAssessed(_Block):
+    """The severity block when none is computed (a record too short for a verdict)."""
+
+    status: str
+    fault: str
+    iso10816_zone: str | None
+    summary: str
+    notes: tuple[str, ...] = ()
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON mapping, with ``class: null`` like a graded severity's ``class`` key."""
+        d = super().to_dict()
+        d["class"] = None
+        return d
+
+    def __getitem__(self, key: str) -> Any:
+        return None if key == "class" else super().__getitem__(key)
 
 
 @dataclass(frozen=True)
@@ -85,7 +286,12 @@ class FamilyEvidence:
 
 @dataclass(frozen=True)
 class Artifacts:
-    """Arrays kept for plots and reports (not serialised to JSON)."""
+    """Arrays kept for plots and reports (not serialised to JSON).
+
+    ``filtered`` is the start of the record band-passed in the diagnosis band
+    (``filtered_band_hz``; pre-whitened for the ``cpw`` band), computed by the pipeline with
+    the same spectral mask as the SES, so a plot shows the band the diagnosis used.
+    """
 
     ses_alpha_hz: np.ndarray | None = None
     ses_amplitude: np.ndarray | None = None
@@ -95,24 +301,32 @@ class Artifacts:
     filtered_fs: float | None = None
     raw: np.ndarray | None = None
     raw_fs: float | None = None
+    filtered_band_hz: tuple[float, float] | None = None
 
 
 @dataclass(frozen=True)
 class Result:
-    """Everything one analysis found; :meth:`to_dict` is the JSON document."""
+    """Everything one analysis found; :meth:`to_dict` is the JSON document.
 
-    source: dict[str, Any]
-    bearing: dict[str, Any]
-    operating: dict[str, Any]
-    frequencies: dict[str, Any]
-    band: dict[str, Any]
-    diagnosis: dict[str, Any]
+    ``bearing`` is the bearing's summary (geometry, clearance classes, provenance) and
+    ``frequencies`` the classical and corrected fault frequencies with the slip window, load
+    zone and ring modes, both as produced by the ``bearing`` layer (read-only mappings);
+    ``severity`` is a :class:`~bearingdiag.report.result_severity.Severity` or
+    :class:`SeverityNotAssessed`.
+    """
+
+    source: Source
+    bearing: Mapping[str, Any]
+    operating: Operating
+    frequencies: Mapping[str, Any]
+    band: Band
+    diagnosis: Diagnosis
     evidence: tuple[FamilyEvidence, ...]
-    indicators: dict[str, Any]
-    iso10816: dict[str, Any]
-    severity: dict[str, Any]
+    indicators: Indicators
+    iso10816: IsoZone
+    severity: Any  # Severity | SeverityNotAssessed (report.result_severity imports this module)
     warnings: tuple[str, ...]
-    timings_s: dict[str, float] = field(default_factory=dict)
+    timings_s: Mapping[str, float] = field(default_factory=dict)
     version: str = ""
     artifacts: Artifacts = field(default_factory=Artifacts, compare=False, repr=False)
 
@@ -139,7 +353,7 @@ class Result:
             "frequencies": self.frequencies,
             "band": self.band,
             "diagnosis": self.diagnosis,
-            "evidence": [e.to_dict() for e in self.evidence],
+            "evidence": list(self.evidence),
             "indicators": self.indicators,
             "iso10816": self.iso10816,
             "severity": self.severity,
@@ -147,8 +361,93 @@ class Result:
         }
         if timings:
             d["timings_s"] = self.timings_s
-        return _clean(d)
+        return clean_json(d)
 
     def to_json(self, *, timings: bool = False) -> str:
         """JSON text (sorted nowhere: key order is the schema's)."""
         return json.dumps(self.to_dict(timings=timings), indent=2, allow_nan=False) + "\n"
+
+
+# ---- the JSON Schema, generated from the types ---------------------------------------------
+
+#: Blocks whose JSON is produced by another layer: described as open objects.
+_OPEN_BLOCKS = ("bearing", "frequencies", "severity", "timings_s")
+
+
+def _schema_of(tp: Any, defs: dict[str, Any]) -> dict[str, Any]:
+    origin = typing.get_origin(tp)
+    args = typing.get_args(tp)
+    if origin in (typing.Union, types.UnionType):
+        subs = [_schema_of(a, defs) for a in args if a is not type(None)]
+        one = subs[0] if len(subs) == 1 else {"anyOf": subs}
+        return {"anyOf": [one, {"type": "null"}]} if type(None) in args else one
+    if origin is tuple:
+        if len(args) == 2 and args[1] is Ellipsis:
+            return {"type": "array", "items": _schema_of(args[0], defs)}
+        return {"type": "array", "prefixItems": [_schema_of(a, defs) for a in args]}
+    if isinstance(tp, type) and issubclass(tp, StrEnum):
+        return {"type": "string", "enum": [m.value for m in tp]}
+    if tp is bool:
+        return {"type": "boolean"}
+    if tp is int:
+        return {"type": "integer"}
+    if tp is float:  # NaN / Inf are written as null
+        return {"type": ["number", "null"]}
+    if tp is str:
+        return {"type": "string"}
+    if isinstance(tp, type) and dataclasses.is_dataclass(tp):
+        name = tp.__name__
+        if name not in defs:
+            defs[name] = {}  # placeholder against recursion
+            defs[name] = _object_schema(tp, defs)
+        return {"$ref": f"#/$defs/{name}"}
+    return {}
+
+
+def _object_schema(cls: type, defs: dict[str, Any]) -> dict[str, Any]:
+    hints = typing.get_type_hints(cls)
+    props = {f.name: _schema_of(hints[f.name], defs) for f in dataclasses.fields(cls)}
+    if cls is SeverityNotAssessed:
+        props["class"] = {"type": "null"}
+    return {
+        "type": "object",
+        "properties": props,
+        "required": sorted(props),
+        "additionalProperties": False,
+    }
+
+
+def json_schema() -> dict[str, Any]:
+    """The JSON Schema (draft 2020-12) of :meth:`Result.to_dict`, generated from the types.
+
+    Returns
+    -------
+    dict
+        Every typed block is a closed object (all keys required, no others); ``bearing``,
+        ``frequencies``, ``severity`` and ``timings_s`` are objects produced by other layers.
+    """
+    defs: dict[str, Any] = {}
+    hints = typing.get_type_hints(Result)
+    props: dict[str, Any] = {
+        "schema": {"const": SCHEMA},
+        "version": {"type": "string"},
+    }
+    for f in dataclasses.fields(Result):
+        if f.name == "artifacts":
+            continue
+        props[f.name] = (
+            {"type": "object"} if f.name in _OPEN_BLOCKS else _schema_of(hints[f.name], defs)
+        )
+    props["warnings"] = {"type": "array", "items": {"type": "string"}}
+    props["severity"] = {"type": "object", "required": ["class", "summary"]}
+    required = sorted(k for k in props if k != "timings_s")
+    return {
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "$id": SCHEMA,
+        "title": "bearingdiag analysis result",
+        "type": "object",
+        "properties": props,
+        "required": required,
+        "additionalProperties": False,
+        "$defs": defs,
+    }

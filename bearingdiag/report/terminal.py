@@ -184,14 +184,19 @@ def render_result(res: Any, *, timings: bool = False) -> None:
         + f", kurtosis {b['kurtosis']:.2f} (impulsive z {b['impulsive_z']:.1f})"
     )
     ind = res.indicators
+    shown = (
+        ("rms", "rms_m_s2", " m/s²"),
+        ("peak", "peak_m_s2", " m/s²"),
+        ("crest factor", "crest_factor", ""),
+        ("kurtosis", "kurtosis", ""),
+        ("skewness", "skewness", ""),
+    )
     c.print(
         "indicators: "
         + ", ".join(
-            f"{k} {ind[k]:.3g}"
-            for k in ("rms", "peak", "crest_factor", "kurtosis", "skewness")
-            if k in ind and ind[k] is not None
+            f"{name} {ind[k]:.3g}{unit}" for name, k, unit in shown if ind.get(k) is not None
         )
-        + (" (m/s²)" if res.source.get("unit") != "counts" else " (counts)")
+        + (" (amplitudes unknown: unit counts)" if ind.get("rms_m_s2") is None else "")
     )
     iso = res.iso10816
     if iso.get("v_rms_mm_s") is not None:
@@ -199,7 +204,7 @@ def render_result(res: Any, *, timings: bool = False) -> None:
             f"ISO 10816-3: v_rms {iso['v_rms_mm_s']:.3f} mm/s (10–1000 Hz) → zone "
             f"{iso['zone']} (group {iso['group']}, {iso['support']})"
         )
-    sev = res.severity
+    sev = res.severity.to_dict()  # the JSON block: Severity or SeverityNotAssessed
     if sev.get("class"):
         st = _CLASS_STYLE.get(sev["class"], "")
         c.print(

@@ -112,7 +112,7 @@ def sidecar_mapping(result: Any, bearing_label: str) -> dict[str, Any]:
     shaft weight for the k_s = 0 presets), as ``analyze`` reads it; ``external_radial_load_n``
     is the external F_r given to ``simulate``.
     """
-    from bearingdiag import __version__
+    from bearingdiag._version import __version__
 
     t = result.truth
     return _plain(

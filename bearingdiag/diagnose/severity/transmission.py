@@ -184,9 +184,9 @@ def corrected_spacing(bearing: Bearing, rpm: float, fault: str) -> float:
 
 
 def _version() -> str:
-    import bearingdiag
+    from bearingdiag._version import __version__
 
-    return bearingdiag.__version__
+    return __version__
 
 
 @dataclass(frozen=True)
