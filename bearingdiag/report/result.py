@@ -413,7 +413,8 @@ def _object_schema(cls: type, defs: dict[str, Any]) -> dict[str, Any]:
         "type": "object",
         "properties": props,
         "required": sorted(props),
-        "additionalProperties": False,
+        # a detection statistic may extend a family's evidence (diagnose.detect.JointEvidence)
+        "additionalProperties": cls is FamilyEvidence,
     }
 
 
