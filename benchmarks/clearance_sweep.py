@@ -486,7 +486,7 @@ def real_classes() -> None:
     for row in ar.read_index(d):
         rec = read(d / f"{row['id']}.wav")
         res = analyze(rec, ar.bearing_of(row, rec.meta), keep_artifacts=False)
-        sev = res.severity if isinstance(res.severity, dict) else res.severity.to_dict()
+        sev = res.to_dict()["severity"]
         eta = (sev.get("cyclic_fraction") or {}).get("eta")
         cls = sev.get("class")
         counts[cls] = counts.get(cls, 0) + 1
