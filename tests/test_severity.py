@@ -618,6 +618,6 @@ def test_simulate_and_analyze_agree_on_the_load(tmp_path, cache_env):
     assert rec.meta["radial_load_n"] == pytest.approx(f_b)
     res = analyze(rec, "skf-6205")
     assert res.fault == "outer" and res.operating["radial_load_n"] == pytest.approx(f_b)
-    tf = res.to_dict()["severity"]["transmission_factor"]  # the JSON block, whatever the type
+    tf = res.severity["transmission_factor"]
     assert tf["bearing_radial_load_n"] == pytest.approx(f_b)
     assert tf["model_external_load_n"] == pytest.approx(600.0, abs=1e-3)
