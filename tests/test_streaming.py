@@ -38,7 +38,7 @@ def test_streamed_inner_fault_is_found_with_the_whole_length_reported(tmp_path):
     assert res.fault == "inner"  # the simulated truth
     assert res.source["n_samples"] == x.size
     assert res.source["duration_s"] == pytest.approx(12.0)
-    blocks = res.indicators["blocks"]
+    blocks = res.indicators.blocks
     # 600 000 samples in blocks of 131 072: 4 whole ones and a last one ending at the end
     assert len(blocks) == 5
     assert blocks[-1]["start_s"] == pytest.approx((x.size - 2**17) / FS)
@@ -67,11 +67,14 @@ def test_pooled_indicators_are_those_of_the_whole_record(tmp_path):
     parts.append(last[starts[-1] + b - (x.size - b) :])
     whole = indicators(np.concatenate(parts), FS)
     ind = res.indicators
-    for k in ("rms", "peak", "crest_factor", "kurtosis", "skewness"):
-        assert ind[k] == pytest.approx(getattr(whole, k), rel=1e-9, abs=1e-12), k
+    assert ind.rms_m_s2 == pytest.approx(whole.rms, rel=1e-9)
+    assert ind.peak_m_s2 == pytest.approx(whole.peak, rel=1e-9)
+    for k in ("crest_factor", "kurtosis", "skewness"):
+        assert getattr(ind, k) == pytest.approx(getattr(whole, k), rel=1e-9, abs=1e-12), k
     for k in ("shape_factor", "impulse_factor", "zero_crossing_rate_hz"):  # sums of |x|, signs
-        assert ind[k] == pytest.approx(getattr(whole, k), rel=1e-3), k
-    assert ind["n"] == x.size
+        assert getattr(ind, k) == pytest.approx(getattr(whole, k), rel=1e-3), k
+    assert ind.n_samples == x.size
+    assert len(res.to_dict()["indicators"]["blocks"]) == 3
 
 
 def test_block_reader_scales_integer_pcm_like_read(tmp_path):

@@ -23,7 +23,29 @@ from typing import Any
 import numpy as np
 
 from bearingdiag.io.blocks import BlockSource, frames_of, open_blocks
+from bearingdiag.report import result as rr
 from bearingdiag.report.result import Result
+
+
+@dataclass(frozen=True)
+class BlockIndicators(rr._Block):
+    """Indicators of one block of a long recording (a trend within the recording)."""
+
+    start_s: float
+    rms_m_s2: float | None
+    peak_m_s2: float | None
+    crest_factor: float
+    kurtosis: float
+
+
+@dataclass(frozen=True)
+class StreamedIndicators(rr.Indicators):
+    """The indicators of a streamed recording: pooled over all blocks, plus each block's.
+
+    The JSON ``indicators`` block then carries ``blocks`` beyond result schema /1.
+    """
+
+    blocks: tuple[BlockIndicators, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -245,10 +267,35 @@ def analyze_blocks(
     avg = _Averager(src, n, to_ms2)
     res = analyze(rep, bearing, rpm=rpm, ses_average=avg, **kwargs)
     fs = src.fs
-    ind = dict(res.indicators)
-    ind.update(avg.pooled.as_dict(fs))
-    ind["blocks"] = avg.trend
-    source = {**res.source, "n_samples": int(src.frames), "duration_s": src.frames / fs}
+    pooled = avg.pooled.as_dict(fs)
+    dims = res.indicators.rms_m_s2 is not None  # None: unit unknown (counts)
+    trend = tuple(
+        BlockIndicators(
+            start_s=t["start_s"],
+            rms_m_s2=t["rms"] if dims else None,
+            peak_m_s2=t["peak"] if dims else None,
+            crest_factor=t["crest_factor"],
+            kurtosis=t["kurtosis"],
+        )
+        for t in avg.trend
+    )
+    ind = StreamedIndicators(
+        rms_m_s2=pooled["rms"] if dims else None,
+        peak_m_s2=pooled["peak"] if dims else None,
+        mean_m_s2=pooled["mean"] if dims else None,
+        crest_factor=pooled["crest_factor"],
+        kurtosis=pooled["kurtosis"],
+        excess_kurtosis=pooled["excess_kurtosis"],
+        skewness=pooled["skewness"],
+        impulse_factor=pooled["impulse_factor"],
+        shape_factor=pooled["shape_factor"],
+        clearance_factor=pooled["clearance_factor"],
+        zero_crossing_rate_hz=pooled["zero_crossing_rate_hz"],
+        n_samples=int(pooled["n"]),
+        amplitude_unit=res.indicators.amplitude_unit,
+        blocks=trend,
+    )
+    source = replace(res.source, n_samples=int(src.frames), duration_s=src.frames / fs)
     note = (
         f"long record ({src.frames / fs:.1f} s): analysed in {avg.n_blocks} blocks of "
         f"{n / fs:.2f} s; speed and bands from the block at {mid / fs:.1f} s, spectra averaged "
