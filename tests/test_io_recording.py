@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -12,8 +14,26 @@ from bearingdiag.errors import ParameterError
 from bearingdiag.io import STANDARD_GRAVITY_MS2, Recording, g_to_ms2, ms2_to_g, normalize_unit
 
 
-def test_standard_gravity_is_the_cgpm_value():
-    assert STANDARD_GRAVITY_MS2 == 9.80665
+def test_one_standard_gravity_for_every_layer():
+    # One constant (3rd CGPM 1901: g_n = 9.80665 m/s² exactly), defined in one low module and
+    # used by io, dsp, sim: a 1 g record must mean the same acceleration in every layer.
+    from bearingdiag.constants import STANDARD_GRAVITY_M_S2 as G
+    from bearingdiag.dsp import velocity
+    from bearingdiag.sim import params, run
+
+    assert STANDARD_GRAVITY_MS2 is G and params.GRAVITY_M_S2 is G
+    assert velocity.UNITS["g"] is G and run.UNITS["g"] is G
+    assert params.get_preset("cwru6205").gravity_m_s2 is G
+    # nowhere else is the number written down (a second copy can drift: 9.81, 9.807 …)
+    pkg = Path(__file__).resolve().parents[1] / "bearingdiag"
+    copies = [
+        f"{p.relative_to(pkg)}:{i}"
+        for p in sorted(pkg.rglob("*.py"))
+        if p.name != "constants.py"
+        for i, line in enumerate(p.read_text(encoding="utf-8").splitlines(), 1)
+        if re.search(r"(?<![\d.])9\.8(0665|1|07?)(?!\d)", line.split("#")[0])
+    ]
+    assert copies == []
 
 
 def test_g_ms2_round_trip_and_known_value():

@@ -14,11 +14,11 @@ from typing import Any
 import numpy as np
 import scipy.fft as sfft
 
+from bearingdiag.constants import STANDARD_GRAVITY_M_S2
 from bearingdiag.dsp import _validate as V
 from bearingdiag.errors import ConfigError, ParameterError
 
-G0 = 9.80665  # m/s² per g (standard gravity)
-UNITS = {"m/s^2": 1.0, "m/s2": 1.0, "g": G0, "mm/s^2": 1e-3, "mm/s2": 1e-3}
+UNITS = {"m/s^2": 1.0, "m/s2": 1.0, "g": STANDARD_GRAVITY_M_S2, "mm/s^2": 1e-3, "mm/s2": 1e-3}
 TABLE_NAME = "iso10816.yaml"
 
 

@@ -11,7 +11,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from bearingdiag.io.recording import STANDARD_GRAVITY_MS2
+from bearingdiag.constants import STANDARD_GRAVITY_M_S2
 
 _NUM = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?"
 _SENS_RE = re.compile(
@@ -155,5 +155,5 @@ def full_scale_in(cal: Calibration, unit: str) -> float:
     if unit == cal.unit:
         return cal.full_scale
     if unit == "m/s^2":
-        return cal.full_scale * STANDARD_GRAVITY_MS2
-    return cal.full_scale / STANDARD_GRAVITY_MS2
+        return cal.full_scale * STANDARD_GRAVITY_M_S2
+    return cal.full_scale / STANDARD_GRAVITY_M_S2

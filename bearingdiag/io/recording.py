@@ -12,10 +12,12 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from bearingdiag.constants import STANDARD_GRAVITY_M_S2
 from bearingdiag.errors import ParameterError
 
-#: Standard acceleration of gravity in m/s² (3rd CGPM, 1901; exact by definition).
-STANDARD_GRAVITY_MS2 = 9.80665
+#: Standard acceleration of gravity in m/s² (the one :data:`bearingdiag.constants` value; this
+#: name is kept for callers of ``bearingdiag.io``).
+STANDARD_GRAVITY_MS2 = STANDARD_GRAVITY_M_S2
 
 #: Canonical unit names a :class:`Recording` may carry.
 UNITS = ("g", "m/s^2", "counts")

@@ -10,9 +10,8 @@ import math
 from dataclasses import asdict, dataclass, replace
 from typing import Any
 
+from bearingdiag.constants import STANDARD_GRAVITY_M_S2 as GRAVITY_M_S2
 from bearingdiag.errors import ParameterError
-
-GRAVITY_M_S2 = 9.80665
 
 #: Default measurement-noise floor (m/s² RMS, white to Nyquist). An industrial ICP accelerometer
 #: of 100 mV/g has a broadband resolution of about 0.3–0.5 mg RMS over 1 Hz–10 kHz; extended to
