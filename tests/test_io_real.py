@@ -19,7 +19,7 @@ def _wavs(folder: Path) -> list[Path]:
 
 def test_every_real_wav_matches_its_yaml(real_data_dir):
     wavs = _wavs(real_data_dir)
-    assert len(wavs) >= 20, f"expected the 24 real recordings, found {len(wavs)}"
+    assert len(wavs) >= 53, f"expected the 53 real recordings, found {len(wavs)}"
     for wav in wavs:
         truth = yaml.safe_load(wav.with_suffix(".yaml").read_text(encoding="utf-8"))
         rec = read(wav)
@@ -30,7 +30,18 @@ def test_every_real_wav_matches_its_yaml(real_data_dir):
         assert float(np.max(np.abs(rec.x))) == pytest.approx(truth["peak_abs"], rel=1e-7)
         assert rec.unit == "g" and rec.channel == str(truth["channel"])
         assert rec.meta["provenance"]["fs"] == "sidecar"
-        assert rec.meta["rpm"] == pytest.approx(truth["shaft_speed_rpm"])
+        # The speed seen in the signal, where the data set gives one, beats the stated speed
+        # (README: "the YAML flags shaft_speed_suspect and gives the speed seen in the signal";
+        # IMS test 2's lines sit at ~1950 rpm against the documented 2000 rpm). The stated
+        # speed is kept beside it, and a record with a signal speed is one flagged suspect.
+        seen = truth.get("shaft_speed_rpm_from_signal")
+        if seen is None:
+            assert rec.meta["rpm"] == pytest.approx(truth["shaft_speed_rpm"]), wav.name
+        else:
+            assert truth["shaft_speed_suspect"] is True, wav.name
+            assert rec.meta["rpm"] == pytest.approx(seen), wav.name
+            assert rec.meta["rpm_stated"] == pytest.approx(truth["shaft_speed_rpm"]), wav.name
+        assert rec.meta["rpm_suspect"] is bool(truth.get("shaft_speed_suspect", False))
         assert rec.meta["rpm_source"] == "sidecar"
         assert rec.meta["bearing"]["n_balls"] == truth["bearing"]["n_balls"]
         assert rec.meta["fault"] == truth["fault"]
