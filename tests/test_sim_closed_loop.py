@@ -6,11 +6,11 @@ from pathlib import Path
 
 import pytest
 
-pipeline = pytest.importorskip("bearingdiag.diagnose.pipeline")
-
-from bearingdiag.io import read  # noqa: E402
-from bearingdiag.io.recording import Recording  # noqa: E402
-from bearingdiag.sim.run import simulate  # noqa: E402
+# Our own pipeline: an import error must fail this module, never skip it.
+from bearingdiag.diagnose import pipeline
+from bearingdiag.io import read
+from bearingdiag.io.recording import Recording
+from bearingdiag.sim.run import simulate
 
 SAMPLES = Path(__file__).resolve().parents[1] / "sample_data"
 
@@ -21,8 +21,7 @@ SAMPLES = Path(__file__).resolve().parents[1] / "sample_data"
 )
 def test_sample_recordings_are_diagnosed(name, fault):
     path = SAMPLES / f"{name}.wav"
-    if not path.exists():
-        pytest.skip("sample_data not present")
+    assert path.exists(), f"{path.name} is part of the repository (scripts/make_sample_data.py)"
     rec = read(path)
     assert rec.meta["rpm"] == 1797.0  # from the sidecar
     assert pipeline.analyze(rec, "skf-6205").fault == fault

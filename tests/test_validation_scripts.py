@@ -18,7 +18,18 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 BENCH = ROOT / "benchmarks"
-VERDICTS = {"none", "outer", "inner", "ball", "cage", "error"}
+# What a method may conclude; "error" (a crash the scripts record) is not a verdict.
+VERDICTS = {"none", "outer", "inner", "ball", "cage"}
+
+
+def _no_crash(doc: dict, where: str) -> None:
+    for m in ("tool", "baseline"):
+        assert doc[m]["verdict"] in VERDICTS, (
+            where,
+            m,
+            doc[m].get("error"),
+            doc[m].get("traceback"),
+        )
 
 
 def _run(args: list[str], timeout: float = 120) -> subprocess.CompletedProcess:
@@ -81,15 +92,22 @@ def test_accuracy_real_on_two_files(real_data_dir, tmp_path):
     assert {f["id"] for f in doc["files"]} == {"cwru_130_de", "cwru_097_de"}
     for f in doc["files"]:
         assert f["truth"] in {"none", "outer", "inner", "ball"}
+        _no_crash(f, f["id"])
         for m in ("tool", "baseline"):
-            assert f[m]["verdict"] in VERDICTS
-            assert isinstance(f[m]["correct"], bool)
+            assert f[m]["correct"] is (f[m]["verdict"] == f["truth"])
     by_id = {f["id"]: f for f in doc["files"]}
     assert by_id["cwru_130_de"]["dataset"] == "CWRU 12k DE"
     assert by_id["cwru_130_de"]["grade"] == "Y1"
     assert by_id["cwru_097_de"]["dataset"] == "CWRU 48k DE"
+    # Truths: 130 is a Smith & Randall Y1 outer-race record (textbook signature: every
+    # standard method diagnoses it); 097 is the CWRU healthy baseline (no alarm allowed).
+    assert by_id["cwru_130_de"]["tool"]["verdict"] == "outer"
+    assert by_id["cwru_097_de"]["tool"]["verdict"] == "none"
     s = doc["summary"]["all records"]["tool"]
-    assert s["n"] == 2 and s["healthy"] == 1 and 0 <= s["correct"] <= 2
+    assert s["n"] == 2 and s["healthy"] == 1 and s["errors"] == 0
+    assert s["correct"] == 2 and s["false_alarms"] == 0
+    # the found BPFO lies within rolling slip (1–2 %) of the kinematic prediction
+    assert s["rel_err_classical_median"] < 0.02
 
 
 @pytest.mark.realdata
@@ -106,7 +124,10 @@ def test_accuracy_real_limit(real_data_dir, tmp_path):
             str(out),
         ]
     )
-    assert len(json.loads(out.read_text())["files"]) == 2
+    files = json.loads(out.read_text())["files"]
+    assert len(files) == 2
+    for f in files:
+        _no_crash(f, f["id"])
 
 
 @pytest.mark.slow
@@ -136,8 +157,10 @@ def test_accuracy_sim_quick_two_cases(tmp_path):
     assert [c["fault"] for c in doc["cases"]] == ["outer", "none"]
     for c in doc["cases"]:
         assert "sim_error" not in c, c.get("traceback")
-        for m in ("tool", "baseline"):
-            assert c[m]["verdict"] in VERDICTS
+        _no_crash(c, c["fault"])
+    # the simulator's truth: an outer-race defect at 0 dB full-band SNR is found, the
+    # healthy twin raises no alarm (closed loop: the tool is correct down to -10 dB)
+    assert [c["tool"]["verdict"] for c in doc["cases"]] == ["outer", "none"]
     assert set(doc["summary"]["per_snr"]["tool"]["0.0"]) == {"outer", "inner", "ball", "none"}
 
 
