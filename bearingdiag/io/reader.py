@@ -99,9 +99,15 @@ def read(
 
     Examples
     --------
-    >>> rec = read("axle12.wav", fs=25600)  # doctest: +SKIP
-    >>> rec.fs, rec.unit, rec.meta["provenance"]["fs"]  # doctest: +SKIP
-    (25600.0, 'g', 'given')
+    A CSV of acceleration in g without a time column; the rate is given on the call:
+
+    >>> import pathlib, tempfile
+    >>> import numpy as np
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "axle12.csv"
+    >>> np.savetxt(path, 0.1 * np.sin(np.arange(5120.0)), header="acc_g", comments="")
+    >>> rec = read(path, fs=25600)
+    >>> rec.fs, rec.unit, rec.n_samples, rec.meta["provenance"]["fs"]
+    (25600.0, 'g', 5120, 'given')
     """
     try:
         p = Path(os.fspath(path))
