@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import hashlib
 import importlib.util
 import math
 from pathlib import Path
@@ -316,21 +315,85 @@ def test_cli_bad_parameters_exit_2_one_line(tmp_path, extra):
     assert not (tmp_path / "x.wav").exists()
 
 
+def _numbers_match(new, old, where: str = "", rtol: float = 1e-9) -> list[str]:
+    """Where two parsed sidecars differ: text, integers and structure exactly; floats within rtol.
+
+    A float is compared with a tolerance scaled by the largest number of its own mapping or list,
+    so a round-off zero (a lateral displacement of 1e-15 µm beside a vertical one of 26 µm) is
+    judged against its siblings' size, not against itself.
+    """
+    if isinstance(old, dict):
+        if not isinstance(new, dict) or set(new) != set(old):
+            return [f"{where}: keys {sorted(new) if isinstance(new, dict) else new!r}"]
+        scale = max((abs(v) for v in old.values() if _is_float(v)), default=0.0)
+        return [
+            d for k in old for d in _leaf_or_deeper(new[k], old[k], f"{where}.{k}", rtol, scale)
+        ]
+    if isinstance(old, list):
+        if not isinstance(new, list) or len(new) != len(old):
+            return [f"{where}: {new!r} != {old!r}"]
+        scale = max((abs(v) for v in old if _is_float(v)), default=0.0)
+        return [
+            d
+            for i, (a, b) in enumerate(zip(new, old, strict=True))
+            for d in _leaf_or_deeper(a, b, f"{where}[{i}]", rtol, scale)
+        ]
+    return _leaf_or_deeper(new, old, where, rtol, abs(old) if _is_float(old) else 0.0)
+
+
+def _is_float(v) -> bool:
+    return isinstance(v, float)
+
+
+def _leaf_or_deeper(new, old, where: str, rtol: float, scale: float) -> list[str]:
+    if isinstance(old, dict | list):
+        return _numbers_match(new, old, where, rtol)
+    if _is_float(old) and isinstance(new, float | int) and not isinstance(new, bool):
+        ok = math.isclose(new, old, rel_tol=rtol, abs_tol=rtol * scale)
+        return [] if ok else [f"{where}: {new!r} != {old!r}"]
+    return [] if (type(new) is type(old) and new == old) else [f"{where}: {new!r} != {old!r}"]
+
+
+def test_sidecar_comparison_tolerates_round_off_only():
+    old = {"f_hz": [186.09886617828425, 16092.100750646145], "y_um": -26.1, "x_um": -2.9e-15}
+    lapack = {"f_hz": [186.09886617828430, 16092.100750646147], "y_um": -26.1, "x_um": 4.1e-15}
+    assert _numbers_match(lapack, old) == []  # another BLAS: last digits, round-off zeros
+    moved = {**old, "f_hz": [186.1, 16092.100750646145]}  # 6e-6: a model change
+    assert _numbers_match(moved, old) == [".f_hz[0]: 186.1 != 186.09886617828425"]
+    assert _numbers_match({**old, "x_um": "0"}, old) != []
+    assert _numbers_match({**old, "extra": 1}, old) != []
+
+
 def test_sample_data_is_reproducible(tmp_path):
+    """The committed sample data is what the simulator makes today, to round-off.
+
+    Not byte-identical: the sidecar holds LAPACK eigenvalues (natural frequencies) and static
+    solutions to 17 digits, and the integration's last bits follow the BLAS/LLVM build. Round-off
+    in a double-precision eigen/Newton solve of this 5-DOF model is ~1e-13 relative (condition
+    number ~ (16 kHz / 186 Hz)² ≈ 7e3 times 2.2e-16), so sidecar numbers must agree to 1e-9.
+    Samples are float32 (relative step 6e-8); the model is damped (slowest decay 166 /s, no
+    chaos), so round-off does not grow: samples must agree to 1e-3 of the simulated sensor noise
+    (1e-5 m/s², 1000 times below anything an analysis can see) — a change of the model, the
+    seed or the noise moves them by the noise itself (1e-2 m/s²).
+    """
     spec = importlib.util.spec_from_file_location(
         "make_sample_data", REPO / "scripts" / "make_sample_data.py"
     )
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
-    committed = REPO / "sample_data" / "healthy.wav"
-    if not committed.exists():
-        pytest.skip("sample_data not present")
+    committed = REPO / "sample_data"
+    assert (committed / "healthy.wav").exists(), "sample_data is part of the repository"
     mod.CASES = (mod.CASES[0],)  # remake the healthy record only (2 s) to keep CI short
     assert mod.main(["--out", str(tmp_path)]) == 0
-    for name in ("healthy.wav", "healthy.yaml"):
-        new = hashlib.sha256((tmp_path / name).read_bytes()).hexdigest()
-        old = hashlib.sha256((REPO / "sample_data" / name).read_bytes()).hexdigest()
-        assert new == old, name
+    new_doc = yaml.safe_load((tmp_path / "healthy.yaml").read_text(encoding="utf-8"))
+    old_doc = yaml.safe_load((committed / "healthy.yaml").read_text(encoding="utf-8"))
+    assert _numbers_match(new_doc, old_doc) == []
+    new, fs_new = sf.read(tmp_path / "healthy.wav", dtype="float64")
+    old, fs_old = sf.read(committed / "healthy.wav", dtype="float64")
+    assert fs_new == fs_old == 50_000 and new.shape == old.shape
+    noise = old_doc["truth"]["noise_rms"]
+    assert noise == DEFAULT_NOISE_RMS_M_S2
+    np.testing.assert_allclose(new, old, rtol=0, atol=1e-3 * noise)
 
 
 @pytest.mark.parametrize("q", [1, 4, 5, 20])
