@@ -9,4 +9,8 @@ from __future__ import annotations
 #: BIPM SI Brochure, 9th ed.). Used for g ↔ m/s² conversion, shaft weight and kgf/lbf loads.
 STANDARD_GRAVITY_M_S2: float = 9.80665
 
-__all__ = ["STANDARD_GRAVITY_M_S2"]
+#: Fastest accepted shaft speed, rpm: above the fastest rolling-bearing spindles (dental and
+#: machining spindles reach ~1e5 rpm with hybrid bearings).
+MAX_RPM: float = 200_000.0
+
+__all__ = ["MAX_RPM", "STANDARD_GRAVITY_M_S2"]

@@ -21,10 +21,10 @@ from bearingdiag.bearing.kinematics import (
     bearing_ring_modes,
     characteristic_frequencies,
 )
+from bearingdiag.constants import MAX_RPM
 from bearingdiag.errors import ParameterError
 
 DEFAULT_SLIP_MAX = 0.02
-MAX_RPM = 200_000.0
 
 
 def apply_slip(freqs: FaultFrequencies, slip: float, n_elements: int) -> FaultFrequencies:

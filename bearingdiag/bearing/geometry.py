@@ -14,10 +14,17 @@ from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
+from bearingdiag._yaml import load_text
 from bearingdiag.errors import ConfigError
 
 MAX_YAML_BYTES = 1_000_000
-MAX_ALIAS_DEPTH = 3
+#: Accepted size of a bearing dimension, mm. The rolling elements of the smallest miniature
+#: bearings are ~0.3 mm (0.05 mm leaves a factor 6 below); the largest slewing rings are ~20 m
+#: across. Beyond these a number is a typo or a wrong unit (and 1e300 overflows the kinematics).
+MIN_SIZE_MM = 0.05
+MAX_SIZE_MM = 20_000.0
+#: Largest accepted internal clearance, µm: 10 mm is 1 % of a 1 m bore, far above any class.
+MAX_CLEARANCE_UM = 10_000.0
 DEFAULT_CONFORMITY = 0.52
 
 
@@ -42,8 +49,8 @@ class ClearanceRange(BaseModel):
     """A radial internal clearance range in µm (ISO 5753 diametral clearance P_d)."""
 
     model_config = ConfigDict(extra="forbid", frozen=True)
-    min_um: float = Field(ge=0)
-    max_um: float = Field(ge=0)
+    min_um: float = Field(ge=0, le=MAX_CLEARANCE_UM)
+    max_um: float = Field(ge=0, le=MAX_CLEARANCE_UM)
 
     @model_validator(mode="after")
     def _ordered(self) -> ClearanceRange:
@@ -93,18 +100,18 @@ class Bearing(BaseModel):
     type: BearingType = BearingType.deep_groove_ball
     n_elements: int = Field(gt=0, le=200, strict=True)
     n_rows: int = Field(default=1, gt=0, le=4, strict=True)
-    element_diameter_mm: float = Field(gt=0)
-    pitch_diameter_mm: float = Field(gt=0)
+    element_diameter_mm: float = Field(ge=MIN_SIZE_MM, le=MAX_SIZE_MM)
+    pitch_diameter_mm: float = Field(ge=MIN_SIZE_MM, le=MAX_SIZE_MM)
     contact_angle_deg: float = Field(default=0.0, ge=0, lt=90)
     inner_conformity: float | None = Field(default=None, gt=0.5, lt=1.0)
     outer_conformity: float | None = Field(default=None, gt=0.5, lt=1.0)
-    roller_length_mm: float | None = Field(default=None, gt=0)
-    bore_mm: float | None = Field(default=None, gt=0)
-    outer_diameter_mm: float | None = Field(default=None, gt=0)
-    width_mm: float | None = Field(default=None, gt=0)
+    roller_length_mm: float | None = Field(default=None, gt=0, le=MAX_SIZE_MM)
+    bore_mm: float | None = Field(default=None, gt=0, le=MAX_SIZE_MM)
+    outer_diameter_mm: float | None = Field(default=None, gt=0, le=MAX_SIZE_MM)
+    width_mm: float | None = Field(default=None, gt=0, le=MAX_SIZE_MM)
     clearance_class: str | None = None
     clearance_classes: dict[str, ClearanceRange] = Field(default_factory=dict)
-    reference_clearance_um: float | None = Field(default=None, ge=0)
+    reference_clearance_um: float | None = Field(default=None, ge=0, le=MAX_CLEARANCE_UM)
     source: dict[str, str] = Field(default_factory=dict)
     assumed: list[str] = Field(default_factory=list)
     notes: list[str] = Field(default_factory=list)
@@ -233,56 +240,15 @@ class Bearing(BaseModel):
 # ---- YAML -------------------------------------------------------------------------------
 
 
-def _alias_depth_ok(text: str, where: str) -> None:
-    """Refuse YAML alias bombs: many aliases, or aliases of aliases nested deeply."""
-    import yaml
-
-    anchors: dict[str, int] = {}
-    n_alias = 0
-    try:
-        # Track anchor -> nesting depth of aliases it contains.
-        stack: list[dict[str, Any]] = []
-        for ev in yaml.parse(text, Loader=yaml.SafeLoader):
-            if isinstance(ev, yaml.AliasEvent):
-                n_alias += 1
-                if n_alias > 100:
-                    raise ConfigError(f"{where}: too many YAML aliases (refusing a possible bomb)")
-                d = anchors.get(ev.anchor, 0) + 1
-                for fr in stack:
-                    fr["depth"] = max(fr["depth"], d)
-                if d > MAX_ALIAS_DEPTH:
-                    raise ConfigError(f"{where}: YAML aliases nested deeper than {MAX_ALIAS_DEPTH}")
-            elif isinstance(ev, yaml.MappingStartEvent | yaml.SequenceStartEvent):
-                stack.append({"anchor": ev.anchor, "depth": 0})
-            elif isinstance(ev, yaml.MappingEndEvent | yaml.SequenceEndEvent):
-                fr = stack.pop()
-                if fr["anchor"]:
-                    anchors[fr["anchor"]] = fr["depth"]
-                if stack:
-                    stack[-1]["depth"] = max(stack[-1]["depth"], fr["depth"])
-            elif isinstance(ev, yaml.ScalarEvent) and ev.anchor:
-                anchors[ev.anchor] = 0
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"{where}: not valid YAML ({_yaml_msg(exc)})") from None
-
-
-def _yaml_msg(exc: Exception) -> str:
-    mark = getattr(exc, "problem_mark", None)
-    problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-    if mark is not None:
-        return f"{problem} at line {mark.line + 1}"
-    return str(problem)
-
-
 def safe_load_yaml(path: str | Path) -> Any:
     """Read a YAML file with the safe loader, refusing big files and alias bombs.
 
     Raises
     ------
     ConfigError
-        Unreadable, larger than 1 MB, binary, not YAML, or with nested aliases.
+        Unreadable, larger than 1 MB, binary, not YAML, nested deeper than 32 levels, or with
+        nested aliases (:func:`bearingdiag._yaml.structure_problem`).
     """
-    import yaml
 
     p = Path(path)
     try:
@@ -302,11 +268,10 @@ def safe_load_yaml(path: str | Path) -> Any:
         raise ConfigError(f"{p}: not UTF-8 text") from None
     if not text.strip():
         raise ConfigError(f"{p}: empty file")
-    _alias_depth_ok(text, str(p))
-    try:
-        return yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"{p}: not valid YAML ({_yaml_msg(exc)})") from None
+    doc, problem = load_text(text)
+    if problem is not None:
+        raise ConfigError(f"{p}: {problem}")
+    return doc
 
 
 def _validation_message(exc: ValidationError) -> str:

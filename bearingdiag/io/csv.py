@@ -7,6 +7,7 @@ only the time column and the selected channel are converted (``usecols``).
 from __future__ import annotations
 
 import math
+import mmap
 import re
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -36,6 +37,13 @@ USE_PYARROW: bool | None = None
 #: of a 165 MB, 4-channel CSV peaked at 7.6× the channel's float64 size in RSS against 3.0× for the
 #: C engine with ``usecols`` (benchmarks/bench_io.py). Above this size the C engine is used.
 PYARROW_MAX_BYTES = 32 * 1024 * 1024
+#: Longest accepted line, in characters. A row holds one number per column; 32 characters
+#: carry any float64 at full precision with its delimiter, so this admits 4096 columns, more than
+#: any acquisition writes to one file. A longer line is not a row of samples (and a 500 000-cell
+#: line stalls the C parser for minutes), so it is refused before parsing.
+MAX_LINE_CHARS = 4096 * 32
+#: Bytes scanned per step by the line-length check.
+_SCAN_BYTES = 1 << 23
 #: fs derived from a time column is snapped to the nearest integer Hz within this relative distance.
 FS_SNAP_REL = 1e-6
 
@@ -133,6 +141,7 @@ def read(ctx: ReadContext) -> RawChannel:
     :data:`TIME_DRIFT_TOLERANCE` steps of the uniform grid; fs = (n − 1) / (t_last − t_first).
     """
     path = ctx.path
+    _check_line_lengths(path)
     lay = _sniff(path)
     names = lay.names
     n_cols = len(names)
@@ -258,6 +267,52 @@ def read(ctx: ReadContext) -> RawChannel:
 
 
 # --- sniffing ---------------------------------------------------------------------------------
+
+
+def _check_line_lengths(path: Path) -> None:
+    """Refuse a file with a line longer than :data:`MAX_LINE_CHARS`.
+
+    Fast pass: the file is cut into aligned blocks of half the limit; a longer line holds at
+    least one whole block without a line break, so only a break-free block (never seen in a
+    real CSV) triggers the exact pass that finds the line and its length.
+    """
+    with open(path, "rb") as fh:
+        head = fh.read(SNIFF_BYTES)
+        if not head:
+            return
+        width = 2 if head.startswith((b"\xff\xfe", b"\xfe\xff")) else 1  # UTF-16: 2 B/char
+        brk = b"\n" if b"\n" in head or b"\r" not in head else b"\r"  # LF/CRLF, or old-Mac CR
+        half = MAX_LINE_CHARS * width // 2
+        # a memory map reads only the pages find() touches: ~one per block for real rows
+        with mmap.mmap(fh.fileno(), 0, access=mmap.ACCESS_READ) as mm:
+            full = range(0, len(mm) - half + 1, half)  # whole blocks only
+            suspect = any(mm.find(brk, b, b + half) < 0 for b in full)
+    if suspect:
+        found = _longest_line_over(path, brk[0], MAX_LINE_CHARS * width)
+        if found is not None:
+            line_no, n_bytes = found
+            raise fail(
+                path,
+                f"line {line_no} is {n_bytes // width} characters long (more than "
+                f"{MAX_LINE_CHARS}): not a row of samples",
+            )
+
+
+def _longest_line_over(path: Path, brk: int, limit: int) -> tuple[int, int] | None:
+    """(line number, length in bytes) of the first line longer than ``limit`` bytes, or None."""
+    start, offset, line_no = 0, 0, 1  # current line's first byte, chunk offset, its number
+    with open(path, "rb") as fh:
+        while chunk := fh.read(_SCAN_BYTES):
+            ends = np.flatnonzero(np.frombuffer(chunk, dtype=np.uint8) == brk) + offset
+            if ends.size:
+                lengths = np.diff(ends, prepend=start - 1) - 1
+                over = np.flatnonzero(lengths > limit)
+                if over.size:
+                    return line_no + int(over[0]), int(lengths[over[0]])
+                line_no += int(ends.size)
+                start = int(ends[-1]) + 1
+            offset += len(chunk)
+    return (line_no, offset - start) if offset - start > limit else None
 
 
 def _sniff(path: Path) -> _Layout:

@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from bearingdiag.constants import MAX_RPM, STANDARD_GRAVITY_M_S2
 from bearingdiag.errors import BearingDiagError, InputError, ParameterError
 from bearingdiag.io._common import RawChannel, ReadContext, fail
 from bearingdiag.io.calibration import Calibration, full_scale_in, parse_sensitivity
@@ -25,6 +26,23 @@ from bearingdiag.io.sidecar import META_FIELDS, RESERVED_META, Sidecar, find_sid
 MIN_SAMPLES = 1024
 #: Shortest accepted recording duration in seconds.
 MIN_DURATION_S = 0.1
+#: Fastest accepted sampling rate, Hz. No accelerometer responds above ~1 MHz (the mounted
+#: resonance of shock sensors); 10 MHz leaves a decade and keeps every duration in range.
+MAX_FS_HZ = 10e6
+#: Largest accepted |sample| per unit. Shock accelerometers, the widest-range kind made, measure
+#: up to ~2e5 g; 1e6 g is five times that. ADC counts: float64 holds integers exactly up to
+#: 2**53 and no converter has more than 32 bits. Larger values are a wrong unit or scale, or
+#: garbage, and would overflow the squares of every RMS and spectrum downstream.
+MAX_ABS_SAMPLE = {"g": 1e6, "m/s^2": 1e6 * STANDARD_GRAVITY_M_S2, "counts": 2.0**53}
+#: Physical range of the numbers a file or sidecar gives beside the samples: (low, high, unit).
+#: Loads: 1e8 N is twice the static capacity of the largest slewing bearings; clearance: 10 mm
+#: is 1 % of a 1 m bore, far above any bearing's internal clearance.
+META_RANGES: dict[str, tuple[float, float, str]] = {
+    "rpm": (0.0, MAX_RPM, "rpm"),
+    "radial_load_n": (0.0, 1e8, "N"),
+    "axial_load_n": (-1e8, 1e8, "N"),
+    "clearance_um": (0.0, 1e4, "µm"),
+}
 #: A float signal is reported as clipped when at least this many pairs of consecutive samples sit
 #: exactly on its maximum or minimum (flat tops); an integer one when this many samples sit on the
 #: converter's rails.
@@ -326,7 +344,14 @@ def _assemble(
     meta["channels"] = raw.channel_names
     meta["n_channels"] = len(raw.channel_names)
 
-    x = _validate(p, x, fs)
+    if not fs <= MAX_FS_HZ:
+        raise fail(
+            p,
+            f"sample rate {fs:.4g} Hz ({prov['fs']}) is above {MAX_FS_HZ:.0e} Hz, faster than "
+            "any accelerometer responds; check the rate or the time column's unit",
+        )
+    _check_meta_ranges(p, meta, prov)
+    x = _validate(p, x, fs, unit)
     n = x.shape[0]
     if sc is not None and sc.n_samples is not None and sc.n_samples != n:
         warnings.append(f"sidecar n_samples {sc.n_samples} differs from the file's {n}")
@@ -343,7 +368,19 @@ def _assemble(
     return Recording(x=x, fs=fs, unit=unit, channel=raw.channel, source=str(p), meta=meta)
 
 
-def _validate(p: Path, x: npt.NDArray[Any], fs: float) -> npt.NDArray[np.float64]:
+def _check_meta_ranges(p: Path, meta: dict[str, Any], prov: dict[str, str]) -> None:
+    """Refuse a non-finite or out-of-range speed, load or clearance from the file or sidecar."""
+    for key, (low, high, unit) in META_RANGES.items():
+        value = meta.get(key)
+        if value is None or isinstance(value, bool) or not isinstance(value, int | float):
+            continue
+        ok = math.isfinite(value) and low <= value <= high and (key != "rpm" or value > 0)
+        if not ok:
+            span = f"{'(' if key == 'rpm' else '['}{low:g}, {high:g}] {unit}"
+            raise fail(p, f"{key} = {value:.4g} ({prov.get(key, 'file')}) is outside {span}")
+
+
+def _validate(p: Path, x: npt.NDArray[Any], fs: float, unit: str) -> npt.NDArray[np.float64]:
     x = np.ascontiguousarray(x, dtype=np.float64).reshape(-1)
     n = x.shape[0]
     if n == 0:
@@ -354,6 +391,15 @@ def _validate(p: Path, x: npt.NDArray[Any], fs: float) -> npt.NDArray[np.float64
         first = int(np.argmin(finite))
         raise fail(p, f"{bad} non-finite sample(s) (NaN or Inf), first at sample {first}")
     del finite
+    limit = MAX_ABS_SAMPLE.get(unit, MAX_ABS_SAMPLE["counts"])
+    k = int(np.argmax(np.abs(x)))
+    if abs(x[k]) > limit:
+        n_over = int(np.count_nonzero(np.abs(x) > limit))
+        raise fail(
+            p,
+            f"{n_over} sample(s) beyond ±{limit:.3g} {unit}, the largest {x[k]:.3g} at sample {k}: "
+            "more than any accelerometer measures; check the unit and scale",
+        )
     need = max(MIN_SAMPLES, math.ceil(MIN_DURATION_S * fs - 1e-9))
     if n < need:
         raise fail(

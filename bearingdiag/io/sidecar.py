@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from bearingdiag._yaml import structure_problem
 from bearingdiag.io._common import fail
 from bearingdiag.io.calibration import Calibration, parse_sensitivity
 from bearingdiag.io.recording import STANDARD_GRAVITY_MS2, normalize_unit
@@ -136,14 +137,15 @@ def load_sidecar(path: Path) -> Sidecar:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError:
         raise fail(path, "sidecar is not UTF-8 text") from None
+    problem = structure_problem(text)  # deep nesting / alias bombs: refused fast, one line
+    if problem is not None:
+        raise fail(path, f"sidecar YAML {problem}")
     try:
         doc = yaml.safe_load(text)
     except yaml.YAMLError as exc:
         where = getattr(exc, "problem_mark", None)
         line = f" at line {where.line + 1}" if where is not None else ""
         raise fail(path, f"sidecar is not valid YAML{line}") from None
-    except RecursionError:
-        raise fail(path, "sidecar YAML is nested too deeply") from None
     if doc is None:
         doc = {}
     if not isinstance(doc, dict):
