@@ -42,7 +42,7 @@ def test_every_real_wav_matches_its_yaml(real_data_dir):
             assert rec.meta["rpm"] == pytest.approx(seen), wav.name
             assert rec.meta["rpm_stated"] == pytest.approx(truth["shaft_speed_rpm"]), wav.name
         assert rec.meta["rpm_suspect"] is bool(truth.get("shaft_speed_suspect", False))
-        assert rec.meta["rpm_source"] == "sidecar"
+        assert rec.meta["provenance"]["rpm"] == "sidecar"
         assert rec.meta["bearing"]["n_balls"] == truth["bearing"]["n_balls"]
         assert rec.meta["fault"] == truth["fault"]
         assert rec.meta["warnings"] == [], (wav.name, rec.meta["warnings"])
