@@ -98,8 +98,8 @@ truth:
     slip_walk_std: 0.01
     mean_slip: 0.0
     gravity_m_s2: 9.80665
-    reference: physics.md 3.4 preset cwru6205 (Sawalhi-type values, k_s = 0, K from
-      geometry)
+    reference: 'preset cwru6205: Sawalhi & Randall 2008 (MSSP 22:1924) values, k_s = 0,
+      K from geometry'
     resonator_frequency_hz: 14999.962881799322
     resonator_damping_ratio: 0.05000024064968093
 warnings: []

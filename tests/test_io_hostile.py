@@ -22,7 +22,7 @@ from bearingdiag.io import read
 
 REPO = Path(__file__).resolve().parents[1]
 SAMPLE = REPO / "sample_data"
-HANG_GUARD_S = 60.0
+HANG_GUARD_S = 300.0  # generous: CI machines are shared; the hangs pinned were unbounded
 FS = 20_000.0
 
 

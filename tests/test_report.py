@@ -238,14 +238,18 @@ def test_ses_plot_marks_sidebands_of_the_diagnosed_family(results: dict[str, obj
 
 
 def test_kurtogram_plot_outlines_the_chosen_band(results: dict[str, object]) -> None:
+    # the outline is the band the analysis demodulated (result.band: edge cells excluded, the
+    # part below the high-pass cut off), not the kurtogram's unconstrained maximum
     res = results["outer"]
     kg = res.artifacts.kurtogram
+    band = res.to_dict()["band"]
     ax = _axes()
     plots.draw_kurtogram(ax, res)
     (rect,) = ax.patches
-    assert rect.get_x() == pytest.approx((kg.best_fc_hz - kg.best_bw_hz / 2) / 1e3)
-    assert rect.get_width() == pytest.approx(kg.best_bw_hz / 1e3)
-    row = int(np.argmin(np.abs(np.asarray(kg.levels) - kg.best_level)))
+    lo = max(band["center_hz"] - band["bandwidth_hz"] / 2, 0.0)
+    assert rect.get_x() == pytest.approx(lo / 1e3)
+    assert rect.get_width() == pytest.approx(band["bandwidth_hz"] / 1e3)
+    row = int(np.argmin(np.abs(np.asarray(kg.levels) - band["level"])))
     assert rect.get_y() == pytest.approx(row - 0.5)
     (im,) = ax.images
     assert im.get_array().shape == np.asarray(kg.kwav).shape
@@ -451,7 +455,7 @@ def test_report_shows_a_graded_severity(results: dict[str, object]) -> None:
     assert '<span class="badge b-alarm">alarm</span>' in page
     assert "outer-race fault, alarm" in page
     assert "cyclic fraction 0.41 above the alarm line 0.30" in page
-    assert "<th>compensated.margin_db</th><td>31.250</td>" in page
+    assert "compensated.margin_db" not in page  # 12.7: a table of named quantities, no key dump
     assert "compensation not significant" in page
     fields = summary_fields(res.to_dict())
     assert fields["severity_class"] == "alarm" and fields["margin_db"] == 37.5

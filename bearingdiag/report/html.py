@@ -16,6 +16,14 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
+from bearingdiag.report.wording import (
+    BAND_METHODS,
+    COLUMN_NOTES,
+    METHODS_DOC,
+    band_text,
+    impulsiveness_text,
+)
+
 _TEMPLATES = Path(__file__).with_name("templates")
 _env: Any = None
 
@@ -63,6 +71,108 @@ _FAULT_NAMES = {
     "ball": "rolling-element fault",
     "cage": "cage fault",
 }
+
+
+def _get(d: Any, *path: str) -> Any:
+    for key in path:
+        if not isinstance(d, dict):
+            return None
+        d = d.get(key)
+    return d
+
+
+def _fmt(value: Any, digits: int = 3, unit: str = "") -> str | None:
+    """A number with its unit for the severity table; None when absent (the row is left out)."""
+    if value is None or isinstance(value, dict | list):
+        return None
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, int):
+        return f"{value} {unit}".rstrip()
+    if isinstance(value, float):
+        if not math.isfinite(value):
+            return None
+        big_or_tiny = abs(value) >= 1e4 or 0 < abs(value) < 1e-3
+        text = f"{value:.{digits}g}" if big_or_tiny else f"{value:.{digits}f}"
+        return f"{text} {unit}".rstrip()
+    return str(value)
+
+
+def _severity_tables(sev: dict[str, Any]) -> tuple[list[dict[str, str]], list[dict[str, str]]]:
+    """The severity block as a readable table (label, value with unit, what it means) and the
+    envelope-band trend values as a second table. Only what the assessment computed is shown;
+    rows whose value is absent are left out."""
+    raw = sev.get("raw") or {}
+    tf = sev.get("transmission_factor")
+    tf = tf if isinstance(tf, dict) else {"value": tf} if tf is not None else {}
+    comp = sev.get("compensated") or {}
+    thr = sev.get("thresholds") or {}
+    cf = sev.get("cyclic_fraction") or {}
+    unit = str(raw.get("unit") or comp.get("unit") or "")
+    unit = unit.replace("(m/s^2)^2", "(m/s²)²").replace("m/s^2", "m/s²")
+    clear = _fmt(sev.get("clearance_um"), 1, "µm")
+    if clear and sev.get("clearance_source"):
+        clear += f" ({sev['clearance_source']})"
+    warn, alarm = thr.get("eta_warning"), thr.get("eta_alarm")
+    rows = [
+        ("class", sev.get("class"), "good / watch / warning / alarm, from η and the detection"),
+        ("fault family assessed", sev.get("fault"), ""),
+        (
+            "cyclic fraction η",
+            _fmt(cf.get("eta"), 2),
+            str(cf.get("meaning") or "share of the band's envelope power in the fault's impacts"),
+        ),
+        ("η at the operating clearance", _fmt(cf.get("eta_operating"), 2), ""),
+        (
+            "class thresholds on η",
+            f"watch/warning ≥ {warn:g}, alarm ≥ {alarm:g}"
+            if isinstance(warn, int | float) and isinstance(alarm, int | float)
+            else None,
+            "",
+        ),
+        (
+            "envelope content H of the family",
+            _fmt(raw.get("h_km"), 3, unit),
+            f"sum of its {raw.get('k')} harmonic line(s) above the floor"
+            + (f" and {raw['m']} sideband order(s)" if raw.get("m") else ""),
+        ),
+        ("H / envelope DC", _fmt(raw.get("h_km_normalised"), 3), "content relative to the mean"),
+        ("lines above the noise", _fmt(raw.get("lines_significant"), 0), ""),
+        ("strongest line margin", _fmt(raw.get("margin_db"), 1, "dB"), "above the local floor"),
+        ("clearance", clear, "diametral internal clearance used for the compensation"),
+        (
+            "transmission factor T",
+            _fmt(tf.get("value"), 3),
+            "clearance compensation from the simulator (experimental, no published method)",
+        ),
+        ("compensated H", _fmt(comp.get("h_km"), 3, unit), "H divided by T"),
+        (
+            "compensation significant",
+            _fmt(sev.get("significant")),
+            "|T − 1| above the uncertainty",
+        ),
+        ("uncertainty", _fmt(sev.get("uncertainty_db"), 2, "dB"), "of H (measurement and model)"),
+        ("ISO 10816-3 zone", sev.get("iso10816_zone"), "broadband velocity 10–1000 Hz"),
+        ("load zone", _fmt(sev.get("load_zone")), "experimental estimate"),
+        ("status", sev.get("status"), ""),
+    ]
+    table = [
+        {"name": n, "value": str(v), "meaning": m} for n, v, m in rows if v is not None and v != ""
+    ]
+    bands = _get(raw, "envelope_bands", "bands") or {}
+    env = []
+    for name, b in bands.items() if isinstance(bands, dict) else ():
+        lo_hi = b.get("band_hz") or [None, None]
+        env.append(
+            {
+                "name": str(name),
+                "band": f"{lo_hi[0]:g}–{lo_hi[1]:g} Hz" if None not in lo_hi else "—",
+                "pk_pk": _fmt(b.get("pk_pk_g"), 3, "g") or "—",
+                "rms": _fmt(b.get("rms_g"), 3, "g") or "—",
+                "note": "cut at the Nyquist frequency" if b.get("truncated_by_nyquist") else "",
+            }
+        )
+    return table, env
 
 
 def report_context(
@@ -118,18 +228,7 @@ def report_context(
         for k, v in (doc.get("indicators") or {}).items()
         if isinstance(v, int | float) and not isinstance(v, bool)
     ]
-    severity_rows = []
-    for k, v in sev.items():  # scalars, and one level of nested groups (compensated, T, ...)
-        if k in ("class", "summary", "class_reasons", "notes", "thresholds"):
-            continue
-        if isinstance(v, dict):
-            severity_rows.extend(
-                {"name": f"{k}.{k2}", "value": v2}
-                for k2, v2 in v.items()
-                if not isinstance(v2, dict | list)
-            )
-        elif not isinstance(v, list):
-            severity_rows.append({"name": k, "value": v})
+    severity_rows, envelope_rows = _severity_tables(sev)
     band = doc.get("band") or {}
     bearing = doc.get("bearing") or {}
     return {
@@ -144,6 +243,7 @@ def report_context(
         "also_detected": list(diag.get("also_detected") or []),
         "severity_class": sev.get("class"),
         "severity_rows": severity_rows,
+        "envelope_rows": envelope_rows,
         "severity_summary": sev.get("summary"),
         "severity_reasons": [str(x) for x in sev.get("class_reasons") or []],
         "severity_notes": [str(x) for x in sev.get("notes") or []],
@@ -162,9 +262,11 @@ def report_context(
         "duration_s": src.get("duration_s"),
         "unit": src.get("unit"),
         "band": band,
-        "half_bw_hz": (
-            float(band["bandwidth_hz"]) / 2 if band.get("bandwidth_hz") is not None else None
-        ),
+        "band_text": band_text(band),
+        "band_method_text": BAND_METHODS.get(str(band.get("method")), ""),
+        "impulsiveness_text": impulsiveness_text(band),
+        "column_notes": COLUMN_NOTES,
+        "methods_doc": METHODS_DOC,
         "families": families,
         "freq_rows": freq_rows,
         "indicators": indicators,

@@ -16,6 +16,8 @@ from typing import IO, Any
 
 import numpy as np
 
+from bearingdiag.report.wording import band_edges_hz, band_text
+
 #: Marker colour of each fault family (colour-blind-safe Okabe–Ito hues).
 FAMILY_COLORS = {
     "outer": "#D55E00",
@@ -25,6 +27,8 @@ FAMILY_COLORS = {
 }
 _FAMILY_KEYS = {"outer": "bpfo_hz", "inner": "bpfi_hz", "ball": "bdf_hz", "cage": "ftf_hz"}
 _LABELS = {"outer": "BPFO", "inner": "BPFI", "ball": "BDF", "cage": "FTF"}
+#: What the sidebands of each family are spaced by (inner race: shaft speed; ball: cage).
+_SIDEBAND_SPACING = {"inner": "± shaft", "ball": "± FTF", "outer": "", "cage": ""}
 DPI = 100
 
 
@@ -128,10 +132,17 @@ def draw_ses(ax: Any, result: Any) -> None:
     shaft = (doc.get("operating") or {}).get("shaft_hz")
     if shaft:
         for k in range(1, int(fmax / float(shaft)) + 1):
-            ax.axvline(k * float(shaft), color="0.8", lw=0.6, zorder=1)
+            ax.axvline(
+                k * float(shaft),
+                color="0.8",
+                lw=0.6,
+                zorder=1,
+                label=f"shaft harmonics {float(shaft):.2f} Hz × k" if k == 1 else None,
+            )
     verdict = (doc.get("diagnosis") or {}).get("fault")
     evidence = {e.get("fault"): e for e in doc.get("evidence") or []}
     ff = _fault_freqs(doc)
+    found_labelled = False
     for fam, f0 in ff.items():
         color = FAMILY_COLORS[fam]
         ev = evidence.get(fam)
@@ -169,13 +180,38 @@ def draw_ses(ax: Any, result: Any) -> None:
         ]
         if found:
             fx, fy = zip(*found, strict=True)
-            ax.plot(fx, fy, ls="", marker="v", ms=7, color=color, mec="k", mew=0.5, zorder=5)
+            ax.plot(
+                fx,
+                fy,
+                ls="",
+                marker="v",
+                ms=7,
+                color=color,
+                mec="k",
+                mew=0.5,
+                zorder=5,
+                label=None if found_labelled else "lines found (harmonics that passed)",
+            )
+            found_labelled = True
         if main:
-            for s in (ev or {}).get("sidebands") or []:
+            spacing = _SIDEBAND_SPACING.get(fam, "")
+            for j, s in enumerate(
+                sb
+                for sb in (ev or {}).get("sidebands") or []
+                if sb.get("expected_hz") is not None and float(sb["expected_hz"]) <= fmax
+            ):
                 sx = s.get("expected_hz")
-                if sx is None or float(sx) > fmax:
-                    continue
-                ax.axvline(float(sx), color=color, lw=0.8, ls=":", alpha=0.9, zorder=2)
+                ax.axvline(
+                    float(sx),
+                    color=color,
+                    lw=0.8,
+                    ls=":",
+                    alpha=0.9,
+                    zorder=2,
+                    label=f"sidebands {spacing} tested (● found)".replace("  ", " ")
+                    if j == 0
+                    else None,
+                )
                 if s.get("passed") and s.get("found_hz") is not None:
                     ax.plot(
                         [float(s["found_hz"])],
@@ -189,18 +225,13 @@ def draw_ses(ax: Any, result: Any) -> None:
                         zorder=5,
                     )
     band = doc.get("band") or {}
-    where = ""
-    if band.get("center_hz") is not None and band.get("bandwidth_hz") is not None:
-        lo = float(band["center_hz"]) - float(band["bandwidth_hz"]) / 2
-        hi = float(band["center_hz"]) + float(band["bandwidth_hz"]) / 2
-        where = f", band {max(lo, 0) / 1e3:.2f}–{hi / 1e3:.2f} kHz ({band.get('method', '?')})"
-    ax.set_title(f"Squared envelope spectrum{where}", loc="left", fontsize=10)
+    ax.set_title(f"Squared envelope spectrum of the {band_text(band)}", loc="left", fontsize=10)
     ax.set_xlim(0, fmax)
     ax.set_ylim(0, 1.12 * ymax)
     ax.set_xlabel("cyclic frequency (Hz)")
     unit = (doc.get("source") or {}).get("unit") or "m/s^2"
     ax.set_ylabel(f"SES ({'(m/s²)²' if unit in ('m/s^2', 'g') else 'counts²'})")
-    ax.legend(loc="upper right", fontsize=8, framealpha=0.9)
+    ax.legend(loc="upper right", fontsize=7, framealpha=0.9)
     ax.grid(False)
 
 
@@ -240,20 +271,28 @@ def draw_kurtogram(ax: Any, result: Any) -> None:
     ax.set_yticklabels([f"{lv:.1f}" for lv in levels[::step]], fontsize=8)
     ax.set_ylabel("level")
     ax.set_xlabel("frequency (kHz)")
-    row = int(np.argmin(np.abs(levels - float(kg.best_level))))
-    lo = (float(kg.best_fc_hz) - float(kg.best_bw_hz) / 2) / 1e3
-    ax.add_patch(
-        Rectangle(
-            (lo, row - 0.5), float(kg.best_bw_hz) / 1e3, 1.0, fill=False, ec="red", lw=1.6, zorder=4
+    # Outline the band the analysis used (the pipeline's choice: edge cells excluded and the
+    # part below the high-pass cut off), at its level; the same words as the other plots.
+    chosen = band if band.get("method") == "kurtogram" else {}
+    edges = band_edges_hz(chosen)
+    level = chosen.get("level")
+    if edges is not None and level is not None:
+        row = int(np.argmin(np.abs(levels - float(level))))
+        ax.add_patch(
+            Rectangle(
+                (edges[0] / 1e3, row - 0.5),
+                (edges[1] - edges[0]) / 1e3,
+                1.0,
+                fill=False,
+                ec="red",
+                lw=1.6,
+                zorder=4,
+                label="analysis band",
+            )
         )
-    )
-    title = (
-        f"Fast kurtogram — max K = {float(kg.best_kurtosis):.2f} "
-        f"at level {float(kg.best_level):.1f}, "
-        f"fc = {float(kg.best_fc_hz) / 1e3:.2f} kHz, Bw = {float(kg.best_bw_hz) / 1e3:.2f} kHz"
-    )
-    if band.get("method") and band.get("method") != "kurtogram":
-        title += f"\n(diagnosis used the {band['method']} band)"
+        title = f"Fast kurtogram — red: the analysis band, {band_text(band)}"
+    else:
+        title = f"Fast kurtogram (not used: the analysis band is the {band_text(band)})"
     ax.set_title(title, loc="left", fontsize=10)
 
 
@@ -304,12 +343,30 @@ def band_filtered(result: Any) -> tuple[np.ndarray, float, tuple[float, float] |
 
 
 def _window_s(doc: dict[str, Any], duration: float) -> float:
-    """Zoom window: about eight periods of the diagnosed (else the outer-race) frequency."""
+    """Zoom window: eight impact periods of the diagnosed (else the outer-race) family and, when
+    its impacts are amplitude-modulated — an inner-race defect by the shaft turn, a ball defect
+    by the cage turn through the load zone — two modulation periods, so the zoom holds impacts
+    and not only the quiet stretch between two passes through the load zone."""
     ff = _fault_freqs(doc)
     fault = (doc.get("diagnosis") or {}).get("fault")
-    f0 = ff.get(fault) if fault in ff else ff.get("outer")
+    fam = fault if fault in ff else "outer"
+    f0 = ff.get(fam)
     w = 8.0 / f0 if f0 else 0.1
+    shaft = (doc.get("operating") or {}).get("shaft_hz")
+    modulation = {"inner": shaft, "ball": ff.get("cage")}.get(fam)
+    if modulation:
+        w = max(w, 2.0 / float(modulation))
     return float(min(max(w, 0.02), 0.5, duration))
+
+
+def _window_start_s(y: np.ndarray, fs: float, w: float) -> float:
+    """Start of the zoom: the stretch of length ``w`` where the band-passed signal is strongest
+    (most energy), so the zoom shows impacts wherever in the record they are clearest."""
+    n = round(w * fs)
+    if n < 1 or n >= y.size:
+        return 0.0
+    energy = np.concatenate(([0.0], np.cumsum(np.square(y, dtype=np.float64))))
+    return float(np.argmax(energy[n:] - energy[:-n])) / fs
 
 
 def _minmax(x: np.ndarray, n_bins: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -343,26 +400,31 @@ def draw_waveform(axes: tuple[Any, Any, Any], result: Any) -> None:
     )
     ax0.set_ylabel(unit)
     w = _window_s(doc, dur)
-    n = max(round(w * fs), 2)
-    t = np.arange(n) / fs
-    ax0.axvspan(0, w, color="tab:orange", alpha=0.25, lw=0)
-    ax1.plot(t * 1e3, x[:n], color="0.2", lw=0.6)
-    ax1.set_title(f"Raw, first {w * 1e3:.0f} ms", loc="left", fontsize=10)
-    ax1.set_ylabel(unit)
     y, fs_y, edges = band_filtered(result)
-    ny = max(round(w * fs_y), 2)
-    ax2.plot(np.arange(min(ny, y.size)) / fs_y * 1e3, y[:ny], color="tab:blue", lw=0.6)
+    t0 = _window_start_s(y, fs_y, w)
+    i_raw, n = round(t0 * fs), max(round(w * fs), 2)
+    i_y, ny = round(t0 * fs_y), max(round(w * fs_y), 2)
+    span = f"{t0 * 1e3:.0f}–{(t0 + w) * 1e3:.0f} ms"
+    ax0.axvspan(t0, t0 + w, color="tab:orange", alpha=0.25, lw=0)
+    seg = x[i_raw : i_raw + n]
+    ax1.plot((i_raw + np.arange(seg.size)) / fs * 1e3, seg, color="0.2", lw=0.6)
+    ax1.set_title(f"Raw, {span} (shaded above)", loc="left", fontsize=10)
+    ax1.set_ylabel(unit)
+    seg_y = y[i_y : i_y + ny]
+    ax2.plot((i_y + np.arange(seg_y.size)) / fs_y * 1e3, seg_y, color="tab:blue", lw=0.6)
     if edges is not None:
         what = f"band-passed {edges[0] / 1e3:.2f}–{edges[1] / 1e3:.2f} kHz"
         if edges[0] <= 1e-3 * fs_y / 2 and edges[1] >= 0.999 * fs_y / 2:
             what += " (the analysis band is the whole spectrum)"
     else:
-        what = "filtered (analysis band)"
-    ax2.set_title(f"{what}, first {w * 1e3:.0f} ms", loc="left", fontsize=10)
+        what = f"band-passed, {band_text(doc.get('band') or {})}"
+    ax2.set_title(
+        f"{what}, {span}: the stretch where the band carries most energy", loc="left", fontsize=10
+    )
     ax2.set_ylabel(unit)
     ax2.set_xlabel("time (ms)")
-    ax1.set_xlim(0, w * 1e3)
-    ax2.set_xlim(0, w * 1e3)
+    ax1.set_xlim(t0 * 1e3, (t0 + w) * 1e3)
+    ax2.set_xlim(t0 * 1e3, (t0 + w) * 1e3)
     ax0.set_xlabel("time (s)")
 
 

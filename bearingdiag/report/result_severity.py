@@ -34,7 +34,9 @@ from typing import Any
 #: Severity classes, least to most severe.
 CLASSES = ("good", "watch", "warning", "alarm")
 #: Label of every output of the load-zone estimate.
-LOAD_ZONE_STATUS = "experimental [N]: physics.md §5.4, no published method; not a measurement"
+LOAD_ZONE_STATUS = (
+    "experimental [N]: no published method, not a measurement (docs/paper-notes.md §4)"
+)
 
 
 def _f(v: float | None) -> float | None:
@@ -284,7 +286,7 @@ class Transmission:
     simulation: SimulationInfo | None = None
     significant: bool = False
     uncertainty_rel: float | None = None
-    status: str = "novel [N], experimental: no published method (physics.md §5.3)"
+    status: str = "novel [N], experimental: no published method (docs/paper-notes.md §3)"
 
     def to_dict(self) -> dict[str, Any]:
         """JSON ``transmission_factor`` block."""
@@ -497,7 +499,10 @@ class Severity:
     load_zone: LoadZoneEstimate | None = None
     notes: tuple[str, ...] = ()
     status: str = "computed"
-    method: str = "physics.md §5.2–5.4 (T and load zone: novel [N])"
+    method: str = (
+        "SES content of the fault family (Randall & Antoni 2011); T and load zone: novel [N] "
+        "(docs/paper-notes.md)"
+    )
 
     @property
     def eta(self) -> float | None:

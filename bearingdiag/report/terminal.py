@@ -7,6 +7,14 @@ from typing import Any
 from rich.console import Console
 from rich.table import Table
 
+from bearingdiag.report.wording import (
+    BAND_METHODS,
+    COLUMN_NOTES,
+    METHODS_DOC,
+    band_text,
+    impulsiveness_text,
+)
+
 _console: Console | None = None
 
 
@@ -55,7 +63,11 @@ def render_bearing(b: Any) -> None:
             v = ", ".join(f"{c} {r['min_um']:g}–{r['max_um']:g}" for c, r in v.items()) + " µm"
         t.add_row(k, str(v), src)
     if b.conformity_assumed:
-        t.add_row("conformity", "0.52 / 0.52", "assumed default (physics.md §2.1)")
+        t.add_row(
+            "conformity",
+            "0.52 / 0.52",
+            "assumed default (deep-groove ball bearings 0.515–0.53; Harris & Kotzalas 2007)",
+        )
     console().print(t)
     for n in b.notes:
         console().print(f"note: {n}")
@@ -176,12 +188,15 @@ def render_result(res: Any, *, timings: bool = False) -> None:
             det,
         )
     c.print(t)
+    for col, note in COLUMN_NOTES.items():
+        c.print(f"[dim]{col}: {note}[/]")
+    c.print(f"[dim](method: {METHODS_DOC} §4–7)[/]")
     b = res.band
-    c.print(
-        f"band: {b['method']} fc {b['center_hz']:.0f} Hz, Bw {b['bandwidth_hz']:.0f} Hz"
-        + (f", level {b['level']:g}" if b.get("level") is not None else "")
-        + f", kurtosis {b['kurtosis']:.2f} (impulsive z {b['impulsive_z']:.1f})"
-    )
+    what = BAND_METHODS.get(str(b.get("method")))
+    c.print(f"analysis band: {band_text(b)}" + (f" — {what}" if what else ""))
+    imp = impulsiveness_text(b)
+    if imp:
+        c.print(f"  {imp}")
     ind = res.indicators
     c.print(
         "indicators: "

@@ -164,7 +164,7 @@ SAWALHI = SimParams(
     shaft_stiffness_n_m=7.42e7,
     reference=(
         "Ruan, Li & Guehmann 2021 (doi:10.3384/ecp21181373), Sawalhi & Randall 2008 MSSP 22:1924;"
-        " K from geometry (physics.md 3.4)"
+        " K from the bearing geometry"
     ),
 )
 
@@ -173,7 +173,9 @@ SAWALHI = SimParams(
 #: (C3 mid) and F_r = 1000 N.
 CWRU6205 = SimParams(
     name="cwru6205",
-    reference="physics.md 3.4 preset cwru6205 (Sawalhi-type values, k_s = 0, K from geometry)",
+    reference=(
+        "preset cwru6205: Sawalhi & Randall 2008 (MSSP 22:1924) values, k_s = 0, K from geometry"
+    ),
 )
 
 _M_R_PAPER = 0.01 * CWRU6205.housing_mass_kg

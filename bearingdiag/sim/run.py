@@ -462,7 +462,7 @@ def build_problem(
     if f_b < 0.5 * applied:
         warns.append(
             f"the bearing carries only {f_b:.0f} N of the {applied:.0f} N applied (F_r + m_s g): "
-            "the shaft spring k_s takes the rest (physics.md §3.1 load-path pitfall)"
+            "the shaft spring k_s takes the rest (a load-path pitfall of the 5-DOF model)"
         )
     traversal_s = float("nan")
     if s.defect.fault in ("outer", "inner"):

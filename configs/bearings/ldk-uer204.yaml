@@ -17,4 +17,4 @@ notes:
   - "The same Z = 8, 7.92 mm, 34.55 mm, 0 deg tuple is used by public XJTU-SY analysis code (e.g. the MATLAB example at https://blog.csdn.net/DXl__DXl/article/details/138228680)."
   - "Fault orders: BPFO 3.083, BPFI 4.917 (x shaft speed)."
   - "UER204 is an insert (wide inner ring) ball bearing with a 20 mm bore; its ring dimensions and clearance are not given by the cited source, so they are left out."
-  - "Groove conformities are not published; 0.52 is assumed (physics.md §2.1)."
+  - "Groove conformities are not published; 0.52 is assumed (typical deep-groove values 0.515–0.53; Harris & Kotzalas 2007)."

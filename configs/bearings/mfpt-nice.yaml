@@ -18,4 +18,4 @@ notes:
   - "The MFPT README calls the rolling elements 'rollers' (0.235 in roller diameter), but the NICE test bearing is a ball bearing; it is catalogued as a deep groove ball bearing."
   - "Bore, outer diameter, width and clearance class are not published, so they are left out."
   - "The original .mat files store a cage frequency (14.84 Hz at 25 Hz shaft) that is inconsistent with this geometry (10.14 Hz); use the geometry."
-  - "Groove conformities are not published; 0.52 is assumed (physics.md §2.1)."
+  - "Groove conformities are not published; 0.52 is assumed (typical deep-groove values 0.515–0.53; Harris & Kotzalas 2007)."

@@ -27,4 +27,4 @@ notes:
   - "The source gives one geometry for two bearings, NSK 6203ZZ and FAFNIR 203KD (an insert bearing of the same size class); this entry is the NSK one."
   - "Compared with the CWRU SKF 6203 (skf-6203: 6.746 mm on 28.499 mm) the balls are 0.4 % larger; BPFO 3.050 vs 3.053 (x shaft speed). Fault orders: BPFO 3.050, BPFI 4.950, FTF 0.381."
   - "The clearance class fitted is not given by the source; the ISO table is for reference only."
-  - "Groove conformities are not published; 0.52 is assumed (physics.md §2.1)."
+  - "Groove conformities are not published; 0.52 is assumed (typical deep-groove values 0.515–0.53; Harris & Kotzalas 2007)."

@@ -21,10 +21,10 @@ source:
   element_diameter_mm: "Jung et al. 2023, Table 1: ball diameter 7.90 mm"
   pitch_diameter_mm: "Jung et al. 2023, Table 1: pitch diameter 38.5 mm"
   bore_mm: "ISO 15 boundary dimensions of a 6205: d = 25 mm, D = 52 mm, B = 15 mm (as cited for skf-6205: SKF catalogue 6205-2RSH)"
-  clearance_classes: "ISO 5753-1 table for deep groove ball bearings, bore over 24 to 30 mm (as in skf-6205.yaml; physics.md §5.5)"
+  clearance_classes: "ISO 5753-1 table for deep groove ball bearings, bore over 24 to 30 mm (as in skf-6205.yaml)"
 assumed: [inner_conformity, outer_conformity]
 notes:
   - "Test bearing of the KAIST rotating-machine data set (housing A); the data paper's ball-spin value is the ball-defect frequency 2 x BSF (per the loader's note)."
   - "Same nominal size as SKF 6205 (skf-6205, CWRU) but a different internal design: 7.90 mm balls on 38.5 mm against 7.94 mm on 39.04 mm. Fault orders from this geometry: BPFO 3.577, BPFI 5.423, FTF 0.397 (x shaft speed), about 0.2 % off the CWRU 6205."
   - "The clearance class fitted is not given by the source; the ISO table is for reference only."
-  - "Groove conformities are not published; 0.52 is assumed (physics.md §2.1)."
+  - "Groove conformities are not published; 0.52 is assumed (typical deep-groove values 0.515–0.53; Harris & Kotzalas 2007)."

@@ -20,4 +20,4 @@ assumed: [pitch_diameter_mm, inner_conformity, outer_conformity]
 notes:
   - "Low-confidence entry: the ball count and diameter come from a public worked example, not from an NSK datasheet; verify against the bearing before relying on it."
   - "The pitch diameter is the (bore + OD)/2 approximation; for CWRU's 6205 the same approximation is 1.4 % low (38.5 vs 39.04 mm), so expect errors of order 1 % in the fault orders."
-  - "Groove conformities are not published; 0.52 is assumed (physics.md §2.1)."
+  - "Groove conformities are not published; 0.52 is assumed (typical deep-groove values 0.515–0.53; Harris & Kotzalas 2007)."

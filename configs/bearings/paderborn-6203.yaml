@@ -30,4 +30,4 @@ notes:
   - "Fault orders from this geometry: BPFO 3.054, BPFI 4.946, BSF 1.997, FTF 0.382 (x shaft speed)."
   - "Public analyses of the per-specimen fact sheets report a pitch diameter of 29.05 mm for the non-FAG (MTK/IBU) specimens; that is not verified here. For those specimens, check the fact sheet and override pitch_diameter_mm (BPFO changes by about 0.5 %)."
   - "Not the same geometry as the CWRU fan-end SKF 6203 (skf-6203: 6.746 / 28.499 mm): a designation is not a geometry."
-  - "Groove conformities are not published; 0.52 is assumed (physics.md §2.1)."
+  - "Groove conformities are not published; 0.52 is assumed (typical deep-groove values 0.515–0.53; Harris & Kotzalas 2007)."

@@ -25,8 +25,8 @@ source:
   outer_diameter_mm: "ISO 15 boundary dimensions of a 6203: D = 40 mm"
   width_mm: "ISO 15 boundary dimensions of a 6203: B = 12 mm"
   clearance_classes: "ISO 5753-1 table for deep groove ball bearings, bore over 10 incl. 18 mm: C2 0-9, CN 3-18, C3 11-25, C4 18-33, C5 25-45 um (http://en.shjfbearing.com/news/eventsPage/2525 and https://www.ktaiballbearing.com/bearing-technical-info/internal-clearance/, which agree)"
-  defect_multiples: "CWRU published (FE) multiples of shaft speed: BPFI 4.9469, BPFO 3.0530, FTF 0.3817, ball (2xBSF) 3.9874 (physics.md §1.2, §6 oracle 2)"
+  defect_multiples: "CWRU published (FE) multiples of shaft speed: BPFI 4.9469, BPFO 3.0530, FTF 0.3817, ball (2xBSF) 3.9874"
 assumed: [inner_conformity, outer_conformity]
 notes:
-  - "Groove conformities are not published; 0.52 is assumed (physics.md §2.1)."
+  - "Groove conformities are not published; 0.52 is assumed (typical deep-groove values 0.515–0.53; Harris & Kotzalas 2007)."
   - "The fitted clearance class of the CWRU bearings is not published."

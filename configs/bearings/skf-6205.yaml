@@ -21,7 +21,7 @@ source:
   element_diameter_mm: "CWRU Bearing Data Center: 0.3126 in"
   pitch_diameter_mm: "CWRU Bearing Data Center: 1.537 in"
   bore_mm: "SKF catalogue 6205-2RSH: d = 25 mm, D = 52 mm, B = 15 mm"
-  clearance_classes: "ISO 5753-1 table for deep groove ball bearings, bore over 24 to 30 mm (physics.md §5.5)"
+  clearance_classes: "ISO 5753-1 table for deep groove ball bearings, bore over 24 to 30 mm "
 assumed: [inner_conformity, outer_conformity]
 notes:
-  - "Groove conformities are not published; 0.52 is assumed (physics.md §2.1)."
+  - "Groove conformities are not published; 0.52 is assumed (typical deep-groove values 0.515–0.53; Harris & Kotzalas 2007)."

@@ -20,7 +20,7 @@ source:
   n_elements: "Public bearing_datasets loader for the HAUST-LDV data set (6206 test bearing): 'SKF 6206: 9 balls of 9.525 mm on a 46 mm pitch (from published studies of this bearing)'"
   element_diameter_mm: "HAUST-LDV loader, as above: 9.525 mm (3/8 in) balls"
   bore_mm: "ISO 15 boundary dimensions of a 6206: d = 30 mm, D = 62 mm, B = 16 mm (github: gzalo/gzalo.com, content/articles/bearings/index.en.md, ball bearing size table: '6206 | 30 | 62 | 16')"
-  clearance_classes: "ISO 5753-1 table for deep groove ball bearings, bore over 24 incl. 30 mm (a 30 mm bore is in this row; as in skf-6205.yaml, physics.md §5.5)"
+  clearance_classes: "ISO 5753-1 table for deep groove ball bearings, bore over 24 incl. 30 mm (a 30 mm bore is in this row; as in skf-6205.yaml)"
   pitch_diameter_mm: "ASSUMED: 46 mm equals (bore + OD)/2 = (30 + 62)/2 for the 6206 boundary dimensions; the manufacturer does not publish it"
 assumed: [pitch_diameter_mm, inner_conformity, outer_conformity]
 notes:

@@ -19,4 +19,4 @@ notes:
   - "The data paper's authors were not retrieved here; the geometry is as transcribed from its Table 2. The manufacturer is not given."
   - "Fault orders from this geometry: BPFO 3.081, BPFI 4.919, FTF 0.385 (x shaft speed)."
   - "The clearance class is not given by the source and the ISO 5753-1 row for bore 18-24 mm was not sourced, so clearance is left out."
-  - "Groove conformities are not published; 0.52 is assumed (physics.md §2.1)."
+  - "Groove conformities are not published; 0.52 is assumed (typical deep-groove values 0.515–0.53; Harris & Kotzalas 2007)."

@@ -114,8 +114,8 @@ def _clearance(bearing: Bearing, op: Any, notes: list[str]) -> tuple[float | Non
         notes.append(f"clearance not given: {why}")
     if clearance is not None and src == "given" and clearance < 1.0:
         notes.append(
-            f"a clearance of {clearance:g} µm is below any ISO 5753 class (physics.md §5.5; "
-            "the seed paper's 0.2/0.5 µm are of this kind, §7 X2)"
+            f"a clearance of {clearance:g} µm is below any ISO 5753-1 class (the seed paper's "
+            "0.2/0.5 µm are of this kind; docs/paper-notes.md §1)"
         )
     return clearance, src
 

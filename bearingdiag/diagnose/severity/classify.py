@@ -89,7 +89,7 @@ def classify(
     th = cfg.classes
     if detected:
         cls = "watch"
-        reasons.append(f"{fault} family detected (physics.md §4.6 rule)")
+        reasons.append(f"{fault} family detected (detection rule, docs/methods.md §6)")
         if eta is not None and math.isfinite(eta):
             if eta >= th.eta_alarm:
                 cls = "alarm"

@@ -221,7 +221,8 @@ def _setup(
     if method == "quasi_static" and fault != "outer":
         raise ParameterError(
             "the quasi-static transmission factor is valid for outer-race faults only "
-            "(physics.md §5.3: it predicts −18 % for inner-race faults where the model is flat)"
+            "(it predicts −18 % for inner-race faults where the model is flat; "
+            "docs/paper-notes.md §2)"
         )
     if p_ref is None:
         p_ref = bearing.reference_clearance()
