@@ -1,8 +1,8 @@
 """Real benchmark recordings (../shared/data/real): known faults are found, healthy ones pass.
 
-Acceptance of issue 4: every Smith & Randall Y record is diagnosed as its true fault, every
-healthy recording (CWRU 097, IMS, ADI good bearing incl. misalignment) gives 'none', and the
-MFPT and ADI seeded-fault records give their true fault.
+Acceptance of issue 14: every faulty record is diagnosed as its true fault except those
+``benchmarks/detectability.py`` shows to be absent or undecidable in the recording (strict
+xfails with that evidence), and every healthy recording gives 'none'.
 """
 
 from __future__ import annotations
@@ -21,17 +21,40 @@ def _rows(real_data_dir):
         return list(csv.DictReader(f))
 
 
-def _required(row) -> bool:
-    if row["fault_type"] == "none":
-        return True
-    if row["dataset"] in ("mfpt", "adi_cbm"):
-        return True
-    return row["sr_class"] == "Y"
-
+# Every record in the folder is a test case: the faulty ones must give their fault, the healthy
+# ones (the 17 ADI records with a bent shaft, misalignment or imbalance included) "none".
+IDS = [
+    "cwru_097_de", "cwru_105_de", "cwru_109_de", "cwru_118_de", "cwru_122_de", "cwru_130_de",
+    "cwru_135_de", "cwru_144_de", "cwru_210_de", "cwru_222_de", "cwru_258_de", "cwru_278_fe",
+    "cwru_294_fe", "cwru_282_fe", "cwru_293_fe", "cwru_119_de", "cwru_185_de",
+    "mfpt_inner_vload_1", "mfpt_outer_vload_1", "mfpt_outer_vload_4",
+    "ims_t1_20031022-120624_b1x", "ims_t1_20031022-120624_b2x", "ims_t1_20031022-120624_b3x",
+    "ims_t1_20031022-164413_b4x", "ims_t2_20040212-104239_b2", "ims_t2_20040219-024239_b2",
+    "adi_0600_gob_gs_balo_wa_00lb_y", "adi_0600_gob_gs_balo_wa_00lb_z",
+    "adi_1200_gob_gs_balo_wa_00lb_y", "adi_1200_gob_gs_balo_wa_11lb_z",
+    "adi_1800_gob_gs_balo_wa_11lb_z", "adi_2400_gob_gs_balo_wa_11lb_y",
+    "adi_0600_gob_bs_balo_wa_00lb_y", "adi_1200_gob_bs_balo_wa_00lb_y",
+    "adi_1800_gob_bs_balo_wa_00lb_y", "adi_3000_gob_bs_balo_wa_00lb_y",
+    "adi_1800_gob_gs_balo_ma_00lb_y", "adi_3000_gob_gs_balo_ma_11lb_y",
+    "adi_0600_gob_gs_vhil_wa_00lb_y", "adi_1800_gob_gs_vhil_wa_11lb_y",
+    "adi_3000_gob_gs_vhil_wa_00lb_y", "adi_3000_gob_gs_vlil_wa_11lb_y",
+    "adi_2400_gob_gs_himl_wa_11lb_y",
+    "adi_1800_hir_gs_balo_wa_00lb_y", "adi_1200_hir_gs_balo_wa_11lb_y",
+    "adi_2400_hir_gs_balo_wa_00lb_y", "adi_1800_hor_gs_balo_wa_00lb_y",
+    "adi_3000_hor_gs_balo_wa_11lb_y", "adi_0600_hor_gs_balo_wa_11lb_y",
+    "adi_1800_hbf_gs_balo_wa_00lb_y", "adi_3000_hbf_gs_balo_wa_00lb_y",
+    "adi_0600_lbf_gs_balo_wa_00lb_y", "adi_2400_lbf_gs_balo_wa_00lb_y",
+]  # fmt: skip
 
 # Known misses, kept visible: the test still runs, and a strict xfail turns into a failure
 # the day the record passes, so the mark cannot outlive the miss unnoticed.
-# Evidence: `python benchmarks/detectability.py` (docs/validation.md, "Known misses").
+# Evidence: `python benchmarks/detectability.py --ids ID` (docs/validation.md, "Known misses").
+_SHAFT_COMB = (
+    "healthy bearing, machine fault: an inner-race-like comb at 4.92-4.95 shaft orders (lines "
+    "at n*f_s - delta, delta inside the BPFI slip window) passes the joint test, and neither the "
+    "mirror test nor the series test separates it from an inner-race fault yet"
+)
+_DT = "benchmarks/detectability.py (p_fa 1e-3): "
 KNOWN_MISSES = {
     "adi_1800_hbf_gs_balo_wa_00lb_y": (
         "ball fault without a ball signature: the ball family passes the rule in none of 126 "
@@ -39,21 +62,38 @@ KNOWN_MISSES = {
         "recover it while the healthy ADI 2400 record alarms from p_fa 0.01, and the impacts "
         "are not periodic at 2xBSF (Rayleigh phase test p 0.02 before 6-way correction)"
     ),
+    "adi_3000_hbf_gs_balo_wa_00lb_y": _DT + "ball passes in 0 of 126 cells (best 11.9/5.7/11.0 "
+    "dB vs 12.4), impacts not periodic at 2xBSF (p 0.24); cage-rate lines alone give 'cage'",
+    "adi_0600_lbf_gs_balo_wa_00lb_y": _DT + "ball passes in 0 of 126 cells (best h2/h3 7.6/4.7 "
+    "dB), 8 envelope events only, raw 2xBSF 2.9 dB; 2xBSF within 0.4 bin of 4x shaft",
+    "adi_2400_lbf_gs_balo_wa_00lb_y": _DT + "ball passes only in 9 low cells (0-1250 Hz, best "
+    "18.8/19.5/13.2 dB) where the raw 4x shaft line (17.5 dB) sits 0.4 % from 2xBSF; the "
+    "impulsive bands carry no ball family (phase test p 0.47)",
+    "cwru_118_de": "Smith & Randall grade N1. " + _DT + "the best comb in any cell is BPFO "
+    "(27.6/21.2/21.7 dB): the record shows an outer-race series, not a ball one",
+    "cwru_122_de": _DT + "ball passes only in 13 of 126 cells, a BPFO comb (26.8 dB) is "
+    "stronger; impacts locked to the cage (Z 7.9) as a ball defect's are",
+    "cwru_119_de": "Smith & Randall grade N1. " + _DT + "ball passes in 17 cells without "
+    "harmonic 3 (-inf), impacts locked to the cage (Z 5.8), kurtogram band not impulsive",
+    "cwru_185_de": "Smith & Randall grade P2. " + _DT + "ball passes in 0 of 126 cells (best "
+    "22.2/5.9/12.8 dB); only cage-rate lines pass (impacts locked to the cage, Z 6.8): 'cage'",
+    "cwru_282_fe": _DT + "ball passes in 2 of 126 cells (best 9.6/7.9/12.6 dB vs 12.7); "
+    "impacts locked to the cage (Z 7.2)",
+    "cwru_293_fe": _DT + "ball passes in 3 of 126 cells (best 23.6/18.2/15.8 dB at "
+    "4125-4500 Hz); an inner-race-like comb passes instead in the tool's bands",
+    "adi_1200_gob_bs_balo_wa_00lb_y": _SHAFT_COMB,
+    "adi_1800_gob_bs_balo_wa_00lb_y": _SHAFT_COMB,
+    "adi_3000_gob_gs_vhil_wa_00lb_y": _SHAFT_COMB,
+    "adi_3000_gob_gs_balo_ma_11lb_y": _SHAFT_COMB,
+    "adi_3000_gob_gs_vlil_wa_11lb_y": _SHAFT_COMB,
 }
-
-IDS = [
-    "cwru_097_de", "cwru_105_de", "cwru_130_de", "cwru_144_de", "cwru_210_de", "cwru_222_de",
-    "cwru_258_de", "mfpt_inner_vload_1", "mfpt_outer_vload_1", "mfpt_outer_vload_4",
-    "ims_t1_20031022-120624_b1x", "ims_t1_20031022-120624_b3x",
-    "adi_1200_gob_gs_balo_wa_00lb_y", "adi_1800_gob_gs_balo_ma_00lb_y",
-    "adi_2400_gob_gs_balo_wa_11lb_y", "adi_1800_hir_gs_balo_wa_00lb_y",
-    "adi_1800_hor_gs_balo_wa_00lb_y", "adi_1800_hbf_gs_balo_wa_00lb_y",
-]  # fmt: skip
 
 
 def test_required_set_is_covered(real_data_dir):
-    required = {r["id"] for r in _rows(real_data_dir) if _required(r)}
-    assert required == set(IDS)
+    """Every recording in the folder is a case, and every known miss is one of them."""
+    every = {r["id"] for r in _rows(real_data_dir)}
+    assert every == set(IDS)
+    assert set(KNOWN_MISSES) <= every
 
 
 @pytest.mark.realdata
