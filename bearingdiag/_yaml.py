@@ -108,7 +108,7 @@ def load_text(text: str) -> tuple[Any, str | None]:
     if problem is not None:
         return None, problem
     try:
-        return yaml.safe_load(text), None
+        return yaml.load(text, Loader=_event_loader()), None  # libyaml: ~10x (issue 16)
     except yaml.YAMLError as exc:
         return None, f"not valid YAML ({yaml_error_text(exc)})"
     except RecursionError:  # pragma: no cover - structure_problem bounds the nesting
