@@ -1,15 +1,46 @@
 # Analysis configuration of bearingdiag (shipped in the wheel as bearingdiag/_configs/analysis.yaml).
 #
-# Only the `severity:` section is read by the code (bearingdiag.diagnose.severity.load_config).
-# The `detection:` section mirrors the defaults of bearingdiag/diagnose/detect.py::DetectionConfig
-# for documentation; the code reads those from detect.py, not from here.
+# Every knob of the analysis: read and validated by bearingdiag.diagnose.config.AnalysisConfig
+# (unknown keys, at any depth, are errors). `bearingdiag analyze|batch --config FILE` and
+# `analyze(..., config=load_analysis_config(FILE))` use another file; a call may override any
+# field (`analyze(rec, drs=True)`). The numbers below are the code's defaults (a test checks
+# that this file and the defaults agree).
 #
 # Method: physics.md §5.2 (envelope severity), §5.3 (clearance transmission factor T, novel [N]),
 # §5.4 (load zone from the inner-race sideband decay, novel [N], experimental), §3.8 (what the
 # model shows: clearance does NOT attenuate fault lines in realistic ranges).
 schema: bearingdiag.analysis/1
 
-detection:                 # documentation only (physics.md §4.6, normative)
+# ---- bands (docs/methods.md) ----------------------------------------------------------------
+bands: [kurtogram, cpw]    # fast-kurtogram band (Antoni 2007), pre-whitened full band
+nlevel: null               # kurtogram depth: null = from record length and fault frequencies
+drs: false                 # discrete/random separation before the kurtogram (Antoni & Randall 2004)
+impulsive_z: 3.0           # a band counts when its kurtosis is 3 σ above its Gaussian null
+min_band_factor: 15.0      # bands start above 15 × the highest fault frequency (direct response
+                           # to the kinematic forcing below; VC harmonics reach 15–22 × BPFO)
+cpw_low_band: true         # the pre-whitened band starts above the examined cyclic frequencies
+kurtogram_max_samples: 262144   # 2^18: band selection sees ≤ 5.2 s at 50 kHz
+segment_max_samples: 524288     # 2^19: speed estimate and trend bands see ≤ 10.5 s at 50 kHz
+
+# ---- speed check (issue 12.5) -------------------------------------------------------------
+speed_tolerance: 0.01          # warn when a confident estimate disagrees by more than 1 %
+speed_confidence_min: 0.3      # an estimate is trusted from this comb confidence (dsp.speed)
+speed_confidence_refine: 0.5   # ... and refines an agreeing given speed from this one
+speed_search_max_rpm: 6000.0   # the tacholess search spans [max(120, 3 bins), 6000] rpm
+
+# ---- what a record must hold ----------------------------------------------------------------
+min_periods: 20            # a verdict needs 20 periods of the slowest race frequency (cage: of FTF)
+min_resolved_periods: 5    # per-family statistics from 5 periods on (fundamental ≥ 5 bins)
+fs_per_fault: 12.0         # fs ≥ 12 × the highest fault frequency (3 harmonics ± 3 sidebands)
+
+# ---- ISO 10816-3 and reporting --------------------------------------------------------------
+iso_group: 2               # 1 (300 kW–50 MW) or 2 (15–300 kW)
+iso_support: rigid         # rigid | flexible
+iso_band_hz: [10.0, 1000.0]
+keep_artifacts: true       # keep the arrays plots and reports draw
+filtered_max_samples: 131072   # band-passed start of the record kept for plots (2^17)
+
+detection:                 # family detection (physics.md §4.6; docs/methods.md)
   p_fa: 1.0e-3             # family-wise false-alarm probability per recording
   tolerance: 0.02          # ±2 % slip window (Randall & Antoni 2011)
   guard_bins: 2

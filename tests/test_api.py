@@ -28,3 +28,27 @@ def test_read_bearing_analyze_round_trip():
     f = bd.characteristic_frequencies(b, rpm=1797)
     assert f.bpfi_hz == pytest.approx(162.186, abs=2e-3)
     assert res.to_dict()["frequencies"]["classical"]["bpfi_hz"] == pytest.approx(f.bpfi_hz)
+
+
+def test_every_public_name_resolves_and_the_face_stays_light():
+    import subprocess
+    import sys
+
+    for name in bd.__all__:
+        assert getattr(bd, name) is not None, name
+    probe = (
+        "import sys, bearingdiag as bd; bd.ConfigError; bd.__version__; "
+        "print(sorted(m for m in ('numpy', 'scipy', 'pydantic', 'matplotlib') if m in sys.modules))"
+    )
+    out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=60)
+    assert out.stdout.strip() == "[]", out.stdout + out.stderr
+
+
+def test_no_module_imports_the_package_face_for_its_version():
+    import re
+
+    root = Path(bd.__file__).parent
+    for p in root.rglob("*.py"):
+        text = p.read_text(encoding="utf-8")
+        face = r"from bearingdiag import __version__|bearingdiag\.__version__"
+        assert not re.search(face, text), p

@@ -36,10 +36,11 @@ def analyze(
     drs: bool = typer.Option(
         False, "--drs", help="Remove discrete components before the kurtogram."
     ),
-    transmission: str = typer.Option(
-        "simulator",
+    transmission: str | None = typer.Option(
+        None,
         "--transmission",
-        help="Clearance transmission factor T: simulator | quasi_static (outer race) | none.",
+        help="Clearance transmission factor T: simulator | quasi_static (outer race) | none "
+        "(default from the configuration: simulator).",
     ),
     defect_width: float | None = typer.Option(
         None, "--defect-width", help="Assumed defect width in mm for T (default 0.1778)."
@@ -47,11 +48,14 @@ def analyze(
     defect_angle: float | None = typer.Option(
         None, "--defect-angle", help="Outer-race defect position, degrees from the load line."
     ),
-    iso_group: int = typer.Option(
-        2, "--iso-group", help="ISO 10816-3 machine group: 1 (300 kW-50 MW) or 2 (15-300 kW)."
+    iso_group: int | None = typer.Option(
+        None,
+        "--iso-group",
+        help="ISO 10816-3 machine group: 1 (300 kW-50 MW) or 2 (15-300 kW); default from the "
+        "configuration (2).",
     ),
-    iso_support: str = typer.Option(
-        "rigid", "--iso-support", help="ISO 10816-3 support: rigid or flexible."
+    iso_support: str | None = typer.Option(
+        None, "--iso-support", help="ISO 10816-3 support: rigid or flexible (default rigid)."
     ),
     no_cache: bool = typer.Option(False, "--no-cache", help="Do not read or write the T cache."),
     clear_cache: bool = typer.Option(
@@ -63,6 +67,9 @@ def analyze(
     ),
     html: Path | None = typer.Option(None, "--html", help="Write a self-contained HTML report."),
     timings: bool = typer.Option(False, "--timings", help="Include per-stage timings."),
+    config: Path | None = typer.Option(
+        None, "--config", help="Analysis configuration YAML (default: configs/analysis.yaml)."
+    ),
 ) -> None:
     """Diagnose one recording: fault family, frequencies found vs expected, margins, severity."""
     from bearingdiag.diagnose.pipeline import analyze as run
@@ -73,7 +80,7 @@ def analyze(
         from bearingdiag.diagnose.severity.cache import clear_cache as _clear
 
         err(f"cleared {_clear()} cached transmission entries")
-    if transmission not in ("simulator", "quasi_static", "none"):
+    if transmission is not None and transmission not in ("simulator", "quasi_static", "none"):
         raise ParameterError(
             f"--transmission must be simulator, quasi_static or none, got {transmission!r}"
         )
@@ -85,6 +92,12 @@ def analyze(
     for opt, target in (("--plot", plot), ("--html", html)):
         if target is not None:
             _check_output(opt, target)
+    from bearingdiag.diagnose.config import load_analysis_config
+
+    cfg = load_analysis_config(config)  # a bad file is one line and exit 2, before reading
+    # only what was given on the command line overrides the configuration
+    given = {"drs": drs or None, "iso_group": iso_group, "iso_support": iso_support}
+    overrides = {k: v for k, v in given.items() if v is not None}
     rec = read(file, fs=fs, channel=channel, unit=unit, sensitivity=sensitivity)
     # bearing, speed, loads and clearance: resolve_context() inside the pipeline, as in batch
     res = run(
@@ -94,10 +107,9 @@ def analyze(
         radial_load_n=radial_load,
         axial_load_n=axial_load,
         clearance_um=clearance,
-        drs=drs,
         severity=sev,
-        iso_group=iso_group,
-        iso_support=iso_support,
+        config=cfg,
+        **overrides,
     )
     if plot is not None:
         from bearingdiag.report.plots import plot_overview

@@ -73,6 +73,9 @@ def batch(
     html: bool = typer.Option(
         True, "--html/--no-html", help="Write an HTML report per recording and index.html."
     ),
+    config: Path | None = typer.Option(
+        None, "--config", help="Analysis configuration YAML (default: configs/analysis.yaml)."
+    ),
 ) -> None:
     import os
     import signal
@@ -86,6 +89,9 @@ def batch(
         raise ParameterError(
             f"--fail-on must be one of {', '.join(FAIL_ON_CHOICES)}, got {fail_on!r}"
         )
+    from bearingdiag.diagnose.config import load_analysis_config
+
+    cfg = load_analysis_config(config)  # validated once, here: a bad file is a usage error
     if out.exists() and not out.is_dir():
         raise ParameterError(f"--out {out}: exists and is not a folder")
     if bearing is not None:
@@ -114,7 +120,14 @@ def batch(
         what = ", ".join(found.missing) if found.missing else ", ".join(inputs or [str(manifest)])
         err(f"no recordings found ({'no such file: ' if found.missing else ''}{what})")
         raise typer.Exit(EXIT_USAGE)
-    tasks = bt.plan(found.files, missing=found.missing, manifest=man, given=given, html=html)
+    tasks = bt.plan(
+        found.files,
+        missing=found.missing,
+        manifest=man,
+        given=given,
+        html=html,
+        options={"config": cfg},
+    )
 
     tty = sys.stderr.isatty()
     progress = None

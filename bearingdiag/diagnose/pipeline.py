@@ -10,7 +10,8 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field, replace
+from collections.abc import Mapping
+from dataclasses import dataclass, replace
 from types import MappingProxyType
 from typing import Any
 
@@ -20,89 +21,19 @@ from bearingdiag._version import __version__
 from bearingdiag.bearing.corrected import corrected_frequencies
 from bearingdiag.bearing.geometry import Bearing
 from bearingdiag.diagnose import detect
+from bearingdiag.diagnose.config import AnalysisConfig, default_config
 from bearingdiag.diagnose.context import Context, Overrides, Source, resolve_context, rpm_to_hz
+from bearingdiag.diagnose.severity import SeverityOptions
 from bearingdiag.errors import AnalysisError, ParameterError
 from bearingdiag.report import result as rr
 from bearingdiag.report.result import FamilyEvidence
 
-#: A verdict needs this many periods of the slowest race fault frequency in the record.
-MIN_PERIODS = 20
-#: Below this many periods the SES cannot resolve the fundamental from DC (it sits fewer than
-#: 5 bins above it): the per-family statistics are not computed at all.
-MIN_RESOLVED_PERIODS = 5
-#: A record must be sampled at least this many times faster than its highest fault frequency:
-#: 3 harmonics and ±3 shaft sidebands (≈ 6 f_max) below Nyquist.
-FS_PER_FAULT_HZ = 12.0
-#: The tacholess speed search spans up to this speed, in rpm.
-RPM_SEARCH_MAX = 6000.0
-#: An estimated shaft speed is trusted from this comb confidence on (as dsp.speed.check_speed).
-SPEED_CONFIDENCE_MIN = 0.3
-#: ... and a given speed is refined from the signal from this one on (a clearly identified comb).
-SPEED_CONFIDENCE_REFINE = 0.5
+#: Defaults of :class:`AnalysisConfig` under their former module-level names.
+MIN_PERIODS = AnalysisConfig().min_periods
 
 
-@dataclass(frozen=True)
-class AnalysisOptions:
-    """Options of :func:`analyze` (documented defaults; see ``configs/analysis.yaml``).
-
-    Attributes
-    ----------
-    bands : tuple of str
-        Candidate envelope bands: ``"kurtogram"`` (fast-kurtogram band, Antoni 2007) and
-        ``"cpw"`` (cepstral pre-whitening + full-band SES, Borghesani et al. 2013).
-    nlevel : int or None
-        Kurtogram depth (default from record length and fault frequencies).
-    drs : bool
-        Remove discrete components (DRS) before the kurtogram (Antoni & Randall 2004).
-    detection : DetectionConfig
-        The decision rule's parameters.
-    impulsive_z : float
-        One-sided z-score a band's kurtosis must exceed over its Gaussian null for the
-        families it carries to count (a healthy bearing's varying-compliance vibration is
-        not impulsive and is therefore never a fault).
-    min_band_factor : float
-        Demodulation bands start above this multiple of the highest fault frequency (15):
-        below it lie the direct, non-modulated responses to the kinematic forcing — the
-        varying-compliance ball-pass vibration of a healthy bearing and the low shaft
-        harmonics — whose beating would show the fault frequencies in any envelope.
-        Structural resonances excited by defect impacts lie far above (kHz; Randall &
-        Antoni 2011 recommend demodulating away from the discrete-dominated region). On
-        the simulated healthy bearing a factor of 10 still lets the VC harmonics
-        (15–22 × BPFO) into the kurtogram band; 15 keeps them out.
-    cpw_low_band : bool
-        The cepstrally pre-whitened band starts above the highest cyclic frequency examined
-        (4 × the highest fault frequency + 4 f_s) instead of at ``min_band_factor``: whitening
-        has already removed the discrete part (shaft harmonics, varying-compliance lines) whose
-        beating the floor keeps out of the kurtogram band (issue 14, docs/methods.md).
-    kurtogram_max_samples : int
-        The kurtogram (band *selection*) sees at most this many samples (5.2 s at 50 kHz).
-    segment_max_samples : int
-        The speed estimate and the gE-like trend bands see at most this many samples
-        (10.5 s at 50 kHz); the SES and the detection always use the whole record.
-    speed_tolerance : float
-        Relative disagreement between the given and the signal's speed above which a
-        warning is raised (1 %).
-    iso_group, iso_support : int, str
-        ISO 10816-3 machine group (1 or 2) and support ("rigid" / "flexible").
-    severity : dict, optional
-        Options of :func:`bearingdiag.diagnose.severity.assess` (``transmission``,
-        ``defect_width_mm``, ``defect_angle_deg``, ``use_cache``, ...).
-    """
-
-    bands: tuple[str, ...] = ("kurtogram", "cpw")
-    nlevel: int | None = None
-    drs: bool = False
-    detection: detect.DetectionConfig = field(default_factory=detect.DetectionConfig)
-    impulsive_z: float = 3.0
-    min_band_factor: float = 15.0
-    cpw_low_band: bool = True
-    kurtogram_max_samples: int = 2**18
-    segment_max_samples: int = 2**19
-    speed_tolerance: float = 0.01
-    iso_group: int = 2
-    iso_support: str = "rigid"
-    keep_artifacts: bool = True
-    severity: dict[str, Any] | None = None
+#: Kept for callers of the first API: the options of :func:`analyze` are :class:`AnalysisConfig`.
+AnalysisOptions = AnalysisConfig
 
 
 @dataclass(frozen=True)
@@ -158,8 +89,8 @@ def _resolve_speed(
     try:
         if rpm is not None:
             est = estimate_shaft_speed(x, fs, rpm_nominal=rpm)
-        elif rpm_min < RPM_SEARCH_MAX:
-            est = estimate_shaft_speed(x, fs, rpm_range=(rpm_min, RPM_SEARCH_MAX))
+        elif rpm_min < opts.speed_search_max_rpm:
+            est = estimate_shaft_speed(x, fs, rpm_range=(rpm_min, opts.speed_search_max_rpm))
     except ParameterError:
         est = None
     out: dict[str, Any] = {
@@ -169,13 +100,14 @@ def _resolve_speed(
         "rpm_confidence": None if est is None else float(est.confidence),
         "rpm_estimate_note": None,
     }
-    confident = est is not None and est.f_shaft_hz > 0 and est.confidence >= SPEED_CONFIDENCE_MIN
+    c_min = opts.speed_confidence_min
+    confident = est is not None and est.f_shaft_hz > 0 and est.confidence >= c_min
     if est is None or not est.f_shaft_hz > 0:
         out["rpm_estimate_note"] = "no shaft line found in the signal"
     elif not confident:
         # a weak comb's peak is anywhere: never shown as a speed that means something
         out["rpm_estimate_note"] = (
-            f"shaft-line comb too weak: confidence {est.confidence:.2f} < {SPEED_CONFIDENCE_MIN}"
+            f"shaft-line comb too weak: confidence {est.confidence:.2f} < {c_min}"
         )
     if rpm is None:
         if not confident:
@@ -205,11 +137,21 @@ def _resolve_speed(
             f"speed check: {source} rpm {rpm:g} but the signal's shaft line says "
             f"{est.rpm:.1f} rpm ({100 * dis:+.2f} %, confidence {est.confidence:.2f})"
         )
-    elif est.confidence >= SPEED_CONFIDENCE_REFINE:
+    elif est.confidence >= opts.speed_confidence_refine:
         # refine the nominal value with the signal's line (physics.md §4.5, §4.7)
         out["rpm"] = est.rpm
         out["rpm_refined"] = True
     return out
+
+
+def _severity_options(
+    given: SeverityOptions | Mapping[str, Any] | None, opts: AnalysisConfig
+) -> SeverityOptions:
+    """Per-call severity options, with the analysis configuration's severity section."""
+    from dataclasses import replace as _replace
+
+    so = SeverityOptions.of(given)
+    return so if so.config is not None else _replace(so, config=opts.severity)
 
 
 def _rpm_search_min(fs: float, n: int) -> float:
@@ -217,7 +159,7 @@ def _rpm_search_min(fs: float, n: int) -> float:
     return max(120.0, 1.01 * 180.0 * fs / n)
 
 
-def _check_fs_for_any_speed(b: Bearing, fs: float, n: int, src: str) -> None:
+def _check_fs_for_any_speed(b: Bearing, fs: float, n: int, src: str, fs_per_fault: float) -> None:
     """With no speed given, refuse a sample rate too low for the bearing's fault frequencies
     at every speed the tacholess search could find (e.g. a time column in ms read as s)."""
     from bearingdiag.bearing.kinematics import characteristic_frequencies
@@ -225,11 +167,11 @@ def _check_fs_for_any_speed(b: Bearing, fs: float, n: int, src: str) -> None:
     rpm_lo = _rpm_search_min(fs, n)
     f = characteristic_frequencies(b, rpm_lo)
     f_max = max(float(f.bpfi_hz), float(f.bdf_hz), float(f.bpfo_hz))
-    if fs < FS_PER_FAULT_HZ * f_max:
+    if fs < fs_per_fault * f_max:
         raise AnalysisError(
             f"{src}: sample rate too low: fs = {fs:g} Hz cannot carry {b.name}'s fault "
             f"frequencies at any speed from {rpm_lo:.0f} rpm (highest {f_max:.1f} Hz there; "
-            f"needs fs ≥ {FS_PER_FAULT_HZ * f_max:.0f} Hz); check the time column's unit or "
+            f"needs fs ≥ {fs_per_fault * f_max:.0f} Hz); check the time column's unit or "
             "pass --fs"
         )
 
@@ -401,6 +343,8 @@ def analyze(
     clearance_um: float | None = None,
     *,
     context: Context | None = None,
+    config: AnalysisConfig | None = None,
+    severity: SeverityOptions | Mapping[str, Any] | None = None,
     **options: Any,
 ) -> rr.Result:
     """Diagnose one recording.
@@ -421,8 +365,16 @@ def analyze(
         The recording's context already resolved by
         :func:`bearingdiag.diagnose.context.resolve_context` (batch: with its manifest);
         exclusive with ``bearing``, ``rpm``, loads and clearance.
+    config : AnalysisConfig, optional
+        Every parameter of the analysis; default :func:`~bearingdiag.diagnose.config.default_config`
+        (``configs/analysis.yaml``).
+    severity : SeverityOptions or mapping, optional
+        Per-call severity options (``transmission``, ``defect_width_mm``, ``use_cache`` …;
+        :class:`bearingdiag.diagnose.severity.SeverityOptions`); the severity *configuration*
+        is ``config.severity``.
     **options
-        Fields of :class:`AnalysisOptions`.
+        Fields of :class:`AnalysisConfig` overriding ``config`` for this call (unknown names are
+        a :class:`~bearingdiag.errors.ConfigError`).
 
     Returns
     -------
@@ -435,7 +387,7 @@ def analyze(
     """
     t0 = time.perf_counter()
     timings: dict[str, float] = {}
-    opts = AnalysisOptions(**options) if options else AnalysisOptions()
+    opts = (config or default_config()).override(**options)
     given = Overrides(
         bearing=bearing,
         rpm=rpm,
@@ -462,7 +414,7 @@ def analyze(
     x = x - x.mean()
     radial_load_n, axial_load_n = ctx.radial_load_n, ctx.axial_load_n
     if ctx.rpm is None:
-        _check_fs_for_any_speed(b, fs, x.size, _src(recording))
+        _check_fs_for_any_speed(b, fs, x.size, _src(recording), opts.fs_per_fault)
     speed = _resolve_speed(x, fs, ctx, opts, warnings)
     timings["speed"] = time.perf_counter() - t0
     freqs = corrected_frequencies(
@@ -475,7 +427,7 @@ def analyze(
     fr = freqs.corrected
     f_max = max(float(fr.bpfi_hz), float(fr.bdf_hz), float(fr.bpfo_hz))
     f_min_race = min(float(fr.bpfo_hz), float(fr.bpfi_hz), float(fr.bdf_hz))
-    need_fs = FS_PER_FAULT_HZ * f_max
+    need_fs = opts.fs_per_fault * f_max
     if fs < need_fs:
         raise AnalysisError(
             f"{_src(recording)}: sample rate too low: fs = {fs:g} Hz is below the "
@@ -485,23 +437,24 @@ def analyze(
     dur = x.size / fs
     # a snapshot too short for a verdict still gets its indicators, ISO zone, kurtosis and, if
     # the SES resolves the fault lines, the per-family statistics; the verdict is "unknown"
-    short = dur < MIN_PERIODS / f_min_race
-    resolved = dur >= MIN_RESOLVED_PERIODS / f_min_race
+    min_periods = opts.min_periods
+    short = dur < min_periods / f_min_race
+    resolved = dur >= opts.min_resolved_periods / f_min_race
     if short:
         warnings.append(
-            f"short record: {dur:.3g} s is shorter than {MIN_PERIODS} periods of the slowest "
-            f"fault frequency ({f_min_race:.1f} Hz → {MIN_PERIODS / f_min_race:.2f} s): no "
+            f"short record: {dur:.3g} s is shorter than {min_periods} periods of the slowest "
+            f"fault frequency ({f_min_race:.1f} Hz → {min_periods / f_min_race:.2f} s): no "
             "verdict (fault 'unknown'); indicators, ISO zone and kurtosis are given"
             + (
                 ", and the per-family statistics for information only"
                 if resolved
-                else f"; fewer than {MIN_RESOLVED_PERIODS} periods: no per-family statistics"
+                else f"; fewer than {opts.min_resolved_periods} periods: no per-family statistics"
             )
         )
-    test_cage = dur >= MIN_PERIODS / float(fr.ftf_hz)
+    test_cage = dur >= min_periods / float(fr.ftf_hz)
     if not test_cage and not short:
         warnings.append(
-            f"record ({dur:.2f} s) shorter than {MIN_PERIODS} cage periods: cage family not tested"
+            f"record ({dur:.2f} s) shorter than {min_periods} cage periods: cage family not tested"
         )
     t1 = time.perf_counter()
     import scipy.fft as sfft
@@ -574,7 +527,7 @@ def analyze(
             "fault": "unknown",
             "also_detected": [],
             "confidence": None,
-            "reason": f"record shorter than {MIN_PERIODS} periods of the slowest fault frequency",
+            "reason": f"record shorter than {min_periods} periods of the slowest fault frequency",
         }
     timings["detect"] = time.perf_counter() - t2
     t3 = time.perf_counter()
@@ -620,7 +573,7 @@ def analyze(
                 "clearance_source": "given" if ctx.clearance_source else freqs.clearance_source,
             },
             iso_zone=iso.zone,
-            options=dict(opts.severity) if opts.severity else None,
+            options=_severity_options(severity, opts),
             x=None if unit_warn else x[: opts.segment_max_samples],
             fs=fs,
             runtime=runtime,
@@ -675,11 +628,6 @@ def analyze(
     )
 
 
-#: The band-passed signal kept for plots covers at most this many samples (2.6 s at 50 kHz):
-#: a plot shows its first fraction of a second.
-FILTERED_MAX_SAMPLES = 2**17
-
-
 def _band_signal(
     x: np.ndarray, fs: float, band: Band, opts: AnalysisOptions
 ) -> tuple[np.ndarray, tuple[float, float]]:
@@ -687,7 +635,7 @@ def _band_signal(
     (pre-whitened first for the ``cpw`` band), for the report to draw."""
     import scipy.fft as sfft
 
-    seg = x[: min(x.size, FILTERED_MAX_SAMPLES)]
+    seg = x[: min(x.size, opts.filtered_max_samples)]
     spec = sfft.rfft(seg)
     if band.method == "cpw":
         mag = np.abs(spec)
@@ -764,7 +712,7 @@ def _iso(x: np.ndarray, fs: float, opts: AnalysisOptions, relative: bool) -> rr.
 
     if relative:
         return rr.IsoZone(v_rms_mm_s=None, zone=None, note="unit unknown")
-    band_hz = (10.0, 1000.0)
+    band_hz = opts.iso_band_hz
     v = band_velocity(x, fs, band_hz=band_hz, unit="m/s^2")
     v_mm = float(getattr(v, "v_rms_mm_s", v))
     zone = iso10816_zone(v_mm, group=opts.iso_group, support=opts.iso_support)

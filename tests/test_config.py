@@ -1,0 +1,93 @@
+"""One analysis configuration: configs/analysis.yaml ⇄ AnalysisConfig, unknown keys are errors."""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from bearingdiag.diagnose.config import AnalysisConfig, load_analysis_config
+from bearingdiag.diagnose.detect import DetectionConfig
+from bearingdiag.diagnose.pipeline import analyze
+from bearingdiag.errors import ConfigError
+from bearingdiag.io import read
+
+REPO = Path(__file__).resolve().parents[1]
+SHIPPED = REPO / "configs" / "analysis.yaml"
+
+
+def _same(a, b, where="") -> None:
+    if isinstance(a, dict):
+        assert set(a) == set(b), where
+        for k in a:
+            _same(a[k], b[k], f"{where}.{k}")
+    elif isinstance(a, list | tuple):
+        assert len(a) == len(b), where
+        for i, (x, y) in enumerate(zip(a, b, strict=True)):
+            _same(x, y, f"{where}[{i}]")
+    elif isinstance(a, float) or isinstance(b, float):
+        assert math.isclose(a, b, rel_tol=1e-9), (where, a, b)
+    else:
+        assert a == b, (where, a, b)
+
+
+def test_the_shipped_yaml_holds_the_code_defaults():
+    # the file documents the numbers the code uses: every key present, every value the same
+    _same(load_analysis_config(SHIPPED).model_dump(), AnalysisConfig().model_dump())
+    assert isinstance(load_analysis_config(SHIPPED).detection, DetectionConfig)
+
+
+@pytest.mark.parametrize(
+    ("text", "needle"),
+    [
+        ("drss: true\n", "drss: unknown key"),
+        ("detection:\n  p_faa: 0.01\n", "detection.p_faa: unknown key"),
+        ("detection:\n  joint:\n    n_harmonic: 3\n", "detection.joint.n_harmonic: unknown key"),
+        ("severity:\n  classes:\n    eta_alarm_: 0.5\n", "severity.classes.eta_alarm_"),
+        ("impulsive_z: -1\n", "impulsive_z"),
+        ("iso_group: 3\n", "iso_group"),
+        ("- a list\n", "must be a mapping"),
+    ],
+)
+def test_unknown_or_bad_keys_are_one_line_config_errors(tmp_path, text, needle):
+    p = tmp_path / "a.yaml"
+    p.write_text(text)
+    with pytest.raises(ConfigError) as ei:
+        load_analysis_config(p)
+    assert needle in str(ei.value) and "\n" not in str(ei.value)
+
+
+def test_a_call_overrides_the_configuration_and_misspelt_options_fail():
+    rec = read(REPO / "sample_data" / "healthy.wav")
+    res = analyze(rec, iso_group=1, keep_artifacts=False)
+    assert res.iso10816.group == 1 and res.artifacts.raw is None
+    with pytest.raises(ConfigError, match="keep_artifact"):
+        analyze(rec, keep_artifact=False)
+
+
+def test_a_configuration_file_changes_the_analysis(tmp_path):
+    # min_periods 200: the 2 s sample holds 215 BPFO periods but 24 cage periods, so the cage
+    # family is no longer tested (and the record still gets a verdict)
+    p = tmp_path / "a.yaml"
+    p.write_text("min_periods: 200\n")
+    rec = read(REPO / "sample_data" / "outer.wav")
+    res = analyze(rec, config=load_analysis_config(p))
+    assert res.fault == "outer"
+    assert "cage" not in {e.fault for e in res.evidence}
+    assert "cage" in {e.fault for e in analyze(rec).evidence}
+
+
+def test_cli_config_option(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("detection:\n  p_faa: 0.01\n")
+    for cmd in (["analyze", str(REPO / "sample_data" / "outer.wav")], ["batch", str(tmp_path)]):
+        extra = ["--out", str(tmp_path / "o")] if cmd[0] == "batch" else []
+        r = subprocess.run(
+            [sys.executable, "-m", "bearingdiag", *cmd, *extra, "--config", str(bad)],
+            capture_output=True, text=True, timeout=120,
+        )  # fmt: skip
+        assert r.returncode == 2, r.stderr
+        assert r.stderr.count("\n") == 1 and "detection.p_faa: unknown key" in r.stderr
