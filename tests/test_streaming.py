@@ -25,16 +25,16 @@ def _inner(duration_s: float) -> np.ndarray:
 
 def test_short_record_takes_the_in_memory_path(tmp_path):
     p = write_wav(tmp_path / "short.wav", _inner(2.0), FS, unit="m/s^2")
-    assert open_long(p, config=CFG) is None  # 1e5 samples ≤ 2^18: read whole, as before
-    assert open_long(tmp_path / "missing.wav", config=CFG) is None  # read() names the problem
+    assert open_long(p, stream=CFG) is None  # 1e5 samples ≤ 2^18: read whole, as before
+    assert open_long(tmp_path / "missing.wav", stream=CFG) is None  # read() names the problem
 
 
 def test_streamed_inner_fault_is_found_with_the_whole_length_reported(tmp_path):
     x = _inner(12.0)
     p = write_wav(tmp_path / "long.wav", x, FS, unit="m/s^2")
-    src = open_long(p, config=CFG)
+    src = open_long(p, stream=CFG)
     assert src is not None and src.frames == x.size
-    res = analyze_blocks(src, "skf-6205", rpm=1797.0, config=CFG)
+    res = analyze_blocks(src, "skf-6205", rpm=1797.0, stream=CFG)
     assert res.fault == "inner"  # the simulated truth
     assert res.source["n_samples"] == x.size
     assert res.source["duration_s"] == pytest.approx(12.0)
@@ -47,15 +47,15 @@ def test_streamed_inner_fault_is_found_with_the_whole_length_reported(tmp_path):
 
 def test_streamed_noise_stays_healthy(tmp_path):
     p = write_wav(tmp_path / "noise.wav", noise(FS, 8.0, seed=5), FS, unit="m/s^2")
-    res = analyze_blocks(open_long(p, config=CFG), "skf-6205", rpm=1797.0, config=CFG)
+    res = analyze_blocks(open_long(p, stream=CFG), "skf-6205", rpm=1797.0, stream=CFG)
     assert res.fault == "none"
 
 
 def test_pooled_indicators_are_those_of_the_whole_record(tmp_path):
     x = _inner(6.0)
     p = write_wav(tmp_path / "long.wav", x, FS, unit="m/s^2")
-    src = open_long(p, config=CFG)
-    res = analyze_blocks(src, "skf-6205", rpm=1797.0, config=CFG)
+    src = open_long(p, stream=CFG)
+    res = analyze_blocks(src, "skf-6205", rpm=1797.0, stream=CFG)
     # the pooled moments over the blocks (each block mean-removed, the overlap of the last
     # block counted once) against indicators() of those same samples in one array
     b = 2**17
@@ -82,6 +82,6 @@ def test_block_reader_scales_integer_pcm_like_read(tmp_path):
     p = write_wav(tmp_path / "pcm.wav", x, FS, unit="counts", subtype="PCM_16")
     write_sidecar(tmp_path / "pcm.yaml", {"sensitivity": "100 mV/g @ 5 V", "unit": "g"})
     whole = read(p)
-    src = open_long(p, config=CFG)
+    src = open_long(p, stream=CFG)
     assert src.head.unit == whole.unit == "g"
     np.testing.assert_allclose(src.read(1000, 5000), whole.x[1000:6000], rtol=1e-12)

@@ -73,7 +73,7 @@ def open_long(
     channel: str | int | None = None,
     unit: str | None = None,
     sensitivity: Any = None,
-    config: StreamConfig | None = None,
+    stream: StreamConfig | None = None,
 ) -> BlockSource | None:
     """The recording as a :class:`~bearingdiag.io.blocks.BlockSource` when it is long enough
     to be streamed (a libsndfile file above ``config.above_samples``), else None.
@@ -84,13 +84,14 @@ def open_long(
         The recording.
     fs, channel, unit, sensitivity
         As :func:`bearingdiag.io.read`.
-    config : StreamConfig, optional
+    stream : StreamConfig, optional
+        When to stream and the block length.
 
     Returns
     -------
     BlockSource or None
     """
-    cfg = config or StreamConfig()
+    cfg = stream or StreamConfig()
     frames = frames_of(path)
     if frames is None or frames <= cfg.above_samples:
         return None
@@ -226,7 +227,7 @@ def analyze_blocks(
     bearing: Any = None,
     rpm: float | None = None,
     *,
-    config: StreamConfig | None = None,
+    stream: StreamConfig | None = None,
     **kwargs: Any,
 ) -> Result:
     """Diagnose a long recording block by block, in memory independent of its length.
@@ -237,7 +238,8 @@ def analyze_blocks(
         From :func:`open_long`.
     bearing, rpm
         As :func:`bearingdiag.diagnose.pipeline.analyze`.
-    config : StreamConfig, optional
+    stream : StreamConfig, optional
+        When to stream and the block length.
     **kwargs
         Further arguments of :func:`bearingdiag.diagnose.pipeline.analyze` (loads, clearance,
         analysis options).
@@ -255,7 +257,7 @@ def analyze_blocks(
     """
     from bearingdiag.diagnose.pipeline import analyze
 
-    cfg = config or StreamConfig()
+    cfg = stream or StreamConfig()
     n = min(cfg.block_samples, src.frames)
     mid = max((src.frames - n) // 2, 0)
     rep = replace(src.head, x=src.read(mid, n))
