@@ -76,7 +76,7 @@ def open_long(
     stream: StreamConfig | None = None,
 ) -> BlockSource | None:
     """The recording as a :class:`~bearingdiag.io.blocks.BlockSource` when it is long enough
-    to be streamed (a libsndfile file above ``config.above_samples``), else None.
+    to be streamed (a libsndfile file above ``stream.above_samples``), else None.
 
     Parameters
     ----------
