@@ -138,6 +138,15 @@ def test_sidecar_with_a_5000_deep_bearing_value_is_refused(tmp_path):
     _refused(r, "rec.yaml", "nested deeper than 32 levels")
 
 
+def test_batch_manifest_nested_5000_deep_is_refused(tmp_path):
+    from bearingdiag.batch.manifest import load_manifest
+
+    p = tmp_path / "fleet.yaml"
+    p.write_text(f"recordings:\n  - file: a.wav\n    rpm: {DEEP}\n", encoding="utf-8")
+    with pytest.raises(ConfigError, match=r"fleet\.yaml: nested deeper than 32 levels"):
+        load_manifest(p)
+
+
 @pytest.mark.parametrize(
     "text",
     [

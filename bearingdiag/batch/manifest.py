@@ -256,6 +256,11 @@ def _csv_records(text: str, p: Path) -> list[tuple[dict[str, Any], str]]:
 def _yaml_records(text: str, p: Path) -> list[tuple[dict[str, Any], str]]:
     import yaml
 
+    from bearingdiag._yaml import structure_problem
+
+    problem = structure_problem(text)  # deep nesting / alias bombs: refused fast, one line
+    if problem is not None:
+        raise ConfigError(f"{p}: {problem}")
     try:
         doc = yaml.safe_load(text)
     except yaml.YAMLError as exc:

@@ -3,7 +3,7 @@ and the contact angle under combined radial and axial load.
 
 Sources: Harris & Kotzalas, *Rolling Bearing Analysis*, 5th ed. (Ch. 6 Hertz contact, Ch. 7
 load distribution); Hamrock & Brewe (1983) / Brewe & Hamrock (1977) for the elliptic-integral
-approximations; physics.md §2.2–2.4 for the normative formulas and oracles.
+approximations.
 """
 
 from __future__ import annotations
@@ -118,7 +118,7 @@ def hertz_constants(
 
     Ball bearings use the exact elliptical Hertz solution (or Brewe–Hamrock, ``method``);
     roller bearings use Harris's line-contact relation δ = 3.84×10⁻⁵ Q^0.9 / l^0.8
-    (mm, N), i.e. exponent n = 10/9 (physics.md §2.2; Harris & Kotzalas Ch. 6).
+    (mm, N), i.e. exponent n = 10/9 (Harris & Kotzalas Ch. 6).
 
     Examples
     --------
@@ -153,7 +153,7 @@ def hertz_constants(
 def load_integral_jr(eps: float, n: float = 1.5) -> float:
     """Radial load integral J_r(ε) = (1/2π)∫[1 − (1−cos ψ)/(2ε)]ⁿ cos ψ dψ over the load zone.
 
-    J_r(0.5) = 0.22883 for balls (physics.md §2.4).
+    J_r(0.5) = 0.22883 for balls (Harris & Kotzalas Ch. 7).
     """
     from scipy.integrate import quad
 
@@ -305,7 +305,7 @@ def radial_load_distribution_discrete(
     """Discrete ball-sum load distribution ``F_r = Σ Q(ψ_j) cos ψ_j`` at a fixed cage phase.
 
     ``cage_phase_rad = 0`` puts a ball on the load line; ``π/Z`` straddles it. Averaging the
-    two brackets the cage-phase dependence (physics.md §2.4).
+    two brackets the cage-phase dependence (Harris & Kotzalas Ch. 7).
     """
     from scipy.optimize import brentq
 
@@ -422,7 +422,7 @@ def combined_load(
     Deep-groove bearings start from ``s_r0 = A − P_d/2, s_a0 = 0``; angular-contact ones from
     the nominal angle, ``s_r0 = A cos α_n, s_a0 = A sin α_n``.
 
-    Returns the load-weighted ``α_eff = arccos(ΣQ_j cos α_j / ΣQ_j)`` (physics.md §2.3).
+    Returns the load-weighted ``α_eff = arccos(ΣQ_j cos α_j / ΣQ_j)`` (Harris & Kotzalas Ch. 7).
     """
     from scipy.optimize import least_squares
 

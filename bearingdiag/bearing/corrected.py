@@ -1,7 +1,7 @@
 """Load- and clearance-corrected characteristic frequencies, with the slip window.
 
 Contact stiffness does not enter kinematic frequencies; load and clearance act only through
-the operating contact angle, the effective rolling radii and slip (physics.md §2; Harris &
+the operating contact angle, the effective rolling radii and slip (Harris &
 Kotzalas Ch. 2 and 7; Randall & Antoni, MSSP 25 (2011) 485 for the 1–2 % slip).
 """
 
@@ -32,7 +32,7 @@ def apply_slip(freqs: FaultFrequencies, slip: float, n_elements: int) -> FaultFr
 
     ``BPFO' = BPFO(1−s)``, ``FTF' = FTF(1−s)``, ``BPFI' = BPFI + Z·FTF·s`` (BPFI *rises* when
     the cage lags), and the ball spin, tied to rolling on the stationary outer race, scales
-    like the cage: ``BSF' = BSF(1−s)`` (physics.md §2.6, oracle 20).
+    like the cage: ``BSF' = BSF(1−s)`` (Randall & Antoni 2011).
     """
     s = float(slip)
     return FaultFrequencies(
@@ -112,7 +112,7 @@ def _pct(new: float, old: float) -> float:
 
 
 def deformation_factors(gamma: float, mean_deflection_m: float, d_m: float) -> dict[str, float]:
-    """Relative frequency changes from D_eff = D − δ̄ (physics.md §2.5).
+    """Relative frequency changes from D_eff = D − δ̄ (Harris & Kotzalas Ch. 2).
 
     ``ΔBPFO/BPFO = ΔFTF/FTF ≈ +γ/(1−γ)·δ̄/D``, ``ΔBPFI/BPFI ≈ −γ/(1+γ)·δ̄/D`` and
     ``ΔBSF/BSF ≈ (1+γ²)/(1−γ²)·δ̄/D``.
@@ -155,7 +155,7 @@ def corrected_frequencies(
         Shaft (inner-ring) speed, outer ring stationary.
     radial_load_n, axial_load_n : float, optional
         Loads on the bearing (N). Without an axial load a deep-groove bearing runs at α = 0
-        whatever its clearance, so clearance alone shifts nothing (physics.md §2.3).
+        whatever its clearance, so clearance alone shifts nothing (Harris & Kotzalas Ch. 7).
     clearance_um : float, optional
         Diametral clearance P_d (µm); defaults to the middle of the bearing's class.
     slip_range : (float, float)

@@ -214,7 +214,7 @@ class Bearing(BaseModel):
         return self.clearance_classes.get(key)
 
     def reference_clearance(self) -> float | None:
-        """Reference clearance P_ref in µm: explicit value, else mid-CN (physics.md §5.3)."""
+        """Reference clearance P_ref in µm: explicit value, else mid-CN (ISO 5753-1)."""
         if self.reference_clearance_um is not None:
             return self.reference_clearance_um
         cn = self.clearance_classes.get("CN")

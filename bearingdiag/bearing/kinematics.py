@@ -78,7 +78,7 @@ def kinematic_frequencies(
 
     References
     ----------
-    Harris & Kotzalas (2007), Ch. 2; physics.md §1.1.
+    Harris & Kotzalas (2007), Ch. 2.
     """
     if element_diameter <= 0 or pitch_diameter <= element_diameter:
         raise ParameterError("need 0 < element_diameter < pitch_diameter")
@@ -164,7 +164,7 @@ def ring_constant(e_pa: float = STEEL_E_PA, rho_kg_m3: float = STEEL_RHO) -> flo
     """Constant C of f_n = C·h/D²·n(n²−1)/√(n²+1) in SI units (m/s).
 
     C = 2/(π√12)·√(E/ρ): 949.9 m/s for E = 210 GPa, ρ = 7860 kg/m³ — the seed paper's
-    9.4×10⁵ is this constant with h and D in mm (physics.md §7 X9).
+    9.4×10⁵ is this constant with h and D in mm (an error of Guo et al. 2025).
     """
     return 2.0 / (math.pi * math.sqrt(12.0)) * math.sqrt(e_pa / rho_kg_m3)
 
@@ -186,7 +186,7 @@ def ring_natural_frequencies(
     References
     ----------
     Hoppe (1871) thin-ring theory as used by the seed paper (Guo et al. 2025, eqs. 16–17),
-    with the unit slip corrected (physics.md §7 X9).
+    with the unit slip corrected.
     """
     if thickness_m <= 0 or neutral_diameter_m <= 0:
         raise ParameterError("ring thickness and diameter must be positive")

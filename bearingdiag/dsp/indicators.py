@@ -1,4 +1,4 @@
-"""Time-domain statistical indicators of a vibration signal (physics.md §4.8).
+"""Time-domain statistical indicators of a vibration signal.
 
 RMS, peak, crest/impulse/shape/clearance factors, moments and the zero-crossing rate.
 """

@@ -1,4 +1,4 @@
-"""Broadband RMS velocity from acceleration and the ISO 10816-3 evaluation zone (physics.md §5.1).
+"""Broadband RMS velocity from acceleration and its ISO 10816-3:2009 evaluation zone.
 
 The zone table is data (``configs/iso10816.yaml``), tagged with its edition, group and support.
 """
@@ -98,7 +98,7 @@ def band_velocity(
 
     References
     ----------
-    ISO 10816-3:2009, §5 and Annex A; physics.md §5.1.
+    ISO 10816-3:2009, §5 and Annex A.
 
     Examples
     --------
