@@ -906,6 +906,7 @@ def run(
     scheduler: str | None = None,
     on_row: ProgressCallback | None = None,
     scheduler_timeout_s: float = 20.0,
+    sink: Callable[[Row], None] | None = None,
 ) -> Outcome:
     """Run the tasks and write each recording's outputs to ``out_dir`` as it finishes.
 
@@ -923,6 +924,9 @@ def run(
         ``on_row(row, n_done, n_total)`` after each row (for progress display).
     scheduler_timeout_s : float
         How long to try to reach the scheduler.
+    sink : callable, optional
+        ``sink(row)`` in this process with the row's JSON text, after its outputs are written
+        (the history store's one writer).
 
     Returns
     -------
@@ -948,6 +952,8 @@ def run(
     def finish(i: int, row: Row) -> None:
         if out is not None:
             row = write_row_outputs(row, out)
+        if sink is not None:
+            sink(row)
         row = replace(row, json_text=None, html_text=None)
         done[i] = row
         if on_row is not None:

@@ -15,6 +15,7 @@ from bearingdiag.cli.analyze import analyze
 from bearingdiag.cli.batch import batch
 from bearingdiag.cli.bearings import bearings_app
 from bearingdiag.cli.freqs import freqs
+from bearingdiag.cli.history import history_app
 from bearingdiag.cli.simulate import simulate
 
 app = typer.Typer(
@@ -46,11 +47,30 @@ app.command(help="Simulate the 5-DOF nonlinear bearing model; write signal + tru
 )
 app.command()(batch)  # its docstring carries the exit codes
 app.add_typer(bearings_app, name="bearings", help="The built-in bearing catalog.")
+app.add_typer(history_app, name="history")
+
+
+def _store_flag(argv: list[str]) -> list[str]:
+    """``--store`` may come without a value (the default store): give it one for click.
+
+    The next word is the store's value only when it looks like one (``scheme://``, a ``.db``
+    file); otherwise it is the command's next argument.
+    """
+    out = []
+    for i, a in enumerate(argv):
+        if a == "--store":
+            nxt = argv[i + 1] if i + 1 < len(argv) else None
+            if nxt is None or not ("://" in nxt or nxt.endswith((".db", ".sqlite", ".sqlite3"))):
+                out.append("--store=default")
+                continue
+        out.append(a)
+    return out
 
 
 def main(argv: list[str] | None = None) -> None:
     """Run the CLI (console-script entry point)."""
-    _common.STATE.debug = "--debug" in (argv if argv is not None else sys.argv[1:])
+    argv = _store_flag(list(argv if argv is not None else sys.argv[1:]))
+    _common.STATE.debug = "--debug" in argv
     from bearingdiag._memory import limit_heap_growth
 
     limit_heap_growth()

@@ -61,6 +61,23 @@ def analyze(
     ),
     html: Path | None = typer.Option(None, "--html", help="Write a self-contained HTML report."),
     timings: bool = typer.Option(False, "--timings", help="Include per-stage timings."),
+    store: str | None = typer.Option(
+        None,
+        "--store",
+        help=(
+            "File the result in the asset history: --store alone for the default store, or "
+            "sqlite:///path.db, postgresql+psycopg://user@host/db."
+        ),
+    ),
+    asset: str | None = typer.Option(
+        None, "--asset", help="Asset id for --store (default: the sidecar's asset)."
+    ),
+    point: str | None = typer.Option(
+        None, "--point", help="Measurement point for --store (default: the sidecar's point)."
+    ),
+    recorded_at: str | None = typer.Option(
+        None, "--time", help="Recording time for --store, ISO 8601 (default: sidecar, else mtime)."
+    ),
 ) -> None:
     """Diagnose one recording: fault family, frequencies found vs expected, margins, severity."""
     from bearingdiag.diagnose.pipeline import analyze as run
@@ -100,6 +117,34 @@ def analyze(
         iso_group=iso_group,
         iso_support=iso_support,
     )
+    if store is not None:
+        from bearingdiag.cli._history_hooks import store_analysis
+
+        settings = {
+            "bearing": bearing,
+            "rpm": rpm,
+            "fs": fs,
+            "channel": channel,
+            "unit": unit,
+            "sensitivity": sensitivity,
+            "radial_load_n": radial_load,
+            "axial_load_n": axial_load,
+            "clearance_um": clearance,
+            "drs": drs or None,
+            "severity": sev,
+            "iso_group": iso_group,
+            "iso_support": iso_support,
+        }
+        store_analysis(
+            store,
+            res.to_dict(),
+            file,
+            rec.meta,
+            settings,
+            asset=asset,
+            point=point,
+            recorded_at=recorded_at,
+        )
     if plot is not None:
         from bearingdiag.report.plots import plot_overview
 

@@ -71,6 +71,15 @@ def batch(
     html: bool = typer.Option(
         True, "--html/--no-html", help="Write an HTML report per recording and index.html."
     ),
+    store: str | None = typer.Option(
+        None,
+        "--store",
+        help=(
+            "File every result in the asset history (--store alone: the default store; or "
+            "sqlite:///path.db, postgresql+psycopg://user@host/db). --fail-on trend-alarm then "
+            "exits 1 on a new trend alarm."
+        ),
+    ),
 ) -> None:
     import os
     import signal
@@ -80,9 +89,12 @@ def batch(
     from bearingdiag.errors import ParameterError
     from bearingdiag.report.summary import FAIL_ON_CHOICES
 
-    if fail_on not in FAIL_ON_CHOICES:
+    trend_gate = fail_on == "trend-alarm"
+    if trend_gate and store is None:
+        raise ParameterError("--fail-on trend-alarm needs --store")
+    if fail_on not in FAIL_ON_CHOICES and not trend_gate:
         raise ParameterError(
-            f"--fail-on must be one of {', '.join(FAIL_ON_CHOICES)}, got {fail_on!r}"
+            f"--fail-on must be one of {', '.join(FAIL_ON_CHOICES)} or trend-alarm, got {fail_on!r}"
         )
     if out.exists() and not out.is_dir():
         raise ParameterError(f"--out {out}: exists and is not a folder")
@@ -157,6 +169,20 @@ def batch(
         stop["signal"] = signum
         raise KeyboardInterrupt
 
+    sink = None
+    if store is not None:
+        from bearingdiag.cli._history_hooks import BatchSink
+
+        sink = BatchSink(
+            store,
+            {
+                "bearing": bearing,
+                "rpm": rpm,
+                "radial_load_n": radial_load,
+                "axial_load_n": axial_load,
+                "clearance_um": clearance,
+            },
+        )
     old_term = signal.signal(signal.SIGTERM, on_term)
     where = (
         f"Dask scheduler {scheduler}" if scheduler else f"{jobs or os.cpu_count() or 1} process(es)"
@@ -168,14 +194,24 @@ def batch(
             progress.start()
             task_id = progress.add_task("", total=len(tasks))
         try:
-            outcome = bt.run(tasks, out, jobs=jobs, scheduler=scheduler, on_row=on_row)
+            outcome = bt.run(tasks, out, jobs=jobs, scheduler=scheduler, on_row=on_row, sink=sink)
         finally:
             if progress is not None:
                 progress.stop()
         # the summary files are written even after an interrupt; a second signal then aborts
-        bt.write_reports(outcome, out, fail_on=fail_on, junit=junit, html=html)
+        row_fail_on = "alarm" if trend_gate else fail_on
+        bt.write_reports(
+            outcome, out, fail_on=row_fail_on, junit=None if sink else junit, html=html
+        )
+        if sink is not None:
+            sink.finish()
+            sink.write_outputs(
+                outcome, out, junit=junit, html=html, fail_on=row_fail_on, trend_gate=trend_gate
+            )
     finally:
         signal.signal(signal.SIGTERM, old_term)
+        if sink is not None:
+            sink.close()
 
     rows = outcome.rows
     bad = [r for r in rows if r.error is not None and r.error_kind != "interrupted"]
@@ -184,10 +220,12 @@ def batch(
     for r in rows:
         if r.report_error:
             err(f"{r.file}: {r.report_error}")
-    code = bt.exit_code(rows, fail_on)
+    code = bt.exit_code(rows, row_fail_on)
+    if trend_gate:  # only a new trend alarm fails; unanalysable files still give 3
+        code = 1 if sink.new_alarms else (3 if bad else 0)
     from bearingdiag.report.summary import crosses
 
-    n_cross = sum(crosses(r, fail_on) for r in rows)
+    n_cross = sum(crosses(r, row_fail_on) for r in rows)
     n_ok = sum(r.error is None for r in rows)
     faults: dict[str, int] = {}
     for r in rows:
@@ -196,7 +234,7 @@ def batch(
     fault_text = ", ".join(f"{n} {f}" for f, n in sorted(faults.items())) or "no faults"
     err(
         f"{len(rows)} recordings: {n_ok} analysed ({fault_text}), {len(bad)} could not be "
-        f"analysed, {n_cross} at or above {fail_on}; {outcome.wall_s:.1f} s on "
+        f"analysed, {n_cross} at or above {row_fail_on}; {outcome.wall_s:.1f} s on "
         f"{outcome.backend}; outputs in {out}"
     )
     if outcome.interrupted:

@@ -214,7 +214,11 @@ def write_report(result: Any, path: str | os.PathLike[str], *, title: str | None
 
 
 def index_context(
-    rows: Iterable[Any], *, fail_on: str = "alarm", interrupted: bool = False
+    rows: Iterable[Any],
+    *,
+    fail_on: str = "alarm",
+    interrupted: bool = False,
+    asset_pages: dict[str, str] | None = None,
 ) -> dict[str, Any]:
     """The batch index's rows, worst first, and its counts."""
     from bearingdiag.report.summary import crosses, effective_class, severity_sort_key
@@ -250,10 +254,25 @@ def index_context(
                 "report_error": getattr(r, "report_error", None),
             }
         )
-    return {"rows": items, "counts": counts, "fail_on": fail_on, "interrupted": interrupted}
+    pages = dict(sorted((asset_pages or {}).items()))
+    for it in items:
+        it["asset_href"] = pages.get(it["asset"]) if it["asset"] else None
+    return {
+        "rows": items,
+        "counts": counts,
+        "fail_on": fail_on,
+        "interrupted": interrupted,
+        "asset_pages": pages,
+    }
 
 
-def render_index(rows: Iterable[Any], *, fail_on: str = "alarm", interrupted: bool = False) -> str:
+def render_index(
+    rows: Iterable[Any],
+    *,
+    fail_on: str = "alarm",
+    interrupted: bool = False,
+    asset_pages: dict[str, str] | None = None,
+) -> str:
     """The batch ``index.html``: one line per recording, worst severity first, linking its page.
 
     Parameters
@@ -264,12 +283,14 @@ def render_index(rows: Iterable[Any], *, fail_on: str = "alarm", interrupted: bo
         Threshold shown and used to flag rows.
     interrupted : bool
         Say that the run was stopped before the end.
+    asset_pages : dict, optional
+        Asset id → its trend page (``batch --store``), linked from the asset column.
 
     Returns
     -------
     str
     """
-    ctx = index_context(rows, fail_on=fail_on, interrupted=interrupted)
+    ctx = index_context(rows, fail_on=fail_on, interrupted=interrupted, asset_pages=asset_pages)
     return _environment().get_template("index.html.j2").render(**ctx)
 
 
@@ -279,6 +300,7 @@ def write_index(
     *,
     fail_on: str = "alarm",
     interrupted: bool = False,
+    asset_pages: dict[str, str] | None = None,
 ) -> Path:
     """Write the batch index atomically.
 
@@ -290,7 +312,7 @@ def write_index(
     from bearingdiag.io.write import atomic_path
 
     target = Path(os.fspath(path))
-    text = render_index(rows, fail_on=fail_on, interrupted=interrupted)
+    text = render_index(rows, fail_on=fail_on, interrupted=interrupted, asset_pages=asset_pages)
     with atomic_path(target) as tmp:
         tmp.write_text(text, encoding="utf-8", newline="\n")
     return target
