@@ -23,8 +23,8 @@ from bearingdiag.history.store import HistoryStore, resolve_url
 from bearingdiag.history.trend import trend_asset
 
 sys.path.insert(0, str(Path(__file__).parent))
-from history_docs import record  # noqa: E402
-from pg_server import PostgresUnavailable, throwaway_postgres  # noqa: E402
+from history_docs import record
+from pg_server import PostgresUnavailable, throwaway_postgres
 
 
 @pytest.fixture(scope="module")

@@ -107,7 +107,7 @@ def test_exponential_forecast_of_a_noise_free_growth_is_exact() -> None:
     t = np.arange(10) * 86400.0
     y = np.log(0.2) + 0.1 / 86400.0 * t  # x = 0.2 e^{0.1/day}
     target = math.log(1.0)
-    eta, lo, hi, slope, reached = exponential_forecast(t, y, target, confidence=0.9)
+    eta, lo, hi, _slope, reached = exponential_forecast(t, y, target, confidence=0.9)
     exact = math.log(1.0 / 0.2) / 0.1 * 86400.0  # ln(5)/0.1 days
     assert not reached
     assert eta == pytest.approx(exact, rel=1e-9)
