@@ -14,7 +14,7 @@ from dataclasses import asdict, dataclass, field
 from typing import Any
 
 import numpy as np
-from scipy import stats
+from scipy.special import stdtrit  # Student-t quantile; scipy.stats costs 0.4 s to import
 
 from bearingdiag.history.records import HEALTHY_VERDICTS, unix_s, utc_text
 from bearingdiag.history.store import BaselineMark, StoredAnalysis, StoredFamily
@@ -331,14 +331,17 @@ def exponential_forecast(
     n = len(t_s)
     if n < 3 or np.ptp(t_s) <= 0:
         return None
-    res = stats.linregress(t_s, y)
-    b, a = float(res.slope), float(res.intercept)
+    tc = t_s - t_s.mean()
+    sxx = float(tc @ tc)
+    b = float(tc @ (y - y.mean())) / sxx  # ordinary least squares
+    a = float(y.mean()) - b * float(t_s.mean())
+    resid = y - (a + b * t_s)
+    se = math.sqrt(float(resid @ resid) / (n - 2) / sxx) if n > 2 else math.inf
     t_last = float(t_s[-1])
     y_last = a + b * t_last
     if y_last >= target or float(y[-1]) >= target:
         return t_last, t_last, t_last, b, True
-    q = float(stats.t.ppf(0.5 + confidence / 2.0, n - 2)) if n > 2 else math.inf
-    se = float(res.stderr) if math.isfinite(res.stderr) else math.inf
+    q = float(stdtrit(n - 2, 0.5 + confidence / 2.0)) if n > 2 else math.inf
     b_lo, b_hi = b - q * se, b + q * se
     gap = target - y_last
 
@@ -451,7 +454,7 @@ def trend_point(
             if n >= 2:
                 mean = float(np.mean(ys))
                 sd = max(float(np.std(ys, ddof=1)), cfg.sd_floor if spec.log else 10 * cfg.sd_floor)
-                k = float(stats.t.ppf(1.0 - cfg.alpha, n - 1))
+                k = float(stdtrit(n - 1, 1.0 - cfg.alpha))
                 scale = sd * math.sqrt(1.0 + 1.0 / n)
                 lvl = _untransform(spec, mean + k * scale)
                 if spec.log:

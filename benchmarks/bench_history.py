@@ -1,0 +1,163 @@
+"""Speed of the asset history at 10,000 stored analyses: ``history show`` and ``history report``.
+
+Fills a fresh SQLite store with N analyses of one asset (two measurement points, two speed bins,
+a degradation at the end, every analysis carrying a full result document of a real analysis),
+then times, best of 3:
+
+- the baseline: a plain ``SELECT`` of the same rows and columns with the ``sqlite3`` module;
+- ``history show`` and ``history report`` in-process (read + trend + render);
+- both commands as a whole CLI run (``python -m bearingdiag history …``: interpreter start,
+  imports, read, trend, render), the figure the ≤ 1 s target is about.
+
+Ratios are against the baseline measured in the same run. Also prints the write rate (one
+transaction per analysis, as analyze/batch write).
+
+Run: ``nice -n 10 python benchmarks/bench_history.py [N]`` (N default 10000; ~1-2 min).
+"""
+
+from __future__ import annotations
+
+import copy
+import io
+import json
+import sqlite3
+import subprocess
+import sys
+import tempfile
+import time
+from datetime import UTC, datetime, timedelta
+from pathlib import Path
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def _doc() -> dict:
+    """The result document of a real analysis (the bundled outer-race sample)."""
+    from bearingdiag.diagnose.pipeline import analyze
+    from bearingdiag.io import read
+
+    rec = read(REPO / "sample_data" / "outer.wav")
+    return analyze(rec, rec.meta["bearing"]).to_dict()
+
+
+def fill(url: str, n: int) -> float:
+    """Write n analyses; return the wall time."""
+    from bearingdiag.history.records import record_from_result, utc_text
+    from bearingdiag.history.store import HistoryStore
+
+    base = _doc()
+    rng = np.random.default_rng(0)
+    t0 = datetime(2020, 1, 1, tzinfo=UTC)
+    start = time.perf_counter()
+    with HistoryStore(url) as st:
+        for i in range(n):
+            d = copy.deepcopy(base)
+            k = i // 2
+            grow = 1.0 if k < 0.9 * n / 2 else float(np.exp((k - 0.9 * n / 2) / (0.02 * n)))
+            d["operating"]["rpm"] = (1200.0, 1800.0)[k % 2] * (1 + 0.02 * rng.uniform(-1, 1))
+            d["indicators"]["rms"] = float(0.3 * np.exp(0.1 * rng.standard_normal()) * grow)
+            d["band"]["kurtosis"] = float(3 * np.exp(0.1 * rng.standard_normal()) * grow)
+            d["diagnosis"]["fault"] = "none"
+            for e in d["evidence"]:
+                e["margin_db"] = float(6 + rng.standard_normal())
+            rec = record_from_result(
+                d,
+                asset="axle-bench",
+                point=("left", "right")[i % 2],
+                recorded_at_utc=utc_text(t0 + timedelta(hours=k)),
+                recorded_at_source="sidecar",
+                file=f"visit-{k:05d}-{i % 2}.wav",
+                content_sha256=f"{i:064x}",
+                settings={"bearing": "skf-6205"},
+            )
+            st.write(rec)
+    return time.perf_counter() - start
+
+
+def best(fn, repeat: int = 3) -> float:
+    out = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        fn()
+        out.append(time.perf_counter() - t)
+    return min(out)
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = sys.argv[1:] if argv is None else argv
+    n = int(args[0]) if args else 10_000
+    sys.path.insert(0, str(REPO))
+    from rich.console import Console
+
+    from bearingdiag.history.store import HistoryStore, StoredAnalysis
+    from bearingdiag.history.trend import trend_asset
+    from bearingdiag.report.history_html import write_trend_page
+    from bearingdiag.report.history_terminal import render_asset_trend
+
+    with tempfile.TemporaryDirectory(prefix="bench-history-") as tmp:
+        db = Path(tmp) / "h.db"
+        url = f"sqlite:///{db}"
+        w = fill(url, n)
+        print(f"# bench_history: {n} analyses of one asset (2 points), store {db.stat().st_size / 2**20:.0f} MB")
+        print(f"write: {n / w:.0f} analyses/s (one transaction each)")
+        cols = ", ".join(StoredAnalysis.__dataclass_fields__)
+
+        def baseline() -> None:
+            con = sqlite3.connect(db)
+            rows = con.execute(
+                f"SELECT {cols} FROM analyses WHERE asset = ? ORDER BY point, recorded_at_utc, id",
+                ("axle-bench",),
+            ).fetchall()
+            con.close()
+            assert len(rows) == n
+
+        def show() -> None:
+            with HistoryStore(url) as st:
+                t = trend_asset(st, "axle-bench")
+            render_asset_trend(t, console=Console(file=io.StringIO(), width=140))
+
+        def report() -> None:
+            with HistoryStore(url) as st:
+                t = trend_asset(st, "axle-bench")
+            write_trend_page(t, Path(tmp) / "r.html")
+
+        def cli(*a: str) -> None:
+            r = subprocess.run(
+                [sys.executable, "-m", "bearingdiag", "history", *a, "--store", url],
+                capture_output=True,
+                text=True,
+            )
+            assert r.returncode == 0, r.stderr
+
+        def floor() -> None:  # interpreter start + the imports any CLI run pays
+            subprocess.run([sys.executable, "-c", "import numpy, scipy.stats, sqlalchemy"])
+
+        tb = best(baseline)
+        tf = best(floor)
+        rows = [
+            ("plain SELECT of the rows (baseline)", tb),
+            ("history show, in-process", best(show)),
+            ("history report, in-process", best(report)),
+            ("python -c 'import numpy, scipy.stats, sqlalchemy'", tf),
+            ("bearingdiag history show (whole CLI run)", best(lambda: cli("show", "axle-bench"))),
+            (
+                "bearingdiag history report (whole CLI run)",
+                best(lambda: cli("report", "axle-bench", "--html", str(Path(tmp) / "c.html"))),
+            ),
+        ]
+        with HistoryStore(url) as st:
+            t = trend_asset(st, "axle-bench")
+        alarms = [(p.point, p.first_alarm.index if p.first_alarm else None) for p in t.points]
+        print(f"trend: first alarm per point (index of {n // 2}): {alarms}")
+        for name, s in rows:
+            print(f"{name:<50} {s:7.3f} s  {s / tb:8.1f}x baseline")
+        ok = all(s <= 1.0 for name, s in rows if name.startswith("bearingdiag"))
+        print(f"target: whole CLI runs <= 1 s: {'PASS' if ok else 'FAIL'}")
+        print(json.dumps({name: round(s, 4) for name, s in rows}))
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
