@@ -100,8 +100,14 @@ def main(argv: list[str] | None = None) -> int:
         db = Path(tmp) / "h.db"
         url = f"sqlite:///{db}"
         w = fill(url, n)
-        print(f"# bench_history: {n} analyses of one asset (2 points), store {db.stat().st_size / 2**20:.0f} MB")
+        print(
+            f"# bench_history: {n} analyses of one asset (2 points), "
+            f"store {db.stat().st_size / 2**20:.0f} MB"
+        )
         print(f"write: {n / w:.0f} analyses/s (one transaction each)")
+        import os
+
+        print(f"load average while timing: {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs")
         cols = ", ".join(StoredAnalysis.__dataclass_fields__)
 
         def baseline() -> None:

@@ -169,7 +169,11 @@ def main(argv: list[str] | None = None) -> int:
     n_alarm_h = len(healthy.alarms)
     print(
         f"healthy twin: {n_alarm_h} trend alarms"
-        + (f" ({', '.join(f'{a.indicator}@{a.index}' for a in healthy.alarms)})" if n_alarm_h else "")
+        + (
+            f" ({', '.join(f'{a.indicator}@{a.index}' for a in healthy.alarms)})"
+            if n_alarm_h
+            else ""
+        )
         + f"; single-recording detections {sum(det_h)}/{N}"
     )
     if worn is not None:

@@ -8,6 +8,7 @@ import csv
 import io
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -141,6 +142,12 @@ def test_batch_store_fails_on_a_new_trend_alarm_only(degrading: Path, tmp_path: 
     assert 'href="history/axle-1.html"' in index and 'href="history/axle-2.html"' in index
     page = (out / "history" / "axle-1.html").read_text()
     assert "trend alarm" in page and page.rstrip().endswith("</html>")
+    svgs = re.findall(r"<svg.*?</svg>", page, flags=re.S)
+    assert len(svgs) >= 5  # severity, envelope kurtosis, RMS, velocity, margins
+    for svg in svgs:  # each panel is well-formed SVG with a drawn line
+        root = ET.fromstring(svg)
+        assert root.tag.endswith("svg")
+    assert sum("<polyline" in svg for svg in svgs) >= 4
     again = _cli(*args[:-2], "--no-html", cwd=tmp_path)  # the same alarm is no longer new
     assert again.returncode == 0, again.stderr
     with HistoryStore(db) as st:

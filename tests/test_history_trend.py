@@ -88,7 +88,7 @@ def test_a_step_is_alarmed_at_once_and_its_cusum_onset_is_the_step() -> None:
     x[30:] *= math.exp(1.5)  # +15 baseline standard deviations from analysis 30 on
     rows, fams = _rows(x)
     pt = trend_point(rows, fams)
-    assert pt.first_alarm is not None and pt.first_alarm.index == 31  # 2 in a row: 30, 31
+    assert pt.first_alarm is not None and pt.first_alarm.index == 32  # 3 in a row: 30-32
     assert pt.change_point is not None and pt.change_point.index == 30
 
 

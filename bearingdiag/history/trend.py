@@ -24,20 +24,25 @@ FAMILIES = ("outer", "inner", "ball", "cage")
 
 @dataclass(frozen=True)
 class IndicatorSpec:
-    """One trended quantity. ``log``: trended as its logarithm (a positive amplitude or ratio,
-    whose healthy scatter is multiplicative); else as it is (already in dB)."""
+    """One trended quantity. ``log``: trended as ``log(value + log_offset)`` (a positive
+    amplitude or ratio, whose healthy scatter is multiplicative); else as it is (already in dB).
+
+    The envelope kurtosis is an *excess* kurtosis of the complex envelope (0 for Gaussian noise,
+    ≥ −1 always, Antoni 2006); its offset 2 makes it the full kurtosis, which is ≥ 1.
+    """
 
     key: str
     label: str
     unit: str
     log: bool
+    log_offset: float = 0.0
 
 
 #: What is trended, in display order.
 INDICATORS: tuple[IndicatorSpec, ...] = (
     IndicatorSpec("rms_m_s2", "RMS", "m/s²", True),
     IndicatorSpec("velocity_rms_mm_s", "velocity RMS (ISO 10816 band)", "mm/s", True),
-    IndicatorSpec("envelope_kurtosis", "envelope kurtosis", "1", True),
+    IndicatorSpec("envelope_kurtosis", "envelope kurtosis", "1", True, 2.0),
     IndicatorSpec("kurtosis", "kurtosis", "1", True),
     IndicatorSpec("crest_factor", "crest factor", "1", True),
     *(IndicatorSpec(f"margin_db:{f}", f"{f} margin", "dB", False) for f in FAMILIES),
@@ -46,7 +51,7 @@ INDICATORS: tuple[IndicatorSpec, ...] = (
 
 @dataclass(frozen=True)
 class TrendConfig:
-    """The knobs of the trend analysis (documented defaults; docs/methods.md "Asset history").
+    """The knobs of the trend analysis (documented defaults; README "Asset history").
 
     Attributes
     ----------
@@ -56,7 +61,9 @@ class TrendConfig:
         One-sided probability that a healthy analysis exceeds its alarm level (the level is the
         upper 1 − alpha Student-t prediction bound of the baseline; Hahn & Meeker 1991 §4).
     persistence : int
-        Consecutive analyses above the level that raise a trend alarm.
+        Consecutive analyses above the level that raise a trend alarm: three, the usual
+        confirmation of condition-monitoring practice, because one mechanical transient (a
+        knock) can lift two consecutive readings.
     cusum_k, cusum_h : float
         Reference value and decision interval of the one-sided CUSUM on the standardised values,
         in prediction-standard-deviation units (Page 1954; Montgomery 2009 §9.1: k = 0.5,
@@ -77,7 +84,7 @@ class TrendConfig:
 
     first_n: int = 8
     alpha: float = 1e-3
-    persistence: int = 2
+    persistence: int = 3
     cusum_k: float = 0.5
     cusum_h: float = 5.0
     speed_tolerance: float = 0.10
@@ -364,12 +371,12 @@ def _transform(spec: IndicatorSpec, v: float | None) -> float | None:
     if v is None or not math.isfinite(v):
         return None
     if spec.log:
-        return math.log(v) if v > 0 else None
+        return math.log(v + spec.log_offset) if v + spec.log_offset > 0 else None
     return v
 
 
 def _untransform(spec: IndicatorSpec, y: float) -> float:
-    return math.exp(y) if spec.log else y
+    return math.exp(y) - spec.log_offset if spec.log else y
 
 
 def _baseline_members(
@@ -458,8 +465,8 @@ def trend_point(
                 scale = sd * math.sqrt(1.0 + 1.0 / n)
                 lvl = _untransform(spec, mean + k * scale)
                 if spec.log:
-                    alert = math.exp(mean) * cfg.alert_factor
-                    danger = math.exp(mean) * cfg.danger_factor
+                    alert = math.exp(mean) * cfg.alert_factor - spec.log_offset
+                    danger = math.exp(mean) * cfg.danger_factor - spec.log_offset
                 else:
                     alert = mean + 20 * math.log10(cfg.alert_factor)
                     danger = mean + 20 * math.log10(cfg.danger_factor)

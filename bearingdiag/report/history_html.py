@@ -19,16 +19,16 @@ from html import escape
 from pathlib import Path
 from typing import Any
 
-#: Panels in page order: (indicator key or "severity", title, log scale).
+#: Panels in page order: (indicator key or "severity", title, log scale, log offset).
 PANELS = (
-    ("severity", "severity class (steps) and clearance-compensated content, dB (dots)", False),
-    ("envelope_kurtosis", "envelope kurtosis", True),
-    ("rms_m_s2", "RMS, m/s²", True),
-    ("velocity_rms_mm_s", "velocity RMS, ISO 10816 band, mm/s", True),
-    ("margin_db:outer", "outer-race (BPFO) margin, dB", False),
-    ("margin_db:inner", "inner-race (BPFI) margin, dB", False),
-    ("margin_db:ball", "ball (BSF) margin, dB", False),
-    ("margin_db:cage", "cage (FTF) margin, dB", False),
+    ("severity", "severity class (steps) and clearance-compensated content, dB (dots)", False, 0),
+    ("envelope_kurtosis", "envelope (excess) kurtosis, axis log(K + 2)", True, 2.0),
+    ("rms_m_s2", "RMS, m/s²", True, 0),
+    ("velocity_rms_mm_s", "velocity RMS, ISO 10816 band, mm/s", True, 0),
+    ("margin_db:outer", "outer-race (BPFO) margin, dB", False, 0),
+    ("margin_db:inner", "inner-race (BPFI) margin, dB", False, 0),
+    ("margin_db:ball", "ball (BSF) margin, dB", False, 0),
+    ("margin_db:cage", "cage (FTF) margin, dB", False, 0),
 )
 _CLASSES = ("good", "watch", "warning", "alarm")
 _COLORS = ("#0550ae", "#bc4c00", "#1a7f37", "#8250df", "#9a6700", "#57606a")
@@ -62,10 +62,12 @@ def _fmt(v: float) -> str:
 class _Panel:
     """One SVG panel: data → pixel mapping and the drawing primitives used here."""
 
-    def __init__(self, t0: float, t1: float, lo: float, hi: float, log: bool) -> None:
-        self.t0, self.t1, self.log = t0, max(t1, t0 + 1.0), log
+    def __init__(
+        self, t0: float, t1: float, lo: float, hi: float, log: bool, off: float = 0.0
+    ) -> None:
+        self.t0, self.t1, self.log, self.off = t0, max(t1, t0 + 1.0), log, off
         if log:
-            lo, hi = math.log10(lo), math.log10(hi)
+            lo, hi = math.log10(lo + off), math.log10(hi + off)
         pad = 0.06 * (hi - lo) if hi > lo else 1.0
         self.lo, self.hi = lo - pad, hi + pad
         self.parts: list[str] = []
@@ -74,11 +76,11 @@ class _Panel:
         return _L + (t - self.t0) / (self.t1 - self.t0) * (_W - _L - _R)
 
     def y(self, v: float) -> float:
-        u = math.log10(v) if self.log else v
+        u = math.log10(v + self.off) if self.log else v
         return _T + (self.hi - u) / (self.hi - self.lo) * (_H - _T - _B)
 
     def ok(self, v: float | None) -> bool:
-        return v is not None and math.isfinite(v) and (v > 0 or not self.log)
+        return v is not None and math.isfinite(v) and (v + self.off > 0 or not self.log)
 
     def polyline(self, ts: Sequence[float], vs: Sequence[float | None], style: str) -> None:
         cols: dict[int, list[tuple[float, float]]] = {}
@@ -148,7 +150,7 @@ class _Panel:
             out.append(f'<text x="{lx + 22}" y="14" fill="#5b6470">{escape(text)}</text>')
         if self.log:
             ticks = [
-                m * 10**e
+                m * 10**e - self.off
                 for e in range(math.floor(self.lo), math.ceil(self.hi) + 1)
                 for m in (1, 2, 5)
                 if self.lo <= math.log10(m * 10**e) <= self.hi
@@ -195,7 +197,7 @@ def trend_svgs(trend: Any) -> list[str]:
     """The panels of the trend page, one SVG text each."""
     t0, t1 = _extent(trend)
     out = []
-    for key, title, log in PANELS:
+    for key, title, log, off in PANELS:
         if key == "severity":
             out.append(_severity_panel(trend, t0, t1, title))
             continue
@@ -213,10 +215,10 @@ def trend_svgs(trend: Any) -> list[str]:
             for lv in (b.alarm_level, b.danger_factor_level)
             if lv is not None
         ]
-        pool = [v for v in vals + levels if v > 0 or not log]
+        pool = [v for v in vals + levels if v + off > 0 or not log]
         if not pool:
             continue
-        pan = _Panel(t0, t1, min(pool), max(pool), log)
+        pan = _Panel(t0, t1, min(pool), max(pool), log, off)
         legend = []
         for j, (p, it) in enumerate(series):
             c = _COLORS[j % len(_COLORS)]
