@@ -496,6 +496,27 @@ class HistoryStore:
         with self.engine.connect() as conn:
             return [StoredFamily(r[0], r[1], r[2], r[3], bool(r[4])) for r in conn.execute(q)]
 
+    def margins(self, asset: str) -> list[tuple[int, dict[str, float | None]]]:
+        """Each analysis's family margins (dB) in one row: ``(analysis_id, {family: margin})``.
+
+        One pivoting query (conditional aggregation, the same SQL on SQLite and PostgreSQL)
+        instead of one row per family: what the trend reads.
+        """
+        fams = ("outer", "inner", "ball", "cage")
+        cols = [
+            sa.func.max(sa.case((families.c.family == f, families.c.margin_db))).label(f)
+            for f in fams
+        ]
+        q = (
+            sa.select(families.c.analysis_id, *cols)
+            .join(analyses, analyses.c.id == families.c.analysis_id)
+            .where(analyses.c.asset == asset)
+            .group_by(families.c.analysis_id)
+            .order_by(families.c.analysis_id)
+        )
+        with self.engine.connect() as conn:
+            return [(r[0], dict(zip(fams, r[1:], strict=True))) for r in conn.execute(q).all()]
+
     def indicators(self, analysis_id: int) -> list[IndicatorValue]:
         """All scalar indicators of one analysis."""
         q = (

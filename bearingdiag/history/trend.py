@@ -661,7 +661,12 @@ def trend_asset(store: Any, asset: str, config: TrendConfig | None = None) -> As
     """
     cfg = config or TrendConfig()
     rows = store.analyses(asset)
-    fams = store.families(asset)
+    fams = [
+        StoredFamily(aid, f, None, m, False)
+        for aid, by in store.margins(asset)
+        for f, m in by.items()
+        if m is not None
+    ]
     marks = {m.point: m for m in store.baseline_marks(asset)}
     by_point: dict[str, list[StoredAnalysis]] = {}
     for r in rows:

@@ -37,7 +37,15 @@ _L, _R, _T, _B = 70, 20, 24, 26  # margins: left, right, top, bottom
 
 
 def _ts(text: str) -> float:
-    return datetime.strptime(text, "%Y-%m-%dT%H:%M:%S.%fZ").replace(tzinfo=UTC).timestamp()
+    return datetime.fromisoformat(text[:-1] + "+00:00").timestamp()  # stored: ...%fZ, UTC
+
+
+def _times(p: Any, cache: dict[int, list[float]]) -> list[float]:
+    """A point's recording times in seconds, parsed once per page."""
+    key = id(p)
+    if key not in cache:
+        cache[key] = [_ts(t) for t in p.times_utc]
+    return cache[key]
 
 
 def _nice_ticks(lo: float, hi: float, n: int = 5) -> list[float]:
@@ -179,8 +187,8 @@ class _Panel:
         return "\n".join(out)
 
 
-def _extent(trend: Any) -> tuple[float, float]:
-    ts = [_ts(t) for p in trend.points for t in p.times_utc]
+def _extent(trend: Any, cache: dict[int, list[float]]) -> tuple[float, float]:
+    ts = [t for p in trend.points for t in _times(p, cache)]
     t0, t1 = min(ts), max(ts)
     span = max(t1 - t0, 1.0)
     for p in trend.points:  # room for a forecast that lands within half the span again
@@ -195,11 +203,12 @@ def _extent(trend: Any) -> tuple[float, float]:
 
 def trend_svgs(trend: Any) -> list[str]:
     """The panels of the trend page, one SVG text each."""
-    t0, t1 = _extent(trend)
+    cache: dict[int, list[float]] = {}
+    t0, t1 = _extent(trend, cache)
     out = []
     for key, title, log, off in PANELS:
         if key == "severity":
-            out.append(_severity_panel(trend, t0, t1, title))
+            out.append(_severity_panel(trend, t0, t1, title, cache))
             continue
         series = [
             (p, p.indicator(key)) for p in trend.points if key in {t.key for t in p.indicators}
@@ -222,19 +231,24 @@ def trend_svgs(trend: Any) -> list[str]:
         legend = []
         for j, (p, it) in enumerate(series):
             c = _COLORS[j % len(_COLORS)]
-            ts = [_ts(t) for t in p.times_utc]
+            ts = _times(p, cache)
             members = sorted(i for b in it.baselines for i in b.member_ids)
             if members:
                 idx = {a: i for i, a in enumerate(p.analysis_ids)}
                 pan.span(ts[idx[members[0]]], ts[idx[members[-1]]], c)
-            by_bin = {b.bin: b for b in it.baselines}
-            for attr, dash in (
-                ("alarm_level", 'stroke-dasharray="6 3"'),
-                ("alert_factor_level", 'stroke-dasharray="1 3"'),
-                ("danger_factor_level", 'stroke-dasharray="8 3 1 3"'),
-            ):
-                lv = [getattr(by_bin[b], attr) if by_bin[b].established else None for b in p.bins]
-                pan.steps(ts, lv, f'stroke="{c}" stroke-width="1" {dash}')
+            span_of: dict[int, list[float]] = {}
+            for t, b in zip(ts, p.bins, strict=True):
+                span_of.setdefault(b, [t, t])[1] = t
+            for b in it.baselines:  # a bin's levels are constant: one line over its span
+                if not b.established or b.bin not in span_of:
+                    continue
+                a0, a1 = span_of[b.bin]
+                for lv, dash in (
+                    (b.alarm_level, 'stroke-dasharray="6 3"'),
+                    (b.alert_factor_level, 'stroke-dasharray="1 3"'),
+                    (b.danger_factor_level, 'stroke-dasharray="8 3 1 3"'),
+                ):
+                    pan.steps([a0, a1], [lv, lv], f'stroke="{c}" stroke-width="1" {dash}')
             pan.polyline(ts, it.values, f'stroke="{c}" stroke-width="1.3"')
             legend.append((p.point, f'stroke="{c}" stroke-width="2"'))
             if it.change_point is not None:
@@ -271,7 +285,9 @@ def trend_svgs(trend: Any) -> list[str]:
     return out
 
 
-def _severity_panel(trend: Any, t0: float, t1: float, title: str) -> str:
+def _severity_panel(
+    trend: Any, t0: float, t1: float, title: str, cache: dict[int, list[float]]
+) -> str:
     pan = _Panel(t0, t1, 0.0, 3.0, False)
     legend = []
     db = [v for p in trend.points for v in p.severity_db if v is not None and math.isfinite(v)]
@@ -279,15 +295,18 @@ def _severity_panel(trend: Any, t0: float, t1: float, title: str) -> str:
     dhi = dhi if dhi > dlo else dlo + 1.0
     for j, p in enumerate(trend.points):
         c = _COLORS[j % len(_COLORS)]
-        ts = [_ts(t) for t in p.times_utc]
+        ts = _times(p, cache)
         cls = [float(_CLASSES.index(s)) if s in _CLASSES else None for s in p.severity_class]
         pan.steps(ts, cls, f'stroke="{c}" stroke-width="1.5"')
+        cols: dict[int, set[float]] = {}
         for t, v in zip(ts, p.severity_db, strict=True):
             if v is not None and math.isfinite(v):  # the dB content on the class axis' 0..3
-                y = pan.y(3.0 * (v - dlo) / (dhi - dlo))
+                y = round(pan.y(3.0 * (v - dlo) / (dhi - dlo)))
+                cols.setdefault(int(pan.x(t)), set()).add(y)  # one dot per pixel
+        for x, ys in sorted(cols.items()):
+            for y in sorted(ys):
                 pan.parts.append(
-                    f'<circle cx="{pan.x(t):.1f}" cy="{y:.1f}" r="1.8" fill="{c}" '
-                    'fill-opacity="0.6"/>'
+                    f'<circle cx="{x}" cy="{y}" r="1.8" fill="{c}" fill-opacity="0.6"/>'
                 )
         legend.append((p.point, f'stroke="{c}" stroke-width="2"'))
     svg = pan.svg(f"{title}; dots span {dlo:.1f}–{dhi:.1f} dB" if db else title, legend)
