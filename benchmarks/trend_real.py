@@ -48,9 +48,10 @@ def _dsp_doc(path: Path) -> tuple[dict, dict]:
 
     b = bearing_from_sidecar(g, f"{path} (sidecar)")
     f = characteristic_frequencies(b, rpm=rpm)
-    ind = dsp.indicators(rec.x, rec.fs)
+    x = rec.x * 9.80665 if rec.unit == "g" else rec.x  # amplitudes in m/s², as the pipeline
+    ind = dsp.indicators(x, rec.fs)
     vel = dsp.iso_velocity(rec.x, rec.fs, unit=rec.unit, rpm=rpm)
-    kg = dsp.fast_kurtogram(rec.x, rec.fs, max_fault_hz=float(f.bpfi_hz))
+    kg = dsp.fast_kurtogram(x, rec.fs, max_fault_hz=float(f.bpfi_hz))
     doc = {
         "schema": "bearingdiag.result/1",
         "version": "dsp-fallback",

@@ -10,7 +10,7 @@ from bearingdiag.history.records import AnalysisRecord, record_from_result
 
 def result_doc(
     *,
-    rms_g: float = 0.5,
+    rms_m_s2: float = 0.5,
     env_kurtosis: float = 3.0,
     margins_db: dict[str, float] | None = None,
     fault: str = "none",
@@ -18,7 +18,8 @@ def result_doc(
     load_n: float = 1000.0,
     severity_class: str = "good",
 ) -> dict[str, Any]:
-    """A minimal result document (units: the recording in g)."""
+    """A minimal result document (the recording in g; amplitudes in m/s², as the pipeline
+    computes them)."""
     m = {"outer": 5.0, "inner": 5.0, "ball": 5.0, "cage": 5.0, **(margins_db or {})}
     return {
         "schema": "bearingdiag.result/1",
@@ -40,8 +41,8 @@ def result_doc(
             }
             for f, v in m.items()
         ],
-        "indicators": {"rms": rms_g, "peak": 4 * rms_g, "kurtosis": 3.0, "crest_factor": 4.0},
-        "iso10816": {"v_rms_mm_s": 10 * rms_g, "zone": "A"},
+        "indicators": {"rms": rms_m_s2, "peak": 4 * rms_m_s2, "kurtosis": 3.0, "crest_factor": 4.0},
+        "iso10816": {"v_rms_mm_s": 10 * rms_m_s2, "zone": "A"},
         "severity": {"class": severity_class, "compensated": None},
         "warnings": [],
     }

@@ -54,13 +54,13 @@ def store_url(request, tmp_path: Path) -> str:
 
 def test_same_recording_and_settings_update_never_duplicate(store_url: str) -> None:
     with HistoryStore(store_url) as st:
-        first = st.write(record(0, rms_g=0.5))
-        again = st.write(record(0, rms_g=0.7))  # same content hash and settings
+        first = st.write(record(0, rms_m_s2=0.5))
+        again = st.write(record(0, rms_m_s2=0.7))  # same content hash and settings
         assert first.created and not again.created
         assert again.analysis_id == first.analysis_id
         rows = st.analyses("axle-1")
         assert len(rows) == 1
-        assert rows[0].rms_m_s2 == pytest.approx(0.7 * 9.80665)  # stored in SI
+        assert rows[0].rms_m_s2 == pytest.approx(0.7)  # the result's m/s², kept in SI
         assert len(st.families("axle-1")) == 4  # replaced, not appended
         other = dataclasses.replace(record(0), settings_sha256="0" * 64)
         assert st.write(other).created  # other settings: another analysis
@@ -129,7 +129,7 @@ def _series(st: HistoryStore) -> None:
                 record(
                     i,
                     point=point,
-                    rms_g=float(0.5 * np.exp(0.05 * rng.standard_normal()) * grow),
+                    rms_m_s2=float(0.5 * np.exp(0.05 * rng.standard_normal()) * grow),
                     env_kurtosis=float(3 * np.exp(0.05 * rng.standard_normal())),
                     margins_db={"outer": float(5 + rng.standard_normal() + (i > 25) * (i - 25))},
                     rpm=[1200.0, 1800.0][i % 2],

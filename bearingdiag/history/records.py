@@ -16,9 +16,6 @@ from typing import Any
 
 from bearingdiag.errors import ParameterError
 
-#: Standard gravity (m/s² per g), CGPM 1901; amplitudes are stored in SI.
-STANDARD_GRAVITY_M_S2 = 9.80665
-
 #: Verdicts that count as healthy for a baseline ("unknown": a snapshot too short to decide).
 HEALTHY_VERDICTS = ("none", "unknown")
 
@@ -176,12 +173,11 @@ def _section(doc: Mapping[str, Any], key: str) -> Mapping[str, Any]:
     return v if isinstance(v, Mapping) else {}
 
 
-def _g_factor(unit: str | None) -> float | None:
-    """Factor from the recording's unit to m/s² (None when the unit is not an acceleration)."""
+def _si_factor(unit: str | None) -> float | None:
+    """Factor from the result's amplitudes to m/s²: 1 when the recording was an acceleration
+    (the pipeline converts g to m/s² before computing anything), None for counts (relative)."""
     u = (unit or "").strip().lower().replace(" ", "")
-    if u in ("g", "gn"):
-        return STANDARD_GRAVITY_M_S2
-    if u in ("m/s^2", "m/s2", "m/s²", "ms^-2", "ms-2"):
+    if u in ("g", "gn", "m/s^2", "m/s2", "m/s²", "ms^-2", "ms-2"):
         return 1.0
     return None
 
@@ -238,7 +234,7 @@ def record_from_result(
     sev = _section(doc, "severity")
     iso = _section(doc, "iso10816")
     unit = src.get("unit")
-    to_si = _g_factor(unit if isinstance(unit, str) else None)
+    to_si = _si_factor(unit if isinstance(unit, str) else None)
 
     def amp(key: str) -> float | None:
         v = _num(ind.get(key))
@@ -283,7 +279,7 @@ def record_from_result(
                 expected_hz=_num(e.get("expected_hz")),
                 found_hz=_num(e.get("found_hz")),
                 line_amplitudes=amps,
-                line_unit=f"({unit})^2" if isinstance(unit, str) else "",
+                line_unit="(m/s^2)^2" if to_si is not None else "(counts)^2",
             )
         )
     hints = doc.get("machine_hints", doc.get("hints"))
