@@ -477,7 +477,7 @@ class HistoryStore:
             q = q.where(analyses.c.point == point)
         q = q.order_by(analyses.c.point, analyses.c.recorded_at_utc, analyses.c.id)
         with self.engine.connect() as conn:
-            return [StoredAnalysis(*r) for r in conn.execute(q)]
+            return [StoredAnalysis(*r) for r in conn.execute(q).all()]
 
     def families(self, asset: str) -> list[StoredFamily]:
         """The family rows of an asset's analyses, ordered by analysis id and family."""

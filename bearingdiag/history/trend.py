@@ -359,20 +359,13 @@ def exponential_forecast(
 
 
 def _spec_values(
-    spec: IndicatorSpec, rows: Sequence[StoredAnalysis], fam: dict[int, dict[str, StoredFamily]]
+    spec: IndicatorSpec, rows: Sequence[StoredAnalysis], fam: dict[int, dict[str, float | None]]
 ) -> list[float | None]:
     if spec.key.startswith("margin_db:"):
         f = spec.key.split(":", 1)[1]
-        return [(fam[r.id][f].margin_db if f in fam.get(r.id, {}) else None) for r in rows]
+        empty: dict[str, float | None] = {}
+        return [fam.get(r.id, empty).get(f) for r in rows]
     return [getattr(r, spec.key) for r in rows]
-
-
-def _transform(spec: IndicatorSpec, v: float | None) -> float | None:
-    if v is None or not math.isfinite(v):
-        return None
-    if spec.log:
-        return math.log(v + spec.log_offset) if v + spec.log_offset > 0 else None
-    return v
 
 
 def _untransform(spec: IndicatorSpec, y: float) -> float:
@@ -405,7 +398,7 @@ def _baseline_members(
 
 def trend_point(
     rows: Sequence[StoredAnalysis],
-    fam_rows: Sequence[StoredFamily],
+    fam_rows: Sequence[StoredFamily] | dict[int, dict[str, float | None]],
     mark: BaselineMark | None = None,
     config: TrendConfig | None = None,
 ) -> PointTrend:
@@ -415,8 +408,8 @@ def trend_point(
     ----------
     rows : sequence of StoredAnalysis
         One asset's analyses at one point (any order; sorted here by time, then id).
-    fam_rows : sequence of StoredFamily
-        Their family rows.
+    fam_rows : sequence of StoredFamily, or dict
+        Their family rows, or ``{analysis_id: {family: margin_db}}``.
     mark : BaselineMark, optional
         The marked baseline (default: the first ``config.first_n`` healthy analyses per bin).
     config : TrendConfig, optional
@@ -429,9 +422,12 @@ def trend_point(
     rows = sorted(rows, key=lambda r: (r.recorded_at_utc, r.id))
     if not rows:
         raise ValueError("trend_point needs at least one analysis")
-    fam: dict[int, dict[str, StoredFamily]] = {}
-    for f in fam_rows:
-        fam.setdefault(f.analysis_id, {})[f.family] = f
+    fam: dict[int, dict[str, float | None]] = {}
+    if isinstance(fam_rows, dict):  # {analysis_id: {family: margin_db}} (from the store)
+        fam = fam_rows
+    else:
+        for f in fam_rows:
+            fam.setdefault(f.analysis_id, {})[f.family] = f.margin_db
     bins, leaders = condition_bins(
         [r.rpm for r in rows],
         [r.radial_load_n for r in rows],
@@ -449,7 +445,10 @@ def trend_point(
         raw = _spec_values(spec, rows, fam)
         if all(v is None for v in raw):
             continue
-        y = [_transform(spec, v) for v in raw]
+        arr = np.array([np.nan if v is None else v for v in raw], dtype=float)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            ya = np.log(arr + spec.log_offset) if spec.log else arr
+        y = [None if not math.isfinite(v) else v for v in ya.tolist()]
         bls: list[BinBaseline] = []
         stats_by_bin: dict[int, tuple[float, float, float]] = {}
         for b, (lr, lw) in enumerate(leaders):
@@ -661,12 +660,7 @@ def trend_asset(store: Any, asset: str, config: TrendConfig | None = None) -> As
     """
     cfg = config or TrendConfig()
     rows = store.analyses(asset)
-    fams = [
-        StoredFamily(aid, f, None, m, False)
-        for aid, by in store.margins(asset)
-        for f, m in by.items()
-        if m is not None
-    ]
+    fams = dict(store.margins(asset))
     marks = {m.point: m for m in store.baseline_marks(asset)}
     by_point: dict[str, list[StoredAnalysis]] = {}
     for r in rows:
@@ -675,7 +669,7 @@ def trend_asset(store: Any, asset: str, config: TrendConfig | None = None) -> As
     points = []
     for p in sorted(by_point):
         mark = marks.get(p) or marks.get("")
-        pf = [f for f in fams if f.analysis_id in ids_by_point[p]]
+        pf = {a: fams[a] for a in ids_by_point[p] if a in fams}
         points.append(trend_point(by_point[p], pf, mark, cfg))
     src = "default"
     if marks:

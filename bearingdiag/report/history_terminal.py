@@ -115,7 +115,7 @@ def render_asset_trend(trend: Any, *, rows: int = 20, console: Console | None = 
         tab.add_column("trend")
         start = max(0, n - rows)
         alarm_at = {a.index for a in p.alarms}
-        exceed_any = [any(p.indicator(k).exceed[i] for k in keys) for i in range(n)]
+        exceeds = [t.exceed for t in p.indicators]
         for i in range(start, n):
             cells = [
                 _t(p.times_utc[i])[:16],
@@ -128,7 +128,7 @@ def render_asset_trend(trend: Any, *, rows: int = 20, console: Console | None = 
                 v = t.values[i]
                 text = _f(v, 1 if k.startswith("margin") else 3)
                 cells.append(f"[red]{text}[/red]" if t.exceed[i] else text)
-            mark = "ALARM" if i in alarm_at else ("above" if exceed_any[i] else "")
+            mark = "ALARM" if i in alarm_at else ("above" if any(e[i] for e in exceeds) else "")
             if p.change_point is not None and i == p.change_point.index:
                 mark = (mark + " change").strip()
             tab.add_row(*cells, f"[red]{mark}[/red]" if "ALARM" in mark else mark)
