@@ -77,9 +77,11 @@ class TrendConfig:
         Fewest analyses a marked baseline window must hold in a bin.
     forecast_confidence : float
         Two-sided confidence of the forecast interval.
-    sd_floor : float
-        Smallest baseline standard deviation (of the log, or in dB) so a constant baseline
-        still has a finite level.
+    repeatability : float
+        Relative repeatability of one reading, the floor of the baseline's standard deviation
+        (of the logarithm, or its dB equivalent for margins): ±10 %, the tolerance ISO 2954
+        allows a vibration meter. A short baseline can scatter less than readings ever repeat
+        (eight snapshots of a quiet start), and a level closer than that would alarm on noise.
     """
 
     first_n: int = 8
@@ -93,7 +95,7 @@ class TrendConfig:
     danger_factor: float = 4.0
     min_window: int = 3
     forecast_confidence: float = 0.90
-    sd_floor: float = 0.01
+    repeatability: float = 0.10
 
 
 @dataclass(frozen=True)
@@ -459,7 +461,10 @@ def trend_point(
             lvl = alert = danger = None
             if n >= 2:
                 mean = float(np.mean(ys))
-                sd = max(float(np.std(ys, ddof=1)), cfg.sd_floor if spec.log else 10 * cfg.sd_floor)
+                floor = math.log1p(cfg.repeatability)
+                if not spec.log:  # the same ±10 % as an amplitude ratio in dB
+                    floor = 20.0 * math.log10(1.0 + cfg.repeatability)
+                sd = max(float(np.std(ys, ddof=1)), floor)
                 k = float(stdtrit(n - 1, 1.0 - cfg.alpha))
                 scale = sd * math.sqrt(1.0 + 1.0 / n)
                 lvl = _untransform(spec, mean + k * scale)
