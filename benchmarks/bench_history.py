@@ -12,7 +12,8 @@ then times, best of 3:
 Ratios are against the baseline measured in the same run. Also prints the write rate (one
 transaction per analysis, as analyze/batch write).
 
-Run: ``nice -n 10 python benchmarks/bench_history.py [N]`` (N default 10000; ~1-2 min).
+Run: ``nice -n 10 python benchmarks/bench_history.py [N] [--reuse FILE.db]`` (N default 10000;
+filling takes ~1-5 min; ``--reuse`` times an existing store of N analyses, filling it if absent).
 """
 
 from __future__ import annotations
@@ -86,8 +87,13 @@ def best(fn, repeat: int = 3) -> float:
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = sys.argv[1:] if argv is None else argv
-    n = int(args[0]) if args else 10_000
+    import argparse
+
+    ap = argparse.ArgumentParser()
+    ap.add_argument("n", nargs="?", type=int, default=10_000)
+    ap.add_argument("--reuse", type=Path, help="keep the filled store in this file")
+    ns = ap.parse_args(argv)
+    n = ns.n
     sys.path.insert(0, str(REPO))
     from rich.console import Console
 
@@ -97,14 +103,22 @@ def main(argv: list[str] | None = None) -> int:
     from bearingdiag.report.history_terminal import render_asset_trend
 
     with tempfile.TemporaryDirectory(prefix="bench-history-") as tmp:
-        db = Path(tmp) / "h.db"
+        db = ns.reuse or Path(tmp) / "h.db"
         url = f"sqlite:///{db}"
-        w = fill(url, n)
+        if ns.reuse and db.exists():
+            with HistoryStore(url) as st:
+                if st.count() != n:
+                    print(f"{db} holds {st.count()} analyses, not {n}")
+                    return 2
+            w = None
+        else:
+            w = fill(url, n)
         print(
             f"# bench_history: {n} analyses of one asset (2 points), "
             f"store {db.stat().st_size / 2**20:.0f} MB"
         )
-        print(f"write: {n / w:.0f} analyses/s (one transaction each)")
+        if w is not None:
+            print(f"write: {n / w:.0f} analyses/s (one transaction each)")
         import os
 
         print(f"load average while timing: {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs")
@@ -158,7 +172,7 @@ def main(argv: list[str] | None = None) -> int:
         alarms = [(p.point, p.first_alarm.index if p.first_alarm else None) for p in t.points]
         print(f"trend: first alarm per point (index of {n // 2}): {alarms}")
         for name, s in rows:
-            print(f"{name:<50} {s:7.3f} s  {s / tb:8.1f}x baseline")
+            print(f"{name:<50} {s:7.3f} s  {s / tb:8.1f}x baseline  {s / tf:6.2f}x import floor")
         ok = all(s <= 1.0 for name, s in rows if name.startswith("bearingdiag"))
         print(f"target: whole CLI runs <= 1 s: {'PASS' if ok else 'FAIL'}")
         print(json.dumps({name: round(s, 4) for name, s in rows}))
