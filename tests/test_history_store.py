@@ -19,11 +19,12 @@ import sqlalchemy as sa
 
 from bearingdiag.errors import ConfigError, ParameterError
 from bearingdiag.history import store as hs
+from bearingdiag.history.records import record_from_result
 from bearingdiag.history.store import HistoryStore, resolve_url
 from bearingdiag.history.trend import trend_asset
 
 sys.path.insert(0, str(Path(__file__).parent))
-from history_docs import record
+from history_docs import record, result_doc
 from pg_server import PostgresUnavailable, throwaway_postgres
 
 
@@ -61,6 +62,21 @@ def test_same_recording_and_settings_update_never_duplicate(store_url: str) -> N
         rows = st.analyses("axle-1")
         assert len(rows) == 1
         assert rows[0].rms_m_s2 == pytest.approx(0.7)  # the result's m/s², kept in SI
+        doc2 = result_doc(rms_m_s2=0.9)  # schema 2 names the unit in the key
+        doc2["indicators"] = {"rms_m_s2": 0.9, "peak_m_s2": 3.6, "kurtosis": 3.0}
+        rec2 = dataclasses.replace(
+            record_from_result(
+                doc2,
+                asset="axle-1",
+                point="left",
+                recorded_at_utc=record(1).recorded_at_utc,
+                recorded_at_source="sidecar",
+                file="b.wav",
+                content_sha256="b" * 64,
+                settings={},
+            )
+        )
+        assert rec2.rms_m_s2 == 0.9 and rec2.peak_m_s2 == 3.6
         assert len(st.families("axle-1")) == 4  # replaced, not appended
         other = dataclasses.replace(record(0), settings_sha256="0" * 64)
         assert st.write(other).created  # other settings: another analysis

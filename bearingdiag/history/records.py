@@ -237,15 +237,21 @@ def record_from_result(
     to_si = _si_factor(unit if isinstance(unit, str) else None)
 
     def amp(key: str) -> float | None:
+        # result/2 names the unit (rms_m_s2); result/1 gave the same m/s² value as "rms"
+        v = _num(ind.get(f"{key}_m_s2"))
+        if v is not None:
+            return v
         v = _num(ind.get(key))
         return None if v is None or to_si is None else v * to_si
 
     indicators: list[IndicatorValue] = []
     for name, value in ind.items():
         v = _num(value)
-        if v is None or name in ("n", "mean"):
+        if v is None or name in ("n", "mean", "mean_m_s2"):
             continue
-        if name in ("rms", "peak", "mean") and to_si is not None:
+        if name.endswith("_m_s2"):
+            indicators.append(IndicatorValue(name, v, "m/s^2"))
+        elif name in ("rms", "peak", "mean") and to_si is not None:
             indicators.append(IndicatorValue(f"{name}_m_s2", v * to_si, "m/s^2"))
         elif name.endswith("_hz"):
             indicators.append(IndicatorValue(name, v, "Hz"))
