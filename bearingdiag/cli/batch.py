@@ -82,6 +82,9 @@ def batch(
             "exits 1 on a new trend alarm."
         ),
     ),
+    config: Path | None = typer.Option(
+        None, "--config", help="Analysis configuration YAML (default: configs/analysis.yaml)."
+    ),
 ) -> None:
     import os
     import signal
@@ -98,6 +101,9 @@ def batch(
         raise ParameterError(
             f"--fail-on must be one of {', '.join(FAIL_ON_CHOICES)} or trend-alarm, got {fail_on!r}"
         )
+    from bearingdiag.diagnose.config import load_analysis_config
+
+    cfg = load_analysis_config(config)  # validated once, here: a bad file is a usage error
     if out.exists() and not out.is_dir():
         raise ParameterError(f"--out {out}: exists and is not a folder")
     if bearing is not None:
@@ -126,7 +132,14 @@ def batch(
         what = ", ".join(found.missing) if found.missing else ", ".join(inputs or [str(manifest)])
         err(f"no recordings found ({'no such file: ' if found.missing else ''}{what})")
         raise typer.Exit(EXIT_USAGE)
-    tasks = bt.plan(found.files, missing=found.missing, manifest=man, given=given, html=html)
+    tasks = bt.plan(
+        found.files,
+        missing=found.missing,
+        manifest=man,
+        given=given,
+        html=html,
+        options={"config": cfg},
+    )
 
     tty = sys.stderr.isatty()
     progress = None
