@@ -319,7 +319,7 @@ def _severity_panel(
 
 
 def _context(trend: Any, title: str | None) -> dict[str, Any]:
-    from bearingdiag import __version__
+    from bearingdiag._version import __version__
 
     pts = []
     for p in trend.points:
