@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Mapping
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from types import MappingProxyType
 from typing import Any
 
@@ -21,6 +21,7 @@ from bearingdiag._version import __version__
 from bearingdiag.bearing.corrected import corrected_frequencies
 from bearingdiag.bearing.geometry import Bearing
 from bearingdiag.diagnose import detect
+from bearingdiag.diagnose.bands import Band, _band_signal, _most_impulsive, candidate_bands
 from bearingdiag.diagnose.config import AnalysisConfig, default_config
 from bearingdiag.diagnose.context import Context, Overrides, Source, resolve_context, rpm_to_hz
 from bearingdiag.diagnose.severity import SeverityOptions
@@ -34,26 +35,6 @@ MIN_PERIODS = AnalysisConfig().min_periods
 
 #: Kept for callers of the first API: the options of :func:`analyze` are :class:`AnalysisConfig`.
 AnalysisOptions = AnalysisConfig
-
-
-@dataclass(frozen=True)
-class Band:
-    """One candidate SES with how it was obtained."""
-
-    method: str
-    center_hz: float
-    bandwidth_hz: float
-    level: float | None
-    kurtosis: float  # band impulsiveness statistic (kurtogram K or excess kurtosis)
-    null_sigma: float  # std of that statistic under Gaussian noise
-    alpha_hz: np.ndarray
-    amplitude: np.ndarray
-    dc: float
-    resolution_hz: float
-
-    @property
-    def z(self) -> float:
-        return self.kurtosis / self.null_sigma if self.null_sigma > 0 else 0.0
 
 
 def _to_ms2(rec: Any) -> tuple[np.ndarray, str | None]:
@@ -176,95 +157,60 @@ def _check_fs_for_any_speed(b: Bearing, fs: float, n: int, src: str, fs_per_faul
         )
 
 
-def _kurtogram_band(
-    xk: np.ndarray,
-    spec: np.ndarray,
-    n: int,
-    fs: float,
-    f_max: float,
-    alpha_max_hz: float,
-    opts: AnalysisOptions,
-    f_lo: float = 0.0,
-) -> tuple[Band, Any]:
-    """The fast-kurtogram band (Antoni 2007) and its SES, with the band's impulsiveness.
-
-    The kurtogram is computed on ``xk`` (the high-passed record, at most
-    ``kurtogram_max_samples`` long: band *selection* needs seconds, not minutes, of data);
-    the SES of the chosen band uses the whole record's spectrum ``spec``.
-    Under Gaussian noise K = E|c|⁴/(E|c|²)² − 2 of a node of N_node complex samples has a
-    standard deviation of about 2/√N_node; the tree's nodes are oversampled by about 2, so
-    σ = 2√(2/N_node) is used, and the maximum over M cells is judged against the Bonferroni
-    z over M (α = 1 %): ``Band.z`` ≥ ``impulsive_z`` means "more impulsive than the largest
-    of M Gaussian cells".
-    """
-    from bearingdiag.dsp.envelope import ses_from_rfft
-    from bearingdiag.dsp.kurtogram import fast_kurtogram
-
-    kg = fast_kurtogram(xk, fs, opts.nlevel, max_fault_hz=f_max)
-    # The record was high-passed at f_lo: only cells at least half above f_lo are eligible
-    # (below it there is nothing but rounding noise), and the part below f_lo is cut off.
-    # Cells touching 0 or fs/2 (but the full band) are not eligible either: Antoni's filters
-    # are only quasi-analytic, a band at either edge of the spectrum mixes in its mirror
-    # image, its coefficients are partly real and its kurtosis is biased (+0.07–0.2 on white
-    # noise, 4–8 of its null σ), so it would win the kurtogram on noise alone.
-    best_k, best_lv, lo, hi = -1.0, 0.0, 0.0, fs / 2
-    for lv in kg.levels:
-        row = kg.level_row(float(lv))
-        bw = fs / 2 / row.size
-        for i, k_val in enumerate(row):
-            c_lo, c_hi = i * bw, (i + 1) * bw
-            if row.size > 1 and i in (0, row.size - 1):
-                continue
-            if c_hi - max(c_lo, f_lo) >= 0.5 * bw and k_val > best_k:
-                best_k, best_lv, lo, hi = float(k_val), float(lv), max(c_lo, f_lo), c_hi
-    ses = ses_from_rfft(spec, n, fs, (lo, hi), alpha_max_hz=alpha_max_hz)
-    n_node = max(xk.size / 2.0**best_lv, 16.0)
-    n_cells = int(sum(round(2.0**lv) for lv in kg.levels))
-    sigma = 2.0 * math.sqrt(2.0 / n_node)
-    band = Band(
-        method="kurtogram",
-        center_hz=(lo + hi) / 2,
-        bandwidth_hz=hi - lo,
-        level=best_lv,
-        kurtosis=max(best_k, 0.0),
-        null_sigma=sigma * _z_bonferroni(n_cells) / opts.impulsive_z,
-        alpha_hz=ses.alpha_hz,
-        amplitude=ses.amplitude,
-        dc=ses.dc,
-        resolution_hz=fs / n,
+def _detect_families(
+    bands: dict[str, Band],
+    freqs: Any,
+    *,
+    test_cage: bool,
+    resolved: bool,
+    short: bool,
+    refined: bool,
+    opts: AnalysisConfig,
+) -> tuple[dict[str, Any], list[FamilyEvidence], str | None]:
+    """Every family in every candidate band, then the verdict (``unknown`` when ``short``)."""
+    fr = freqs.corrected
+    c = freqs.corrected
+    specs = detect.family_specs(
+        bpfo_hz=float(c.bpfo_hz),
+        bpfi_hz=float(c.bpfi_hz),
+        bdf_hz=float(c.bdf_hz),
+        ftf_hz=float(c.ftf_hz),
+        shaft_hz=float(c.shaft_hz),
+        test_cage=test_cage,
     )
-    return band, kg
-
-
-def _z_bonferroni(m: int, alpha: float = 0.01) -> float:
-    from scipy.special import ndtri
-
-    return float(-ndtri(alpha / max(m, 1)))
-
-
-def _cpw_band(spec: np.ndarray, n: int, fs: float, f_lo: float, alpha_max_hz: float) -> Band:
-    """Cepstral pre-whitening (X/|X|, Sawalhi & Randall 2011; Borghesani et al. 2013) and
-    the SES of everything above ``f_lo``. Its impulsiveness is the complex-envelope kurtosis,
-    whose Gaussian null has σ ≈ 2/√N_band (N_band independent complex samples)."""
-    from bearingdiag.dsp.envelope import ses_from_rfft
-
-    mag = np.abs(spec)
-    white = np.divide(spec, mag, out=np.zeros_like(spec), where=mag > 0)
-    del mag
-    ses = ses_from_rfft(white, n, fs, (f_lo, fs / 2), alpha_max_hz=alpha_max_hz, dtype=np.complex64)
-    n_band = max((fs / 2 - f_lo) * n / fs, 16.0)
-    return Band(
-        method="cpw",
-        center_hz=(f_lo + fs / 2) / 2,
-        bandwidth_hz=fs / 2 - f_lo,
-        level=None,
-        kurtosis=ses.envelope_kurtosis,
-        null_sigma=2.0 / math.sqrt(n_band),
-        alpha_hz=ses.alpha_hz,
-        amplitude=ses.amplitude,
-        dc=ses.dc,
-        resolution_hz=fs / n,
-    )
+    cfg = opts.detection
+    p_eff = cfg.p_fa / (len(specs) * len(bands))
+    shaft_hz = float(fr.shaft_hz)
+    shaft_unc = shaft_hz * (0.001 if refined else 0.003)
+    per_band: dict[str, list[FamilyEvidence]] = {}
+    for name, band in bands.items() if resolved else ():
+        view = detect.SESView(band.alpha_hz, band.amplitude, band.resolution_hz)
+        per_band[name] = [
+            detect.evaluate_family(
+                view,
+                s,
+                other_windows=detect.other_windows(view, specs, s.fault, cfg),
+                shaft_hz=shaft_hz,
+                shaft_unc_hz=shaft_unc,
+                p_fa=p_eff,
+                band_method=name,
+                cfg=cfg,
+            )
+            for s in specs
+        ]
+    if resolved:
+        diagnosis, evidence, win_band = _decide(per_band, bands, specs, opts)
+    else:
+        diagnosis, evidence, win_band = {"fault": "none", "also_detected": []}, [], None
+    if short:  # the statistics stay, for information; the verdict is withheld
+        diagnosis = {
+            "fault": "unknown",
+            "also_detected": [],
+            "confidence": None,
+            "reason": f"record shorter than {opts.min_periods} periods of the slowest fault "
+            "frequency",
+        }
+    return diagnosis, evidence, win_band
 
 
 def _decide(
@@ -380,6 +326,13 @@ def analyze(
     -------
     Result
 
+    Notes
+    -----
+    Longer than the other functions (≈ 170 lines of code) on purpose: it is the one place that
+    wires the stages in order — context, speed, frequencies, record checks, bands
+    (:func:`~bearingdiag.diagnose.bands.candidate_bands`), families, indicators, severity,
+    result — and each stage is a call; splitting it further would only pass its locals around.
+
     References
     ----------
     Randall & Antoni, MSSP 25 (2011) 485; Antoni, MSSP 21 (2007) 108; Smith & Randall,
@@ -457,78 +410,13 @@ def analyze(
             f"record ({dur:.2f} s) shorter than {min_periods} cage periods: cage family not tested"
         )
     t1 = time.perf_counter()
-    import scipy.fft as sfft
-
-    f_lo = min(opts.min_band_factor * f_max, 0.4 * fs)
-    alpha_max = 4.0 * f_max + (opts.detection.n_sidebands + 1) * float(fr.shaft_hz)
-    n = x.size
-    spec = sfft.rfft(x)
-    i_lo = math.ceil(f_lo * n / fs)  # the kurtogram's demodulation region (min_band_factor)
-    # The pre-whitened band has no discrete part left to beat (every line is flattened to the
-    # noise level), so it may start right above the cyclic frequencies the rule examines.
-    f_lo_cpw = min(alpha_max, f_lo) if opts.cpw_low_band else f_lo
-    bands: dict[str, Band] = {}
-    kg = None
-    for name in opts.bands:
-        if name == "kurtogram":
-            n_k = min(n, opts.kurtogram_max_samples)
-            hp = spec.copy()
-            hp[:i_lo] = 0.0
-            xk = sfft.irfft(hp, n=n)[:n_k]
-            del hp
-            if opts.drs:
-                from bearingdiag.dsp.whitening import discrete_random_separation
-
-                xk = discrete_random_separation(xk, fs)
-            bands[name], kg = _kurtogram_band(xk, spec, n, fs, f_max, alpha_max, opts, f_lo)
-            del xk
-        elif name == "cpw":
-            bands[name] = _cpw_band(spec, n, fs, f_lo_cpw, alpha_max)
-        else:
-            raise ParameterError(f"unknown band method {name!r} (kurtogram, cpw)")
-    del spec
+    bands, kg, f_lo, _ = candidate_bands(x, fs, f_max, float(fr.shaft_hz), opts)
     timings["bands"] = time.perf_counter() - t1
     t2 = time.perf_counter()
-    c = freqs.corrected
-    specs = detect.family_specs(
-        bpfo_hz=float(c.bpfo_hz),
-        bpfi_hz=float(c.bpfi_hz),
-        bdf_hz=float(c.bdf_hz),
-        ftf_hz=float(c.ftf_hz),
-        shaft_hz=float(c.shaft_hz),
-        test_cage=test_cage,
-    )
-    cfg = opts.detection
-    p_eff = cfg.p_fa / (len(specs) * len(bands))
-    shaft_hz = float(fr.shaft_hz)
-    shaft_unc = shaft_hz * (0.001 if speed["rpm_refined"] else 0.003)
-    per_band: dict[str, list[FamilyEvidence]] = {}
-    for name, band in bands.items() if resolved else ():
-        view = detect.SESView(band.alpha_hz, band.amplitude, band.resolution_hz)
-        per_band[name] = [
-            detect.evaluate_family(
-                view,
-                s,
-                other_windows=detect.other_windows(view, specs, s.fault, cfg),
-                shaft_hz=shaft_hz,
-                shaft_unc_hz=shaft_unc,
-                p_fa=p_eff,
-                band_method=name,
-                cfg=cfg,
-            )
-            for s in specs
-        ]
-    if resolved:
-        diagnosis, evidence, win_band = _decide(per_band, bands, specs, opts)
-    else:
-        diagnosis, evidence, win_band = {"fault": "none", "also_detected": []}, [], None
-    if short:  # the statistics stay, for information; the verdict is withheld
-        diagnosis = {
-            "fault": "unknown",
-            "also_detected": [],
-            "confidence": None,
-            "reason": f"record shorter than {min_periods} periods of the slowest fault frequency",
-        }
+    diagnosis, evidence, win_band = _detect_families(
+        bands, freqs, test_cage=test_cage, resolved=resolved, short=short,
+        refined=bool(speed["rpm_refined"]), opts=opts,
+    )  # fmt: skip
     timings["detect"] = time.perf_counter() - t2
     t3 = time.perf_counter()
     ind = _indicator_block(x, fs, unit_warn is not None)
@@ -628,25 +516,6 @@ def analyze(
     )
 
 
-def _band_signal(
-    x: np.ndarray, fs: float, band: Band, opts: AnalysisOptions
-) -> tuple[np.ndarray, tuple[float, float]]:
-    """The start of the record band-passed in ``band`` with the SES's own spectral mask
-    (pre-whitened first for the ``cpw`` band), for the report to draw."""
-    import scipy.fft as sfft
-
-    seg = x[: min(x.size, opts.filtered_max_samples)]
-    spec = sfft.rfft(seg)
-    if band.method == "cpw":
-        mag = np.abs(spec)
-        spec = np.divide(spec, mag, out=np.zeros_like(spec), where=mag > 0)
-    lo = max(band.center_hz - band.bandwidth_hz / 2, 0.0)
-    hi = min(band.center_hz + band.bandwidth_hz / 2, fs / 2)
-    f = np.arange(spec.size) * fs / seg.size
-    spec[(f < lo) | (f > hi)] = 0.0
-    return sfft.irfft(spec, n=seg.size), (float(lo), float(hi))
-
-
 def _band_block(shown: Band, bands: dict[str, Band], f_lo: float, opts: AnalysisOptions) -> rr.Band:
     return rr.Band(
         method=shown.method,
@@ -701,10 +570,6 @@ def _not_assessed(iso_zone: str | None) -> rr.SeverityNotAssessed:
         iso10816_zone=iso_zone,
         summary="record too short for a verdict: no severity class",
     )
-
-
-def _most_impulsive(bands: dict[str, Band]) -> Band:
-    return max(bands.values(), key=lambda b: b.z)
 
 
 def _iso(x: np.ndarray, fs: float, opts: AnalysisOptions, relative: bool) -> rr.IsoZone:

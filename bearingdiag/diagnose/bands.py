@@ -1,0 +1,212 @@
+"""Candidate envelope bands: the fast-kurtogram band and the cepstrally pre-whitened band.
+
+Each candidate is a :class:`Band` with its squared envelope spectrum and its impulsiveness
+against a Gaussian null; the pipeline detects fault families in each and keeps the best.
+Methods: Antoni (2007); Sawalhi & Randall (2011); Borghesani et al. (2013).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from bearingdiag.diagnose.config import AnalysisConfig
+from bearingdiag.errors import ParameterError
+
+
+@dataclass(frozen=True)
+class Band:
+    """One candidate SES with how it was obtained."""
+
+    method: str
+    center_hz: float
+    bandwidth_hz: float
+    level: float | None
+    kurtosis: float  # band impulsiveness statistic (kurtogram K or excess kurtosis)
+    null_sigma: float  # std of that statistic under Gaussian noise
+    alpha_hz: np.ndarray
+    amplitude: np.ndarray
+    dc: float
+    resolution_hz: float
+
+    @property
+    def z(self) -> float:
+        return self.kurtosis / self.null_sigma if self.null_sigma > 0 else 0.0
+
+
+def candidate_bands(
+    x: np.ndarray, fs: float, f_max: float, shaft_hz: float, opts: AnalysisConfig
+) -> tuple[dict[str, Band], Any, float, float]:
+    """The candidate envelope bands of a record and their squared envelope spectra.
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        The record in m/s², mean removed.
+    fs : float
+        Sampling rate in Hz.
+    f_max, shaft_hz : float
+        Highest fault frequency and shaft frequency in Hz.
+    opts : AnalysisConfig
+
+    Returns
+    -------
+    bands : dict
+        Method (``kurtogram``, ``cpw``) → :class:`Band`.
+    kurtogram : Kurtogram or None
+    f_lo_hz, alpha_max_hz : float
+        Lower edge of the demodulation region and the highest cyclic frequency examined.
+
+    References
+    ----------
+    Antoni, MSSP 21 (2007) 108 (fast kurtogram); Borghesani et al., MSSP 36 (2013) 370
+    (cepstral pre-whitening); Randall & Antoni, MSSP 25 (2011) 485.
+    """
+    import scipy.fft as sfft
+
+    f_lo = min(opts.min_band_factor * f_max, 0.4 * fs)
+    alpha_max = 4.0 * f_max + (opts.detection.n_sidebands + 1) * shaft_hz
+    n = x.size
+    spec = sfft.rfft(x)
+    i_lo = math.ceil(f_lo * n / fs)  # the kurtogram's demodulation region (min_band_factor)
+    # The pre-whitened band has no discrete part left to beat (every line is flattened to the
+    # noise level), so it may start right above the cyclic frequencies the rule examines.
+    f_lo_cpw = min(alpha_max, f_lo) if opts.cpw_low_band else f_lo
+    bands: dict[str, Band] = {}
+    kg = None
+    for name in opts.bands:
+        if name == "kurtogram":
+            n_k = min(n, opts.kurtogram_max_samples)
+            hp = spec.copy()
+            hp[:i_lo] = 0.0
+            xk = sfft.irfft(hp, n=n)[:n_k]
+            del hp
+            if opts.drs:
+                from bearingdiag.dsp.whitening import discrete_random_separation
+
+                xk = discrete_random_separation(xk, fs)
+            bands[name], kg = _kurtogram_band(xk, spec, n, fs, f_max, alpha_max, opts, f_lo)
+            del xk
+        elif name == "cpw":
+            bands[name] = _cpw_band(spec, n, fs, f_lo_cpw, alpha_max)
+        else:
+            raise ParameterError(f"unknown band method {name!r} (kurtogram, cpw)")
+    del spec
+    return bands, kg, f_lo, alpha_max
+
+
+def _kurtogram_band(
+    xk: np.ndarray,
+    spec: np.ndarray,
+    n: int,
+    fs: float,
+    f_max: float,
+    alpha_max_hz: float,
+    opts: AnalysisConfig,
+    f_lo: float = 0.0,
+) -> tuple[Band, Any]:
+    """The fast-kurtogram band (Antoni 2007) and its SES, with the band's impulsiveness.
+
+    The kurtogram is computed on ``xk`` (the high-passed record, at most
+    ``kurtogram_max_samples`` long: band *selection* needs seconds, not minutes, of data);
+    the SES of the chosen band uses the whole record's spectrum ``spec``.
+    Under Gaussian noise K = E|c|⁴/(E|c|²)² − 2 of a node of N_node complex samples has a
+    standard deviation of about 2/√N_node; the tree's nodes are oversampled by about 2, so
+    σ = 2√(2/N_node) is used, and the maximum over M cells is judged against the Bonferroni
+    z over M (α = 1 %): ``Band.z`` ≥ ``impulsive_z`` means "more impulsive than the largest
+    of M Gaussian cells".
+    """
+    from bearingdiag.dsp.envelope import ses_from_rfft
+    from bearingdiag.dsp.kurtogram import fast_kurtogram
+
+    kg = fast_kurtogram(xk, fs, opts.nlevel, max_fault_hz=f_max)
+    # The record was high-passed at f_lo: only cells at least half above f_lo are eligible
+    # (below it there is nothing but rounding noise), and the part below f_lo is cut off.
+    # Cells touching 0 or fs/2 (but the full band) are not eligible either: Antoni's filters
+    # are only quasi-analytic, a band at either edge of the spectrum mixes in its mirror
+    # image, its coefficients are partly real and its kurtosis is biased (+0.07–0.2 on white
+    # noise, 4–8 of its null σ), so it would win the kurtogram on noise alone.
+    best_k, best_lv, lo, hi = -1.0, 0.0, 0.0, fs / 2
+    for lv in kg.levels:
+        row = kg.level_row(float(lv))
+        bw = fs / 2 / row.size
+        for i, k_val in enumerate(row):
+            c_lo, c_hi = i * bw, (i + 1) * bw
+            if row.size > 1 and i in (0, row.size - 1):
+                continue
+            if c_hi - max(c_lo, f_lo) >= 0.5 * bw and k_val > best_k:
+                best_k, best_lv, lo, hi = float(k_val), float(lv), max(c_lo, f_lo), c_hi
+    ses = ses_from_rfft(spec, n, fs, (lo, hi), alpha_max_hz=alpha_max_hz)
+    n_node = max(xk.size / 2.0**best_lv, 16.0)
+    n_cells = int(sum(round(2.0**lv) for lv in kg.levels))
+    sigma = 2.0 * math.sqrt(2.0 / n_node)
+    band = Band(
+        method="kurtogram",
+        center_hz=(lo + hi) / 2,
+        bandwidth_hz=hi - lo,
+        level=best_lv,
+        kurtosis=max(best_k, 0.0),
+        null_sigma=sigma * _z_bonferroni(n_cells) / opts.impulsive_z,
+        alpha_hz=ses.alpha_hz,
+        amplitude=ses.amplitude,
+        dc=ses.dc,
+        resolution_hz=fs / n,
+    )
+    return band, kg
+
+
+def _z_bonferroni(m: int, alpha: float = 0.01) -> float:
+    from scipy.special import ndtri
+
+    return float(-ndtri(alpha / max(m, 1)))
+
+
+def _cpw_band(spec: np.ndarray, n: int, fs: float, f_lo: float, alpha_max_hz: float) -> Band:
+    """Cepstral pre-whitening (X/|X|, Sawalhi & Randall 2011; Borghesani et al. 2013) and
+    the SES of everything above ``f_lo``. Its impulsiveness is the complex-envelope kurtosis,
+    whose Gaussian null has σ ≈ 2/√N_band (N_band independent complex samples)."""
+    from bearingdiag.dsp.envelope import ses_from_rfft
+
+    mag = np.abs(spec)
+    white = np.divide(spec, mag, out=np.zeros_like(spec), where=mag > 0)
+    del mag
+    ses = ses_from_rfft(white, n, fs, (f_lo, fs / 2), alpha_max_hz=alpha_max_hz, dtype=np.complex64)
+    n_band = max((fs / 2 - f_lo) * n / fs, 16.0)
+    return Band(
+        method="cpw",
+        center_hz=(f_lo + fs / 2) / 2,
+        bandwidth_hz=fs / 2 - f_lo,
+        level=None,
+        kurtosis=ses.envelope_kurtosis,
+        null_sigma=2.0 / math.sqrt(n_band),
+        alpha_hz=ses.alpha_hz,
+        amplitude=ses.amplitude,
+        dc=ses.dc,
+        resolution_hz=fs / n,
+    )
+
+
+def _band_signal(
+    x: np.ndarray, fs: float, band: Band, opts: AnalysisConfig
+) -> tuple[np.ndarray, tuple[float, float]]:
+    """The start of the record band-passed in ``band`` with the SES's own spectral mask
+    (pre-whitened first for the ``cpw`` band), for the report to draw."""
+    import scipy.fft as sfft
+
+    seg = x[: min(x.size, opts.filtered_max_samples)]
+    spec = sfft.rfft(seg)
+    if band.method == "cpw":
+        mag = np.abs(spec)
+        spec = np.divide(spec, mag, out=np.zeros_like(spec), where=mag > 0)
+    lo = max(band.center_hz - band.bandwidth_hz / 2, 0.0)
+    hi = min(band.center_hz + band.bandwidth_hz / 2, fs / 2)
+    f = np.arange(spec.size) * fs / seg.size
+    spec[(f < lo) | (f > hi)] = 0.0
+    return sfft.irfft(spec, n=seg.size), (float(lo), float(hi))
+
+
+def _most_impulsive(bands: dict[str, Band]) -> Band:
+    return max(bands.values(), key=lambda b: b.z)
