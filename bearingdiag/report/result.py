@@ -29,6 +29,8 @@ from typing import Any
 
 import numpy as np
 
+from bearingdiag.report.result_severity import Severity
+
 SCHEMA = "bearingdiag.result/2"
 #: Verdicts: a fault family, "none", or "unknown" (a record too short for a verdict).
 FAULTS = ("none", "outer", "inner", "ball", "cage", "unknown")
@@ -324,7 +326,7 @@ class Result:
     evidence: tuple[FamilyEvidence, ...]
     indicators: Indicators
     iso10816: IsoZone
-    severity: Any  # Severity | SeverityNotAssessed (report.result_severity imports this module)
+    severity: Severity | SeverityNotAssessed
     warnings: tuple[str, ...]
     timings_s: Mapping[str, float] = field(default_factory=dict)
     version: str = ""
