@@ -50,7 +50,8 @@ class SeverityOptions:
     ``none``); ``reference_clearance_um`` P_ref (default mid-CN); ``defect_width_mm`` and
     ``defect_angle_deg`` (ψ_d from the load line) the defect of the model; ``cache`` a
     :class:`~bearingdiag.diagnose.severity.cache.GCache` or ``cache_dir`` its folder, and
-    ``use_cache``; ``config`` a :class:`SeverityConfig` or the path of an analysis YAML;
+    ``use_cache``; ``config`` a :class:`SeverityConfig` (``AnalysisConfig.severity``) or the
+    path of an analysis YAML (default: the shipped one);
     ``load_zone`` and ``use_estimated_clearance`` override ``severity.load_zone``.
     """
 

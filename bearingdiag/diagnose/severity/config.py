@@ -1,19 +1,16 @@
 """The severity configuration: the ``severity:`` section of ``configs/analysis.yaml``.
 
-One pydantic model (:class:`SeverityConfig`, unknown keys are errors) that the analysis-wide
-configuration embeds; ``configs/analysis.yaml`` documents each number and where it comes from.
-The defaults below are the same numbers, used when no file is given.
+One pydantic model (:class:`SeverityConfig`, unknown keys are errors), the ``severity`` section
+of :class:`bearingdiag.diagnose.config.AnalysisConfig`; ``configs/analysis.yaml`` documents each
+number and where it comes from. The defaults below are the same numbers.
 """
 
 from __future__ import annotations
 
-from functools import lru_cache
 from pathlib import Path
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
-
-from bearingdiag.errors import ConfigError
+from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 SeverityClass = Literal["good", "watch", "warning", "alarm"]
 
@@ -135,34 +132,20 @@ def config_path() -> Path | None:
 
 
 def load_config(path: str | Path | None = None) -> SeverityConfig:
-    """The ``severity:`` section of the analysis YAML (default :func:`config_path`).
+    """The severity section of the analysis configuration (default the shipped file).
+
+    The whole file is read and validated as one
+    :class:`~bearingdiag.diagnose.config.AnalysisConfig` (one loader, one set of rules); this
+    returns its ``severity`` section.
 
     Raises
     ------
     ConfigError
-        The file is malformed, its ``severity`` section is not a mapping, or a key is unknown
-        or out of range.
+        The file is malformed, or a key (in any section) is unknown or out of range.
     """
-    p = Path(path) if path is not None else config_path()
-    if p is None:
-        return SeverityConfig()
-    return _load(str(p.resolve()))
+    from bearingdiag.diagnose.config import load_analysis_config
 
-
-@lru_cache(maxsize=8)
-def _load(path: str) -> SeverityConfig:
-    from bearingdiag.bearing.geometry import safe_load_yaml
-
-    doc = safe_load_yaml(path)
-    sec = doc.get("severity", {}) if isinstance(doc, dict) else None
-    if not isinstance(sec, dict):
-        raise ConfigError(f"{path}: 'severity' must be a mapping")
-    try:
-        return SeverityConfig.model_validate(sec)
-    except ValidationError as exc:
-        first = exc.errors()[0]
-        where = ".".join(str(x) for x in first["loc"])
-        raise ConfigError(f"{path}: severity.{where}: {first['msg']}") from None
+    return load_analysis_config(path).severity
 
 
 __all__ = [
