@@ -116,3 +116,72 @@ def test_impulsiveness_gate_rejects_white_noise(b6205):
     x = impulse_train(107.36, FS, 2.0, snr_db=-10, seed=5)
     res = analyze(Recording(x, FS, "m/s^2"), b6205, rpm=RPM)
     assert res.band["candidates"][0]["impulsive_z"] > 3.0
+
+
+# --------------------------------------------------------------------- joint family test
+def _rayleigh_ses(rng, n_bins, res):
+    """SES magnitudes of Gaussian band noise: Rayleigh with median 1."""
+    return rng.rayleigh(1.0 / np.sqrt(2 * np.log(2)), n_bins)
+
+
+def _joint(amp, res, f, fault="outer", f_mod=None):
+    from bearingdiag.diagnose.joint import JointConfig, joint_test
+
+    n = amp.size
+    return joint_test(
+        res,
+        amp,
+        fault=fault,
+        f_hz=f,
+        f_mod_hz=f_mod,
+        tolerance=0.02,
+        guard_bins=2,
+        exclude=np.zeros(n, bool),
+        shaft=np.zeros(n, bool),
+        cfg=JointConfig(),
+    )
+
+
+def test_joint_null_holds_on_gaussian_noise():
+    """Under the Gaussian null (Rayleigh SES bins) the family p-value is not anti-conservative:
+    at most its nominal share of noise records falls below 0.05 (Antoni & Borghesani 2019:
+    the SES of Gaussian noise is the null every indicator is calibrated on)."""
+    rng = np.random.default_rng(11)
+    res = 0.5
+    ps = np.array([_joint(_rayleigh_ses(rng, 2400, res), res, 107.0).p_value for _ in range(300)])
+    assert np.mean(ps < 0.05) <= 0.05 + 2 * np.sqrt(0.05 * 0.95 / 300)
+    assert np.mean(ps < 0.5) > 0.05  # and it is not a test that never fires
+
+
+def test_joint_pools_lines_too_weak_for_the_per_line_rule():
+    """Four harmonics each 10.5 dB over the floor (the per-line Rayleigh threshold ~12 dB)
+    are found by the harmonic sum; one line of 30 dB alone is not a family."""
+    rng = np.random.default_rng(5)
+    res, f = 0.5, 107.0
+    amp = _rayleigh_ses(rng, 2400, res)
+    for k in range(1, 5):
+        amp[round(k * f / res)] = 10 ** (10.5 / 20)
+    j = _joint(amp, res, f)
+    assert j.p_value < 1e-5 and j.passes(1e-4, 0.01)
+    assert detect.rayleigh_threshold(9, 1e-4) > 10 ** (10.5 / 20)  # each line fails alone
+    amp = _rayleigh_ses(rng, 2400, res)
+    amp[round(f / res)] = 10 ** (30 / 20)
+    j = _joint(amp, res, f)
+    assert j.p_value < 1e-10 and not j.passes(1e-4, 0.01)  # confirmed by nothing else
+
+
+def test_machine_hints_from_shaft_orders():
+    """A dominant 1x line is an imbalance hint, a strong 2x a misalignment hint, noise gives
+    none (classical shaft-order rules, Randall 2011 §1.3)."""
+    from bearingdiag.diagnose.machine import machine_hints
+
+    fs, fsh = 20_000.0, 29.5
+    t = np.arange(int(fs * 4)) / fs
+    rng = np.random.default_rng(2)
+    nz = 0.05 * rng.standard_normal(t.size)
+    imb = np.sin(2 * np.pi * fsh * t) * (2 * np.pi * fsh) + nz * 50
+    kinds = {h.kind for h in machine_hints(imb, fs, fsh)}
+    assert "imbalance" in kinds and "misalignment" not in kinds
+    mis = imb + 1.2 * (2 * np.pi * 2 * fsh) * np.sin(2 * np.pi * 2 * fsh * t)
+    assert "misalignment" in {h.kind for h in machine_hints(mis, fs, fsh)}
+    assert machine_hints(nz, fs, fsh) == ()

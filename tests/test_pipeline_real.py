@@ -80,10 +80,9 @@ KNOWN_MISSES = {
     "cwru_282_fe": _DT + "ball passes in 2 of 126 cells (best 9.6/7.9/12.6 dB vs 12.7); "
     "impacts locked to the cage (Z 7.2)",
     "cwru_293_fe": _DT + "ball passes in 3 of 126 cells (best 23.6/18.2/15.8 dB at "
-    "4125-4500 Hz); an inner-race-like comb passes instead in the tool's bands",
+    "4125-4500 Hz); an outer-race-like comb passes instead in the tool's bands",
     "adi_1200_gob_bs_balo_wa_00lb_y": _SHAFT_COMB,
     "adi_1800_gob_bs_balo_wa_00lb_y": _SHAFT_COMB,
-    "adi_3000_gob_gs_vhil_wa_00lb_y": _SHAFT_COMB,
     "adi_3000_gob_gs_balo_ma_11lb_y": _SHAFT_COMB,
     "adi_3000_gob_gs_vlil_wa_11lb_y": _SHAFT_COMB,
 }

@@ -367,6 +367,53 @@ def evaluate_family(
     )
 
 
+def varying_compliance_rule(
+    evidence: list[FamilyEvidence],
+    band_lo_hz: float,
+    floor_hz: float,
+    resolution_hz: float = 0.0,
+    cfg: DetectionConfig | None = None,
+) -> list[FamilyEvidence]:
+    """The outer-race family is not evidence in a band below the demodulation floor.
+
+    A loaded healthy bearing's varying-compliance vibration repeats at the outer-race ball
+    pass rate (Z·FTF = BPFO) and, with clearance, is sharp enough to look impulsive in the low
+    bands that the pre-whitened kurtogram may choose; it produces no BPFI, BDF or cage
+    periodicity. Below ``floor_hz`` (``min_band_factor`` × the highest fault frequency) a
+    BPFO series is therefore not a fault (Sawalhi & Randall 2008, §3 of physics.md), while
+    the other families keep their evidence.
+    """
+    if band_lo_hz >= floor_hz * (1 - 1e-9):
+        return evidence
+    cfg = cfg or DetectionConfig()
+    outer = next((e for e in evidence if e.fault == "outer"), None)
+    vc_lines = np.array(
+        [k * (outer.found_hz or outer.expected_hz) for k in range(1, 9)] if outer else []
+    )
+    out = []
+    for ev in evidence:
+        if ev.fault != "outer" and ev.detected and outer is not None:
+            # the other families' lines that the BPFO series explains are not their evidence
+            if isinstance(ev, JointEvidence) and ev.joint is not None:
+                ev = _explain_away_joint(ev, outer, vc_lines, resolution_hz, cfg)
+                if not ev.detected:
+                    ev = replace(ev, explained_by="varying compliance")
+        if ev.fault == "outer" and ev.detected:
+            ev = replace(
+                ev,
+                detected=False,
+                score_db=0.0,
+                notes=(
+                    *ev.notes,
+                    f"band starts at {band_lo_hz:.0f} Hz, below {floor_hz:.0f} Hz: a "
+                    "BPFO series there is what a healthy loaded bearing's varying compliance "
+                    "makes",
+                ),
+            )
+        out.append(ev)
+    return out
+
+
 def significance_db(log10_p: float) -> float:
     """−10·log10(p): a family's significance on a dB-like scale (p = 1e-6 → 60 dB)."""
     return float(-10.0 * log10_p)

@@ -45,8 +45,11 @@ class AnalysisOptions:
     Attributes
     ----------
     bands : tuple of str
-        Candidate envelope bands: ``"kurtogram"`` (fast-kurtogram band, Antoni 2007) and
-        ``"cpw"`` (cepstral pre-whitening + full-band SES, Borghesani et al. 2013).
+        Candidate envelope bands: ``"kurtogram"`` (fast-kurtogram band above
+        ``min_band_factor``, Antoni 2007), ``"kurtogram-cpw"`` (the kurtogram of the
+        cepstrally pre-whitened record, every band above the examined cyclic frequencies;
+        :mod:`bearingdiag.diagnose.bands`) and ``"cpw"`` (cepstral pre-whitening + full-band
+        SES, Borghesani et al. 2013).
     nlevel : int or None
         Kurtogram depth (default from record length and fault frequencies).
     drs : bool
@@ -86,7 +89,7 @@ class AnalysisOptions:
         ``defect_width_mm``, ``defect_angle_deg``, ``use_cache``, ...).
     """
 
-    bands: tuple[str, ...] = ("kurtogram", "cpw")
+    bands: tuple[str, ...] = ("kurtogram", "kurtogram-cpw", "cpw")
     nlevel: int | None = None
     drs: bool = False
     detection: detect.DetectionConfig = field(default_factory=detect.DetectionConfig)
@@ -527,10 +530,19 @@ def analyze(
                 xk = discrete_random_separation(xk, fs)
             bands[name], kg = _kurtogram_band(xk, spec, n, fs, f_max, alpha_max, opts, f_lo)
             del xk
+        elif name == "kurtogram-cpw":
+            # the kurtogram of the pre-whitened signal (discrete part removed), every band
+            # above the cyclic frequencies examined is eligible (issue 14.2, methods.md §4)
+            from bearingdiag.diagnose.bands import whitened_kurtogram_band
+
+            bands[name], kg_w = whitened_kurtogram_band(
+                spec, n, fs, f_max, alpha_max, f_lo_cpw, opts, _kurtogram_band
+            )
+            kg = kg if kg is not None else kg_w
         elif name == "cpw":
             bands[name] = _cpw_band(spec, n, fs, f_lo_cpw, alpha_max)
         else:
-            raise ParameterError(f"unknown band method {name!r} (kurtogram, cpw)")
+            raise ParameterError(f"unknown band method {name!r} (kurtogram, kurtogram-cpw, cpw)")
     del spec
     timings["bands"] = time.perf_counter() - t1
     t2 = time.perf_counter()
@@ -563,6 +575,9 @@ def analyze(
             )
             for s in specs
         ]
+        per_band[name] = detect.varying_compliance_rule(
+            per_band[name], band.center_hz - band.bandwidth_hz / 2, f_lo, band.resolution_hz, cfg
+        )
     if resolved:
         diagnosis, evidence, win_band = _decide(per_band, bands, specs, opts)
     else:
@@ -574,6 +589,11 @@ def analyze(
             "confidence": None,
             "reason": f"record shorter than {MIN_PERIODS} periods of the slowest fault frequency",
         }
+    from bearingdiag.diagnose.machine import machine_hints
+
+    # shaft-synchronous lines: machine hints beside the bearing verdict, never instead of it
+    hints = machine_hints(x[: opts.kurtogram_max_samples], fs, shaft_hz)
+    diagnosis["machine_hints"] = [h.to_dict() for h in hints]
     timings["detect"] = time.perf_counter() - t2
     t3 = time.perf_counter()
     from bearingdiag.dsp.indicators import indicators as _indicators

@@ -1,0 +1,149 @@
+"""Machine hints from the shaft-synchronous lines: imbalance, misalignment, looseness.
+
+A bearing tool must stay silent about the bearing when what it sees is the shaft: strong
+lines at integer (and half) orders of the shaft speed are the classical signatures of the
+machine faults a bearing is mounted in. They are reported *beside* the bearing verdict, which
+they never change:
+
+* **imbalance** — a dominant 1× line (radial), the 2× well below it;
+* **misalignment** — a strong 2× (and often 3×) relative to 1× (Piotrowski, *Shaft Alignment
+  Handbook*, 3rd ed. 2006; axial direction strongest, which a single channel cannot confirm);
+* **mechanical looseness** — many harmonics of the shaft speed and/or half-order lines
+  (0.5×, 1.5×, 2.5×: rubbing / a loose foot makes the response non-linear).
+
+Line levels are read in the velocity spectrum (acceleration / 2πf), as the classical rules
+are stated (ISO 13373-3:2015 Annex; Randall, *Vibration-based Condition Monitoring*, Wiley
+2011, §1.3 and §3.6): a line counts when it stands ``prominent_db`` (20 dB) above the local
+median of its own neighbourhood, i.e. it is a discrete component, not noise.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class ShaftLine:
+    """One shaft-order line: order, frequency, level over its local floor, velocity amplitude
+    relative to the 1× line."""
+
+    order: float
+    frequency_hz: float
+    prominence_db: float
+    velocity_rel_1x: float
+
+    def to_dict(self) -> dict:
+        return {
+            "order": self.order,
+            "frequency_hz": self.frequency_hz,
+            "prominence_db": self.prominence_db,
+            "velocity_rel_1x": self.velocity_rel_1x,
+        }
+
+
+@dataclass(frozen=True)
+class MachineHint:
+    """A machine condition suggested by shaft-synchronous lines (never a bearing verdict)."""
+
+    kind: str  # "imbalance" | "misalignment" | "looseness"
+    reason: str
+    lines: tuple[ShaftLine, ...]
+
+    def to_dict(self) -> dict:
+        return {
+            "kind": self.kind,
+            "reason": self.reason,
+            "lines": [x.to_dict() for x in self.lines],
+        }
+
+
+def shaft_lines(
+    x: np.ndarray, fs: float, shaft_hz: float, max_order: float = 10.0
+) -> list[ShaftLine]:
+    """Levels of the lines at orders 0.5, 1, 1.5, …, ``max_order`` of ``shaft_hz``.
+
+    Hann-windowed amplitude spectrum; each line is the highest bin within ±1 bin (plus 0.3 %
+    of its frequency, the speed uncertainty) of order·f_s, its prominence the ratio to the
+    median of ±30 bins around it without ±4 bins (dB). Velocity amplitude = acceleration
+    amplitude / (2π f), relative to the 1× line's.
+    """
+    n = x.size
+    if n < 64 or shaft_hz <= 0:
+        return []
+    w = np.hanning(n)
+    spec = np.abs(np.fft.rfft((x - x.mean()) * w))
+    df = fs / n
+    out = []
+    v1 = None
+    for order in np.arange(0.5, max_order + 0.25, 0.5):
+        f = order * shaft_hz
+        if f + 40 * df >= fs / 2:
+            break
+        half = 1 + 0.003 * f / df
+        lo, hi = max(1, math.floor(f / df - half)), math.ceil(f / df + half)
+        k = lo + int(np.argmax(spec[lo : hi + 1]))
+        nb = np.r_[spec[max(1, k - 30) : max(1, k - 4)], spec[k + 5 : k + 31]]
+        floor = float(np.median(nb)) if nb.size else 0.0
+        prom = 20 * math.log10(spec[k] / floor) if floor > 0 and spec[k] > 0 else 0.0
+        vel = spec[k] / (2 * math.pi * max(k * df, df))
+        if order == 1.0:
+            v1 = vel
+        out.append((float(order), k * df, prom, vel))
+    if not v1:
+        return []
+    return [ShaftLine(o, f, round(p, 2), float(v / v1)) for o, f, p, v in out]
+
+
+def machine_hints(
+    x: np.ndarray, fs: float, shaft_hz: float, *, prominent_db: float = 20.0
+) -> tuple[MachineHint, ...]:
+    """Imbalance / misalignment / looseness hints from :func:`shaft_lines`.
+
+    Rules (velocity amplitudes, lines ``prominent_db`` over their floor):
+    imbalance — 1× prominent, the largest of 1×–5×, 2× < 0.5·1×;
+    misalignment — 2× prominent and ≥ 0.5·1× (or 3× prominent and ≥ 0.4·1×);
+    looseness — ≥ 5 prominent integer orders in 1×–10×, or ≥ 2 prominent half orders.
+    """
+    lines = shaft_lines(x, fs, shaft_hz)
+    if not lines:
+        return ()
+    by = {ln.order: ln for ln in lines}
+    prom = {o: ln for o, ln in by.items() if ln.prominence_db >= prominent_db}
+    hints = []
+    l1, l2, l3 = by.get(1.0), by.get(2.0), by.get(3.0)
+    if l1 and 1.0 in prom:
+        top = max(by[o].velocity_rel_1x for o in (1.0, 2.0, 3.0, 4.0, 5.0) if o in by)
+        if top <= 1.0 and (l2 is None or l2.velocity_rel_1x < 0.5):
+            hints.append(
+                MachineHint("imbalance", "dominant 1x line (radial), 2x below half of it", (l1,))
+            )
+    mis = []
+    if l2 and 2.0 in prom and l2.velocity_rel_1x >= 0.5:
+        mis.append(l2)
+    if l3 and 3.0 in prom and l3.velocity_rel_1x >= 0.4:
+        mis.append(l3)
+    if mis:
+        hints.append(
+            MachineHint(
+                "misalignment",
+                "strong 2x/3x lines relative to 1x (axial direction not measured)",
+                tuple(x for x in (l1, *mis) if x is not None),
+            )
+        )
+    ints = [ln for o, ln in prom.items() if o == int(o) and 1.0 <= o <= 10.0]
+    halves = [ln for o, ln in prom.items() if o != int(o)]
+    if len(ints) >= 5 or len(halves) >= 2:
+        hints.append(
+            MachineHint(
+                "looseness",
+                f"{len(ints)} prominent shaft harmonics and {len(halves)} half-order lines",
+                tuple(sorted((*ints, *halves), key=lambda ln: ln.order)),
+            )
+        )
+    return tuple(hints)
+
+
+__all__ = ["MachineHint", "ShaftLine", "machine_hints", "shaft_lines"]
