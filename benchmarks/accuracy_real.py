@@ -59,6 +59,15 @@ GRADES = ("Y1", "Y2", "P", "N")
 METHODS = ("tool", "baseline")
 
 
+def rel(p: Path) -> str:
+    """A path as printed in reports: relative to the repository root (no machine paths in
+    docs or outputs, issue 12.8), absolute only when on another drive."""
+    try:
+        return os.path.relpath(Path(p).resolve(), ROOT)
+    except ValueError:
+        return str(p)
+
+
 def default_data_dir() -> Path:
     env = os.environ.get("BEARINGDIAG_REAL_DATA")
     return Path(env) if env else ROOT.parent / "shared" / "data" / "real"
@@ -236,7 +245,7 @@ def run_record(data_dir: Path, row: dict[str, str], grades: dict[str, str], band
 
     rid = row["id"]
     wav = data_dir / f"{rid}.wav"
-    doc: dict[str, Any] = {"id": rid, "file": str(wav)}
+    doc: dict[str, Any] = {"id": rid, "file": rel(wav)}
     try:
         rec = read(wav)
     except Exception as exc:
@@ -529,7 +538,7 @@ def main(argv: list[str] | None = None) -> int:
     now = _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%d %H:%M UTC")
     print(
         f"# bearingdiag {bearingdiag.__version__} (git {git_commit() or '?'}), {now}: "
-        f"{len(docs)} recordings from {', '.join(str(d) for d in dirs)} in {elapsed:.1f} s"
+        f"{len(docs)} recordings from {', '.join(rel(d) for d in dirs)} in {elapsed:.1f} s"
     )
     print_report(docs, summary, band_label)
     if args.out:
@@ -539,7 +548,7 @@ def main(argv: list[str] | None = None) -> int:
             "version": bearingdiag.__version__,
             "git": git_commit(),
             "date": now,
-            "data": [str(d) for d in dirs],
+            "data": [rel(d) for d in dirs],
             "baseline": band_label,
             "elapsed_s": elapsed,
             "summary": summary,

@@ -20,44 +20,10 @@ median of its own neighbourhood, i.e. it is a discrete component, not noise.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
-
-@dataclass(frozen=True)
-class ShaftLine:
-    """One shaft-order line: order, frequency, level over its local floor, velocity amplitude
-    relative to the 1× line."""
-
-    order: float
-    frequency_hz: float
-    prominence_db: float
-    velocity_rel_1x: float
-
-    def to_dict(self) -> dict:
-        return {
-            "order": self.order,
-            "frequency_hz": self.frequency_hz,
-            "prominence_db": self.prominence_db,
-            "velocity_rel_1x": self.velocity_rel_1x,
-        }
-
-
-@dataclass(frozen=True)
-class MachineHint:
-    """A machine condition suggested by shaft-synchronous lines (never a bearing verdict)."""
-
-    kind: str  # "imbalance" | "misalignment" | "looseness"
-    reason: str
-    lines: tuple[ShaftLine, ...]
-
-    def to_dict(self) -> dict:
-        return {
-            "kind": self.kind,
-            "reason": self.reason,
-            "lines": [x.to_dict() for x in self.lines],
-        }
+from bearingdiag.report.result import MachineHint, ShaftLine
 
 
 def shaft_lines(

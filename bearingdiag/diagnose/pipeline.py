@@ -595,7 +595,7 @@ def analyze(
 
     # shaft-synchronous lines: machine hints beside the bearing verdict, never instead of it
     hints = machine_hints(x[: opts.kurtogram_max_samples], fs, shaft_hz)
-    diagnosis["machine_hints"] = [h.to_dict() for h in hints]
+    diagnosis["machine_hints"] = hints
     timings["detect"] = time.perf_counter() - t2
     t3 = time.perf_counter()
     ind = _indicator_block(x, fs, unit_warn is not None)
@@ -683,6 +683,7 @@ def analyze(
             confidence=diagnosis.get("confidence"),
             also_detected=tuple(diagnosis.get("also_detected") or ()),
             reason=diagnosis.get("reason"),
+            machine_hints=tuple(diagnosis.get("machine_hints") or ()),
         ),
         evidence=tuple(evidence),
         indicators=ind,

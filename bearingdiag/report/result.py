@@ -174,6 +174,27 @@ class Band(_Block):
 
 
 @dataclass(frozen=True)
+class ShaftLine(_Block):
+    """A shaft-order line: order, frequency, level over its local floor (dB) and velocity
+    amplitude relative to the 1x line (:mod:`bearingdiag.diagnose.machine`)."""
+
+    order: float
+    frequency_hz: float
+    prominence_db: float
+    velocity_rel_1x: float
+
+
+@dataclass(frozen=True)
+class MachineHint(_Block):
+    """A machine condition (imbalance, misalignment, looseness) suggested by shaft-synchronous
+    lines, reported beside the bearing verdict and never instead of it."""
+
+    kind: str
+    reason: str
+    lines: tuple[ShaftLine, ...] = ()
+
+
+@dataclass(frozen=True)
 class Diagnosis(_Block):
     """The verdict: a fault family, ``none`` or ``unknown`` (``reason`` says why)."""
 
@@ -181,6 +202,7 @@ class Diagnosis(_Block):
     confidence: float | None
     also_detected: tuple[str, ...] = ()
     reason: str | None = None
+    machine_hints: tuple[MachineHint, ...] = ()
 
 
 @dataclass(frozen=True)
