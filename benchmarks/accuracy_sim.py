@@ -194,6 +194,7 @@ def run_case(case: dict[str, Any]) -> dict[str, Any]:
         tco = {k: float(v) for k, v in res.frequencies["corrected"].items() if k.endswith("_hz")}
         doc["tool"] = {
             "verdict": res.diagnosis["fault"],
+            "confidence": finite(res.diagnosis.get("confidence")),
             "rpm": finite(res.operating.get("rpm")),
             "band": res.band.get("method"),
             "impulsive_z": finite(res.band.get("impulsive_z")),
@@ -363,6 +364,15 @@ def print_report(docs: list[dict], summary: dict, grid_name: str, grid: dict) ->
         ct = [str(sum(1 for d in sel if d["tool"]["verdict"] == v)) for v in VERDICTS]
         cb = [str(sum(1 for d in sel if d["baseline"]["verdict"] == v)) for v in VERDICTS]
         p(f"| {f} | " + " | ".join(ct) + " | | " + " | ".join(cb) + " |")
+    p("\n## Confidence calibration of the tool's fault calls (issue 14.5)\n")
+    p("| confidence | calls | right | share right |")
+    p("|---|---|---|---|")
+    calls = [d for d in docs if d["tool"]["verdict"] not in ("none", "error", "unknown")]
+    for lo, hi in ((0.0, 0.5), (0.5, 0.9), (0.9, 1.01)):
+        sel = [d for d in calls if lo <= (d["tool"].get("confidence") or 0.0) < hi]
+        k = sum(1 for d in sel if d["tool"]["correct"])
+        share = f"{100 * k / len(sel):.0f} %" if sel else "–"
+        p(f"| {lo:g}–{min(hi, 1.0):g} | {len(sel)} | {k} | {share} |")
     p("\n## Frequency error of the correct detections (|found / predicted − 1|, median / p90)\n")
     p("| method | vs classical | vs corrected |")
     p("|---|---|---|")
