@@ -57,6 +57,12 @@ def simulate(
     slip: str | None = typer.Option(
         None, "--slip", help="Slip model: jitter | walk | none; default from the preset (jitter)."
     ),
+    rpm_profile: str | None = typer.Option(
+        None,
+        "--rpm-profile",
+        help="Varying speed instead of --rpm: START:END (linear, rpm, e.g. 600:2400), "
+        "sine:MEAN:AMPLITUDE:PERIOD_S, or a CSV of time_s,rpm.",
+    ),
     out: Path = typer.Option(..., "--out", "-o", help="Output FILE.wav (float32) or FILE.csv."),
 ) -> None:
     """Simulate a bearing and write the resonator acceleration plus a truth sidecar."""
@@ -66,6 +72,11 @@ def simulate(
 
     if out.suffix.lower() not in (".wav", ".csv"):
         raise ParameterError(f"{out}: --out must end in .wav or .csv")
+    curve = None
+    if rpm_profile is not None:
+        from bearingdiag.io.rpm_profile import speed_profile_from_option
+
+        curve = speed_profile_from_option(rpm_profile, duration)
     res = run_simulation(
         bearing,
         rpm,
@@ -86,6 +97,7 @@ def simulate(
         step_us=step_us,
         reference=reference,
         slip=slip,
+        rpm_profile=curve,
     )
     sig, side = write_simulation(res, out, bearing)
     t = res.truth
@@ -93,6 +105,11 @@ def simulate(
         typer.echo(f"warning: {w}", err=True)
     typer.echo(
         f"wrote {sig} ({res.x.size} samples, {res.fs:g} Hz, {res.unit}) and {side}; "
-        f"fault={t['fault']} bearing load {t['static']['bearing_load_n']:.0f} N, "
+        + (
+            f"speed {t['rpm_profile']['min_rpm']:.0f}–{t['rpm_profile']['max_rpm']:.0f} rpm; "
+            if "rpm_profile" in t
+            else ""
+        )
+        + f"fault={t['fault']} bearing load {t['static']['bearing_load_n']:.0f} N, "
         f"BPFO {t['expected_hz']['bpfo']:.2f} Hz, BPFI {t['expected_hz']['bpfi']:.2f} Hz"
     )

@@ -106,15 +106,20 @@ def _sidecar(path: Path, mapping: dict[str, Any]) -> None:
 
 
 def sidecar_mapping(result: Any, bearing_label: str) -> dict[str, Any]:
-    """The sidecar contract: fs, unit, rpm, bearing, loads, clearance, generator, truth."""
+    """The sidecar contract: fs, unit, rpm (or rpm_profile: time_s, rpm lists at varying
+    speed), bearing, loads, clearance, generator, truth."""
     from bearingdiag import __version__
 
     t = result.truth
+    if "rpm_profile" in t:  # varying speed: the curve, not one rpm, describes the record
+        speed = {"rpm_profile": {k: t["rpm_profile"][k] for k in ("time_s", "rpm")}}
+    else:
+        speed = {"rpm": t["rpm"]}
     return _plain(
         {
             "fs": result.fs,
             "unit": result.unit,
-            "rpm": t["rpm"],
+            **speed,
             "bearing": bearing_label,
             "radial_load_n": t["radial_load_n"],
             "axial_load_n": 0.0,

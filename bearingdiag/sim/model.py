@@ -23,7 +23,8 @@ FAULT, PROFILE, PHI_D0, DPHI_D, R_RACE = 18, 19, 20, 21, 22
 WIDTH, DMAX, KAPPA, DEPTH, R_BALL = 23, 24, 25, 26, 27
 OMEGA_B, THETA_B0, BALL_J, DMAX_I, KAPPA_I = 28, 29, 30, 31, 32
 N_BALLS, SLIP_DT, SLIP_ON = 33, 34, 35
-N_PAR = 36
+VAR_ON, SPD_DT = 36, 37  # varying speed: on/off, knot spacing (s) of the speed table ``spd``
+N_PAR = 38
 
 N_STATE = 10  # x_s, y_s, x_h, y_h, y_b, then their velocities
 N_OUT = 5  # acc_resonator, acc_housing_y, acc_housing_x, rel_disp_y, rel_disp_x
@@ -56,6 +57,36 @@ def _profile(x: float, w: float, dmax: float, kappa: float, h: float, r: float, 
 
 
 @njit(cache=True, error_model="numpy")
+def shaft_angle(t: float, par: np.ndarray, spd: np.ndarray, shaft: np.ndarray) -> None:
+    """Shaft angle θ_s(t) (rad) and speed ω_s(t) (rad/s) into ``shaft[0:2]``.
+
+    Constant speed: θ_s = ω_s t. Varying speed: ω_s is piecewise linear between the knots
+    ``spd[k, 0]`` (rad/s) at t_k = k·h, and θ_s its exact integral, ``spd[k, 1]`` = θ_s(t_k) plus
+    ω_k τ + ½ (ω_{k+1} − ω_k) τ²/h; past the last knot the speed stays at its last value.
+    """
+    if par[VAR_ON] < 0.5:
+        shaft[0] = par[OMEGA_S] * t
+        shaft[1] = par[OMEGA_S]
+        return
+    h = par[SPD_DT]
+    last = spd.shape[0] - 1
+    k = int(math.floor(t / h))  # noqa: RUF046 (explicit int for numba typing)
+    if k < 0:
+        shaft[0] = spd[0, 1] + spd[0, 0] * t
+        shaft[1] = spd[0, 0]
+        return
+    if k >= last:
+        shaft[0] = spd[last, 1] + spd[last, 0] * (t - last * h)
+        shaft[1] = spd[last, 0]
+        return
+    tau = t - k * h
+    w0 = spd[k, 0]
+    dw = spd[k + 1, 0] - w0
+    shaft[0] = spd[k, 1] + w0 * tau + 0.5 * dw * tau * tau / h
+    shaft[1] = w0 + dw * tau / h
+
+
+@njit(cache=True, error_model="numpy")
 def ball_kinematics(
     t: float,
     par: np.ndarray,
@@ -64,15 +95,43 @@ def ball_kinematics(
     sphi: np.ndarray,
     delta: np.ndarray,
 ) -> None:
+    """Ball angles φ_j(t) (as cos/sin) and defect depths Δ_j(t) at constant speed."""
+    spd = np.zeros((2, 2))
+    shaft = np.empty(2)
+    ball_kinematics_var(t, par, zeta, spd, cphi, sphi, delta, shaft)
+
+
+@njit(cache=True, error_model="numpy")
+def ball_kinematics_var(
+    t: float,
+    par: np.ndarray,
+    zeta: np.ndarray,
+    spd: np.ndarray,
+    cphi: np.ndarray,
+    sphi: np.ndarray,
+    delta: np.ndarray,
+    shaft: np.ndarray,
+) -> None:
     """Ball angles φ_j(t) (as cos/sin) and defect depths Δ_j(t): everything that is not state.
 
-    φ_j = φ₀ + 2π j/Z + ω_c t + ζ_j(t); Δ_j from the outer (stationary), inner (rotating with the
-    shaft) or ball (spin angle in the cage frame) defect.
+    φ_j = φ₀ + 2π j/Z + θ_c(t) + ζ_j(t); Δ_j from the outer (stationary), inner (rotating with
+    the shaft) or ball (spin angle in the cage frame) defect. The cage angle θ_c and the ball
+    spin angle are fixed ratios of the shaft angle θ_s (rolling kinematics), so at a varying
+    speed they integrate the instantaneous speed; at constant speed θ_c = ω_c t exactly as
+    before. ``shaft`` receives θ_s and ω_s (for the unbalance force).
     """
     z = int(par[N_BALLS])
     fault = int(par[FAULT])
     code = int(par[PROFILE])
-    base = par[PHI0] + par[OMEGA_C] * t
+    shaft_angle(t, par, spd, shaft)
+    ths = shaft[0]
+    if par[VAR_ON] < 0.5:
+        cage = par[OMEGA_C] * t
+        spin = par[OMEGA_B] * t
+    else:
+        cage = par[OMEGA_C] / par[OMEGA_S] * ths
+        spin = par[OMEGA_B] / par[OMEGA_S] * ths
+    base = par[PHI0] + cage
     slip_on = par[SLIP_ON] > 0.5
     # knot index and fraction of the slip schedule, shared by all balls
     last = zeta.shape[0] - 1
@@ -94,7 +153,7 @@ def ball_kinematics(
             if fault == 1:  # outer race: the defect is fixed, the ball runs over it
                 u = _wrap_2pi(phi - par[PHI_D0])
             else:  # inner race: the defect turns with the shaft and overtakes the ball
-                u = _wrap_2pi(par[PHI_D0] + par[OMEGA_S] * t + par[DPHI_D] - phi)
+                u = _wrap_2pi(par[PHI_D0] + ths + par[DPHI_D] - phi)
             if u <= par[DPHI_D]:
                 d = _profile(
                     par[R_RACE] * u,
@@ -107,7 +166,7 @@ def ball_kinematics(
                 )
         elif fault == 3 and j == int(par[BALL_J]):
             half = 0.5 * par[DPHI_D]
-            th = par[THETA_B0] + par[OMEGA_B] * t
+            th = par[THETA_B0] + spin
             so = _wrap_pi(th)
             si = _wrap_pi(th - math.pi)
             # the defect meets the outer race at spin angle 0, the inner race at π
@@ -140,7 +199,25 @@ def rhs(
     dy: np.ndarray,
     q: np.ndarray,
 ) -> None:
+    """dy/dt of the 5-DOF model at constant speed (see :func:`rhs_var`)."""
+    rhs_var(y, par, cphi, sphi, delta, dy, q, par[OMEGA_S] * t, par[F_U])
+
+
+@njit(cache=True, error_model="numpy")
+def rhs_var(
+    y: np.ndarray,
+    par: np.ndarray,
+    cphi: np.ndarray,
+    sphi: np.ndarray,
+    delta: np.ndarray,
+    dy: np.ndarray,
+    q: np.ndarray,
+    th: float,
+    fu: float,
+) -> None:
     """dy/dt of the 5-DOF model for given ball angles and defect depths (physics.md §3.1).
+
+    ``th`` is the shaft angle (rad) and ``fu`` the unbalance force (N), m e ω_s(t)².
 
     Contact resultants F_x = ΣQ_j cos φ_j, F_y = ΣQ_j sin φ_j act on the housing, their negatives
     on the shaft; Q_j = K_n max(δ_j, 0)^n with δ_j = (x_s−x_h)cos φ_j + (y_s−y_h)sin φ_j − c − Δ_j.
@@ -165,8 +242,6 @@ def rhs(
         else:
             qj = 0.0
         q[j] = qj
-    th = par[OMEGA_S] * t
-    fu = par[F_U]
     g = par[GRAV]
     ms, mh, mr = par[M_S], par[M_H], par[M_R]
     dy[0] = y[5]
@@ -194,12 +269,30 @@ def integrate_rk4(
     store_q: bool,
     n0: int = 0,
 ) -> np.ndarray:
+    """Fixed-step classical RK4 from t = n0·dt at constant speed; see :func:`integrate_rk4_var`."""
+    return integrate_rk4_var(y0, par, zeta, np.zeros((2, 2)), dt, n_steps, out, out_q, store_q, n0)
+
+
+@njit(cache=True, error_model="numpy")
+def integrate_rk4_var(
+    y0: np.ndarray,
+    par: np.ndarray,
+    zeta: np.ndarray,
+    spd: np.ndarray,
+    dt: float,
+    n_steps: int,
+    out: np.ndarray,
+    out_q: np.ndarray,
+    store_q: bool,
+    n0: int = 0,
+) -> np.ndarray:
     """Fixed-step classical RK4 from t = n0·dt; returns the final state.
 
     ``out[n]`` holds, at t = (n0 + n)·dt (n = 0 … n_steps−1), the resonator acceleration ÿ_b, the
     housing accelerations ÿ_h and ẍ_h, and the relative displacements y_s−y_h and x_s−x_h;
     ``out_q[n]`` the ball loads when ``store_q``. The ball angles are evaluated once per distinct
-    time (t_n, t_n+dt/2), since RK4's two midpoint stages share their time.
+    time (t_n, t_n+dt/2), since RK4's two midpoint stages share their time. ``spd`` is the speed
+    table of :func:`shaft_angle` (used when ``par[VAR_ON]`` is set).
     """
     z = int(par[N_BALLS])
     y = y0.copy()
@@ -215,11 +308,17 @@ def integrate_rk4(
     ch = np.empty(z)
     sh = np.empty(z)
     dh = np.empty(z)
-    ball_kinematics(n0 * dt, par, zeta, c0, s0, d0)
+    sf0 = np.empty(2)
+    sfh = np.empty(2)
+    var = par[VAR_ON] > 0.5
+    fu0 = par[F_U]
+    om0 = par[OMEGA_S]
+    ball_kinematics_var(n0 * dt, par, zeta, spd, c0, s0, d0, sf0)
     half = 0.5 * dt
     for n in range(n_steps):
         t = (n0 + n) * dt
-        rhs(t, y, par, c0, s0, d0, k1, q)
+        f0 = fu0 * (sf0[1] / om0) ** 2 if var else fu0
+        rhs_var(y, par, c0, s0, d0, k1, q, sf0[0], f0)
         out[n, 0] = k1[9]
         out[n, 1] = k1[8]
         out[n, 2] = k1[7]
@@ -228,18 +327,20 @@ def integrate_rk4(
         if store_q:
             for j in range(z):
                 out_q[n, j] = q[j]
-        ball_kinematics(t + half, par, zeta, ch, sh, dh)
+        ball_kinematics_var(t + half, par, zeta, spd, ch, sh, dh, sfh)
+        fh = fu0 * (sfh[1] / om0) ** 2 if var else fu0
         for i in range(N_STATE):
             yt[i] = y[i] + half * k1[i]
-        rhs(t + half, yt, par, ch, sh, dh, k2, q)
+        rhs_var(yt, par, ch, sh, dh, k2, q, sfh[0], fh)
         for i in range(N_STATE):
             yt[i] = y[i] + half * k2[i]
-        rhs(t + half, yt, par, ch, sh, dh, k3, q)
+        rhs_var(yt, par, ch, sh, dh, k3, q, sfh[0], fh)
         t1 = (n0 + n + 1) * dt
-        ball_kinematics(t1, par, zeta, c0, s0, d0)
+        ball_kinematics_var(t1, par, zeta, spd, c0, s0, d0, sf0)
+        f1 = fu0 * (sf0[1] / om0) ** 2 if var else fu0
         for i in range(N_STATE):
             yt[i] = y[i] + dt * k3[i]
-        rhs(t1, yt, par, c0, s0, d0, k4, q)
+        rhs_var(yt, par, c0, s0, d0, k4, q, sf0[0], f1)
         for i in range(N_STATE):
             y[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
     return y

@@ -370,6 +370,22 @@ class Problem:
     traversal_s: float
     slip_on: bool
     warnings: list[str]
+    spd: np.ndarray | None = None  # speed table of model.shaft_angle (varying speed only)
+    speed_curve: Any = None  # the record's SpeedCurve (record time), varying speed only
+
+
+#: knot spacing of the varying-speed table (s): ω piecewise linear, θ its exact integral
+SPEED_KNOT_S = 1e-3
+
+
+def _speed_table(curve: Any, t_record0_s: float, t_end_s: float) -> tuple[np.ndarray, float]:
+    """Knots (ω rad/s, θ rad) every SPEED_KNOT_S from kernel time 0 to ``t_end_s``; the record
+    starts at kernel time ``t_record0_s`` (before it the speed holds the curve's first value)."""
+    h = SPEED_KNOT_S
+    k = np.arange(math.ceil(t_end_s / h) + 3)
+    w = 2 * math.pi / 60.0 * curve.rpm_at(k * h - t_record0_s)
+    theta = np.concatenate([[0.0], np.cumsum(0.5 * h * (w[1:] + w[:-1]))])
+    return np.column_stack([w, theta]), h
 
 
 def build_problem(
@@ -392,6 +408,7 @@ def build_problem(
     slip: str | None = None,
     transient_s: float | None = None,
     cage_phase_deg: float = 0.0,
+    rpm_profile: Any = None,
     **param_overrides: Any,
 ) -> Problem:
     """Validate the inputs of :func:`simulate` and set up the integration (no integration).
@@ -436,6 +453,22 @@ def build_problem(
             "anti-alias transition band; its amplitude is attenuated"
         )
 
+    curve = None
+    if rpm_profile is not None:
+        from bearingdiag.dsp.speed import SpeedCurve, parse_rpm_spec
+
+        curve = rpm_profile
+        if isinstance(curve, str):
+            curve = parse_rpm_spec(curve, duration_s)
+        if not isinstance(curve, SpeedCurve):
+            raise ParameterError("rpm_profile must be a SpeedCurve or a START:END / sine: text")
+        st = curve.stats(duration_s)
+        rpm = st["mean_rpm"]  # the kinematic ratios do not depend on it; slip knots do
+        if curve.time_s[-1] < duration_s * (1 - 1e-9) or curve.time_s[0] > 0:
+            warns.append(
+                f"the speed profile covers {curve.time_s[0]:g}–{curve.time_s[-1]:g} s of the "
+                f"{duration_s:g} s record; its end values are held outside"
+            )
     s = _prepare(
         bearing,
         rpm,
@@ -499,6 +532,10 @@ def build_problem(
     )
     par = _par_vector(s, slip_dt, slip_on, cage_phase_deg)
     y0 = np.concatenate([s.initial.x_m, np.zeros(5)])
+    spd = None
+    if curve is not None:
+        spd, h = _speed_table(curve, n_tr / fs, n_steps * dt)
+        par[_m.VAR_ON], par[_m.SPD_DT] = 1.0, h
 
     return Problem(
         s,
@@ -518,6 +555,8 @@ def build_problem(
         traversal_s,
         slip_on,
         warns,
+        spd,
+        curve,
     )
 
 
@@ -545,6 +584,7 @@ def simulate(
     outputs: tuple[str, ...] = ("acc_resonator",),
     transient_s: float | None = None,
     cage_phase_deg: float = 0.0,
+    rpm_profile: Any = None,
     **param_overrides: Any,
 ) -> SimulationResult:
     """Simulate a rolling-element bearing with the 5-DOF nonlinear model.
@@ -599,6 +639,14 @@ def simulate(
         Discarded start-up time; default max(0.1 s, 5/σ_min) with σ_min the slowest modal decay.
     cage_phase_deg : float
         Cage position at t = 0 (ball 0 from the load line).
+    rpm_profile : SpeedCurve or str, optional
+        Varying shaft speed over the record (t = 0 at the record's first sample): a
+        :class:`~bearingdiag.dsp.speed.SpeedCurve`, ``"600:2400"`` (linear ramp over the
+        record) or ``"sine:MEAN:AMPLITUDE:PERIOD_S"``; ``rpm`` is then ignored. The shaft,
+        cage and ball-spin angles integrate the instantaneous speed (tabulated every 1 ms,
+        exact integral of the piecewise-linear speed), so defect impacts follow it; the
+        unbalance force scales with ω²; slip stays random. The speed is held at its first
+        value during the discarded transient. The truth stores the curve (``rpm_profile``).
     **param_overrides
         Any :class:`~bearingdiag.sim.params.SimParams` field (e.g. ``shaft_stiffness_n_m``).
 
@@ -649,6 +697,7 @@ def simulate(
         slip=slip,
         transient_s=transient_s,
         cage_phase_deg=cage_phase_deg,
+        rpm_profile=rpm_profile,
         **param_overrides,
     )
     s, p, par, zeta, dt, q = pb.setup, pb.params, pb.par, pb.zeta, pb.dt, pb.q
@@ -669,7 +718,10 @@ def simulate(
     bufq = np.empty((chunk if store_q else 1, z))
     for start in range(0, n_steps, chunk):
         n = min(chunk, n_steps - start)
-        y = _m.integrate_rk4(y, par, zeta, dt, n, buf, bufq, store_q, start)
+        if pb.spd is None:
+            y = _m.integrate_rk4(y, par, zeta, dt, n, buf, bufq, store_q, start)
+        else:
+            y = _m.integrate_rk4_var(y, par, zeta, pb.spd, dt, n, buf, bufq, store_q, start)
         if not np.all(np.isfinite(y)):
             raise ParameterError(
                 "the integration diverged; reduce the step or check the parameters"
@@ -712,6 +764,8 @@ def simulate(
         duration_s,
         bearing,
     )
+    if pb.speed_curve is not None:
+        truth.update(_profile_truth(pb.speed_curve, duration_s, truth["expected_hz"]))
     return SimulationResult(x, fs, unit, signals, truth, s.static, warns)
 
 
@@ -797,6 +851,25 @@ def _truth(
             "balls_straddling": _state_dict(s_off),
         },
         "params": p.as_dict(),
+    }
+
+
+def _profile_truth(curve: Any, duration_s: float, expected_hz: dict) -> dict[str, Any]:
+    """The speed curve of the record (every 10 ms, 201–2001 points), its
+    statistics, and the fault frequencies as orders (multiples of the shaft speed)."""
+    n = min(2001, max(201, math.ceil(duration_s / 0.01) + 1))  # keeps the sidecar < 1 MB
+    t = np.linspace(0.0, duration_s, n)
+    st = curve.stats(duration_s)
+    shaft = expected_hz["shaft"]
+    return {
+        "rpm_profile": {
+            "time_s": [round(float(v), 9) for v in t],
+            "rpm": [float(v) for v in curve.rpm_at(t)],
+            "method": curve.method,
+            **st,
+        },
+        "expected_orders": {k: float(v) / shaft for k, v in expected_hz.items()},
+        "expected_hz_note": "expected_hz at the mean speed; the orders hold at every speed",
     }
 
 
