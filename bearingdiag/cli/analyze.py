@@ -15,8 +15,11 @@ def analyze(
     bearing: str | None = typer.Option(
         None, "--bearing", "-b", help="Catalog name or YAML path (default: from the sidecar)."
     ),
-    rpm: float | None = typer.Option(
-        None, "--rpm", help="Shaft speed in rpm (default: sidecar/file, else estimated)."
+    rpm: str | None = typer.Option(
+        None,
+        "--rpm",
+        help="Shaft speed in rpm (default: sidecar/file, else estimated); START:END (e.g. "
+        "600:2400) for a linear run-up over the record.",
     ),
     fs: float | None = typer.Option(
         None, "--fs", help="Sampling rate in Hz (if the file lacks it)."
@@ -61,6 +64,16 @@ def analyze(
     ),
     html: Path | None = typer.Option(None, "--html", help="Write a self-contained HTML report."),
     timings: bool = typer.Option(False, "--timings", help="Include per-stage timings."),
+    tacho: str | None = typer.Option(
+        None, "--tacho", help="Tacho channel (name or index: CSV column, WAV channel, MAT var)."
+    ),
+    ppr: int = typer.Option(1, "--ppr", help="Tacho pulses per shaft revolution."),
+    rpm_profile: str | None = typer.Option(
+        None, "--rpm-profile", help="Speed profile CSV (time_s, rpm) of a varying-speed record."
+    ),
+    order_plot: Path | None = typer.Option(
+        None, "--order-plot", help="Write the speed curve / order map / order spectrum figure."
+    ),
 ) -> None:
     """Diagnose one recording: fault family, frequencies found vs expected, margins, severity."""
     from bearingdiag.diagnose.pipeline import analyze as run
@@ -80,7 +93,10 @@ def analyze(
         sev["defect_width_mm"] = defect_width
     if defect_angle is not None:
         sev["defect_angle_deg"] = defect_angle
-    rec = read(file, fs=fs, channel=channel, unit=unit, sensitivity=sensitivity)
+    rec = read(file, fs=fs, channel=channel, unit=unit, sensitivity=sensitivity, tacho=tacho)
+    from bearingdiag.cli._speed import speed_options  # variable speed (issue 15)
+
+    rpm_value, curve = speed_options(rpm, rpm_profile, rec.x.size / rec.fs)
     b = bearing or rec.meta.get("bearing")
     if b is None:
         raise ConfigError(f"{file}: no bearing given (use --bearing NAME|PATH or a sidecar)")
@@ -91,7 +107,7 @@ def analyze(
     res = run(
         rec,
         b,
-        rpm=rpm,
+        rpm=rpm_value,
         radial_load_n=radial_load,
         axial_load_n=axial_load,
         clearance_um=clearance,
@@ -99,11 +115,17 @@ def analyze(
         severity=sev,
         iso_group=iso_group,
         iso_support=iso_support,
+        rpm_profile=curve,
+        tacho_ppr=ppr,
     )
     if plot is not None:
         from bearingdiag.report.plots import plot_overview
 
         plot_overview(res, plot)
+    if order_plot is not None:
+        from bearingdiag.report.order_plots import plot_orders
+
+        plot_orders(res, order_plot)
     if html is not None:
         from bearingdiag.report.html import write_report
 

@@ -80,6 +80,11 @@ class AnalysisOptions:
     iso_support: str = "rigid"
     keep_artifacts: bool = True
     severity: dict[str, Any] | None = None
+    # variable speed (issue 15; diagnose/order_domain.py): a given SpeedCurve, the tacho's
+    # pulses per revolution, and whether to track the speed from the signal when it varies
+    rpm_profile: Any = None
+    tacho_ppr: int = 1
+    tacholess: str = "auto"  # auto | off | force
 
 
 @dataclass(frozen=True)
@@ -396,7 +401,13 @@ def analyze(
     clearance_given = clearance_um is not None
     if clearance_um is None and meta.get("clearance_um") is not None:
         clearance_um = float(meta["clearance_um"])
-    speed = _resolve_speed(x, fs, rpm, meta, opts, warnings)
+    from bearingdiag.diagnose import order_domain as _od
+
+    speed, sdec = _od.resolve(
+        recording, x, fs, rpm, meta, b, opts, warnings,
+        lambda: _resolve_speed(x, fs, rpm, meta, opts, warnings),
+    )  # fmt: skip
+    in_orders = sdec is not None and sdec.order_domain
     timings["speed"] = time.perf_counter() - t0
     freqs = corrected_frequencies(
         b,
@@ -407,6 +418,8 @@ def analyze(
     )
     fr = freqs.corrected
     f_max = max(float(fr.bpfi_hz), float(fr.bdf_hz), float(fr.bpfo_hz))
+    if in_orders:  # bands and rate checks at the highest speed reached
+        f_max *= sdec.stats["max_rpm"] / sdec.stats["mean_rpm"]
     f_min_race = min(float(fr.bpfo_hz), float(fr.bpfi_hz), float(fr.bdf_hz))
     need_fs = 2 * 6 * f_max
     if fs < need_fs:
@@ -449,21 +462,29 @@ def analyze(
             bands[name] = _cpw_band(spec, n, fs, f_lo, alpha_max)
         else:
             raise ParameterError(f"unknown band method {name!r} (kurtogram, cpw)")
+    if in_orders:
+        max_order = alpha_max / float(fr.shaft_hz)
+        for name in list(bands):
+            bands[name] = _od.order_band(
+                bands[name], spec, n, fs, sdec.curve, max_order, whiten=name == "cpw"
+            )
     del spec
     timings["bands"] = time.perf_counter() - t1
     t2 = time.perf_counter()
     c = freqs.corrected
+    # in the order domain the same detector reads orders: every frequency / f_s, f_s = 1
+    per = float(c.shaft_hz) if in_orders else 1.0
     specs = detect.family_specs(
-        bpfo_hz=float(c.bpfo_hz),
-        bpfi_hz=float(c.bpfi_hz),
-        bdf_hz=float(c.bdf_hz),
-        ftf_hz=float(c.ftf_hz),
-        shaft_hz=float(c.shaft_hz),
+        bpfo_hz=float(c.bpfo_hz) / per,
+        bpfi_hz=float(c.bpfi_hz) / per,
+        bdf_hz=float(c.bdf_hz) / per,
+        ftf_hz=float(c.ftf_hz) / per,
+        shaft_hz=float(c.shaft_hz) / per,
         test_cage=test_cage,
     )
     cfg = opts.detection
     p_eff = cfg.p_fa / (len(specs) * len(bands))
-    shaft_hz = float(fr.shaft_hz)
+    shaft_hz = float(fr.shaft_hz) / per
     shaft_unc = shaft_hz * (0.001 if "refined" in str(speed.get("rpm_source")) else 0.003)
     per_band: dict[str, list[FamilyEvidence]] = {}
     for name, band in bands.items():
@@ -482,6 +503,16 @@ def analyze(
             for s in specs
         ]
     diagnosis, evidence, win_band = _decide(per_band, bands, specs, opts)
+    if in_orders:
+        diagnosis["domain"] = "order"
+        diagnosis["orders"] = _od.orders_doc(evidence)
+        evidence = [_od.to_hz(e, per) for e in evidence]
+        bands = {  # severity and plots read Hz (at the mean speed)
+            k: _od.replace(bd, alpha_hz=bd.alpha_hz * per, resolution_hz=bd.resolution_hz * per)
+            for k, bd in bands.items()
+        }
+        if not sdec.usable:
+            diagnosis.update(fault="unknown", also_detected=[], confidence=0.0)
     timings["detect"] = time.perf_counter() - t2
     t3 = time.perf_counter()
     from bearingdiag.dsp.indicators import indicators as _indicators

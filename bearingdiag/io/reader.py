@@ -49,6 +49,7 @@ def read(
     channel: str | int | None = None,
     unit: str | None = None,
     sensitivity: Any = None,
+    tacho: str | int | None = None,
 ) -> Recording:
     """Read one channel of an accelerometer recording.
 
@@ -74,6 +75,10 @@ def read(
         Integer PCM only: ``"100 mV/g @ 5 V"`` (sensor mV/g and ADC full-scale volts),
         ``"50 g FS"``, ``(100.0, 5.0)``; see :func:`bearingdiag.io.calibration.parse_sensitivity`.
         Without it (or a sidecar's), integer PCM stays in ADC counts (unit ``"counts"``).
+    tacho : str or int, optional
+        A tacho (pulse) channel of the same file — CSV column, WAV channel, MAT variable —
+        by name or 0-based position like ``channel``; it is carried as ``Recording.tacho``
+        (same length and rate as ``x``, raw values).
 
     Returns
     -------
@@ -121,7 +126,10 @@ def read(
         except ValueError as exc:
             raise ParameterError(" ".join(f"{p}: {exc}".split())) from None
     try:
-        return _read(p, fs_given, channel_given, unit_given, cal_given)
+        rec = _read(p, fs_given, channel_given, unit_given, cal_given)
+        if tacho is None:
+            return rec
+        return _with_tacho(rec, p, fs_given, _check_channel(tacho, p))
     except BearingDiagError:
         raise
     except MemoryError:
@@ -131,6 +139,19 @@ def read(
     except Exception as exc:  # a parser failed in a way it does not document: still one line
         text = " ".join(str(exc).split())[:200]
         raise fail(p, f"cannot read ({type(exc).__name__}: {text or 'no detail'})") from None
+
+
+def _with_tacho(rec: Recording, p: Path, fs_given: float | None, tacho: Any) -> Recording:
+    """``rec`` with the file's tacho channel attached (read as raw counts, no calibration)."""
+    import dataclasses
+
+    if str(tacho) == str(rec.channel):
+        raise ParameterError(f"{p}: the tacho channel {tacho!r} is the vibration channel")
+    t = _read(p, fs_given, tacho, "counts", None)
+    if t.x.size != rec.x.size or abs(t.fs - rec.fs) > 1e-9 * rec.fs:
+        raise fail(p, f"tacho channel {tacho!r} does not match the vibration channel's length")
+    meta = {**rec.meta, "tacho_channel": t.channel}
+    return dataclasses.replace(rec, tacho=np.array(t.x), meta=meta)
 
 
 def _check_fs(fs: Any, p: Path) -> float | None:

@@ -122,6 +122,8 @@ class Recording:
         ``axial_load_n``, ``clearance_um``, ``sensor``, ``asset_id``, ``warnings`` (list of str),
         ``provenance`` (field → "given" / "sidecar" / "file" / "default") and anything else found
         (``truth`` for a simulator sidecar).
+    tacho : numpy.ndarray, optional
+        A tacho channel of the same file, same length and rate (variable-speed analysis).
 
     Notes
     -----
@@ -135,6 +137,8 @@ class Recording:
     channel: str = "0"
     source: str = ""
     meta: dict[str, Any] = field(default_factory=_empty_meta)
+    #: tacho channel sampled with ``x`` (pulses; any unit), when read with ``tacho=``
+    tacho: npt.NDArray[np.float64] | None = None
 
     def __post_init__(self) -> None:
         x = np.asarray(self.x, dtype=np.float64)

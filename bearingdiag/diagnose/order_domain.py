@@ -1,0 +1,369 @@
+"""The order-domain branch of the analysis: which speed curve, whether the speed varies enough to
+need it, and the squared envelope order spectra the detector then reads with orders for Hz.
+
+The detector (:mod:`bearingdiag.diagnose.detect`) is axis-agnostic: given a spectrum whose axis is
+in orders and a shaft frequency of 1 order, it applies the same statistic as at constant speed.
+Method: physics.md §4.7 (Fyfe & Munck 1997; Borghesani et al. 2013; Randall & Antoni 2011).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+
+from bearingdiag.dsp.speed import SpeedCurve, SpeedSource
+from bearingdiag.errors import ParameterError
+
+#: the line of the highest harmonic tested may smear over this many SES bins before the
+#: analysis moves to orders (the detector's windows are ±2 bins plus the slip tolerance)
+SMEAR_BINS = 2.0
+#: fewer revolutions than this hold too few periods of the slowest race order for the rule
+MIN_REVOLUTIONS = 20.0
+#: a tracked or tacho curve with more lost steps than this cannot carry an order analysis
+MAX_LOST_FRACTION = 0.2
+#: below this mean confidence a tacholess curve is not trusted
+MIN_TRACK_CONFIDENCE = 0.3
+#: the speed may not change by more than this fraction within one revolution: the fault
+#: impulses' spacing would then change within a period and no order line forms
+MAX_CHANGE_PER_REV = 0.05
+
+
+@dataclass(frozen=True)
+class SpeedDecision:
+    """The speed curve the analysis uses, whether it runs in orders, and why.
+
+    Attributes
+    ----------
+    curve : SpeedCurve
+    order_domain : bool
+    reason : str
+    stats : dict
+        min/max/mean rpm, confidence, lost fraction over the record.
+    usable : bool
+        False when the speed curve cannot support a diagnosis (verdict "unknown").
+    """
+
+    curve: SpeedCurve
+    order_domain: bool
+    reason: str
+    stats: dict[str, float]
+    usable: bool = True
+
+    def profile_doc(self) -> dict[str, Any]:
+        """``operating.speed_profile`` of the JSON result."""
+        return {
+            "min_rpm": self.stats["min_rpm"],
+            "max_rpm": self.stats["max_rpm"],
+            "mean_rpm": self.stats["mean_rpm"],
+            "source": self.curve.source.value,
+            "method": self.curve.method,
+            "confidence": self.stats["confidence"],
+            "lost_fraction": self.stats["lost_fraction"],
+            "domain": "order" if self.order_domain else "time",
+            "reason": self.reason,
+        }
+
+
+def curve_from_meta(meta: dict[str, Any]) -> SpeedCurve | None:
+    """A speed profile a sidecar gives (``rpm_profile: {time_s: [...], rpm: [...]}``)."""
+    prof = meta.get("rpm_profile")
+    if prof is None:
+        return None
+    if isinstance(prof, SpeedCurve):
+        return prof
+    try:
+        t = np.asarray(prof["time_s"], dtype=float)
+        r = np.asarray(prof["rpm"], dtype=float)
+        return SpeedCurve(t, r, SpeedSource.PROFILE, 1.0, False, "sidecar rpm_profile")
+    except (KeyError, TypeError, ValueError) as exc:
+        raise ParameterError(
+            f"sidecar rpm_profile must hold time_s and rpm lists ({exc})"
+        ) from None
+
+
+def decide_speed(
+    curve: SpeedCurve,
+    duration_s: float,
+    highest_line_order: float,
+    slowest_race_order: float,
+) -> SpeedDecision:
+    """Order domain when the speed varies by more than the SES line width allows.
+
+    Parameters
+    ----------
+    curve : SpeedCurve
+    duration_s : float
+        Record length T (s); the SES bin is 1/T.
+    highest_line_order : float
+        Order of the highest line the detector reads (3 × the highest fault order).
+    slowest_race_order : float
+        The slowest race/ball fault order (the rule needs 20 of its periods).
+
+    Notes
+    -----
+    At constant speed the line of order o sits at o·f̄; a speed spread Δf over the record
+    smears it over o·Δf·T bins. Above ``SMEAR_BINS`` (2) bins at the highest harmonic read the
+    time-domain SES loses its lines and the analysis moves to orders.
+    """
+    st = curve.stats(duration_s)
+    mean_hz = st["mean_rpm"] / 60.0
+    spread_hz = (st["max_rpm"] - st["min_rpm"]) / 60.0
+    smear = highest_line_order * spread_hz * duration_s
+    n_rev = mean_hz * duration_s
+    usable, reason = True, ""
+    if smear <= SMEAR_BINS:
+        return SpeedDecision(
+            curve, False, f"speed spread smears the highest line over {smear:.2f} bins", st
+        )
+    reason = (
+        f"speed {st['min_rpm']:.0f}–{st['max_rpm']:.0f} rpm smears the highest line over "
+        f"{smear:.0f} bins: order domain"
+    )
+    if curve.source in (SpeedSource.TACHOLESS, SpeedSource.TACHO):
+        if st["lost_fraction"] > MAX_LOST_FRACTION:
+            usable = False
+            reason = (
+                f"speed not trackable: {100 * st['lost_fraction']:.0f} % of the record lost "
+                f"({curve.source.value})"
+            )
+        elif curve.source == SpeedSource.TACHOLESS and st["confidence"] < MIN_TRACK_CONFIDENCE:
+            usable = False
+            reason = f"speed not trackable: tracker confidence {st['confidence']:.2f}"
+    if usable and n_rev * slowest_race_order < MIN_REVOLUTIONS:
+        usable = False
+        reason = (
+            f"too few shaft revolutions ({n_rev:.1f}) for {MIN_REVOLUTIONS:.0f} periods of the "
+            f"slowest fault order ({slowest_race_order:.2f})"
+        )
+    if usable:
+        rate = _max_change_per_rev(curve, duration_s)
+        if rate > MAX_CHANGE_PER_REV:
+            usable = False
+            reason = (
+                f"speed varies too fast: {100 * rate:.1f} % within one revolution "
+                f"(> {100 * MAX_CHANGE_PER_REV:.0f} %)"
+            )
+    return SpeedDecision(curve, True, reason, st, usable)
+
+
+def _max_change_per_rev(curve: SpeedCurve, duration_s: float) -> float:
+    t = np.linspace(0.0, duration_s, 4001)
+    f = curve.rpm_at(t) / 60.0
+    dfdt = np.abs(np.gradient(f, t))
+    return float(np.max(dfdt / (f * f)))  # Δf/f over one revolution (1/f seconds)
+
+
+def order_band(
+    band: Any,
+    spec: np.ndarray,
+    n: int,
+    fs: float,
+    curve: SpeedCurve,
+    max_order: float,
+    whiten: bool,
+) -> Any:
+    """A candidate band re-expressed as a squared envelope **order** spectrum.
+
+    The band (Hz, fixed resonance) is demodulated from the record's rfft ``spec`` exactly as
+    the constant-speed SES is, its squared envelope resampled to uniform shaft angle, and
+    transformed: the returned Band's ``alpha_hz``/``resolution_hz`` hold orders / the order
+    resolution 1/n_rev (so the detector, given shaft frequency 1, reads orders).
+    """
+    from bearingdiag.dsp.envelope import _analytic_band_from_rfft
+    from bearingdiag.dsp.order import squared_envelope_order_spectrum
+
+    lo = max(band.center_hz - band.bandwidth_hz / 2, 0.0)
+    hi = min(band.center_hz + band.bandwidth_hz / 2, fs / 2)
+    sp = spec
+    if whiten:
+        mag = np.abs(spec)
+        sp = np.divide(spec, mag, out=np.zeros_like(spec), where=mag > 0)
+        del mag
+    z, fs_z, _ = _analytic_band_from_rfft(sp, n, fs, (lo, hi), True, dtype=np.complex64)
+    del sp
+    t = np.arange(z.size) / fs_z
+    ang = curve.shaft_angle_rev(t)
+    os_ = squared_envelope_order_spectrum(z, fs_z, ang, max_order=max_order)
+    return replace(
+        band,
+        alpha_hz=os_.order,
+        amplitude=os_.amplitude,
+        dc=os_.dc,
+        resolution_hz=os_.resolution_order,
+    )
+
+
+def tracker_orders(bpfo_order: float) -> tuple[float, ...]:
+    """Comb for the tacholess tracker: shaft harmonics 1–3 and the ball-pass (varying
+    compliance) orders 1–2 × BPFO/f_s, which a loaded rolling bearing shows even when healthy
+    (physics.md §3.8)."""
+    return (1.0, 2.0, 3.0, bpfo_order, 2 * bpfo_order)
+
+
+def speed_varies(x: np.ndarray, fs: float, rpm: float, tolerance: float) -> bool:
+    """Cheap check for a varying speed: the comb estimate of each half of the record (near
+    ``rpm``) differs by more than ``tolerance`` with both halves confidently estimated."""
+    from bearingdiag.dsp.speed import estimate_shaft_speed
+
+    h = x.size // 2
+    try:
+        a = estimate_shaft_speed(x[:h], fs, rpm_nominal=rpm, tolerance=0.3)
+        b = estimate_shaft_speed(x[h:], fs, rpm_nominal=rpm, tolerance=0.3)
+    except ParameterError:
+        return False
+    if min(a.confidence, b.confidence) < 0.3:
+        return False
+    return abs(a.rpm / b.rpm - 1.0) > tolerance
+
+
+def to_hz(ev: Any, shaft_hz: float) -> Any:
+    """Evidence read in orders, expressed in Hz at the mean shaft speed (the JSON's ``_hz``
+    fields); the orders themselves go to ``diagnosis.order_domain``."""
+
+    def h(v):
+        return None if v is None else v * shaft_hz
+
+    def ht(t):
+        return replace(t, expected_hz=h(t.expected_hz), found_hz=h(t.found_hz))
+
+    return replace(
+        ev,
+        expected_hz=h(ev.expected_hz),
+        found_hz=h(ev.found_hz),
+        harmonics=tuple(ht(t) for t in ev.harmonics),
+        sidebands=tuple(ht(t) for t in ev.sidebands),
+    )
+
+
+def orders_doc(evidence: list[Any]) -> dict[str, Any]:
+    """Per family: expected and found order (multiples of the shaft speed)."""
+    return {
+        e.fault: {
+            "expected_order": e.expected_hz,
+            "found_order": e.found_hz,
+            "detected": e.detected,
+        }
+        for e in evidence
+    }
+
+
+def _bearing_orders(bearing: Any) -> dict[str, float]:
+    from bearingdiag.bearing.kinematics import characteristic_frequencies
+
+    fr = characteristic_frequencies(bearing, 60.0)  # 1 rev/s: frequencies are orders
+    return {
+        "bpfo": float(fr.bpfo_hz),
+        "bpfi": float(fr.bpfi_hz),
+        "bdf": float(fr.bdf_hz),
+        "ftf": float(fr.ftf_hz),
+    }
+
+
+def resolve(
+    recording: Any,
+    x: np.ndarray,
+    fs: float,
+    rpm: float | None,
+    meta: dict[str, Any],
+    bearing: Any,
+    opts: Any,
+    warnings: list[str],
+    constant: Any,
+) -> tuple[dict[str, Any], SpeedDecision | None]:
+    """The speed of the analysis: a tacho channel, a given profile (option or sidecar), or the
+    constant-speed resolution (``constant()``, the pipeline's) followed by a check that the speed
+    did not vary — tracked from the vibration when it did.
+
+    Returns the ``speed`` part of ``operating`` (with ``speed_profile``) and the decision
+    (None when the record is analysed at one constant speed as before).
+    """
+    from bearingdiag.dsp.speed import track_speed
+    from bearingdiag.dsp.tacho import tacho_speed_curve
+
+    dur = x.size / fs
+    orders = _bearing_orders(bearing)
+    hi_order = 3 * max(orders["bpfi"], orders["bdf"], orders["bpfo"])
+    slow_order = min(orders["bpfo"], orders["bpfi"], orders["bdf"])
+    curve: SpeedCurve | None = None
+    tacho = getattr(recording, "tacho", None)
+    if tacho is not None:
+        curve = tacho_speed_curve(tacho, fs, ppr=opts.tacho_ppr)
+    elif opts.rpm_profile is not None:
+        curve = opts.rpm_profile
+    else:
+        curve = curve_from_meta(meta)
+    if curve is not None:
+        st = curve.stats(dur)
+        speed: dict[str, Any] = {
+            "rpm_given": rpm,
+            "rpm": st["mean_rpm"],
+            "rpm_source": f"{curve.source.value} (mean over the record)",
+        }
+        if rpm is not None:
+            dis = rpm / st["mean_rpm"] - 1.0
+            speed["rpm_disagreement_pct"] = 100 * dis
+            if abs(dis) > opts.speed_tolerance:
+                warnings.append(
+                    f"speed check: given rpm {rpm:g} but the {curve.source.value} speed curve "
+                    f"averages {st['mean_rpm']:.1f} rpm ({st['min_rpm']:.0f}–"
+                    f"{st['max_rpm']:.0f}); the curve is used"
+                )
+    else:
+        speed = constant()
+        mode = opts.tacholess
+        if mode == "off":
+            return speed, None
+        if mode != "force" and not speed_varies(x, fs, speed["rpm"], opts.speed_tolerance):
+            return speed, None
+        r0 = float(speed["rpm"])
+        lo = max(60.0, r0 / 3.0)
+        hi = min(r0 * 3.0, fs / 2 / (2.1 * orders["bpfo"]) * 60.0)
+        try:
+            curve = track_speed(
+                x[: opts.segment_max_samples * 4],
+                fs,
+                orders=tracker_orders(orders["bpfo"]),
+                rpm_range=(lo, hi),
+            )
+        except ParameterError as exc:
+            warnings.append(f"speed seems to vary but cannot be tracked: {exc}")
+            return speed, None
+        st = curve.stats(dur)
+        if speed.get("rpm_given") is not None:
+            dis = float(speed["rpm_given"]) / st["mean_rpm"] - 1.0
+            if abs(dis) > opts.speed_tolerance:
+                warnings.append(
+                    f"speed check: rpm {speed['rpm_given']:g} but the speed tracked from the "
+                    f"signal averages {st['mean_rpm']:.1f} rpm ({st['min_rpm']:.0f}–"
+                    f"{st['max_rpm']:.0f})"
+                )
+        speed = {
+            **speed,
+            "rpm": st["mean_rpm"],
+            "rpm_source": "tracked from signal (mean over the record)",
+        }
+    dec = decide_speed(curve, dur, hi_order, slow_order)
+    if dec.order_domain and not dec.usable:
+        warnings.append(f"{dec.reason}: verdict unknown")
+    elif dec.order_domain:
+        warnings.append(
+            f"speed varies ({dec.stats['min_rpm']:.0f}–{dec.stats['max_rpm']:.0f} rpm, "
+            f"{curve.source.value}): analysed in the order domain"
+        )
+    speed["speed_profile"] = dec.profile_doc()
+    return speed, dec
+
+
+__all__ = [
+    "SpeedDecision",
+    "curve_from_meta",
+    "decide_speed",
+    "order_band",
+    "orders_doc",
+    "resolve",
+    "speed_varies",
+    "to_hz",
+    "tracker_orders",
+]
