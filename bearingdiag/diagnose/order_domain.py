@@ -63,7 +63,81 @@ class SpeedDecision:
             "lost_fraction": self.stats["lost_fraction"],
             "domain": "order" if self.order_domain else "time",
             "reason": self.reason,
+            "curve": curve_doc(self.curve, self.stats.get("duration_s")),
         }
+
+
+def curve_doc(curve: SpeedCurve, duration_s: float | None = None, n_max: int = 400) -> dict:
+    """The speed curve for the JSON result and the figures (at most ``n_max`` points)."""
+    t = curve.time_s
+    if duration_s is not None:
+        t = t[(t >= 0) & (t <= duration_s)] if np.any((t >= 0) & (t <= duration_s)) else t
+    if t.size > n_max:
+        t = np.linspace(t[0], t[-1], n_max)
+    return {
+        "time_s": [round(float(v), 6) for v in t],
+        "rpm": [round(float(v), 4) for v in curve.rpm_at(t)],
+        "confidence": [round(float(v), 3) for v in np.interp(t, curve.time_s, curve.confidence)],
+        "lost": [bool(v > 0.5) for v in np.interp(t, curve.time_s, curve.lost.astype(float))],
+    }
+
+
+def curve_from_doc(doc: dict[str, Any]) -> SpeedCurve:
+    """The inverse of :func:`curve_doc` (for the figures)."""
+    c = doc["curve"]
+    return SpeedCurve(
+        np.asarray(c["time_s"]), np.asarray(c["rpm"]), SpeedSource(doc["source"]),
+        np.asarray(c["confidence"]), np.asarray(c["lost"], dtype=bool), doc.get("method", ""),
+    )  # fmt: skip
+
+
+@dataclass(frozen=True)
+class OrderMap:
+    """Squared-envelope spectrogram re-read on an order axis, frame by frame.
+
+    Attributes
+    ----------
+    time_s, rpm : ndarray, shape (F,)
+        Frame centres and the shaft speed there.
+    order : ndarray, shape (O,)
+    level_db : ndarray, shape (F, O)
+        Squared envelope spectrum level (dB re its median) at o·f_shaft(t).
+    """
+
+    time_s: np.ndarray
+    rpm: np.ndarray
+    order: np.ndarray
+    level_db: np.ndarray
+
+
+def order_map(
+    x: np.ndarray,
+    fs: float,
+    curve: SpeedCurve,
+    band_hz: tuple[float, float],
+    max_order: float,
+    frame_s: float = 0.5,
+) -> OrderMap:
+    """rpm–order map: STFT of the band's squared envelope, each frame read at o·f_s(t)
+    (the MATLAB ``rpmordermap`` idea; fault orders appear as vertical lines)."""
+    from scipy.signal import stft
+
+    from bearingdiag.dsp.envelope import _analytic_band_from_rfft
+
+    n = x.size
+    spec = np.fft.rfft(x - np.mean(x))
+    z, fs_z, _ = _analytic_band_from_rfft(spec, n, fs, band_hz, True)
+    e = z.real**2 + z.imag**2
+    nper = max(64, min(e.size // 4, round(frame_s * fs_z)))
+    f, t, zz = stft(e - e.mean(), fs_z, nperseg=nper, noverlap=nper * 3 // 4, nfft=4 * nper)
+    mag = np.abs(zz)
+    rpm = curve.rpm_at(t)
+    orders = np.linspace(0.0, max_order, 600)
+    lvl = np.empty((t.size, orders.size))
+    for i in range(t.size):
+        lvl[i] = np.interp(orders * rpm[i] / 60.0, f, mag[:, i])
+    ref = np.median(lvl[:, orders > 0.5]) if np.any(orders > 0.5) else 1.0
+    return OrderMap(t, rpm, orders, 20 * np.log10(lvl / max(ref, 1e-300) + 1e-12))
 
 
 def curve_from_meta(meta: dict[str, Any]) -> SpeedCurve | None:
@@ -298,6 +372,7 @@ def resolve(
         st = curve.stats(dur)
         speed: dict[str, Any] = {
             "rpm_given": rpm,
+            "rpm_refined": False,
             "rpm": st["mean_rpm"],
             "rpm_source": f"{curve.source.value} (mean over the record)",
         }
@@ -345,6 +420,7 @@ def resolve(
             "rpm_source": "tracked from signal (mean over the record)",
         }
     dec = decide_speed(curve, dur, hi_order, slow_order)
+    dec.stats["duration_s"] = dur
     if dec.order_domain and not dec.usable:
         warnings.append(f"{dec.reason}: verdict unknown")
     elif dec.order_domain:
@@ -357,7 +433,11 @@ def resolve(
 
 
 __all__ = [
+    "OrderMap",
     "SpeedDecision",
+    "curve_doc",
+    "curve_from_doc",
+    "order_map",
     "curve_from_meta",
     "decide_speed",
     "order_band",

@@ -172,7 +172,14 @@ def report_context(
         "img_ses": _png_uri(plots.plot_ses(result)),
         "img_kurtogram": _png_uri(plots.plot_kurtogram(result)),
         "img_waveform": _png_uri(plots.plot_waveform(result)),
+        "img_orders": _orders_png(result),  # variable speed (report/order_plots.py)
     }
+
+
+def _orders_png(result: Any) -> str | None:
+    from bearingdiag.report import order_plots
+
+    return _png_uri(order_plots.plot_orders(result)) if order_plots.has_orders(result) else None
 
 
 def render_report(result: Any, *, title: str | None = None, index_href: str | None = None) -> str:
