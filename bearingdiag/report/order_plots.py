@@ -84,8 +84,8 @@ def draw_order_spectrum(ax: Any, doc: dict[str, Any], result: Any) -> None:
     ax.plot(o[m], a[m], color="0.2", lw=0.6)
     for fam, fv in fo.items():
         for k in (1, 2, 3):
-            ax.axvline(k * fv, color=_COLORS.get(fam, "k"), ls="--", lw=0.7,
-                       label=f"{_LABELS.get(fam, fam)}/f_s = {fv:.3f}" if k == 1 else None)  # fmt: skip
+            label = f"{_LABELS.get(fam, fam)}/f_s = {fv:.3f}" if k == 1 else None
+            ax.axvline(k * fv, color=_COLORS.get(fam, "k"), ls="--", lw=0.7, label=label)
     domain = doc["operating"]["speed_profile"]["domain"]
     ax.set_xlabel("order [× shaft speed]" if domain == "order" else
                   "order [× mean shaft speed] (time-domain SES)")  # fmt: skip
