@@ -1,0 +1,168 @@
+"""Variable-speed validation: run-ups and coast-downs from the simulator, diagnosed in orders.
+
+Run (from the repository root, a few minutes on 2 shared cores)::
+
+    nice -n 10 python benchmarks/accuracy_varspeed.py            # 2 seeds: 16 records of 10 s
+    nice -n 10 python benchmarks/accuracy_varspeed.py --seeds 1  # quick look
+
+Every record is simulated by ``bearingdiag.sim.run.simulate`` (SKF 6205, preset ``cwru6205``,
+10 s at 50 kHz) with a varying speed — run-up 600 → 2400 rpm or coast-down 2400 → 600 rpm over
+the record — for an outer-race, inner-race, rolling-element (0.1778 mm) or no defect, at an SNR
+of 0 dB (noise RMS = RMS of the noise-free record). Each record is analysed
+
+* with the speed profile given (the simulator's truth curve, ``rpm_profile=``) and
+* with a tacho channel made from the truth's shaft angle (1 pulse/rev, ``Recording.tacho``),
+
+and the script prints the family accuracy (target ≥ 95 %), the order error of the correct
+detections (target ≤ 1 %), the false alarms on the healthy run-ups (target 0), the speed-curve
+error against the truth (tacho ≤ 0.1 %; tacholess ≤ 0.5 % on records with the sensor-floor noise
+and a residual unbalance, shaft harmonics present), and the cost of an order-domain analysis of
+10 s at 50 kHz against the constant-speed analysis of a 10 s record (target ≤ 2×), both timed in
+this process.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+sys.path.insert(0, str(ROOT))
+
+from _common import git_commit  # noqa: E402
+
+from bearingdiag.diagnose.pipeline import analyze  # noqa: E402
+from bearingdiag.dsp.speed import SpeedCurve, track_speed  # noqa: E402
+from bearingdiag.dsp.tacho import tacho_speed_curve  # noqa: E402
+from bearingdiag.io.recording import Recording  # noqa: E402
+from bearingdiag.sim.run import simulate  # noqa: E402
+
+BEARING = "skf-6205"
+FAULTS = ("outer", "inner", "ball", "none")
+PROFILES = {"run-up": "600:2400", "coast-down": "2400:600"}
+KEY = {"outer": "bpfo", "inner": "bpfi", "ball": "bdf"}
+DURATION_S = 10.0
+
+
+def _curve(truth: dict) -> SpeedCurve:
+    p = truth["rpm_profile"]
+    return SpeedCurve(np.asarray(p["time_s"]), np.asarray(p["rpm"]), "profile", 1.0, False)
+
+
+def _tacho(curve: SpeedCurve, n: int, fs: float) -> np.ndarray:
+    ph = curve.shaft_angle_rev(np.arange(n) / fs) % 1
+    return np.clip(np.minimum(ph, 0.3 - ph) * 4 / 0.3, 0, 1) * 5.0 * (ph < 0.3)
+
+
+def _curve_error(c: SpeedCurve, truth: SpeedCurve) -> float:
+    inside = (c.time_s >= 0) & (c.time_s <= DURATION_S)
+    return float(np.median(np.abs(c.rpm[inside] / truth.rpm_at(c.time_s[inside]) - 1)))
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seeds", type=int, default=2, help="seeds per fault and profile")
+    args = ap.parse_args(argv)
+    print(f"bearingdiag accuracy_varspeed — commit {git_commit()}")
+    rows = []
+    tacho_err: list[float] = []
+    t_sim = 0.0
+    for prof_name, prof in PROFILES.items():
+        for fault in FAULTS:
+            for seed in range(args.seeds):
+                t0 = time.perf_counter()
+                r = simulate(BEARING, 1797.0, fault, duration_s=DURATION_S, seed=100 + seed,
+                             rpm_profile=prof, snr_db=0.0,
+                             defect_width_mm=None if fault == "none" else 0.1778)  # fmt: skip
+                t_sim += time.perf_counter() - t0
+                truth = _curve(r.truth)
+                rec = Recording(x=r.x, fs=r.fs, unit=r.unit, source="sim")
+                for source in ("profile", "tacho"):
+                    if source == "profile":
+                        res = analyze(rec, BEARING, rpm_profile=truth)
+                    else:
+                        tach = _tacho(truth, r.x.size, r.fs)
+                        tacho_err.append(_curve_error(tacho_speed_curve(tach, r.fs), truth))
+                        rec_t = Recording(x=r.x, fs=r.fs, unit=r.unit, source="sim", tacho=tach)
+                        res = analyze(rec_t, BEARING)
+                    verdict = res.diagnosis["fault"]
+                    order_err = None
+                    if fault != "none" and verdict == fault:
+                        found = res.diagnosis["orders"][fault]["found_order"]
+                        order_err = abs(found / r.truth["expected_orders"][KEY[fault]] - 1)
+                    rows.append((prof_name, fault, seed, source, verdict, order_err))
+                    print(f"  {prof_name:10s} {fault:5s} seed {seed} {source:7s} → {verdict:7s}"
+                          + ("" if order_err is None else f" order error {100 * order_err:.2f} %"),
+                          flush=True)  # fmt: skip
+
+    print("\n#### Run-ups 600→2400 rpm and coast-downs 2400→600 rpm over 10 s, SNR 0 dB")
+    print("| speed from | fault | correct | order error median / max | verdicts |")
+    print("|---|---|---|---|---|")
+    for source in ("profile", "tacho"):
+        for fault in FAULTS:
+            sel = [rw for rw in rows if rw[3] == source and rw[1] == fault]
+            ok = sum(rw[4] == fault for rw in sel)
+            errs = [rw[5] for rw in sel if rw[5] is not None]
+            e = f"{100 * np.median(errs):.2f} % / {100 * max(errs):.2f} %" if errs else "–"
+            verdicts = ", ".join(sorted({rw[4] for rw in sel}))
+            print(f"| {source} | {fault} | {ok}/{len(sel)} | {e} | {verdicts} |")
+    faulty = [rw for rw in rows if rw[1] != "none"]
+    acc = np.mean([rw[4] == rw[1] for rw in faulty])
+    fa = sum(rw[4] not in ("none",) for rw in rows if rw[1] == "none")
+    all_err = [rw[5] for rw in faulty if rw[5] is not None]
+    print(f"\nfamily right: {100 * acc:.1f} % of {len(faulty)} faulty analyses (target ≥ 95 %); "
+          f"order error max {100 * max(all_err):.2f} % (target ≤ 1 %); "
+          f"false alarms on healthy: {fa} of {len(rows) - len(faulty)} (target 0)")  # fmt: skip
+    print(f"tacho speed curve: median error {100 * np.median(tacho_err):.4f} % "
+          f"(max over records {100 * max(tacho_err):.4f} %; target ≤ 0.1 %)")  # fmt: skip
+
+    # tacholess: the tracker against the truth, sensor-floor noise, a residual unbalance
+    print("\n#### Tacholess speed curve (ridge + phase refinement) against the simulator's truth")
+    print("| record | noise | median error | p90 error | mean confidence | lost |")
+    print("|---|---|---|---|---|---|")
+    for prof_name, prof in PROFILES.items():
+        for fault, snr in (("none", None), ("outer", None), ("outer", 0.0)):
+            r = simulate(BEARING, 1797.0, fault, duration_s=DURATION_S, seed=7,
+                         rpm_profile=prof, snr_db=snr, unbalance_kg_m=1e-3)  # fmt: skip
+            truth = _curve(r.truth)
+            bp = r.truth["expected_orders"]["bpfo"]
+            c = track_speed(r.x, r.fs, orders=(1.0, 2.0, 3.0, bp, 2 * bp), rpm_range=(300, 3000))
+            inside = (c.time_s >= 0) & (c.time_s <= DURATION_S)
+            err = np.abs(c.rpm[inside] / truth.rpm_at(c.time_s[inside]) - 1)
+            noise = "sensor floor (1 mg)" if snr is None else f"SNR {snr:g} dB"
+            print(f"| {prof_name} {fault} | {noise} | {100 * np.median(err):.3f} % | "
+                  f"{100 * np.percentile(err, 90):.3f} % | {c.confidence.mean():.2f} | "
+                  f"{100 * c.lost.mean():.0f} % |")  # fmt: skip
+
+    # cost: order-domain analysis vs constant-speed analysis, 10 s at 50 kHz, same process
+    r_var = simulate(BEARING, 1797.0, "outer", duration_s=DURATION_S, seed=9,
+                     rpm_profile="600:2400", snr_db=0.0)  # fmt: skip
+    r_cst = simulate(BEARING, 1500.0, "outer", duration_s=DURATION_S, seed=9, snr_db=0.0)
+    rec_v = Recording(x=r_var.x, fs=r_var.fs, unit=r_var.unit, source="sim")
+    rec_c = Recording(x=r_cst.x, fs=r_cst.fs, unit=r_cst.unit, source="sim")
+    curve = _curve(r_var.truth)
+    kw = {"keep_artifacts": False, "severity": {"transmission": "none"}}
+    analyze(rec_c, BEARING, rpm=1500.0, **kw)  # warm
+    analyze(rec_v, BEARING, rpm_profile=curve, **kw)
+    tc, tv = [], []
+    for _ in range(3):
+        t0 = time.perf_counter()
+        analyze(rec_c, BEARING, rpm=1500.0, **kw)
+        tc.append(time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        analyze(rec_v, BEARING, rpm_profile=curve, **kw)
+        tv.append(time.perf_counter() - t0)
+    print(f"\ncost, 10 s at 50 kHz: order domain {min(tv):.3f} s, constant speed {min(tc):.3f} s, "
+          f"ratio {min(tv) / min(tc):.2f} (target ≤ 2)")  # fmt: skip
+    print(f"(simulation time {t_sim:.0f} s)")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,132 @@
+"""Tacho pulses, tacholess tracking and computed order tracking (physics.md §4.7)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from bearingdiag.dsp.order import (
+    angular_resample,
+    order_spectrum,
+    squared_envelope_order_spectrum,
+)
+from bearingdiag.dsp.speed import SpeedCurve, parse_rpm_spec, track_speed
+from bearingdiag.dsp.tacho import pulse_times, tacho_speed_curve
+from bearingdiag.errors import ParameterError
+
+FS = 20_000.0
+
+
+def _ramp_angle(spec="600:2400", dur=10.0, fs=FS):
+    c = parse_rpm_spec(spec, dur)
+    t = np.arange(round(dur * fs)) / fs
+    return c, t, c.shaft_angle_rev(t)
+
+
+def _pulses(theta, ppr=1, width=0.3, noise=0.05, seed=0):
+    # a once-per-mark pulse with edges of finite slope (a real sensor's rise time spans
+    # several samples; a perfect step would leave ±½ sample of quantisation in every edge)
+    rng = np.random.default_rng(seed)
+    ph = (theta * ppr) % 1
+    y = np.clip(np.minimum(ph, width - ph) * 4 / width, 0, 1) * 5.0 * (ph < width)
+    return y + noise * rng.standard_normal(theta.size)
+
+
+def test_shaft_angle_is_the_integral_of_the_curve():
+    c = parse_rpm_spec("600:2400", 10.0)
+    # 600 → 2400 rpm linearly: mean 1500 rpm = 25 rev/s, 250 revolutions in 10 s
+    assert c.shaft_angle_rev(np.array([10.0]))[0] == pytest.approx(250.0)
+    assert c.shaft_angle_rev(np.array([5.0]))[0] == pytest.approx(87.5)
+    st = c.stats()
+    assert (st["min_rpm"], st["max_rpm"], st["mean_rpm"]) == pytest.approx((600, 2400, 1500))
+
+
+@pytest.mark.parametrize("ppr", [1, 4])
+def test_tacho_curve_on_a_run_up(ppr):
+    c, _t, th = _ramp_angle()
+    cur = tacho_speed_curve(_pulses(th, ppr), FS, ppr=ppr)
+    err = np.abs(cur.rpm / c.rpm_at(cur.time_s) - 1)
+    assert np.median(err) <= 0.001  # done-when: ≤ 0.1 % with a tacho
+    assert cur.source == "tacho" and not cur.lost.any()
+
+
+def test_tacho_edge_interpolation_beats_sample_quantisation():
+    # 1 pulse/rev at 1797 rpm, 20 kHz: a plain sample index is off by up to 1/fs = 50 µs
+    # (0.15 % of a 33 ms period); the interpolated crossing of a sloped edge is much closer
+    t = np.arange(round(2 * FS)) / FS
+    f = 1797 / 60
+    tacho = np.clip(8 * np.sin(2 * np.pi * f * t), -1, 1)  # steep but not instantaneous
+    p = pulse_times(tacho, FS)
+    d = np.diff(p.times_s)
+    assert np.max(np.abs(d * f - 1)) < 2e-4
+
+
+def test_tacho_outliers_rejected_and_gaps_flagged():
+    _c, _t, th = _ramp_angle("1200:1200", 5.0)
+    y = _pulses(th)
+    i = int(np.flatnonzero(np.diff((th % 1 < 0.05).astype(int)) == 1)[20]) + 400
+    y[i : i + 6] = 5.0  # a spurious pulse mid-way between two real ones
+    j = np.flatnonzero(np.diff((th % 1 < 0.05).astype(int)) == 1)[40] + 1
+    y[j : j + round(0.3 * FS / 20)] = 0.0  # one real pulse missing
+    cur = tacho_speed_curve(y, FS)
+    assert "1 spurious rejected" in cur.method and "1 gap" in cur.method
+    assert cur.lost.sum() == 1
+    assert np.max(np.abs(cur.rpm / 1200 - 1)) < 5e-3  # a kept spurious pulse: -50 %
+
+
+def test_tacho_flat_channel_is_an_error():
+    with pytest.raises(ParameterError, match="flat"):
+        pulse_times(np.ones(1000), FS)
+
+
+def test_computed_order_tracking_of_a_chirp():
+    # a component locked at order 3.7 of a run-up is a single line in the order spectrum
+    _c, _t, th = _ramp_angle("600:2400", 4.0)
+    x = np.cos(2 * np.pi * 3.7 * th) + 0.5 * np.cos(2 * np.pi * 11.0 * th)
+    xa, grid = angular_resample(x, FS, th, 64)
+    os_ = order_spectrum(xa, 64)
+    k = np.argmax(os_.amplitude)
+    assert os_.order[k] == pytest.approx(3.7, abs=os_.resolution_order)
+    assert os_.amplitude[k] == pytest.approx(1.0, rel=0.05)
+    assert grid[1] - grid[0] == pytest.approx(1 / 64)
+
+
+def test_squared_envelope_order_spectrum_finds_the_impact_order():
+    # impacts at order 3.58 exciting 4 kHz; demodulated in Hz, read in orders
+    c, t, th = _ramp_angle("900:1800", 4.0)
+    rng = np.random.default_rng(1)
+    phase = (th * 3.58) % 1
+    tau = phase / (3.58 * c.rpm_at(t) / 60)  # time since the last impact
+    x = np.exp(-tau * 800) * np.sin(2 * np.pi * 4000 * tau) + 0.3 * rng.standard_normal(t.size)
+    from bearingdiag.dsp.envelope import _analytic_band_from_rfft
+
+    z, fs_z, _ = _analytic_band_from_rfft(np.fft.rfft(x), x.size, FS, (2500, 5500), True)
+    ang = c.shaft_angle_rev(np.arange(z.size) / fs_z)
+    os_ = squared_envelope_order_spectrum(z, fs_z, ang, max_order=12)
+    m = os_.order > 1
+    assert os_.order[m][np.argmax(os_.amplitude[m])] == pytest.approx(3.58, rel=0.005)
+
+
+def test_track_speed_on_a_synthetic_run_up():
+    # shaft harmonics 1–3 of a run-up in noise: the tracker's median error ≤ 0.5 %
+    c, t, th = _ramp_angle("600:2400", 10.0, fs=5000.0)
+    rng = np.random.default_rng(2)
+    x = sum(a * np.cos(2 * np.pi * h * th + h) for h, a in ((1, 1.0), (2, 0.6), (3, 0.4)))
+    x = x + 1.0 * rng.standard_normal(t.size)
+    cur = track_speed(x, 5000.0, orders=(1, 2, 3), rpm_range=(300, 3000))
+    err = np.abs(cur.rpm / c.rpm_at(cur.time_s) - 1)
+    assert np.median(err) <= 0.005
+    assert cur.source == "tacholess" and cur.confidence.mean() > 0.5
+
+
+def test_track_speed_loses_noise():
+    x = np.random.default_rng(5).standard_normal(50_000)
+    cur = track_speed(x, 5000.0, orders=(1, 2, 3), rpm_range=(300, 3000))
+    assert cur.lost.mean() > 0.5 or cur.confidence.mean() < 0.3
+
+
+def test_speed_curve_validation():
+    with pytest.raises(ParameterError, match="increasing"):
+        SpeedCurve(np.array([0.0, 0.0]), np.array([1.0, 2.0]), "profile", 1.0, False)
+    with pytest.raises(ParameterError, match="finite"):
+        SpeedCurve(np.array([0.0, np.nan]), np.array([1.0, 2.0]), "profile", 1.0, False)
