@@ -587,7 +587,7 @@ def track_speed(
     4. Refinement (Bonnardot, Randall & Guillet 2005): resample to the ridge's shaft angle,
        band-pass the strongest order in the angle domain, and read the true angle from the
        unwrapped phase of its analytic signal; the speed is the derivative of that angle over
-       ±1 revolution. Two passes. The ends (where the band-pass rings) keep the ridge values.
+       ±2 revolutions. Two passes. The ends (where the band-pass rings) keep the ridge values.
 
     Limitations: the comb must be present (shaft harmonics of unbalance/misalignment, or a
     line the caller adds to ``orders``); a comb at twice the speed scores well at 2f when the
@@ -717,9 +717,10 @@ def _refine_phase(
         if not m.any() or ref.sum() < 5:
             continue
         p = 20 * np.log10(mag[m].max() / (np.median(mag[ref]) + 1e-300))
-        if p > best_p:
-            best_o, best_p = float(o), p
-    if best_o is None or best_p < DETECT_DB:
+        # the phase error in revolutions scales as 1/(order × line-to-noise ratio)
+        if p >= DETECT_DB and p + 20 * math.log10(o) > best_p:
+            best_o, best_p = float(o), p + 20 * math.log10(o)
+    if best_o is None:
         return None
     # band-pass ± w orders around the chosen order (no neighbouring comb order inside)
     others = ords[np.abs(ords - best_o) > 1e-9]
@@ -732,7 +733,7 @@ def _refine_phase(
     psi = np.unwrap(np.angle(zc)) / (2 * math.pi * best_o)  # revolutions
     ang = psi + np.mean(grid - psi)
     t_a = np.interp(grid, theta, t)
-    k = n_r  # ±1 revolution
+    k = 2 * n_r  # ±2 revolutions
     i = np.arange(k, grid.size - k, max(1, n_r // 4))
     if i.size < 4:
         return None
