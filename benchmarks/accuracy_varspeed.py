@@ -122,6 +122,28 @@ def main(argv: list[str] | None = None) -> int:
     print(f"tacho speed curve: median error {100 * np.median(tacho_err):.4f} % "
           f"(max over records {100 * max(tacho_err):.4f} %; target ≤ 0.1 %)")  # fmt: skip
 
+    # slow drift: 1780 → 1815 rpm (2 %) in 3 s at 0 dB, against the same faults at constant speed
+    print("\n#### Slow drift 1780→1815 rpm (2 %) within 3 s, SNR 0 dB (correct / records)")
+    print("| fault | constant speed, rpm given | drift, mean rpm given | drift, profile given |")
+    print("|---|---|---|---|")
+    kw0 = {"severity": {"transmission": "none"}}
+    for fault in FAULTS:
+        ok = [0, 0, 0]
+        for seed in range(max(2, args.seeds)):
+            r = simulate(BEARING, 1797.5, fault, duration_s=3.0, seed=200 + seed,
+                         rpm_profile="1780:1815", snr_db=0.0)  # fmt: skip
+            rc = simulate(BEARING, 1797.5, fault, duration_s=3.0, seed=200 + seed, snr_db=0.0)
+            rec = Recording(x=r.x, fs=r.fs, unit=r.unit, source="sim")
+            recc = Recording(x=rc.x, fs=rc.fs, unit=rc.unit, source="sim")
+            v = (
+                analyze(recc, BEARING, rpm=1797.5, **kw0).diagnosis["fault"],
+                analyze(rec, BEARING, rpm=1797.5, **kw0).diagnosis["fault"],
+                analyze(rec, BEARING, rpm_profile=_curve(r.truth), **kw0).diagnosis["fault"],
+            )
+            ok = [o + (vi == fault) for o, vi in zip(ok, v, strict=True)]
+        n = max(2, args.seeds)
+        print(f"| {fault} | {ok[0]}/{n} | {ok[1]}/{n} | {ok[2]}/{n} |", flush=True)
+
     # tacholess: the tracker against the truth, sensor-floor noise, a residual unbalance
     print("\n#### Tacholess speed curve (ridge + phase refinement) against the simulator's truth")
     print("| record | noise | median error | p90 error | mean confidence | lost |")
