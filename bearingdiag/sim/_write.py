@@ -107,7 +107,12 @@ def _sidecar(path: Path, mapping: dict[str, Any]) -> None:
 
 def sidecar_mapping(result: Any, bearing_label: str) -> dict[str, Any]:
     """The sidecar contract: fs, unit, rpm (or rpm_profile: time_s, rpm lists at varying
-    speed), bearing, loads, clearance, generator, truth."""
+    speed), bearing, loads, clearance, generator, truth.
+
+    ``radial_load_n`` is the radial load the bearing carries (the static solution, F_r plus the
+    shaft weight for the k_s = 0 presets), as ``analyze`` reads it; ``external_radial_load_n``
+    is the external F_r given to ``simulate``.
+    """
     from bearingdiag import __version__
 
     t = result.truth
@@ -121,7 +126,10 @@ def sidecar_mapping(result: Any, bearing_label: str) -> dict[str, Any]:
             "unit": result.unit,
             **speed,
             "bearing": bearing_label,
-            "radial_load_n": t["radial_load_n"],
+            # the load the bearing carries (F_r + shaft weight): what analyze reads as the
+            # radial load; the model's external F_r (physics.md §3.1) is kept beside it
+            "radial_load_n": t["static"]["bearing_load_n"],
+            "external_radial_load_n": t["radial_load_n"],
             "axial_load_n": 0.0,
             "clearance_um": t["clearance_um"],
             "generator": f"bearingdiag simulate {__version__}",
