@@ -281,12 +281,23 @@ def speed_varies(x: np.ndarray, fs: float, rpm: float, tolerance: float) -> bool
     ``rpm``) differs by more than ``tolerance`` with both halves confidently estimated."""
     from bearingdiag.dsp.speed import estimate_shaft_speed
 
+    # the comb search reads harmonics 1-5 within ±30 %: decimate to 8x the 5th harmonic first
+    # (the two half-record FFTs then cost little beside the analysis)
+    q = int(fs // (8 * 5 * 1.3 * rpm / 60.0))
+    if q >= 2:
+        from scipy.signal import resample_poly
+
+        x = resample_poly(x, 1, q)
+        fs = fs / q
     h = x.size // 2
     try:
         a = estimate_shaft_speed(x[:h], fs, rpm_nominal=rpm, tolerance=0.3)
         b = estimate_shaft_speed(x[h:], fs, rpm_nominal=rpm, tolerance=0.3)
     except ParameterError:
         return False
+    # both halves confidently estimated (0.3, the level at which check_speed trusts an
+    # estimate): a lone strong line is not enough — on the real 2 s records tried that way
+    # the tracker then followed machine lines and invented speed changes
     if min(a.confidence, b.confidence) < 0.3:
         return False
     return abs(a.rpm / b.rpm - 1.0) > tolerance
@@ -390,7 +401,10 @@ def resolve(
         mode = opts.tacholess
         if mode == "off":
             return speed, None
-        if mode != "force" and not speed_varies(x, fs, speed["rpm"], opts.speed_tolerance):
+        # the halves of a linear drift differ by half its spread: flag what would smear the
+        # highest line over SMEAR_BINS, but not below 0.2 % (the halves' own estimation noise)
+        tol = max(0.5 * SMEAR_BINS / (hi_order * float(speed["rpm"]) / 60.0 * dur), 0.002)
+        if mode != "force" and not speed_varies(x, fs, speed["rpm"], tol):
             return speed, None
         r0 = float(speed["rpm"])
         lo = max(60.0, r0 / 3.0)
