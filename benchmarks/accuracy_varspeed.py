@@ -94,7 +94,9 @@ def main(argv: list[str] | None = None) -> int:
                     verdict = res.diagnosis["fault"]
                     order_err = None
                     if fault != "none" and verdict == fault:
-                        found = res.diagnosis["orders"][fault]["found_order"]
+                        found = next(
+                            o.found_order for o in res.diagnosis.orders if o.fault == fault
+                        )
                         order_err = abs(found / r.truth["expected_orders"][KEY[fault]] - 1)
                     rows.append((prof_name, fault, seed, source, verdict, order_err))
                     print(f"  {prof_name:10s} {fault:5s} seed {seed} {source:7s} → {verdict:7s}"

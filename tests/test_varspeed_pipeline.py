@@ -41,7 +41,7 @@ def test_run_up_fault_found_in_orders(runups, fault):
     res = analyze(_rec(r), "skf-6205", rpm_profile=_curve(r.truth))
     assert res.diagnosis["fault"] == fault
     assert res.diagnosis["domain"] == "order"
-    o = res.diagnosis["orders"][fault]
+    o = next(o for o in res.diagnosis.orders if o.fault == fault)
     # the found order within 1 % of the kinematic order (slip ≈ 1 % is inside it)
     assert o["found_order"] == pytest.approx(r.truth["expected_orders"][ORDER_KEY[fault]], rel=0.01)
     prof = res.operating["speed_profile"]
@@ -85,8 +85,8 @@ def test_constant_speed_record_unaffected():
     sample = Path(__file__).resolve().parents[1] / "sample_data" / "outer.wav"
     res = analyze(read(sample), "skf-6205")
     assert res.diagnosis["fault"] == "outer"
-    assert "speed_profile" not in res.operating
-    assert "domain" not in res.diagnosis
+    assert res.operating.speed_profile is None
+    assert res.diagnosis.domain == "time"
 
 
 def test_speed_too_fast_gives_unknown():
@@ -138,3 +138,20 @@ def test_two_channel_wav_end_to_end(runups, tmp_path):
                 "m/s^2", "--tacho", "1", "--ppr", "2", "--json"])  # fmt: skip
     assert doc["diagnosis"]["fault"] == "inner"
     assert doc["operating"]["speed_profile"]["source"] == "tacho"
+
+
+def test_order_result_validates_and_renders(runups):
+    import jsonschema
+
+    from bearingdiag.report import result as rr
+    from bearingdiag.report.html import render_report
+    from bearingdiag.report.order_plots import plot_orders
+
+    r = runups["inner"]
+    res = analyze(_rec(r), "skf-6205", rpm_profile=_curve(r.truth))
+    doc = res.to_dict()
+    jsonschema.validate(doc, rr.json_schema())
+    prof = doc["operating"]["speed_profile"]
+    assert len(prof["curve"]["time_s"]) == len(prof["curve"]["rpm"]) >= 2
+    assert plot_orders(res)[:4] == b"\x89PNG"
+    assert 'id="orders"' in render_report(res)

@@ -51,20 +51,23 @@ class SpeedDecision:
     stats: dict[str, float]
     usable: bool = True
 
-    def profile_doc(self) -> dict[str, Any]:
-        """``operating.speed_profile`` of the JSON result."""
-        return {
-            "min_rpm": self.stats["min_rpm"],
-            "max_rpm": self.stats["max_rpm"],
-            "mean_rpm": self.stats["mean_rpm"],
-            "source": self.curve.source.value,
-            "method": self.curve.method,
-            "confidence": self.stats["confidence"],
-            "lost_fraction": self.stats["lost_fraction"],
-            "domain": "order" if self.order_domain else "time",
-            "reason": self.reason,
-            "curve": curve_doc(self.curve, self.stats.get("duration_s")),
-        }
+    def profile(self) -> Any:
+        """``operating.speed_profile`` of the result."""
+        from bearingdiag.report.result import SpeedCurvePoints, SpeedProfile
+
+        c = curve_doc(self.curve, self.stats.get("duration_s"))
+        return SpeedProfile(
+            min_rpm=self.stats["min_rpm"],
+            max_rpm=self.stats["max_rpm"],
+            mean_rpm=self.stats["mean_rpm"],
+            source=self.curve.source.value,
+            method=self.curve.method,
+            confidence=self.stats["confidence"],
+            lost_fraction=self.stats["lost_fraction"],
+            domain="order" if self.order_domain else "time",
+            reason=self.reason,
+            curve=SpeedCurvePoints(**{k: tuple(v) for k, v in c.items()}),
+        )
 
 
 def curve_doc(curve: SpeedCurve, duration_s: float | None = None, n_max: int = 400) -> dict:
@@ -322,16 +325,11 @@ def to_hz(ev: Any, shaft_hz: float) -> Any:
     )
 
 
-def orders_doc(evidence: list[Any]) -> dict[str, Any]:
+def orders_doc(evidence: list[Any]) -> tuple[Any, ...]:
     """Per family: expected and found order (multiples of the shaft speed)."""
-    return {
-        e.fault: {
-            "expected_order": e.expected_hz,
-            "found_order": e.found_hz,
-            "detected": e.detected,
-        }
-        for e in evidence
-    }
+    from bearingdiag.report.result import FamilyOrder
+
+    return tuple(FamilyOrder(e.fault, e.expected_hz, e.found_hz, e.detected) for e in evidence)
 
 
 def _bearing_orders(bearing: Any) -> dict[str, float]:
@@ -381,11 +379,24 @@ def resolve(
         curve = curve_from_meta(meta)
     if curve is not None:
         st = curve.stats(dur)
+        from bearingdiag.report.result import ValueSource
+
+        # the mean speed's source: a tacho channel is the file, an option given, a sidecar's
+        src = (
+            ValueSource.FILE
+            if curve.source == SpeedSource.TACHO
+            else ValueSource.GIVEN
+            if opts.rpm_profile is not None
+            else ValueSource.SIDECAR
+        )
         speed: dict[str, Any] = {
             "rpm_given": rpm,
             "rpm_refined": False,
             "rpm": st["mean_rpm"],
-            "rpm_source": f"{curve.source.value} (mean over the record)",
+            "rpm_source": src,
+            "rpm_estimated": None,
+            "rpm_confidence": None,
+            "rpm_estimate_note": f"mean of the {curve.source.value} speed curve",
         }
         if rpm is not None:
             dis = rpm / st["mean_rpm"] - 1.0
@@ -428,10 +439,14 @@ def resolve(
                     f"signal averages {st['mean_rpm']:.1f} rpm ({st['min_rpm']:.0f}–"
                     f"{st['max_rpm']:.0f})"
                 )
+        from bearingdiag.report.result import ValueSource
+
         speed = {
             **speed,
             "rpm": st["mean_rpm"],
-            "rpm_source": "tracked from signal (mean over the record)",
+            "rpm_source": ValueSource.ESTIMATED,
+            "rpm_refined": False,
+            "rpm_estimate_note": "mean of the speed curve tracked from the signal",
         }
     dec = decide_speed(curve, dur, hi_order, slow_order)
     dec.stats["duration_s"] = dur
@@ -442,7 +457,7 @@ def resolve(
             f"speed varies ({dec.stats['min_rpm']:.0f}–{dec.stats['max_rpm']:.0f} rpm, "
             f"{curve.source.value}): analysed in the order domain"
         )
-    speed["speed_profile"] = dec.profile_doc()
+    speed["speed_profile"] = dec.profile()
     return speed, dec
 
 

@@ -632,6 +632,7 @@ def analyze(
         axial_load_source=ctx.axial_load_source,
         clearance_um=freqs.clearance_um,
         clearance_source=str(ctx.clearance_source or freqs.clearance_source),
+        speed_profile=speed.get("speed_profile"),
     )
     t4 = time.perf_counter()
     runtime: dict[str, Any] = {}
@@ -697,6 +698,8 @@ def analyze(
             confidence=diagnosis.get("confidence"),
             also_detected=tuple(diagnosis.get("also_detected") or ()),
             reason=diagnosis.get("reason"),
+            domain=diagnosis.get("domain", "time"),
+            orders=tuple(diagnosis.get("orders") or ()),
         ),
         evidence=tuple(evidence),
         indicators=ind,

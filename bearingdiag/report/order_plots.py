@@ -21,9 +21,9 @@ def has_orders(result: Any) -> bool:
 
 
 def _fault_orders(doc: dict[str, Any]) -> dict[str, float]:
-    orders = (doc.get("diagnosis") or {}).get("orders") or {}
+    orders = (doc.get("diagnosis") or {}).get("orders") or []
     if orders:
-        return {k: float(v["expected_order"]) for k, v in orders.items()}
+        return {o["fault"]: float(o["expected_order"]) for o in orders}
     shaft = float((doc.get("operating") or {}).get("shaft_hz") or 0.0)
     out = {}
     for ev in doc.get("evidence") or []:

@@ -116,6 +116,47 @@ class Source(_Block):
 
 
 @dataclass(frozen=True)
+class SpeedCurvePoints(_Block):
+    """A speed curve sampled for the report (at most 400 points; issue 15)."""
+
+    time_s: tuple[float, ...]
+    rpm: tuple[float, ...]
+    confidence: tuple[float, ...]
+    lost: tuple[bool, ...]
+
+
+@dataclass(frozen=True)
+class SpeedProfile(_Block):
+    """The speed over the record and the domain it was analysed in (issue 15).
+
+    ``source`` is ``tacho``, ``profile`` or ``tacholess``; ``domain`` is ``order`` when the
+    speed spread would smear the envelope lines (``reason`` says by how much) and ``time``
+    otherwise; ``confidence`` is the mean per-step confidence (0–1).
+    """
+
+    min_rpm: float
+    max_rpm: float
+    mean_rpm: float
+    source: str
+    method: str
+    confidence: float
+    lost_fraction: float
+    domain: str
+    reason: str
+    curve: SpeedCurvePoints | None = None
+
+
+@dataclass(frozen=True)
+class FamilyOrder(_Block):
+    """A family read in the order domain: expected and found order (× shaft speed)."""
+
+    fault: str
+    expected_order: float
+    found_order: float | None
+    detected: bool
+
+
+@dataclass(frozen=True)
 class Operating(_Block):
     """The operating point used: speed with its source and check, loads, clearance.
 
@@ -140,6 +181,7 @@ class Operating(_Block):
     axial_load_source: ValueSource | None = None
     clearance_um: float | None = None
     clearance_source: str | None = None
+    speed_profile: SpeedProfile | None = None  # varying speed (tacho, profile, tacholess)
 
 
 @dataclass(frozen=True)
@@ -181,6 +223,8 @@ class Diagnosis(_Block):
     confidence: float | None
     also_detected: tuple[str, ...] = ()
     reason: str | None = None
+    domain: str = "time"  # "order" when read in a squared envelope order spectrum
+    orders: tuple[FamilyOrder, ...] = ()
 
 
 @dataclass(frozen=True)
