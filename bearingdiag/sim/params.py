@@ -10,9 +10,8 @@ import math
 from dataclasses import asdict, dataclass, replace
 from typing import Any
 
+from bearingdiag.constants import STANDARD_GRAVITY_M_S2 as GRAVITY_M_S2
 from bearingdiag.errors import ParameterError
-
-GRAVITY_M_S2 = 9.80665
 
 #: Default measurement-noise floor (m/s² RMS, white to Nyquist). An industrial ICP accelerometer
 #: of 100 mV/g has a broadband resolution of about 0.3–0.5 mg RMS over 1 Hz–10 kHz; extended to
@@ -165,7 +164,7 @@ SAWALHI = SimParams(
     shaft_stiffness_n_m=7.42e7,
     reference=(
         "Ruan, Li & Guehmann 2021 (doi:10.3384/ecp21181373), Sawalhi & Randall 2008 MSSP 22:1924;"
-        " K from geometry (physics.md 3.4)"
+        " K from the bearing geometry"
     ),
 )
 
@@ -174,7 +173,9 @@ SAWALHI = SimParams(
 #: (C3 mid) and F_r = 1000 N.
 CWRU6205 = SimParams(
     name="cwru6205",
-    reference="physics.md 3.4 preset cwru6205 (Sawalhi-type values, k_s = 0, K from geometry)",
+    reference=(
+        "preset cwru6205: Sawalhi & Randall 2008 (MSSP 22:1924) values, k_s = 0, K from geometry"
+    ),
 )
 
 _M_R_PAPER = 0.01 * CWRU6205.housing_mass_kg
