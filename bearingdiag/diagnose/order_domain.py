@@ -31,6 +31,18 @@ MAX_CHANGE_PER_REV = 0.05
 
 
 @dataclass(frozen=True)
+class SpeedOptions:
+    """The speed inputs of one analysis (``analyze(rpm_profile=, tacho_ppr=, tacholess=)``)
+    and the configuration values the speed stage reads."""
+
+    rpm_profile: SpeedCurve | None = None
+    tacho_ppr: int = 1
+    tacholess: str = "auto"
+    speed_tolerance: float = 0.01
+    segment_max_samples: int = 2**19
+
+
+@dataclass(frozen=True)
 class SpeedDecision:
     """The speed curve the analysis uses, whether it runs in orders, and why.
 
@@ -464,6 +476,7 @@ def resolve(
 __all__ = [
     "OrderMap",
     "SpeedDecision",
+    "SpeedOptions",
     "curve_doc",
     "curve_from_doc",
     "curve_from_meta",
