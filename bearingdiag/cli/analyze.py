@@ -80,6 +80,23 @@ def analyze(
     order_plot: Path | None = typer.Option(
         None, "--order-plot", help="Write the speed curve / order map / order spectrum figure."
     ),
+    store: str | None = typer.Option(
+        None,
+        "--store",
+        help=(
+            "File the result in the asset history: --store alone for the default store, or "
+            "sqlite:///path.db, postgresql+psycopg://user@host/db."
+        ),
+    ),
+    asset: str | None = typer.Option(
+        None, "--asset", help="Asset id for --store (default: the sidecar's asset)."
+    ),
+    point: str | None = typer.Option(
+        None, "--point", help="Measurement point for --store (default: the sidecar's point)."
+    ),
+    recorded_at: str | None = typer.Option(
+        None, "--time", help="Recording time for --store, ISO 8601 (default: sidecar, else mtime)."
+    ),
     config: Path | None = typer.Option(
         None, "--config", help="Analysis configuration YAML (default: configs/analysis.yaml)."
     ),
@@ -129,6 +146,35 @@ def analyze(
         rpm_profile=curve,
         tacho_ppr=ppr,
     )
+    if store is not None:
+        from bearingdiag.cli._history_hooks import store_analysis
+
+        settings = {
+            "bearing": bearing,
+            "rpm": rpm,
+            "fs": fs,
+            "channel": channel,
+            "unit": unit,
+            "sensitivity": sensitivity,
+            "radial_load_n": radial_load,
+            "axial_load_n": axial_load,
+            "clearance_um": clearance,
+            "drs": drs or None,
+            # defaults left out, so analyze and batch file one recording under one key
+            "severity": {k: v for k, v in sev.items() if (k, v) != ("transmission", "simulator")},
+            "iso_group": None if iso_group == 2 else iso_group,
+            "iso_support": None if iso_support == "rigid" else iso_support,
+        }
+        store_analysis(
+            store,
+            res.to_dict(),
+            file,
+            rec.meta,
+            settings,
+            asset=asset,
+            point=point,
+            recorded_at=recorded_at,
+        )
     if plot is not None:
         from bearingdiag.report.plots import plot_overview
 
