@@ -15,8 +15,11 @@ def analyze(
     bearing: str | None = typer.Option(
         None, "--bearing", "-b", help="Catalog name or YAML path (default: from the sidecar)."
     ),
-    rpm: float | None = typer.Option(
-        None, "--rpm", help="Shaft speed in rpm (default: sidecar/file, else estimated)."
+    rpm: str | None = typer.Option(
+        None,
+        "--rpm",
+        help="Shaft speed in rpm (default: sidecar/file, else estimated); START:END (e.g. "
+        "600:2400) for a linear run-up over the record.",
     ),
     fs: float | None = typer.Option(
         None, "--fs", help="Sampling rate in Hz (if the file lacks it)."
@@ -67,6 +70,33 @@ def analyze(
     ),
     html: Path | None = typer.Option(None, "--html", help="Write a self-contained HTML report."),
     timings: bool = typer.Option(False, "--timings", help="Include per-stage timings."),
+    tacho: str | None = typer.Option(
+        None, "--tacho", help="Tacho channel (name or index: CSV column, WAV channel, MAT var)."
+    ),
+    ppr: int = typer.Option(1, "--ppr", help="Tacho pulses per shaft revolution."),
+    rpm_profile: str | None = typer.Option(
+        None, "--rpm-profile", help="Speed profile CSV (time_s, rpm) of a varying-speed record."
+    ),
+    order_plot: Path | None = typer.Option(
+        None, "--order-plot", help="Write the speed curve / order map / order spectrum figure."
+    ),
+    store: str | None = typer.Option(
+        None,
+        "--store",
+        help=(
+            "File the result in the asset history: --store alone for the default store, or "
+            "sqlite:///path.db, postgresql+psycopg://user@host/db."
+        ),
+    ),
+    asset: str | None = typer.Option(
+        None, "--asset", help="Asset id for --store (default: the sidecar's asset)."
+    ),
+    point: str | None = typer.Option(
+        None, "--point", help="Measurement point for --store (default: the sidecar's point)."
+    ),
+    recorded_at: str | None = typer.Option(
+        None, "--time", help="Recording time for --store, ISO 8601 (default: sidecar, else mtime)."
+    ),
     config: Path | None = typer.Option(
         None, "--config", help="Analysis configuration YAML (default: configs/analysis.yaml)."
     ),
@@ -89,7 +119,7 @@ def analyze(
         sev["defect_width_mm"] = defect_width
     if defect_angle is not None:
         sev["defect_angle_deg"] = defect_angle
-    for opt, target in (("--plot", plot), ("--html", html)):
+    for opt, target in (("--plot", plot), ("--html", html), ("--order-plot", order_plot)):
         if target is not None:
             _check_output(opt, target)
     from bearingdiag.diagnose.config import load_analysis_config
@@ -98,23 +128,61 @@ def analyze(
     # only what was given on the command line overrides the configuration
     given = {"drs": drs or None, "iso_group": iso_group, "iso_support": iso_support}
     overrides = {k: v for k, v in given.items() if v is not None}
-    rec = read(file, fs=fs, channel=channel, unit=unit, sensitivity=sensitivity)
+    rec = read(file, fs=fs, channel=channel, unit=unit, sensitivity=sensitivity, tacho=tacho)
+    from bearingdiag.cli._speed import speed_options  # variable speed (issue 15)
+
+    rpm_value, curve = speed_options(rpm, rpm_profile, rec.x.size / rec.fs)
     # bearing, speed, loads and clearance: resolve_context() inside the pipeline, as in batch
     res = run(
         rec,
         bearing,
-        rpm=rpm,
+        rpm=rpm_value,
         radial_load_n=radial_load,
         axial_load_n=axial_load,
         clearance_um=clearance,
         severity=sev,
         config=cfg,
         **overrides,
+        rpm_profile=curve,
+        tacho_ppr=ppr,
     )
+    if store is not None:
+        from bearingdiag.cli._history_hooks import store_analysis
+
+        settings = {
+            "bearing": bearing,
+            "rpm": rpm,
+            "fs": fs,
+            "channel": channel,
+            "unit": unit,
+            "sensitivity": sensitivity,
+            "radial_load_n": radial_load,
+            "axial_load_n": axial_load,
+            "clearance_um": clearance,
+            "drs": drs or None,
+            # defaults left out, so analyze and batch file one recording under one key
+            "severity": {k: v for k, v in sev.items() if (k, v) != ("transmission", "simulator")},
+            "iso_group": None if iso_group == 2 else iso_group,
+            "iso_support": None if iso_support == "rigid" else iso_support,
+        }
+        store_analysis(
+            store,
+            res.to_dict(),
+            file,
+            rec.meta,
+            settings,
+            asset=asset,
+            point=point,
+            recorded_at=recorded_at,
+        )
     if plot is not None:
         from bearingdiag.report.plots import plot_overview
 
         plot_overview(res, plot)
+    if order_plot is not None:
+        from bearingdiag.report.order_plots import plot_orders
+
+        plot_orders(res, order_plot)
     if html is not None:
         from bearingdiag.report.html import write_report
 
@@ -138,13 +206,13 @@ def _check_output(option: str, path: Path) -> None:
         raise ParameterError(f"{option} {path}: folder {parent} does not exist")
     if path.is_dir():
         raise ParameterError(f"{option} {path}: is a folder, not a file")
-    if option == "--plot":
+    if option in ("--plot", "--order-plot"):
         from matplotlib.backend_bases import FigureCanvasBase
 
         kinds = FigureCanvasBase.get_supported_filetypes()
         suffix = path.suffix.lower().lstrip(".")
         if suffix not in kinds:
             raise ParameterError(
-                f"--plot {path}: unknown figure format {path.suffix or '(no suffix)'!r} "
+                f"{option} {path}: unknown figure format {path.suffix or '(no suffix)'!r} "
                 f"(use one of {', '.join('.' + k for k in sorted(kinds))})"
             )

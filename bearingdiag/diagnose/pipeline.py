@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Mapping
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from types import MappingProxyType
 from typing import Any
 
@@ -21,6 +21,7 @@ from bearingdiag._version import __version__
 from bearingdiag.bearing.corrected import corrected_frequencies
 from bearingdiag.bearing.geometry import Bearing
 from bearingdiag.diagnose import detect
+from bearingdiag.diagnose.bands import Band, _band_signal, _most_impulsive, candidate_bands
 from bearingdiag.diagnose.config import AnalysisConfig, default_config
 from bearingdiag.diagnose.context import Context, Overrides, Source, resolve_context, rpm_to_hz
 from bearingdiag.diagnose.severity import SeverityOptions
@@ -34,26 +35,6 @@ MIN_PERIODS = AnalysisConfig().min_periods
 
 #: Kept for callers of the first API: the options of :func:`analyze` are :class:`AnalysisConfig`.
 AnalysisOptions = AnalysisConfig
-
-
-@dataclass(frozen=True)
-class Band:
-    """One candidate SES with how it was obtained."""
-
-    method: str
-    center_hz: float
-    bandwidth_hz: float
-    level: float | None
-    kurtosis: float  # band impulsiveness statistic (kurtogram K or excess kurtosis)
-    null_sigma: float  # std of that statistic under Gaussian noise
-    alpha_hz: np.ndarray
-    amplitude: np.ndarray
-    dc: float
-    resolution_hz: float
-
-    @property
-    def z(self) -> float:
-        return self.kurtosis / self.null_sigma if self.null_sigma > 0 else 0.0
 
 
 def _to_ms2(rec: Any) -> tuple[np.ndarray, str | None]:
@@ -176,95 +157,70 @@ def _check_fs_for_any_speed(b: Bearing, fs: float, n: int, src: str, fs_per_faul
         )
 
 
-def _kurtogram_band(
-    xk: np.ndarray,
-    spec: np.ndarray,
-    n: int,
-    fs: float,
-    f_max: float,
-    alpha_max_hz: float,
-    opts: AnalysisOptions,
-    f_lo: float = 0.0,
-) -> tuple[Band, Any]:
-    """The fast-kurtogram band (Antoni 2007) and its SES, with the band's impulsiveness.
-
-    The kurtogram is computed on ``xk`` (the high-passed record, at most
-    ``kurtogram_max_samples`` long: band *selection* needs seconds, not minutes, of data);
-    the SES of the chosen band uses the whole record's spectrum ``spec``.
-    Under Gaussian noise K = E|c|⁴/(E|c|²)² − 2 of a node of N_node complex samples has a
-    standard deviation of about 2/√N_node; the tree's nodes are oversampled by about 2, so
-    σ = 2√(2/N_node) is used, and the maximum over M cells is judged against the Bonferroni
-    z over M (α = 1 %): ``Band.z`` ≥ ``impulsive_z`` means "more impulsive than the largest
-    of M Gaussian cells".
-    """
-    from bearingdiag.dsp.envelope import ses_from_rfft
-    from bearingdiag.dsp.kurtogram import fast_kurtogram
-
-    kg = fast_kurtogram(xk, fs, opts.nlevel, max_fault_hz=f_max)
-    # The record was high-passed at f_lo: only cells at least half above f_lo are eligible
-    # (below it there is nothing but rounding noise), and the part below f_lo is cut off.
-    # Cells touching 0 or fs/2 (but the full band) are not eligible either: Antoni's filters
-    # are only quasi-analytic, a band at either edge of the spectrum mixes in its mirror
-    # image, its coefficients are partly real and its kurtosis is biased (+0.07–0.2 on white
-    # noise, 4–8 of its null σ), so it would win the kurtogram on noise alone.
-    best_k, best_lv, lo, hi = -1.0, 0.0, 0.0, fs / 2
-    for lv in kg.levels:
-        row = kg.level_row(float(lv))
-        bw = fs / 2 / row.size
-        for i, k_val in enumerate(row):
-            c_lo, c_hi = i * bw, (i + 1) * bw
-            if row.size > 1 and i in (0, row.size - 1):
-                continue
-            if c_hi - max(c_lo, f_lo) >= 0.5 * bw and k_val > best_k:
-                best_k, best_lv, lo, hi = float(k_val), float(lv), max(c_lo, f_lo), c_hi
-    ses = ses_from_rfft(spec, n, fs, (lo, hi), alpha_max_hz=alpha_max_hz)
-    n_node = max(xk.size / 2.0**best_lv, 16.0)
-    n_cells = int(sum(round(2.0**lv) for lv in kg.levels))
-    sigma = 2.0 * math.sqrt(2.0 / n_node)
-    band = Band(
-        method="kurtogram",
-        center_hz=(lo + hi) / 2,
-        bandwidth_hz=hi - lo,
-        level=best_lv,
-        kurtosis=max(best_k, 0.0),
-        null_sigma=sigma * _z_bonferroni(n_cells) / opts.impulsive_z,
-        alpha_hz=ses.alpha_hz,
-        amplitude=ses.amplitude,
-        dc=ses.dc,
-        resolution_hz=fs / n,
+def _detect_families(
+    bands: dict[str, Band],
+    freqs: Any,
+    *,
+    test_cage: bool,
+    resolved: bool,
+    short: bool,
+    refined: bool,
+    opts: AnalysisConfig,
+    per: float = 1.0,
+    floor_hz: float = 0.0,
+) -> tuple[dict[str, Any], list[FamilyEvidence], str | None]:
+    """Every family in every candidate band, then the verdict (``unknown`` when ``short``)."""
+    fr = freqs.corrected
+    c = freqs.corrected
+    specs = detect.family_specs(
+        bpfo_hz=float(c.bpfo_hz) / per,
+        bpfi_hz=float(c.bpfi_hz) / per,
+        bdf_hz=float(c.bdf_hz) / per,
+        ftf_hz=float(c.ftf_hz) / per,
+        shaft_hz=float(c.shaft_hz) / per,
+        test_cage=test_cage,
     )
-    return band, kg
-
-
-def _z_bonferroni(m: int, alpha: float = 0.01) -> float:
-    from scipy.special import ndtri
-
-    return float(-ndtri(alpha / max(m, 1)))
-
-
-def _cpw_band(spec: np.ndarray, n: int, fs: float, f_lo: float, alpha_max_hz: float) -> Band:
-    """Cepstral pre-whitening (X/|X|, Sawalhi & Randall 2011; Borghesani et al. 2013) and
-    the SES of everything above ``f_lo``. Its impulsiveness is the complex-envelope kurtosis,
-    whose Gaussian null has σ ≈ 2/√N_band (N_band independent complex samples)."""
-    from bearingdiag.dsp.envelope import ses_from_rfft
-
-    mag = np.abs(spec)
-    white = np.divide(spec, mag, out=np.zeros_like(spec), where=mag > 0)
-    del mag
-    ses = ses_from_rfft(white, n, fs, (f_lo, fs / 2), alpha_max_hz=alpha_max_hz, dtype=np.complex64)
-    n_band = max((fs / 2 - f_lo) * n / fs, 16.0)
-    return Band(
-        method="cpw",
-        center_hz=(f_lo + fs / 2) / 2,
-        bandwidth_hz=fs / 2 - f_lo,
-        level=None,
-        kurtosis=ses.envelope_kurtosis,
-        null_sigma=2.0 / math.sqrt(n_band),
-        alpha_hz=ses.alpha_hz,
-        amplitude=ses.amplitude,
-        dc=ses.dc,
-        resolution_hz=fs / n,
-    )
+    cfg = opts.detection
+    p_eff = cfg.p_fa / (len(specs) * len(bands))
+    shaft_hz = float(fr.shaft_hz) / per
+    shaft_unc = shaft_hz * (0.001 if refined else 0.003)
+    per_band: dict[str, list[FamilyEvidence]] = {}
+    for name, band in bands.items() if resolved else ():
+        view = detect.SESView(band.alpha_hz, band.amplitude, band.resolution_hz)
+        per_band[name] = [
+            detect.evaluate_family(
+                view,
+                s,
+                other_windows=detect.other_windows(view, specs, s.fault, cfg),
+                shaft_hz=shaft_hz,
+                shaft_unc_hz=shaft_unc,
+                p_fa=p_eff,
+                band_method=name,
+                cfg=cfg,
+            )
+            for s in specs
+        ]
+        # below the demodulation floor a BPFO series is a loaded bearing's varying compliance
+        per_band[name] = detect.varying_compliance_rule(
+            per_band[name],
+            band.center_hz - band.bandwidth_hz / 2,
+            floor_hz,
+            band.resolution_hz,
+            cfg,
+        )
+    if resolved:
+        diagnosis, evidence, win_band = _decide(per_band, bands, specs, opts)
+    else:
+        diagnosis, evidence, win_band = {"fault": "none", "also_detected": []}, [], None
+    if short:  # the statistics stay, for information; the verdict is withheld
+        diagnosis = {
+            "fault": "unknown",
+            "also_detected": [],
+            "confidence": None,
+            "reason": f"record shorter than {opts.min_periods} periods of the slowest fault "
+            "frequency",
+        }
+    return diagnosis, evidence, win_band
 
 
 def _decide(
@@ -345,6 +301,9 @@ def analyze(
     context: Context | None = None,
     config: AnalysisConfig | None = None,
     severity: SeverityOptions | Mapping[str, Any] | None = None,
+    rpm_profile: Any = None,
+    tacho_ppr: int = 1,
+    tacholess: str = "auto",
     **options: Any,
 ) -> rr.Result:
     """Diagnose one recording.
@@ -372,6 +331,14 @@ def analyze(
         Per-call severity options (``transmission``, ``defect_width_mm``, ``use_cache`` …;
         :class:`bearingdiag.diagnose.severity.SeverityOptions`); the severity *configuration*
         is ``config.severity``.
+    rpm_profile : SpeedCurve, optional
+        The shaft speed over the record (:mod:`bearingdiag.dsp.speed`; issue 15); a
+        recording's ``tacho`` channel (pulses, ``tacho_ppr`` per revolution) wins over it.
+    tacho_ppr : int
+        Tacho pulses per shaft revolution.
+    tacholess : {"auto", "off", "force"}
+        Track the speed from the vibration when the record's halves disagree (auto), never,
+        or always (diagnose/order_domain.py).
     **options
         Fields of :class:`AnalysisConfig` overriding ``config`` for this call (unknown names are
         a :class:`~bearingdiag.errors.ConfigError`).
@@ -379,6 +346,13 @@ def analyze(
     Returns
     -------
     Result
+
+    Notes
+    -----
+    Longer than the other functions (≈ 170 lines of code) on purpose: it is the one place that
+    wires the stages in order — context, speed, frequencies, record checks, bands
+    (:func:`~bearingdiag.diagnose.bands.candidate_bands`), families, indicators, severity,
+    result — and each stage is a call; splitting it further would only pass its locals around.
 
     References
     ----------
@@ -413,9 +387,18 @@ def analyze(
         raise AnalysisError(f"{_src(recording)}: recording contains NaN or Inf")
     x = x - x.mean()
     radial_load_n, axial_load_n = ctx.radial_load_n, ctx.axial_load_n
-    if ctx.rpm is None:
-        _check_fs_for_any_speed(b, fs, x.size, _src(recording), opts.fs_per_fault)
-    speed = _resolve_speed(x, fs, ctx, opts, warnings)
+    from bearingdiag.diagnose import order_domain as _od  # variable speed (issue 15)
+
+    def _constant_speed() -> dict[str, Any]:
+        if ctx.rpm is None:
+            _check_fs_for_any_speed(b, fs, x.size, _src(recording), opts.fs_per_fault)
+        return _resolve_speed(x, fs, ctx, opts, warnings)
+
+    sopts = _od.SpeedOptions(
+        rpm_profile, tacho_ppr, tacholess, opts.speed_tolerance, opts.segment_max_samples
+    )
+    speed, sdec = _od.resolve(recording, x, fs, ctx.rpm, meta, b, sopts, warnings, _constant_speed)
+    in_orders = sdec is not None and sdec.order_domain
     timings["speed"] = time.perf_counter() - t0
     freqs = corrected_frequencies(
         b,
@@ -426,6 +409,8 @@ def analyze(
     )
     fr = freqs.corrected
     f_max = max(float(fr.bpfi_hz), float(fr.bdf_hz), float(fr.bpfo_hz))
+    if in_orders:  # bands and rate checks at the highest speed reached
+        f_max *= sdec.stats["max_rpm"] / sdec.stats["mean_rpm"]
     f_min_race = min(float(fr.bpfo_hz), float(fr.bpfi_hz), float(fr.bdf_hz))
     need_fs = opts.fs_per_fault * f_max
     if fs < need_fs:
@@ -457,94 +442,45 @@ def analyze(
             f"record ({dur:.2f} s) shorter than {min_periods} cage periods: cage family not tested"
         )
     t1 = time.perf_counter()
-    import scipy.fft as sfft
+    bands, kg, f_lo, alpha_max = candidate_bands(x, fs, f_max, float(fr.shaft_hz), opts)
+    # in the order domain the same detector reads orders: every frequency / f_s, f_s = 1
+    per = float(freqs.corrected.shaft_hz) if in_orders else 1.0
+    if in_orders:
+        import scipy.fft as sfft
 
-    f_lo = min(opts.min_band_factor * f_max, 0.4 * fs)
-    alpha_max = 4.0 * f_max + (opts.detection.n_sidebands + 1) * float(fr.shaft_hz)
-    n = x.size
-    spec = sfft.rfft(x)
-    i_lo = math.ceil(f_lo * n / fs)  # the kurtogram's demodulation region (min_band_factor)
-    # The pre-whitened band has no discrete part left to beat (every line is flattened to the
-    # noise level), so it may start right above the cyclic frequencies the rule examines.
-    f_lo_cpw = min(alpha_max, f_lo) if opts.cpw_low_band else f_lo
-    bands: dict[str, Band] = {}
-    kg = None
-    for name in opts.bands:
-        if name == "kurtogram":
-            n_k = min(n, opts.kurtogram_max_samples)
-            hp = spec.copy()
-            hp[:i_lo] = 0.0
-            xk = sfft.irfft(hp, n=n)[:n_k]
-            del hp
-            if opts.drs:
-                from bearingdiag.dsp.whitening import discrete_random_separation
-
-                xk = discrete_random_separation(xk, fs)
-            bands[name], kg = _kurtogram_band(xk, spec, n, fs, f_max, alpha_max, opts, f_lo)
-            del xk
-        elif name == "kurtogram-cpw":
-            # the kurtogram of the pre-whitened signal (discrete part removed), every band
-            # above the cyclic frequencies examined is eligible (issue 14.2, methods.md §4)
-            from bearingdiag.diagnose.bands import whitened_kurtogram_band
-
-            bands[name], kg_w = whitened_kurtogram_band(
-                spec, n, fs, f_max, alpha_max, f_lo_cpw, opts, _kurtogram_band
+        spec = sfft.rfft(x)
+        max_order = alpha_max / float(fr.shaft_hz)
+        for name in list(bands):
+            bands[name] = _od.order_band(
+                bands[name], spec, x.size, fs, sdec.curve, max_order, whiten=name == "cpw"
             )
-            kg = kg if kg is not None else kg_w
-        elif name == "cpw":
-            bands[name] = _cpw_band(spec, n, fs, f_lo_cpw, alpha_max)
-        else:
-            raise ParameterError(f"unknown band method {name!r} (kurtogram, kurtogram-cpw, cpw)")
-    del spec
+        del spec
     timings["bands"] = time.perf_counter() - t1
     t2 = time.perf_counter()
-    c = freqs.corrected
-    specs = detect.family_specs(
-        bpfo_hz=float(c.bpfo_hz),
-        bpfi_hz=float(c.bpfi_hz),
-        bdf_hz=float(c.bdf_hz),
-        ftf_hz=float(c.ftf_hz),
-        shaft_hz=float(c.shaft_hz),
-        test_cage=test_cage,
-    )
-    cfg = opts.detection
-    p_eff = cfg.p_fa / (len(specs) * len(bands))
-    shaft_hz = float(fr.shaft_hz)
-    shaft_unc = shaft_hz * (0.001 if speed["rpm_refined"] else 0.003)
-    per_band: dict[str, list[FamilyEvidence]] = {}
-    for name, band in bands.items() if resolved else ():
-        view = detect.SESView(band.alpha_hz, band.amplitude, band.resolution_hz)
-        per_band[name] = [
-            detect.evaluate_family(
-                view,
-                s,
-                other_windows=detect.other_windows(view, specs, s.fault, cfg),
-                shaft_hz=shaft_hz,
-                shaft_unc_hz=shaft_unc,
-                p_fa=p_eff,
-                band_method=name,
-                cfg=cfg,
-            )
-            for s in specs
-        ]
-        per_band[name] = detect.varying_compliance_rule(
-            per_band[name], band.center_hz - band.bandwidth_hz / 2, f_lo, band.resolution_hz, cfg
-        )
-    if resolved:
-        diagnosis, evidence, win_band = _decide(per_band, bands, specs, opts)
-    else:
-        diagnosis, evidence, win_band = {"fault": "none", "also_detected": []}, [], None
-    if short:  # the statistics stay, for information; the verdict is withheld
-        diagnosis = {
-            "fault": "unknown",
-            "also_detected": [],
-            "confidence": None,
-            "reason": f"record shorter than {min_periods} periods of the slowest fault frequency",
+    diagnosis, evidence, win_band = _detect_families(
+        bands, freqs, test_cage=test_cage, resolved=resolved, short=short,
+        refined=bool(speed["rpm_refined"]), opts=opts, per=per, floor_hz=f_lo,
+    )  # fmt: skip
+    if in_orders and resolved and not short:
+        diagnosis["domain"] = "order"
+        diagnosis["orders"] = _od.orders_doc(evidence)
+        if not sdec.usable:
+            diagnosis = {"fault": "unknown", "also_detected": [], "confidence": None,
+                         "reason": sdec.reason, "domain": "order",
+                         "orders": diagnosis["orders"]}  # fmt: skip
+    if in_orders:
+        evidence = [_od.to_hz(e, per) for e in evidence]
+        bands = {  # severity and plots read Hz (at the mean speed)
+            k: _od.replace(bd, alpha_hz=bd.alpha_hz * per, resolution_hz=bd.resolution_hz * per)
+            for k, bd in bands.items()
         }
     from bearingdiag.diagnose.machine import machine_hints
 
     # shaft-synchronous lines: machine hints beside the bearing verdict, never instead of it
-    hints = machine_hints(x[: opts.kurtogram_max_samples], fs, shaft_hz)
+    # (at constant speed only: a varying speed smears the shaft orders in a plain spectrum)
+    hints = (
+        () if in_orders else machine_hints(x[: opts.kurtogram_max_samples], fs, float(fr.shaft_hz))
+    )
     diagnosis["machine_hints"] = hints
     timings["detect"] = time.perf_counter() - t2
     t3 = time.perf_counter()
@@ -568,6 +504,7 @@ def analyze(
         axial_load_source=ctx.axial_load_source,
         clearance_um=freqs.clearance_um,
         clearance_source=str(ctx.clearance_source or freqs.clearance_source),
+        speed_profile=speed.get("speed_profile"),
     )
     t4 = time.perf_counter()
     runtime: dict[str, Any] = {}
@@ -634,6 +571,8 @@ def analyze(
             also_detected=tuple(diagnosis.get("also_detected") or ()),
             reason=diagnosis.get("reason"),
             machine_hints=tuple(diagnosis.get("machine_hints") or ()),
+            domain=diagnosis.get("domain", "time"),
+            orders=tuple(diagnosis.get("orders") or ()),
         ),
         evidence=tuple(evidence),
         indicators=ind,
@@ -644,25 +583,6 @@ def analyze(
         version=__version__,
         artifacts=art,
     )
-
-
-def _band_signal(
-    x: np.ndarray, fs: float, band: Band, opts: AnalysisOptions
-) -> tuple[np.ndarray, tuple[float, float]]:
-    """The start of the record band-passed in ``band`` with the SES's own spectral mask
-    (pre-whitened first for the ``cpw`` band), for the report to draw."""
-    import scipy.fft as sfft
-
-    seg = x[: min(x.size, opts.filtered_max_samples)]
-    spec = sfft.rfft(seg)
-    if band.method == "cpw":
-        mag = np.abs(spec)
-        spec = np.divide(spec, mag, out=np.zeros_like(spec), where=mag > 0)
-    lo = max(band.center_hz - band.bandwidth_hz / 2, 0.0)
-    hi = min(band.center_hz + band.bandwidth_hz / 2, fs / 2)
-    f = np.arange(spec.size) * fs / seg.size
-    spec[(f < lo) | (f > hi)] = 0.0
-    return sfft.irfft(spec, n=seg.size), (float(lo), float(hi))
 
 
 def _band_block(shown: Band, bands: dict[str, Band], f_lo: float, opts: AnalysisOptions) -> rr.Band:
@@ -719,10 +639,6 @@ def _not_assessed(iso_zone: str | None) -> rr.SeverityNotAssessed:
         iso10816_zone=iso_zone,
         summary="record too short for a verdict: no severity class",
     )
-
-
-def _most_impulsive(bands: dict[str, Band]) -> Band:
-    return max(bands.values(), key=lambda b: b.z)
 
 
 def _iso(x: np.ndarray, fs: float, opts: AnalysisOptions, relative: bool) -> rr.IsoZone:

@@ -274,7 +274,14 @@ def report_context(
         "img_ses": _png_uri(plots.plot_ses(result)),
         "img_kurtogram": _png_uri(plots.plot_kurtogram(result)),
         "img_waveform": _png_uri(plots.plot_waveform(result)),
+        "img_orders": _orders_png(result),  # variable speed (report/order_plots.py)
     }
+
+
+def _orders_png(result: Any) -> str | None:
+    from bearingdiag.report import order_plots
+
+    return _png_uri(order_plots.plot_orders(result)) if order_plots.has_orders(result) else None
 
 
 def render_report(result: Any, *, title: str | None = None, index_href: str | None = None) -> str:
@@ -316,7 +323,11 @@ def write_report(result: Any, path: str | os.PathLike[str], *, title: str | None
 
 
 def index_context(
-    rows: Iterable[Any], *, fail_on: str = "alarm", interrupted: bool = False
+    rows: Iterable[Any],
+    *,
+    fail_on: str = "alarm",
+    interrupted: bool = False,
+    asset_pages: dict[str, str] | None = None,
 ) -> dict[str, Any]:
     """The batch index's rows, worst first, and its counts."""
     from bearingdiag.report.summary import crosses, effective_class, severity_sort_key
@@ -352,10 +363,25 @@ def index_context(
                 "report_error": getattr(r, "report_error", None),
             }
         )
-    return {"rows": items, "counts": counts, "fail_on": fail_on, "interrupted": interrupted}
+    pages = dict(sorted((asset_pages or {}).items()))
+    for it in items:
+        it["asset_href"] = pages.get(it["asset"]) if it["asset"] else None
+    return {
+        "rows": items,
+        "counts": counts,
+        "fail_on": fail_on,
+        "interrupted": interrupted,
+        "asset_pages": pages,
+    }
 
 
-def render_index(rows: Iterable[Any], *, fail_on: str = "alarm", interrupted: bool = False) -> str:
+def render_index(
+    rows: Iterable[Any],
+    *,
+    fail_on: str = "alarm",
+    interrupted: bool = False,
+    asset_pages: dict[str, str] | None = None,
+) -> str:
     """The batch ``index.html``: one line per recording, worst severity first, linking its page.
 
     Parameters
@@ -366,12 +392,14 @@ def render_index(rows: Iterable[Any], *, fail_on: str = "alarm", interrupted: bo
         Threshold shown and used to flag rows.
     interrupted : bool
         Say that the run was stopped before the end.
+    asset_pages : dict, optional
+        Asset id → its trend page (``batch --store``), linked from the asset column.
 
     Returns
     -------
     str
     """
-    ctx = index_context(rows, fail_on=fail_on, interrupted=interrupted)
+    ctx = index_context(rows, fail_on=fail_on, interrupted=interrupted, asset_pages=asset_pages)
     return _environment().get_template("index.html.j2").render(**ctx)
 
 
@@ -381,6 +409,7 @@ def write_index(
     *,
     fail_on: str = "alarm",
     interrupted: bool = False,
+    asset_pages: dict[str, str] | None = None,
 ) -> Path:
     """Write the batch index atomically.
 
@@ -392,7 +421,7 @@ def write_index(
     from bearingdiag.io.write import atomic_path
 
     target = Path(os.fspath(path))
-    text = render_index(rows, fail_on=fail_on, interrupted=interrupted)
+    text = render_index(rows, fail_on=fail_on, interrupted=interrupted, asset_pages=asset_pages)
     with atomic_path(target) as tmp:
         tmp.write_text(text, encoding="utf-8", newline="\n")
     return target

@@ -106,7 +106,8 @@ def _sidecar(path: Path, mapping: dict[str, Any]) -> None:
 
 
 def sidecar_mapping(result: Any, bearing_label: str) -> dict[str, Any]:
-    """The sidecar contract: fs, unit, rpm, bearing, loads, clearance, generator, truth.
+    """The sidecar contract: fs, unit, rpm (or rpm_profile: time_s, rpm lists at varying
+    speed), bearing, loads, clearance, generator, truth.
 
     ``radial_load_n`` is the radial load the bearing carries (the static solution, F_r plus the
     shaft weight for the k_s = 0 presets), as ``analyze`` reads it; ``external_radial_load_n``
@@ -115,11 +116,15 @@ def sidecar_mapping(result: Any, bearing_label: str) -> dict[str, Any]:
     from bearingdiag._version import __version__
 
     t = result.truth
+    if "rpm_profile" in t:  # varying speed: the curve, not one rpm, describes the record
+        speed = {"rpm_profile": {k: t["rpm_profile"][k] for k in ("time_s", "rpm")}}
+    else:
+        speed = {"rpm": t["rpm"]}
     return _plain(
         {
             "fs": result.fs,
             "unit": result.unit,
-            "rpm": t["rpm"],
+            **speed,
             "bearing": bearing_label,
             # the load the bearing carries (F_r + shaft weight): what analyze reads as the
             # radial load; the model's external F_r (physics.md §3.1) is kept beside it
