@@ -15,8 +15,11 @@ def analyze(
     bearing: str | None = typer.Option(
         None, "--bearing", "-b", help="Catalog name or YAML path (default: from the sidecar)."
     ),
-    rpm: float | None = typer.Option(
-        None, "--rpm", help="Shaft speed in rpm (default: sidecar/file, else estimated)."
+    rpm: str | None = typer.Option(
+        None,
+        "--rpm",
+        help="Shaft speed in rpm (default: sidecar/file, else estimated); START:END (e.g. "
+        "600:2400) for a linear run-up over the record.",
     ),
     fs: float | None = typer.Option(
         None, "--fs", help="Sampling rate in Hz (if the file lacks it)."
@@ -67,6 +70,16 @@ def analyze(
     ),
     html: Path | None = typer.Option(None, "--html", help="Write a self-contained HTML report."),
     timings: bool = typer.Option(False, "--timings", help="Include per-stage timings."),
+    tacho: str | None = typer.Option(
+        None, "--tacho", help="Tacho channel (name or index: CSV column, WAV channel, MAT var)."
+    ),
+    ppr: int = typer.Option(1, "--ppr", help="Tacho pulses per shaft revolution."),
+    rpm_profile: str | None = typer.Option(
+        None, "--rpm-profile", help="Speed profile CSV (time_s, rpm) of a varying-speed record."
+    ),
+    order_plot: Path | None = typer.Option(
+        None, "--order-plot", help="Write the speed curve / order map / order spectrum figure."
+    ),
     store: str | None = typer.Option(
         None,
         "--store",
@@ -106,7 +119,7 @@ def analyze(
         sev["defect_width_mm"] = defect_width
     if defect_angle is not None:
         sev["defect_angle_deg"] = defect_angle
-    for opt, target in (("--plot", plot), ("--html", html)):
+    for opt, target in (("--plot", plot), ("--html", html), ("--order-plot", order_plot)):
         if target is not None:
             _check_output(opt, target)
     from bearingdiag.diagnose.config import load_analysis_config
@@ -116,21 +129,36 @@ def analyze(
     # only what was given on the command line overrides the configuration
     given = {"drs": drs or None, "iso_group": iso_group, "iso_support": iso_support}
     overrides = {k: v for k, v in given.items() if v is not None}
-    # a long recording is analysed block-wise, in memory independent of its length (issue 16)
-    src = open_long(file, fs=fs, channel=channel, unit=unit, sensitivity=sensitivity)
+    # a long recording is analysed block-wise, in memory independent of its length (issue 16);
+    # a tacho channel needs the whole record, so it takes the in-memory path
+    src = (
+        None
+        if tacho
+        else open_long(file, fs=fs, channel=channel, unit=unit, sensitivity=sensitivity)
+    )
     if src is None:
-        rec = read(file, fs=fs, channel=channel, unit=unit, sensitivity=sensitivity)
+        rec = read(file, fs=fs, channel=channel, unit=unit, sensitivity=sensitivity, tacho=tacho)
+        duration_s = rec.x.size / rec.fs
+        meta = rec.meta
+    else:
+        duration_s = src.duration_s
+        meta = src.head.meta
+    from bearingdiag.cli._speed import speed_options  # variable speed (issue 15)
+
+    rpm_value, curve = speed_options(rpm, rpm_profile, duration_s)
     # bearing, speed, loads and clearance: resolve_context() inside the pipeline, as in batch
     res = (run if src is None else analyze_blocks)(
         rec if src is None else src,
         bearing,
-        rpm=rpm,
+        rpm=rpm_value,
         radial_load_n=radial_load,
         axial_load_n=axial_load,
         clearance_um=clearance,
         severity=sev,
         config=cfg,
         **overrides,
+        rpm_profile=curve,
+        tacho_ppr=ppr,
     )
     if store is not None:
         from bearingdiag.cli._history_hooks import store_analysis
@@ -155,7 +183,7 @@ def analyze(
             store,
             res.to_dict(),
             file,
-            rec.meta,
+            meta,
             settings,
             asset=asset,
             point=point,
@@ -165,6 +193,10 @@ def analyze(
         from bearingdiag.report.plots import plot_overview
 
         plot_overview(res, plot)
+    if order_plot is not None:
+        from bearingdiag.report.order_plots import plot_orders
+
+        plot_orders(res, order_plot)
     if html is not None:
         from bearingdiag.report.html import write_report
 
@@ -188,13 +220,13 @@ def _check_output(option: str, path: Path) -> None:
         raise ParameterError(f"{option} {path}: folder {parent} does not exist")
     if path.is_dir():
         raise ParameterError(f"{option} {path}: is a folder, not a file")
-    if option == "--plot":
+    if option in ("--plot", "--order-plot"):
         from matplotlib.backend_bases import FigureCanvasBase
 
         kinds = FigureCanvasBase.get_supported_filetypes()
         suffix = path.suffix.lower().lstrip(".")
         if suffix not in kinds:
             raise ParameterError(
-                f"--plot {path}: unknown figure format {path.suffix or '(no suffix)'!r} "
+                f"{option} {path}: unknown figure format {path.suffix or '(no suffix)'!r} "
                 f"(use one of {', '.join('.' + k for k in sorted(kinds))})"
             )

@@ -8,7 +8,7 @@ Methods: Antoni (2007); Sawalhi & Randall (2011); Borghesani et al. (2013).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -55,7 +55,7 @@ def candidate_bands(
     Returns
     -------
     bands : dict
-        Method (``kurtogram``, ``cpw``) → :class:`Band`.
+        Method (``kurtogram``, ``kurtogram-cpw``, ``cpw``) → :class:`Band`.
     kurtogram : Kurtogram or None
     f_lo_hz, alpha_max_hz : float
         Lower edge of the demodulation region and the highest cyclic frequency examined.
@@ -90,10 +90,17 @@ def candidate_bands(
                 xk = discrete_random_separation(xk, fs)
             bands[name], kg = _kurtogram_band(xk, spec, n, fs, f_max, alpha_max, opts, f_lo)
             del xk
+        elif name == "kurtogram-cpw":
+            # the kurtogram of the pre-whitened signal (discrete part removed): every band
+            # above the cyclic frequencies examined is eligible (issue 14.2, methods.md §4)
+            bands[name], kg_w = whitened_kurtogram_band(
+                spec, n, fs, f_max, alpha_max, f_lo_cpw, opts
+            )
+            kg = kg if kg is not None else kg_w
         elif name == "cpw":
             bands[name] = _cpw_band(spec, n, fs, f_lo_cpw, alpha_max)
         else:
-            raise ParameterError(f"unknown band method {name!r} (kurtogram, cpw)")
+            raise ParameterError(f"unknown band method {name!r} (kurtogram, kurtogram-cpw, cpw)")
     del spec
     return bands, kg, f_lo, alpha_max
 
@@ -158,6 +165,59 @@ def _kurtogram_band(
     return band, kg
 
 
+def whiten(spec: np.ndarray) -> np.ndarray:
+    """X/|X| (bins with |X| = 0 stay 0): cepstral pre-whitening in the frequency domain
+    (Sawalhi & Randall 2011; Borghesani et al. 2013)."""
+    mag = np.abs(spec)
+    return np.divide(spec, mag, out=np.zeros_like(spec), where=mag > 0)
+
+
+def whitened_kurtogram_band(
+    spec: np.ndarray,
+    n: int,
+    fs: float,
+    f_max: float,
+    alpha_max_hz: float,
+    f_lo: float,
+    opts: AnalysisConfig,
+) -> tuple[Band, Any]:
+    """The fast-kurtogram band of the cepstrally pre-whitened record and its SES.
+
+    The raw record's kurtogram must stay above a fixed floor (15 × the highest fault
+    frequency): below it the discrete part — shaft harmonics, a loaded healthy bearing's
+    varying-compliance vibration — beats in any envelope. Pre-whitening flattens each discrete
+    line to the level of one noise bin, so a band is then chosen for its impulsiveness alone
+    (Antoni 2007) anywhere above the cyclic frequencies the detection examines.
+
+    Parameters
+    ----------
+    spec : numpy.ndarray
+        rfft of the (mean-removed) record, length ``n // 2 + 1``.
+    n, fs : int, float
+        Record length (samples) and sampling rate (Hz).
+    f_max, alpha_max_hz : float
+        Highest fault frequency and highest cyclic frequency examined (Hz).
+    f_lo : float
+        Lowest eligible band edge (Hz).
+    opts : AnalysisConfig
+
+    Returns
+    -------
+    (Band, Kurtogram)
+        The band is labelled ``"kurtogram-cpw"``; its SES is that of the whitened spectrum.
+    """
+    import scipy.fft as sfft
+
+    white = whiten(spec)
+    white[: math.ceil(f_lo * n / fs)] = 0.0
+    # band *selection* on a quarter of the raw kurtogram's samples: the whitened record has no
+    # strong lines to resolve, and the SES still uses the whole record
+    n_k = min(n, opts.kurtogram_max_samples // 4)
+    xk = sfft.irfft(white, n=n)[:n_k]
+    band, kg = _kurtogram_band(xk, white, n, fs, f_max, alpha_max_hz, opts, f_lo)
+    return replace(band, method="kurtogram-cpw"), kg
+
+
 def _z_bonferroni(m: int, alpha: float = 0.01) -> float:
     from scipy.special import ndtri
 
@@ -170,9 +230,7 @@ def _cpw_band(spec: np.ndarray, n: int, fs: float, f_lo: float, alpha_max_hz: fl
     whose Gaussian null has σ ≈ 2/√N_band (N_band independent complex samples)."""
     from bearingdiag.dsp.envelope import ses_from_rfft
 
-    mag = np.abs(spec)
-    white = np.divide(spec, mag, out=np.zeros_like(spec), where=mag > 0)
-    del mag
+    white = whiten(spec)
     ses = ses_from_rfft(white, n, fs, (f_lo, fs / 2), alpha_max_hz=alpha_max_hz, dtype=np.complex64)
     n_band = max((fs / 2 - f_lo) * n / fs, 16.0)
     return Band(

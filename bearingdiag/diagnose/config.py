@@ -32,9 +32,11 @@ class AnalysisConfig(BaseModel):
 
     Attributes
     ----------
-    bands : tuple of {"kurtogram", "cpw"}
-        Candidate envelope bands: the fast-kurtogram band (Antoni 2007) and the cepstrally
-        pre-whitened full band (Borghesani et al. 2013).
+    bands : tuple of {"kurtogram", "kurtogram-cpw", "cpw"}
+        Candidate envelope bands: the fast-kurtogram band above ``min_band_factor`` (Antoni
+        2007), the kurtogram of the cepstrally pre-whitened record over every band above the
+        examined cyclic frequencies (:mod:`bearingdiag.diagnose.bands`, issue 14.2) and the
+        cepstrally pre-whitened full band (Borghesani et al. 2013).
     nlevel : int or None
         Kurtogram depth (default from record length and fault frequencies).
     drs : bool
@@ -86,7 +88,11 @@ class AnalysisConfig(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
 
     config_schema: Literal["bearingdiag.analysis/1"] = Field(CONFIG_SCHEMA, alias="schema")
-    bands: tuple[Literal["kurtogram", "cpw"], ...] = ("kurtogram", "cpw")
+    bands: tuple[Literal["kurtogram", "kurtogram-cpw", "cpw"], ...] = (
+        "kurtogram",
+        "kurtogram-cpw",
+        "cpw",
+    )
     nlevel: int | None = Field(None, ge=1)
     drs: bool = False
     impulsive_z: float = Field(3.0, gt=0.0)

@@ -174,21 +174,23 @@ def _detect_families(
     short: bool,
     refined: bool,
     opts: AnalysisConfig,
+    per: float = 1.0,
+    floor_hz: float = 0.0,
 ) -> tuple[dict[str, Any], list[FamilyEvidence], str | None]:
     """Every family in every candidate band, then the verdict (``unknown`` when ``short``)."""
     fr = freqs.corrected
     c = freqs.corrected
     specs = detect.family_specs(
-        bpfo_hz=float(c.bpfo_hz),
-        bpfi_hz=float(c.bpfi_hz),
-        bdf_hz=float(c.bdf_hz),
-        ftf_hz=float(c.ftf_hz),
-        shaft_hz=float(c.shaft_hz),
+        bpfo_hz=float(c.bpfo_hz) / per,
+        bpfi_hz=float(c.bpfi_hz) / per,
+        bdf_hz=float(c.bdf_hz) / per,
+        ftf_hz=float(c.ftf_hz) / per,
+        shaft_hz=float(c.shaft_hz) / per,
         test_cage=test_cage,
     )
     cfg = opts.detection
     p_eff = cfg.p_fa / (len(specs) * len(bands))
-    shaft_hz = float(fr.shaft_hz)
+    shaft_hz = float(fr.shaft_hz) / per
     shaft_unc = shaft_hz * (0.001 if refined else 0.003)
     per_band: dict[str, list[FamilyEvidence]] = {}
     for name, band in bands.items() if resolved else ():
@@ -206,6 +208,14 @@ def _detect_families(
             )
             for s in specs
         ]
+        # below the demodulation floor a BPFO series is a loaded bearing's varying compliance
+        per_band[name] = detect.varying_compliance_rule(
+            per_band[name],
+            band.center_hz - band.bandwidth_hz / 2,
+            floor_hz,
+            band.resolution_hz,
+            cfg,
+        )
     if resolved:
         diagnosis, evidence, win_band = _decide(per_band, bands, specs, opts)
     else:
@@ -300,6 +310,9 @@ def analyze(
     config: AnalysisConfig | None = None,
     severity: SeverityOptions | Mapping[str, Any] | None = None,
     ses_average: Any = None,
+    rpm_profile: Any = None,
+    tacho_ppr: int = 1,
+    tacholess: str = "auto",
     **options: Any,
 ) -> rr.Result:
     """Diagnose one recording.
@@ -331,6 +344,14 @@ def analyze(
         Long records (:mod:`bearingdiag.diagnose.streaming`): called as ``f(bands, fs)`` once
         the bands are chosen on the representative block, returns them with their SES averaged
         over the whole record's blocks.
+    rpm_profile : SpeedCurve, optional
+        The shaft speed over the record (:mod:`bearingdiag.dsp.speed`; issue 15); a
+        recording's ``tacho`` channel (pulses, ``tacho_ppr`` per revolution) wins over it.
+    tacho_ppr : int
+        Tacho pulses per shaft revolution.
+    tacholess : {"auto", "off", "force"}
+        Track the speed from the vibration when the record's halves disagree (auto), never,
+        or always (diagnose/order_domain.py).
     **options
         Fields of :class:`AnalysisConfig` overriding ``config`` for this call (unknown names are
         a :class:`~bearingdiag.errors.ConfigError`).
@@ -379,9 +400,18 @@ def analyze(
         raise AnalysisError(f"{_src(recording)}: recording contains NaN or Inf")
     x = x - x.mean()
     radial_load_n, axial_load_n = ctx.radial_load_n, ctx.axial_load_n
-    if ctx.rpm is None:
-        _check_fs_for_any_speed(b, fs, x.size, _src(recording), opts.fs_per_fault)
-    speed = _resolve_speed(x, fs, ctx, opts, warnings)
+    from bearingdiag.diagnose import order_domain as _od  # variable speed (issue 15)
+
+    def _constant_speed() -> dict[str, Any]:
+        if ctx.rpm is None:
+            _check_fs_for_any_speed(b, fs, x.size, _src(recording), opts.fs_per_fault)
+        return _resolve_speed(x, fs, ctx, opts, warnings)
+
+    sopts = _od.SpeedOptions(
+        rpm_profile, tacho_ppr, tacholess, opts.speed_tolerance, opts.segment_max_samples
+    )
+    speed, sdec = _od.resolve(recording, x, fs, ctx.rpm, meta, b, sopts, warnings, _constant_speed)
+    in_orders = sdec is not None and sdec.order_domain
     timings["speed"] = time.perf_counter() - t0
     freqs = corrected_frequencies(
         b,
@@ -392,6 +422,8 @@ def analyze(
     )
     fr = freqs.corrected
     f_max = max(float(fr.bpfi_hz), float(fr.bdf_hz), float(fr.bpfo_hz))
+    if in_orders:  # bands and rate checks at the highest speed reached
+        f_max *= sdec.stats["max_rpm"] / sdec.stats["mean_rpm"]
     f_min_race = min(float(fr.bpfo_hz), float(fr.bpfi_hz), float(fr.bdf_hz))
     need_fs = opts.fs_per_fault * f_max
     if fs < need_fs:
@@ -423,15 +455,48 @@ def analyze(
             f"record ({dur:.2f} s) shorter than {min_periods} cage periods: cage family not tested"
         )
     t1 = time.perf_counter()
-    bands, kg, f_lo, _ = candidate_bands(x, fs, f_max, float(fr.shaft_hz), opts)
-    if ses_average is not None:  # a long record: spectra averaged over its blocks
+    bands, kg, f_lo, alpha_max = candidate_bands(x, fs, f_max, float(fr.shaft_hz), opts)
+    if ses_average is not None and not in_orders:  # a long record: SES averaged over blocks
         bands = ses_average(bands, fs)
+    # in the order domain the same detector reads orders: every frequency / f_s, f_s = 1
+    per = float(freqs.corrected.shaft_hz) if in_orders else 1.0
+    if in_orders:
+        import scipy.fft as sfft
+
+        spec = sfft.rfft(x)
+        max_order = alpha_max / float(fr.shaft_hz)
+        for name in list(bands):
+            bands[name] = _od.order_band(
+                bands[name], spec, x.size, fs, sdec.curve, max_order, whiten=name == "cpw"
+            )
+        del spec
     timings["bands"] = time.perf_counter() - t1
     t2 = time.perf_counter()
     diagnosis, evidence, win_band = _detect_families(
         bands, freqs, test_cage=test_cage, resolved=resolved, short=short,
-        refined=bool(speed["rpm_refined"]), opts=opts,
+        refined=bool(speed["rpm_refined"]), opts=opts, per=per, floor_hz=f_lo,
     )  # fmt: skip
+    if in_orders and resolved and not short:
+        diagnosis["domain"] = "order"
+        diagnosis["orders"] = _od.orders_doc(evidence)
+        if not sdec.usable:
+            diagnosis = {"fault": "unknown", "also_detected": [], "confidence": None,
+                         "reason": sdec.reason, "domain": "order",
+                         "orders": diagnosis["orders"]}  # fmt: skip
+    if in_orders:
+        evidence = [_od.to_hz(e, per) for e in evidence]
+        bands = {  # severity and plots read Hz (at the mean speed)
+            k: _od.replace(bd, alpha_hz=bd.alpha_hz * per, resolution_hz=bd.resolution_hz * per)
+            for k, bd in bands.items()
+        }
+    from bearingdiag.diagnose.machine import machine_hints
+
+    # shaft-synchronous lines: machine hints beside the bearing verdict, never instead of it
+    # (at constant speed only: a varying speed smears the shaft orders in a plain spectrum)
+    hints = (
+        () if in_orders else machine_hints(x[: opts.kurtogram_max_samples], fs, float(fr.shaft_hz))
+    )
+    diagnosis["machine_hints"] = hints
     timings["detect"] = time.perf_counter() - t2
     t3 = time.perf_counter()
     ind = _indicator_block(x, fs, unit_warn is not None)
@@ -454,6 +519,7 @@ def analyze(
         axial_load_source=ctx.axial_load_source,
         clearance_um=freqs.clearance_um,
         clearance_source=str(ctx.clearance_source or freqs.clearance_source),
+        speed_profile=speed.get("speed_profile"),
     )
     t4 = time.perf_counter()
     runtime: dict[str, Any] = {}
@@ -519,6 +585,9 @@ def analyze(
             confidence=diagnosis.get("confidence"),
             also_detected=tuple(diagnosis.get("also_detected") or ()),
             reason=diagnosis.get("reason"),
+            machine_hints=tuple(diagnosis.get("machine_hints") or ()),
+            domain=diagnosis.get("domain", "time"),
+            orders=tuple(diagnosis.get("orders") or ()),
         ),
         evidence=tuple(evidence),
         indicators=ind,
