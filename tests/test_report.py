@@ -425,7 +425,11 @@ def test_report_renders_in_headless_chromium(results: dict[str, object], tmp_pat
     assert res.returncode == 0, res.stderr[-2000:]
     m = re.search(r'data-probe="images=(\d+) broken=(\d+) tables=(\d+)"', res.stdout)
     assert m, res.stdout[:500]
-    assert (int(m[1]), int(m[2]), int(m[3])) == (3, 0, 5)
+    # every figure and table the page holds is rendered, none broken (the counts come from the
+    # page itself, so a new section does not need a new number here)
+    source = page.read_text()
+    assert (int(m[1]), int(m[2]), int(m[3])) == (source.count("<img"), 0, source.count("<table"))
+    assert int(m[1]) >= 3 and int(m[3]) >= 5
     errors = [
         ln
         for ln in res.stderr.splitlines()
