@@ -1,74 +1,27 @@
 """Writing a simulation to disk: the signal (WAV or CSV) and its truth sidecar YAML.
 
-Uses the writers of :mod:`bearingdiag.io` when they exist, else a small atomic fallback here.
+Written through the atomic writers of :mod:`bearingdiag.io.write` (one writer for the package).
 """
 
 from __future__ import annotations
 
 import math
-import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from bearingdiag.errors import InputError, ParameterError
-
-_SFC_SET_ADD_PEAK_CHUNK = 0x1050
-
-
-def _atomic_write(path: Path, write: Any, suffix: str) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=suffix, dir=path.parent)
-    os.close(fd)
-    try:
-        write(Path(tmp))
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+from bearingdiag.io.write import write_csv, write_sidecar, write_wav
 
 
 def _wav(path: Path, x: np.ndarray, fs: float, unit: str) -> None:
-    """Float32 WAV via :func:`bearingdiag.io.write_wav` (fallback: soundfile, no PEAK chunk).
-
-    libsndfile adds a PEAK chunk holding a wall-clock timestamp to float WAVs; both writers
-    switch it off so the same samples give the same bytes.
-    """
-    try:
-        from bearingdiag.io.write import write_wav
-    except ImportError:
-        import soundfile as sf
-
-        if abs(fs - round(fs)) > 1e-9:
-            raise ParameterError(f"WAV needs an integer sampling rate, got {fs}") from None
-
-        def w(p: Path) -> None:
-            with sf.SoundFile(str(p), "w", round(fs), 1, subtype="FLOAT", format="WAV") as f:
-                sf._snd.sf_command(f._file, _SFC_SET_ADD_PEAK_CHUNK, sf._ffi.NULL, 0)
-                f.comment = f"bearingdiag unit={unit}"
-                f.write(np.asarray(x, dtype=np.float32))
-
-        _atomic_write(path, w, ".wav")
-        return
+    """Float32 WAV through :func:`bearingdiag.io.write.write_wav` (no PEAK chunk: the same
+    samples give the same bytes)."""
     write_wav(path, x, fs, unit=unit, subtype="FLOAT")
 
 
 def _csv(path: Path, x: np.ndarray, fs: float, unit: str) -> None:
-    try:
-        from bearingdiag.io.write import write_csv
-    except ImportError:
-
-        def w(p: Path) -> None:
-            t = np.arange(x.size) / fs
-            with open(p, "w", encoding="utf-8", newline="\n") as fh:
-                fh.write(f"time [s],acc_resonator [{unit}]\n")
-                for ti, xi in zip(t, x, strict=True):
-                    fh.write(f"{ti:.9g},{xi:.9g}\n")
-
-        _atomic_write(path, w, ".csv")
-        return
     write_csv(path, x, fs, unit=unit, time_column=True, channel_names=["acc_resonator"])
 
 
@@ -91,17 +44,6 @@ def _plain(v: Any) -> Any:
 
 
 def _sidecar(path: Path, mapping: dict[str, Any]) -> None:
-    try:
-        from bearingdiag.io.write import write_sidecar
-    except ImportError:
-        import yaml
-
-        def w(p: Path) -> None:
-            with open(p, "w", encoding="utf-8", newline="\n") as fh:
-                yaml.safe_dump(mapping, fh, sort_keys=False, allow_unicode=True, width=100)
-
-        _atomic_write(path, w, ".yaml")
-        return
     write_sidecar(path, mapping)
 
 
