@@ -7,33 +7,40 @@ only the time column and the selected channel are converted (``usecols``).
 from __future__ import annotations
 
 import math
-import re
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-import numpy.typing as npt
 
 from bearingdiag.errors import InputError
 from bearingdiag.io._common import RawChannel, ReadContext, fail, select_channel, short
+from bearingdiag.io._csv_parse import (
+    _parse_pandas,
+    _parse_pyarrow,
+    pandas_error,  # noqa: F401 (io.csv_blocks reads it from here)
+    pandas_kwargs,  # noqa: F401 (io.csv_blocks reads it from here)
+)
 from bearingdiag.io._csv_sniff import (
     MAX_LINE_CHARS,  # noqa: F401 (the line-length limit users and tests read from io.csv)
-    SNIFF_LINES,
     _check_line_lengths,
     _is_number,
     _Layout,
     _sniff,
     _split,
 )
+from bearingdiag.io._csv_time import (
+    _INDEX_NAMES,
+    FS_SNAP_REL,  # noqa: F401 (the documented tolerances of io.csv, read by io.csv_blocks)
+    TIME_DRIFT_TOLERANCE,  # noqa: F401
+    TIME_STEP_TOLERANCE,  # noqa: F401
+    _comment_fs,
+    _find_time_column,
+    _fs_from_time,
+    _split_unit,
+)
 from bearingdiag.io.recording import normalize_unit
 
-#: Largest accepted deviation of one time step from the mean step (fraction of the mean step).
-#: Printed timestamps are rounded (50 kHz with 6 decimals: steps of 19/20/21 µs, ±5 %); any
-#: missing, repeated or reordered sample moves a step by 100 % or more.
-TIME_STEP_TOLERANCE = 0.25
-#: Largest accepted drift of any timestamp from the uniform grid, in sampling intervals.
-TIME_DRIFT_TOLERANCE = 0.5
 #: pyarrow's CSV reader: None = for files up to :data:`PYARROW_MAX_BYTES` (auto), True = whenever
 #: the file allows it, False = never (benchmarks set it to compare).
 USE_PYARROW: bool | None = None
@@ -41,54 +48,6 @@ USE_PYARROW: bool | None = None
 #: of a 165 MB, 4-channel CSV peaked at 7.6× the channel's float64 size in RSS against 3.0× for the
 #: C engine with ``usecols`` (benchmarks/bench_io.py). Above this size the C engine is used.
 PYARROW_MAX_BYTES = 32 * 1024 * 1024
-#: fs derived from a time column is snapped to the nearest integer Hz within this relative distance.
-FS_SNAP_REL = 1e-6
-
-_UNIT_IN_NAME = re.compile(r"^(?P<base>.*?)\s*[\[(]\s*(?P<unit>[^\])]+?)\s*[\])]\s*$")
-_TIME_NAMES = {
-    "t",
-    "time",
-    "times",
-    "timestamp",
-    "seconds",
-    "sec",
-    "secs",
-    "zeit",
-    "tiempo",
-    "temps",
-    "x_time",
-    "time_s",
-    "t_s",
-    "time_sec",
-    "time_ms",
-    "t_ms",
-    "time_us",
-}
-_INDEX_NAMES = {"index", "idx", "i", "n", "sample", "samples", "sample_index", "unnamed: 0", ""}
-_TIME_SCALE = {
-    "s": 1.0,
-    "sec": 1.0,
-    "secs": 1.0,
-    "seconds": 1.0,
-    "ms": 1e-3,
-    "msec": 1e-3,
-    "us": 1e-6,
-    "µs": 1e-6,
-    "μs": 1e-6,
-    "usec": 1e-6,
-    "ns": 1e-9,
-}
-_META_FS_KEYS = (
-    "fs_hz",
-    "fs",
-    "sample_rate_hz",
-    "sample_rate",
-    "sampling_rate_hz",
-    "sampling_rate",
-    "sampling_frequency",
-    "samplerate",
-    "rate_hz",
-)
 
 
 def read(ctx: ReadContext) -> RawChannel:
@@ -315,60 +274,6 @@ def _unit_and_comments(
     return unit_norm
 
 
-def _split_unit(name: str) -> tuple[str, str | None]:
-    m = _UNIT_IN_NAME.match(name)
-    if m:
-        return m.group("base"), m.group("unit")
-    low = name.lower()
-    for suffix, unit in (("_ms2", "m/s^2"), ("_mps2", "m/s^2"), ("_m/s^2", "m/s^2"), ("_g", "g")):
-        if low.endswith(suffix) and len(low) > len(suffix):
-            return name[: -len(suffix)], unit
-    return name, None
-
-
-def _find_time_column(
-    lay: _Layout, base_names: list[str], names: list[str]
-) -> tuple[int | None, float, int | None]:
-    """Return (time column, its scale to seconds, headerless sample-index column)."""
-    if len(names) < 2 and not lay.header:
-        return None, 1.0, None
-    if lay.header:
-        for i, (base, full) in enumerate(zip(base_names, names, strict=True)):
-            low = base.strip().lower()
-            if low in _TIME_NAMES or low.startswith("time"):
-                unit = _split_unit(full)[1]
-                scale = 1.0
-                if unit:
-                    scale = _TIME_SCALE.get(unit.strip().lower(), 1.0)
-                elif low.endswith("_ms"):
-                    scale = 1e-3
-                elif low.endswith("_us"):
-                    scale = 1e-6
-                return i, scale, None
-        return None, 1.0, None
-    # No header: a strictly increasing, evenly stepped first column is time (checked again on
-    # the whole column); consecutive integers are a sample index.
-    values = []
-    for line in lay.sample[:SNIFF_LINES]:
-        parts = _split(line, lay.sep)
-        try:
-            values.append(float(parts[0].strip().strip('"').replace(lay.decimal, ".")))
-        except (ValueError, IndexError):
-            return None, 1.0, None
-    if len(values) < 3:
-        return None, 1.0, None
-    v = np.asarray(values)
-    steps = np.diff(v)
-    if not np.all(steps > 0):
-        return None, 1.0, None
-    mean = (v[-1] - v[0]) / (len(v) - 1)
-    if np.max(np.abs(steps - mean)) > TIME_STEP_TOLERANCE * mean:
-        return None, 1.0, None
-    if np.all(steps == 1.0) and v[0] in (0.0, 1.0):
-        return None, 1.0, 0
-    return 0, 1.0, None
-
-
 # --- parsing ----------------------------------------------------------------------------------
 
 
@@ -390,184 +295,6 @@ def _parse(path: Path, lay: _Layout, usecols: list[int], names: list[str]) -> li
         except Exception:  # the C engine gives the precise message (or copes with the quirk)
             pass
     return _parse_pandas(path, lay, usecols, names)
-
-
-def _parse_pyarrow(path: Path, lay: _Layout, usecols: list[int]) -> list[np.ndarray]:
-    import pyarrow as pa
-    import pyarrow.csv as pacsv
-
-    n = len(lay.names)
-    colnames = [f"c{i}" for i in range(n)]
-    wanted = [colnames[i] for i in usecols]
-    table = pacsv.read_csv(
-        path,
-        read_options=pacsv.ReadOptions(
-            skip_rows=lay.skip_lines + (1 if lay.header else 0),
-            column_names=colnames,
-            block_size=1 << 22,
-        ),
-        parse_options=pacsv.ParseOptions(delimiter=lay.sep, ignore_empty_lines=True),
-        convert_options=pacsv.ConvertOptions(
-            include_columns=wanted,
-            column_types=dict.fromkeys(wanted, pa.float64()),
-            strings_can_be_null=False,
-        ),
-    )
-    out = []
-    for name in wanted:
-        col = table.column(name)
-        out.append(
-            col.to_numpy() if col.num_chunks != 1 else col.chunk(0).to_numpy(zero_copy_only=False)
-        )
-    del table
-    if out and out[0].shape[0] == 0:
-        raise fail(path, "no data rows (header only)")
-    return out
-
-
-def _parse_pandas(
-    path: Path, lay: _Layout, usecols: list[int], names: list[str]
-) -> list[np.ndarray]:
-    import pandas as pd
-
-    kwargs = pandas_kwargs(lay, usecols)
-    try:
-        df = pd.read_csv(path, dtype=np.float64, **kwargs)
-    except ValueError as exc:
-        raise pandas_error(path, lay, usecols, names, kwargs, exc) from None
-    if df.shape[0] == 0:
-        raise fail(path, "no data rows (header only)")
-    out = [df.iloc[:, k].to_numpy(dtype=np.float64, copy=False) for k in range(df.shape[1])]
-    del df
-    return out
-
-
-def pandas_kwargs(lay: _Layout, usecols: list[int]) -> dict[str, Any]:
-    """``pandas.read_csv`` arguments of the sniffed layout (shared with ``io.csv_blocks``)."""
-    return dict(
-        sep=lay.sep,
-        decimal=lay.decimal,
-        header=0 if lay.header else None,
-        skiprows=lay.skip_lines,
-        usecols=usecols,
-        index_col=False,
-        encoding=lay.encoding,
-        comment="#",
-        skip_blank_lines=True,
-        engine="c",
-    )
-
-
-def pandas_error(
-    path: Path,
-    lay: _Layout,
-    usecols: list[int],
-    names: list[str],
-    kwargs: dict[str, Any],
-    exc: Exception,
-    rows: str = "",
-) -> InputError:
-    """The one-line error of a pandas parse failure (``rows``: where, for a chunked parse).
-
-    pandas' parse errors, empty-data errors and decoding errors are all ``ValueError``s."""
-    msg = " ".join(str(exc).split())
-    if "could not convert" in msg or "Unable to parse" in msg or "cannot safely" in msg:
-        if rows:
-            return fail(path, f"non-numeric value{rows} ({short(msg, 120)})")
-        return fail(path, _locate_non_numeric(path, lay, usecols, names, kwargs, msg))
-    return fail(path, f"malformed CSV{rows} ({short(msg, 160)})")
-
-
-def _locate_non_numeric(
-    path: Path,
-    lay: _Layout,
-    usecols: list[int],
-    names: list[str],
-    kwargs: dict[str, Any],
-    msg: str,
-) -> str:
-    """Say which column and row hold the first non-numeric cell (small files only)."""
-    import pandas as pd
-
-    if path.stat().st_size > 64 * 1024 * 1024:
-        return f"non-numeric value ({short(msg, 120)})"
-    df = pd.read_csv(path, dtype=str, keep_default_na=False, **kwargs)
-    for k, col in enumerate(usecols):
-        values = df.iloc[:, k]
-        cleaned = values.str.strip()
-        if lay.decimal == ",":
-            cleaned = cleaned.str.replace(",", ".", regex=False)
-        num = pd.to_numeric(cleaned, errors="coerce")
-        bad = num.isna() & (cleaned != "") & ~cleaned.str.lower().isin(["nan", "na", "null"])
-        if bad.any():
-            row = int(np.argmax(bad.to_numpy()))
-            return (
-                f"non-numeric value {short(values.iloc[row])} in column {names[col]!r} at data "
-                f"row {row + 1}"
-            )
-    return f"non-numeric value ({short(msg, 120)})"
-
-
-# --- time and fs ------------------------------------------------------------------------------
-
-
-def _comment_fs(path: Path, comments: dict[str, str]) -> float | None:
-    for key in _META_FS_KEYS:
-        if key in comments:
-            text = comments[key].strip()
-            m = re.match(r"^([+-]?[\d.,eE+-]+)\s*(k?hz)?", text, re.IGNORECASE)
-            try:
-                value = float(m.group(1).replace(",", ".")) if m else float("nan")
-            except ValueError:
-                value = float("nan")
-            if m and m.group(2) and m.group(2).lower() == "khz":
-                value *= 1e3
-            if not (math.isfinite(value) and value > 0):
-                raise fail(path, f"header comment {key}: {short(text)} is not a positive rate")
-            return value
-    return None
-
-
-def _fs_from_time(
-    path: Path, t: npt.NDArray[np.float64], scale: float, name: str
-) -> tuple[float | None, float]:
-    """fs from a time column, after checking its spacing is uniform (see :func:`read`)."""
-    n = t.shape[0]
-    if n < 2:
-        return None, 0.0
-    if not (np.isfinite(t[0]) and np.isfinite(t[-1])):
-        raise fail(path, f"time column {name!r} has missing or non-finite values")
-    span = float(t[-1] - t[0])
-    if not span > 0:
-        raise fail(path, f"time column {name!r} does not increase ({t[0]:g} to {t[-1]:g})")
-    dt = span / (n - 1)
-    steps = np.diff(t)
-    steps -= dt  # deviations from the mean step, in place: one n-sized buffer in all
-    hi, lo = int(np.argmax(steps)), int(np.argmin(steps))
-    worst = hi if abs(steps[hi]) >= abs(steps[lo]) else lo
-    worst_dev = abs(float(steps[worst]))
-    if not math.isfinite(worst_dev):
-        raise fail(path, f"time column {name!r} has missing or non-finite values")
-    if worst_dev > TIME_STEP_TOLERANCE * dt:
-        raise fail(
-            path,
-            f"non-uniform time column {name!r}: step {worst + 1} is {steps[worst] + dt:.6g} "
-            f"against a mean of {dt:.6g} (tolerance ±{TIME_STEP_TOLERANCE:.0%})",
-        )
-    np.cumsum(steps, out=steps)
-    drift = max(float(steps.max()), -float(steps.min()))
-    del steps
-    if drift > TIME_DRIFT_TOLERANCE * dt:
-        raise fail(
-            path,
-            f"non-uniform time column {name!r}: timestamps drift {drift / dt:.2f} steps from a "
-            f"uniform grid (tolerance {TIME_DRIFT_TOLERANCE} steps)",
-        )
-    fs = 1.0 / (dt * scale)
-    r = round(fs)
-    if r > 0 and abs(fs - r) <= FS_SNAP_REL * fs:
-        fs = float(r)
-    return fs, worst_dev * scale
 
 
 def holds_samples(path: Path | str) -> bool:
