@@ -76,12 +76,31 @@ def test_a_shipped_entry_equals_a_fresh_simulation():
 
 
 def test_a_plain_analysis_of_every_sample_runs_no_simulation(tmp_path, monkeypatch):
+    """Every key the current model computes for the samples is shipped, and every shipped
+    entry is one of them: a stale entry (a preset, the clearance model or the severity
+    configuration changed the inputs without a model-version bump) fails here."""
     monkeypatch.setenv(gcache.CACHE_ENV, str(tmp_path))
     monkeypatch.delenv(gcache.SHIPPED_ENV, raising=False)
+    asked: set[str] = set()
+    get = GCache.get
+
+    def recording_get(self, key, inputs):
+        assert key == gcache.make_key(inputs)
+        asked.add(key)
+        return get(self, key, inputs)
+
+    monkeypatch.setattr(GCache, "get", recording_get)
     for wav in sorted(SAMPLES.glob("*.wav")):
         res = analyze(read(wav))
         assert res.timings_s.get("severity_simulations", 0.0) == 0.0, wav.name
     assert not list(tmp_path.rglob("*.json"))
+    shipped = {p.stem for p in _shipped()}
+    assert asked, "the samples' analyses asked the cache for nothing"
+    assert asked <= shipped, f"not shipped: {sorted(asked - shipped)}"
+    assert shipped <= asked, (
+        f"shipped but not what the current model asks for: {sorted(shipped - asked)}; "
+        "remake: scripts/make_gcache.py"
+    )
 
 
 def test_readmes_main_command_on_a_fresh_machine_writes_no_cache_entry(tmp_path):
