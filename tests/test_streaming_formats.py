@@ -106,7 +106,7 @@ def test_bad_data_deep_in_a_long_csv_is_one_line_naming_the_file(tmp_path):
     p = _csv(tmp_path / "bad.csv", x, time=True)
     lines = p.read_text().splitlines()
     for row, where in ((250_000, "'12x.5' in column 'acc' at data row 250000"),
-                       (280_000, "in data rows 262145-524288")):  # fmt: skip
+                       (280_000, "'12x.5' in column 'acc' at data row 280000")):  # fmt: skip
         bad = [*lines[:row], lines[row].split(",")[0] + ",12x.5", *lines[row + 1 :]]
         p.write_text("\n".join(bad) + "\n")
         with pytest.raises(InputError, match=r"bad\.csv: non-numeric value") as e:

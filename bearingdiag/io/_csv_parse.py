@@ -90,16 +90,23 @@ def pandas_error(
     kwargs: dict[str, Any],
     exc: Exception,
     rows: str = "",
+    start_row: int = 0,
 ) -> InputError:
-    """The one-line error of a pandas parse failure (``rows``: where, for a chunked parse).
+    """The one-line error of a pandas parse failure.
 
+    A non-numeric cell is named by its column and data row (:func:`_locate_non_numeric`);
+    ``rows`` says where a chunked parse failed when the cell cannot be found, and
+    ``start_row`` is the number of data rows that chunked parse had already converted.
     pandas' parse errors, empty-data errors and decoding errors are all ``ValueError``s."""
     msg = " ".join(str(exc).split())
     if "could not convert" in msg or "Unable to parse" in msg or "cannot safely" in msg:
-        if rows:
-            return fail(path, f"non-numeric value{rows} ({short(msg, 120)})")
-        return fail(path, _locate_non_numeric(path, lay, usecols, names, kwargs, msg))
+        where = _locate_non_numeric(path, lay, usecols, names, kwargs, start_row)
+        return fail(path, where or f"non-numeric value{rows} ({short(msg, 120)})")
     return fail(path, f"malformed CSV{rows} ({short(msg, 160)})")
+
+
+#: Rows read as text per step when a non-numeric cell is looked for (memory: one chunk).
+LOCATE_CHUNK_ROWS = 1 << 18
 
 
 def _locate_non_numeric(
@@ -108,25 +115,51 @@ def _locate_non_numeric(
     usecols: list[int],
     names: list[str],
     kwargs: dict[str, Any],
-    msg: str,
-) -> str:
-    """Say which column and row hold the first non-numeric cell (small files only)."""
+    start_row: int = 0,
+) -> str | None:
+    """Which column and data row hold the first non-numeric cell (None: not found).
+
+    The file is read again as text in chunks of :data:`LOCATE_CHUNK_ROWS` rows, so memory
+    stays one chunk whatever the file's length; the chunks before data row ``start_row``
+    (0-based: a chunked parse converted them) are only counted. Within a chunk the first
+    column holding a bad cell is named. This runs only on the error path.
+    """
     import pandas as pd
 
-    if path.stat().st_size > 64 * 1024 * 1024:
-        return f"non-numeric value ({short(msg, 120)})"
-    df = pd.read_csv(path, dtype=str, keep_default_na=False, **kwargs)
-    for k, col in enumerate(usecols):
+    row0 = 0
+    try:
+        reader = pd.read_csv(
+            path, dtype=str, keep_default_na=False, chunksize=LOCATE_CHUNK_ROWS, **kwargs
+        )
+        with reader:
+            for df in reader:
+                n = df.shape[0]
+                if row0 + n > start_row:
+                    hit = _first_bad_cell(df, lay.decimal)
+                    if hit is not None:
+                        k, row, value = hit
+                        return (
+                            f"non-numeric value {short(value)} in column {names[usecols[k]]!r} "
+                            f"at data row {row0 + row + 1}"
+                        )
+                row0 += n
+    except ValueError:  # the text read fails too: the caller says what pandas said
+        return None
+    return None
+
+
+def _first_bad_cell(df: Any, decimal: str) -> tuple[int, int, str] | None:
+    """(column position, row, text) of the first non-numeric cell of a text chunk, by column."""
+    import pandas as pd
+
+    for k in range(df.shape[1]):
         values = df.iloc[:, k]
         cleaned = values.str.strip()
-        if lay.decimal == ",":
+        if decimal == ",":
             cleaned = cleaned.str.replace(",", ".", regex=False)
         num = pd.to_numeric(cleaned, errors="coerce")
         bad = num.isna() & (cleaned != "") & ~cleaned.str.lower().isin(["nan", "na", "null"])
         if bad.any():
             row = int(np.argmax(bad.to_numpy()))
-            return (
-                f"non-numeric value {short(values.iloc[row])} in column {names[col]!r} at data "
-                f"row {row + 1}"
-            )
-    return f"non-numeric value ({short(msg, 120)})"
+            return k, row, str(values.iloc[row])
+    return None

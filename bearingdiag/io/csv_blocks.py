@@ -165,7 +165,9 @@ def _spill(
                     del df
         except ValueError as exc:
             rows = f" in data rows {n + 1}-{n + CHUNK_ROWS}" if n else ""
-            raise C.pandas_error(path, lay, usecols, names, kwargs, exc, rows) from None
+            raise C.pandas_error(
+                path, lay, usecols, names, kwargs, exc, rows, start_row=n
+            ) from None
         if n == 0:
             raise fail(path, "no data rows (header only)")
     except BaseException:
