@@ -121,8 +121,9 @@ def test_readmes_main_command_on_a_fresh_machine_writes_no_cache_entry(tmp_path)
 
 
 def _assert_same(a, b, where="severity"):
-    """Equal JSON, numbers to 1e-8: the simulator's G is reproducible to ~1e-11 only (a
-    kernel numba compiles afresh and one it loads from its cache differ there)."""
+    """Equal JSON, numbers to 1e-8: a simulated G repeats bit for bit on one machine, but the
+    shipped entries may come from another CPU, whose vectorised fastmath kernel rounds
+    differently (~1e-11)."""
     if isinstance(a, dict):
         assert isinstance(b, dict) and a.keys() == b.keys(), where
         for k in a:

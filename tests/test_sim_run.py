@@ -37,6 +37,36 @@ def test_same_seed_same_bytes(tmp_path, short_outer):
     assert (tmp_path / "a.yaml").read_bytes() == (tmp_path / "b.yaml").read_bytes()
 
 
+_KERNEL_RUN = """
+import sys, numpy as np
+from bearingdiag.sim import model
+from bearingdiag.sim.run import build_problem
+pb = build_problem("skf-6205", 1797, "outer", duration_s=0.02)
+out = np.empty((4000, model.N_OUT)); oq = np.empty((1, 9))
+model.integrate_rk4(pb.y0, pb.par, pb.zeta, pb.dt, 4000, out, oq, False, 0)
+np.save(sys.argv[1], out)
+"""
+
+
+@pytest.mark.slow
+def test_a_freshly_compiled_and_a_cached_kernel_give_the_same_bits(tmp_path):
+    """The first process compiles the kernel into an empty numba cache, the second loads it:
+    the same samples bit for bit (a compiled wrapper around the kernel broke this at ~1e-10,
+    so a simulated G repeated only to ~1e-11 between processes)."""
+    import os
+    import subprocess
+    import sys
+
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba")}
+    runs = []
+    for name in ("fresh.npy", "cached.npy"):
+        out = tmp_path / name
+        subprocess.run([sys.executable, "-c", _KERNEL_RUN, str(out)], env=env, check=True)
+        runs.append(np.load(out))
+    assert any((tmp_path / "numba").rglob("*.nbi")), "the first run cached nothing"
+    assert runs[0].tobytes() == runs[1].tobytes()
+
+
 def test_different_seeds_differ(short_outer):
     other = simulate("skf-6205", 1797, "outer", duration_s=0.1, seed=4)
     assert not np.array_equal(other.x, short_outer.x)

@@ -236,7 +236,6 @@ def rhs(
     dy[9] = (fres - mr * g) / mr
 
 
-@njit(cache=True, error_model="numpy")
 def integrate_rk4(
     y0: np.ndarray,
     par: np.ndarray,
@@ -248,8 +247,14 @@ def integrate_rk4(
     store_q: bool,
     n0: int = 0,
 ) -> np.ndarray:
-    """Fixed-step classical RK4 from t = n0·dt at constant speed; see :func:`integrate_rk4_var`."""
-    return integrate_rk4_var(y0, par, zeta, np.zeros((2, 2)), dt, n_steps, out, out_q, store_q, n0)
+    """Fixed-step classical RK4 from t = n0·dt at constant speed; see :func:`integrate_rk4_var`.
+
+    A plain Python call of the compiled :func:`integrate_rk4_var`, not a compiled wrapper: a
+    compiled non-fastmath wrapper loaded from numba's cache ran different machine code from
+    the same wrapper freshly compiled (results ~1e-10 apart), so a simulation did not repeat
+    bit for bit between a first and a later process. The kernel called directly does.
+    """
+    return integrate_rk4_var(y0, par, zeta, _CONSTANT_SPEED, dt, n_steps, out, out_q, store_q, n0)
 
 
 # fused multiply-add, reassociated sums (the contact loop vectorises) and x/m as x·(1/m): each
@@ -258,6 +263,7 @@ def integrate_rk4(
 KERNEL_FASTMATH = {"contract", "reassoc", "nsz", "arcp"}
 SEG = 64  # half-steps between direct evaluations of the ball angles' cos/sin (integrate_rk4_var)
 _STAGE_ROW = (0, 1, 1, 0)  # kinematics row of each RK4 stage: t_n, t_n + dt/2 (twice), t_n+1
+_CONSTANT_SPEED = np.zeros((2, 2))  # the speed table integrate_rk4 passes (unused: VAR_ON unset)
 
 
 @njit(cache=True, error_model="numpy")
