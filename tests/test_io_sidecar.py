@@ -213,3 +213,30 @@ def test_clipped_and_constant_signals_warn(tmp_path):
     assert any("full scale" in w for w in read(p).meta["warnings"])
     sf.write(p, np.sin(np.arange(N) * 0.05) * 0.5, FS, subtype="PCM_16")
     assert not any(w.startswith("clipped") for w in read(p).meta["warnings"])
+
+
+def test_a_written_sidecar_is_the_text_yaml_safe_dump_gives(tmp_path):
+    """write_sidecar uses libyaml's emitter when present: the same text as PyYAML's own
+    (long strings folded, unicode, nested lists, numpy scalars), read back to the same data."""
+    import numpy as np
+    import yaml
+
+    doc = {
+        "bearing": "skf-6205",
+        "note": "Sawalhi & Randall 2008 (MSSP 22:1924), k_s = 0, K from geometry; " * 4,
+        "unit": "m/s²",
+        "ψ_l_deg": np.float64(71.25),
+        "n": np.int64(9),
+        "ok": np.bool_(True),
+        "knots": [[0.0, 1e-12, -3.5e8], [np.float32(0.1), None, "x: y"]],
+        "empty": {},
+    }
+    side = write_sidecar(tmp_path / "s.yaml", doc)
+    text = side.read_text(encoding="utf-8")
+    from bearingdiag.io.write import _plain
+
+    expected = yaml.safe_dump(
+        _plain(doc), sort_keys=False, allow_unicode=True, default_flow_style=False
+    )
+    assert text == expected
+    assert yaml.safe_load(text) == _plain(doc)

@@ -253,7 +253,11 @@ def write_sidecar(path: str | os.PathLike[str], mapping: Mapping[str, Any]) -> P
     if target.suffix.lower() not in (".yaml", ".yml"):
         target = target.with_suffix(".yaml")
     doc = _plain(mapping)
-    text = yaml.safe_dump(doc, sort_keys=False, allow_unicode=True, default_flow_style=False)
+    # libyaml's emitter when present: the same text as yaml.safe_dump's (test), ~7x faster
+    dumper = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
+    text = yaml.dump(
+        doc, Dumper=dumper, sort_keys=False, allow_unicode=True, default_flow_style=False
+    )
     _write_text(target, lambda fh: fh.write(text))
     return target
 

@@ -37,7 +37,7 @@ def _kaiser_fir(q: int) -> np.ndarray:
     return h / h.sum()
 
 
-@njit(cache=True, error_model="numpy", fastmath={"contract", "reassoc"})
+@njit(cache=True, error_model="numpy", fastmath={"contract", "reassoc"}, nogil=True)
 def _fir_down(hr: np.ndarray, seg: np.ndarray, q: int, first: int, out: np.ndarray) -> None:
     """out[c, j] = Σ_i h[i]·seg[c, first + j·q − i], with ``hr`` = h reversed (contiguous)."""
     nt = hr.size

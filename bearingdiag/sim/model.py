@@ -273,7 +273,7 @@ def _t_half(m: int, dt: float) -> float:
     return t + 0.5 * dt if m % 2 == 1 else t
 
 
-@njit(cache=True, error_model="numpy", fastmath=KERNEL_FASTMATH)
+@njit(cache=True, error_model="numpy", fastmath=KERNEL_FASTMATH, nogil=True)
 def integrate_rk4_var(
     y0: np.ndarray,
     par: np.ndarray,

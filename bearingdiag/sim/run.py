@@ -10,6 +10,7 @@ system (:mod:`bearingdiag.sim.problem`), integrates the 5-DOF model (numba,
 from __future__ import annotations
 
 import math
+import threading
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -279,26 +280,66 @@ def _integrate(pb: Problem, wanted: list[str]) -> dict[str, np.ndarray]:
     chunk = min(_CHUNK_STEPS, n_steps)
     buf = np.empty((chunk, _m.N_OUT))
     bufq = np.empty((chunk if store_q else 1, z))
-    for start in range(0, n_steps, chunk):
-        n = min(chunk, n_steps - start)
-        if pb.spd is None:
-            y = _m.integrate_rk4(y, pb.par, pb.zeta, pb.dt, n, buf, bufq, store_q, start)
-        else:
-            y = _m.integrate_rk4_var(
-                y, pb.par, pb.zeta, pb.spd, pb.dt, n, buf, bufq, store_q, start
+    # chunk i is decimated in a thread while the kernel (nogil) integrates chunk i + 1: the same
+    # sums in the same order, on two cores (issue 16)
+    pending: _Decimation | None = None
+    try:
+        for start in range(0, n_steps, chunk):
+            n = min(chunk, n_steps - start)
+            if pb.spd is None:
+                y = _m.integrate_rk4(y, pb.par, pb.zeta, pb.dt, n, buf, bufq, store_q, start)
+            else:
+                y = _m.integrate_rk4_var(
+                    y, pb.par, pb.zeta, pb.spd, pb.dt, n, buf, bufq, store_q, start
+                )
+            if not np.all(np.isfinite(y)):
+                raise ParameterError(
+                    "the integration diverged; reduce the step or check the parameters"
+                )
+            if pending is not None:
+                pending.join()
+            pending = _Decimation(
+                dec, buf[:n, cols], dec_q, bufq[:n].copy() if dec_q is not None else None
             )
-        if not np.all(np.isfinite(y)):
-            raise ParameterError(
-                "the integration diverged; reduce the step or check the parameters"
-            )
-        dec.push(buf[:n, cols])
-        if dec_q is not None:
-            dec_q.push(bufq[:n])
+    finally:
+        if pending is not None:
+            pending.join()
     out = dec.finish()
     signals: dict[str, np.ndarray] = {name: out[:, i] for i, name in enumerate(names)}
     if dec_q is not None:
         signals["ball_loads"] = dec_q.finish()
     return signals
+
+
+class _Decimation(threading.Thread):
+    """Push one chunk's samples (copies) into the decimators, in a thread; :meth:`join`
+    re-raises what the push raised."""
+
+    def __init__(
+        self,
+        dec: _StreamDecimator,
+        x: np.ndarray,
+        dec_q: _StreamDecimator | None,
+        xq: np.ndarray | None,
+    ) -> None:
+        super().__init__(daemon=True)
+        self.dec, self.x, self.dec_q, self.xq = dec, x, dec_q, xq
+        self.error: BaseException | None = None
+        self.start()
+
+    def run(self) -> None:
+        try:
+            self.dec.push(self.x)
+            if self.dec_q is not None and self.xq is not None:
+                self.dec_q.push(self.xq)
+        except BaseException as exc:  # re-raised in the caller's thread by join()
+            self.error = exc
+
+    def join(self, timeout: float | None = None) -> None:
+        super().join(timeout)
+        if self.error is not None:
+            err, self.error = self.error, None
+            raise err
 
 
 def _noise_rms(
