@@ -10,6 +10,8 @@ It is cheap: bounded work per event, and it returns at the first problem.
 
 from __future__ import annotations
 
+from functools import lru_cache
+from pathlib import Path
 from typing import Any
 
 #: Deepest nesting of mappings/sequences accepted. Our files need 4 (sidecar → bearing →
@@ -115,11 +117,72 @@ def load_text(text: str) -> tuple[Any, str | None]:
         return None, f"nested deeper than {MAX_NESTING} levels"
 
 
+#: The parsed copies of the YAML files shipped in ``configs/`` (installed as
+#: ``bearingdiag/_configs/``), made by ``scripts/make_parsed_configs.py``.
+PARSED_NAME = "parsed.json"
+
+
+def shipped_doc(path: Path, raw: bytes) -> Any:
+    """The parsed document of a shipped YAML file from its JSON copy, or :data:`NOT_SHIPPED`.
+
+    A plain ``analyze`` reads three shipped YAML files (the analysis configuration, the ISO
+    10816 table, a catalog bearing); importing PyYAML and parsing them was ~15 ms of every
+    CLI run (issue 16). ``parsed.json`` beside them holds each file's parse with the SHA-256 of
+    its bytes: the copy is used only when ``raw`` hashes to the same value, so an edited file
+    (or one not shipped) is parsed as usual.
+
+    Parameters
+    ----------
+    path : Path
+        The YAML file (``configs/NAME.yaml`` or ``configs/bearings/NAME.yaml``).
+    raw : bytes
+        Its content, as read.
+
+    Returns
+    -------
+    Any
+        A fresh copy of the document (callers may change it), or :data:`NOT_SHIPPED`.
+    """
+    import hashlib
+    import json
+
+    for root in (path.parent, path.parent.parent):
+        table = _parsed_table(str(root / PARSED_NAME))
+        if table is None:
+            continue
+        entry = table.get(path.relative_to(root).as_posix())
+        if entry is not None and entry[0] == hashlib.sha256(raw).hexdigest():
+            return json.loads(json.dumps(entry[1]))
+        return NOT_SHIPPED
+    return NOT_SHIPPED
+
+
+#: What :func:`shipped_doc` returns for a file without a matching parsed copy.
+NOT_SHIPPED: Any = object()
+
+
+@lru_cache(maxsize=4)
+def _parsed_table(twin: str) -> dict[str, tuple[str, Any]] | None:
+    """{relative path: (sha256, document)} of a ``parsed.json``, None if absent or unreadable
+    (then every file is parsed)."""
+    import json
+
+    try:
+        with open(twin, encoding="utf-8") as fh:
+            doc = json.load(fh)
+        return {k: (str(v["sha256"]), v["doc"]) for k, v in doc["files"].items()}
+    except (OSError, ValueError, KeyError, TypeError, AttributeError):
+        return None
+
+
 __all__ = [
     "MAX_ALIASES",
     "MAX_ALIAS_DEPTH",
     "MAX_NESTING",
+    "NOT_SHIPPED",
+    "PARSED_NAME",
     "load_text",
+    "shipped_doc",
     "structure_problem",
     "yaml_error_text",
 ]

@@ -20,8 +20,8 @@ editions:
       from_120_to_600_rpm: [2.0, 1000.0]
     excludes: "pumps with integral or separate drivers (ISO 10816-7)"
     groups:
-      1: "large machines, 300 kW - 50 MW; electrical machines with shaft height H >= 315 mm"
-      2: "medium machines, 15 kW - 300 kW; electrical machines with 160 mm <= H < 315 mm"
+      "1": "large machines, 300 kW - 50 MW; electrical machines with shaft height H >= 315 mm"
+      "2": "medium machines, 15 kW - 300 kW; electrical machines with 160 mm <= H < 315 mm"
     supports:
       rigid: "lowest natural frequency of machine + support >= 1.25 x the main excitation frequency"
       flexible: "any other support"

@@ -14,7 +14,7 @@ from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
-from bearingdiag._yaml import load_text
+from bearingdiag._yaml import NOT_SHIPPED, load_text, shipped_doc
 from bearingdiag.errors import ConfigError
 
 MAX_YAML_BYTES = 1_000_000
@@ -268,6 +268,9 @@ def safe_load_yaml(path: str | Path) -> Any:
         raise ConfigError(f"{p}: not UTF-8 text") from None
     if not text.strip():
         raise ConfigError(f"{p}: empty file")
+    shipped = shipped_doc(p, raw)  # an unchanged shipped file: its parsed copy (issue 16)
+    if shipped is not NOT_SHIPPED:
+        return shipped
     doc, problem = load_text(text)
     if problem is not None:
         raise ConfigError(f"{p}: {problem}")

@@ -145,10 +145,27 @@ def _table_paths() -> list[Path]:
     return [pkg / "_configs" / TABLE_NAME, pkg.parent / "configs" / TABLE_NAME]
 
 
-@lru_cache(maxsize=4)
-def _load(path: str | None) -> dict[str, Any]:
+def _parse(path: Path) -> Any:
+    """The table file's YAML document (an unchanged shipped table from its parsed copy)."""
+    from bearingdiag._yaml import NOT_SHIPPED, shipped_doc
+
+    try:
+        raw = path.read_bytes()
+    except OSError as exc:
+        raise ConfigError(f"cannot read ISO 10816 table {path}: {exc}") from exc
+    data = shipped_doc(path, raw)
+    if data is not NOT_SHIPPED:
+        return data
     import yaml
 
+    try:
+        return yaml.load(raw.decode("utf-8"), Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
+    except (UnicodeDecodeError, yaml.YAMLError) as exc:
+        raise ConfigError(f"cannot read ISO 10816 table {path}: {exc}") from exc
+
+
+@lru_cache(maxsize=4)
+def _load(path: str | None) -> dict[str, Any]:
     if path is None:
         for p in _table_paths():
             if p.is_file():
@@ -160,11 +177,7 @@ def _load(path: str | None) -> dict[str, Any]:
                 + ", ".join(str(p) for p in _table_paths())
                 + ")"
             )
-    try:
-        with open(path, encoding="utf-8") as fh:
-            data = yaml.load(fh, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
-    except (OSError, yaml.YAMLError) as exc:
-        raise ConfigError(f"cannot read ISO 10816 table {path}: {exc}") from exc
+    data = _parse(Path(path))
     if not isinstance(data, dict) or not isinstance(data.get("editions"), dict):
         raise ConfigError(f"ISO 10816 table {path}: missing 'editions' mapping")
     for ed, body in data["editions"].items():
