@@ -124,6 +124,23 @@ def _run(cmd: list[str], gnu_time: str | None) -> tuple[float, float, float, dic
     return wall, cpu, rss, json.loads(r.stdout)
 
 
+#: Opens a long file block-wise and closes it: a CSV's whole parse (into its temporary float64
+#: copy), without the analysis, so the CSV row can say where its time goes.
+OPEN_ONLY = """\
+import json, sys, time
+import pandas  # imported before the clock starts: the parse alone is timed
+from bearingdiag.diagnose.config import default_config
+from bearingdiag.diagnose.streaming import open_long
+stream = default_config().stream
+c0, t0 = time.process_time(), time.perf_counter()
+src = open_long(sys.argv[1], stream=stream)
+c1, t1 = time.process_time(), time.perf_counter()
+assert src is not None, "not streamed"
+src.close()
+print(json.dumps({"wall_s": t1 - t0, "cpu_s": c1 - c0}))
+"""
+
+
 def _cli(p: Path) -> list[str]:
     return [sys.executable, "-m", "bearingdiag", "analyze", str(p), "-b", "skf-6205",
             "--rpm", "1797", "--json"]  # fmt: skip
@@ -179,17 +196,23 @@ def main() -> None:
             mb = lo.stat().st_size / 1e6
             we, _ce, re_, je = _run(_cli(ex), gnu_time)
             wl, cl, rl, jl = _run(_cli(lo), gnu_time)
+            op = _run([sys.executable, "-c", OPEN_ONLY, str(lo)], gnu_time)[3]
+            wo, co = op["wall_s"], op["cpu_s"]
             lo.unlink()
             grow = max(rl - re_, 0.0) * 2**20 / (m * 60 * FS - 10 * FS)
             same = jl["diagnosis"]["fault"] == je["diagnosis"]["fault"] == js["diagnosis"]["fault"]
-            rows.append((fmt, m, mb, t_write, we, re_, wl, cl, rl, jl, grow, same))
-    for fmt, m, mb, t_write, we, re_, wl, cl, rl, jl, grow, same in rows:
+            rows.append((fmt, m, mb, t_write, we, re_, wl, cl, rl, jl, grow, same, wo, co))
+    for fmt, m, mb, t_write, we, re_, wl, cl, rl, jl, grow, same, wo, co in rows:
         print(f"{fmt:5s} 10 s excerpt       {we:8.2f} s            {re_:8.1f} MB   (baseline)")
         print(f"{fmt:5s} {m:g} min ({mb:.0f} MB, written in {t_write:.0f} s) {wl:8.2f} s "
               f"{cl:8.2f} s {rl:8.1f} MB   {jl['diagnosis']['fault']}")  # fmt: skip
         print(f"  RATIO peak {m:g} min / 10 s excerpt: {rl / re_:.2f}x; growth "
               f"{grow:.1f} bytes per sample beyond the excerpt (bounded: 0; read whole was ~85); "
               f"same verdict: {'yes' if same else 'no'}; {m * 60 / wl:.0f}x real time")  # fmt: skip
+        print(f"  of which opening it (for CSV: the whole parse into the temporary copy, one "
+              f"core; timed in a child after its imports): wall {wo:.2f} s, CPU {co:.2f} s = "
+              f"{co / cl:.0%} of the run's CPU; for 1 h pro rata {co * 60 / m:.0f} s CPU "
+              f"({co / (m * 60) * 1e9 / FS:.0f} ns per sample)")  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -345,6 +345,24 @@ def test_cli_bad_parameters_exit_2_one_line(tmp_path, extra):
     assert not (tmp_path / "x.wav").exists()
 
 
+def test_cli_refuses_an_unwritable_out_before_simulating(tmp_path, monkeypatch):
+    import bearingdiag.sim.run as run
+
+    def no_simulation(*a, **k):
+        raise AssertionError("simulated before checking --out")
+
+    monkeypatch.setattr(run, "simulate", no_simulation)
+    (tmp_path / "dir.wav").mkdir()
+    for out, says in (
+        (tmp_path / "no" / "x.wav", "does not exist"),
+        (tmp_path / "dir.wav", "is a folder"),
+    ):
+        code, _, stderr = _cli(["simulate", "--duration", "0.5", "--out", str(out)])
+        assert code == 2
+        if stderr:
+            assert says in stderr and stderr.strip().count("\n") == 0
+
+
 def _numbers_match(new, old, where: str = "", rtol: float = 1e-9) -> list[str]:
     """Where two parsed sidecars differ: text, integers and structure exactly; floats within rtol.
 

@@ -78,6 +78,11 @@ def simulate(
 
     if out.suffix.lower() not in (".wav", ".csv"):
         raise ParameterError(f"{out}: --out must end in .wav or .csv")
+    parent = out.parent if str(out.parent) else Path(".")
+    if not parent.is_dir():  # refused before the simulation, not after it
+        raise ParameterError(f"{out}: cannot write (folder {parent} does not exist)")
+    if out.is_dir():
+        raise ParameterError(f"{out}: is a folder, not a file")
     if duration is None:
         duration = _default_duration_s(bearing, rpm)
     curve = None
