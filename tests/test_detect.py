@@ -239,3 +239,79 @@ def test_deterministic_comb_leaves_the_random_part_an_impact_comb_stays():
     imp_full, imp_rnd = comb(0.3 * noise_ + 3 * bursts)
     assert det_full > 20 and det_rnd < 0.2 * det_full
     assert imp_full > 20 and imp_rnd > 0.5 * imp_full
+
+
+def test_joint_more_of_the_familys_own_lines_is_not_less_evidence():
+    """An inner-race series modulated by the shaft (lines k·BPFI ± m·f_s; physics.md §4.6) in
+    Gaussian band noise. Adding the ±2 and ±3 sidebands the same modulation makes cannot weaken
+    the family's evidence: the floor of each line must be the noise (Rayleigh, β = 2), not the
+    family's own sidebands, which would fatten the fitted law's tail and shrink the lines it
+    normalises (the floor keeps them out, as a CFAR detector's guard cells do)."""
+    res, f, fs_hz = 1.0, 97.06, 10.0
+    for seed in (3, 4, 5):
+        rng = np.random.default_rng(seed)
+        base = _rayleigh_ses(rng, 1000, res)
+        p = {}
+        for m_max in (1, 3):
+            amp = base.copy()
+            for k in range(1, 5):
+                for m in range(-m_max, m_max + 1):
+                    amp[round((k * f + m * fs_hz) / res)] = 10 ** (14 / 20)
+            p[m_max] = _joint(amp, res, f, fault="inner", f_mod=fs_hz).log10_p
+        assert p[3] <= p[1] + 1.0, p  # within a factor 10
+        assert p[1] < -8
+
+
+def _mirror_joint(amp, res, f, fault, f_mod, shaft_hz):
+    from bearingdiag.diagnose.joint import JointConfig, joint_test
+
+    n = amp.size
+    return joint_test(
+        res, amp, fault=fault, f_hz=f, f_mod_hz=f_mod, tolerance=0.02, guard_bins=2,
+        exclude=np.zeros(n, bool), shaft=np.zeros(n, bool), cfg=JointConfig(), shaft_hz=shaft_hz,
+    )  # fmt: skip
+
+
+def test_mirror_partner_that_is_the_familys_own_sideband_does_not_mask():
+    """A line 1.8 Hz below the 7th shaft harmonic (70 Hz) whose mirror image (71.8 Hz) holds
+    power is the shaft's modulation (methods.md §6, mirror test) — unless the mirror image is
+    one of the family's own lines: a ball defect at 2·BSF = 68.17 Hz with its +FTF sideband
+    there (FTF 3.66 Hz). The outer-race family (no sidebands) reading the same spectrum still
+    masks it."""
+    rng = np.random.default_rng(8)
+    res, bdf, shaft = 0.5, 68.17, 10.0
+    ftf = 2 * 7 * shaft - 2 * bdf  # the +FTF sideband sits on the mirror image, 71.83 Hz
+    amp = _rayleigh_ses(rng, 2000, res)
+    for k in range(1, 5):
+        for m in (-1, 0, 1):
+            amp[round((k * bdf + m * ftf) / res)] = 10 ** (20 / 20)
+    ball = _mirror_joint(amp, res, bdf, "ball", ftf, shaft)
+    h1 = next(ln for ln in ball.lines if ln.multiple == 1.0 and ln.order == 0)
+    assert not h1.masked
+    outer = _mirror_joint(amp, res, bdf, "outer", None, shaft)
+    assert next(ln for ln in outer.lines if ln.multiple == 1.0).masked
+
+
+def test_inner_series_beyond_what_cage_slip_moves_bpfi_is_not_the_inner_race():
+    """A cage lag s moves BPFO by −s but BPFI by only s·FTF/(f_s − FTF) (physics.md §2.6): with
+    the ±2 % slip of Randall & Antoni (2011, §2.1), BPFI moves ≤ 1.3 % (CWRU 6205 geometry).
+    The same inner-race comb (harmonics and ±f_s sidebands) found 0.5 % above BPFI is the inner
+    race's; found 2.2 % above it, inside the ±2 % ± 2 bins search window, it needs a slip no
+    rolling element has."""
+    res, f_s, bpfi, ftf = 0.25, 29.95, 162.19, 11.93
+    spec = detect.FamilySpec("inner", bpfi, f_s, ftf / (f_s - ftf))
+    cfg = detect.DetectionConfig()
+    got = {}
+    for dev in (0.005, 0.022):
+        amp = _rayleigh_ses(np.random.default_rng(2), 8000, res)
+        for k in range(1, 5):
+            for m in (-1, 0, 1):
+                amp[round((k * bpfi * (1 + dev) + m * f_s) / res)] = 10 ** (18 / 20)
+        view = detect.SESView(np.arange(amp.size) * res, amp, res)
+        got[dev] = detect.evaluate_family(
+            view, spec, other_windows=np.zeros(amp.size, bool), shaft_hz=f_s,
+            shaft_unc_hz=0.001 * f_s, p_fa=1e-4, band_method="test", cfg=cfg,
+        )  # fmt: skip
+    assert got[0.005].detected
+    assert got[0.022].p_value < 1e-10 and not got[0.022].detected
+    assert any("cage slip" in n for n in got[0.022].notes)

@@ -106,3 +106,26 @@ def test_seeded_outer_defect_at_600_rpm_rings_the_carriers_above():
     assert res.fault == "outer" and res.diagnosis.confidence >= 0.9, res.diagnosis
     gated = _analyze_600(rec, detection=DetectionConfig(carrier_gate=True))
     assert gated.fault == "outer"
+
+
+def test_families_on_the_same_series_share_the_confidence():
+    """The paper-train roller bearing's 2·BSF (57.70 Hz) lies 0.9 % from its BPFO (58.21 Hz),
+    inside the ±2 % slip window (Randall & Antoni 2011, §2.1): a series found at 58.02 Hz is
+    either family's, so the winner keeps half the confidence and says why; a series far
+    from any other family's fundamental keeps its share."""
+    from bearingdiag.diagnose.detect import DetectionConfig, family_specs
+    from bearingdiag.diagnose.joint import JointEvidence
+    from bearingdiag.diagnose.verdict import coincident_share
+
+    specs = family_specs(bpfo_hz=58.21, bpfi_hz=81.79, bdf_hz=57.70, ftf_hz=4.16, shaft_hz=10.0)
+    cfg = DetectionConfig()
+
+    def ev(fault, found):
+        return JointEvidence(
+            fault=fault, expected_hz=found, found_hz=found, apparent_slip=0.0, margin_db=20.0,
+            p_value=1e-20, detected=True, score_db=200.0, band_method="kurtogram",
+        )  # fmt: skip
+
+    won = coincident_share(ev("ball", 58.02), specs, 1.0, cfg)
+    assert won.share == 0.5 and any("indistinguishable from outer" in n for n in won.notes)
+    assert coincident_share(ev("inner", 81.9), specs, 1.0, cfg).share == 1.0

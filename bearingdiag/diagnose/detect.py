@@ -320,6 +320,7 @@ def evaluate_family(
             view, spec, h1, harmonics, sidebands, confirmed, notes,
             other_windows=other_windows, shaft=shaft, shaft_hz=shaft_hz, p_fa=p_fa,
             band_method=band_method, cfg=cfg,
+            speed_unc_rel=shaft_unc_hz / shaft_hz if shaft_hz > 0 else 0.0,
         )  # fmt: skip
     return FamilyEvidence(
         fault=spec.fault,
@@ -353,9 +354,18 @@ def _joint_evidence(
     p_fa: float,
     band_method: str,
     cfg: DetectionConfig,
+    speed_unc_rel: float = 0.0,
 ) -> JointEvidence:
     """The family's evidence from the joint test (:func:`~bearingdiag.diagnose.joint.joint_test`),
-    with the per-line tests of :func:`evaluate_family` kept for the report."""
+    with the per-line tests of :func:`evaluate_family` kept for the report.
+
+    The search window is ±``tolerance`` of the frequency for every family; a cage lag s moves
+    BPFO, BDF and FTF by −s but BPFI by only s·FTF/(f_s − FTF) (≈ 0.6 s; ``slip_gain``,
+    physics.md §2.6), so an inner-race series found further from BPFI than ``tolerance`` ×
+    its slip gain (plus the speed's uncertainty ``speed_unc_rel`` and the guard bins at the
+    highest harmonic pooled, which bound the fundamental's error) needs
+    a slip no rolling element has, and is not the inner race's (Randall & Antoni 2011, §2.1).
+    """
     jt = joint_test(
         view.res,
         view.amp,
@@ -370,6 +380,22 @@ def _joint_evidence(
         shaft_hz=shaft_hz,
     )
     det = jt.passes(p_fa, cfg.joint.confirm_p)
+    gain = abs(spec.slip_gain)
+    if det and jt.f0_hz is not None and 0 < gain < 1:
+        # f0 comes from harmonics up to K: the guard bins at the K-th harmonic bound its error
+        k_max = max((ln.multiple for ln in jt.lines), default=1.0)
+        allowed = (
+            cfg.tolerance * gain + speed_unc_rel + cfg.guard_bins * view.res / (k_max * spec.f_hz)
+        )
+        dev = jt.f0_hz / spec.f_hz - 1.0
+        if abs(dev) > allowed:
+            det = False
+            notes = (
+                *notes,
+                f"its series at {jt.f0_hz:.2f} Hz lies {100 * dev:+.1f} % from {spec.f_hz:.2f} Hz:"
+                f" beyond the ±{100 * allowed:.1f} % a ±{100 * cfg.tolerance:.0f} % cage slip "
+                "(and the speed's uncertainty) moves this family",
+            )
     # a series whose predicted harmonics sit on the shaft-harmonic mask cannot be told from the
     # shaft comb at this record's resolution (issue 14.4: ADI's 2xBSF = 3.98x at 10 Hz, 0.5 Hz bins)
     k_pred = [k for k in range(1, cfg.joint.n_harmonics + 1) if k * spec.f_hz < view.alpha[-1]]

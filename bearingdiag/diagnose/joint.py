@@ -352,44 +352,28 @@ def joint_test(
     step = res / (2.0 * k_max)
     grid = np.arange(f_lo, f_hi + step / 2, step)
     n_eff = max(1.0, max((s[3] - s[2]) / res + 1.0 for s in specs))
-    contrib = []
-    metas = []
+    # the floor is of bins where the family predicts no line: for a modulated series (inner,
+    # ball) its ±1…3 sidebands at the fundamental found first are kept out of every line's
+    # floor, then the sum is taken again; counted in the floor, a modulated series' own
+    # sidebands fatten the tail of the fitted law and shrink the lines it normalises (the
+    # guard cells of a CFAR detector)
     avoid = exclude | shaft
-    for mult, order, lo_hz, hi_hz in specs:
-        i_lo = max(math.floor(lo_hz / res) - 1, 1)
-        i_hi = min(math.ceil(hi_hz / res) + 2, n - 1)
-        centre = 0.5 * (lo_hz + hi_hz)
-        half = max(cfg.floor_fraction * centre, 0.0)
-        r_lo = max(1, min(int((centre - half) / res), i_lo - cfg.min_floor_bins))
-        r_hi = min(n - 1, max(int((centre + half) / res), i_hi + cfg.min_floor_bins))
-        sel = np.zeros(n, dtype=bool)
-        sel[r_lo : r_hi + 1] = True
-        sel[i_lo : i_hi + 1] = False
-        floor_vals = amplitude[sel & ~avoid]
-        if floor_vals.size < 16:
-            floor_vals = amplitude[sel]
-        lam, beta = weibull_floor(floor_vals, cfg.beta_max)
-        seg = amplitude[i_lo : i_hi + 2]
-        if not (lam > 0):
-            z = np.ones(seg.size)
-        else:
-            z = (seg / lam) ** beta
-        zm = shaft[i_lo : i_hi + 2]
-        z = np.where(zm, 1.0, z)
-        pos = (mult * grid + order * mod) / res
-        j = np.floor(pos).astype(int) - i_lo
-        j = np.clip(j, 0, seg.size - 2)
-        contrib.append(z[j] + z[j + 1])
-        all_masked = bool(np.all(zm[np.clip(j, 0, seg.size - 1)]))
-        metas.append((mult, order, beta, all_masked))
-    live = [c for c, m in zip(contrib, metas, strict=True) if not m[3]]
-    total = np.sum(live, axis=0) if live else np.zeros(grid.size)
-    ib = int(np.argmax(total))
+    contrib, metas = _line_terms(amplitude, res, specs, grid, mod, avoid, shaft, cfg)
+    ib = _best(contrib, metas)
+    if fault in ("inner", "ball") and mod > 0:
+        own = _own_bins(fault, float(grid[ib]), mod, res, n, cfg.n_harmonics)
+        contrib, metas = _line_terms(amplitude, res, specs, grid, mod, avoid | own, shaft, cfg)
+        ib = _best(contrib, metas)
     f0 = float(grid[ib])
     lines = []
+    own_at = _own_positions(fault, f0, mod, cfg.n_harmonics)
     for c, (mult, order, beta, masked) in zip(contrib, metas, strict=True):
         at = mult * f0 + order * mod
-        if not masked and shaft_hz > 0 and _mirrored(amplitude, res, at, shaft_hz, c[ib], cfg):
+        if (
+            not masked
+            and shaft_hz > 0
+            and _mirrored(amplitude, res, at, shaft_hz, c[ib], cfg, own_at=own_at)
+        ):
             masked = True
         lines.append(
             LineTerm(
@@ -405,8 +389,83 @@ def joint_test(
     return _summarise(lines, n_eff, f0)
 
 
+def _own_positions(fault: str, f0: float, mod: float, n_harm: int) -> np.ndarray:
+    """Where the family puts its lines at fundamental ``f0``: harmonics 1…K, for inner and
+    ball their ±1…3 sidebands at ``mod``, for ball also BSF = f0/2 and the cage lines."""
+    pos = [k * f0 for k in range(1, n_harm + 1)]
+    if fault in ("inner", "ball") and mod > 0:
+        pos += [k * f0 + m * mod for k in range(1, n_harm + 1) for m in (-3, -2, -1, 1, 2, 3)]
+    if fault == "ball":
+        pos.append(0.5 * f0)
+    return np.array(pos)
+
+
+def _own_bins(fault: str, f0: float, mod: float, res: float, n: int, n_harm: int) -> np.ndarray:
+    """Bins of every line the family predicts at fundamental ``f0`` (:func:`_own_positions`),
+    the two bins straddling each and one more a side: kept out of the floor."""
+    mask = np.zeros(n, dtype=bool)
+    for p in _own_positions(fault, f0, mod, n_harm):
+        i0, i1 = max(math.floor(p / res) - 1, 0), min(math.floor(p / res) + 2, n - 1)
+        if i0 <= i1:
+            mask[i0 : i1 + 1] = True
+    return mask
+
+
+def _line_terms(
+    amplitude: np.ndarray,
+    res: float,
+    specs: list[tuple[float, int, float, float]],
+    grid: np.ndarray,
+    mod: float,
+    avoid: np.ndarray,
+    shaft: np.ndarray,
+    cfg: JointConfig,
+) -> tuple[list[np.ndarray], list[tuple[float, int, float, bool]]]:
+    """Each line's normalised power over the fundamental grid, and (multiple, order, floor
+    shape β, all masked) per line: the floor around the line without the ``avoid`` bins is
+    fitted by :func:`weibull_floor`, shaft bins count z = 1."""
+    n = amplitude.size
+    contrib, metas = [], []
+    for mult, order, lo_hz, hi_hz in specs:
+        i_lo = max(math.floor(lo_hz / res) - 1, 1)
+        i_hi = min(math.ceil(hi_hz / res) + 2, n - 1)
+        centre = 0.5 * (lo_hz + hi_hz)
+        half = max(cfg.floor_fraction * centre, 0.0)
+        r_lo = max(1, min(int((centre - half) / res), i_lo - cfg.min_floor_bins))
+        r_hi = min(n - 1, max(int((centre + half) / res), i_hi + cfg.min_floor_bins))
+        sel = np.zeros(n, dtype=bool)
+        sel[r_lo : r_hi + 1] = True
+        sel[i_lo : i_hi + 1] = False
+        floor_vals = amplitude[sel & ~avoid]
+        if floor_vals.size < 16:
+            floor_vals = amplitude[sel]
+        lam, beta = weibull_floor(floor_vals, cfg.beta_max)
+        seg = amplitude[i_lo : i_hi + 2]
+        z = np.ones(seg.size) if not (lam > 0) else (seg / lam) ** beta
+        zm = shaft[i_lo : i_hi + 2]
+        z = np.where(zm, 1.0, z)
+        pos = (mult * grid + order * mod) / res
+        j = np.clip(np.floor(pos).astype(int) - i_lo, 0, seg.size - 2)
+        contrib.append(z[j] + z[j + 1])
+        all_masked = bool(np.all(zm[np.clip(j, 0, seg.size - 1)]))
+        metas.append((mult, order, beta, all_masked))
+    return contrib, metas
+
+
+def _best(contrib: list[np.ndarray], metas: list[tuple[float, int, float, bool]]) -> int:
+    """Index of the grid fundamental with the largest sum over the unmasked lines."""
+    live = [c for c, m in zip(contrib, metas, strict=True) if not m[3]]
+    return int(np.argmax(np.sum(live, axis=0))) if live else 0
+
+
 def _mirrored(
-    amplitude: np.ndarray, res: float, at_hz: float, shaft_hz: float, power: float, cfg
+    amplitude: np.ndarray,
+    res: float,
+    at_hz: float,
+    shaft_hz: float,
+    power: float,
+    cfg,
+    own_at: np.ndarray | None = None,
 ) -> bool:
     """True when a line near a shaft harmonic n·f_s has a mirror partner at 2n·f_s − f.
 
@@ -414,7 +473,9 @@ def _mirrored(
     modulation of a motor) puts *symmetric* sidebands around n·f_s; a bearing line near a
     shaft harmonic has no partner on the other side. A line within the slip window of a shaft
     harmonic whose mirror holds at least ``mirror_ratio`` of its power (and is itself above
-    the noise) is therefore the shaft's, not evidence for the family.
+    the noise) is therefore the shaft's, not evidence for the family — unless the mirror
+    image is itself one of the family's own lines (``own_at``, e.g. a ball defect's cage-rate
+    sideband), which the family predicts and a shaft modulation does not explain better.
     """
     n_ord = round(at_hz / shaft_hz)
     if n_ord < 1:
@@ -423,6 +484,10 @@ def _mirrored(
     if abs(gap) < 1.5 * res or abs(gap) > cfg.mirror_window * at_hz + 2 * res:
         return False
     m = n_ord * shaft_hz - gap
+    if own_at is not None and own_at.size:
+        d = np.abs(own_at - m)
+        if np.any((d <= 1.5 * res) & (np.abs(own_at - at_hz) > 1.5 * res)):
+            return False
     i = math.floor(m / res)
     j = math.floor(at_hz / res)
     if i < 1 or i + 1 >= amplitude.size or j + 1 >= amplitude.size:

@@ -252,8 +252,47 @@ def decide(
         # band (drawn, and read by the severity) is the impulsive one that carries the series
         ball = (ball_by_band or {}).get(winner.band_method, final["ball"])
         winner, final["ball"], final["cage"] = ball_from_cage(ball, winner)
+    if cfg.statistic == "joint":
+        won = coincident_share(winner, specs, resolution_hz, cfg)
+        if won is not winner:
+            final[winner.fault] = won if final.get(winner.fault) is winner else final[winner.fault]
+            winner = won
     also = [f for f, e in final.items() if e.detected and f != winner.fault]
     return {"fault": winner.fault, "also_detected": also}, [final[f] for f in spec_of], winner
+
+
+def coincident_share(
+    winner: FamilyEvidence,
+    specs: list[FamilySpec],
+    resolution_hz: float,
+    cfg: DetectionConfig,
+) -> FamilyEvidence:
+    """The winner's share against another family whose kinematics put it on the same series.
+
+    When another race or rolling-element family's predicted fundamental lies within the slip
+    window of the series the winner found (rolling elements slip by 1–2 %, so a kinematic
+    frequency is known to that tolerance only; Randall & Antoni 2011, §2.1), both families
+    explain the same harmonic series: a railway roller bearing whose 2·BSF is within 1 % of
+    its BPFO is one. Their shared lines are equally likely under either, and the lines only
+    one of them predicts (±FTF sidebands) are made by both — cage-rate modulation puts them on
+    any family (:func:`family_lines`) — so the verdict keeps the share 1/2 of the posterior
+    (equal priors, as :func:`ball_from_cage` does against the cage), and says why. The verdict
+    itself is the stronger family still.
+    """
+    f_w = winner.found_hz
+    if not (isinstance(winner, JointEvidence) and f_w):
+        return winner
+    for s in specs:
+        if s.fault in (winner.fault, "cage"):
+            continue
+        if abs(f_w - s.f_hz) <= cfg.tolerance * s.f_hz + cfg.guard_bins * resolution_hz:
+            note = (
+                f"indistinguishable from {s.fault}: its predicted {s.f_hz:.2f} Hz lies within "
+                f"the slip window of the series found at {f_w:.2f} Hz; the shared lines decide "
+                "nothing: share 0.50 of the confidence"
+            )
+            return replace(winner, share=winner.share * 0.5, notes=(*winner.notes, note))
+    return winner
 
 
 def ball_from_cage(
@@ -307,6 +346,7 @@ def ball_from_cage(
 
 __all__ = [
     "ball_from_cage",
+    "coincident_share",
     "decide",
     "explain_away",
     "explains",
