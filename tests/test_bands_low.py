@@ -48,8 +48,11 @@ def test_a_wide_spall_at_minus_10_db_is_found_below_the_floor(fault, key):
     assert ev.band_method == "kurtogram-low"
     # at the simulator's fault frequency (its kinematics; slip and load shift it < 2 %)
     assert abs(ev.found_hz / sim.truth["expected_hz"][key] - 1.0) < 0.02
-    # and it is the low band that finds it: without it the same record gives no verdict
-    assert _analyze(rec, bands=OLD_BANDS).fault == "none"
+    # and it is the low band that finds it: without it the same record gives no verdict (the
+    # inner race; the ball's series is now also found above the floor, since the joint test's
+    # floor no longer counts the ball's own cage-rate sidebands: methods.md §6)
+    if fault == "inner":
+        assert _analyze(rec, bands=OLD_BANDS).fault == "none"
 
 
 @pytest.mark.parametrize("snr_db", [10.0, -5.0])

@@ -1,0 +1,46 @@
+"""A loaded railway axlebox bearing at low speed (issue 14): spalls found, the healthy bearing's
+load-zone series the open false alarm (docs/validation.md, null calibration).
+
+The CRH380B's FAG 807811 double-row tapered-roller unit at 600 rpm (≈ 105 km/h on 0.92 m wheels),
+5000 N, 60 µm clearance, simulated with the 5-DOF model (Sawalhi & Randall 2008); the simulator's
+truth is the oracle.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from bearingdiag.diagnose.pipeline import analyze
+from bearingdiag.io.recording import Recording
+from bearingdiag.sim.run import simulate
+
+BEARING, RPM, LOAD_N, CLEARANCE_UM = "fag-807811", 600.0, 5000.0, 60.0
+
+
+def _verdict(fault: str, seed: int) -> str:
+    kw = {"defect_width_mm": 0.1778} if fault != "none" else {}
+    sim = simulate(BEARING, RPM, fault, radial_load_n=LOAD_N, clearance_um=CLEARANCE_UM,
+                   duration_s=1.0, snr_db=0.0, seed=seed, **kw)  # fmt: skip
+    rec = Recording(x=sim.x, fs=sim.fs, unit=sim.unit, source="sim")
+    res = analyze(rec, BEARING, rpm=RPM, radial_load_n=LOAD_N, clearance_um=CLEARANCE_UM,
+                  keep_artifacts=False)  # fmt: skip
+    return res.fault
+
+
+@pytest.mark.parametrize("fault", ["inner", "ball"])
+def test_spall_on_a_loaded_railway_bearing_is_found(fault):
+    """Inner-race and roller spalls of 0.18 mm at 0 dB. Their shaft-rate (inner) and cage-rate
+    (roller) sidebands used to sit in their own lines' floor and normalise them away (p ≈ 0.02
+    where the per-line rule saw 24 dB; methods.md §6, the floor), and a roller's +FTF sideband
+    on the mirror image of a line near 7·f_s masked it."""
+    assert _verdict(fault, 404) == fault
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="open (docs/validation.md, null calibration): the healthy unit's rollers entering the "
+    "load zone make BPFO-periodic impacts that ring the carriers above the band and jitter with "
+    "the rollers' slip as a spall's do; no test here tells them from an outer-race spall",
+)
+def test_healthy_railway_bearing_is_not_called_faulty():
+    assert _verdict("none", 404) == "none"
