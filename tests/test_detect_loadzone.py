@@ -1,9 +1,9 @@
-"""A loaded railway axlebox bearing at low speed (issue 14): spalls found, the healthy bearing's
-load-zone series the open false alarm (docs/validation.md, null calibration).
+"""Loaded bearings at low speed (issue 14): spalls found; the healthy bearing's load-zone series
+(varying compliance, roller entry) the open false alarm (docs/validation.md, null calibration).
 
 The CRH380B's FAG 807811 double-row tapered-roller unit at 600 rpm (≈ 105 km/h on 0.92 m wheels),
-5000 N, 60 µm clearance, simulated with the 5-DOF model (Sawalhi & Randall 2008); the simulator's
-truth is the oracle.
+5000 N, 60 µm clearance, and an SKF 6205 at 600 rpm, 3000 N, 5 µm, simulated with the 5-DOF
+model (Sawalhi & Randall 2008); the simulator's truth is the oracle.
 """
 
 from __future__ import annotations
@@ -44,3 +44,28 @@ def test_spall_on_a_loaded_railway_bearing_is_found(fault):
 )
 def test_healthy_railway_bearing_is_not_called_faulty():
     assert _verdict("none", 404) == "none"
+
+
+def _verdict_6205(fault: str, seed: int) -> str:
+    kw = {"defect_width_mm": 0.2} if fault != "none" else {}
+    sim = simulate("skf-6205", 600.0, fault, radial_load_n=3000.0, clearance_um=5.0,
+                   duration_s=1.0, snr_db=0.0, seed=seed, **kw)  # fmt: skip
+    rec = Recording(x=sim.x, fs=sim.fs, unit=sim.unit, source="sim")
+    res = analyze(rec, "skf-6205", rpm=600.0, radial_load_n=3000.0, clearance_um=5.0,
+                  keep_artifacts=False)  # fmt: skip
+    return res.fault
+
+
+def test_outer_spall_on_a_loaded_600_rpm_bearing_is_found():
+    assert _verdict_6205("outer", 15) == "outer"
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="open (docs/validation.md, null calibration): at 600 rpm the healthy bearing's varying "
+    "compliance makes a BPFO series in a band above the demodulation floor (1.2 kHz here), which "
+    "the random-part test keeps (the balls' slip jitters it); its confidence is 0.5 (no series in "
+    "the carriers above), the verdict still 'outer'",
+)
+def test_healthy_loaded_600_rpm_bearing_is_not_called_faulty():
+    assert _verdict_6205("none", 16) == "none"
