@@ -153,3 +153,33 @@ def test_a_long_records_block_average_leaves_the_low_band_without_its_shaft_line
     assert "kurtogram-low" not in seen and "kurtogram" in seen
     assert np.any(bs.bands["kurtogram-low"].amplitude > 0)
     assert not np.any(bs.bands["kurtogram"].amplitude)
+
+
+@pytest.mark.parametrize(
+    ("fault", "key", "clearance_um", "load_n", "seed"),
+    [
+        # the quick grid's cases (benchmarks/accuracy_sim.py seeds) that were lost this way
+        ("inner", "bpfi", 5.0, 2000.0, 1362901295),
+        ("ball", "bdf", 50.0, 500.0, 2018779174),
+    ],
+)
+def test_a_line_near_k_bpfo_is_not_explained_by_a_bpfo_series_the_band_does_not_show(
+    fault, key, clearance_um, load_n, seed
+):
+    # A wide spall at −10 dB whose series is found in the low band, with no BPFO series
+    # there. Before, one of its lines lying near some k·BPFO (3·BPFO ≈ 2·BPFI on the 6205) was
+    # "explained by varying compliance" and the whole family lost: a series that is not in
+    # the band explains nothing.
+    sim = simulate(bearing="skf-6205", rpm=RPM, fault=fault, clearance_um=clearance_um,
+                   radial_load_n=load_n, duration_s=1.0, snr_db=-10.0, seed=seed,
+                   defect_width_mm=0.5334)  # fmt: skip
+    rec = Recording(x=sim.x, fs=sim.fs, unit=sim.unit, source=f"sim {fault} {seed}")
+    res = analyze(rec, "skf-6205", rpm=RPM, radial_load_n=load_n, clearance_um=clearance_um,
+                  keep_artifacts=False)  # fmt: skip
+    assert res.fault == fault, res.diagnosis
+    ev = res.family(fault)
+    assert ev.band_method == "kurtogram-low"
+    assert ev.explained_by is None
+    assert abs(ev.found_hz / sim.truth["expected_hz"][key] - 1.0) < 0.02
+    outer = res.family("outer")
+    assert not (outer.detected and outer.band_method == "kurtogram-low")

@@ -210,14 +210,16 @@ def detect_families(
                 per_band[name], band, specs, spectrum=part.record_spectrum(), families=gated,
                 shaft_hz=shaft_hz, shaft_unc_hz=shaft_unc, cfg=cfg,
             )  # fmt: skip
-        # below the demodulation floor a BPFO series is a loaded bearing's varying compliance
-        per_band[name] = detect.varying_compliance_rule(
-            per_band[name],
-            band.center_hz - band.bandwidth_hz / 2,
-            floor_hz,
-            band.resolution_hz,
-            cfg,
-        )
+        # below the demodulation floor a BPFO series is a loaded bearing's varying compliance;
+        # where the band shows no BPFO series there is none to refuse or to explain lines with
+        if _has_bpfo_series(per_band[name]):
+            per_band[name] = detect.varying_compliance_rule(
+                per_band[name],
+                band.center_hz - band.bandwidth_hz / 2,
+                floor_hz,
+                band.resolution_hz,
+                cfg,
+            )
         if low:
             per_band[name] = [_within_slip(ev, cfg.tolerance) for ev in per_band[name]]
     if resolved:
@@ -297,6 +299,20 @@ def random_part_gate(
             out, ev, s, band.resolution_hz, cfg, ftf, "deterministic"
         )
     return out
+
+
+def _has_bpfo_series(evs: list[FamilyEvidence]) -> bool:
+    """True when the outer-race family is detected in the band.
+
+    The varying-compliance rule (:func:`~bearingdiag.diagnose.detect.varying_compliance_rule`)
+    refuses a BPFO series below the floor and takes the lines that series explains from the
+    other families. Both presuppose the series: a loaded bearing's varying compliance is a
+    whole comb k·BPFO (Sawalhi & Randall 2008), so where the band shows none, a line of another
+    family that happens to sit near some k·BPFO (on the SKF 6205, 3·BPFO ≈ 2·BPFI) is not
+    explained by it, as lines are explained only by a family that is found elsewhere in the
+    verdict (physics.md §4.6). Before this, one such coincidence removed a wide inner or ball
+    spall's whole series at −10 dB."""
+    return any(ev.fault == "outer" and ev.detected for ev in evs)
 
 
 def _within_slip(ev: FamilyEvidence, tolerance: float) -> FamilyEvidence:
