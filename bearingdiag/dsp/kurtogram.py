@@ -293,14 +293,19 @@ class _Responses:
         return out
 
 
-@lru_cache(maxsize=2)
+@lru_cache(maxsize=4)
 def _responses_cached(n: int) -> _Responses:
     return _Responses(n)
 
 
 def _responses(n: int) -> _Responses:
-    """Filter responses for length n, cached for the last two lengths up to 2^21 samples."""
-    return _responses_cached(n) if n <= 2**21 else _Responses(n)
+    """Filter responses for length n, cached for the last four lengths up to 2^20 samples
+    (≤ 25 MB each).
+
+    An analysis takes up to three kurtograms of three lengths (the raw record, the whitened
+    one, the decimated low band: :mod:`bearingdiag.diagnose.bands`); with room for only two
+    lengths each of them rebuilt its responses on every call."""
+    return _responses_cached(n) if n <= 2**20 else _Responses(n)
 
 
 _STACK_MAX = 2**20  # above this many samples per level, the memory-lean (chunked) path

@@ -161,23 +161,45 @@ def envelope_trend_bands(
         nb = max(k2 - k1 + 1, 1)
         m = min(sfft.next_fast_len(2 * nb + 4), n)
         full = np.zeros(m, dtype=np.complex128)
-        full[:nb] = 2.0 * spec[k1 : k2 + 1]
-        env = np.abs(sfft.ifft(full)) * (m / n) / GRAVITY_M_S2
+        np.multiply(spec[k1 : k2 + 1], 2.0, out=full[:nb])
+        env = np.abs(sfft.ifft(full, overwrite_x=True))
+        del full
+        env *= m / n
+        env /= GRAVITY_M_S2
         lp = min(0.5 * (top - lo), 1000.0)
-        es = sfft.rfft(env - env.mean())
-        es[np.arange(es.size) * (fs * m / n) / m > lp] = 0.0
-        env_f = sfft.irfft(es, n=m) + env.mean()
+        mu = env.mean()
+        env -= mu
+        es = sfft.rfft(env, overwrite_x=True)
+        del env
+        es[_first_bin_above(lp, fs * m / n, m, es.size) :] = 0.0
+        env_f = sfft.irfft(es, n=m, overwrite_x=True)
+        del es
+        env_f += mu
+        pk_pk = float(env_f.max() - env_f.min())
+        np.square(env_f, out=env_f)
         out.append(
             EnvelopeBand(
                 name,
                 (lo, top),
                 truncated_by_nyquist=top < hi,
                 envelope_lowpass_hz=lp,
-                pk_pk_g=float(env_f.max() - env_f.min()),
-                rms_g=float(np.sqrt(np.mean(env_f**2))),
+                pk_pk_g=pk_pk,
+                rms_g=float(np.sqrt(np.mean(env_f))),
             )
         )
     return EnvelopeTrend(TREND_STATUS, tuple(out))
+
+
+def _first_bin_above(f_hz: float, fs_hz: float, m: int, size: int) -> int:
+    """The first bin i < ``size`` of an ``m``-point spectrum at rate ``fs_hz`` with
+    i·fs_hz/m > ``f_hz`` (``size`` if none), evaluated as the mask ``arange(size)·fs_hz/m >
+    f_hz`` would be, without building it."""
+    j = min(max(math.floor(f_hz * m / fs_hz), 0), size)
+    while j > 0 and (j - 1) * fs_hz / m > f_hz:
+        j -= 1
+    while j < size and not j * fs_hz / m > f_hz:
+        j += 1
+    return j
 
 
 __all__ = ["TREND_STATUS", "envelope_trend_bands", "family_content"]
