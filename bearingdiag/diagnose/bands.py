@@ -392,28 +392,32 @@ def _kurtogram_band(
     the spectrum to demodulate instead of ``spec``.
     """
     from bearingdiag.dsp.envelope import ses_from_rfft
-    from bearingdiag.dsp.kurtogram import fast_kurtogram
+    from bearingdiag.dsp.kurtogram_select import kurtogram_select
 
     fs_k = fs if fs_tree is None else fs_tree
     depth = opts.nlevel if nlevel == "opts" else nlevel
-    kg = fast_kurtogram(xk, fs_k, depth, max_fault_hz=f_max)
     top = fs_k / 2 if f_hi is None else f_hi
+
     # The record was high-passed at f_lo: only cells at least half above f_lo are eligible
     # (below it there is nothing but rounding noise), and the part below f_lo is cut off.
     # Cells touching 0 or fs/2 (but the full band) are not eligible either: Antoni's filters
     # are only quasi-analytic, a band at either edge of the spectrum mixes in its mirror
     # image, its coefficients are partly real and its kurtosis is biased (+0.07–0.2 on white
     # noise, 4–8 of its null σ), so it would win the kurtogram on noise alone.
+    def eligible(lv: float, i: int, nb: int) -> bool:
+        bw = fs_k / 2 / nb
+        if (nb > 1 or f_hi is not None) and i in (0, nb - 1):
+            return False
+        return min((i + 1) * bw, top) - max(i * bw, f_lo) >= 0.5 * bw
+
+    # the map in single precision, the most impulsive eligible cell and its K in double
+    # (identical to the double-precision map's choice: dsp/kurtogram_select.py)
+    kg, best = kurtogram_select(xk, fs_k, depth, max_fault_hz=f_max, eligible=eligible)
     best_k, best_lv, lo, hi = -1.0, 0.0, 0.0, fs_k / 2
-    for lv in kg.levels:
-        row = kg.level_row(float(lv))
-        bw = fs_k / 2 / row.size
-        for i, k_val in enumerate(row):
-            c_lo, c_hi = i * bw, (i + 1) * bw
-            if (row.size > 1 or f_hi is not None) and i in (0, row.size - 1):
-                continue
-            if min(c_hi, top) - max(c_lo, f_lo) >= 0.5 * bw and k_val > best_k:
-                best_k, best_lv, lo, hi = float(k_val), float(lv), max(c_lo, f_lo), c_hi
+    if best is not None:
+        best_lv, i, best_k = best
+        bw = fs_k / 2 / round(2.0**best_lv)
+        lo, hi = max(i * bw, f_lo), (i + 1) * bw
     n_node = max(xk.size / 2.0**best_lv, 16.0)
     if f_hi is not None:
         if best_k < 0:

@@ -8,13 +8,14 @@ J. Antoni, "Fast computation of the kurtogram for the detection of transient fau
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 
 import numpy as np
 import scipy.fft as sfft
 
 from bearingdiag.dsp import _validate as V
+from bearingdiag.dsp._kurtogram_filters import FIR1_16, FIR1_24, _filters  # noqa: F401 (re-exported)
 from bearingdiag.errors import ParameterError
 
 LOG2_3_M1 = math.log2(3.0) - 1.0  # 0.585: offset of the ternary levels
@@ -70,84 +71,14 @@ class Kurtogram:
         return self.kwav[i, :: self.kwav.shape[1] // nb].copy()
 
 
-# Antoni's fixed prototype low-passes, MATLAB fir1(16, 0.4) and fir1(24, 2/3·0.4)
-# (= scipy.signal.firwin(17, 0.4) and firwin(25, 0.8/3)). Stored, not designed at run
-# time, so the analysis path never imports scipy.signal (~0.4 s of CLI start-up);
-# tests/test_dsp_kurtogram.py checks them against firwin.
-FIR1_16 = np.array(
-    [
-        -0.0018725211670902768,
-        0.0030766971316153824,
-        0.010843204057061974,
-        -5.6798812653624764e-18,
-        -0.040902339055576796,
-        -0.044692984361066966,
-        0.08101173706022977,
-        0.29237130872031336,
-        0.4003297952290272,
-        0.29237130872031336,
-        0.08101173706022977,
-        -0.04469298436106698,
-        -0.040902339055576796,
-        -5.679881265362473e-18,
-        0.010843204057061974,
-        0.0030766971316153855,
-        -0.0018725211670902768,
-    ]
-)
-FIR1_24 = np.array(
-    [
-        -0.0012472363526519772,
-        0.0005755751499834905,
-        0.003903930270500736,
-        0.007222368706360845,
-        0.005016563813651874,
-        -0.007785027176542693,
-        -0.027243955943037204,
-        -0.036333294676528564,
-        -0.012738872134641848,
-        0.053959755023762934,
-        0.14851850968010544,
-        0.23282718978692224,
-        0.26664898770422957,
-        0.23282718978692227,
-        0.14851850968010544,
-        0.053959755023762934,
-        -0.012738872134641853,
-        -0.036333294676528585,
-        -0.027243955943037204,
-        -0.007785027176542697,
-        0.00501656381365188,
-        0.007222368706360845,
-        0.0039039302705007376,
-        0.0005755751499834908,
-        -0.0012472363526519772,
-    ]
-)
-
-
-@lru_cache(maxsize=1)
-def _filters() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Antoni's quasi-analytic filters h, g (binary) and h1, h2, h3 (ternary)."""
-    n_h = 16
-    k = np.arange(n_h + 1)
-    h = FIR1_16 * np.exp(2j * np.pi * k * 0.125)  # fir1(16, .4) = firwin(17, .4)
-    n = np.arange(2, n_h + 2)
-    g = h[np.mod(1 - n, n_h)] * (-1.0) ** (1 - n)  # MATLAB h(1+mod(1-n,N)), 1-based
-    n_t = (3 * n_h) // 2
-    k = np.arange(n_t + 1)
-    h1 = FIR1_24 * np.exp(2j * np.pi * k * 0.25 / 3)
-    h2 = h1 * np.exp(2j * np.pi * k / 6)
-    h3 = h1 * np.exp(2j * np.pi * k / 3)
-    for a in (h, g, h1, h2, h3):
-        a.setflags(write=False)
-    return h, g, h1, h2, h3
-
-
-def _kurt_rows(c: np.ndarray, opt: str, floor: float, *, inplace: bool = False) -> np.ndarray:
+def _kurt_rows(
+    c: np.ndarray, opt: str, floor: float, *, inplace: bool = False, power: bool = False
+):
     """Antoni's ``kurt`` of each row of ``c`` (complex: −2, real: −3; 'kurt1': −1.27/−1.57).
 
-    With ``inplace`` the rows of ``c`` (a view the caller owns) are mean-removed in place.
+    With ``inplace`` the rows of ``c`` (a view the caller owns) are mean-removed in place. Rows
+    in single precision (complex64) have their moments summed in double. With
+    ``power`` the rows' mean power E|c|² is returned too, as ``(k, e)``.
     """
     mu = np.mean(c, axis=-1, keepdims=True)
     if inplace:
@@ -155,9 +86,10 @@ def _kurt_rows(c: np.ndarray, opt: str, floor: float, *, inplace: bool = False) 
     else:
         c = c - mu
     if np.iscomplexobj(c):
-        v = c.view(np.float64) if c.flags.c_contiguous or c.strides[-1] == 16 else None
+        rdt = c.real.dtype
+        v = c.view(rdt) if c.flags.c_contiguous or c.strides[-1] == c.itemsize else None
         if v is None:  # pragma: no cover - rows of our arrays are always unit-stride
-            v = np.ascontiguousarray(c).view(np.float64)
+            v = np.ascontiguousarray(c).view(rdt)
         p = v[..., 0::2] ** 2
         p += v[..., 1::2] ** 2
         off2, off1 = 2.0, 1.27
@@ -165,17 +97,21 @@ def _kurt_rows(c: np.ndarray, opt: str, floor: float, *, inplace: bool = False) 
         p = c * c
         off2, off1 = 3.0, 1.57
     n = p.shape[-1]
+    acc = None if p.dtype == np.float64 else np.float64  # sums of single-precision rows
     if opt == "kurt2":
-        e = np.sum(p, axis=-1) / n
-        m = np.einsum("ij,ij->i", p, p) / n
+        e = np.sum(p, axis=-1, dtype=acc) / n
+        m = np.einsum("ij,ij->i", p, p, dtype=acc) / n
         off = off2
+        pw = e
     else:
-        e = np.sum(np.sqrt(p), axis=-1) / n
-        m = np.sum(p, axis=-1) / n
+        e = np.sum(np.sqrt(p), axis=-1, dtype=acc) / n
+        m = np.sum(p, axis=-1, dtype=acc) / n
         off = off1
+        pw = m
     with np.errstate(divide="ignore", invalid="ignore"):
         k = m / (e * e) - off
-    return np.where(e > floor, k, 0.0)
+    k = np.where(e > floor, k, 0.0)
+    return (k, pw) if power else k
 
 
 def _smooth_below(m: int) -> int:
@@ -241,13 +177,22 @@ class _Responses:
             z[n - adv :] = taps[:adv]  # the taps advanced by ``adv`` samples (circularly)
             z[: taps.size - adv] = taps[adv:]
             self.half[i] = sfft.rfft(z)
+        self._half32: np.ndarray | None = None
+
+    def _halves(self, dtype) -> np.ndarray:
+        """The half-spectra in ``dtype`` (complex64: a copy, made once)."""
+        if dtype == np.complex128:
+            return self.half
+        if self._half32 is None:
+            self._half32 = self.half.astype(np.complex64)
+        return self._half32
 
     def _take(
         self, row: int, start: int, stop: int, step: int, out: np.ndarray, c: complex
     ) -> None:
         """out[:] = c·P_row[start:stop:step] with P the full (Hermitian) spectrum, stop <= n."""
         n = self.n
-        hh = self.half[row]
+        hh = self._halves(out.dtype)[row]
         nh = n // 2  # bins 0..nh come straight from the half spectrum
         cnt_lo = 0 if start > nh else (min(stop, nh + 1) - start + step - 1) // step
         cnt_lo = min(cnt_lo, out.size)
@@ -310,6 +255,9 @@ def _responses(n: int) -> _Responses:
 
 _STACK_MAX = 2**20  # above this many samples per level, the memory-lean (chunked) path
 _CHUNK = 2**18  # complex elements per chunk in the memory-lean path
+#: single precision (:func:`bearingdiag.dsp.kurtogram_select.kurtogram_select`) only for trees
+#: of at least this many samples (below, the gain is small) and at most ``_STACK_MAX``
+_SINGLE_MIN = 2**16
 
 
 def _kurt_spectra(rows: np.ndarray, drop: int, opt: str, floor: float, workers) -> np.ndarray:
@@ -335,17 +283,37 @@ def _fold_chunked(s3: np.ndarray, resp: _Responses, name: str, k: int, scale: fl
             dst += s3[:, p, l0 : l0 + cnt] * resp.get(name, k, scale, p * m + l0, cnt)
 
 
-def _binary_level(spec, resp: _Responses, k: int, opt: str, floor: float, workers):
-    """Split every node of level k in two: children spectra and their kurtosis."""
+def _fold(s3: np.ndarray, r: np.ndarray) -> np.ndarray:
+    """out[i, f] = Σ_p s3[i, p]·r[f, p]: each filter's response times the parent spectrum,
+    folded for the decimation. In double by ``einsum`` (the reference values); in single by
+    multiply-adds, about twice as fast."""
+    if s3.dtype == np.complex128:
+        return np.einsum("ipm,fpm->ifm", s3, r)
+    nodes, q, m = s3.shape
+    out = np.empty((nodes, r.shape[0], m), dtype=s3.dtype)
+    tmp = np.empty((nodes, m), dtype=s3.dtype)
+    for f in range(r.shape[0]):
+        np.multiply(s3[:, 0], r[f, 0], out=out[:, f])
+        for p in range(1, q):
+            np.multiply(s3[:, p], r[f, p], out=tmp)
+            out[:, f] += tmp
+    return out
+
+
+def _binary_level(
+    spec, resp: _Responses, k: int, opt: str, floor: float, workers, power: bool = False
+):
+    """Split every node of level k in two: children spectra and their kurtosis (and with
+    ``power`` the children's mean power: only on the stacked path, in single precision)."""
     nodes, nk = spec.shape
     m = nk // 2
     s3 = spec.reshape(nodes, 2, m)
     lean = nk * nodes > _STACK_MAX
     if not lean:
-        r = np.empty((2, nk), dtype=np.complex128)
+        r = np.empty((2, nk), dtype=spec.dtype)
         resp.get("h", k, 0.5, out=r[0])
         resp.get("g", k, 0.5, out=r[1])
-        ad = np.einsum("ipm,fpm->ifm", s3, r.reshape(2, 2, m))
+        ad = _fold(s3, r.reshape(2, 2, m))
         del r
     else:
         ad = np.empty((nodes, 2, m), dtype=np.complex128)
@@ -360,6 +328,13 @@ def _binary_level(spec, resp: _Responses, k: int, opt: str, floor: float, worker
         np.negative(dd[:, : m - h2], out=ad[i : i + per, 1, h2:])
     del dd
     spec_next = ad.reshape(2 * nodes, m)
+    if power:
+        c = sfft.ifft(spec_next, axis=-1, workers=workers)
+        ka, ea = _kurt_rows(c[0::2, 16:], opt, floor, inplace=True, power=True)
+        kd, ed = _kurt_rows(c[1::2, 15:], opt, floor, inplace=True, power=True)
+        del c
+        k_out = np.stack([ka, kd], axis=1).reshape(-1)
+        return spec_next, k_out, np.stack([ea, ed], axis=1).reshape(-1)
     if not lean:
         c = sfft.ifft(spec_next, axis=-1, workers=workers)
         ka = _kurt_rows(c[0::2, 16:], opt, floor, inplace=True)
@@ -371,19 +346,22 @@ def _binary_level(spec, resp: _Responses, k: int, opt: str, floor: float, worker
     return spec_next, np.stack([ka, kd], axis=1).reshape(-1)
 
 
-def _ternary_level(spec, resp: _Responses, k: int, opt: str, floor: float, workers):
-    """Kurtosis of the ternary split (level k + 1.585) of every node of level k."""
+def _ternary_level(
+    spec, resp: _Responses, k: int, opt: str, floor: float, workers, power: bool = False
+):
+    """Kurtosis of the ternary split (level k + 1.585) of every node of level k (and with
+    ``power`` their mean power: only on the stacked path, in single precision)."""
     nodes, nk = spec.shape
     m = nk // 3
     s3 = spec.reshape(nodes, 3, m)
-    if nk * nodes <= _STACK_MAX:
-        r = np.empty((3, nk), dtype=np.complex128)
+    if nk * nodes <= _STACK_MAX or power:
+        r = np.empty((3, nk), dtype=spec.dtype)
         for b, f in enumerate(("h1", "h2", "h3")):
             resp.get(f, k, 1 / 3, out=r[b])
-        t = np.einsum("ipm,fpm->ifm", s3, r.reshape(3, 3, m))
+        t = _fold(s3, r.reshape(3, 3, m))
         del r
         c = sfft.ifft(t.reshape(3 * nodes, m), axis=-1, workers=workers, overwrite_x=True)
-        return _kurt_rows(c[:, 16:], opt, floor, inplace=True)
+        return _kurt_rows(c[:, 16:], opt, floor, inplace=True, power=power)
     kq = np.empty((nodes, 3))
     t = np.empty((nodes, m), dtype=np.complex128)
     for b, name in enumerate(("h1", "h2", "h3")):
@@ -466,6 +444,15 @@ def fast_kurtogram(
     J. Antoni, "Fast computation of the kurtogram for the detection of transient faults", MSSP
     21 (2007) 108-124; J. Antoni, R.B. Randall, MSSP 20 (2006) 308-331.
     """
+    kg, _ = _kurtogram(x, fs, nlevel, max_fault_hz, opt, workers, single=False)
+    return kg
+
+
+def _kurtogram(x, fs, nlevel, max_fault_hz, opt, workers, *, single: bool):
+    """:func:`fast_kurtogram`, in single precision when ``single`` and the tree's size
+    suits it. Returns ``(kg, None)`` in double; in single ``(kg, (k_raw, power, ctx))``: the
+    map without its best cell yet, the unclamped K and the power of every cell relative to
+    the record's, and what :func:`bearingdiag.dsp.kurtogram_select._exact_cell` needs."""
     fs = V.positive(fs, "fs")
     x = V.signal(x, min_len=256)
     opt = V.choice(opt, "opt", KURT_OPTIONS)
@@ -486,51 +473,92 @@ def fast_kurtogram(
     block = 3 * 2 ** max(big_l, 3)
     n_used = _smooth_below(n // block) * block
     xs = x[:n_used] - np.mean(x[:n_used])
-    floor = np.finfo(float).eps * max(float(np.mean(xs * xs)), np.finfo(float).tiny)
+    p_rec = max(float(np.mean(xs * xs)), np.finfo(float).tiny)
+    floor = np.finfo(float).eps * p_rec
     resp = _responses(n_used)
+    single = single and _SINGLE_MIN <= n_used <= _STACK_MAX
 
     kd = [_kurt_rows(xs[None, :], opt, floor)]  # level 0: the raw (real) signal
     kq = []
     spec = _full_spectrum_of_real(xs, n_used)[None, :]  # (nodes, length)
     del xs
+    ctx = None
+    if single:
+        ctx = (spec, resp, opt, floor, workers)
+        spec = spec.astype(np.complex64)
+        pd, pq = [np.ones(1)], []  # power of each cell relative to the record's
     for k in range(big_l):
         if k <= big_l - 2:  # ternary split of the level-k nodes -> level k + 1.585
-            kq.append(_ternary_level(spec, resp, k, opt, floor, workers))
-        spec, kk = _binary_level(spec, resp, k, opt, floor, workers)
+            kt = _ternary_level(spec, resp, k, opt, floor, workers, power=single)
+            if single:
+                kt, et = kt
+                pq.append(et / p_rec)
+            kq.append(kt)
+        spec, kk, *ek = _binary_level(spec, resp, k, opt, floor, workers, power=single)
+        if single:
+            pd.append(ek[0] / p_rec)
         kd.append(kk)
     del spec
 
     ncol = 3 * 2**big_l
     kwav = np.zeros((2 * big_l, ncol))
-    kwav[0] = kd[0][0]
-    for i in range(1, big_l):
-        kwav[2 * i - 1] = np.repeat(kd[i], ncol // kd[i].size)
-        kwav[2 * i] = np.repeat(kq[i - 1], ncol // kq[i - 1].size)
-    kwav[2 * big_l - 1] = np.repeat(kd[big_l], ncol // kd[big_l].size)
+    _fill_rows(kwav, kd, kq, big_l)
     kwav = np.where(np.isfinite(kwav) & (kwav > 0), kwav, 0.0)
+    extra = None
+    if single:
+        praw = np.zeros((2 * big_l, ncol))
+        _fill_rows(praw, pd, pq, big_l)
+        kraw = np.zeros((2 * big_l, ncol))
+        _fill_rows(kraw, kd, kq, big_l)  # unclamped, for the error bounds
+        extra = (kraw, praw, ctx)
 
     levels = np.empty(2 * big_l)
     levels[0] = 0.0
     lw = np.ravel(np.column_stack([np.arange(1, big_l + 1), np.arange(1, big_l + 1) + LOG2_3_M1]))
     levels[1:] = lw[: 2 * big_l - 1]
     freq = fs * (np.arange(ncol) / (3 * 2 ** (big_l + 1)) + 1.0 / (3 * 2 ** (big_l + 2)))
-
-    # MATLAB max_IJ: first column holding the global max, then its first row.
-    j = int(np.argmax(kwav.max(axis=0)))
-    i = int(np.argmax(kwav[:, j]))
-    lev = float(levels[i])
-    fi = j / 3 / 2 ** (big_l + 1) + 2.0 ** (-2 - lev)
-    return Kurtogram(
+    kg = Kurtogram(
         kwav=kwav,
         levels=levels,
         freq_hz=freq,
+        best_level=0.0,
+        best_fc_hz=0.0,
+        best_bw_hz=0.0,
+        best_kurtosis=0.0,
+        nlevel=big_l,
+        fs=fs,
+        n_used=n_used,
+    )
+    if not single:
+        return _with_best(kg), None
+    return kg, extra
+
+
+def _fill_rows(out: np.ndarray, kd: list, kq: list, big_l: int) -> None:
+    """The map's rows from the binary (kd) and ternary (kq) levels, each cell repeated over
+    the columns it spans."""
+    ncol = out.shape[1]
+    out[0] = kd[0][0]
+    for i in range(1, big_l):
+        out[2 * i - 1] = np.repeat(kd[i], ncol // kd[i].size)
+        out[2 * i] = np.repeat(kq[i - 1], ncol // kq[i - 1].size)
+    out[2 * big_l - 1] = np.repeat(kd[big_l], ncol // kd[big_l].size)
+
+
+def _with_best(kg: Kurtogram) -> Kurtogram:
+    """``kg`` with its best cell: MATLAB max_IJ, the first column holding the global maximum,
+    then its first row."""
+    kwav, big_l, fs = kg.kwav, kg.nlevel, kg.fs
+    j = int(np.argmax(kwav.max(axis=0)))
+    i = int(np.argmax(kwav[:, j]))
+    lev = float(kg.levels[i])
+    fi = j / 3 / 2 ** (big_l + 1) + 2.0 ** (-2 - lev)
+    return replace(
+        kg,
         best_level=lev,
         best_fc_hz=float(fs * fi),
         best_bw_hz=float(fs * 2.0 ** -(lev + 1)),
         best_kurtosis=float(kwav[i, j]),
-        nlevel=big_l,
-        fs=fs,
-        n_used=n_used,
     )
 
 

@@ -1,0 +1,79 @@
+"""The single-precision kurtogram map and its exact winner (dsp/kurtogram_select.py) against
+the double-precision fast kurtogram (issue 16: the band chosen must not change)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from test_dsp_kurtogram import FS, impulses_through_resonance
+
+from bearingdiag.dsp import kurtogram as K
+from bearingdiag.dsp.kurtogram import fast_kurtogram
+from bearingdiag.dsp.kurtogram_select import _exact_cell, kurtogram_select
+
+
+def _above(f_lo: float):
+    """The analysis' rule (diagnose/bands.py): at least half of the cell above f_lo, no edge
+    cell."""
+
+    def eligible(lv: float, i: int, nb: int) -> bool:
+        bw = FS / 2 / nb
+        if nb > 1 and i in (0, nb - 1):
+            return False
+        return min((i + 1) * bw, FS / 2) - max(i * bw, f_lo) >= 0.5 * bw
+
+    return eligible
+
+
+def _double_choice(kg, eligible):
+    best = None
+    for lv in kg.levels:
+        row = kg.level_row(float(lv))
+        for i, k in enumerate(row):
+            if eligible(float(lv), i, row.size) and (best is None or k > best[2]):
+                best = (float(lv), i, float(k))
+    return best
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_single_map_within_float32_error_and_same_choice(seed):
+    # 2^17 samples: the tree is computed in single precision (2^16 <= n <= 2^20)
+    x = impulses_through_resonance(2**17, seed=seed, sigma=2.0)
+    elig = _above(2400.0)
+    kg, best = kurtogram_select(x, FS, 5, eligible=elig)
+    ref = fast_kurtogram(x, FS, 5)
+    # the single-precision map: float32 rounding (~1e-7 relative), far below any physical
+    # difference between bands (a Gaussian cell's K has a null sigma of ~1e-2 here)
+    np.testing.assert_allclose(kg.kwav, ref.kwav, rtol=1e-5, atol=1e-5)
+    assert not np.array_equal(kg.kwav, ref.kwav)  # it really was single precision
+    lv, i, k = best
+    lv_r, i_r, k_r = _double_choice(ref, elig)
+    assert (lv, i) == (lv_r, i_r)
+    assert k == pytest.approx(k_r, rel=1e-12, abs=0)  # recomputed in double
+    assert kg.best_level == ref.best_level and kg.best_fc_hz == ref.best_fc_hz
+    assert kg.best_kurtosis == pytest.approx(ref.best_kurtosis, rel=1e-12, abs=0)
+    # physics: the impacts ring the 12 kHz resonance, and the chosen band holds it
+    bw = FS / 2 / round(2.0**lv)
+    assert i * bw <= 12000.0 <= (i + 1) * bw
+
+
+def test_exact_cell_equals_double_map_everywhere():
+    x = impulses_through_resonance(2**17 + 3000, seed=3, sigma=1.0)
+    _, extra = K._kurtogram(x, FS, 4, None, "kurt2", 1, single=True)
+    assert extra is not None
+    ref = fast_kurtogram(x, FS, 4)
+    ctx = extra[2]
+    for r in range(1, ref.levels.size):
+        row = ref.level_row(float(ref.levels[r]))
+        got = [_exact_cell(ctx, r, i) for i in range(row.size)]
+        np.testing.assert_allclose(got, row, rtol=1e-12, atol=1e-300)
+
+
+def test_small_tree_in_double_and_no_eligible_cell():
+    x = impulses_through_resonance(2**14, seed=0)
+    elig = _above(2400.0)
+    kg, best = kurtogram_select(x, FS, 4, eligible=elig)
+    ref = fast_kurtogram(x, FS, 4)
+    np.testing.assert_array_equal(kg.kwav, ref.kwav)  # below 2^16 samples: double
+    assert best == _double_choice(ref, elig)
+    assert kurtogram_select(x, FS, 4, eligible=lambda lv, i, nb: False)[1] is None
