@@ -12,6 +12,8 @@ of 0 dB (noise RMS = RMS of the noise-free record). Each record is analysed
 
 * with the speed profile given (the simulator's truth curve, ``rpm_profile=``) and
 * with a tacho channel made from the truth's shaft angle (1 pulse/rev, ``Recording.tacho``),
+* with only the mean rpm given (no tacho, no profile: the analysis must see the speed vary
+  itself and say the fault or "unknown", never "none" for a faulty bearing),
 
 and the script prints the family accuracy (target ≥ 95 %), the order error of the correct
 detections (target ≤ 1 %), the false alarms on the healthy run-ups (target 0), the speed-curve
@@ -93,6 +95,7 @@ def _runs(n_seeds: int) -> None:
     """Run-ups and coast-downs: profile given and tacho channel, every fault."""
     rows = []
     tacho_err: list[float] = []
+    auto_domain: list[str] = []
     t_sim = 0.0
     for prof_name, prof in PROFILES.items():
         for fault in FAULTS:
@@ -104,9 +107,13 @@ def _runs(n_seeds: int) -> None:
                 t_sim += time.perf_counter() - t0
                 truth = _curve(r.truth)
                 rec = Recording(x=r.x, fs=r.fs, unit=r.unit, source="sim")
-                for source in ("profile", "tacho"):
+                for source in ("profile", "tacho", "mean rpm"):
                     if source == "profile":
                         res = analyze(rec, BEARING, rpm_profile=truth)
+                    elif source == "mean rpm":
+                        # auto mode: no tacho, no profile, only the mean rpm given
+                        res = analyze(rec, BEARING, rpm=truth.stats(DURATION_S)["mean_rpm"])
+                        auto_domain.append(res.operating.speed_profile.domain)
                     else:
                         tach = _tacho(truth, r.x.size, r.fs)
                         tacho_err.append(_curve_error(tacho_speed_curve(tach, r.fs), truth))
@@ -127,7 +134,7 @@ def _runs(n_seeds: int) -> None:
     print("\n#### Run-ups 600→2400 rpm and coast-downs 2400→600 rpm over 10 s, SNR 0 dB")
     print("| speed from | fault | correct | order error median / max | verdicts |")
     print("|---|---|---|---|---|")
-    for source in ("profile", "tacho"):
+    for source in ("profile", "tacho", "mean rpm"):
         for fault in FAULTS:
             sel = [rw for rw in rows if rw[3] == source and rw[1] == fault]
             ok = sum(rw[4] == fault for rw in sel)
@@ -135,6 +142,8 @@ def _runs(n_seeds: int) -> None:
             e = f"{100 * np.median(errs):.2f} % / {100 * max(errs):.2f} %" if errs else "–"
             verdicts = ", ".join(sorted({rw[4] for rw in sel}))
             print(f"| {source} | {fault} | {ok}/{len(sel)} | {e} | {verdicts} |")
+    auto = [rw for rw in rows if rw[3] == "mean rpm"]
+    rows = [rw for rw in rows if rw[3] != "mean rpm"]
     faulty = [rw for rw in rows if rw[1] != "none"]
     acc = np.mean([rw[4] == rw[1] for rw in faulty])
     fa = sum(rw[4] not in ("none",) for rw in rows if rw[1] == "none")
@@ -144,6 +153,14 @@ def _runs(n_seeds: int) -> None:
           f"false alarms on healthy: {fa} of {len(rows) - len(faulty)} (target 0)")  # fmt: skip
     print(f"tacho speed curve: median error {100 * np.median(tacho_err):.4f} % "
           f"(max over records {100 * max(tacho_err):.4f} %; target ≤ 0.1 %)")  # fmt: skip
+    # auto mode: a wrong verdict is a fault family other than the truth's (a faulty record
+    # called "none" included); "unknown" is no diagnosis, not a wrong one
+    a_ok = sum(rw[4] == rw[1] for rw in auto)
+    a_unk = sum(rw[4] == "unknown" for rw in auto)
+    a_wrong = len(auto) - a_ok - a_unk
+    print(f"only the mean rpm given (auto mode): {a_ok} right, {a_unk} unknown, {a_wrong} wrong "
+          f"of {len(auto)}; order domain chosen in {auto_domain.count('order')} of "
+          f"{len(auto_domain)} (target: 0 wrong)")  # fmt: skip
     print(f"(simulation time {t_sim:.0f} s)")
 
 

@@ -146,6 +146,38 @@ def test_track_speed_loses_noise():
     assert cur.lost.mean() > 0.5 or cur.confidence.mean() < 0.3
 
 
+@pytest.mark.parametrize("spec", ["600:2400", "2400:600", "1500:1500"])
+def test_frame_speed_check_sees_a_run_up_and_not_a_constant_speed(spec):
+    # shaft harmonics 1-3 in noise: a run-up (600 -> 2400 rpm, the truth's curve) moves the
+    # frames' comb; a constant speed with the same lines does not
+    from bearingdiag.dsp.speed_frames import frame_speed_check
+
+    c, t, th = _ramp_angle(spec, 10.0, fs=5000.0)
+    rng = np.random.default_rng(7)
+    x = sum(a * np.cos(2 * np.pi * h * th + h) for h, a in ((1, 1.0), (2, 0.6), (3, 0.4)))
+    x = x + 1.0 * rng.standard_normal(t.size)
+    chk = frame_speed_check([(x, 5000.0, 2250.0)], (1.0, 2.0, 3.0), (500.0, 4500.0))
+    truth = c.stats(10.0)
+    if truth["max_rpm"] > 1.5 * truth["min_rpm"]:
+        assert chk.varies
+        # the ridge spans the truth's range at the first and last frames' centres
+        ends = sorted(c.rpm_at(np.array([chk.frame_s / 2, 10.0 - chk.frame_s / 2])))
+        assert chk.min_rpm == pytest.approx(ends[0], rel=0.1)
+        assert chk.max_rpm == pytest.approx(ends[1], rel=0.1)
+    else:
+        assert not chk.varies
+        assert chk.gain_db < 1.0
+
+
+def test_frame_speed_check_on_noise_says_constant():
+    from bearingdiag.dsp.speed_frames import frame_speed_check
+
+    for seed in range(3):
+        x = np.random.default_rng(seed).standard_normal(50_000)
+        chk = frame_speed_check([(x, 5000.0, 2250.0)], (1.0, 2.0, 3.0), (500.0, 4500.0))
+        assert not chk.varies
+
+
 def test_speed_curve_validation():
     with pytest.raises(ParameterError, match="increasing"):
         SpeedCurve(np.array([0.0, 0.0]), np.array([1.0, 2.0]), "profile", 1.0, False)

@@ -293,3 +293,18 @@ def test_a_tracked_speed_far_from_the_given_rpm_leaves_the_verdict_unknown():
     assert res.diagnosis.fault == "unknown"
     assert prof.source == "tacholess" and "disagrees with the given rpm" in prof.method
     assert "not trackable" in prof.reason
+
+
+def test_a_run_up_given_only_its_mean_rpm_is_not_read_at_one_speed():
+    # issue 15 auto mode: 600 -> 2400 rpm in 10 s (simulator's truth), outer race, 0 dB, only
+    # the mean rpm given (no tacho, no profile). Each half's shaft comb is smeared and the
+    # ±5 % drift search cannot reach it, so it was analysed at 1500 rpm and called "none".
+    # The frame-wise comb sees the speed move: the record goes to the tracker and the order
+    # domain, and the verdict is the fault or "unknown", never a fault-free bearing
+    r = simulate("skf-6205", 1797.0, "outer", duration_s=10.0, seed=100, rpm_profile="600:2400",
+                 snr_db=0.0, defect_width_mm=0.1778)  # fmt: skip
+    res = analyze(_rec(r), "skf-6205", rpm=1500.0, severity={"transmission": "none"})
+    prof = res.operating.speed_profile
+    assert prof.domain == "order" and prof.source == "tacholess"
+    assert "frame-wise comb" in prof.method
+    assert res.diagnosis.fault in ("outer", "unknown")

@@ -6,7 +6,7 @@ tacholess ridge tracker when the halves disagree; otherwise a flat ``speed_profi
 
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -17,6 +17,7 @@ from bearingdiag.errors import ParameterError
 
 if TYPE_CHECKING:
     from bearingdiag.diagnose.order_domain import SpeedOptions
+    from bearingdiag.dsp.speed_frames import FrameSpeedCheck
 
 #: a drift found in the envelope must concentrate its strongest line's neighbourhood by more
 #: than a line's sub-bin position alone changes it (Hann window: Σp²/(Σp)² of a line falls from
@@ -37,27 +38,40 @@ def tracker_orders(bpfo_order: float) -> tuple[float, ...]:
     return (1.0, 2.0, 3.0, bpfo_order, 2 * bpfo_order)
 
 
+def decimated_for_comb(
+    x: np.ndarray, fs: float, rpm: float, *, spec: np.ndarray | None = None
+) -> tuple[np.ndarray, float]:
+    """The record decimated for the shaft-comb searches near ``rpm`` (harmonics 1–5 within
+    ±30 % kept: a rate of 8× the 5th harmonic at 1.3 × the speed), by the Fourier method (the
+    band below the new Nyquist kept exactly, as scipy.signal.resample does): scipy.fft only,
+    so the analysis path never imports scipy.signal (~0.4-0.9 s of every CLI run's first
+    analysis). ``spec``: ``scipy.fft.rfft(x)`` if the caller has it (only read)."""
+    q = int(fs // (8 * 5 * 1.3 * rpm / 60.0))
+    if q < 2:
+        return x, fs
+    import scipy.fft as sfft
+
+    n, m = x.size, x.size // q
+    spec = sfft.rfft(x) if spec is None else spec
+    return sfft.irfft(spec[: m // 2 + 1], n=m) * (m / n), fs * m / n  # the same duration
+
+
 def speed_varies(
-    x: np.ndarray, fs: float, rpm: float, tolerance: float, *, spec: np.ndarray | None = None
+    x: np.ndarray,
+    fs: float,
+    rpm: float,
+    tolerance: float,
+    *,
+    spec: np.ndarray | None = None,
+    decimated: tuple[np.ndarray, float] | None = None,
 ) -> bool:
     """Cheap check for a varying speed: the comb estimate of each half of the record (near
     ``rpm``) differs by more than ``tolerance`` with both halves confidently estimated.
-    ``spec``: ``scipy.fft.rfft(x)`` if the caller has it (only read)."""
+    ``spec``: ``scipy.fft.rfft(x)`` if the caller has it (only read); ``decimated``: the
+    caller's :func:`decimated_for_comb` of the record."""
     from bearingdiag.dsp.speed import estimate_shaft_speed
 
-    # the comb search reads harmonics 1-5 within ±30 %: decimate to 8x the 5th harmonic first
-    # (the two half-record FFTs then cost little beside the analysis)
-    q = int(fs // (8 * 5 * 1.3 * rpm / 60.0))
-    if q >= 2:
-        # Fourier-method decimation (the band below the new Nyquist kept exactly, as
-        # scipy.signal.resample does): scipy.fft only, so the analysis path never imports
-        # scipy.signal (~0.4-0.9 s of every CLI run's first analysis)
-        import scipy.fft as sfft
-
-        n, m = x.size, x.size // q
-        spec = sfft.rfft(x) if spec is None else spec
-        x = sfft.irfft(spec[: m // 2 + 1], n=m) * (m / n)
-        fs = fs * m / n  # the same duration in m samples
+    x, fs = decimated if decimated is not None else decimated_for_comb(x, fs, rpm, spec=spec)
     h = x.size // 2
     try:
         a = estimate_shaft_speed(x[:h], fs, rpm_nominal=rpm, tolerance=0.3)
@@ -72,6 +86,61 @@ def speed_varies(
     return abs(a.rpm / b.rpm - 1.0) > tolerance
 
 
+@dataclass(frozen=True)
+class DriftEnvelope:
+    """The low-rate squared envelope the drift search reads (the record's first
+    ``n_samples``) and the highest frequency it keeps (Hz)."""
+
+    e: np.ndarray
+    fs_hz: float
+    f_keep_hz: float
+    n_samples: int
+    whole: bool
+
+
+def _line_orders(orders: dict[str, float]) -> tuple[float, ...]:
+    """The envelope lines the drift search sharpens (fault families, their 2nd harmonics)."""
+    return (
+        orders["bpfo"], orders["bpfi"], orders["bdf"] / 2, orders["bdf"],
+        2 * orders["bpfo"], 2 * orders["bpfi"],
+    )  # fmt: skip
+
+
+def drift_envelope(
+    x: np.ndarray,
+    fs: float,
+    rpm: float,
+    orders: dict[str, float],
+    dur: float,
+    opts: SpeedOptions,
+    *,
+    spec: np.ndarray | None = None,
+) -> DriftEnvelope | None:
+    """The squared envelope :func:`drift_curve` reads: the raw record's above the analysis's
+    demodulation floor (``min_band_factor`` × the highest fault frequency) up to 0.45·fs, at
+    most ``DRIFT_MAX_SAMPLES``, low-passed above the lines searched; None when there is no
+    band or too few revolutions."""
+    from bearingdiag.dsp.speed_drift import MAX_DRIFT, squared_envelope_lowrate
+
+    f0 = rpm / 60.0
+    slip = 0.03
+    f_top = max(_line_orders(orders)) * (1 + slip) * (1 + MAX_DRIFT) * f0
+    lo = opts.min_band_factor * max(orders["bpfo"], orders["bpfi"], orders["bdf"]) * f0
+    hi = 0.45 * fs
+    if hi <= 1.5 * lo or dur * f0 < MIN_REVOLUTIONS:
+        return None
+    seg = x[: min(opts.segment_max_samples, DRIFT_MAX_SAMPLES)]
+    # a bend is read only over the whole record (a segment's bend says nothing of the rest)
+    whole = seg.size == x.size
+    try:
+        e, fs_e = squared_envelope_lowrate(
+            seg, fs, (lo, hi), 1.25 * f_top, spec=spec if whole else None
+        )
+    except ParameterError:
+        return None
+    return DriftEnvelope(e, fs_e, 1.25 * f_top, seg.size, whole)
+
+
 def drift_curve(
     x: np.ndarray,
     fs: float,
@@ -81,6 +150,7 @@ def drift_curve(
     opts: SpeedOptions,
     *,
     spec: np.ndarray | None = None,
+    env: DriftEnvelope | None = None,
 ) -> SpeedCurve | None:
     """A slow speed drift seen in the squared envelope, or None.
 
@@ -97,39 +167,26 @@ def drift_curve(
     and (iv) the drift lies inside the searched ±5 %, not at its edge.
 
     The envelope is the raw record's squared envelope above the analysis's demodulation floor
-    (``min_band_factor`` × the highest fault frequency) up to 0.45·fs. ``spec``:
-    ``scipy.fft.rfft(x)`` if the caller has it (used when the search reads the whole record).
+    (``min_band_factor`` × the highest fault frequency) up to 0.45·fs (:func:`drift_envelope`;
+    ``env`` if the caller has it). ``spec``: ``scipy.fft.rfft(x)`` if the caller has it (used
+    when the search reads the whole record).
     """
-    from bearingdiag.dsp.speed_drift import (
-        MAX_DRIFT,
-        estimate_drift,
-        relative_speed,
-        squared_envelope_lowrate,
-    )
+    from bearingdiag.dsp.speed_drift import MAX_DRIFT, estimate_drift, relative_speed
 
-    f0 = rpm / 60.0
-    line_orders = (
-        orders["bpfo"], orders["bpfi"], orders["bdf"] / 2, orders["bdf"],
-        2 * orders["bpfo"], 2 * orders["bpfi"],
-    )  # fmt: skip
-    slip = 0.03
-    f_top = max(line_orders) * (1 + slip) * (1 + MAX_DRIFT) * f0
-    lo = opts.min_band_factor * max(orders["bpfo"], orders["bpfi"], orders["bdf"]) * f0
-    hi = 0.45 * fs
-    if hi <= 1.5 * lo or dur * f0 < MIN_REVOLUTIONS:
+    if env is None:
+        env = drift_envelope(x, fs, rpm, orders, dur, opts, spec=spec)
+    if env is None:
         return None
-    seg = x[: min(opts.segment_max_samples, DRIFT_MAX_SAMPLES)]
-    # a bend is read only over the whole record (a segment's bend says nothing of the rest)
-    whole = seg.size == x.size
+    f0 = rpm / 60.0
     try:
-        e, fs_e = squared_envelope_lowrate(
-            seg, fs, (lo, hi), 1.25 * f_top, spec=spec if whole else None
-        )
-        est = estimate_drift(e, fs_e, f0, line_orders, slip=slip, max_drift=MAX_DRIFT, curved=whole)
+        est = estimate_drift(
+            env.e, env.fs_hz, f0, _line_orders(orders), slip=0.03, max_drift=MAX_DRIFT,
+            curved=env.whole,
+        )  # fmt: skip
     except ParameterError:
         return None
     # the segment's drift per second, extended over the record (a linear ramp)
-    stretch = dur / (seg.size / fs)
+    stretch = dur / (env.n_samples / fs)
     if not (
         est.significant
         and est.smear_bins * stretch > SMEAR_BINS
@@ -152,6 +209,28 @@ def drift_curve(
         f"{est.line_order:.2f} {est.peak_db:.1f} dB over its floor, threshold "
         f"{est.threshold_db:.1f} dB, {est.gain_db:.1f} dB sharper than at constant speed)",
     )
+
+
+def frame_check(
+    dec: tuple[np.ndarray, float],
+    env: DriftEnvelope | None,
+    orders: dict[str, float],
+    rpm_range: tuple[float, float],
+) -> FrameSpeedCheck | None:
+    """The frame-wise comb check (:func:`bearingdiag.dsp.speed_frames.frame_speed_check`) on
+    what the halves and drift checks already made: the decimated record and the drift
+    search's low-rate squared envelope (the record's first ``env.n_samples``; the raw
+    record is read over the same span). None when the range is empty."""
+    from bearingdiag.dsp.speed_frames import frame_speed_check
+
+    if not rpm_range[0] < rpm_range[1]:
+        return None
+    xd, fsd = dec
+    signals = [(xd, fsd, 0.45 * fsd)]
+    if env is not None:
+        n = min(xd.size, round(env.e.size * fsd / env.fs_hz))
+        signals = [(xd[:n], fsd, 0.45 * fsd), (env.e, env.fs_hz, env.f_keep_hz)]
+    return frame_speed_check(signals, tracker_orders(orders["bpfo"]), rpm_range)
 
 
 def from_vibration(
@@ -179,14 +258,23 @@ def from_vibration(
     # the halves of a linear drift differ by half its spread: flag what would smear the
     # highest line over SMEAR_BINS, but not below 0.2 % (the halves' own estimation noise)
     tol = max(0.5 * SMEAR_BINS / (hi_order * float(speed["rpm"]) / 60.0 * dur), 0.002)
-    if mode != "force" and not speed_varies(x, fs, speed["rpm"], tol, spec=spec):
-        drift = drift_curve(x, fs, float(speed["rpm"]), orders, dur, opts, spec=spec)
-        if drift is None:
-            return flat_profile(speed, dur, "the speed does not vary beyond the line width"), None
-        return speed, drift
     r0 = float(speed["rpm"])
     lo = max(60.0, r0 / 3.0)
     hi = min(r0 * 3.0, fs / 2 / (2.1 * orders["bpfo"]) * 60.0)
+    frames_note = ""
+    if mode != "force":
+        dec = decimated_for_comb(x, fs, r0, spec=spec)
+        if not speed_varies(x, fs, r0, tol, decimated=dec):
+            env = drift_envelope(x, fs, r0, orders, dur, opts, spec=spec)
+            drift = drift_curve(x, fs, r0, orders, dur, opts, spec=spec, env=env)
+            if drift is not None:
+                return speed, drift
+            check = frame_check(dec, env, orders, (lo, hi))
+            if check is None or not check.varies:
+                why = "the speed does not vary beyond the line width"
+                return flat_profile(speed, dur, why), None
+            # a speed far beyond the drift search (a run-up given its mean rpm): tracked
+            frames_note = "; speed varies by the " + check.note()
     try:
         curve = track_speed(
             x[: opts.segment_max_samples * 4],
@@ -197,6 +285,8 @@ def from_vibration(
     except ParameterError as exc:
         warnings.append(f"speed seems to vary but cannot be tracked: {exc}")
         return flat_profile(speed, dur, f"speed seems to vary but cannot be tracked: {exc}"), None
+    if frames_note:
+        curve = replace(curve, method=curve.method + frames_note)
     st = curve.stats(dur)
     if speed.get("rpm_given") is not None:
         dis = float(speed["rpm_given"]) / st["mean_rpm"] - 1.0
@@ -251,4 +341,14 @@ def flat_profile(speed: dict[str, Any], dur: float, reason: str) -> dict[str, An
     return speed
 
 
-__all__ = ["drift_curve", "flat_profile", "from_vibration", "speed_varies", "tracker_orders"]
+__all__ = [
+    "DriftEnvelope",
+    "decimated_for_comb",
+    "drift_curve",
+    "drift_envelope",
+    "flat_profile",
+    "frame_check",
+    "from_vibration",
+    "speed_varies",
+    "tracker_orders",
+]

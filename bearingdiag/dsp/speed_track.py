@@ -97,11 +97,26 @@ def _comb_score(
     df = f_bins[1] - f_bins[0]
     n_g = math.floor(math.log(f_hi / f_lo) / math.log1p(TRACK_GRID_REL)) + 1
     grid = f_lo * (1 + TRACK_GRID_REL) ** np.arange(n_g)
+    score = np.sum(comb_parts(pk, df, grid, ords), axis=0) / ords.size
+    return t_fr, grid, score, hop
+
+
+def comb_parts(
+    pk: np.ndarray, df: float, grid: np.ndarray, ords: np.ndarray, f_top: float | None = None
+) -> list[np.ndarray]:
+    """Per order o, the prominence ``pk`` (bins × frames, bin spacing ``df``) at o × every
+    shaft frequency of ``grid``, capped at ``CAP_DB``, with **one spectral line counted once**
+    (Notes step 2 of :func:`track_speed`); an order above ``f_top`` (Hz, the signal's usable
+    band) scores 0."""
+    n_bins = pk.shape[0]
     peak_id = _peak_regions(pk)
     parts, ids = [], []
     for o in ords:
-        k = np.clip(np.rint(o * grid / df).astype(int), 0, f_bins.size - 1)
-        parts.append(np.clip(pk[k, :], 0.0, CAP_DB))
+        k = np.clip(np.rint(o * grid / df).astype(int), 0, n_bins - 1)
+        part = np.clip(pk[k, :], 0.0, CAP_DB)
+        if f_top is not None:
+            part[o * grid > f_top, :] = 0.0
+        parts.append(part)
         ids.append(peak_id[k, :])
     # one spectral line counts once: of two orders whose bins fall on the same peak (a strong
     # line's main lobe spans several bins) only the larger share is kept
@@ -113,8 +128,7 @@ def _comb_score(
                 lower_j = same & ~lower_i
                 parts[i] = np.where(lower_i, 0.0, parts[i])
                 parts[j] = np.where(lower_j, 0.0, parts[j])
-    score = np.sum(parts, axis=0) / ords.size
-    return t_fr, grid, score, hop
+    return parts
 
 
 #: ratios of the speed whose comb can mimic the true one's (sub- and super-multiples, and the
@@ -429,4 +443,4 @@ def _refine_phase(
     )
 
 
-__all__ = ["track_speed"]
+__all__ = ["comb_parts", "track_speed"]
