@@ -18,6 +18,7 @@ from bearingdiag.diagnose.bands import Band, _band_signal
 from bearingdiag.diagnose.config import AnalysisConfig
 from bearingdiag.diagnose.context import Context, rpm_to_hz
 from bearingdiag.diagnose.severity import SeverityOptions
+from bearingdiag.diagnose.speed_resolution import SpeedResolution
 from bearingdiag.report import result as rr
 
 
@@ -29,25 +30,25 @@ def severity_options(
     return so if so.config is not None else replace(so, config=opts.severity)
 
 
-def operating_block(speed: dict[str, Any], ctx: Context, freqs: Any) -> rr.Operating:
+def operating_block(speed: SpeedResolution, ctx: Context, freqs: Any) -> rr.Operating:
     """The operating point the analysis used: speed (and its check), loads, clearance."""
     return rr.Operating(
-        rpm=float(speed["rpm"]),
-        rpm_source=speed["rpm_source"],
-        shaft_hz=rpm_to_hz(speed["rpm"]),
-        rpm_given=speed["rpm_given"],
-        rpm_refined=bool(speed["rpm_refined"]),
-        rpm_estimated=speed["rpm_estimated"],
-        rpm_confidence=speed["rpm_confidence"],
-        rpm_estimate_note=speed["rpm_estimate_note"],
-        rpm_disagreement_pct=speed.get("rpm_disagreement_pct"),
+        rpm=float(speed.rpm),
+        rpm_source=speed.rpm_source,
+        shaft_hz=rpm_to_hz(speed.rpm),
+        rpm_given=speed.rpm_given,
+        rpm_refined=bool(speed.rpm_refined),
+        rpm_estimated=speed.rpm_estimated,
+        rpm_confidence=speed.rpm_confidence,
+        rpm_estimate_note=speed.rpm_estimate_note,
+        rpm_disagreement_pct=speed.rpm_disagreement_pct,
         radial_load_n=ctx.radial_load_n,
         radial_load_source=ctx.radial_load_source,
         axial_load_n=ctx.axial_load_n,
         axial_load_source=ctx.axial_load_source,
         clearance_um=freqs.clearance_um,
         clearance_source=str(ctx.clearance_source or freqs.clearance_source),
-        speed_profile=speed.get("speed_profile"),
+        speed_profile=speed.speed_profile,
     )
 
 

@@ -19,6 +19,7 @@ from bearingdiag.errors import ParameterError
 
 if TYPE_CHECKING:
     from bearingdiag.diagnose.config import AnalysisConfig
+    from bearingdiag.diagnose.speed_resolution import SpeedResolution
 
 #: a tracked or tacho curve with more lost steps than this cannot carry an order analysis
 MAX_LOST_FRACTION = 0.2
@@ -372,15 +373,16 @@ def resolve(
     constant: Any,
     *,
     spec: np.ndarray | None = None,
-) -> tuple[dict[str, Any], SpeedDecision | None]:
+) -> tuple[SpeedResolution, SpeedDecision | None]:
     """The speed of the analysis: a tacho channel, a given profile (option or sidecar), or the
     constant-speed resolution (``constant()``, the pipeline's) followed by a check that the speed
     did not vary — tracked from the vibration when it did. ``spec``: ``scipy.fft.rfft(x)`` if
     the caller has it (only read).
 
-    Returns the ``speed`` part of ``operating`` (with ``speed_profile``) and the decision
+    Returns the speed part of ``operating`` (with ``speed_profile``) and the decision
     (None when the record is analysed at one constant speed as before).
     """
+    from bearingdiag.diagnose.speed_resolution import SpeedResolution
     from bearingdiag.dsp.tacho import tacho_speed_curve
 
     dur = x.size / fs
@@ -407,18 +409,13 @@ def resolve(
             if opts.rpm_profile is not None
             else ValueSource.SIDECAR
         )
-        speed: dict[str, Any] = {
-            "rpm_given": rpm,
-            "rpm_refined": False,
-            "rpm": st["mean_rpm"],
-            "rpm_source": src,
-            "rpm_estimated": None,
-            "rpm_confidence": None,
-            "rpm_estimate_note": f"mean of the {curve.source.value} speed curve",
-        }
+        speed = SpeedResolution(
+            st["mean_rpm"], src, rpm_given=rpm,
+            rpm_estimate_note=f"mean of the {curve.source.value} speed curve",
+        )  # fmt: skip
         if rpm is not None:
             dis = rpm / st["mean_rpm"] - 1.0
-            speed["rpm_disagreement_pct"] = 100 * dis
+            speed = replace(speed, rpm_disagreement_pct=100 * dis)
             if abs(dis) > opts.speed_tolerance:
                 warnings.append(
                     f"speed check: given rpm {rpm:g} but the {curve.source.value} speed curve "
@@ -442,8 +439,7 @@ def resolve(
             f"speed varies ({dec.stats['min_rpm']:.0f}–{dec.stats['max_rpm']:.0f} rpm, "
             f"{curve.source.value}): analysed in the order domain"
         )
-    speed["speed_profile"] = dec.profile()
-    return speed, dec
+    return replace(speed, speed_profile=dec.profile()), dec
 
 
 __all__ = [

@@ -31,6 +31,7 @@ from bearingdiag.diagnose.prepare import (
     resolve_speed,
 )
 from bearingdiag.diagnose.severity import SeverityOptions
+from bearingdiag.diagnose.speed_resolution import SpeedResolution
 from bearingdiag.errors import ParameterError
 from bearingdiag.report import result as rr
 
@@ -150,14 +151,14 @@ def _speed(
     rpm_profile: Any,
     tacho_ppr: int,
     tacholess: str,
-) -> tuple[dict[str, Any], Any]:
+) -> tuple[SpeedResolution, Any]:
     """The speed the analysis uses: constant (checked against the signal) or a speed curve
     (:func:`bearingdiag.diagnose.order_domain.resolve`; issue 15)."""
     from bearingdiag.diagnose import order_domain as _od  # variable speed (issue 15)
 
     x, fs = prep.x, prep.fs
 
-    def _constant_speed() -> dict[str, Any]:
+    def _constant_speed() -> SpeedResolution:
         if ctx.rpm is None:
             check_fs_for_any_speed(ctx.bearing, fs, x.size, prep.src, opts.fs_per_fault)
         return resolve_speed(x, fs, ctx, opts, prep.warnings)
@@ -174,7 +175,7 @@ def _analyze_at_speed(
     prep: Prepared,
     ctx: Context,
     opts: AnalysisConfig,
-    speed: dict[str, Any],
+    speed: SpeedResolution,
     sdec: Any,
     t0: float,
     *,
@@ -186,7 +187,7 @@ def _analyze_at_speed(
     x, fs, b = prep.x, prep.fs, ctx.bearing
     freqs = corrected_frequencies(
         b,
-        speed["rpm"],
+        speed.rpm,
         radial_load_n=ctx.radial_load_n,
         axial_load_n=ctx.axial_load_n,
         clearance_um=ctx.clearance_um,
@@ -198,7 +199,7 @@ def _analyze_at_speed(
                     ses_average=ses_average, spec=prep.spectrum)  # fmt: skip
     timings["bands"] = time.perf_counter() - t1
     t2 = time.perf_counter()
-    det = detection_stage(bs, freqs, span, refined=bool(speed["rpm_refined"]), opts=opts,
+    det = detection_stage(bs, freqs, span, refined=bool(speed.rpm_refined), opts=opts,
                           x=x, fs=fs, sdec=sdec)  # fmt: skip
     timings["detect"] = time.perf_counter() - t2
     t3 = time.perf_counter()

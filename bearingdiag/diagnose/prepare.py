@@ -7,7 +7,7 @@ its length and sample rate carry the fault frequencies. Method: physics.md §4.5
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -15,6 +15,7 @@ import numpy as np
 from bearingdiag.bearing.geometry import Bearing
 from bearingdiag.diagnose.config import AnalysisConfig
 from bearingdiag.diagnose.context import Context, Source
+from bearingdiag.diagnose.speed_resolution import SpeedResolution
 from bearingdiag.errors import AnalysisError, ParameterError
 
 
@@ -132,7 +133,7 @@ def resolve_speed(
     ctx: Context,
     opts: AnalysisConfig,
     warnings: list[str],
-) -> dict[str, Any]:
+) -> SpeedResolution:
     """The nominal speed of the context, checked against (or, if absent, taken from) the signal.
 
     A nominal speed within ``speed_tolerance`` of a confident shaft line is refined to it
@@ -154,45 +155,39 @@ def resolve_speed(
             est = estimate_shaft_speed(x, fs, rpm_range=(rpm_min, opts.speed_search_max_rpm))
     except ParameterError:
         est = None
-    out: dict[str, Any] = {
-        "rpm_given": rpm,
-        "rpm_refined": False,
-        "rpm_estimated": None,
-        "rpm_confidence": None if est is None else float(est.confidence),
-        "rpm_estimate_note": None,
-    }
+    conf = None if est is None else float(est.confidence)
+    note = None
     c_min = opts.speed_confidence_min
     confident = est is not None and est.f_shaft_hz > 0 and est.confidence >= c_min
     if est is None or not est.f_shaft_hz > 0:
-        out["rpm_estimate_note"] = "no shaft line found in the signal"
+        note = "no shaft line found in the signal"
     elif not confident:
         # a weak comb's peak is anywhere: never shown as a speed that means something
-        out["rpm_estimate_note"] = (
-            f"shaft-line comb too weak: confidence {est.confidence:.2f} < {c_min}"
-        )
+        note = f"shaft-line comb too weak: confidence {est.confidence:.2f} < {c_min}"
     if rpm is None:
         if not confident:
-            why = out["rpm_estimate_note"]
             raise AnalysisError(
-                f"no shaft speed given and could not estimate the speed from the signal ({why}): "
+                f"no shaft speed given and could not estimate the speed from the signal ({note}): "
                 "pass --rpm"
             )
-        out.update(rpm=est.rpm, rpm_source=Source.ESTIMATED, rpm_estimated=est.rpm)
         warnings.append(
             f"shaft speed estimated from the signal: {est.rpm:.1f} rpm "
             f"(confidence {est.confidence:.2f}); pass --rpm to override"
         )
-        return out
-    out.update(rpm=float(rpm), rpm_source=source)
+        return SpeedResolution(
+            est.rpm, Source.ESTIMATED, rpm_estimated=est.rpm, rpm_confidence=conf
+        )
+    out = SpeedResolution(
+        float(rpm), source, rpm_given=rpm, rpm_confidence=conf, rpm_estimate_note=note
+    )
     if not confident:
         warnings.append(
             f"speed check: could not estimate the speed from the signal "
-            f"({out['rpm_estimate_note']}); the {source} {rpm:g} rpm is not checked"
+            f"({note}); the {source} {rpm:g} rpm is not checked"
         )
         return out
-    out["rpm_estimated"] = est.rpm
     dis = est.rpm / rpm - 1.0
-    out["rpm_disagreement_pct"] = 100 * dis
+    out = replace(out, rpm_estimated=est.rpm, rpm_disagreement_pct=100 * dis)
     if abs(dis) > opts.speed_tolerance:
         warnings.append(
             f"speed check: {source} rpm {rpm:g} but the signal's shaft line says "
@@ -200,8 +195,7 @@ def resolve_speed(
         )
     elif est.confidence >= opts.speed_confidence_refine:
         # refine the nominal value with the signal's line (physics.md §4.5, §4.7)
-        out["rpm"] = est.rpm
-        out["rpm_refined"] = True
+        out = replace(out, rpm=est.rpm, rpm_refined=True)
     return out
 
 

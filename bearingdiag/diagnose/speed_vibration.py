@@ -7,7 +7,7 @@ tacholess ridge tracker when the halves disagree; otherwise a flat ``speed_profi
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -17,6 +17,7 @@ from bearingdiag.errors import ParameterError
 
 if TYPE_CHECKING:
     from bearingdiag.diagnose.order_domain import SpeedOptions
+    from bearingdiag.diagnose.speed_resolution import SpeedResolution
     from bearingdiag.dsp.speed_frames import FrameSpeedCheck
 
 #: a drift found in the envelope must concentrate its strongest line's neighbourhood by more
@@ -236,7 +237,7 @@ def frame_check(
 def from_vibration(
     x: np.ndarray,
     fs: float,
-    speed: dict[str, Any],
+    speed: SpeedResolution,
     orders: dict[str, float],
     dur: float,
     hi_order: float,
@@ -244,7 +245,7 @@ def from_vibration(
     warnings: list[str],
     *,
     spec: np.ndarray | None = None,
-) -> tuple[dict[str, Any], SpeedCurve | None]:
+) -> tuple[SpeedResolution, SpeedCurve | None]:
     """No tacho and no profile: ``speed`` is the constant-speed resolution; check from the
     vibration whether the speed varied (the halves' shaft comb, then the envelope lines'
     drift, :func:`drift_curve`) and track it when it did. Returns the speed block and the
@@ -257,8 +258,8 @@ def from_vibration(
         return flat_profile(speed, dur, "speed tracking off (tacholess='off')"), None
     # the halves of a linear drift differ by half its spread: flag what would smear the
     # highest line over SMEAR_BINS, but not below 0.2 % (the halves' own estimation noise)
-    tol = max(0.5 * SMEAR_BINS / (hi_order * float(speed["rpm"]) / 60.0 * dur), 0.002)
-    r0 = float(speed["rpm"])
+    tol = max(0.5 * SMEAR_BINS / (hi_order * float(speed.rpm) / 60.0 * dur), 0.002)
+    r0 = float(speed.rpm)
     lo = max(60.0, r0 / 3.0)
     hi = min(r0 * 3.0, fs / 2 / (2.1 * orders["bpfo"]) * 60.0)
     frames_note = ""
@@ -288,8 +289,8 @@ def from_vibration(
     if frames_note:
         curve = replace(curve, method=curve.method + frames_note)
     st = curve.stats(dur)
-    if speed.get("rpm_given") is not None:
-        dis = float(speed["rpm_given"]) / st["mean_rpm"] - 1.0
+    if speed.rpm_given is not None:
+        dis = float(speed.rpm_given) / st["mean_rpm"] - 1.0
         if abs(dis) > HARMONIC_DISAGREEMENT:
             # the tracker's comb can lock on a ratio of the speed (3/2: the ball-pass order
             # then lands on BPFI/f_s; 1/2, 2): two speed sources this far apart leave the
@@ -303,42 +304,42 @@ def from_vibration(
             st = curve.stats(dur)
         if abs(dis) > opts.speed_tolerance:
             warnings.append(
-                f"speed check: rpm {speed['rpm_given']:g} but the speed tracked from the "
+                f"speed check: rpm {speed.rpm_given:g} but the speed tracked from the "
                 f"signal averages {st['mean_rpm']:.1f} rpm ({st['min_rpm']:.0f}–"
                 f"{st['max_rpm']:.0f})"
             )
     from bearingdiag.report.result import ValueSource
 
-    speed = {
-        **speed,
-        "rpm": st["mean_rpm"],
-        "rpm_source": ValueSource.ESTIMATED,
-        "rpm_refined": False,
-        "rpm_estimate_note": "mean of the speed curve tracked from the signal",
-    }
+    speed = replace(
+        speed,
+        rpm=st["mean_rpm"],
+        rpm_source=ValueSource.ESTIMATED,
+        rpm_refined=False,
+        rpm_estimate_note="mean of the speed curve tracked from the signal",
+    )
     return speed, curve
 
 
-def flat_profile(speed: dict[str, Any], dur: float, reason: str) -> dict[str, Any]:
+def flat_profile(speed: SpeedResolution, dur: float, reason: str) -> SpeedResolution:
     """``speed`` with a flat ``speed_profile``: one speed over the record (no curve points)."""
     from bearingdiag.report.result import SpeedProfile, ValueSource
 
-    rpm = float(speed["rpm"])
-    estimated = speed.get("rpm_source") == ValueSource.ESTIMATED
-    conf = speed.get("rpm_confidence") if estimated else 1.0
-    speed["speed_profile"] = SpeedProfile(
+    rpm = float(speed.rpm)
+    estimated = speed.rpm_source == ValueSource.ESTIMATED
+    conf = speed.rpm_confidence if estimated else 1.0
+    profile = SpeedProfile(
         min_rpm=rpm,
         max_rpm=rpm,
         mean_rpm=rpm,
         source=(SpeedSource.CONSTANT if estimated else SpeedSource.GIVEN).value,
-        method=str(speed.get("rpm_estimate_note") or "constant speed"),
+        method=str(speed.rpm_estimate_note or "constant speed"),
         confidence=float(conf) if conf is not None else 0.0,
         lost_fraction=0.0,
         domain="time",
         reason=f"constant speed over {dur:.3g} s: {reason}",
         curve=None,
     )
-    return speed
+    return replace(speed, speed_profile=profile)
 
 
 __all__ = [

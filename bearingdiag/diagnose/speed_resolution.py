@@ -1,0 +1,50 @@
+"""The resolved shaft speed, typed, as it passes from the speed stage to the result (issue 13,
+issue 15): the speed the analysis uses and how it was reached."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from bearingdiag.report.result import SpeedProfile, ValueSource
+
+
+@dataclass(frozen=True)
+class SpeedResolution:
+    """The speed part of ``operating``, made by the speed stage
+    (:func:`bearingdiag.diagnose.prepare.resolve_speed`,
+    :func:`bearingdiag.diagnose.order_domain.resolve`) and read by
+    :func:`bearingdiag.diagnose.assemble.operating_block`.
+
+    Attributes
+    ----------
+    rpm : float
+        The (mean) shaft speed the analysis uses (rpm).
+    rpm_source : ValueSource
+    rpm_given : float or None
+        The speed given by the caller, a sidecar or the file (rpm).
+    rpm_refined : bool
+        The given speed was replaced by the agreeing, confident estimate from the signal.
+    rpm_estimated : float or None
+        The signal's estimate when confident (rpm).
+    rpm_confidence : float or None
+        Confidence of the signal's estimate (0–1).
+    rpm_estimate_note : str or None
+        Why there is no estimate, or where the speed came from.
+    rpm_disagreement_pct : float or None
+        (estimate or curve mean) against the given speed (%).
+    speed_profile : SpeedProfile or None
+        The speed over the record (flat at constant speed).
+    """
+
+    rpm: float
+    rpm_source: ValueSource
+    rpm_given: float | None = None
+    rpm_refined: bool = False
+    rpm_estimated: float | None = None
+    rpm_confidence: float | None = None
+    rpm_estimate_note: str | None = None
+    rpm_disagreement_pct: float | None = None
+    speed_profile: SpeedProfile | None = None
+
+
+__all__ = ["SpeedResolution"]
