@@ -213,25 +213,37 @@ def drift_curve(
 
 
 def frame_check(
+    x: np.ndarray,
+    fs: float,
     dec: tuple[np.ndarray, float],
-    env: DriftEnvelope | None,
     orders: dict[str, float],
     rpm_range: tuple[float, float],
+    *,
+    spec: np.ndarray | None = None,
 ) -> FrameSpeedCheck | None:
-    """The frame-wise comb check (:func:`bearingdiag.dsp.speed_frames.frame_speed_check`) on
-    what the halves and drift checks already made: the decimated record and the drift
-    search's low-rate squared envelope (the record's first ``env.n_samples``; the raw
-    record is read over the same span). None when the range is empty."""
-    from bearingdiag.dsp.speed_frames import frame_speed_check
+    """The frame-wise comb check (:func:`bearingdiag.dsp.speed_frames.frame_speed_check`) over
+    the whole record: on the decimated record ``dec`` (the halves check's) and on the tracker's
+    high-band squared envelope at the same rate (from the shared ``spec``, ``rfft(x)``).
+    None when the range is empty."""
+    from bearingdiag.dsp.speed_frames import frame_speed_check, squared_envelope_at
 
     if not rpm_range[0] < rpm_range[1]:
         return None
     xd, fsd = dec
+    ords = tracker_orders(orders["bpfo"])
     signals = [(xd, fsd, 0.45 * fsd)]
-    if env is not None:
-        n = min(xd.size, round(env.e.size * fsd / env.fs_hz))
-        signals = [(xd[:n], fsd, 0.45 * fsd), (env.e, env.fs_hz, env.f_keep_hz)]
-    return frame_speed_check(signals, tracker_orders(orders["bpfo"]), rpm_range)
+    if xd.size < x.size:  # the envelope at the decimated rate (at full rate it is not cheap)
+        import scipy.fft as sfft
+
+        # the tracker's band (:func:`bearingdiag.dsp.speed_track.high_band_envelope`)
+        f_top = max(ords) * rpm_range[1] / 60.0 * 1.05
+        band = (max(10.0 * f_top, fs / 8.0), 0.45 * fs)
+        if band[1] >= 1.5 * band[0]:
+            spec = sfft.rfft(x) if spec is None else spec
+            ed = squared_envelope_at(spec, x.size, fs, band, xd.size)
+            if ed is not None:
+                signals.append((ed, fsd, 0.45 * fsd))
+    return frame_speed_check(signals, ords, rpm_range)
 
 
 def from_vibration(
@@ -270,7 +282,7 @@ def from_vibration(
             drift = drift_curve(x, fs, r0, orders, dur, opts, spec=spec, env=env)
             if drift is not None:
                 return speed, drift
-            check = frame_check(dec, env, orders, (lo, hi))
+            check = frame_check(x, fs, dec, orders, (lo, hi), spec=spec)
             if check is None or not check.varies:
                 why = "the speed does not vary beyond the line width"
                 return flat_profile(speed, dur, why), None

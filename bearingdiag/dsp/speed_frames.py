@@ -2,8 +2,9 @@
 tracker's multi-order comb on a few short frames, followed by a ridge (physics.md §4.7).
 
 The full tracker (:func:`bearingdiag.dsp.speed_track.track_speed`) costs seconds; this check
-reads ~20 non-overlapping frames of signals the analysis already holds (the decimated record
-and the low-rate squared envelope) and costs a few milliseconds, so that every constant-speed
+reads ~20 non-overlapping frames of the decimated record (the halves check's) and of the
+high-band squared envelope at the same low rate (:func:`squared_envelope_at`, from the
+record's shared spectrum), about one rfft of the record in all, so that every constant-speed
 record can afford it.
 """
 
@@ -16,13 +17,15 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.fft as sfft
 
-from bearingdiag.dsp.speed_track import TRACK_LOST_DB, _ridge, comb_parts
+from bearingdiag.dsp.speed_track import TRACK_LOST_DB, comb_parts
 
 #: log-frequency step of the frame-wise search (1 %: a frame's bin is several % of the speed)
 FRAME_GRID_REL = 0.01
-#: the ridge must beat the best single speed by this much (mean comb, dB) for the speed to vary:
-#: on white noise (no line at all) the ridge's freedom alone gains up to 1.9 dB over the best
-#: single speed (48 records of 1–10 s at 12 and 50 kHz), so a gain above it is a comb that moves
+#: the ridge must beat the best single speed by this much (mean comb, dB) for the speed to vary.
+#: At a constant speed the best single row already holds every frame's lines, and the ridge
+#: gains only what its freedom fits to the noise frames: ≤ 1.4 dB on simulated 3 s records
+#: drifting by ≤ 3 %. On white noise (no line) the freedom alone gains up to 2.2 dB (96 records,
+#: 1–10 s, 12–50 kHz), but no ridge is found there (≤ 2.7 dB over the median, below 3 dB)
 VARYING_GAIN_DB = 2.0
 #: ... and span more than this relative range: beyond what the drift search (±5 %) reads
 VARYING_SPREAD = 0.10
@@ -92,6 +95,54 @@ def _frame_prominence(x: np.ndarray, fs: float, nper: int, n_fr: int) -> tuple[n
     return pk, fs / nper
 
 
+def _max_ridge(score: np.ndarray, step: int) -> np.ndarray:
+    """The path through ``score`` (grid × frames) with |Δi| <= ``step`` per frame that
+    maximises its sum (Viterbi with a running maximum per frame, no cost per step)."""
+    from scipy.ndimage import maximum_filter1d
+
+    n_t = score.shape[1]
+    acc = np.empty_like(score)
+    acc[:, 0] = score[:, 0]
+    for t in range(1, n_t):
+        acc[:, t] = maximum_filter1d(acc[:, t - 1], 2 * step + 1, mode="nearest") + score[:, t]
+    path = np.empty(n_t, dtype=np.int64)
+    path[-1] = int(np.argmax(acc[:, -1]))
+    for t in range(n_t - 1, 0, -1):
+        lo = max(0, path[t] - step)
+        path[t - 1] = lo + int(np.argmax(acc[lo : path[t] + step + 1, t - 1]))
+    return path
+
+
+def squared_envelope_at(
+    spec: np.ndarray, n: int, fs: float, band_hz: tuple[float, float], n_out: int
+) -> np.ndarray | None:
+    """Squared envelope of the band ``band_hz`` of an ``n``-sample record whose rfft is
+    ``spec``, at ``n_out`` samples over the record (ideal low-pass), or None when the band
+    holds too few bins or ``n_out`` exceeds its rate.
+
+    The band's analytic signal is formed at about its critical rate (1.125 × the bandwidth)
+    instead of twice it: the squared envelope's spectrum is the band's self-convolution, a
+    triangle that vanishes at ± the bandwidth, so what folds onto the kept low frequencies f
+    is its tail at (bandwidth − f), about f/bandwidth of its level (−15 dB for the speed
+    lines under 600 Hz of a 16 kHz band): noise for the comb, at half the cost."""
+    df = fs / n
+    k1 = max(1, math.ceil(band_hz[0] / df))
+    k2 = min(n // 2, math.floor(band_hz[1] / df))
+    nb = k2 - k1 + 1
+    if nb < 16:
+        return None
+    m = sfft.next_fast_len(nb + nb // 8)
+    if n_out // 2 + 1 > m // 2 + 1:
+        return None
+    full = np.zeros(m, dtype=np.complex64)
+    full[:nb] = spec[k1 : k2 + 1]
+    z = sfft.ifft(full, overwrite_x=True)
+    e = z.real * z.real + z.imag * z.imag
+    del z
+    es = sfft.rfft(e - e.mean())
+    return sfft.irfft(es[: n_out // 2 + 1], n_out).astype(np.float64)
+
+
 def frame_speed_check(
     signals: Sequence[tuple[np.ndarray, float, float]],
     orders: Sequence[float],
@@ -152,7 +203,7 @@ def frame_speed_check(
         return FrameSpeedCheck(0.0, 0.0, rpm_range[0], rpm_range[0], n_fr, frame_s)
     score = np.sum(best, axis=0) / ords.size
     step = max(1, math.ceil(math.log1p(MAX_RATE_PER_S * frame_s) / math.log1p(FRAME_GRID_REL)))
-    path = _ridge(score, step, penalty=0.01)
+    path = _max_ridge(score, step)
     ridge = float(np.mean(score[path, np.arange(n_fr)]))
     const = float(np.max(np.mean(score, axis=1)))
     med = float(np.mean(np.median(score, axis=0)))
@@ -162,4 +213,4 @@ def frame_speed_check(
     )
 
 
-__all__ = ["FrameSpeedCheck", "frame_speed_check"]
+__all__ = ["FrameSpeedCheck", "frame_speed_check", "squared_envelope_at"]

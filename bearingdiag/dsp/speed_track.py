@@ -282,7 +282,7 @@ def track_speed(
         frame_s = min(0.5, max(0.25, 8.0 / (f_lo * float(ords.min()))), dur / 8)
     frame_s = V.positive(frame_s, "frame_s")
     xd, fsd = _decimate_for(x - np.mean(x), fs, f_top)
-    ed = _envelope_like(x, fs, xd.size, f_top) if envelope else None
+    ed = high_band_envelope(x, fs, xd.size, f_top) if envelope else None
     t_fr, grid, score, hop = _comb_score(xd, fsd, frame_s, dur, ords, f_lo, f_hi, ed)
     n_g = grid.size
     dt_fr = hop / fsd
@@ -341,9 +341,13 @@ def track_speed(
     return curve
 
 
-def _envelope_like(x: np.ndarray, fs: float, n_out: int, f_top: float) -> np.ndarray | None:
+def high_band_envelope(
+    x: np.ndarray, fs: float, n_out: int, f_top: float, *, spec: np.ndarray | None = None
+) -> np.ndarray | None:
     """Squared envelope of the band from max(10·f_top, fs/8) to 0.45·fs, ideally resampled to
-    ``n_out`` samples over the record (the decimated record's rate), or None without a band."""
+    ``n_out`` samples over the record (the decimated record's rate), or None without a band
+    (Notes 5 of :func:`track_speed`). ``spec``: ``scipy.fft.rfft`` of the mean-free ``x`` if
+    the caller has it (only read)."""
     import scipy.fft as sfft
 
     from bearingdiag.dsp.envelope import _analytic_band_from_rfft
@@ -352,9 +356,9 @@ def _envelope_like(x: np.ndarray, fs: float, n_out: int, f_top: float) -> np.nda
     if hi < 1.5 * lo:
         return None
     n = x.size
-    z, _, _ = _analytic_band_from_rfft(
-        sfft.rfft(x - np.mean(x)), n, fs, (lo, hi), True, dtype=np.complex64
-    )
+    if spec is None:
+        spec = sfft.rfft(x - np.mean(x))
+    z, _, _ = _analytic_band_from_rfft(spec, n, fs, (lo, hi), True, dtype=np.complex64)
     e = z.real.astype(np.float64) ** 2 + z.imag.astype(np.float64) ** 2
     del z
     if n_out // 2 + 1 > e.size // 2 + 1:
@@ -443,4 +447,4 @@ def _refine_phase(
     )
 
 
-__all__ = ["comb_parts", "track_speed"]
+__all__ = ["comb_parts", "high_band_envelope", "track_speed"]
