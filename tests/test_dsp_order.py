@@ -160,10 +160,12 @@ def test_frame_speed_check_sees_a_run_up_and_not_a_constant_speed(spec):
     truth = c.stats(10.0)
     if truth["max_rpm"] > 1.5 * truth["min_rpm"]:
         assert chk.varies
-        # the ridge spans the truth's range at the first and last frames' centres
+        # the ridge spans the truth's range at the first and last frames' centres, within a
+        # frame's resolution: at 600 rpm a 0.5 s frame's bin (2 Hz) is 6 % of the 3rd order
+        # and the speed moves ±7 % within the frame
         ends = sorted(c.rpm_at(np.array([chk.frame_s / 2, 10.0 - chk.frame_s / 2])))
-        assert chk.min_rpm == pytest.approx(ends[0], rel=0.1)
-        assert chk.max_rpm == pytest.approx(ends[1], rel=0.1)
+        assert chk.min_rpm == pytest.approx(ends[0], rel=0.13)
+        assert chk.max_rpm == pytest.approx(ends[1], rel=0.13)
     else:
         assert not chk.varies
         assert chk.gain_db < 1.0

@@ -109,7 +109,10 @@ def _max_ridge(score: np.ndarray, step: int) -> np.ndarray:
     path[-1] = int(np.argmax(acc[:, -1]))
     for t in range(n_t - 1, 0, -1):
         lo = max(0, path[t] - step)
-        path[t - 1] = lo + int(np.argmax(acc[lo : path[t] + step + 1, t - 1]))
+        w = acc[lo : path[t] + step + 1, t - 1]
+        # of equal sums (a frame's bins span several grid steps) the one nearest the next step
+        ties = np.flatnonzero(w >= w.max())
+        path[t - 1] = lo + int(ties[np.argmin(np.abs(lo + ties - path[t]))])
     return path
 
 
