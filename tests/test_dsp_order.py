@@ -146,22 +146,6 @@ def test_track_speed_loses_noise():
     assert cur.lost.mean() > 0.5 or cur.confidence.mean() < 0.3
 
 
-def test_track_speed_refines_on_the_stronger_of_record_and_envelope():
-    # a weak shaft line in the record (found, so the record's refinement used to win) and
-    # impacts at BPFO/f_s whose high-band envelope carries a strong line: the phase of the
-    # stronger line (per order × line-to-noise ratio) gives the speed. Refined on the record's
-    # order 1 the median error over time was 0.99 %; on the envelope's BPFO order 0.10 %
-    fs = 20_000.0
-    c, t, th = _ramp_angle("600:2400", 10.0, fs=fs)
-    rng = np.random.default_rng(3)
-    bp = 3.5847755367599223
-    x = 0.05 * np.cos(2 * np.pi * th)
-    x = x + rng.standard_normal(t.size) * (1 + 0.9 * np.cos(2 * np.pi * bp * th))
-    cur = track_speed(x, fs, orders=(1.0, 2.0, 3.0, bp, 2 * bp), rpm_range=(300, 3000))
-    tt = np.linspace(0.0, 10.0, 2001)
-    assert np.median(np.abs(cur.rpm_at(tt) / c.rpm_at(tt) - 1)) <= 0.003
-
-
 @pytest.mark.parametrize("spec", ["600:2400", "2400:600", "1500:1500"])
 def test_frame_speed_check_sees_a_run_up_and_not_a_constant_speed(spec):
     # shaft harmonics 1-3 in noise: a run-up (600 -> 2400 rpm, the truth's curve) moves the

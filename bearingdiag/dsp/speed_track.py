@@ -267,10 +267,8 @@ def track_speed(
        come from the record, the ball-pass ones from the envelope). In white noise over the
        full band the raw shaft lines drown at 0 dB, while the impacts' envelope carries the
        shaft and ball-pass orders (tacholess envelope order analysis: Zhao, Lin, Xu & Lei,
-       Sensors 13 (2013) 10856). The refinement reads the strongest order of the record and
-       of the envelope, whichever line is stronger by prominence + 20·log10(order) (the
-       phase error scales as 1/(order × line-to-noise ratio)): a weak shaft line used to win
-       over the envelope's ball-pass lines because the record was tried first.
+       Sensors 13 (2013) 10856). The refinement reads the envelope's strongest order when the
+       raw signal has none.
 
     References
     ----------
@@ -336,11 +334,10 @@ def track_speed(
     )
     if refine:
         for _ in range(2):
-            # the record's and the envelope's strongest order, whichever line is stronger
-            cands = [_refine_phase(sig, fsd, curve, ords) for sig in (xd, ed) if sig is not None]
-            cands = [c for c in cands if c is not None]
-            if cands:
-                curve = max(cands, key=lambda c: c[1])[0]
+            nxt = _refine_phase(xd, fsd, curve, ords)
+            if nxt is None and ed is not None:
+                nxt = _refine_phase(ed, fsd, curve, ords)
+            curve = nxt or curve
     return curve
 
 
@@ -372,10 +369,8 @@ def high_band_envelope(
 
 def _refine_phase(
     xd: np.ndarray, fsd: float, curve: SpeedCurve, ords: np.ndarray
-) -> tuple[SpeedCurve, float] | None:
-    """Bonnardot-style refinement: phase of the strongest order in the angle domain; returns
-    the refined curve and that order's line strength (its prominence in dB + 20·log10(order):
-    the phase error in revolutions scales as 1/(order × line-to-noise ratio))."""
+) -> SpeedCurve | None:
+    """Bonnardot-style refinement: phase of the strongest order in the angle domain."""
     t = np.arange(xd.size) / fsd
     theta = curve.shaft_angle_rev(t)
     n_rev = float(theta[-1] - theta[0])
@@ -442,7 +437,7 @@ def _refine_phase(
     lost = np.interp(tt, curve.time_s, curve.lost.astype(float)) > 0.5
     head = curve.time_s < tt[0]
     tail = curve.time_s > tt[-1]
-    refined = SpeedCurve(
+    return SpeedCurve(
         np.concatenate([curve.time_s[head], tt, curve.time_s[tail]]),
         np.concatenate([curve.rpm[head], rr, curve.rpm[tail]]),
         SpeedSource.TACHOLESS,
@@ -450,7 +445,6 @@ def _refine_phase(
         np.concatenate([curve.lost[head], lost, curve.lost[tail]]),
         curve.method.split("; ")[0] + f"; phase-refined on order {best_o:g}",
     )
-    return refined, best_p
 
 
 __all__ = ["comb_parts", "high_band_envelope", "track_speed"]
