@@ -97,11 +97,26 @@ def _comb_score(
     df = f_bins[1] - f_bins[0]
     n_g = math.floor(math.log(f_hi / f_lo) / math.log1p(TRACK_GRID_REL)) + 1
     grid = f_lo * (1 + TRACK_GRID_REL) ** np.arange(n_g)
+    score = np.sum(comb_parts(pk, df, grid, ords), axis=0) / ords.size
+    return t_fr, grid, score, hop
+
+
+def comb_parts(
+    pk: np.ndarray, df: float, grid: np.ndarray, ords: np.ndarray, f_top: float | None = None
+) -> list[np.ndarray]:
+    """Per order o, the prominence ``pk`` (bins × frames, bin spacing ``df``) at o × every
+    shaft frequency of ``grid``, capped at ``CAP_DB``, with **one spectral line counted once**
+    (Notes step 2 of :func:`track_speed`); an order above ``f_top`` (Hz, the signal's usable
+    band) scores 0."""
+    n_bins = pk.shape[0]
     peak_id = _peak_regions(pk)
     parts, ids = [], []
     for o in ords:
-        k = np.clip(np.rint(o * grid / df).astype(int), 0, f_bins.size - 1)
-        parts.append(np.clip(pk[k, :], 0.0, CAP_DB))
+        k = np.clip(np.rint(o * grid / df).astype(int), 0, n_bins - 1)
+        part = np.clip(pk[k, :], 0.0, CAP_DB)
+        if f_top is not None:
+            part[o * grid > f_top, :] = 0.0
+        parts.append(part)
         ids.append(peak_id[k, :])
     # one spectral line counts once: of two orders whose bins fall on the same peak (a strong
     # line's main lobe spans several bins) only the larger share is kept
@@ -113,8 +128,7 @@ def _comb_score(
                 lower_j = same & ~lower_i
                 parts[i] = np.where(lower_i, 0.0, parts[i])
                 parts[j] = np.where(lower_j, 0.0, parts[j])
-    score = np.sum(parts, axis=0) / ords.size
-    return t_fr, grid, score, hop
+    return parts
 
 
 #: ratios of the speed whose comb can mimic the true one's (sub- and super-multiples, and the
@@ -268,7 +282,7 @@ def track_speed(
         frame_s = min(0.5, max(0.25, 8.0 / (f_lo * float(ords.min()))), dur / 8)
     frame_s = V.positive(frame_s, "frame_s")
     xd, fsd = _decimate_for(x - np.mean(x), fs, f_top)
-    ed = _envelope_like(x, fs, xd.size, f_top) if envelope else None
+    ed = high_band_envelope(x, fs, xd.size, f_top) if envelope else None
     t_fr, grid, score, hop = _comb_score(xd, fsd, frame_s, dur, ords, f_lo, f_hi, ed)
     n_g = grid.size
     dt_fr = hop / fsd
@@ -327,9 +341,13 @@ def track_speed(
     return curve
 
 
-def _envelope_like(x: np.ndarray, fs: float, n_out: int, f_top: float) -> np.ndarray | None:
+def high_band_envelope(
+    x: np.ndarray, fs: float, n_out: int, f_top: float, *, spec: np.ndarray | None = None
+) -> np.ndarray | None:
     """Squared envelope of the band from max(10·f_top, fs/8) to 0.45·fs, ideally resampled to
-    ``n_out`` samples over the record (the decimated record's rate), or None without a band."""
+    ``n_out`` samples over the record (the decimated record's rate), or None without a band
+    (Notes 5 of :func:`track_speed`). ``spec``: ``scipy.fft.rfft`` of the mean-free ``x`` if
+    the caller has it (only read)."""
     import scipy.fft as sfft
 
     from bearingdiag.dsp.envelope import _analytic_band_from_rfft
@@ -338,9 +356,9 @@ def _envelope_like(x: np.ndarray, fs: float, n_out: int, f_top: float) -> np.nda
     if hi < 1.5 * lo:
         return None
     n = x.size
-    z, _, _ = _analytic_band_from_rfft(
-        sfft.rfft(x - np.mean(x)), n, fs, (lo, hi), True, dtype=np.complex64
-    )
+    if spec is None:
+        spec = sfft.rfft(x - np.mean(x))
+    z, _, _ = _analytic_band_from_rfft(spec, n, fs, (lo, hi), True, dtype=np.complex64)
     e = z.real.astype(np.float64) ** 2 + z.imag.astype(np.float64) ** 2
     del z
     if n_out // 2 + 1 > e.size // 2 + 1:
@@ -429,4 +447,4 @@ def _refine_phase(
     )
 
 
-__all__ = ["track_speed"]
+__all__ = ["comb_parts", "high_band_envelope", "track_speed"]
