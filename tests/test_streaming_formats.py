@@ -101,6 +101,17 @@ def test_a_short_file_and_a_compressed_mat_v5_variable_are_read_whole(tmp_path):
     assert open_long(_csv(tmp_path / "short.csv", x[:100_000], time=True), stream=CFG) is None
 
 
+def test_no_usable_temporary_folder_is_one_line_naming_the_csv(tmp_path, monkeypatch):
+    import tempfile
+
+    p = _csv(tmp_path / "long.csv", _inner(6.0), time=False)
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path / "missing"))
+    with pytest.raises(InputError, match=r"long\.csv: cannot create the temporary copy") as e:
+        open_long(p, stream=CFG)
+    msg = str(e.value)
+    assert "TMPDIR" in msg and "missing" not in msg and "\n" not in msg
+
+
 def test_bad_data_deep_in_a_long_csv_is_one_line_naming_the_file(tmp_path):
     x = _inner(6.0)
     p = _csv(tmp_path / "bad.csv", x, time=True)

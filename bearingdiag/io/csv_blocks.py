@@ -44,9 +44,17 @@ class _Spill:
 
     def __init__(self, path: Path, k: int) -> None:
         self.path = path
-        self.files: list[IO[bytes]] = [
-            tempfile.TemporaryFile(prefix="bearingdiag-") for _ in range(k)
-        ]
+        self.files: list[IO[bytes]] = []
+        try:
+            for _ in range(k):
+                self.files.append(tempfile.TemporaryFile(prefix="bearingdiag-"))
+        except OSError as exc:  # no usable temporary folder (Python's message lists paths)
+            self.close()
+            raise fail(
+                path,
+                "cannot create the temporary copy of the parsed column "
+                f"({exc.strerror or type(exc).__name__}); set TMPDIR to a writable folder",
+            ) from None
 
     def append(self, i: int, x: np.ndarray) -> None:
         try:
