@@ -65,25 +65,44 @@ class SES:
         return float(self.amplitude[k])
 
 
-def _spectrum_of_envelope(e: np.ndarray, n_orig: int, fs_env: float, window: str):
+def _spectrum_of_envelope(
+    e: np.ndarray,
+    n_orig: int,
+    fs_env: float,
+    window: str,
+    *,
+    keep: int | None = None,
+    own: bool = False,
+    dc: float | None = None,
+):
     """One-sided amplitude spectrum of a squared envelope ``e`` sampled at ``fs_env``.
 
     ``n_orig`` is the length of the original record, so that the bin spacing is fs/n_orig = 1/T
-    even when ``e`` is decimated (len(e) * fs / n_orig == fs_env).
+    even when ``e`` is decimated (len(e) * fs / n_orig == fs_env). ``keep``: only the first
+    ``keep`` bins are returned (the same values); ``own``: ``e`` may be overwritten; ``dc``:
+    ``float(np.mean(e))`` when the caller has it.
     """
-    dc = float(np.mean(e))
-    e = e - dc
+    if dc is None:
+        dc = float(np.mean(e))
+    if own:
+        e -= dc
+    else:
+        e = e - dc
     m = e.size
     if window == "hann":
         w = np.hanning(m + 1)[:-1]  # periodic Hann: its DFT is exactly [1/2, -1/4, -1/4]
         spec = sfft.rfft(e * w)
         scale = float(np.sum(w))
     else:
-        spec = sfft.rfft(e)
+        spec = sfft.rfft(e, overwrite_x=own)
         scale = float(m)
+    n_bins = spec.size
+    if keep is not None and keep < n_bins:
+        spec = spec[:keep]
     amp = np.abs(spec) / scale
-    if m % 2 == 0:
-        amp[1:-1] *= 2.0
+    del spec
+    if m % 2 == 0 and amp.size == n_bins:
+        amp[1:-1] *= 2.0  # the Nyquist bin is its own mirror image
     else:
         amp[1:] *= 2.0
     alpha = np.arange(amp.size) * (fs_env / m)
@@ -189,14 +208,16 @@ def ses_from_rfft(
     fs = V.positive(fs, "fs")
     window = V.choice(window, "window", WINDOWS)
     z, fs_z, bnd = _analytic_band_from_rfft(spec, int(n), fs, band_hz, True, dtype=dtype)
-    e = (z.real**2 + z.imag**2).astype(np.float64)
+    e = z.real**2
+    e += z.imag**2
+    e = e.astype(np.float64, copy=False)
     del z
     dc0 = float(np.mean(e))
     k_env = float(np.mean(e * e) / (dc0 * dc0) - 2.0) if dc0 > 0 else 0.0
-    alpha, amp, dc = _spectrum_of_envelope(e, int(n), fs_z, window)
+    keep = None
     if alpha_max_hz is not None:
-        keep = min(amp.size, int(alpha_max_hz * n / fs) + 2)
-        alpha, amp = alpha[:keep], amp[:keep]
+        keep = min(e.size // 2 + 1, int(alpha_max_hz * n / fs) + 2)
+    alpha, amp, dc = _spectrum_of_envelope(e, int(n), fs_z, window, keep=keep, own=True, dc=dc0)
     return SES(
         alpha_hz=alpha,
         amplitude=amp,

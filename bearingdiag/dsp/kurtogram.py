@@ -257,7 +257,7 @@ _STACK_MAX = 2**20  # above this many samples per level, the memory-lean (chunke
 _CHUNK = 2**18  # complex elements per chunk in the memory-lean path
 #: single precision (:func:`bearingdiag.dsp.kurtogram_select.kurtogram_select`) only for trees
 #: of at least this many samples (below, the gain is small) and at most ``_STACK_MAX``
-_SINGLE_MIN = 2**16
+_SINGLE_MIN = 2**15
 
 
 def _kurt_spectra(rows: np.ndarray, drop: int, opt: str, floor: float, workers) -> np.ndarray:

@@ -141,7 +141,7 @@ def kurtogram_select(
     """The fast kurtogram and its most impulsive *eligible* cell, the map in single precision.
 
     The map is computed as :func:`fast_kurtogram` does, in single precision (complex64;
-    trees of 2^16 to 2^20 samples, else in double); every eligible cell whose K may be the
+    trees of 2^15 to 2^20 samples, else in double); every eligible cell whose K may be the
     largest within the single-precision error bound is then recomputed in double along its
     path of the tree. So the cell selected and its K are those of the double-precision map
     (the first of equal maxima in level-then-frequency order), and so are
