@@ -85,11 +85,27 @@ def _kurt_rows(
         c -= mu
     else:
         c = c - mu
+    if c.dtype == np.complex64:  # single precision: pairwise float32 sums (error ~1e-7)
+        a = np.abs(c)
+        p = a * a
+        n = p.shape[-1]
+        if opt == "kurt2":
+            e = np.sum(p, axis=-1).astype(np.float64) / n
+            np.multiply(p, p, out=a)
+            m = np.sum(a, axis=-1).astype(np.float64) / n
+            pw = e
+        else:
+            e = np.sum(a, axis=-1).astype(np.float64) / n
+            m = pw = np.sum(p, axis=-1).astype(np.float64) / n
+        off = 2.0 if opt == "kurt2" else 1.27
+        with np.errstate(divide="ignore", invalid="ignore"):
+            k = m / (e * e) - off
+        k = np.where(e > floor, k, 0.0)
+        return (k, pw) if power else k
     if np.iscomplexobj(c):
-        rdt = c.real.dtype
-        v = c.view(rdt) if c.flags.c_contiguous or c.strides[-1] == c.itemsize else None
+        v = c.view(np.float64) if c.flags.c_contiguous or c.strides[-1] == 16 else None
         if v is None:  # pragma: no cover - rows of our arrays are always unit-stride
-            v = np.ascontiguousarray(c).view(rdt)
+            v = np.ascontiguousarray(c).view(np.float64)
         p = v[..., 0::2] ** 2
         p += v[..., 1::2] ** 2
         off2, off1 = 2.0, 1.27
@@ -97,15 +113,14 @@ def _kurt_rows(
         p = c * c
         off2, off1 = 3.0, 1.57
     n = p.shape[-1]
-    acc = None if p.dtype == np.float64 else np.float64  # sums of single-precision rows
     if opt == "kurt2":
-        e = np.sum(p, axis=-1, dtype=acc) / n
-        m = np.einsum("ij,ij->i", p, p, dtype=acc) / n
+        e = np.sum(p, axis=-1) / n
+        m = np.einsum("ij,ij->i", p, p) / n
         off = off2
         pw = e
     else:
-        e = np.sum(np.sqrt(p), axis=-1, dtype=acc) / n
-        m = np.sum(p, axis=-1, dtype=acc) / n
+        e = np.sum(np.sqrt(p), axis=-1) / n
+        m = np.sum(p, axis=-1) / n
         off = off1
         pw = m
     with np.errstate(divide="ignore", invalid="ignore"):

@@ -24,8 +24,8 @@ from bearingdiag.dsp.kurtogram import (
 #: bound on |K(single) − K(double)| / (|K| + 2) of a cell holding the record's power; a cell
 #: holding the share ρ of it is given this / √ρ (its samples' rounding error is relative to
 #: the record's). Measured on the 53 real records (103 single-precision trees, 2026-12-17): at
-#: most 2.6e-7 on cells holding more than 1e-6 of the power and 8e-8/√ρ on any cell, so the
-#: bound has a margin of more than 1000.
+#: most 3.8e-7 on cells holding more than 1e-6 of the power and 1.8e-7/√ρ on any cell, so the
+#: bound has a margin of more than 500.
 _SINGLE_REL_ERR = 1e-4
 
 
