@@ -9,6 +9,7 @@ Run: ``python benchmarks/bench_analyze.py``.
 
 from __future__ import annotations
 
+import os
 import shutil
 import statistics
 import subprocess
@@ -54,7 +55,9 @@ def main() -> None:
     t_fft = _median(lambda: np.fft.rfft(x), 20)
     runs = [analyze(rec, b, rpm=1797) for _ in range(7)]
     t_an = statistics.median(r.timings_s["total"] for r in runs)
+    load = ", ".join(f"{v:.2f}" for v in os.getloadavg())
     print(f"record: 10 s at {FS:g} Hz ({x.size} samples); verdict {runs[0].fault}")
+    print(f"load average (1, 5, 15 min): {load}  (times are meaningful below ~1.5 on 2 cores)")
     print(f"numpy.fft.rfft (baseline)   {1e3 * t_fft:8.1f} ms")
     print(
         f"analyze, in-process         {1e3 * t_an:8.1f} ms  ratio {t_an / t_fft:6.1f}x  (≤ 250 ms)"
