@@ -360,7 +360,9 @@ def joint_test(
     avoid = exclude | shaft
     contrib, metas = _line_terms(amplitude, res, specs, grid, mod, avoid, shaft, cfg)
     ib = _best(contrib, metas)
-    if fault in ("inner", "ball") and mod > 0:
+    # (only where the first sum shows something: below its null median nothing is there to
+    # recover, and the second pass costs as much as the first)
+    if fault in ("inner", "ball") and mod > 0 and _first_p(contrib, metas, ib, n_eff) < 0.5:
         own = _own_bins(fault, float(grid[ib]), mod, res, n, cfg.n_harmonics)
         contrib, metas = _line_terms(amplitude, res, specs, grid, mod, avoid | own, shaft, cfg)
         ib = _best(contrib, metas)
@@ -433,12 +435,13 @@ def _line_terms(
         half = max(cfg.floor_fraction * centre, 0.0)
         r_lo = max(1, min(int((centre - half) / res), i_lo - cfg.min_floor_bins))
         r_hi = min(n - 1, max(int((centre + half) / res), i_hi + cfg.min_floor_bins))
-        sel = np.zeros(n, dtype=bool)
-        sel[r_lo : r_hi + 1] = True
-        sel[i_lo : i_hi + 1] = False
-        floor_vals = amplitude[sel & ~avoid]
+        # the floor region without the line's own search range (slices: O(region), not O(n))
+        sel = np.ones(r_hi + 1 - r_lo, dtype=bool)
+        sel[max(i_lo - r_lo, 0) : max(i_hi + 1 - r_lo, 0)] = False
+        region = amplitude[r_lo : r_hi + 1]
+        floor_vals = region[sel & ~avoid[r_lo : r_hi + 1]]
         if floor_vals.size < 16:
-            floor_vals = amplitude[sel]
+            floor_vals = region[sel]
         lam, beta = weibull_floor(floor_vals, cfg.beta_max)
         seg = amplitude[i_lo : i_hi + 2]
         z = np.ones(seg.size) if not (lam > 0) else (seg / lam) ** beta
@@ -450,6 +453,14 @@ def _line_terms(
         all_masked = bool(np.all(zm[np.clip(j, 0, seg.size - 1)]))
         metas.append((mult, order, beta, all_masked))
     return contrib, metas
+
+
+def _first_p(
+    contrib: list[np.ndarray], metas: list[tuple[float, int, float, bool]], ib: int, n_eff: float
+) -> float:
+    """The family p-value of the sum at grid index ``ib`` (as :func:`_summarise` gives it)."""
+    live = [c[ib] for c, m in zip(contrib, metas, strict=True) if not m[3]]
+    return min(1.0, n_eff * gamma_sf(float(sum(live)), 2 * len(live))) if live else 1.0
 
 
 def _best(contrib: list[np.ndarray], metas: list[tuple[float, int, float, bool]]) -> int:
