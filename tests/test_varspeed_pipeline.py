@@ -307,4 +307,5 @@ def test_a_run_up_given_only_its_mean_rpm_is_not_read_at_one_speed():
     prof = res.operating.speed_profile
     assert prof.domain == "order" and prof.source == "tacholess"
     assert "frame-wise comb" in prof.method
+    assert any(w.startswith("speed varies over the record") for w in res.warnings)
     assert res.diagnosis.fault in ("outer", "unknown")

@@ -288,6 +288,9 @@ def from_vibration(
                 return flat_profile(speed, dur, why), None
             # a speed far beyond the drift search (a run-up given its mean rpm): tracked
             frames_note = "; speed varies by the " + check.note()
+            warnings.append(
+                f"speed varies over the record ({check.note()}): tracked from the vibration"
+            )
     try:
         curve = track_speed(
             x[: opts.segment_max_samples * 4],
