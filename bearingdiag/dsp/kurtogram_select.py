@@ -23,9 +23,9 @@ from bearingdiag.dsp.kurtogram import (
 
 #: bound on |K(single) − K(double)| / (|K| + 2) of a cell holding the record's power; a cell
 #: holding the share ρ of it is given this / √ρ (its samples' rounding error is relative to
-#: the record's). Measured on the 53 real records (20 single-precision trees, 2026-12-17): at
-#: most 2.1e-7 on cells holding more than 1e-6 of the power and 4.7e-8·/√ρ on any cell, so
-#: the bound has a margin of 2000.
+#: the record's). Measured on the 53 real records (103 single-precision trees, 2026-12-17): at
+#: most 3.8e-7 on cells holding more than 1e-6 of the power and 1.8e-7/√ρ on any cell, so the
+#: bound has a margin of more than 500.
 _SINGLE_REL_ERR = 1e-4
 
 
@@ -141,7 +141,7 @@ def kurtogram_select(
     """The fast kurtogram and its most impulsive *eligible* cell, the map in single precision.
 
     The map is computed as :func:`fast_kurtogram` does, in single precision (complex64;
-    trees of 2^16 to 2^20 samples, else in double); every eligible cell whose K may be the
+    trees of 2^15 to 2^20 samples, else in double); every eligible cell whose K may be the
     largest within the single-precision error bound is then recomputed in double along its
     path of the tree. So the cell selected and its K are those of the double-precision map
     (the first of equal maxima in level-then-frequency order), and so are
