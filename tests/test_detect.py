@@ -297,21 +297,25 @@ def test_inner_series_beyond_what_cage_slip_moves_bpfi_is_not_the_inner_race():
     the ±2 % slip of Randall & Antoni (2011, §2.1), BPFI moves ≤ 1.3 % (CWRU 6205 geometry).
     The same inner-race comb (harmonics and ±f_s sidebands) found 0.5 % above BPFI is the inner
     race's; found 2.2 % above it, inside the ±2 % ± 2 bins search window, it needs a slip no
-    rolling element has."""
+    rolling element has — where the record fixed the speed (a shaft comb, 0.1 %); at a speed
+    the record did not confirm, a given rpm's own error moves every family alike and the
+    family keeps its full window."""
     res, f_s, bpfi, ftf = 0.25, 29.95, 162.19, 11.93
     spec = detect.FamilySpec("inner", bpfi, f_s, ftf / (f_s - ftf))
     cfg = detect.DetectionConfig()
     got = {}
-    for dev in (0.005, 0.022):
+    for dev, refined in ((0.005, True), (0.022, True), (0.022, False)):
         amp = _rayleigh_ses(np.random.default_rng(2), 8000, res)
         for k in range(1, 5):
             for m in (-1, 0, 1):
                 amp[round((k * bpfi * (1 + dev) + m * f_s) / res)] = 10 ** (18 / 20)
         view = detect.SESView(np.arange(amp.size) * res, amp, res)
-        got[dev] = detect.evaluate_family(
+        got[dev, refined] = detect.evaluate_family(
             view, spec, other_windows=np.zeros(amp.size, bool), shaft_hz=f_s,
-            shaft_unc_hz=0.001 * f_s, p_fa=1e-4, band_method="test", cfg=cfg,
+            shaft_unc_hz=(0.001 if refined else 0.003) * f_s, p_fa=1e-4, band_method="test",
+            cfg=cfg, speed_refined=refined,
         )  # fmt: skip
-    assert got[0.005].detected
-    assert got[0.022].p_value < 1e-10 and not got[0.022].detected
-    assert any("cage slip" in n for n in got[0.022].notes)
+    assert got[0.005, True].detected
+    assert got[0.022, True].p_value < 1e-10 and not got[0.022, True].detected
+    assert any("cage slip" in n for n in got[0.022, True].notes)
+    assert got[0.022, False].detected

@@ -69,3 +69,15 @@ def test_outer_spall_on_a_loaded_600_rpm_bearing_is_found():
 )
 def test_healthy_loaded_600_rpm_bearing_is_not_called_faulty():
     assert _verdict_6205("none", 16) == "none"
+
+
+@pytest.mark.parametrize("rpm_error", [-0.018, 0.018])
+def test_inner_fault_at_an_rpm_off_by_two_percent_is_still_inner(rpm_error):
+    # physics.md §2.6: real fault frequencies deviate 1–2 % from the calculated ones, and the
+    # family window is ±2 %. A given rpm 1.8 % off moves every family by 1.8 %; the narrower
+    # inner-race slip range (a cage lag moves BPFI by only 0.66·s) holds only where the record
+    # fixed the speed. Before, −1.8 % refused the inner series ("none").
+    sim = simulate(bearing="skf-6205", rpm=1797, fault="inner", duration_s=3.0, snr_db=0.0, seed=1)
+    rec = Recording(x=sim.x, fs=sim.fs, unit=sim.unit, source="sim inner")
+    res = analyze(rec, "skf-6205", rpm=1797 * (1 + rpm_error), keep_artifacts=False)
+    assert res.fault == "inner", res.diagnosis

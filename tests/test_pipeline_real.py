@@ -70,6 +70,10 @@ KNOWN_MISSES = {
     "harmonic 3 (-inf), impacts locked to the cage (Z 5.8), kurtogram band not impulsive",
     "cwru_282_fe": _DT + "ball passes in 2 of 126 cells (best 9.6/7.9/12.6 dB vs 12.7); "
     "impacts locked to the cage (Z 7.2)",
+    "adi_0600_hor_gs_balo_wa_11lb_y": "outer race at 600 rpm, its BPFO series weak (h1 3.7 "
+    "dB); an inner-race-like series 2.2 % above BPFI (7.9 dB) wins since a family's own "
+    "sidebands are kept out of its floor. The speed is not confirmed by a shaft comb, so the "
+    "2.2 % cannot be refused as a slip no element has: a given rpm's error moves every family",
     "cwru_293_fe": _DT + "ball passes in 3 of 126 cells (best 23.6/18.2/15.8 dB at "
     "4125-4500 Hz); an inner-race-like comb passes instead in the tool's bands",
 }

@@ -240,6 +240,7 @@ def evaluate_family(
     p_fa: float,
     band_method: str,
     cfg: DetectionConfig,
+    speed_refined: bool = False,
 ) -> FamilyEvidence:
     """Apply the §4.6 rule for one family in one SES.
 
@@ -256,6 +257,9 @@ def evaluate_family(
     band_method : str
         Label of the SES ("kurtogram", "cpw", ...).
     cfg : DetectionConfig
+    speed_refined : bool
+        The record's shaft comb fixed the speed: only then is an inner-race series refused for
+        lying beyond the BPFI shift a cage slip allows (:func:`_joint_evidence`).
     """
     shaft = _shaft_mask(view, shaft_hz, shaft_unc_hz, cfg)
     # The cage family's own lines sit in the shaft region: its mask is only the exact lines.
@@ -321,6 +325,7 @@ def evaluate_family(
             other_windows=other_windows, shaft=shaft, shaft_hz=shaft_hz, p_fa=p_fa,
             band_method=band_method, cfg=cfg,
             speed_unc_rel=shaft_unc_hz / shaft_hz if shaft_hz > 0 else 0.0,
+            speed_refined=speed_refined,
         )  # fmt: skip
     return FamilyEvidence(
         fault=spec.fault,
@@ -355,6 +360,7 @@ def _joint_evidence(
     band_method: str,
     cfg: DetectionConfig,
     speed_unc_rel: float = 0.0,
+    speed_refined: bool = False,
 ) -> JointEvidence:
     """The family's evidence from the joint test (:func:`~bearingdiag.diagnose.joint.joint_test`),
     with the per-line tests of :func:`evaluate_family` kept for the report.
@@ -365,6 +371,13 @@ def _joint_evidence(
     its slip gain (plus the speed's uncertainty ``speed_unc_rel`` and the guard bins at the
     highest harmonic pooled, which bound the fundamental's error) needs
     a slip no rolling element has, and is not the inner race's (Randall & Antoni 2011, §2.1).
+    This holds only where the record itself fixed the speed (``speed_refined``: the shaft comb
+    to ~0.1 %). A given rpm's own error moves every family alike and is bounded by nothing
+    narrower than the family window ``tolerance`` (physics.md §2.6: real fault frequencies
+    deviate 1–2 % from the calculated ones): at an unconfirmed rpm such a series stays
+    detected and keeps half the confidence (``share`` 0.5: the rpm is off by that much, or the
+    series is not the inner race's, with nothing in the record to choose). Refused outright,
+    an inner fault analysed at an rpm 1.8 % off was called "none"
     """
     jt = joint_test(
         view.res,
@@ -381,6 +394,7 @@ def _joint_evidence(
     )
     det = jt.passes(p_fa, cfg.joint.confirm_p)
     gain = abs(spec.slip_gain)
+    share = 1.0
     if det and jt.f0_hz is not None and 0 < gain < 1:
         # f0 comes from harmonics up to K: the guard bins at the K-th harmonic bound its error
         k_max = max((ln.multiple for ln in jt.lines), default=1.0)
@@ -388,13 +402,21 @@ def _joint_evidence(
             cfg.tolerance * gain + speed_unc_rel + cfg.guard_bins * view.res / (k_max * spec.f_hz)
         )
         dev = jt.f0_hz / spec.f_hz - 1.0
-        if abs(dev) > allowed:
+        where = (
+            f"its series at {jt.f0_hz:.2f} Hz lies {100 * dev:+.1f} % from {spec.f_hz:.2f} Hz:"
+            f" beyond the ±{100 * allowed:.1f} % a ±{100 * cfg.tolerance:.0f} % cage slip "
+        )
+        if abs(dev) > allowed and speed_refined:
             det = False
+            notes = (*notes, where + "(and the speed's uncertainty) moves this family")
+        elif abs(dev) > allowed:
+            # two explanations, nothing in the record to choose: the rpm is off by about dev
+            # (inner race), or the series is not the inner race's; equal priors
+            share = 0.5
             notes = (
                 *notes,
-                f"its series at {jt.f0_hz:.2f} Hz lies {100 * dev:+.1f} % from {spec.f_hz:.2f} Hz:"
-                f" beyond the ±{100 * allowed:.1f} % a ±{100 * cfg.tolerance:.0f} % cage slip "
-                "(and the speed's uncertainty) moves this family",
+                where + "moves this family, or the rpm (not confirmed by a shaft comb) is off "
+                "by that much: share 0.50 of the confidence",
             )
     # a series whose predicted harmonics sit on the shaft-harmonic mask cannot be told from the
     # shaft comb at this record's resolution (issue 14.4: ADI's 2xBSF = 3.98x at 10 Hz, 0.5 Hz bins)
@@ -428,6 +450,7 @@ def _joint_evidence(
         notes=notes,
         joint=jt,
         p_level=p_fa,
+        share=share,
     )
 
 

@@ -190,6 +190,7 @@ def detect_families(
                 p_fa=p_eff,
                 band_method=name,
                 cfg=cfg,
+                speed_refined=refined,
             )
             for s in specs
         ]
@@ -201,7 +202,7 @@ def detect_families(
         if retest and band.random_amplitude is not None:  # computed only when needed
             per_band[name] = random_part_gate(
                 per_band[name], band, specs, gated=gated_b, shaft_hz=shaft_hz,
-                shaft_unc_hz=shaft_unc, p_fa=p_eff, cfg=cfg,
+                shaft_unc_hz=shaft_unc, p_fa=p_eff, cfg=cfg, speed_refined=refined,
             )  # fmt: skip
         # a defect's impacts ring the carriers above the band; varying compliance does not
         part = band.random_part
@@ -249,6 +250,7 @@ def random_part_gate(
     shaft_unc_hz: float,
     p_fa: float,
     cfg: detect.DetectionConfig,
+    speed_refined: bool = False,
 ) -> list[FamilyEvidence]:
     """A race family is a fault only if its series is also in the record's random part.
 
@@ -284,6 +286,7 @@ def random_part_gate(
             p_fa=p_fa,
             band_method=ev.band_method,
             cfg=cfg,
+            speed_refined=speed_refined,
         )
         jt = getattr(again, "joint", None)
         p_h = jt.p_harmonics if jt is not None else (0.0 if again.detected else 1.0)
