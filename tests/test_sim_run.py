@@ -340,8 +340,7 @@ def test_cli_writes_wav_and_sidecar(tmp_path):
 def test_cli_bad_parameters_exit_2_one_line(tmp_path, extra):
     code, _, stderr = _cli(["simulate", "--out", str(tmp_path / "x.wav"), *extra])
     assert code == 2
-    if stderr:
-        assert stderr.strip().count("\n") == 0 and stderr.startswith("bearingdiag: ")
+    assert stderr.strip().count("\n") == 0 and stderr.startswith("bearingdiag: "), stderr
     assert not (tmp_path / "x.wav").exists()
 
 
@@ -359,8 +358,7 @@ def test_cli_refuses_an_unwritable_out_before_simulating(tmp_path, monkeypatch):
     ):
         code, _, stderr = _cli(["simulate", "--duration", "0.5", "--out", str(out)])
         assert code == 2
-        if stderr:
-            assert says in stderr and stderr.strip().count("\n") == 0
+        assert says in stderr and stderr.strip().count("\n") == 0, stderr
 
 
 def _numbers_match(new, old, where: str = "", rtol: float = 1e-9) -> list[str]:

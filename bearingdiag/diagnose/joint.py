@@ -393,7 +393,8 @@ def joint_test(
 
 def _own_positions(fault: str, f0: float, mod: float, n_harm: int) -> np.ndarray:
     """Where the family puts its lines at fundamental ``f0``: harmonics 1…K, for inner and
-    ball their ±1…3 sidebands at ``mod``, for ball also BSF = f0/2 and the cage lines."""
+    ball their ±1…3 sidebands at ``mod`` (for ball the cage rate FTF), for ball also the BSF
+    line at f0/2 that alternating impacts on the two races make."""
     pos = [k * f0 for k in range(1, n_harm + 1)]
     if fault in ("inner", "ball") and mod > 0:
         pos += [k * f0 + m * mod for k in range(1, n_harm + 1) for m in (-3, -2, -1, 1, 2, 3)]

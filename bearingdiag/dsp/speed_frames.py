@@ -25,7 +25,9 @@ FRAME_GRID_REL = 0.01
 #: At a constant speed the best single row already holds every frame's lines, and the ridge
 #: gains only what its freedom fits to the noise frames: ≤ 1.4 dB on simulated 3 s records
 #: drifting by ≤ 3 %. On white noise (no line) the freedom alone gains up to 2.2 dB (96 records,
-#: 1–10 s, 12–50 kHz), but no ridge is found there (≤ 2.7 dB over the median, below 3 dB)
+#: 1–10 s, 12–50 kHz) and its ridge is now and then "found" (up to 3.13 dB over the median; 18
+#: of 400 2 s records ≥ 3 dB in a review's 960 white-noise records at the pipeline's decimated
+#: rate): neither gate protects alone, but no noise record passed both and the spread gate
 VARYING_GAIN_DB = 2.0
 #: ... and span more than this relative range: beyond what the drift search (±5 %) reads
 VARYING_SPREAD = 0.10
