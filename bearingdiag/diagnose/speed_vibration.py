@@ -46,7 +46,25 @@ def decimated_for_comb(
     ±30 % kept: a rate of 8× the 5th harmonic at 1.3 × the speed), by the Fourier method (the
     band below the new Nyquist kept exactly, as scipy.signal.resample does): scipy.fft only,
     so the analysis path never imports scipy.signal (~0.4-0.9 s of every CLI run's first
-    analysis). ``spec``: ``scipy.fft.rfft(x)`` if the caller has it (only read)."""
+    analysis). ``spec``: ``scipy.fft.rfft(x)`` if the caller has it (only read).
+
+    Parameters
+    ----------
+    x : ndarray
+        The record.
+    fs : float
+        Its sampling rate (Hz).
+    rpm : float
+        The speed around which the comb is searched (rpm).
+    spec : ndarray, optional
+        ``scipy.fft.rfft(x)``, if already computed.
+
+    Returns
+    -------
+    (ndarray, float)
+        The decimated record and its sampling rate (Hz); ``(x, fs)`` when the rate cannot
+        be halved.
+    """
     q = int(fs // (8 * 5 * 1.3 * rpm / 60.0))
     if q < 2:
         return x, fs
@@ -120,7 +138,31 @@ def drift_envelope(
     """The squared envelope :func:`drift_curve` reads: the raw record's above the analysis's
     demodulation floor (``min_band_factor`` × the highest fault frequency) up to 0.45·fs, at
     most ``DRIFT_MAX_SAMPLES``, low-passed above the lines searched; None when there is no
-    band or too few revolutions."""
+    band or too few revolutions.
+
+    Parameters
+    ----------
+    x : ndarray
+        The record.
+    fs : float
+        Its sampling rate (Hz).
+    rpm : float
+        The mean speed (rpm).
+    orders : dict of str to float
+        The fault orders (``bpfo``, ``bpfi``, ``bdf``, ``ftf``: frequency / shaft frequency).
+    dur : float
+        The record's duration (s).
+    opts : SpeedOptions
+        ``min_band_factor``, the analysis's demodulation floor.
+    spec : ndarray, optional
+        ``scipy.fft.rfft(x)``, if already computed.
+
+    Returns
+    -------
+    DriftEnvelope or None
+        Zhao et al., Sensors 13 (2013) 10856: the envelope whose order spectrum the drift
+        search sharpens.
+    """
     from bearingdiag.dsp.speed_drift import MAX_DRIFT, squared_envelope_lowrate
 
     f0 = rpm / 60.0
@@ -224,7 +266,28 @@ def frame_check(
     """The frame-wise comb check (:func:`bearingdiag.dsp.speed_frames.frame_speed_check`) over
     the whole record: on the decimated record ``dec`` (the halves check's) and on the tracker's
     high-band squared envelope at the same rate (from the shared ``spec``, ``rfft(x)``).
-    None when the range is empty."""
+    None when the range is empty.
+
+    Parameters
+    ----------
+    x : ndarray
+        The record.
+    fs : float
+        Its sampling rate (Hz).
+    dec : (ndarray, float)
+        The decimated record and its rate (Hz), from :func:`decimated_for_comb`.
+    orders : dict of str to float
+        The fault orders (frequency / shaft frequency); the comb uses BPFO's.
+    rpm_range : (float, float)
+        The speeds searched (rpm).
+    spec : ndarray, optional
+        ``scipy.fft.rfft(x)``, if already computed.
+
+    Returns
+    -------
+    FrameSpeedCheck or None
+        The ridge's score, its gain over the best single speed and its rpm range.
+    """
     from bearingdiag.dsp.speed_frames import frame_speed_check, squared_envelope_at
 
     if not rpm_range[0] < rpm_range[1]:

@@ -278,6 +278,24 @@ def coincident_share(
     any family (:func:`family_lines`) — so the verdict keeps the share 1/2 of the posterior
     (equal priors, as :func:`ball_from_cage` does against the cage), and says why. The verdict
     itself is the stronger family still.
+
+    Parameters
+    ----------
+    winner : FamilyEvidence
+        The verdict's family (a :class:`JointEvidence` with a found fundamental, else returned
+        unchanged).
+    specs : list of FamilySpec
+        Every family's predicted frequency (Hz, or orders in the order domain).
+    resolution_hz : float
+        The SES bin width; ``guard_bins`` of it widen the slip window.
+    cfg : DetectionConfig
+        ``tolerance`` (the slip window) and ``guard_bins``.
+
+    Returns
+    -------
+    FamilyEvidence
+        ``winner`` itself, or a copy with ``share`` halved and a note naming the coincident
+        family.
     """
     f_w = winner.found_hz
     if not (isinstance(winner, JointEvidence) and f_w):

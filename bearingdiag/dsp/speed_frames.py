@@ -129,7 +129,27 @@ def squared_envelope_at(
     instead of twice it: the squared envelope's spectrum is the band's self-convolution, a
     triangle that vanishes at ± the bandwidth, so what folds onto the kept low frequencies f
     is its tail at (bandwidth − f), about f/bandwidth of its level (−15 dB for the speed
-    lines under 600 Hz of a 16 kHz band): noise for the comb, at half the cost."""
+    lines under 600 Hz of a 16 kHz band): noise for the comb, at half the cost.
+
+    Parameters
+    ----------
+    spec : ndarray
+        ``rfft`` of the record.
+    n : int
+        The record's length (samples).
+    fs : float
+        Its sampling rate (Hz).
+    band_hz : (float, float)
+        The band demodulated (Hz).
+    n_out : int
+        Samples of the squared envelope over the whole record.
+
+    Returns
+    -------
+    ndarray or None
+        The squared envelope at ``n_out · fs / n`` Hz (Randall & Antoni 2011, §3.2: the
+        squared envelope from the analytic signal of the band).
+    """
     df = fs / n
     k1 = max(1, math.ceil(band_hz[0] / df))
     k2 = min(n // 2, math.floor(band_hz[1] / df))
