@@ -6,7 +6,7 @@ zone and severity of the diagnosed record, then the typed
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import replace
+from dataclasses import fields, replace
 from types import MappingProxyType
 from typing import Any
 
@@ -31,24 +31,20 @@ def severity_options(
 
 
 def operating_block(speed: SpeedResolution, ctx: Context, freqs: Any) -> rr.Operating:
-    """The operating point the analysis used: speed (and its check), loads, clearance."""
+    """The operating point the analysis used: speed (and its check), loads, clearance.
+
+    Every field of :class:`SpeedResolution` is a field of :class:`Operating` of the same name."""
+    resolved = {f.name: getattr(speed, f.name) for f in fields(speed)}
+    resolved.update(rpm=float(speed.rpm), rpm_refined=bool(speed.rpm_refined))
     return rr.Operating(
-        rpm=float(speed.rpm),
-        rpm_source=speed.rpm_source,
+        **resolved,
         shaft_hz=rpm_to_hz(speed.rpm),
-        rpm_given=speed.rpm_given,
-        rpm_refined=bool(speed.rpm_refined),
-        rpm_estimated=speed.rpm_estimated,
-        rpm_confidence=speed.rpm_confidence,
-        rpm_estimate_note=speed.rpm_estimate_note,
-        rpm_disagreement_pct=speed.rpm_disagreement_pct,
         radial_load_n=ctx.radial_load_n,
         radial_load_source=ctx.radial_load_source,
         axial_load_n=ctx.axial_load_n,
         axial_load_source=ctx.axial_load_source,
         clearance_um=freqs.clearance_um,
         clearance_source=str(ctx.clearance_source or freqs.clearance_source),
-        speed_profile=speed.speed_profile,
     )
 
 

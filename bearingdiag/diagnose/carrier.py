@@ -51,7 +51,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from bearingdiag.diagnose import verdict
-from bearingdiag.diagnose.joint import JointEvidence, JointStatistic, joint_test
+from bearingdiag.diagnose.joint import JointEvidence, JointStatistic, family_joint_test
 
 if TYPE_CHECKING:
     from bearingdiag.diagnose.bands import Band
@@ -96,18 +96,13 @@ def upper_band_test(
 
     ses = ses_from_rfft(whiten(spec_rfft), n, fs, upper, alpha_max_hz=alpha_max, dtype=np.complex64)
     view = detect.SESView(ses.alpha_hz, ses.amplitude, ses.resolution_hz)
-    jt = joint_test(
-        view.res,
-        view.amp,
-        fault=spec.fault,
-        f_hz=spec.f_hz,
-        f_mod_hz=spec.f_mod_hz,
-        tolerance=cfg.tolerance,
-        guard_bins=cfg.guard_bins,
+    jt = family_joint_test(
+        view,
+        spec,
         exclude=detect.other_windows(view, specs, spec.fault, cfg),
         shaft=detect._shaft_mask(view, shaft_hz, shaft_unc_hz, cfg),
-        cfg=cfg.joint,
         shaft_hz=shaft_hz,
+        cfg=cfg,
     )
     return upper, jt
 

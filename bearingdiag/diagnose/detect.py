@@ -14,10 +14,10 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from bearingdiag.diagnose import joint
 from bearingdiag.diagnose.joint import (
     JointConfig,
     JointEvidence,
-    joint_test,
     significance_db,
 )
 from bearingdiag.report.result import FamilyEvidence, HarmonicTest
@@ -377,20 +377,10 @@ def _joint_evidence(
     deviate 1–2 % from the calculated ones): at an unconfirmed rpm such a series stays
     detected and keeps half the confidence (``share`` 0.5: the rpm is off by that much, or the
     series is not the inner race's, with nothing in the record to choose). Refused outright,
-    an inner fault analysed at an rpm 1.8 % off was called "none"
+    an inner fault analysed at an rpm 1.8 % off was called "none".
     """
-    jt = joint_test(
-        view.res,
-        view.amp,
-        fault=spec.fault,
-        f_hz=spec.f_hz,
-        f_mod_hz=spec.f_mod_hz,
-        tolerance=cfg.tolerance,
-        guard_bins=cfg.guard_bins,
-        exclude=other_windows,
-        shaft=shaft,
-        cfg=cfg.joint,
-        shaft_hz=shaft_hz,
+    jt = joint.family_joint_test(
+        view, spec, exclude=other_windows, shaft=shaft, shaft_hz=shaft_hz, cfg=cfg
     )
     det = jt.passes(p_fa, cfg.joint.confirm_p)
     gain = abs(spec.slip_gain)

@@ -47,11 +47,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.special import gammaincc
 
 from bearingdiag.report.result import FamilyEvidence, clean_json
+
+if TYPE_CHECKING:
+    from bearingdiag.diagnose.detect import DetectionConfig, FamilySpec, SESView
 
 LN2 = math.log(2.0)
 #: ln(ln 10 / ln 2): the Weibull shape is this over ln(q90/median)
@@ -510,11 +514,59 @@ def _mirrored(
     return a_line > 0 and a_mir >= cfg.mirror_ratio * a_line and power > 0
 
 
+def family_joint_test(
+    view: SESView,
+    spec: FamilySpec,
+    *,
+    exclude: np.ndarray,
+    shaft: np.ndarray,
+    shaft_hz: float,
+    cfg: DetectionConfig,
+) -> JointStatistic:
+    """The joint statistic of ``spec``'s family in the SES ``view``
+    (:func:`~bearingdiag.diagnose.joint.joint_test` with the family's frequencies and the
+    detection settings).
+
+    Parameters
+    ----------
+    view : SESView
+        The squared envelope spectrum.
+    spec : FamilySpec
+        The family: fundamental and modulation frequency (Hz, or orders in the order domain).
+    exclude : ndarray of bool
+        Bins of the other families' windows (out of the floor).
+    shaft : ndarray of bool
+        The shaft-harmonic mask (:func:`bearingdiag.diagnose.detect._shaft_mask`).
+    shaft_hz : float
+        The shaft frequency (Hz).
+    cfg : DetectionConfig
+        ``tolerance``, ``guard_bins`` and the joint statistic's settings.
+
+    Returns
+    -------
+    JointStatistic
+    """
+    return joint_test(
+        view.res,
+        view.amp,
+        fault=spec.fault,
+        f_hz=spec.f_hz,
+        f_mod_hz=spec.f_mod_hz,
+        tolerance=cfg.tolerance,
+        guard_bins=cfg.guard_bins,
+        exclude=exclude,
+        shaft=shaft,
+        cfg=cfg.joint,
+        shaft_hz=shaft_hz,
+    )
+
+
 __all__ = [
     "JointConfig",
     "JointEvidence",
     "JointStatistic",
     "LineTerm",
+    "family_joint_test",
     "family_lines",
     "gamma_sf",
     "joint_test",

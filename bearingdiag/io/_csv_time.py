@@ -163,15 +163,28 @@ def _fs_from_time(
     worst_dev = abs(float(steps[worst]))
     if not math.isfinite(worst_dev):
         raise fail(path, f"time column {name!r} has missing or non-finite values")
-    if worst_dev > TIME_STEP_TOLERANCE * dt:
-        raise fail(
-            path,
-            f"non-uniform time column {name!r}: step {worst + 1} is {steps[worst] + dt:.6g} "
-            f"against a mean of {dt:.6g} (tolerance ±{TIME_STEP_TOLERANCE:.0%})",
-        )
+    check_step(path, name, worst, float(steps[worst]), dt)
     np.cumsum(steps, out=steps)
     drift = max(float(steps.max()), -float(steps.min()))
     del steps
+    return uniform_fs(path, name, dt, drift, scale), worst_dev * scale
+
+
+def check_step(path: Path, name: str, worst: int, worst_dev: float, dt: float) -> None:
+    """Refuse a time column whose step ``worst`` (0-based) deviates from the mean step ``dt``
+    by ``worst_dev`` (same unit) beyond ``TIME_STEP_TOLERANCE`` of it."""
+    if abs(worst_dev) > TIME_STEP_TOLERANCE * dt:
+        raise fail(
+            path,
+            f"non-uniform time column {name!r}: step {worst + 1} is {worst_dev + dt:.6g} "
+            f"against a mean of {dt:.6g} (tolerance ±{TIME_STEP_TOLERANCE:.0%})",
+        )
+
+
+def uniform_fs(path: Path, name: str, dt: float, drift: float, scale: float) -> float:
+    """The sampling rate (Hz) of a time column of mean step ``dt`` (in the column's unit,
+    ``scale`` s each) whose timestamps stray at most ``drift`` from the uniform grid; refused
+    beyond ``TIME_DRIFT_TOLERANCE`` steps; snapped to an integer rate within ``FS_SNAP_REL``."""
     if drift > TIME_DRIFT_TOLERANCE * dt:
         raise fail(
             path,
@@ -182,4 +195,4 @@ def _fs_from_time(
     r = round(fs)
     if r > 0 and abs(fs - r) <= FS_SNAP_REL * fs:
         fs = float(r)
-    return fs, worst_dev * scale
+    return fs

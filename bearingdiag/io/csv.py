@@ -31,7 +31,7 @@ from bearingdiag.io._csv_sniff import (
 )
 from bearingdiag.io._csv_time import (
     _INDEX_NAMES,
-    FS_SNAP_REL,  # noqa: F401 (the documented tolerances of io.csv, read by io.csv_blocks)
+    FS_SNAP_REL,  # noqa: F401 (the documented tolerances of io.csv)
     TIME_DRIFT_TOLERANCE,  # noqa: F401
     TIME_STEP_TOLERANCE,  # noqa: F401
     _comment_fs,

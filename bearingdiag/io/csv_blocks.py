@@ -23,6 +23,7 @@ import numpy as np
 from bearingdiag.errors import InputError
 from bearingdiag.io import csv as C
 from bearingdiag.io._common import Opened, ReadContext, fail
+from bearingdiag.io._csv_time import check_step, uniform_fs
 
 #: Rows parsed per chunk (2¹⁸: ~4 MB of float64 per column).
 CHUNK_ROWS = 1 << 18
@@ -118,12 +119,7 @@ def _fs_from_spilled_time(
     dt = span / (n - 1)
     dev_hi, dev_lo = st.hi - dt, st.lo - dt
     worst, worst_dev = (st.i_hi, dev_hi) if abs(dev_hi) >= abs(dev_lo) else (st.i_lo, dev_lo)
-    if abs(worst_dev) > C.TIME_STEP_TOLERANCE * dt:
-        raise fail(
-            path,
-            f"non-uniform time column {name!r}: step {worst + 1} is {worst_dev + dt:.6g} "
-            f"against a mean of {dt:.6g} (tolerance ±{C.TIME_STEP_TOLERANCE:.0%})",
-        )
+    check_step(path, name, worst, worst_dev, dt)
     drift, carry, prev = 0.0, 0.0, None
     for start in range(0, n, CHUNK_ROWS):
         t = spill.read(col, start, min(CHUNK_ROWS, n - start))
@@ -135,17 +131,7 @@ def _fs_from_spilled_time(
         if steps.size:
             carry = float(steps[-1])
             drift = max(drift, float(steps.max()), -float(steps.min()))
-    if drift > C.TIME_DRIFT_TOLERANCE * dt:
-        raise fail(
-            path,
-            f"non-uniform time column {name!r}: timestamps drift {drift / dt:.2f} steps from a "
-            f"uniform grid (tolerance {C.TIME_DRIFT_TOLERANCE} steps)",
-        )
-    fs = 1.0 / (dt * scale)
-    r = round(fs)
-    if r > 0 and abs(fs - r) <= C.FS_SNAP_REL * fs:
-        fs = float(r)
-    return fs, abs(worst_dev) * scale
+    return uniform_fs(path, name, dt, drift, scale), abs(worst_dev) * scale
 
 
 def _spill(
