@@ -16,6 +16,10 @@ from bearingdiag.errors import ParameterError
 TRACK_GRID_REL = 1e-3  # log-frequency grid step of the ridge search (0.1 %)
 TRACK_LOST_DB = 3.0  # a frame whose best comb beats its median comb by less than this is lost
 TRACK_FULL_DB = 12.0  # ... and by this much or more has confidence 1
+#: Gaussian band of the phase refinement, σ in orders relative to the refined order: it holds
+#: the line's residual spread after the ridge (the ridge is within ~1-2 % of the speed, the
+#: band's ±2σ spans ±6 %) and follows speed changes over ~1/(2π·0.03) ≈ 5 revolutions
+REFINE_SIGMA_REL = 0.03
 
 
 def _decimate_for(x: np.ndarray, fs: float, f_top: float) -> tuple[np.ndarray, float]:
@@ -258,17 +262,22 @@ def track_speed(
        ``max_rate_per_s`` relative change per second and a small cost per step moved
        (Urbanek, Barszcz & Antoni 2013 track an STFT ridge the same way).
     4. Refinement (Bonnardot, Randall & Guillet 2005): resample to the ridge's shaft angle,
-       band-pass the strongest order in the angle domain, and read the true angle from the
-       unwrapped phase of its analytic signal; the speed is the derivative of that angle over
-       ±2 revolutions. Two passes. The ends (where the band-pass rings) keep the ridge values.
+       band-pass the strongest shaft harmonic (an integer order of ``orders``) of the record
+       or of its envelope in the angle domain (a Gaussian band of σ = 3 % of the order, the
+       record zero-padded), and read the true angle from the unwrapped phase of its analytic
+       signal; the speed is the derivative of that angle over ±2 revolutions. Two passes. The
+       ends (2σ_θ = 1/(π·σ) revolutions, where the band's response is cut) keep the ridge
+       values. A ball-pass order is never read: its phase is the cage's angle × Z, which slips
+       against the shaft's in a real bearing. An inner-race fault's envelope carries the
+       shaft orders itself (the load zone modulates its impacts at the shaft rate).
     5. With ``envelope``, the same comb is scored on the squared envelope of the band above it
        (resampled to the decimated record's rate, same frames): each time-frequency cell keeps
        the better of the two prominences before the comb sums its orders (the shaft lines may
        come from the record, the ball-pass ones from the envelope). In white noise over the
        full band the raw shaft lines drown at 0 dB, while the impacts' envelope carries the
        shaft and ball-pass orders (tacholess envelope order analysis: Zhao, Lin, Xu & Lei,
-       Sensors 13 (2013) 10856). The refinement reads the envelope's strongest order when the
-       raw signal has none.
+       Sensors 13 (2013) 10856). The refinement reads the envelope's shaft harmonic when it
+       stands out more than the record's.
 
     References
     ----------
@@ -333,11 +342,9 @@ def track_speed(
         + amb_note,
     )
     if refine:
+        signals = [xd] if ed is None else [xd, ed]
         for _ in range(2):
-            nxt = _refine_phase(xd, fsd, curve, ords)
-            if nxt is None and ed is not None:
-                nxt = _refine_phase(ed, fsd, curve, ords)
-            curve = nxt or curve
+            curve = _refine_phase(signals, fsd, curve, ords) or curve
     return curve
 
 
@@ -368,10 +375,15 @@ def high_band_envelope(
 
 
 def _refine_phase(
-    xd: np.ndarray, fsd: float, curve: SpeedCurve, ords: np.ndarray
+    signals: list[np.ndarray], fsd: float, curve: SpeedCurve, ords: np.ndarray
 ) -> SpeedCurve | None:
-    """Bonnardot-style refinement: phase of the strongest order in the angle domain."""
-    t = np.arange(xd.size) / fsd
+    """Bonnardot-style refinement (Notes 4 of :func:`track_speed`): the phase of the strongest
+    shaft harmonic of the record or of its envelope (``signals``, same rate) in the angle
+    domain. Only integer orders of ``ords`` are read: a ball-pass order's phase is the cage's
+    angle × Z, which slips against the shaft's in a real bearing, while the shaft harmonics of
+    the record (unbalance) and of the envelope (the load zone's modulation of an inner-race
+    fault, the shaft's own run-out) turn with the shaft."""
+    t = np.arange(signals[0].size) / fsd
     theta = curve.shaft_angle_rev(t)
     n_rev = float(theta[-1] - theta[0])
     if n_rev < 8:
@@ -379,30 +391,35 @@ def _refine_phase(
     o_max = float(ords.max())
     n_r = 2 ** math.ceil(math.log2(4 * o_max))  # samples/rev: the comb below n_r/4
     grid = np.arange(theta[0], theta[-1], 1.0 / n_r)
-    xa = np.interp(grid, theta, xd)
-    spec = np.fft.rfft(xa * np.hanning(xa.size))
-    o_ax = np.fft.rfftfreq(xa.size, 1.0 / n_r)
-    mag = np.abs(spec)
-    best_o, best_p = None, 0.0
-    for o in ords:
-        m = np.abs(o_ax - o) <= 0.02 * o + 2.0 / n_rev
-        ref = (np.abs(o_ax - o) <= 0.1 * o + 20.0 / n_rev) & ~m
-        if not m.any() or ref.sum() < 5:
-            continue
-        p = 20 * np.log10(mag[m].max() / (np.median(mag[ref]) + 1e-300))
-        # the phase error in revolutions scales as 1/(order × line-to-noise ratio)
-        if p >= DETECT_DB and p + 20 * math.log10(o) > best_p:
-            best_o, best_p = float(o), p + 20 * math.log10(o)
-    if best_o is None:
+    best_o, best_p, xa, src = None, 0.0, None, ""
+    shaft = ords[np.abs(ords - np.rint(ords)) < 1e-9]
+    for n_sig, sig in enumerate(signals):
+        xs = np.interp(grid, theta, sig)
+        mag = np.abs(np.fft.rfft(xs * np.hanning(xs.size)))
+        o_ax = np.fft.rfftfreq(xs.size, 1.0 / n_r)
+        for o in shaft:
+            m = np.abs(o_ax - o) <= 0.02 * o + 2.0 / n_rev
+            ref = (np.abs(o_ax - o) <= 0.1 * o + 20.0 / n_rev) & ~m
+            if not m.any() or ref.sum() < 5:
+                continue
+            p = 20 * np.log10(mag[m].max() / (np.median(mag[ref]) + 1e-300))
+            # the phase error in revolutions scales as 1/(order × line-to-noise ratio)
+            if p >= DETECT_DB and p + 20 * math.log10(o) > best_p:
+                best_o, best_p, xa = float(o), p + 20 * math.log10(o), xs
+                src = "the envelope's" if n_sig else "the record's"
+    if best_o is None or xa is None:
         return None
-    # band-pass ± w orders around the chosen order (no neighbouring comb order inside)
+    # Gaussian band-pass of σ orders around the chosen order (±2σ clear of the neighbouring
+    # comb orders), the record zero-padded to twice its length: no circular wrap, so only
+    # the band's own impulse response (σ_θ = 1/(2π·σ) revolutions) is cut at the ends
     others = ords[np.abs(ords - best_o) > 1e-9]
     gap = float(np.min(np.abs(others - best_o))) if others.size else best_o
-    w = min(0.05 * best_o, 0.4 * gap, 0.5)
-    full = np.fft.fft(xa)
-    o_full = np.fft.fftfreq(xa.size, 1.0 / n_r)
-    full[np.abs(o_full - best_o) > w] = 0.0
-    zc = np.fft.ifft(full)
+    sig_o = min(REFINE_SIGMA_REL * best_o, 0.2 * gap, 0.25)
+    n_pad = 2 ** math.ceil(math.log2(2 * xa.size))
+    full = np.fft.fft(xa - xa.mean(), n_pad)
+    o_full = np.fft.fftfreq(n_pad, 1.0 / n_r)
+    full *= np.exp(-0.5 * ((o_full - best_o) / sig_o) ** 2) * (o_full > 0)
+    zc = np.fft.ifft(full)[: xa.size]
     psi = np.unwrap(np.angle(zc)) / (2 * math.pi * best_o)  # revolutions
     ang = psi + np.mean(grid - psi)
     t_a = np.interp(grid, theta, t)
@@ -411,10 +428,10 @@ def _refine_phase(
     if i.size < 4:
         return None
     rpm = 60.0 * (ang[i + k] - ang[i - k]) / (t_a[i + k] - t_a[i - k])
-    # the ends ring (circular band-pass of width w: ~1/w revolutions); keep the ridge there,
-    # and cross-fade from the ridge to the refined speed over the next 1/w revolutions (a step
-    # at the seam would be no speed change of the shaft, yet read as one)
-    edge = 1.0 / w
+    # the band's response is cut within ~2σ_θ of the ends: keep the ridge there, and
+    # cross-fade from the ridge to the refined speed over the next 2σ_θ (a step at the seam
+    # would be no speed change of the shaft, yet read as one)
+    edge = 2.0 / (2 * math.pi * sig_o)
     dist = np.minimum(grid[i] - grid[0], grid[-1] - grid[i])
     # the phase is only defined where the order's line stands out: where its analytic
     # signal fades within the ±2 revolutions differenced, a cycle may slip (an error of
@@ -443,7 +460,7 @@ def _refine_phase(
         SpeedSource.TACHOLESS,
         np.concatenate([curve.confidence[head], conf, curve.confidence[tail]]),
         np.concatenate([curve.lost[head], lost, curve.lost[tail]]),
-        curve.method.split("; ")[0] + f"; phase-refined on order {best_o:g}",
+        curve.method.split("; ")[0] + f"; phase-refined on {src} order {best_o:g}",
     )
 
 
