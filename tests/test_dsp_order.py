@@ -140,6 +140,30 @@ def test_track_speed_does_not_lock_on_a_sub_harmonic_of_one_strong_line(a_ball_p
         assert err <= 0.01
 
 
+def test_tacholess_inner_race_run_up_follows_the_envelope_shaft_orders():
+    # issue 15's done-when on the simulator's truth: an inner-race run-up 600 -> 2400 rpm at
+    # 0 dB (a residual unbalance, as on a real rotor), tracked with the comb of the record's
+    # shaft and ball-pass orders. The inner race turns with the shaft, so the load zone
+    # modulates its impacts' envelope at the shaft rate: the envelope's shaft harmonic, not
+    # the weak 1x of the record at low speed, carries the shaft's phase. Median error over
+    # the record's time <= 0.5 % (it was 0.84 % when the refinement read the record's 1x
+    # through a circular band whose ends kept the ridge for 20 revolutions)
+    from bearingdiag.sim.run import simulate
+
+    r = simulate("skf-6205", 1797.0, "inner", duration_s=10.0, seed=7, rpm_profile="600:2400",
+                 snr_db=0.0, unbalance_kg_m=1e-3)  # fmt: skip
+    p = r.truth["rpm_profile"]
+    truth = SpeedCurve(np.asarray(p["time_s"]), np.asarray(p["rpm"]), "profile", 1.0, False)
+    bp = r.truth["expected_orders"]["bpfo"]
+    cur = track_speed(r.x, r.fs, orders=(1.0, 2.0, 3.0, bp, 2 * bp), rpm_range=(300, 3000))
+    tt = np.linspace(0.0, 10.0, 2001)
+    err = np.abs(cur.rpm_at(tt) / truth.rpm_at(tt) - 1)
+    assert np.median(err) <= 0.005
+    # read on a shaft harmonic (never on a ball-pass order, whose phase slips with the cage)
+    assert "the envelope's order" in cur.method
+    assert cur.method.split("order ")[-1] in ("1", "2", "3")
+
+
 def test_track_speed_loses_noise():
     x = np.random.default_rng(5).standard_normal(50_000)
     cur = track_speed(x, 5000.0, orders=(1, 2, 3), rpm_range=(300, 3000))
