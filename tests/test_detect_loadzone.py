@@ -27,12 +27,14 @@ def _verdict(fault: str, seed: int) -> str:
     return res.fault
 
 
-@pytest.mark.parametrize("fault", ["inner", "ball"])
+@pytest.mark.parametrize("fault", ["outer", "inner", "ball"])
 def test_spall_on_a_loaded_railway_bearing_is_found(fault):
-    """Inner-race and roller spalls of 0.18 mm at 0 dB. Their shaft-rate (inner) and cage-rate
-    (roller) sidebands used to sit in their own lines' floor and normalise them away (p ≈ 0.02
-    where the per-line rule saw 24 dB; methods.md §6, the floor), and a roller's +FTF sideband
-    on the mirror image of a line near 7·f_s masked it."""
+    """Outer-race, inner-race and roller spalls of 0.18 mm at 0 dB. The inner and roller spalls'
+    shaft-rate and cage-rate sidebands used to sit in their own lines' floor and normalise them
+    away (p ≈ 0.02 where the per-line rule saw 24 dB; methods.md §6, the floor), and a roller's
+    +FTF sideband on the mirror image of a line near 7·f_s masked it. The outer-race spall makes
+    the same BPFO series as the healthy unit's load-zone entry (below): any rule that silenced
+    the healthy unit by refusing that series would fail here."""
     assert _verdict(fault, 404) == fault
 
 
