@@ -260,6 +260,8 @@ def _tacholess() -> None:
     print("| record | noise | median error | p90 error | median error where not lost | "
           "mean confidence | lost | tacholess analysis (mean rpm given) |")  # fmt: skip
     print("|---|---|---|---|---|---|---|---|")
+    medians: list[tuple[float, str]] = []
+    verdicts: list[tuple[str, str]] = []
     for prof_name, prof in PROFILES.items():
         for fault, snr in (("none", None), ("outer", None), ("outer", 0.0), ("inner", 0.0),
                            ("none", 0.0)):  # fmt: skip
@@ -279,12 +281,19 @@ def _tacholess() -> None:
             res = analyze(rec, BEARING, rpm=float(truth.stats(DURATION_S)["mean_rpm"]),
                           tacholess="force", severity={"transmission": "none"})  # fmt: skip
             sp = res.operating.speed_profile
+            medians.append((float(np.median(err)), f"{prof_name} {fault}, {noise}"))
+            verdicts.append((fault, res.diagnosis.fault))
             why = "" if res.diagnosis.fault != "unknown" else f" ({sp.reason.split(':')[0]})"
             print(f"| {prof_name} {fault} | {noise} | {100 * np.median(err):.3f} % | "
                   f"{100 * np.percentile(err, 90):.3f} % | {100 * np.median(err[found]):.3f} % | "
                   f"{st['confidence']:.2f} | "
                   f"{100 * st['lost_fraction']:.0f} % | {res.diagnosis.fault}{why} |",
                   flush=True)  # fmt: skip
+    worst = max(medians)
+    wrong = sum(v not in (f, "unknown") for f, v in verdicts)
+    print(f"\ntacholess speed curve: median error over the record, max over the {len(medians)} "
+          f"records {100 * worst[0]:.3f} % ({worst[1]}; target ≤ 0.5 %); tacholess analyses: "
+          f"{wrong} wrong verdict(s) of {len(verdicts)} (\"unknown\" is not wrong)")  # fmt: skip
 
 
 def _cost() -> None:
