@@ -21,7 +21,14 @@ floor:
   cyclostationary impact train with random slip leaves ≈ 1 (Antoni & Randall 2002; Randall &
   Antoni 2011, §4 on separating the deterministic part);
 * ``fold``: the share of the folded squared envelope's excess (one BPFO period, 64 bins) within
-  ±3 bins of its peak: one short burst per ball pass gives a large share.
+  ±3 bins of its peak: one short burst per ball pass gives a large share;
+* ``k1-3 dB``: the largest bin of the record's power spectrum at the BPFO harmonics k·f₀,
+  k = 1, 2, 3 (each in ±(2 bins + 0.2 %)) over the median of its neighbourhood, and whether
+  that is a line (``line``: :func:`bearingdiag.dsp.whitening.comb_lines_present`, the rule
+  that keeps a BPFO series below the floor when it has none: methods.md §4, item 5). A healthy
+  bearing's varying compliance falls steeply with harmonic order, so its first harmonics are
+  its strongest lines; a spall's comb is flat up to k ≈ 25 and its first harmonics stay under
+  the noise.
 
 A separating rule needs a statistic whose healthy and faulty ranges do not overlap; the
 script prints each statistic's range per set at the end.
@@ -109,7 +116,27 @@ def band_stats(x: np.ndarray, fs: float, bearing: str, rpm: float, load_n: float
     exc = np.maximum(fold / fold.mean() - 1.0, 0.0)
     k = int(np.argmax(fold))
     conc = float(exc[[(k + j) % 64 for j in range(-3, 4)]].sum() / max(exc.sum(), 1e-300))
-    return {"band": (lo, hi), "z": b.z, "h": full, "ratio": ratio, "fold": conc}
+    from bearingdiag.dsp.whitening import comb_lines_present
+
+    return {"band": (lo, hi), "z": b.z, "h": full, "ratio": ratio, "fold": conc,
+            "k13_db": first_harmonics_db(spec, n, fs, fb),
+            "line": comb_lines_present(spec, n, fs, fb, (1, 2, 3))}  # fmt: skip
+
+
+def first_harmonics_db(spec: np.ndarray, n: int, fs: float, f0: float) -> float:
+    """Largest |X|² bin at k·f0 (k = 1–3, ±(2 bins + 0.2 %)) over its neighbourhood's median, dB
+    (the quantity :func:`~bearingdiag.dsp.whitening.comb_lines_present` tests)."""
+    import math
+
+    df, best = fs / n, 0.0
+    p2 = np.abs(spec) ** 2
+    for k in (1, 2, 3):
+        c = k * f0 / df
+        w = 2 + math.ceil(k * f0 * 0.002 / df)
+        i0, i1 = math.floor(c) - w, math.ceil(c) + w + 1
+        fl = np.concatenate((p2[max(i0 - 60, 1) : i0], p2[i1 : i1 + 60]))
+        best = max(best, float(p2[i0:i1].max() / np.median(fl)))
+    return 10.0 * math.log10(best)
 
 
 def cases():
@@ -164,30 +191,33 @@ def main() -> int:
         rows.append((kind, label, st))
     print(f"# bearingdiag {bearingdiag.__version__} (git {git_commit() or '?'}): {len(rows)} "
           f"records in {time.perf_counter() - t0:.0f} s\n")  # fmt: skip
-    print("| set | record | low band Hz | z | h1 h2 h3 | res/full | fold |")
-    print("|---|---|---|---|---|---|---|")
+    print("| set | record | low band Hz | z | h1 h2 h3 | res/full | fold | k1-3 dB |")
+    print("|---|---|---|---|---|---|---|---|")
     for kind, label, st in rows:
         if st is None:
-            print(f"| {kind} | {label} | – | | | | |")
+            print(f"| {kind} | {label} | – | | | | | |")
             continue
         lo, hi = st["band"]
         h = " ".join(f"{v:.2f}" for v in st["h"])
         print(f"| {kind} | {label} | {lo:.0f}–{hi:.0f} | {st['z']:.1f} | {h} | "
-              f"{st['ratio']:.2f} | {st['fold']:.2f} |")  # fmt: skip
+              f"{st['ratio']:.2f} | {st['fold']:.2f} | {st['k13_db']:.1f}"
+              f"{' line' if st['line'] else ''} |")  # fmt: skip
     print("\nRanges (records whose low band is impulsive, z ≥ 3, i.e. that the band could call):\n")
-    print("| set | records | z | res/full | fold |")
-    print("|---|---|---|---|---|")
+    print("| set | records | z | res/full | fold | k1-3 dB | with a line |")
+    print("|---|---|---|---|---|---|---|")
     for kind in dict.fromkeys(r[0] for r in rows):
         sel = [r[2] for r in rows if r[0] == kind and r[2] is not None and r[2]["z"] >= 3.0]
         if not sel:
-            print(f"| {kind} | 0 | – | – | – |")
+            print(f"| {kind} | 0 | – | – | – | – | – |")
             continue
 
         def rng(key: str, sel=sel) -> str:
             v = [s[key] for s in sel]
             return f"{min(v):.2f}–{max(v):.2f}"
 
-        print(f"| {kind} | {len(sel)} | {rng('z')} | {rng('ratio')} | {rng('fold')} |")
+        n_line = sum(bool(s["line"]) for s in sel)
+        print(f"| {kind} | {len(sel)} | {rng('z')} | {rng('ratio')} | {rng('fold')} | "
+              f"{rng('k13_db')} | {n_line}/{len(sel)} |")  # fmt: skip
     return 0
 
 

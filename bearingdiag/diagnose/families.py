@@ -213,7 +213,14 @@ def detect_families(
             )  # fmt: skip
         # below the demodulation floor a BPFO series is a loaded bearing's varying compliance;
         # where the band shows no BPFO series there is none to refuse or to explain lines with
-        if _has_bpfo_series(per_band[name]):
+        # unless the series lacks the first harmonics that are a varying compliance's strongest
+        # lines (a spall's flat comb: _no_first_harmonics)
+        refuse = _has_bpfo_series(per_band[name])
+        if refuse and low and per == 1.0 and _no_first_harmonics(per_band[name], band):
+            refuse = False
+            per_band[name] = [_with_note(ev, _NOT_VC) if ev.fault == "outer" else ev
+                              for ev in per_band[name]]  # fmt: skip
+        if refuse:
             per_band[name] = detect.varying_compliance_rule(
                 per_band[name],
                 band.center_hz - band.bandwidth_hz / 2,
@@ -316,6 +323,38 @@ def _has_bpfo_series(evs: list[FamilyEvidence]) -> bool:
     verdict (physics.md §4.6). Before this, one such coincidence removed a wide inner or ball
     spall's whole series at −10 dB."""
     return any(ev.fault == "outer" and ev.detected for ev in evs)
+
+
+_NOT_VC = (
+    "below the demodulation floor, but the record's spectrum holds none of the series' first "
+    "harmonics 1-3, which are a healthy bearing's varying compliance's strongest lines: kept"
+)
+
+
+def _no_first_harmonics(evs: list[FamilyEvidence], band: Band) -> bool:
+    """True when the BPFO series found in ``band`` (below the floor) has none of its first
+    three harmonics k·f₀ in the record's spectrum: the series is then not a varying compliance.
+
+    A healthy loaded bearing's varying compliance is a quasi-static stiffness variation: its
+    forcing harmonics fall steeply with order (Sunnersjö 1978, *J. Sound Vib.* 58:363), so
+    wherever its comb reaches the carriers of a band between the cyclic frequencies examined
+    and the floor (k ≈ 8–22 on the SKF 6205), its first harmonics 1–3 are its strongest lines
+    in the spectrum. A localized spall of width W makes one short force pulse per ball pass,
+    a comb flat up to k ≈ ball spacing / W (≈ 25 at 0.53 mm), whose first harmonics the
+    structure's acceleration response (∝ ω² below its modes) leaves tens of dB under its
+    in-band lines. So a BPFO series whose spectrum holds no line at k·f₀, k = 1, 2, 3
+    (:func:`~bearingdiag.dsp.whitening.comb_lines_present`) is kept below the floor: what
+    the varying compliance makes is refused as before. Any line there — a varying
+    compliance, a shaft harmonic near k·BPFO (ADI: BPFO ≈ 3.05 f_s) — keeps the refusal.
+    Needs the record's spectrum (``Band.random_part``); without it the rule stays."""
+    from bearingdiag.dsp.whitening import comb_lines_present
+
+    part = band.random_part
+    ev = next((e for e in evs if e.fault == "outer" and e.detected), None)
+    if part is None or ev is None or not ev.found_hz:
+        return False
+    spec, n, fs, _ = part.record_spectrum()
+    return not comb_lines_present(spec, n, fs, float(ev.found_hz), (1, 2, 3))
 
 
 def _within_slip(ev: FamilyEvidence, tolerance: float) -> FamilyEvidence:

@@ -289,8 +289,71 @@ def discrete_random_separation(
     return rnd
 
 
+def comb_lines_present(
+    spec: np.ndarray,
+    n: int,
+    fs: float,
+    f0_hz: float,
+    multiples: tuple[int, ...],
+    *,
+    p_line: float = 0.01,
+    rel_window: float = 0.002,
+    floor_bins: int = 60,
+) -> bool:
+    """True when the spectrum holds a discrete line at one of ``multiples`` × ``f0_hz``.
+
+    Each harmonic k·f₀ is searched in ±(2 bins + k·f₀·``rel_window``) (W bins: the error of a
+    fundamental read from an envelope spectrum, and a line's spread by slip); the floor is
+    the median |X|² of ±``floor_bins`` bins around it without the window. A bin of a
+    continuous spectrum has |X|² ~ Exp with mean median/ln 2, so the largest of W exceeds
+    ln(W/``p_line``) × that mean with probability ≈ ``p_line``: a bin above is a line.
+
+    Parameters
+    ----------
+    spec : numpy.ndarray
+        rfft of an ``n``-sample record sampled at ``fs`` (Hz).
+    n, fs : int, float
+    f0_hz : float
+        Fundamental (Hz).
+    multiples : tuple of int
+        Harmonics searched.
+    p_line : float
+        Per-harmonic false rate of the line test.
+    rel_window : float
+        Relative half-width of the search window beyond its 2 bins.
+    floor_bins : int
+        Half-width of the floor region (bins).
+
+    Returns
+    -------
+    bool
+
+    References
+    ----------
+    Randall & Antoni, MSSP 25 (2011) 485, §2.2 (discrete lines against a continuous spectrum).
+    """
+    df = fs / n
+    for k in multiples:
+        c = k * f0_hz / df
+        w = 2 + math.ceil(k * f0_hz * rel_window / df)
+        i0, i1 = math.floor(c) - w, math.ceil(c) + w + 1
+        if i0 < 1 or i1 >= spec.size:
+            continue
+        seg = spec[i0:i1]
+        peak = float(np.max(seg.real**2 + seg.imag**2))
+        lo, hi = max(i0 - floor_bins, 1), min(i1 + floor_bins, spec.size)
+        fl = np.concatenate((spec[lo:i0], spec[i1:hi]))
+        if fl.size < 16:
+            continue
+        mean = float(np.median(fl.real**2 + fl.imag**2)) / math.log(2.0)
+        if mean > 0 and peak > math.log((i1 - i0) / p_line) * mean:
+            return True
+    return False
+
+
 __all__ = [
     "cepstral_prewhitening",
+    "comb_lines_present",
     "discrete_random_separation",
     "line_bins",
     "without_shaft_lines",
