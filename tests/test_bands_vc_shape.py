@@ -86,6 +86,7 @@ def test_comb_lines_present_finds_a_line_and_keeps_its_false_rate_on_noise():
         hits += comb_lines_present(spec, n, fs, f0, (1, 2, 3))
     # three harmonics at 1 % each: about 3 % of noise records show "a line"
     assert hits <= 14
-    x = rng.standard_normal(n) + 0.2 * np.cos(2 * np.pi * 2 * f0 * t)  # 2·f0, 20 dB over the mean bin
+    # a line at 2·f0, 20 dB over the mean bin
+    x = rng.standard_normal(n) + 0.2 * np.cos(2 * np.pi * 2 * f0 * t)
     assert comb_lines_present(sfft.rfft(x), n, fs, f0, (1, 2, 3))
     assert not comb_lines_present(sfft.rfft(x), n, fs, f0, (1, 3))
