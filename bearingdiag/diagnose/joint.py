@@ -260,6 +260,26 @@ def _summarise(lines: list[LineTerm], n_eff: float, f0: float | None) -> JointSt
     )
 
 
+def _median_q90(vals: np.ndarray) -> tuple[float, float]:
+    """``np.quantile(vals, [0.5, 0.9])`` (its default linear method, the same floats) for a
+    1-D array without NaN, at a tenth of its cost (one partition, no generic machinery): the
+    family tests fit a floor per line, some 150 times per analysis (issue 16)."""
+    n = vals.size
+    pos = []
+    for q in (0.5, 0.9):
+        vi = (n - 1) * q  # numpy's virtual index; at or above n − 1 numpy takes the last value
+        lo = math.floor(vi) if vi < n - 1 else n - 1
+        pos.append((vi, lo, min(lo + 1, n - 1)))
+    s = np.partition(vals, sorted({k for _, lo, hi in pos for k in (lo, hi)}))
+    out = []
+    for vi, lo, hi in pos:
+        a, b = float(s[lo]), float(s[hi])
+        t = vi - (lo if vi < n - 1 else -1)  # numpy's gamma (its index is −1 there)
+        d = b - a
+        out.append(b - d * (1 - t) if t >= 0.5 else a + d * t)  # numpy's _lerp
+    return out[0], out[1]
+
+
 def weibull_floor(vals: np.ndarray, beta_max: float = 2.0) -> tuple[float, float]:
     """Scale λ and shape β of a Weibull law through the median and 90 % quantile of ``vals``.
 
@@ -270,7 +290,7 @@ def weibull_floor(vals: np.ndarray, beta_max: float = 2.0) -> tuple[float, float
     vals = vals[np.isfinite(vals) & (vals > 0)]
     if vals.size < 8:
         return float("nan"), float("nan")
-    m, q = np.quantile(vals, [0.5, 0.9])
+    m, q = _median_q90(vals)
     if not (m > 0 and q > m):
         beta = beta_max
     else:

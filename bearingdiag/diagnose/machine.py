@@ -24,6 +24,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from bearingdiag.dsp._windows import hann
 from bearingdiag.report.result import MachineHint, ShaftLine
 
 
@@ -40,7 +41,7 @@ def shaft_lines(
     n = x.size
     if n < 64 or shaft_hz <= 0:
         return []
-    w = np.hanning(n)
+    w = hann(n)  # numpy.hanning(n), built once per length
     spec = np.abs(np.fft.rfft((x - x.mean()) * w))
     df = fs / n
     out = []

@@ -161,7 +161,7 @@ def _speed(
     def _constant_speed() -> SpeedResolution:
         if ctx.rpm is None:
             check_fs_for_any_speed(ctx.bearing, fs, x.size, prep.src, opts.fs_per_fault)
-        return resolve_speed(x, fs, ctx, opts, prep.warnings)
+        return resolve_speed(x, fs, ctx, opts, prep.warnings, spec=prep.spectrum)
 
     sopts = _od.SpeedOptions(opts, rpm_profile, tacho_ppr, tacholess)
     return _od.resolve(

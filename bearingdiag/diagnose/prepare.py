@@ -133,11 +133,14 @@ def resolve_speed(
     ctx: Context,
     opts: AnalysisConfig,
     warnings: list[str],
+    spec: np.ndarray | None = None,
 ) -> SpeedResolution:
     """The nominal speed of the context, checked against (or, if absent, taken from) the signal.
 
     A nominal speed within ``speed_tolerance`` of a confident shaft line is refined to it
-    (physics.md §4.5, §4.7); a weak comb is never shown as a speed.
+    (physics.md §4.5, §4.7); a weak comb is never shown as a speed. ``spec``:
+    ``scipy.fft.rfft(x)`` if the caller has it (only read; used when the whole record is
+    searched).
     """
     from bearingdiag.dsp.speed import estimate_shaft_speed
 
@@ -145,14 +148,16 @@ def resolve_speed(
     est = None
     # A constant speed is resolved to ~0.01 % by 2^19 samples (10 s at 50 kHz) with peak
     # interpolation; longer records only cost memory.
-    x = x[: opts.segment_max_samples]
+    if x.size > opts.segment_max_samples:
+        x, spec = x[: opts.segment_max_samples], None
     # the slowest speed a record can resolve: its 1x line ≥ 3 bins above DC
     rpm_min = rpm_search_min(fs, x.size)
     try:
         if rpm is not None:
-            est = estimate_shaft_speed(x, fs, rpm_nominal=rpm)
+            est = estimate_shaft_speed(x, fs, rpm_nominal=rpm, spectrum=spec)
         elif rpm_min < opts.speed_search_max_rpm:
-            est = estimate_shaft_speed(x, fs, rpm_range=(rpm_min, opts.speed_search_max_rpm))
+            rng = (rpm_min, opts.speed_search_max_rpm)
+            est = estimate_shaft_speed(x, fs, rpm_range=rng, spectrum=spec)
     except ParameterError:
         est = None
     conf = None if est is None else float(est.confidence)

@@ -12,6 +12,8 @@ import numpy as np
 import scipy.fft as sfft
 
 from bearingdiag.dsp import _validate as V
+from bearingdiag.dsp._fft import rfft_head
+from bearingdiag.dsp._windows import hann
 from bearingdiag.errors import ParameterError
 
 WINDOWS = ("rect", "hann")
@@ -74,13 +76,16 @@ def _spectrum_of_envelope(
     keep: int | None = None,
     own: bool = False,
     dc: float | None = None,
+    by_half: bool = False,
 ):
     """One-sided amplitude spectrum of a squared envelope ``e`` sampled at ``fs_env``.
 
     ``n_orig`` is the length of the original record, so that the bin spacing is fs/n_orig = 1/T
     even when ``e`` is decimated (len(e) * fs / n_orig == fs_env). ``keep``: only the first
     ``keep`` bins are returned (the same values); ``own``: ``e`` may be overwritten; ``dc``:
-    ``float(np.mean(e))`` when the caller has it.
+    ``float(np.mean(e))`` when the caller has it; ``by_half``: those bins of a length with
+    factors 7 or 11 by a complex FFT of half the length (:mod:`bearingdiag.dsp._fft`, equal
+    to rounding).
     """
     if dc is None:
         dc = float(np.mean(e))
@@ -89,15 +94,16 @@ def _spectrum_of_envelope(
     else:
         e = e - dc
     m = e.size
+    n_bins = m // 2 + 1
+    head = by_half and keep is not None and keep < n_bins
     if window == "hann":
-        w = np.hanning(m + 1)[:-1]  # periodic Hann: its DFT is exactly [1/2, -1/4, -1/4]
-        spec = sfft.rfft(e * w)
+        w = hann(m, periodic=True)  # its DFT is exactly [1/2, -1/4, -1/4]
+        spec = rfft_head(e * w, keep) if head else sfft.rfft(e * w)
         scale = float(np.sum(w))
     else:
-        spec = sfft.rfft(e, overwrite_x=own)
+        spec = rfft_head(e, keep) if head else sfft.rfft(e, overwrite_x=own)
         scale = float(m)
-    n_bins = spec.size
-    if keep is not None and keep < n_bins:
+    if keep is not None and keep < spec.size:
         spec = spec[:keep]
     amp = np.abs(spec) / scale
     del spec
@@ -217,7 +223,11 @@ def ses_from_rfft(
     keep = None
     if alpha_max_hz is not None:
         keep = min(e.size // 2 + 1, int(alpha_max_hz * n / fs) + 2)
-    alpha, amp, dc = _spectrum_of_envelope(e, int(n), fs_z, window, keep=keep, own=True, dc=dc0)
+    # a single-precision band signal's envelope carries float32 rounding: its spectrum (in
+    # double) by the half-length complex FFT, equal to rounding, at up to half the cost
+    alpha, amp, dc = _spectrum_of_envelope(
+        e, int(n), fs_z, window, keep=keep, own=True, dc=dc0, by_half=dtype == np.complex64
+    )
     return SES(
         alpha_hz=alpha,
         amplitude=amp,

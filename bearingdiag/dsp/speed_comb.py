@@ -13,6 +13,7 @@ import numpy as np
 import scipy.fft as sfft
 
 from bearingdiag.dsp import _validate as V
+from bearingdiag.dsp._windows import hann as _hann
 from bearingdiag.errors import ParameterError
 
 DETECT_DB = 12.0  # prominence of a harmonic over the local median to count it (see Notes)
@@ -171,6 +172,23 @@ def _margin(grid: np.ndarray, score: np.ndarray, ib: int, f0: float) -> float:
     return margin
 
 
+def _hann_spectrum(x: np.ndarray, nfft: int, kmax: int, spectrum: np.ndarray | None):
+    """Bins 0..``kmax`` of ``rfft((x − x̄)·w, nfft)`` with w the periodic Hann window of
+    ``x.size`` samples; from ``spectrum`` = ``rfft(x)`` when it fits (no zero padding): the
+    window's DFT is [−1/4, 1/2, −1/4], so X_w[k] = X[k]/2 − (X[k−1] + X[k+1])/4, with the
+    mean's bin 0 taken out first and X[−1] = conj(X[1]) (x real)."""
+    n = x.size
+    if spectrum is None or nfft != n or spectrum.shape != (n // 2 + 1,) or kmax + 1 > n // 2:
+        hann = _hann(n, periodic=True)  # = scipy.signal.get_window("hann", n), cached
+        return sfft.rfft((x - np.mean(x)) * hann, nfft)[: kmax + 1]
+    s = np.array(spectrum[: kmax + 2])
+    s[0] -= n * np.mean(x)  # the spectrum of x − x̄
+    out = 0.5 * s[: kmax + 1]
+    out[1:] -= 0.25 * (s[:kmax] + s[2 : kmax + 2])
+    out[0] -= 0.25 * (np.conj(s[1]) + s[1])
+    return out
+
+
 def estimate_shaft_speed(
     x,
     fs: float,
@@ -179,6 +197,7 @@ def estimate_shaft_speed(
     rpm_range: tuple[float, float] = (120.0, 6000.0),
     tolerance: float = 0.1,
     n_harmonics: int = 5,
+    spectrum: np.ndarray | None = None,
 ) -> SpeedEstimate:
     """Constant shaft speed from the spectral comb of shaft harmonics.
 
@@ -196,6 +215,10 @@ def estimate_shaft_speed(
         Relative half-width of the search around the nominal, 0 < tolerance < 0.5.
     n_harmonics : int
         Harmonics H used (1..H), 1 <= H <= 20; fewer if H·f exceeds fs/2.
+    spectrum : ndarray, optional
+        ``scipy.fft.rfft(x)`` when the caller has it (the pipeline's record spectrum; only
+        read): the Hann-windowed spectrum is then its three-tap combination (the periodic
+        Hann's DFT is [−1/4, 1/2, −1/4]) instead of a new FFT, equal to rounding.
 
     Returns
     -------
@@ -246,8 +269,7 @@ def estimate_shaft_speed(
     nfft = sfft.next_fast_len(n, real=True)
     df = fs / nfft
     kmax = min(nfft // 2, math.ceil(nh * f_hi * 1.1 / df) + FLOOR_BINS + 2)
-    hann = np.hanning(n + 1)[:-1]  # periodic Hann (= scipy.signal.get_window("hann", n))
-    spec = sfft.rfft((x - np.mean(x)) * hann, nfft)[: kmax + 1]
+    spec = _hann_spectrum(x, nfft, kmax, spectrum)
     mag = np.abs(spec)
     tiny = max(float(mag.max()), 1e-300) * 1e-15
     level = 20 * np.log10(mag + tiny)

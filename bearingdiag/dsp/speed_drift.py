@@ -19,6 +19,8 @@ import numpy as np
 import scipy.fft as sfft
 
 from bearingdiag.dsp import _validate as V
+from bearingdiag.dsp._fft import rfft_head
+from bearingdiag.dsp._windows import hann as _hann
 from bearingdiag.errors import ParameterError
 
 #: the largest relative drift over the record searched (beyond it: a tacho, a profile or the
@@ -117,8 +119,8 @@ def squared_envelope_lowrate(
     n_e = e.size
     m = sfft.next_fast_len(max(16, math.ceil(2.5 * f_keep_hz * n_e / fs_z)), real=True)
     if m < n_e:
-        ee = sfft.rfft(e - e.mean())
-        e = sfft.irfft(ee[: m // 2 + 1], m) * (m / n_e)
+        ee = rfft_head(e - e.mean(), m // 2 + 1)  # the bins kept (dsp/_fft.py)
+        e = sfft.irfft(ee, m) * (m / n_e)
         fs_z = fs_z * m / n_e
     return e, fs_z
 
@@ -209,7 +211,7 @@ def estimate_drift(
     o_ax = np.fft.rfftfreq(m, 1.0 / n_r)
     wins, floors = _windows(o_ax, ords, slip)
     n_bins = int(sum(w.size for w in wins))
-    hann = np.hanning(m)
+    hann = _hann(m)  # numpy.hanning(m), built once per length
     ec = e - e.mean()
     band = (o_ax >= 0.3) & (o_ax <= o_top)
 
@@ -266,9 +268,10 @@ class _AngleReader:
         self.T = self.n / fs
         self.t_s = np.arange(self.n) / fs
 
-    def spectra(self, ks: np.ndarray, gam=0.0) -> np.ndarray:
+    def spectra(self, ks: np.ndarray, gam=0.0, cols: np.ndarray | None = None) -> np.ndarray:
         """Power spectra over orders of the envelope read along δ = ks·step and γ = gam
-        (one per row; gam a number or one per row)."""
+        (one per row; gam a number or one per row); only the orders ``cols`` (a mask or
+        indices) if given."""
         f0, T, grid, n = self.f0, self.T, self.grid, self.n
         d = np.asarray(ks, dtype=float) * self.step
         g = np.broadcast_to(np.asarray(gam, dtype=float), d.shape)
@@ -294,7 +297,8 @@ class _AngleReader:
         fr = u - i
         ec = self.ec
         ea = ec[i] * (1 - fr) + ec[np.minimum(i + 1, n - 1)] * fr
-        return np.abs(sfft.rfft(ea * self.hann, axis=1)) ** 2
+        sp = sfft.rfft(ea * self.hann, axis=1)
+        return np.abs(sp if cols is None else sp[:, cols]) ** 2
 
     def concentration(self, ks: np.ndarray, gam=0.0) -> np.ndarray:
         """Σp²/(Σp)² over the band for each hypothesis (32 spectra at a time)."""
@@ -302,7 +306,7 @@ class _AngleReader:
         g = np.broadcast_to(np.asarray(gam, dtype=float), ks.shape)
         out = np.empty(ks.size)
         for c0 in range(0, ks.size, 32):
-            pb = self.spectra(ks[c0 : c0 + 32], g[c0 : c0 + 32])[:, self.band]
+            pb = self.spectra(ks[c0 : c0 + 32], g[c0 : c0 + 32], cols=self.band)
             out[c0 : c0 + 32] = np.sum(pb * pb, axis=1) / np.maximum(pb.sum(axis=1), 1e-300) ** 2
         return out
 

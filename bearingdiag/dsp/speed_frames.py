@@ -92,7 +92,12 @@ def _frame_prominence(x: np.ndarray, fs: float, nper: int, n_fr: int) -> tuple[n
     fr = (fr - fr.mean(axis=1, keepdims=True)) * np.hanning(nper + 1)[:-1]
     mag = np.abs(sfft.rfft(fr, axis=1)).T
     lvl = 20 * np.log10(mag + 1e-12 * (float(mag.max()) + 1e-300))
-    prom = lvl - median_filter(lvl, size=(31, 1), mode="nearest")
+    # one frame at a time: scipy's 1-D running median is ~10x faster than the (31, 1)
+    # footprint on the 2-D array, and a median picks the same sample either way
+    med = np.empty_like(lvl)
+    for j in range(lvl.shape[1]):
+        med[:, j] = median_filter(lvl[:, j], size=31, mode="nearest")
+    prom = lvl - med
     pk = np.maximum(prom, np.maximum(np.roll(prom, 1, axis=0), np.roll(prom, -1, axis=0)))
     return pk, fs / nper
 

@@ -12,6 +12,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from bearingdiag.diagnose.clearance import line_amplitude, local_floor, net_amplitude, noise_std
+from bearingdiag.dsp._fft import irfft_head, rfft_head
 from bearingdiag.errors import ParameterError
 from bearingdiag.report.result_severity import EnvelopeBand, EnvelopeTrend, FamilyContent, SesLine
 
@@ -169,10 +170,11 @@ def envelope_trend_bands(
         lp = min(0.5 * (top - lo), 1000.0)
         mu = env.mean()
         env -= mu
-        es = sfft.rfft(env, overwrite_x=True)
+        # the envelope's spectrum up to the low-pass edge and back (a length with factors 7
+        # or 11 by a complex FFT of half the length: dsp/_fft.py, equal to rounding)
+        es = rfft_head(env, _first_bin_above(lp, fs * m / n, m, m // 2 + 1))
         del env
-        es[_first_bin_above(lp, fs * m / n, m, es.size) :] = 0.0
-        env_f = sfft.irfft(es, n=m, overwrite_x=True)
+        env_f = irfft_head(es, m)
         del es
         env_f += mu
         pk_pk = float(env_f.max() - env_f.min())

@@ -1,0 +1,95 @@
+"""Real FFTs of lengths with factors 7 and 11, by a complex FFT of half the length.
+
+The squared-envelope and envelope-band lengths are chosen fast for the *complex* FFT
+(``scipy.fft.next_fast_len``: 11-smooth), but pocketfft's real transform has no radix-7 or
+radix-11 pass and takes up to twice as long on them (a 485 100-point rfft: 10 ms against 5.8 ms
+for 486 000). An even-length real sequence x is the complex sequence z[t] = x[2t] + i·x[2t+1]
+of half the length (a view, no copy); one complex FFT of z and an O(K) untangling give the
+first K bins of rfft(x), and the inverse way round, a K-bin spectrum's irfft (issue 16). The
+values equal scipy's to rounding (the same transform, another factorisation). Lengths that
+are 5-smooth, or odd, go to ``scipy.fft`` unchanged.
+
+Reference: E.O. Brigham, *The Fast Fourier Transform and its Applications* (1988), §9.3
+(two real transforms from one complex one; a 2N-point real transform from an N-point complex
+one).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.fft as sfft
+
+
+def _by_half(m: int) -> bool:
+    """Whether an ``m``-point real FFT is faster as an m/2-point complex one."""
+    return m >= 1024 and m % 2 == 0 and sfft.next_fast_len(m, real=True) != m
+
+
+def rfft_head(x: np.ndarray, keep: int) -> np.ndarray:
+    """The first ``keep`` bins of ``scipy.fft.rfft(x)`` (x real, 1-D).
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        Real samples (float64).
+    keep : int
+        Bins wanted, 1 <= keep <= x.size // 2 + 1.
+
+    Returns
+    -------
+    numpy.ndarray
+        Complex bins 0..keep − 1, equal to ``rfft(x)[:keep]`` to rounding.
+    """
+    m = x.size
+    keep = min(int(keep), m // 2 + 1)
+    if not _by_half(m) or x.dtype != np.float64:
+        return sfft.rfft(x)[:keep]
+    half = m // 2
+    z = np.ascontiguousarray(x).view(np.complex128)  # z[t] = x[2t] + i x[2t+1]
+    zf = sfft.fft(z)
+    k = np.arange(keep)
+    a = zf[k % half]
+    b = np.conj(zf[(half - k) % half])
+    even = 0.5 * (a + b)  # the DFT of x[0::2]
+    odd = -0.5j * (a - b)  # the DFT of x[1::2]
+    return even + np.exp(-2j * np.pi * k / m) * odd
+
+
+def irfft_head(head: np.ndarray, m: int) -> np.ndarray:
+    """``scipy.fft.irfft(spec, n=m)`` of the spectrum whose first bins are ``head`` and whose
+    other bins are 0.
+
+    Parameters
+    ----------
+    head : numpy.ndarray
+        Complex bins 0..K − 1 (the rest are zero), K <= m // 4.
+    m : int
+        Length of the real output.
+
+    Returns
+    -------
+    numpy.ndarray
+        The ``m`` real samples (float64), equal to scipy's irfft to rounding.
+    """
+    kk = head.size
+    if not _by_half(m) or 4 * kk > m:
+        spec = np.zeros(m // 2 + 1, dtype=np.complex128)
+        spec[:kk] = head
+        return sfft.irfft(spec, n=m)
+    half = m // 2
+    h = head.astype(np.complex128)
+    h[0] = h[0].real  # irfft reads bin 0 (and the Nyquist bin) as real
+    k = np.arange(kk)
+    tw = np.exp(2j * np.pi * k / m)  # W^-k
+    zf = np.zeros(half, dtype=np.complex128)
+    # Z[k] = E[k] + i·O[k] with E[k] = (X[k] + X*[M − k])/2, O[k] = (X[k] − X*[M − k])·W^-k/2;
+    # X is zero from bin K on, so only k < K (X[k]) and k > M − K (X*[M − k]) are non-zero
+    zf[:kk] = 0.5 * h * (1.0 + 1j * tw)
+    j = np.arange(1, kk)  # k = M − j
+    twj = np.exp(2j * np.pi * (half - j) / m)
+    zf[half - j] += 0.5 * np.conj(h[1:]) * (1.0 - 1j * twj)
+    z = sfft.ifft(zf, overwrite_x=True)
+    return z.view(np.float64)  # x[2t] = Re z[t], x[2t+1] = Im z[t]
+
+
+__all__ = ["irfft_head", "rfft_head"]

@@ -1,0 +1,109 @@
+"""The fast paths of issue 16 give the reference values.
+
+Each shortcut taken for speed (a cached window, a lean quantile, a 1-D running median) is
+checked against the plain numpy/scipy computation it replaces, on fixed inputs.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.ndimage import median_filter
+
+from bearingdiag.diagnose.joint import _median_q90, weibull_floor
+from bearingdiag.dsp._windows import hann
+from bearingdiag.dsp.speed_frames import _frame_prominence
+
+
+@pytest.mark.parametrize("n", [1, 2, 7, 782, 500_000])
+def test_cached_hann_is_numpys_window_and_read_only(n):
+    assert np.array_equal(hann(n), np.hanning(n))
+    assert np.array_equal(hann(n, periodic=True), np.hanning(n + 1)[:-1])
+    assert hann(n) is hann(n)  # built once
+    with pytest.raises(ValueError):
+        hann(n)[0] = 1.0
+
+
+def test_lean_quantiles_equal_numpys_on_every_size_and_with_ties():
+    rng = np.random.default_rng(7)
+    for trial in range(3000):
+        n = int(rng.integers(8, 2000))
+        v = rng.weibull(1.3, n) * 10.0 ** rng.uniform(-8, 8)
+        if trial % 3 == 1:
+            v = np.round(v / v.max(), 2) + 0.01  # many ties
+        elif trial % 3 == 2:
+            v = rng.integers(1, 4, n).astype(float)
+        m, q = np.quantile(v, [0.5, 0.9])
+        assert _median_q90(v) == (m, q)
+
+
+def test_weibull_floor_of_rayleigh_noise_has_shape_two():
+    # |complex Gaussian| is Rayleigh: a Weibull law of shape 2 (the cap), scale σ√2
+    rng = np.random.default_rng(3)
+    a = np.abs(rng.standard_normal(20_000) + 1j * rng.standard_normal(20_000))
+    lam, beta = weibull_floor(a)
+    assert beta == pytest.approx(2.0, abs=0.1)
+    assert lam == pytest.approx(np.sqrt(2.0), rel=0.03)
+
+
+def test_frame_prominence_equals_the_two_dimensional_running_median():
+    rng = np.random.default_rng(5)
+    fs, nper, n_fr = 1562.5, 781, 20
+    t = np.arange(nper * n_fr) / fs
+    x = np.sin(2 * np.pi * 29.95 * t) + 0.3 * rng.standard_normal(t.size)
+    pk, df = _frame_prominence(x, fs, nper, n_fr)
+    fr = x.reshape(n_fr, nper)
+    fr = (fr - fr.mean(axis=1, keepdims=True)) * np.hanning(nper + 1)[:-1]
+    mag = np.abs(np.fft.rfft(fr, axis=1)).T
+    lvl = 20 * np.log10(mag + 1e-12 * (float(mag.max()) + 1e-300))
+    prom = lvl - median_filter(lvl, size=(31, 1), mode="nearest")
+    ref = np.maximum(prom, np.maximum(np.roll(prom, 1, axis=0), np.roll(prom, -1, axis=0)))
+    assert df == fs / nper
+    # the same median samples; the spectra agree to rounding (numpy vs scipy FFT)
+    np.testing.assert_allclose(pk, ref, rtol=0, atol=1e-9)
+
+
+@pytest.mark.parametrize("m", [485_100, 400_950, 190_080, 2_310, 500_000, 4_096])
+def test_half_length_real_ffts_equal_scipys(m):
+    from scipy import fft as sfft
+
+    from bearingdiag.dsp._fft import irfft_head, rfft_head
+
+    rng = np.random.default_rng(m)
+    x = rng.standard_normal(m)
+    ref = sfft.rfft(x)
+    for keep in (1, 2, 777, m // 2 + 1):
+        got = rfft_head(x, keep)
+        assert got.shape == (keep,)
+        np.testing.assert_allclose(got, ref[:keep], rtol=0, atol=1e-13 * np.abs(ref).max())
+    k = m // 50
+    spec = np.zeros_like(ref)
+    spec[:k] = ref[:k]
+    back = sfft.irfft(spec, n=m)
+    tol = 1e-13 * np.abs(back).max()
+    np.testing.assert_allclose(irfft_head(ref[:k], m), back, rtol=0, atol=tol)
+
+
+def test_speed_comb_from_the_record_spectrum_equals_its_own_fft():
+    """The Hann spectrum from the shared rfft gives the same speed estimate (a 1797 rpm
+    shaft comb with harmonics in noise): the same bins to rounding, so the same grid winner
+    and the same interpolated speed to 1e-9 rpm."""
+    from scipy import fft as sfft
+
+    from bearingdiag.dsp.speed_comb import _hann_spectrum, estimate_shaft_speed
+
+    rng = np.random.default_rng(11)
+    fs, f0 = 20_000.0, 1797 / 60
+    t = np.arange(200_000) / fs
+    x = sum(np.sin(2 * np.pi * h * f0 * t + h) / h for h in range(1, 6))
+    x = x + 0.5 * rng.standard_normal(t.size)
+    x -= x.mean()
+    spec = sfft.rfft(x)
+    ref = sfft.rfft(x * np.hanning(x.size + 1)[:-1])[:3001]
+    got = _hann_spectrum(x, x.size, 3000, spec)
+    np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12 * np.abs(ref).max())
+    a = estimate_shaft_speed(x, fs, rpm_nominal=1800)
+    b = estimate_shaft_speed(x, fs, rpm_nominal=1800, spectrum=spec)
+    assert a.rpm == pytest.approx(1797, abs=0.2)
+    assert b.rpm == pytest.approx(a.rpm, abs=1e-9)
+    assert b.confidence == a.confidence and b.harmonics_used == a.harmonics_used
