@@ -418,6 +418,11 @@ def _joint_evidence(
             f"undecidable: harmonics {', '.join(map(str, on_shaft))} of {spec.f_hz:.2f} Hz lie "
             f"on shaft harmonics at this record's resolution ({view.res:.3g} Hz bins)",
         )
+        if not det and spec.fault == "ball" and joint.sidebands_confirm(jt, p_fa, cfg.joint):
+            # the ball series read from its ±FTF sidebands; a shaft comb modulated at the cage
+            # rate makes the same lines around these harmonics: share 0.5 (equal priors)
+            det, share = True, share * 0.5
+            notes = (*notes, joint.SIDEBAND_NOTE)
     found = h1.found_hz
     if jt.f0_hz is not None and (found is None or abs(found - jt.f0_hz) > 2 * view.res):
         found = jt.f0_hz
