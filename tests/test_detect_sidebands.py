@@ -10,13 +10,9 @@ Randall 2008).
 
 from __future__ import annotations
 
-from bearingdiag.diagnose.joint import (
-    SIDEBAND_NOTE,
-    JointConfig,
-    LineTerm,
-    _summarise,
-    sidebands_confirm,
-)
+from bearingdiag.diagnose.detect import SIDEBAND_NOTE
+from bearingdiag.diagnose.detect import _sidebands_confirm as sidebands_confirm
+from bearingdiag.diagnose.joint import JointConfig, LineTerm, _summarise
 from bearingdiag.diagnose.pipeline import analyze
 from bearingdiag.io.recording import Recording
 from bearingdiag.sim.run import simulate

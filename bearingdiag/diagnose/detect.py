@@ -344,6 +344,27 @@ def evaluate_family(
     )
 
 
+#: the note of a ball series read from its cage-rate sidebands (:func:`_sidebands_confirm`)
+SIDEBAND_NOTE = (
+    "read from its ±FTF sidebands: they lie between the shaft harmonics (non-integer orders), "
+    "which a shaft-synchronous comb does not make; a shaft harmonic modulated at the cage rate "
+    "would: share 0.50 of the confidence"
+)
+
+
+def _sidebands_confirm(jt: joint.JointStatistic, p_level: float, cfg: joint.JointConfig) -> bool:
+    """A ball series whose harmonics all lie on the shaft comb, confirmed by its ±FTF sidebands
+    (k·2·BSF ± FTF, non-integer orders; Randall 2011 §5.5): the whole sum at ``p_level``, the
+    sum without its strongest line and the sidebands without their strongest at ``confirm_p``
+    (methods.md §6, "Undecidable")."""
+    side = [ln.power for ln in jt.lines if ln.order != 0 and not ln.masked]
+    return (
+        jt.p_value < p_level
+        and jt.p_without_strongest < cfg.confirm_p
+        and joint._loo(side) < cfg.confirm_p
+    )
+
+
 def _joint_evidence(
     view: SESView,
     spec: FamilySpec,
@@ -418,11 +439,11 @@ def _joint_evidence(
             f"undecidable: harmonics {', '.join(map(str, on_shaft))} of {spec.f_hz:.2f} Hz lie "
             f"on shaft harmonics at this record's resolution ({view.res:.3g} Hz bins)",
         )
-        if not det and spec.fault == "ball" and joint.sidebands_confirm(jt, p_fa, cfg.joint):
+        if not det and spec.fault == "ball" and _sidebands_confirm(jt, p_fa, cfg.joint):
             # the ball series read from its ±FTF sidebands; a shaft comb modulated at the cage
             # rate makes the same lines around these harmonics: share 0.5 (equal priors)
             det, share = True, share * 0.5
-            notes = (*notes, joint.SIDEBAND_NOTE)
+            notes = (*notes, SIDEBAND_NOTE)
     found = h1.found_hz
     if jt.f0_hz is not None and (found is None or abs(found - jt.f0_hz) > 2 * view.res):
         found = jt.f0_hz

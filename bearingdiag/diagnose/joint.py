@@ -209,49 +209,6 @@ class JointEvidence(FamilyEvidence):
         return clean_json(d)
 
 
-#: the note of a ball series read from its cage-rate sidebands (:func:`sidebands_confirm`)
-SIDEBAND_NOTE = (
-    "read from its ±FTF sidebands: they lie between the shaft harmonics (non-integer orders), "
-    "which a shaft-synchronous comb does not make; a shaft harmonic modulated at the cage rate "
-    "would: share 0.50 of the confidence"
-)
-
-
-def sidebands_confirm(jt: JointStatistic, p_level: float, cfg: JointConfig) -> bool:
-    """A ball series whose harmonics lie on the shaft comb, confirmed by its ±FTF sidebands.
-
-    When 2·BSF is an integer order at the record's resolution (SKF 6203 at 1200 rpm: 2·BSF =
-    80.05 Hz, 4·f_s = 80 Hz in 1 Hz bins) its harmonics are masked and the harmonics-only
-    confirmation cannot pass, whatever the defect. The defect's cage-rate modulation puts its
-    lines at k·2·BSF ± FTF (Randall 2011, §5.5), which are not integer orders (FTF ≈ 0.4·f_s),
-    so a shaft comb cannot make them. The family is then detected when the whole sum passes
-    ``p_level``, the sum without its strongest line and the sidebands alone without their
-    strongest each pass ``cfg.confirm_p`` — the same "not one line" guard as for the harmonics.
-    A shaft harmonic amplitude-modulated at the cage rate makes the same sidebands around these
-    harmonics, so the caller keeps half the confidence (:data:`SIDEBAND_NOTE`).
-
-    Parameters
-    ----------
-    jt : JointStatistic
-        The family's joint test (its lines with their normalised powers).
-    p_level : float
-        The family's per-test level (the user's ``p_fa`` divided among families and bands).
-    cfg : JointConfig
-        ``confirm_p``, the level of the confirmations.
-
-    Returns
-    -------
-    bool
-        True when the sidebands confirm the series.
-    """
-    side = [ln.power for ln in jt.lines if ln.order != 0 and not ln.masked]
-    return (
-        jt.p_value < p_level
-        and jt.p_without_strongest < cfg.confirm_p
-        and _loo(side) < cfg.confirm_p
-    )
-
-
 def significance_db(log10_p: float) -> float:
     """−10·log10(p): a family's significance on a dB-like scale (p = 1e-6 → 60 dB)."""
     return float(-10.0 * log10_p)
