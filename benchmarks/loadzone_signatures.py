@@ -14,6 +14,11 @@ entry-and-exit pair of a load zone narrower than 180° puts a pattern on the har
 (Sunnersjö 1978) that a point defect's flat series does not.
 
     python benchmarks/loadzone_signatures.py            # 13 pairs, ~1 min on one core
+    python benchmarks/loadzone_signatures.py --healthy  # 24 healthy SKF 6203 / ER-10K, ~30 s
+
+``--healthy``: the two bearings whose 2·BSF is an integer order (4.0025 and 3.994 shaft
+orders), healthy at 900/1200/2400 rpm, 500/3000 N, 5/40 µm, +10 dB: the verdicts, and whether
+the ball family's sideband confirmation (methods.md §6, "Undecidable") fired on any of them.
 
 Used to decide, not to tune: no threshold in the tool comes from it.
 """
@@ -95,7 +100,39 @@ def measured(res, fs: float) -> str:
     )
 
 
+def healthy() -> int:
+    """Healthy SKF 6203 and ER-10K records: verdicts and the sideband rule (``--healthy``)."""
+    import itertools
+
+    from bearingdiag.diagnose.detect import SIDEBAND_NOTE
+    from bearingdiag.diagnose.pipeline import analyze
+    from bearingdiag.io import Recording
+    from bearingdiag.sim.run import simulate
+
+    print("| bearing | rpm | load N | clearance µm | verdict | confidence | ball: sideband rule |")
+    print("|---|---|---|---|---|---|---|")
+    n = fa = fired = 0
+    grid = itertools.product(("skf-6203", "er-10k"), (900.0, 1200.0, 2400.0), (500.0, 3000.0),
+                             (5.0, 40.0))  # fmt: skip
+    for i, (b, rpm, load, cl) in enumerate(grid):
+        sim = simulate(b, rpm, "none", radial_load_n=load, clearance_um=cl, duration_s=1.0,
+                       snr_db=10.0, seed=3000 + 2 * i)  # fmt: skip
+        rec = Recording(x=sim.x, fs=sim.fs, unit=sim.unit, source=f"sim {b}")
+        res = analyze(rec, b, rpm=rpm, radial_load_n=load, clearance_um=cl, keep_artifacts=False)
+        ball = next(e for e in res.evidence if e.fault == "ball")
+        hit = SIDEBAND_NOTE in ball.notes
+        n, fa, fired = n + 1, fa + (res.fault != "none"), fired + hit
+        c = res.diagnosis.confidence
+        c_txt = "–" if c is None else f"{c:.2f}"
+        print(f"| {b} | {rpm:g} | {load:g} | {cl:g} | {res.fault} | {c_txt} | "
+              f"{'fired' if hit else '–'} |")  # fmt: skip
+    print(f"\nhealthy records {n}: fault verdicts {fa}, sideband rule fired {fired}")
+    return 0
+
+
 def main() -> int:
+    if "--healthy" in sys.argv[1:]:
+        return healthy()
     import bearingdiag
     from bearingdiag.bearing.corrected import corrected_frequencies
     from bearingdiag.bearing.geometry import load_bearing
