@@ -401,8 +401,7 @@ def decide(
         for name, evs in per_band.items():
             ev = next(e for e in evs if e.fault == fam)
             if not bands[name].z >= opts.impulsive_z and ev.detected:
-                ev = replace(ev, detected=False, score_db=0.0)
-                ev = _with_note(ev, f"band '{name}' is not impulsive (z = {bands[name].z:.1f})")
+                ev = _not_impulsive(ev, name, bands[name].z)
             cands.append(ev)
         cands.sort(key=lambda e: (e.detected, e.score_db, e.margin_db), reverse=True)
         best[fam] = cands[0]
@@ -426,6 +425,30 @@ def decide(
     else:
         diag["confidence"] = confidence(winner, others)
     return diag, final, winner.band_method
+
+
+def _not_impulsive(ev: FamilyEvidence, name: str, z: float) -> FamilyEvidence:
+    """A family found in a band that fails the impulsiveness gate (methods.md §5) is not
+    detected — except a BPFO series below the floor without the first harmonics of a varying
+    compliance (:func:`_no_first_harmonics`).
+
+    The gate refuses what is periodic but not impulsive: a healthy loaded bearing's varying
+    compliance and shaft-synchronous lines. Below the floor the shaft lines are removed before
+    the envelope (:func:`~bearingdiag.dsp.whitening.without_shaft_lines`) and that series is
+    not a varying compliance, so the gate has nothing left to refuse there; what it would
+    refuse is a weak impact train: in additive noise a band's spectral kurtosis is the
+    impacts' own divided by (1 + N/S)² (Antoni 2006, *MSSP* 20:282), −10 dB in the band
+    leaves 1/121 of it, while the series' joint test sums its lines over the whole record
+    (methods.md §6)."""
+    if ev.fault == "outer" and _NOT_VC in ev.notes:
+        return _with_note(
+            ev,
+            f"band '{name}' is not impulsive (z = {z:.1f}); counted, as its BPFO series lacks "
+            "the first harmonics of a varying compliance, the non-impulsive periodic source the "
+            "impulsiveness test refuses",
+        )
+    ev = replace(ev, detected=False, score_db=0.0)
+    return _with_note(ev, f"band '{name}' is not impulsive (z = {z:.1f})")
 
 
 def _resolution(bands: dict[str, Band], best: dict[str, FamilyEvidence]) -> float:
