@@ -198,6 +198,13 @@ def detect_families(
         # comb (k·BPFO ± m·f_s, k·BPFI ± m·f_s) that lands in every family's windows
         low = band.center_hz - band.bandwidth_hz / 2 < floor_hz * (1 - 1e-9)
         gated_b = tuple(s.fault for s in specs) if (shaft_force and low) else gated
+        # below the floor a BPFO series without the first harmonics of a varying compliance
+        # is not one (_no_first_harmonics): the re-test that refuses a compliance's discrete
+        # comb does not apply to it (under a fixed load; a rotating load keeps every re-test)
+        not_vc = low and per == 1.0 and _has_bpfo_series(per_band[name])
+        not_vc = not_vc and _no_first_harmonics(per_band[name], band)
+        if not_vc and not shaft_force:
+            gated_b = tuple(f for f in gated_b if f != "outer")
         retest = any(ev.detected and ev.fault in gated_b for ev in per_band[name])
         if retest and band.random_amplitude is not None:  # computed only when needed
             per_band[name] = random_part_gate(
@@ -215,12 +222,10 @@ def detect_families(
         # where the band shows no BPFO series there is none to refuse or to explain lines with
         # unless the series lacks the first harmonics that are a varying compliance's strongest
         # lines (a spall's flat comb: _no_first_harmonics)
-        refuse = _has_bpfo_series(per_band[name])
-        if refuse and low and per == 1.0 and _no_first_harmonics(per_band[name], band):
-            refuse = False
+        if not_vc and _has_bpfo_series(per_band[name]):
             per_band[name] = [_with_note(ev, _NOT_VC) if ev.fault == "outer" else ev
                               for ev in per_band[name]]  # fmt: skip
-        if refuse:
+        elif _has_bpfo_series(per_band[name]):
             per_band[name] = detect.varying_compliance_rule(
                 per_band[name],
                 band.center_hz - band.bandwidth_hz / 2,
