@@ -6,7 +6,7 @@ Readers know one file format; :mod:`bearingdiag.io.reader` applies sidecars, pre
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -31,12 +31,18 @@ class ReadContext:
         A channel name suggested by the sidecar: used when it exists in the file, else ignored.
     labels : list of str or None
         Names for the file's channels when the file itself has none (WAV, headerless CSV).
+    also : str, int or None
+        A second channel to read in the same pass (the tacho of ``read(..., tacho=)``), selected
+        like ``channel``. A reader that can returns it as :attr:`RawChannel.also`; one that
+        cannot, or when the selection is not a channel of the file, leaves that None and the
+        caller reads the channel on its own (which then names the problem).
     """
 
     path: Path
     channel: str | int | None = None
     soft_channel: str | None = None
     labels: list[str] | None = None
+    also: str | int | None = None
 
 
 @dataclass
@@ -46,7 +52,9 @@ class RawChannel:
     ``fs`` and ``unit`` are None when the file does not say; ``meta`` holds file-level facts
     (``rpm``, ``radial_load_n`` ...) that the sidecar and explicit arguments may override.
     ``int_full_scale`` is the magnitude of digital full scale in counts for integer PCM data
-    (``x`` is then in counts), None for physical (float) data.
+    (``x`` is then in counts), None for physical (float) data. ``also`` is the channel
+    :attr:`ReadContext.also` asked for, read in the same pass, exactly as a read of that
+    channel alone would return it.
     """
 
     x: npt.NDArray[np.float64]
@@ -57,6 +65,7 @@ class RawChannel:
     meta: dict[str, Any] = field(default_factory=dict)
     warnings: list[str] = field(default_factory=list)
     int_full_scale: float | None = None
+    also: RawChannel | None = None
 
 
 def fail(path: Path | str, problem: str) -> InputError:
@@ -137,6 +146,18 @@ def select_channel(
         if index not in excluded:
             return index
     return default
+
+
+def select_also(ctx: ReadContext, names: Sequence[str], **kwargs: Any) -> int | None:
+    """Position of :attr:`ReadContext.also` among ``names`` (as :func:`select_channel` picks an
+    explicit channel), or None when none is asked for or it is not a channel of the file: the
+    caller then reads it on its own, and that read gives the one-line message."""
+    if ctx.also is None:
+        return None
+    try:
+        return select_channel(replace(ctx, channel=ctx.also, also=None), names, **kwargs)
+    except ParameterError:
+        return None
 
 
 def no_close() -> None:

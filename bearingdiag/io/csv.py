@@ -14,7 +14,14 @@ from typing import Any
 import numpy as np
 
 from bearingdiag.errors import InputError
-from bearingdiag.io._common import RawChannel, ReadContext, fail, select_channel, short
+from bearingdiag.io._common import (
+    RawChannel,
+    ReadContext,
+    fail,
+    select_also,
+    select_channel,
+    short,
+)
 from bearingdiag.io._csv_parse import (
     _parse_pandas,
     _parse_pyarrow,
@@ -80,7 +87,12 @@ def read(ctx: ReadContext) -> RawChannel:
     pl = plan(ctx)
     path, lay, names = pl.ctx.path, pl.lay, pl.names
     sel, time_idx = pl.sel, pl.time_idx
-    usecols = sorted({sel} | ({time_idx} if time_idx is not None else set()))
+    also, pl_also = pl.also(time_idx)  # the tacho column, parsed in the same pass (issue 16)
+    usecols = sorted(
+        {sel}
+        | ({time_idx} if time_idx is not None else set())
+        | ({also} if also is not None else set())
+    )
     cols = _parse(path, lay, usecols, names)
     time_result: tuple[float | None, float] | None = None
     if pl.guessed_time and time_idx is not None:
@@ -90,6 +102,7 @@ def read(ctx: ReadContext) -> RawChannel:
         except InputError:
             # Not a time base after all: an increasing signal in the sniffed lines.
             time_idx = None
+            also = None  # its selection assumed the time column: read it on its own
             new_sel = pl.choose(None)
             if new_sel != sel or len(usecols) > 1:
                 keep = cols[usecols.index(new_sel)] if new_sel in usecols else None
@@ -97,18 +110,28 @@ def read(ctx: ReadContext) -> RawChannel:
                 cols = [keep] if keep is not None else _parse(path, lay, [sel], names)
                 usecols = [sel]
         t_col = None  # the time column is freed with ``cols`` below
-    x_pos = usecols.index(sel)
     raw_meta = pl.file_meta()
     warnings: list[str] = []
     fs = _sampling_rate(
         path, lay, cols, usecols, time_idx, time_result, pl.time_scale, names, raw_meta, warnings
     )
-    x = cols[x_pos]
-    if x.base is not None and getattr(x.base, "size", 0) > x.size:
-        x = x.copy()  # a row of pandas' 2-column block: keep the channel, free the time column
-    x = np.ascontiguousarray(x, dtype=np.float64)
+    x = _own(cols[usecols.index(sel)])
+    tacho = _own(cols[usecols.index(also)]) if also is not None else None
     del cols
-    return finish(pl, sel, time_idx, x, fs, raw_meta, warnings)
+    raw_also = None
+    if tacho is not None and also is not None:
+        raw_also = finish(pl_also, also, time_idx, tacho, fs, dict(raw_meta), list(warnings))
+    raw = finish(pl, sel, time_idx, x, fs, raw_meta, warnings)
+    raw.also = raw_also
+    return raw
+
+
+def _own(x: np.ndarray) -> np.ndarray:
+    """A parsed column as its own contiguous float64 array (a row of pandas' multi-column
+    block is copied, so the block and the other columns are freed)."""
+    if x.base is not None and getattr(x.base, "size", 0) > x.size:
+        x = x.copy()
+    return np.ascontiguousarray(x, dtype=np.float64)
 
 
 @dataclass
@@ -138,6 +161,18 @@ class Plan:
         return select_channel(
             self.ctx, self.names, default=candidates[0], excluded=excluded, what="column"
         )
+
+    def also(self, time_col: int | None) -> tuple[int | None, Plan]:
+        """The column of ``ctx.also`` (None when not asked or not a signal column) and the
+        plan a read of that column alone would make."""
+        want = self.ctx.also
+        if isinstance(want, str) and want not in self.names and want in self.full_names:
+            want = self.full_names.index(want)  # "tacho [V]" is column "tacho", as in plan()
+        pl = replace(self, ctx=replace(self.ctx, channel=want, also=None))
+        if want is None:
+            return None, pl
+        excluded = [time_col] if time_col is not None else []
+        return select_also(replace(pl.ctx, also=want), self.names, excluded=excluded), pl
 
     def file_meta(self) -> dict[str, Any]:
         """The layout's facts for ``meta``."""

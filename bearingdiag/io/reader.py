@@ -121,7 +121,8 @@ def read(
     tacho : str or int, optional
         A tacho (pulse) channel of the same file — CSV column, WAV channel, MAT variable —
         by name or 0-based position like ``channel``; it is carried as ``Recording.tacho``
-        (same length and rate as ``x``, raw values).
+        (same length and rate as ``x``, raw values). WAV and CSV files are read once for
+        both channels.
 
     Returns
     -------
@@ -161,10 +162,16 @@ def read(
         path, fs, channel, unit, sensitivity
     )
     try:
-        rec = _read(p, fs_given, channel_given, unit_given, cal_given)
         if tacho is None:
-            return rec
-        return _with_tacho(rec, p, fs_given, _check_channel(tacho, p))
+            return _read(p, fs_given, channel_given, unit_given, cal_given)
+        try:
+            also = _check_channel(tacho, p)
+        except ParameterError:
+            also = None  # refused by _with_tacho, after the vibration channel's own checks
+        fmt_name, raw, sc = _raw(p, channel_given, also)
+        rec = _assemble(p, fmt_name, raw, sc, fs_given, channel_given, unit_given, cal_given)
+        pre = (fmt_name, raw.also, sc) if raw.also is not None else None
+        return _with_tacho(rec, p, fs_given, _check_channel(tacho, p), pre)
     except BearingDiagError:
         raise
     except MemoryError:
@@ -176,13 +183,28 @@ def read(
         raise fail(p, f"cannot read ({type(exc).__name__}: {text or 'no detail'})") from None
 
 
-def _with_tacho(rec: Recording, p: Path, fs_given: float | None, tacho: Any) -> Recording:
-    """``rec`` with the file's tacho channel attached (read as raw counts, no calibration)."""
+def _with_tacho(
+    rec: Recording,
+    p: Path,
+    fs_given: float | None,
+    tacho: Any,
+    pre: tuple[str, RawChannel, Sidecar | None] | None = None,
+) -> Recording:
+    """``rec`` with the file's tacho channel attached (read as raw counts, no calibration).
+
+    ``pre`` is the tacho channel as the reader found it in the vibration channel's pass
+    (WAV, CSV: the file is read once); without it the channel is read on its own (MAT, TDMS
+    load one variable or channel at a time anyway).
+    """
     import dataclasses
 
     if str(tacho) == str(rec.channel):
         raise ParameterError(f"{p}: the tacho channel {tacho!r} is the vibration channel")
-    t = _read(p, fs_given, tacho, "counts", None)
+    if pre is not None:
+        fmt_name, raw, sc = pre
+        t = _assemble(p, fmt_name, raw, sc, fs_given, tacho, "counts", None)
+    else:
+        t = _read(p, fs_given, tacho, "counts", None)
     if t.x.size != rec.x.size or abs(t.fs - rec.fs) > 1e-9 * rec.fs:
         raise fail(p, f"tacho channel {tacho!r} does not match the vibration channel's length")
     meta = {**rec.meta, "tacho_channel": t.channel}
@@ -224,6 +246,15 @@ def _read(
     unit_given: str | None,
     cal_given: Calibration | None,
 ) -> Recording:
+    fmt_name, raw, sc = _raw(p, channel_given)
+    return _assemble(p, fmt_name, raw, sc, fs_given, channel_given, unit_given, cal_given)
+
+
+def _raw(
+    p: Path, channel_given: str | int | None, also: str | int | None = None
+) -> tuple[str, RawChannel, Sidecar | None]:
+    """The format's name, its reader's raw channel (with ``also`` when the reader could read it
+    in the same pass) and the sidecar beside the file, if any."""
     try:
         st = p.stat()
     except FileNotFoundError:
@@ -252,11 +283,10 @@ def _read(
     if fmt is None:
         raise fail(p, "unrecognised format (not CSV/TXT text, WAV/FLAC, MAT or TDMS)")
     labels = sc.channels or ([sc.channel] if sc.channel else None)
-    ctx = ReadContext(path=p, channel=channel_given, soft_channel=sc.channel, labels=labels)
-    raw = fmt.reader()(ctx)
-    return _assemble(
-        p, fmt.name, raw, sc if sc_path else None, fs_given, channel_given, unit_given, cal_given
+    ctx = ReadContext(
+        path=p, channel=channel_given, soft_channel=sc.channel, labels=labels, also=also
     )
+    return fmt.name, fmt.reader()(ctx), sc if sc_path else None
 
 
 def _assemble(

@@ -8,11 +8,12 @@ from __future__ import annotations
 
 import re
 import struct
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from bearingdiag.io._common import RawChannel, ReadContext, fail, select_channel
+from bearingdiag.io._common import RawChannel, ReadContext, fail, select_also, select_channel
 from bearingdiag.io.recording import normalize_unit
 
 #: Frames per block when one channel is pulled out of a multi-channel file (bounds memory to
@@ -120,8 +121,9 @@ def read(ctx: ReadContext) -> RawChannel:
 
     Notes
     -----
-    Only the selected channel is kept: a multi-channel file is streamed in blocks of
-    :data:`BLOCK_FRAMES` frames. Uses soundfile (libsndfile, E. de Castro Lopo).
+    Only the selected channel (and ``ctx.also``, the tacho, from the same blocks) is kept: a
+    multi-channel file is streamed in blocks of :data:`BLOCK_FRAMES` frames. Uses soundfile
+    (libsndfile, E. de Castro Lopo).
     """
     import soundfile as sf
 
@@ -151,6 +153,8 @@ def read(ctx: ReadContext) -> RawChannel:
         labels = ctx.labels if ctx.labels and len(ctx.labels) == n_ch else None
         names = list(labels) if labels else [str(i) for i in range(n_ch)]
         idx = select_channel(ctx, names)
+        idx_also = select_also(ctx, names)  # the tacho, from the same blocks (issue 16)
+        t = None
         try:
             if n_ch == 1:
                 x = f.read(dtype="float64", always_2d=False)
@@ -161,6 +165,7 @@ def read(ctx: ReadContext) -> RawChannel:
                 blk_dtype = "float32" if exact32 else "float64"
                 buf = np.empty((min(BLOCK_FRAMES, frames), n_ch), dtype=blk_dtype)
                 x = np.empty(frames, dtype=np.float64)
+                t = np.empty(frames, dtype=np.float64) if idx_also is not None else None
                 pos = 0
                 while pos < frames:
                     want = min(buf.shape[0], frames - pos)
@@ -169,32 +174,56 @@ def read(ctx: ReadContext) -> RawChannel:
                     if k == 0:
                         break
                     x[pos : pos + k] = got[:, idx]
+                    if t is not None:
+                        t[pos : pos + k] = got[:, idx_also]
                     pos += k
                 del buf
                 x = x[:pos]
+                t = t[:pos] if t is not None else None
         except (sf.LibsndfileError, RuntimeError) as exc:
             raise fail(path, f"audio data unreadable ({' '.join(str(exc).split())})") from None
     x = np.ascontiguousarray(x, dtype=np.float64).reshape(-1)
     if x.shape[0] < frames:
         raise fail(path, f"truncated audio: header says {frames} frames, {x.shape[0]} readable")
-
-    raw = RawChannel(x=x, channel=names[idx], fs=fs, channel_names=names)
-    raw.meta["audio_subtype"] = subtype
-    if n_ch > 1:
-        raw.meta["channel_choice"] = f"channel {names[idx]!r} of {n_ch}" + (
-            " (asked for)" if ctx.channel is not None else " (default: the first)"
-        )
-    if subtype in _FLOAT:
-        m = _UNIT_RE.search(comment)
-        if m:
-            raw.unit = normalize_unit(m.group(1))
-    elif subtype in _INT_BITS:
-        full = float(2 ** (_INT_BITS[subtype] - 1))
-        x *= full
-        raw.int_full_scale = full
-    else:
-        raw.int_full_scale = 1.0
-        raw.warnings.append(f"audio subtype {subtype} is compressed or companded (lossy?)")
-    if comment:
-        raw.meta["audio_comment"] = comment
+    if n_ch == 1 and idx_also is not None:
+        t = x.copy()  # the one channel asked for twice: the caller refuses or keeps it
+    head = _Head(names, fs, subtype, comment)
+    raw = head.channel(x, idx, asked=ctx.channel is not None)
+    if t is not None and idx_also is not None:
+        raw.also = head.channel(t, idx_also, asked=True)
     return raw
+
+
+@dataclass(frozen=True)
+class _Head:
+    """What the header says, shared by every channel read from it."""
+
+    names: list[str]
+    fs: float
+    subtype: str
+    comment: str
+
+    def channel(self, x: np.ndarray, idx: int, *, asked: bool) -> RawChannel:
+        """The :class:`RawChannel` of channel ``idx`` from its samples (integer PCM scaled to
+        counts in place)."""
+        names, subtype, comment = self.names, self.subtype, self.comment
+        raw = RawChannel(x=x, channel=names[idx], fs=self.fs, channel_names=names)
+        raw.meta["audio_subtype"] = subtype
+        if len(names) > 1:
+            raw.meta["channel_choice"] = f"channel {names[idx]!r} of {len(names)}" + (
+                " (asked for)" if asked else " (default: the first)"
+            )
+        if subtype in _FLOAT:
+            m = _UNIT_RE.search(comment)
+            if m:
+                raw.unit = normalize_unit(m.group(1))
+        elif subtype in _INT_BITS:
+            full = float(2 ** (_INT_BITS[subtype] - 1))
+            x *= full
+            raw.int_full_scale = full
+        else:
+            raw.int_full_scale = 1.0
+            raw.warnings.append(f"audio subtype {subtype} is compressed or companded (lossy?)")
+        if comment:
+            raw.meta["audio_comment"] = comment
+        return raw
