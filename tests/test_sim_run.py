@@ -324,6 +324,44 @@ def test_cli_writes_wav_and_sidecar(tmp_path):
     assert sf.info(str(out)).frames == 5000
 
 
+def test_cli_leaves_the_callers_garbage_collector_as_it_found_it(tmp_path):
+    """The command pauses the collector for its own run only: an in-process caller (a test, a
+    notebook) gets it back, on success and on a refused parameter alike."""
+    import gc
+
+    assert gc.isenabled()
+    code, stdout, _ = _cli(["simulate", "--duration", "0.05", "--out", str(tmp_path / "a.wav")])
+    assert code == 0, stdout
+    assert gc.isenabled()
+    code, _, _ = _cli(["simulate", "--clearance", "-5", "--out", str(tmp_path / "b.wav")])
+    assert code == 2 and gc.isenabled()
+    gc.disable()
+    try:
+        _cli(["simulate", "--duration", "0.05", "--out", str(tmp_path / "c.wav")])
+        assert not gc.isenabled()  # a caller that had it off keeps it off
+    finally:
+        gc.enable()
+
+
+def test_main_freezes_the_collector_only_for_its_own_process(monkeypatch, tmp_path):
+    """``main()`` on the process's command line leaves the exit's garbage to the OS
+    (gc.freeze); ``main(argv)`` from a caller does not."""
+    import gc
+
+    import bearingdiag.cli as cli
+
+    frozen = []
+    monkeypatch.setattr(gc, "freeze", lambda: frozen.append(1))
+    argv = ["simulate", "--clearance", "-5", "--out", str(tmp_path / "x.wav")]
+    with pytest.raises(SystemExit):
+        cli.main(argv)
+    assert frozen == []
+    monkeypatch.setattr("sys.argv", ["bearingdiag", *argv])
+    with pytest.raises(SystemExit):
+        cli.main()
+    assert frozen == [1]
+
+
 @pytest.mark.parametrize(
     "extra",
     [

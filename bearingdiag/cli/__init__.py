@@ -76,7 +76,7 @@ def main(argv: list[str] | None = None) -> None:
     (click's boxed usage block is not shown); ``--help`` and a bare command print help.
     """
     click_exc = _click_exceptions()
-
+    ending = argv is None  # this process's own command line: it ends with the command
     argv = _store_flag(list(argv if argv is not None else sys.argv[1:]))
     _common.STATE.debug = "--debug" in argv
     from bearingdiag._memory import limit_heap_growth
@@ -98,6 +98,27 @@ def main(argv: list[str] | None = None) -> None:
         _common.exit_on_exception(exc)
     else:
         raise SystemExit(code if isinstance(code, int) else 0)
+    finally:
+        if ending:
+            _leave_to_the_os()
+
+
+def _leave_to_the_os() -> None:
+    """Let the interpreter's exit skip the garbage collector (issue 16).
+
+    numba's compiler, scipy and pydantic leave ~10⁵ objects, and numba's cache load cyclic
+    garbage holding LLVM modules; the collections Python runs while it shuts down traverse and
+    dispose of all of it: ~0.3 s of CPU of a ``simulate`` run, ~0.1 s of an ``analyze``
+    (``benchmarks/bench_simulate.py --cli-only``, ``bench_startup.py``). Frozen
+    (:func:`gc.freeze`), it is left to the operating system, which frees the whole process
+    at once. Nothing is lost: every file is written and closed by then (atomic writes), the
+    standard streams are flushed by the interpreter, and ``atexit`` handlers still run. Only
+    the process's own run does this; a caller of :func:`main` with its own ``argv`` (tests)
+    keeps its collector.
+    """
+    import gc
+
+    gc.freeze()
 
 
 def _click_exceptions() -> Any:
