@@ -324,28 +324,10 @@ def test_cli_writes_wav_and_sidecar(tmp_path):
     assert sf.info(str(out)).frames == 5000
 
 
-def test_cli_leaves_the_callers_garbage_collector_as_it_found_it(tmp_path):
-    """The command pauses the collector for its own run only: an in-process caller (a test, a
-    notebook) gets it back, on success and on a refused parameter alike."""
-    import gc
-
-    assert gc.isenabled()
-    code, stdout, _ = _cli(["simulate", "--duration", "0.05", "--out", str(tmp_path / "a.wav")])
-    assert code == 0, stdout
-    assert gc.isenabled()
-    code, _, _ = _cli(["simulate", "--clearance", "-5", "--out", str(tmp_path / "b.wav")])
-    assert code == 2 and gc.isenabled()
-    gc.disable()
-    try:
-        _cli(["simulate", "--duration", "0.05", "--out", str(tmp_path / "c.wav")])
-        assert not gc.isenabled()  # a caller that had it off keeps it off
-    finally:
-        gc.enable()
-
-
-def test_main_freezes_the_collector_only_for_its_own_process(monkeypatch, tmp_path):
-    """``main()`` on the process's command line leaves the exit's garbage to the OS
-    (gc.freeze); ``main(argv)`` from a caller does not."""
+def test_main_pauses_the_collector_only_for_its_own_process(monkeypatch, tmp_path):
+    """``main()`` on the process's command line pauses the collector for its start and leaves
+    the exit's garbage to the OS (gc.freeze); ``main(argv)`` from a caller (and the in-process
+    CliRunner) keeps the caller's collector running."""
     import gc
 
     import bearingdiag.cli as cli
@@ -355,11 +337,37 @@ def test_main_freezes_the_collector_only_for_its_own_process(monkeypatch, tmp_pa
     argv = ["simulate", "--clearance", "-5", "--out", str(tmp_path / "x.wav")]
     with pytest.raises(SystemExit):
         cli.main(argv)
-    assert frozen == []
+    assert frozen == [] and gc.isenabled()
+    code, _, _ = _cli(argv)
+    assert code == 2 and frozen == [] and gc.isenabled()
     monkeypatch.setattr("sys.argv", ["bearingdiag", *argv])
-    with pytest.raises(SystemExit):
-        cli.main()
-    assert frozen == [1]
+    try:
+        with pytest.raises(SystemExit):
+            cli.main()
+        assert frozen == [1]  # at the exit
+        assert not gc.isenabled()  # simulate keeps it paused: the process ends with it
+    finally:
+        gc.enable()
+        cli._common.STATE.gc_paused = False
+
+
+def test_resume_gc_freezes_and_resumes_only_what_main_paused(monkeypatch):
+    import gc
+
+    from bearingdiag.cli import _common
+
+    frozen = []
+    monkeypatch.setattr(gc, "freeze", lambda: frozen.append(1))
+    _common.resume_gc()
+    assert frozen == [] and gc.isenabled()
+    _common.pause_gc()
+    try:
+        assert not gc.isenabled()
+        _common.resume_gc()
+        assert frozen == [1] and gc.isenabled() and not _common.STATE.gc_paused
+    finally:
+        gc.enable()
+        _common.STATE.gc_paused = False
 
 
 @pytest.mark.parametrize(

@@ -79,6 +79,8 @@ def main(argv: list[str] | None = None) -> None:
     ending = argv is None  # this process's own command line: it ends with the command
     argv = _store_flag(list(argv if argv is not None else sys.argv[1:]))
     _common.STATE.debug = "--debug" in argv
+    if ending:
+        _common.pause_gc()
     from bearingdiag._memory import limit_heap_growth
 
     limit_heap_growth()
@@ -104,7 +106,8 @@ def main(argv: list[str] | None = None) -> None:
 
 
 def _leave_to_the_os() -> None:
-    """Let the interpreter's exit skip the garbage collector (issue 16).
+    """Let the interpreter's exit skip the garbage collector (issue 16; the start of the run
+    pauses it: :func:`bearingdiag.cli._common.pause_gc`).
 
     numba's compiler, scipy and pydantic leave ~10⁵ objects, and numba's cache load cyclic
     garbage holding LLVM modules; the collections Python runs while it shuts down traverse and

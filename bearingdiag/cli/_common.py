@@ -7,7 +7,7 @@ import sys
 import traceback
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, TypeVar
+from typing import Any, Literal, TypeVar, overload
 
 import typer
 
@@ -25,6 +25,7 @@ EXIT_BUG = 70
 @dataclass
 class _State:
     debug: bool = False
+    gc_paused: bool = False  # main() paused the collector for its own process (resume_gc)
 
 
 STATE = _State()
@@ -66,19 +67,63 @@ def usage_error(exc: Any) -> None:
     raise SystemExit(EXIT_USAGE) from None
 
 
-def command(func: F) -> F:
-    """Decorate a CLI command so library errors become one line and exit code 2."""
+def pause_gc() -> None:
+    """Pause the garbage collector for the start of this process's command (issue 16).
 
-    @functools.wraps(func)
-    def wrapper(*args: Any, **kwargs: Any) -> Any:
-        try:
-            return func(*args, **kwargs)
-        except (typer.Exit, typer.Abort, SystemExit):
-            raise
-        except BaseException as exc:
-            exit_on_exception(exc)
+    Importing typer, pydantic, scipy and numba builds ~10⁵ long-lived objects and almost no
+    garbage, yet the collector traverses them over and over as they are allocated (~150
+    collections, ~0.15 s of an ``analyze`` under load; an ``analyze`` after its imports
+    triggers 7). :func:`resume_gc` freezes what the imports built and resumes it.
+    """
+    import gc
 
-    return wrapper  # type: ignore[return-value]
+    gc.disable()
+    STATE.gc_paused = True
+
+
+def resume_gc() -> None:
+    """Resume the collector :func:`pause_gc` paused, the objects built so far frozen
+    (:func:`gc.freeze`: never traversed again); nothing when it was not paused."""
+    if STATE.gc_paused:
+        import gc
+
+        STATE.gc_paused = False
+        gc.freeze()
+        gc.enable()
+
+
+Collector = Literal["resume", "after_imports", "paused"]
+
+
+@overload
+def command(func: F) -> F: ...
+@overload
+def command(*, collector: Collector = "resume") -> Callable[[F], F]: ...
+def command(func: F | None = None, *, collector: Collector = "resume") -> Any:
+    """Decorate a CLI command so library errors become one line and exit code 2.
+
+    ``collector`` says when the garbage collector paused by :func:`pause_gc` resumes:
+    ``"resume"`` when the command starts; ``"after_imports"`` when the command calls
+    :func:`resume_gc` itself, once its heavy imports are done (``analyze``); ``"paused"``
+    never, for a command whose whole run allocates a bounded set of objects (one
+    simulation).
+    """
+
+    def decorate(f: F) -> F:
+        @functools.wraps(f)
+        def wrapper(*args: Any, **kwargs: Any) -> Any:
+            if collector == "resume":
+                resume_gc()
+            try:
+                return f(*args, **kwargs)
+            except (typer.Exit, typer.Abort, SystemExit):
+                raise
+            except BaseException as exc:
+                exit_on_exception(exc)
+
+        return wrapper  # type: ignore[return-value]
+
+    return decorate(func) if func is not None else decorate
 
 
 def print_json(doc: Any) -> None:

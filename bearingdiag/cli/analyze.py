@@ -10,7 +10,7 @@ import typer
 from bearingdiag.cli._common import command, err, print_json
 
 
-@command
+@command(collector="after_imports")
 def analyze(
     file: Path = typer.Argument(..., help="Recording: WAV/FLAC, CSV/TXT, MAT, TDMS."),
     bearing: str | None = typer.Option(
@@ -181,6 +181,7 @@ def _run(
     overrides: dict[str, Any],
 ) -> tuple[Any, dict[str, Any]]:
     """Read (or open block-wise) and analyse the recording; the result and its metadata."""
+    from bearingdiag.cli._common import resume_gc
     from bearingdiag.cli._speed import speed_options  # variable speed (issue 15)
     from bearingdiag.diagnose.config import load_analysis_config
     from bearingdiag.diagnose.pipeline import analyze as run
@@ -188,6 +189,7 @@ def _run(
     from bearingdiag.io import read
 
     cfg = load_analysis_config(config)  # a bad file is one line and exit 2, before reading
+    resume_gc()  # imports done: what they built is frozen, the analysis is collected as usual
     # only what was given on the command line overrides the configuration
     given = {k: v for k, v in overrides.items() if v is not None}
     # a long recording is analysed block-wise, in memory independent of its length (issue 16);

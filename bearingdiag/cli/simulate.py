@@ -9,7 +9,9 @@ import typer
 from bearingdiag.cli._common import command
 
 
-@command
+# one simulation allocates a bounded set of objects: the collector paused for the process's
+# own run stays paused (it would only traverse what numba's import and cache load leave)
+@command(collector="paused")
 def simulate(
     bearing: str = typer.Option(
         "skf-6205", "--bearing", "-b", help="Catalog name or path to a bearing YAML."
@@ -72,45 +74,6 @@ def simulate(
     out: Path = typer.Option(..., "--out", "-o", help="Output FILE.wav (float32) or FILE.csv."),
 ) -> None:
     """Simulate a bearing and write the resonator acceleration plus a truth sidecar."""
-    options = dict(locals())  # the command's options, before any other name is bound
-    import gc
-
-    # one simulation allocates a bounded set of objects; the collector would only traverse (and
-    # dispose of) what numba's import and cache load leave, ~0.1-0.2 s of a 4 s run (issue 16)
-    enabled = gc.isenabled()
-    gc.disable()
-    try:
-        _simulate(**options)
-    finally:
-        if enabled:
-            gc.enable()
-
-
-def _simulate(
-    *,
-    bearing: str,
-    rpm: float,
-    fault: str,
-    defect_width: float | None,
-    defect_depth: float | None,
-    defect_angle: float,
-    profile: str,
-    clearance: float | None,
-    radial_load: float | None,
-    duration: float | None,
-    fs: float,
-    snr: float | None,
-    noise: float | None,
-    seed: int,
-    preset: str,
-    unit: str,
-    step_us: float | None,
-    reference: bool,
-    slip: str | None,
-    rpm_profile: str | None,
-    out: Path,
-) -> None:
-    """The command's body (see :func:`simulate`)."""
     from bearingdiag.errors import ParameterError
     from bearingdiag.sim._write import write_simulation
     from bearingdiag.sim.run import simulate as run_simulation
