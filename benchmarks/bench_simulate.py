@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 import os
 import resource
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -181,6 +182,52 @@ def _child_run(cmd: list[str], env: dict[str, str]) -> tuple[float, float]:
     return wall, (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
 
 
+# where the whole process's time goes: the real CLI (main() on its own command line) with
+# stamps at the stage boundaries; imports first (the collector paused, as main() pauses it),
+# then numba's target set-up (what the floor's one cached call pays) apart from the kernel
+SIM_SPLIT = """\
+import atexit, sys, time
+stamps = {"start": time.time()}
+atexit.register(lambda: print(repr(stamps), file=sys.stderr))
+from bearingdiag.cli import _common
+_common.pause_gc()
+import bearingdiag.cli, bearingdiag.sim.run as run, bearingdiag.sim._write as w
+stamps["imports"] = time.time()
+from bearingdiag.sim.model import _t_half
+_t_half(1, 1.0)
+stamps["numba"] = time.time()
+integrate, write = run._integrate, w.write_simulation
+def timed_integrate(*a, **k):
+    stamps["setup"] = time.time()
+    out = integrate(*a, **k)
+    stamps["kernel"] = time.time()
+    return out
+def timed_write(*a, **k):
+    stamps["rest"] = time.time()
+    out = write(*a, **k)
+    stamps["write"] = time.time()
+    return out
+run._integrate, w.write_simulation = timed_integrate, timed_write
+sys.argv = ["bearingdiag", "simulate", *sys.argv[1:]]
+bearingdiag.cli.main()
+"""
+SIM_STAGES = ("start", "imports", "numba", "setup", "kernel", "rest", "write")
+
+
+def _sim_split(args: list[str], env: dict[str, str]) -> dict[str, float]:
+    """Seconds per stage of one ``simulate`` process (see :data:`SIM_SPLIT`)."""
+    import ast
+
+    t0 = time.time()
+    r = subprocess.run([sys.executable, "-c", SIM_SPLIT, *args], env=env, check=True,
+                       capture_output=True, text=True)  # fmt: skip
+    t1 = time.time()
+    st = ast.literal_eval(r.stderr.strip().splitlines()[-1])
+    marks = [t0, *(st[k] for k in SIM_STAGES), t1]
+    names = ("interpreter", *SIM_STAGES[1:], "exit")
+    return {n: b - a for n, a, b in zip(names, marks[:-1], marks[1:], strict=True)}
+
+
 def cli_rate(seconds: float, repeat: int) -> float:
     """``bearingdiag simulate`` of ``seconds`` as a whole process, against a floor process that
     imports numpy and numba and calls one cached compiled function (what any numba program
@@ -195,6 +242,7 @@ def cli_rate(seconds: float, repeat: int) -> float:
         runs = []
         for _ in range(repeat):
             runs.append((_child_run(floor, env), _child_run(cmd, env)))
+        splits = [_sim_split(cmd[4:], env) for _ in range(repeat)]
     fw, fc = min(r[0][0] for r in runs), min(r[0][1] for r in runs)
     cw, cc = min(r[1][0] for r in runs), min(r[1][1] for r in runs)
     print(
@@ -202,6 +250,14 @@ def cli_rate(seconds: float, repeat: int) -> float:
         f"{cw:.2f} s, CPU {cc:.2f} s -> {sim_s / cw:.2f} simulated s per wall s "
         f"({sim_s / cc:.2f} per CPU s); floor process (numpy + numba + one cached call): wall "
         f"{fw:.2f} s, CPU {fc:.2f} s; CLI / floor: wall {cw / fw:.2f}x, CPU {cc / fc:.2f}x"
+    )
+    med = {k: statistics.median(r[k] for r in splits) for k in splits[0]}
+    print(
+        "  where the wall time goes (median per stage of the same number of runs, s): "
+        + ", ".join(f"{k} {v:.3f}" for k, v in med.items())
+        + " (numba: its target set-up and first cached call, what the floor pays; set-up: "
+        "argument parsing, the static solution; kernel: RK4 with the decimation beside it; "
+        "rest: noise and truth; exit: the interpreter's shutdown)"
     )
     return sim_s / cw
 

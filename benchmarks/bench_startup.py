@@ -68,6 +68,87 @@ print(json.dumps({"first_s": t1 - t0, "warm_s": warm[2], "first_cpu_s": c1 - c0,
 """
 
 
+# where the whole process's time goes: the real CLI (``main()`` on its own command line, as
+# ``python -m bearingdiag`` runs it) with stamps at the stage boundaries; the imports are done
+# first, with the collector paused as main() pauses it
+SPLIT = """\
+import atexit, sys, time
+stamps = {"start": time.time()}
+atexit.register(lambda: print(repr(stamps), file=sys.stderr))
+from bearingdiag.cli import _common
+_common.pause_gc()
+import bearingdiag.cli, bearingdiag.cli._speed, bearingdiag.diagnose.config
+import bearingdiag.diagnose.pipeline as pipeline, bearingdiag.diagnose.streaming, bearingdiag.io
+stamps["imports"] = time.time()
+run = pipeline.analyze
+def timed(*a, **k):
+    stamps["setup"] = time.time()
+    res = run(*a, **k)
+    stamps["analysis"] = time.time()
+    return res
+pipeline.analyze = timed
+atexit.register(lambda: stamps.setdefault("output", time.time()))
+sys.argv = ["bearingdiag", "analyze", *sys.argv[1:]]
+bearingdiag.cli.main()
+"""
+FLOOR_SPLIT = """\
+import atexit, sys, time
+stamps = {"start": time.time()}
+atexit.register(lambda: print(repr(stamps), file=sys.stderr))
+import numpy as np
+import scipy.signal
+import soundfile as sf
+stamps["imports"] = time.time()
+x, fs = sf.read(sys.argv[1])
+stamps["setup"] = time.time()
+e = np.abs(scipy.signal.hilbert(x - x.mean())) ** 2
+ses = np.abs(np.fft.rfft(e - e.mean())) / e.size
+stamps["analysis"] = time.time()
+stamps["output"] = time.time()
+"""
+STAGES = ("start", "imports", "setup", "analysis", "output")
+
+
+def _split(code: str, args: list[str]) -> dict[str, float]:
+    """Seconds per stage of one child: interpreter start-up, imports, set-up (argument parsing,
+    configuration, reading), analysis, output, exit (the interpreter's shutdown)."""
+    import ast
+
+    t0 = time.time()
+    r = subprocess.run([sys.executable, "-c", code, *args], check=True, capture_output=True,
+                       text=True)  # fmt: skip
+    t1 = time.time()
+    st = ast.literal_eval(r.stderr.strip().splitlines()[-1])
+    marks = [t0, *(st[k] for k in STAGES), t1]
+    names = ("interpreter", *STAGES[1:], "exit")
+    return {n: b - a for n, a, b in zip(names, marks[:-1], marks[1:], strict=True)}
+
+
+def _split_table(wav: Path, n: int) -> str:
+    """The median split of the floor and of the tool over ``n`` paired runs, as text."""
+    tool_args = [str(wav), "-b", "skf-6205", "--rpm", "1797", "--unit", "m/s^2", "--json"]
+    fl, tl = [], []
+    for _ in range(n):
+        fl.append(_split(FLOOR_SPLIT, [str(wav)]))
+        tl.append(_split(SPLIT, tool_args))
+    lines = [
+        f"where the wall time goes ({n} paired runs, median per stage, s):",
+        "          interpreter  imports  set-up  analysis  output   exit   total",
+    ]
+    for name, runs in (("floor", fl), ("analyze", tl)):
+        med = {k: statistics.median(r[k] for r in runs) for k in runs[0]}
+        total = statistics.median(sum(r.values()) for r in runs)
+        lines.append(
+            f"{name:9s} {med['interpreter']:11.3f} {med['imports']:8.3f} {med['setup']:7.3f} "
+            f"{med['analysis']:9.3f} {med['output']:7.3f} {med['exit']:6.3f} {total:7.3f}"
+        )
+    lines.append(
+        "  (set-up: argument parsing, configuration, reading; the floor's analysis is its one "
+        "SES; exit: the interpreter's shutdown)"
+    )
+    return "\n".join(lines)
+
+
 def _run(cmd: list[str], gnu_time: str | None) -> tuple[float, float, float]:
     """Wall time (s), CPU time (user + system, s) and peak RSS (MB) of one child process
     (CPU and RSS NaN without GNU time)."""
@@ -103,6 +184,7 @@ def main() -> None:
             [sys.executable, "-c", IN_PROCESS, str(wav)], check=True, capture_output=True, text=True
         )
         ip = json.loads(out.stdout.strip().splitlines()[-1])
+        split = _split_table(wav, n)
     f_w, f_c, f_r = statistics.median(fw), statistics.median(fc), statistics.median(fr)
     t_w, t_c, t_r = statistics.median(tw), statistics.median(tc), statistics.median(tr)
     first, warm = ip["first_s"], ip["warm_s"]
@@ -125,6 +207,7 @@ def main() -> None:
     ok = t_w / f_w <= 1.15 and t_r / f_r <= 1.2 and first / warm <= 1.5 and warm <= 0.1
     n_met = sum([t_w / f_w <= 1.15, t_r / f_r <= 1.2, first / warm <= 1.5, warm <= 0.1])
     print(f"{n_met} of 4 targets met" + (" (all)" if ok else ""))
+    print(split)
     _fresh_machine(gnu_time)
 
 
