@@ -325,19 +325,22 @@ def test_cli_writes_wav_and_sidecar(tmp_path):
 
 
 def test_main_pauses_the_collector_only_for_its_own_process(monkeypatch, tmp_path):
-    """``main()`` on the process's command line pauses the collector for its start and leaves
-    the exit's garbage to the OS (gc.freeze); ``main(argv)`` from a caller (and the in-process
-    CliRunner) keeps the caller's collector running."""
+    """``main()`` on the process's command line pauses the collector for its start, leaves
+    the exit's garbage to the OS (gc.freeze) and skips pydantic's plugin scan; ``main(argv)``
+    from a caller (and the in-process CliRunner) changes none of the caller's process."""
     import gc
+    import os
 
     import bearingdiag.cli as cli
 
     frozen = []
     monkeypatch.setattr(gc, "freeze", lambda: frozen.append(1))
+    monkeypatch.delenv("PYDANTIC_DISABLE_PLUGINS", raising=False)  # restored after the test
     argv = ["simulate", "--clearance", "-5", "--out", str(tmp_path / "x.wav")]
     with pytest.raises(SystemExit):
         cli.main(argv)
     assert frozen == [] and gc.isenabled()
+    assert "PYDANTIC_DISABLE_PLUGINS" not in os.environ
     code, _, _ = _cli(argv)
     assert code == 2 and frozen == [] and gc.isenabled()
     monkeypatch.setattr("sys.argv", ["bearingdiag", *argv])
@@ -346,6 +349,7 @@ def test_main_pauses_the_collector_only_for_its_own_process(monkeypatch, tmp_pat
             cli.main()
         assert frozen == [1]  # at the exit
         assert not gc.isenabled()  # simulate keeps it paused: the process ends with it
+        assert os.environ["PYDANTIC_DISABLE_PLUGINS"] == "__all__"
     finally:
         gc.enable()
         cli._common.STATE.gc_paused = False

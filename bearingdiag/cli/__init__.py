@@ -6,6 +6,7 @@ inside the command body, so ``bearingdiag --help`` stays fast.
 
 from __future__ import annotations
 
+import os
 import sys
 from typing import Any
 
@@ -81,6 +82,10 @@ def main(argv: list[str] | None = None) -> None:
     _common.STATE.debug = "--debug" in argv
     if ending:
         _common.pause_gc()
+        # no pydantic plugin observes our own models: skip the entry-point scan of every
+        # installed distribution that the first model or option adapter would run (pydantic's
+        # documented switch; a value the user set is kept)
+        os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
     from bearingdiag._memory import limit_heap_growth
 
     limit_heap_growth()
