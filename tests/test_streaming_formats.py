@@ -133,6 +133,33 @@ def test_bad_data_deep_in_a_long_csv_is_one_line_naming_the_file(tmp_path):
     assert str(e_blocks.value) == str(e_read.value)
 
 
+@pytest.mark.parametrize("cell", ["nan", "", "inf"])
+def test_an_empty_or_non_finite_cell_deep_in_a_long_csv_names_its_column_and_row(tmp_path, cell):
+    """Streamed or read whole, the refusal names the file, the column and the data row (the
+    parse errors' count: data row k + 1 is sample k), in the signal and in the time column."""
+    x = _inner(6.0)
+    p = _csv(tmp_path / "cells.csv", x, time=True)
+    lines = p.read_text().splitlines()
+    good = lines[280_000]
+    lines[280_000] = good.split(",")[0] + "," + cell
+    p.write_text("\n".join(lines) + "\n")
+    want = "(column 'acc', data row 280000: an empty, NaN or Inf cell)"
+    with pytest.raises(InputError, match=r"cells\.csv: non-finite sample") as e:
+        with open_long(p, stream=CFG) as src:
+            for _ in src.blocks(CFG.block_samples):
+                pass
+    assert "at sample 279999 " + want in str(e.value), e.value
+    with pytest.raises(InputError, match=r"cells\.csv: 1 non-finite sample") as e:
+        read(p)
+    assert "first at sample 279999 " + want in str(e.value), e.value
+    lines[280_000] = cell + "," + good.split(",")[1]
+    p.write_text("\n".join(lines) + "\n")
+    for reader in (lambda: open_long(p, stream=CFG), lambda: read(p)):
+        with pytest.raises(InputError, match=r"cells\.csv: time column 'time'") as e:
+            reader()
+        assert "non-finite values (first at data row 280000)" in str(e.value), e.value
+
+
 def test_the_cli_streams_a_long_csv_and_exits_2_on_a_nan_deep_in_it(tmp_path):
     import yaml
 

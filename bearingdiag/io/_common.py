@@ -78,6 +78,15 @@ def bad_param(path: Path | str, problem: str) -> ParameterError:
     return ParameterError(_one_line(f"{path}: {problem}"))
 
 
+def cell_of(fmt_name: str | None, channel: str, sample: int) -> str:
+    """Where sample ``sample`` of ``channel`` sits in the file, for a message: a CSV's column
+    and data row (sample k is data row k + 1, as the parse errors count; an empty cell reads as
+    NaN), nothing for the other formats, whose samples are not rows of text."""
+    if fmt_name != "csv":
+        return ""
+    return f" (column {channel!r}, data row {sample + 1}: an empty, NaN or Inf cell)"
+
+
 def short(value: Any, limit: int = 40) -> str:
     """``repr`` of a value cut to ``limit`` characters (for messages about garbage input)."""
     text = repr(value)

@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 import numpy.typing as npt
 
+from bearingdiag.errors import InputError
 from bearingdiag.io._common import fail, short
 from bearingdiag.io._csv_sniff import SNIFF_LINES, _Layout, _split
 
@@ -143,6 +144,19 @@ def _comment_fs(path: Path, comments: dict[str, str]) -> float | None:
     return None
 
 
+def _not_finite(
+    path: Path, name: str, t: npt.NDArray[np.float64], rows_before: int = 0
+) -> InputError:
+    """The refusal of a time column with an empty, NaN or Inf cell, naming its first data row
+    (``rows_before``: data rows of the file before ``t[0]``)."""
+    k = int(np.argmin(np.isfinite(t)))
+    return fail(
+        path,
+        f"time column {name!r} has missing or non-finite values (first at data row "
+        f"{rows_before + k + 1})",
+    )
+
+
 def _fs_from_time(
     path: Path, t: npt.NDArray[np.float64], scale: float, name: str
 ) -> tuple[float | None, float]:
@@ -151,7 +165,7 @@ def _fs_from_time(
     if n < 2:
         return None, 0.0
     if not (np.isfinite(t[0]) and np.isfinite(t[-1])):
-        raise fail(path, f"time column {name!r} has missing or non-finite values")
+        raise _not_finite(path, name, t)
     span = float(t[-1] - t[0])
     if not span > 0:
         raise fail(path, f"time column {name!r} does not increase ({t[0]:g} to {t[-1]:g})")
@@ -162,7 +176,7 @@ def _fs_from_time(
     worst = hi if abs(steps[hi]) >= abs(steps[lo]) else lo
     worst_dev = abs(float(steps[worst]))
     if not math.isfinite(worst_dev):
-        raise fail(path, f"time column {name!r} has missing or non-finite values")
+        raise _not_finite(path, name, t)
     check_step(path, name, worst, float(steps[worst]), dt)
     np.cumsum(steps, out=steps)
     drift = max(float(steps.max()), -float(steps.min()))

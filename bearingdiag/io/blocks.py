@@ -28,7 +28,15 @@ from typing import Any
 import numpy as np
 
 from bearingdiag.errors import BearingDiagError, InputError
-from bearingdiag.io._common import Opened, RawChannel, ReadContext, fail, no_close, select_channel
+from bearingdiag.io._common import (
+    Opened,
+    RawChannel,
+    ReadContext,
+    cell_of,
+    fail,
+    no_close,
+    select_channel,
+)
 from bearingdiag.io.recording import Recording
 
 #: Magic bytes of the containers that libsndfile streams.
@@ -107,7 +115,8 @@ class BlockSource:
             x *= self.scale
         if not np.all(np.isfinite(x)):
             bad = int(np.argmin(np.isfinite(x)))
-            raise fail(self.path, f"non-finite sample (NaN or Inf) at sample {start + bad}")
+            where = cell_of(self.head.meta.get("format"), self.head.channel, start + bad)
+            raise fail(self.path, f"non-finite sample (NaN or Inf) at sample {start + bad}{where}")
         limit = MAX_ABS_SAMPLE.get(self.head.unit, MAX_ABS_SAMPLE["counts"])
         k = int(np.argmax(np.abs(x)))
         if abs(x[k]) > limit:

@@ -23,7 +23,7 @@ import numpy as np
 from bearingdiag.errors import InputError
 from bearingdiag.io import csv as C
 from bearingdiag.io._common import Opened, ReadContext, fail
-from bearingdiag.io._csv_time import check_step, uniform_fs
+from bearingdiag.io._csv_time import _not_finite, check_step, uniform_fs
 
 #: Rows parsed per chunk (2¹⁸: ~4 MB of float64 per column).
 CHUNK_ROWS = 1 << 18
@@ -90,7 +90,7 @@ class _TimeStats:
         if t.size == 0:
             return
         if not np.all(np.isfinite(t)):
-            raise fail(path, f"time column {name!r} has missing or non-finite values")
+            raise _not_finite(path, name, t, rows_before=self.n)
         steps = np.diff(t) if self.n == 0 else np.diff(t, prepend=self.last)
         base = self.n if self.n == 0 else self.n - 1  # step j joins samples base+j, base+j+1
         if self.n == 0:

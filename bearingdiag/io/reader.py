@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 import os
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -16,7 +17,7 @@ import numpy.typing as npt
 
 from bearingdiag.constants import MAX_RPM, STANDARD_GRAVITY_M_S2
 from bearingdiag.errors import BearingDiagError, InputError, ParameterError
-from bearingdiag.io._common import RawChannel, ReadContext, fail
+from bearingdiag.io._common import RawChannel, ReadContext, cell_of, fail
 from bearingdiag.io.calibration import Calibration, full_scale_in, parse_sensitivity
 from bearingdiag.io.recording import STANDARD_GRAVITY_MS2, Recording, normalize_unit
 from bearingdiag.io.registry import HEAD_BYTES, detect
@@ -318,7 +319,7 @@ def _assemble(
             "any accelerometer responds; check the rate or the time column's unit",
         )
     _check_meta_ranges(p, meta, prov)
-    x = _validate(p, x, fs, unit)
+    x = _validate(p, x, fs, unit, lambda k: cell_of(fmt_name, raw.channel, k))
     n = x.shape[0]
     if sc is not None and sc.n_samples is not None and sc.n_samples != n:
         warnings.append(f"sidecar n_samples {sc.n_samples} differs from the file's {n}")
@@ -480,7 +481,11 @@ def _check_meta_ranges(p: Path, meta: dict[str, Any], prov: dict[str, str]) -> N
             raise fail(p, f"{key} = {value:.4g} ({prov.get(key, 'file')}) is outside {span}")
 
 
-def _validate(p: Path, x: npt.NDArray[Any], fs: float, unit: str) -> npt.NDArray[np.float64]:
+def _validate(
+    p: Path, x: npt.NDArray[Any], fs: float, unit: str, cell: Callable[[int], str]
+) -> npt.NDArray[np.float64]:
+    """The samples as float64, or a one-line refusal: none, non-finite (``cell(k)`` says where
+    sample k sits in the file), beyond any accelerometer's range, too short."""
     x = np.ascontiguousarray(x, dtype=np.float64).reshape(-1)
     n = x.shape[0]
     if n == 0:
@@ -489,7 +494,9 @@ def _validate(p: Path, x: npt.NDArray[Any], fs: float, unit: str) -> npt.NDArray
     if not finite.all():
         bad = int(n - np.count_nonzero(finite))
         first = int(np.argmin(finite))
-        raise fail(p, f"{bad} non-finite sample(s) (NaN or Inf), first at sample {first}")
+        raise fail(
+            p, f"{bad} non-finite sample(s) (NaN or Inf), first at sample {first}{cell(first)}"
+        )
     del finite
     limit = MAX_ABS_SAMPLE.get(unit, MAX_ABS_SAMPLE["counts"])
     k = int(np.argmax(np.abs(x)))
