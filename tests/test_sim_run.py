@@ -324,6 +324,56 @@ def test_cli_writes_wav_and_sidecar(tmp_path):
     assert sf.info(str(out)).frames == 5000
 
 
+def test_main_pauses_the_collector_only_for_its_own_process(monkeypatch, tmp_path):
+    """``main()`` on the process's command line pauses the collector for its start, leaves
+    the exit's garbage to the OS (gc.freeze) and skips pydantic's plugin scan; ``main(argv)``
+    from a caller (and the in-process CliRunner) changes none of the caller's process."""
+    import gc
+    import os
+
+    import bearingdiag.cli as cli
+
+    frozen = []
+    monkeypatch.setattr(gc, "freeze", lambda: frozen.append(1))
+    monkeypatch.delenv("PYDANTIC_DISABLE_PLUGINS", raising=False)  # restored after the test
+    argv = ["simulate", "--clearance", "-5", "--out", str(tmp_path / "x.wav")]
+    with pytest.raises(SystemExit):
+        cli.main(argv)
+    assert frozen == [] and gc.isenabled()
+    assert "PYDANTIC_DISABLE_PLUGINS" not in os.environ
+    code, _, _ = _cli(argv)
+    assert code == 2 and frozen == [] and gc.isenabled()
+    monkeypatch.setattr("sys.argv", ["bearingdiag", *argv])
+    try:
+        with pytest.raises(SystemExit):
+            cli.main()
+        assert frozen == [1]  # at the exit
+        assert not gc.isenabled()  # simulate keeps it paused: the process ends with it
+        assert os.environ["PYDANTIC_DISABLE_PLUGINS"] == "__all__"
+    finally:
+        gc.enable()
+        cli._common.STATE.gc_paused = False
+
+
+def test_resume_gc_freezes_and_resumes_only_what_main_paused(monkeypatch):
+    import gc
+
+    from bearingdiag.cli import _common
+
+    frozen = []
+    monkeypatch.setattr(gc, "freeze", lambda: frozen.append(1))
+    _common.resume_gc()
+    assert frozen == [] and gc.isenabled()
+    _common.pause_gc()
+    try:
+        assert not gc.isenabled()
+        _common.resume_gc()
+        assert frozen == [1] and gc.isenabled() and not _common.STATE.gc_paused
+    finally:
+        gc.enable()
+        _common.STATE.gc_paused = False
+
+
 @pytest.mark.parametrize(
     "extra",
     [
