@@ -13,4 +13,9 @@ STANDARD_GRAVITY_M_S2: float = 9.80665
 #: machining spindles reach ~1e5 rpm with hybrid bearings).
 MAX_RPM: float = 200_000.0
 
-__all__ = ["MAX_RPM", "STANDARD_GRAVITY_M_S2"]
+#: Fewest cage (FTF) periods a record must hold for ``analyze`` to test every family: the
+#: analysis configuration's default ``min_periods`` (``diagnose.config``), here so that
+#: ``simulate`` sizes its default record without importing the analysis.
+MIN_CAGE_PERIODS: int = 20
+
+__all__ = ["MAX_RPM", "MIN_CAGE_PERIODS", "STANDARD_GRAVITY_M_S2"]

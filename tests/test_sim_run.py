@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import importlib.util
 import math
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -353,6 +355,25 @@ def test_main_pauses_the_collector_only_for_its_own_process(monkeypatch, tmp_pat
     finally:
         gc.enable()
         cli._common.STATE.gc_paused = False
+
+
+def test_a_default_length_simulation_does_not_import_the_analysis(tmp_path):
+    """``simulate`` without ``--duration`` sizes its record from the analysis' cage-period
+    count without importing the analysis (its detection stack and scipy.special)."""
+    out = tmp_path / "d.wav"
+    code = (
+        "import sys\n"
+        "from bearingdiag.cli import main\n"
+        f"try:\n    main(['simulate', '--fault', 'outer', '--out', {str(out)!r}])\n"
+        "except SystemExit as e:\n    assert e.code == 0, e.code\n"
+        "print(sorted(m for m in sys.modules if m.startswith(('bearingdiag.diagnose', "
+        "'scipy.special'))))\n"
+    )
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    loaded = r.stdout.strip().splitlines()[-1]
+    assert "bearingdiag.diagnose.pipeline" not in loaded and "scipy.special'" not in loaded, loaded
+    assert sf.info(str(out)).duration >= 20 / 11.93  # 20 cage periods at 1797 rpm
 
 
 def test_resume_gc_freezes_and_resumes_only_what_main_paused(monkeypatch):

@@ -131,14 +131,16 @@ def simulate(
 
 
 def _default_duration_s(bearing: str, rpm: float) -> float:
-    """Enough cage periods for ``analyze`` to test every family (its MIN_PERIODS), so the
-    default record never triggers the analysis' own "shorter than 20 cage periods" warning."""
+    """Enough cage periods for ``analyze`` to test every family (its default min_periods), so
+    the default record never triggers the analysis' own "shorter than 20 cage periods"
+    warning. The count comes from :mod:`bearingdiag.constants`: importing the analysis for it
+    cost a plain ``simulate`` ~0.3 s (issue 16)."""
     import math
 
     from bearingdiag.bearing.geometry import load_bearing
     from bearingdiag.bearing.kinematics import characteristic_frequencies
+    from bearingdiag.constants import MIN_CAGE_PERIODS
     from bearingdiag.diagnose.context import check_rpm
-    from bearingdiag.diagnose.pipeline import MIN_PERIODS
 
     ftf_hz = float(characteristic_frequencies(load_bearing(bearing), check_rpm(rpm)).ftf_hz)
-    return max(2.0, math.ceil(1.05 * MIN_PERIODS / ftf_hz * 2.0) / 2.0)
+    return max(2.0, math.ceil(1.05 * MIN_CAGE_PERIODS / ftf_hz * 2.0) / 2.0)

@@ -20,6 +20,7 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
+from bearingdiag.constants import MIN_CAGE_PERIODS
 from bearingdiag.diagnose.detect import DetectionConfig
 from bearingdiag.diagnose.severity.config import SeverityConfig, config_path
 from bearingdiag.errors import ConfigError
@@ -129,7 +130,7 @@ class AnalysisConfig(BaseModel):
     speed_confidence_min: float = Field(0.3, ge=0.0, le=1.0)
     speed_confidence_refine: float = Field(0.5, ge=0.0, le=1.0)
     speed_search_max_rpm: float = Field(6000.0, gt=0.0)
-    min_periods: int = Field(20, ge=1)
+    min_periods: int = Field(MIN_CAGE_PERIODS, ge=1)
     min_resolved_periods: int = Field(5, ge=1)
     fs_per_fault: float = Field(12.0, gt=2.0)
     iso_group: Literal[1, 2] = 2
