@@ -53,8 +53,13 @@ def main() -> None:
     b = load_bearing("skf-6205")
     analyze(rec, b, rpm=1797)  # warm-up: imports, caches
     t_fft = _median(lambda: np.fft.rfft(x), 20)
-    runs = [analyze(rec, b, rpm=1797) for _ in range(7)]
+    runs, cpu = [], []
+    for _ in range(7):
+        c0 = time.process_time()
+        runs.append(analyze(rec, b, rpm=1797))
+        cpu.append(time.process_time() - c0)
     t_an = statistics.median(r.timings_s["total"] for r in runs)
+    c_an = statistics.median(cpu)
     load = ", ".join(f"{v:.2f}" for v in os.getloadavg())
     print(f"record: 10 s at {FS:g} Hz ({x.size} samples); verdict {runs[0].fault}")
     print(f"load average (1, 5, 15 min): {load}  (times are meaningful below ~1.5 on 2 cores)")
@@ -62,6 +67,9 @@ def main() -> None:
     print(
         f"analyze, in-process         {1e3 * t_an:8.1f} ms  ratio {t_an / t_fft:6.1f}x  (≤ 250 ms)"
     )
+    # the record-only stages (indicators, ISO zone, trend bands) run on a second thread: the
+    # process's CPU time is the work done, the wall time above what a caller waits
+    print(f"  CPU time of the process     {1e3 * c_an:8.1f} ms  ratio {c_an / t_fft:6.1f}x")
     for k in runs[0].timings_s:
         if k != "total":
             v = statistics.median(r.timings_s[k] for r in runs)

@@ -107,3 +107,40 @@ def test_speed_comb_from_the_record_spectrum_equals_its_own_fft():
     assert a.rpm == pytest.approx(1797, abs=0.2)
     assert b.rpm == pytest.approx(a.rpm, abs=1e-9)
     assert b.confidence == a.confidence and b.harmonics_used == a.harmonics_used
+
+
+def test_record_only_stages_on_a_second_thread_give_the_inline_result(monkeypatch):
+    """Indicators, ISO zone and envelope trend bands computed alongside the speed and band
+    stages (pipeline._Side) give the very result of computing them in turn, as a pool worker
+    does (an SKF 6205 inner-race fault simulated by tests/synth.py)."""
+    from synth import impulse_train
+
+    from bearingdiag.bearing.geometry import load_bearing
+    from bearingdiag.bearing.kinematics import characteristic_frequencies
+    from bearingdiag.diagnose import pipeline
+    from bearingdiag.io.recording import Recording
+
+    b = load_bearing("skf-6205")
+    f = characteristic_frequencies(b, 1797)
+    x = impulse_train(f.bpfi_hz, 20_000.0, 2.0, f_mod=f.shaft_hz, snr_db=-5, seed=4)
+    rec = Recording(x, 20_000.0, "m/s^2")
+    threaded = pipeline.analyze(rec, b, rpm=1797).to_dict()
+    monkeypatch.setattr(pipeline, "_in_pool_worker", lambda: True)
+    inline = pipeline.analyze(rec, b, rpm=1797).to_dict()
+    threaded.pop("timings_s", None), inline.pop("timings_s", None)
+    assert threaded["diagnosis"]["fault"] == "inner"
+    assert threaded == inline
+
+
+def test_an_error_on_the_second_thread_is_raised_by_analyze(monkeypatch):
+    from bearingdiag.diagnose import assemble, pipeline
+    from bearingdiag.io.recording import Recording
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("side stage failed")
+
+    monkeypatch.setattr(assemble, "side_stages", broken)
+    rng = np.random.default_rng(2)
+    rec = Recording(rng.standard_normal(40_000), 20_000.0, "m/s^2")
+    with pytest.raises(RuntimeError, match="side stage failed"):
+        pipeline.analyze(rec, "skf-6205", rpm=1797)

@@ -6,7 +6,7 @@ zone and severity of the diagnosed record, then the typed
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import fields, replace
+from dataclasses import dataclass, fields, replace
 from types import MappingProxyType
 from typing import Any
 
@@ -65,10 +65,12 @@ def severity_stage(
     fs: float,
     runtime: dict[str, Any],
     x_spectrum: np.ndarray | None = None,
+    envelope_trend: Any = None,
 ) -> Any:
     """The severity of the diagnosed family (:func:`bearingdiag.diagnose.severity.assess`), or
     "not assessed" for a record too short for a verdict; ``x`` None when the unit is unknown,
-    ``x_spectrum`` its rfft (mean removed) if the caller has it."""
+    ``x_spectrum`` its rfft (mean removed) if the caller has it, ``envelope_trend`` the
+    severity's trend bands of ``x`` if already computed (:func:`side_stages`)."""
     if short:
         return not_assessed(iso.zone)
     from bearingdiag.diagnose.severity import assess
@@ -92,7 +94,39 @@ def severity_stage(
         fs=fs,
         runtime=runtime,
         x_spectrum=x_spectrum,
+        envelope_trend=envelope_trend,
     )
+
+
+@dataclass(frozen=True)
+class SideStages:
+    """What depends on the record alone: its indicators, ISO zone and the severity's
+    envelope trend bands (None when not computed ahead)."""
+
+    indicators: rr.Indicators
+    iso: rr.IsoZone
+    envelope_trend: Any
+
+
+def side_stages(
+    x: np.ndarray,
+    fs: float,
+    opts: AnalysisConfig,
+    relative: bool,
+    spec: np.ndarray,
+    trend_bands_hz: Mapping[str, tuple[float, float]] | None,
+    x_sev: np.ndarray | None,
+) -> SideStages:
+    """Indicators, ISO zone and (for ``trend_bands_hz``) the trend bands of ``x_sev`` (the
+    start of ``x`` the severity reads; its rfft is ``spec`` when it is the whole record)."""
+    from bearingdiag.diagnose.severity.content import envelope_trend_bands
+
+    trend = None
+    if trend_bands_hz is not None and x_sev is not None and fs:
+        x_spec = spec if x_sev.size == x.size else None
+        trend = envelope_trend_bands(x_sev, fs, trend_bands_hz, x_spec)
+    ind = indicator_block(x, fs, relative)
+    return SideStages(ind, iso_block(x, fs, opts, relative, spec), trend)
 
 
 def artifacts(

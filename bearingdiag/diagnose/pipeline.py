@@ -12,8 +12,10 @@ Method: physics.md §4 (Randall & Antoni 2011; Antoni 2007; Smith & Randall 2015
 
 from __future__ import annotations
 
+import sys
+import threading
 import time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import Any
 
 from bearingdiag.bearing.corrected import corrected_frequencies
@@ -138,9 +140,65 @@ def analyze(
     elif given != Overrides():
         raise ParameterError("pass either context= or bearing/rpm/loads/clearance, not both")
     prep = prepare(recording)
+    prep.spectrum  # noqa: B018 - computed here, before a second thread reads it too
+    side = _Side(_side_stages, prep, opts, severity)
     speed, sdec = _speed(recording, prep, context, opts, rpm_profile, tacho_ppr, tacholess)
     return _analyze_at_speed(recording, prep, context, opts, speed, sdec, t0,
-                             severity=severity, ses_average=ses_average)  # fmt: skip
+                             severity=severity, ses_average=ses_average, side=side)  # fmt: skip
+
+
+class _Side:
+    """``fn(*args)`` on a second thread, its result (or exception) on :meth:`result`.
+
+    The indicators, the ISO zone and the severity's envelope trend bands depend on the record
+    alone; numpy and scipy.fft release the GIL, so on a second core they run while the speed
+    and band stages do (issue 16), with the same values. In a worker process of a pool (batch,
+    Dask), whose siblings share the cores already, and where threads cannot start, it runs
+    inline."""
+
+    def __init__(self, fn: Callable[..., Any], *args: Any) -> None:
+        self._out: Any = None
+        self._err: BaseException | None = None
+        self._thread: threading.Thread | None = None
+        if not _in_pool_worker():
+            try:
+                self._thread = threading.Thread(target=self._run, args=(fn, args), daemon=True)
+                self._thread.start()
+                return
+            except RuntimeError:  # no thread can start (interpreter shutting down, limits)
+                self._thread = None
+        self._run(fn, args)
+
+    def _run(self, fn: Callable[..., Any], args: tuple[Any, ...]) -> None:
+        try:
+            self._out = fn(*args)
+        except BaseException as exc:  # re-raised in the caller's thread by result()
+            self._err = exc
+
+    def result(self) -> Any:
+        if self._thread is not None:
+            self._thread.join()
+        if self._err is not None:
+            raise self._err
+        return self._out
+
+
+def _in_pool_worker() -> bool:
+    """True in a child process of :mod:`multiprocessing` (a batch or Dask worker)."""
+    mp = sys.modules.get("multiprocessing")
+    return mp is not None and mp.parent_process() is not None
+
+
+def _side_stages(prep: Prepared, opts: AnalysisConfig, severity: Any) -> asm.SideStages:
+    """:func:`~bearingdiag.diagnose.assemble.side_stages` of the prepared record, with the
+    trend bands of the severity configuration this call resolves to (none when the call's
+    severity options are invalid: the severity stage then reports them)."""
+    try:
+        bands_hz = asm.severity_options(severity, opts).resolved_config().envelope_bands_hz
+    except Exception:  # reported where the severity stage resolves them
+        bands_hz = None
+    x_sev = None if prep.relative else prep.x[: opts.segment_max_samples]
+    return asm.side_stages(prep.x, prep.fs, opts, prep.relative, prep.spectrum, bands_hz, x_sev)
 
 
 def _speed(
@@ -181,8 +239,10 @@ def _analyze_at_speed(
     *,
     severity: SeverityOptions | Mapping[str, Any] | None,
     ses_average: Any,
+    side: _Side | None = None,
 ) -> rr.Result:
-    """Frequencies, record span, bands, families, indicators, severity, result (timed)."""
+    """Frequencies, record span, bands, families, indicators, severity, result (timed);
+    ``side``: the record-only stages started ahead (:class:`_Side`), else computed here."""
     timings: dict[str, float] = {"speed": time.perf_counter() - t0}
     x, fs, b = prep.x, prep.fs, ctx.bearing
     freqs = corrected_frequencies(
@@ -203,8 +263,10 @@ def _analyze_at_speed(
                           x=x, fs=fs, sdec=sdec)  # fmt: skip
     timings["detect"] = time.perf_counter() - t2
     t3 = time.perf_counter()
-    ind = asm.indicator_block(x, fs, prep.relative)
-    iso = asm.iso_block(x, fs, opts, prep.relative, prep.spectrum)
+    if side is None:
+        side = _Side(_side_stages, prep, opts, severity)
+    ss = side.result()
+    ind, iso = ss.indicators, ss.iso
     timings["indicators"] = time.perf_counter() - t3
     shown = det.bands[det.win_band] if det.win_band else _most_impulsive(det.bands)
     operating = asm.operating_block(speed, ctx, freqs)
@@ -217,6 +279,7 @@ def _analyze_at_speed(
         opts=opts, x=x_sev, fs=fs, runtime=runtime,
         # the record's spectrum when the trend bands read the whole (mean-removed) record
         x_spectrum=prep.spectrum if x_sev is not None and x_sev.size == x.size else None,
+        envelope_trend=ss.envelope_trend,
     )  # fmt: skip
     timings["severity"] = time.perf_counter() - t4
     if "cache" in runtime:

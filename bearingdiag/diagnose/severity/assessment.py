@@ -32,6 +32,7 @@ from bearingdiag.report.result_severity import (
     ClassThresholds,
     Compensated,
     CyclicFraction,
+    EnvelopeTrend,
     FamilyContent,
     LoadZoneEstimate,
     RawSeverity,
@@ -306,9 +307,12 @@ def _raw(
     signal: tuple[np.ndarray | None, float | None],
     notes: list[str],
     spec: np.ndarray | None = None,
+    *,
+    trend: EnvelopeTrend | None = None,
 ) -> tuple[RawSeverity, float]:
     """The raw block (content of the winning band, trend bands) and its uncertainty (dB);
-    ``spec`` is the rfft of the mean-removed ``signal`` if the caller has it."""
+    ``spec`` is the rfft of the mean-removed ``signal`` if the caller has it, ``trend`` the
+    trend bands if already computed."""
     alpha, amp, dc = ses
     band_method = getattr(evidence, "band_method", None)
     content = _content(fault, evidence, alpha, amp, dc, frequencies, op, cfg)
@@ -322,11 +326,11 @@ def _raw(
             )
     u_db, u_stat = _uncertainty(content, cfg)
     x, fs = signal
+    if trend is None and x is not None and fs:
+        trend = envelope_trend_bands(x, fs, cfg.envelope_bands_hz, spec)
     raw = RawSeverity(
         ses_dc=None if dc is None else float(dc),
-        envelope_bands=envelope_trend_bands(x, fs, cfg.envelope_bands_hz, spec)
-        if x is not None and fs
-        else None,
+        envelope_bands=trend,
         content=content,
         band_method=band_method if content is not None else None,
         unit=unit,
@@ -373,6 +377,7 @@ def assess(
     fs: float | None = None,
     runtime: dict[str, Any] | None = None,
     x_spectrum: np.ndarray | None = None,
+    envelope_trend: EnvelopeTrend | None = None,
 ) -> Severity:
     """The severity of an analysis (physics.md §5.2–5.4).
 
@@ -401,6 +406,10 @@ def assess(
     x_spectrum : ndarray, optional
         ``scipy.fft.rfft`` of ``x`` with its mean removed, if the caller has it (the
         pipeline's record spectrum; issue 16): the trend bands then take no FFT of their own.
+    envelope_trend : EnvelopeTrend, optional
+        The trend bands of ``x`` already computed for this configuration's
+        ``envelope_bands_hz`` (:func:`~bearingdiag.diagnose.severity.content.envelope_trend_bands`;
+        the pipeline computes them alongside its other stages), used instead of ``x``.
     runtime : dict, optional
         Filled (if given) with what varies from run to run and so stays out of the
         deterministic result: ``elapsed_s``, ``transmission_s`` and ``cache`` (hits, misses,
@@ -424,7 +433,10 @@ def assess(
     clearance, src = _clearance(bearing, operating, notes)
     detected = bool(evidence is not None and getattr(evidence, "detected", False))
     ses = (ses_alpha_hz, ses_amplitude, ses_dc)
-    raw, u_db = _raw(fault, evidence, ses, frequencies, operating, cfg, (x, fs), notes, x_spectrum)
+    raw, u_db = _raw(
+        fault, evidence, ses, frequencies, operating, cfg, (x, fs), notes, x_spectrum,
+        trend=envelope_trend,
+    )  # fmt: skip
     content, unit = raw.content, raw.unit
     est = None
     use_lz = cfg.load_zone.enabled if opts.load_zone is None else opts.load_zone
