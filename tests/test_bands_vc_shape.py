@@ -11,8 +11,6 @@ low band shows the varying compliance's BPFO series, must not be called faulty.
 
 from __future__ import annotations
 
-import zlib
-
 import numpy as np
 import pytest
 import scipy.fft as sfft
@@ -48,31 +46,12 @@ def test_a_wide_outer_spall_at_minus_5_db_is_found_below_the_floor(cl_um, load_n
     assert not comb_lines_present(sfft.rfft(x), x.size, sim.fs, ev.found_hz, (1, 2, 3))
 
 
-# the quick grid's seed of its 5 µm, 2000 N, −10 dB case (benchmarks/accuracy_sim.py), and another
-GRID_SEED = zlib.crc32(b"outer|0.5334|5.0|2000.0|-10.0|0") & 0x7FFFFFFF
-
-
-@pytest.mark.parametrize(("cl_um", "seed"), [(5.0, GRID_SEED), (50.0, 24)])
-def test_a_wide_outer_spall_at_minus_10_db_is_found_in_a_band_that_is_not_impulsive(cl_um, seed):
-    """At −10 dB the spall's share of the low band's power leaves its kurtosis under the gate
-    (methods.md §5), while its BPFO series still passes the joint test: a series without a
-    varying compliance's first harmonics counts there (families._not_impulsive). The edge of
-    detection: 8 of the 10 records examined (the grid's four, six others) are found."""
-    sim, res = _run("outer", bearing="skf-6205", rpm=1797.0, load_n=2000.0, cl_um=cl_um,
-                    snr_db=-10.0, seed=seed, defect_width_mm=0.5334)  # fmt: skip
-    assert res.fault == "outer", res.diagnosis
-    ev = res.family("outer")
-    assert ev.band_method == "kurtogram-low"
-    assert abs(ev.found_hz / sim.truth["expected_hz"]["bpfo"] - 1.0) < 0.02
-    assert any("is not impulsive" in n and "counted" in n for n in ev.notes), ev.notes
-
-
 @pytest.mark.parametrize(
     ("bearing", "rpm", "load_n", "cl_um", "snr_db"),
     [
         ("skf-6205", 1797.0, 500.0, 50.0, 10.0),  # the grid's bearing: impulsive low band
         ("nsk-7314b", 1800.0, 500.0, 5.0, 10.0),  # another geometry, the same
-        ("skf-6205", 1797.0, 2000.0, 5.0, -10.0),  # at −10 dB, where a band need not be impulsive
+        ("skf-6205", 1797.0, 2000.0, 5.0, -10.0),  # at −10 dB
     ],
 )
 def test_a_healthy_bearings_vc_series_below_the_floor_keeps_its_first_harmonics(

@@ -198,13 +198,6 @@ def detect_families(
         # comb (k·BPFO ± m·f_s, k·BPFI ± m·f_s) that lands in every family's windows
         low = band.center_hz - band.bandwidth_hz / 2 < floor_hz * (1 - 1e-9)
         gated_b = tuple(s.fault for s in specs) if (shaft_force and low) else gated
-        # below the floor a BPFO series without the first harmonics of a varying compliance
-        # is not one (_no_first_harmonics): the re-test that refuses a compliance's discrete
-        # comb does not apply to it (under a fixed load; a rotating load keeps every re-test)
-        not_vc = low and per == 1.0 and _has_bpfo_series(per_band[name])
-        not_vc = not_vc and _no_first_harmonics(per_band[name], band)
-        if not_vc and not shaft_force:
-            gated_b = tuple(f for f in gated_b if f != "outer")
         retest = any(ev.detected and ev.fault in gated_b for ev in per_band[name])
         if retest and band.random_amplitude is not None:  # computed only when needed
             per_band[name] = random_part_gate(
@@ -222,10 +215,12 @@ def detect_families(
         # where the band shows no BPFO series there is none to refuse or to explain lines with
         # unless the series lacks the first harmonics that are a varying compliance's strongest
         # lines (a spall's flat comb: _no_first_harmonics)
-        if not_vc and _has_bpfo_series(per_band[name]):
+        refuse = _has_bpfo_series(per_band[name])
+        if refuse and low and per == 1.0 and _no_first_harmonics(per_band[name], band):
+            refuse = False
             per_band[name] = [_with_note(ev, _NOT_VC) if ev.fault == "outer" else ev
                               for ev in per_band[name]]  # fmt: skip
-        elif _has_bpfo_series(per_band[name]):
+        if refuse:
             per_band[name] = detect.varying_compliance_rule(
                 per_band[name],
                 band.center_hz - band.bandwidth_hz / 2,
@@ -406,7 +401,8 @@ def decide(
         for name, evs in per_band.items():
             ev = next(e for e in evs if e.fault == fam)
             if not bands[name].z >= opts.impulsive_z and ev.detected:
-                ev = _not_impulsive(ev, name, bands[name].z)
+                ev = replace(ev, detected=False, score_db=0.0)
+                ev = _with_note(ev, f"band '{name}' is not impulsive (z = {bands[name].z:.1f})")
             cands.append(ev)
         cands.sort(key=lambda e: (e.detected, e.score_db, e.margin_db), reverse=True)
         best[fam] = cands[0]
@@ -430,30 +426,6 @@ def decide(
     else:
         diag["confidence"] = confidence(winner, others)
     return diag, final, winner.band_method
-
-
-def _not_impulsive(ev: FamilyEvidence, name: str, z: float) -> FamilyEvidence:
-    """A family found in a band that fails the impulsiveness gate (methods.md §5) is not
-    detected — except a BPFO series below the floor without the first harmonics of a varying
-    compliance (:func:`_no_first_harmonics`).
-
-    The gate refuses what is periodic but not impulsive: a healthy loaded bearing's varying
-    compliance and shaft-synchronous lines. Below the floor the shaft lines are removed before
-    the envelope (:func:`~bearingdiag.dsp.whitening.without_shaft_lines`) and that series is
-    not a varying compliance, so the gate has nothing left to refuse there; what it would
-    refuse is a weak impact train: in additive noise a band's spectral kurtosis is the
-    impacts' own divided by (1 + N/S)² (Antoni 2006, *MSSP* 20:282), −10 dB in the band
-    leaves 1/121 of it, while the series' joint test sums its lines over the whole record
-    (methods.md §6)."""
-    if ev.fault == "outer" and _NOT_VC in ev.notes:
-        return _with_note(
-            ev,
-            f"band '{name}' is not impulsive (z = {z:.1f}); counted, as its BPFO series lacks "
-            "the first harmonics of a varying compliance, the non-impulsive periodic source the "
-            "impulsiveness test refuses",
-        )
-    ev = replace(ev, detected=False, score_db=0.0)
-    return _with_note(ev, f"band '{name}' is not impulsive (z = {z:.1f})")
 
 
 def _resolution(bands: dict[str, Band], best: dict[str, FamilyEvidence]) -> float:
