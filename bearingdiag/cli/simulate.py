@@ -9,7 +9,9 @@ import typer
 from bearingdiag.cli._common import command
 
 
-@command
+# one simulation allocates a bounded set of objects: the collector paused for the process's
+# own run stays paused (it would only traverse what numba's import and cache load leave)
+@command(collector="paused")
 def simulate(
     bearing: str = typer.Option(
         "skf-6205", "--bearing", "-b", help="Catalog name or path to a bearing YAML."
