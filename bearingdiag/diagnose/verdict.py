@@ -90,6 +90,17 @@ def explain_away(
     then re-applied to what remains.
     """
     lines = np.array(family_lines(stronger, stronger_spec, ftf_hz=ftf_hz))
+    return _explain_away_lines(weaker, stronger, lines, resolution_hz, cfg)
+
+
+def _explain_away_lines(
+    weaker: FamilyEvidence,
+    stronger: FamilyEvidence,
+    lines: np.ndarray,
+    resolution_hz: float,
+    cfg: DetectionConfig,
+) -> FamilyEvidence:
+    """:func:`explain_away` against a given set of ``stronger``'s lines (Hz)."""
     if isinstance(weaker, JointEvidence) and weaker.joint is not None:
         return _explain_away_joint(weaker, stronger, lines, resolution_hz, cfg)
     kept = []
@@ -227,10 +238,10 @@ def decide(
     detected = sorted((e for e in best.values() if e.detected), key=lambda e: -e.score_db)
     if not detected:
         return {"fault": "none", "also_detected": []}, [best[f] for f in spec_of], None
-    explained_by: dict[str, str] = {}
+    explained_by = shared_line_verdicts(detected, spec_of, resolution_hz, cfg, ftf)
     for b_ev in detected:
         for a_ev in detected:
-            if a_ev is b_ev:
+            if a_ev is b_ev or explained_by.get(a_ev.fault) == b_ev.fault:
                 continue
             a_spec, b_spec = spec_of[a_ev.fault], spec_of[b_ev.fault]
             if explains(a_ev, a_spec, b_ev, resolution_hz, cfg, ftf) and not explains(
@@ -259,6 +270,47 @@ def decide(
             winner = won
     also = [f for f, e in final.items() if e.detected and f != winner.fault]
     return {"fault": winner.fault, "also_detected": also}, [final[f] for f in spec_of], winner
+
+
+def shared_line_verdicts(
+    detected: list[FamilyEvidence],
+    spec_of: dict[str, FamilySpec],
+    resolution_hz: float,
+    cfg: DetectionConfig,
+    ftf_hz: float | None,
+) -> dict[str, str]:
+    """Families explained by another because they stand only on the lines the two share.
+
+    A line that two families both predict is not evidence for either (physics.md §4.6 rules
+    5–6): each detected pair is judged on the lines the other's harmonic series does *not*
+    explain (:func:`explain_away`'s tolerance; harmonics only: the ±m·FTF sideband comb of
+    :func:`family_lines` is dense enough to cover any family's fundamental). When one
+    family still passes on its own lines and the other does not — nothing at its
+    fundamental, say, as for an inner-race series whose 2nd and 4th harmonics are an outer
+    race's 3rd and 6th (BPFI/BPFO ≈ 1.5 on many bearings, so 2·BPFI ≈ 3·BPFO) — the latter
+    is explained by the former, whatever their scores. When both or neither pass, the pair
+    is left to :func:`explains` (strength, modulation pattern).
+
+    Returns
+    -------
+    dict
+        Explained family → the family that explains it.
+    """
+
+    def harmonics(ev: FamilyEvidence) -> np.ndarray:
+        f = ev.found_hz if ev.found_hz else spec_of[ev.fault].f_hz
+        return f * np.arange(1, 7)
+
+    out: dict[str, str] = {}
+    for i, a in enumerate(detected):
+        for b in detected[i + 1 :]:
+            a_own = _explain_away_lines(a, b, harmonics(b), resolution_hz, cfg).detected
+            b_own = _explain_away_lines(b, a, harmonics(a), resolution_hz, cfg).detected
+            if a_own and not b_own:
+                out.setdefault(b.fault, a.fault)
+            elif b_own and not a_own:
+                out.setdefault(a.fault, b.fault)
+    return out
 
 
 def coincident_share(
@@ -370,4 +422,5 @@ __all__ = [
     "explains",
     "family_lines",
     "release_refused_lines",
+    "shared_line_verdicts",
 ]
