@@ -93,3 +93,5 @@ def test_comb_lines_present_finds_a_line_and_keeps_its_false_rate_on_noise():
     x = rng.standard_normal(n) + 0.2 * np.cos(2 * np.pi * 2 * f0 * t)
     assert comb_lines_present(sfft.rfft(x), n, fs, f0, (1, 2, 3))
     assert not comb_lines_present(sfft.rfft(x), n, fs, f0, (1, 3))
+    # no harmonic testable (beyond Nyquist): nothing shows the lines absent
+    assert comb_lines_present(sfft.rfft(x), n, fs, 6_000.0, (1, 2, 3))

@@ -124,9 +124,18 @@ def test_record_only_stages_on_a_second_thread_give_the_inline_result(monkeypatc
     f = characteristic_frequencies(b, 1797)
     x = impulse_train(f.bpfi_hz, 20_000.0, 2.0, f_mod=f.shaft_hz, snr_db=-5, seed=4)
     rec = Recording(x, 20_000.0, "m/s^2")
+    sides = []
+    real_init = pipeline._Side.__init__
+
+    def init(self, *a):
+        real_init(self, *a)
+        sides.append(self._thread is not None)
+
+    monkeypatch.setattr(pipeline._Side, "__init__", init)
     threaded = pipeline.analyze(rec, b, rpm=1797).to_dict()
-    monkeypatch.setattr(pipeline, "_in_pool_worker", lambda: True)
-    inline = pipeline.analyze(rec, b, rpm=1797).to_dict()
+    with pipeline.inline_side_stages():  # as a serial batch runs it
+        inline = pipeline.analyze(rec, b, rpm=1797).to_dict()
+    assert sides == [True, False]  # the main thread's analysis took a second one, then not
     threaded.pop("timings_s", None), inline.pop("timings_s", None)
     assert threaded["diagnosis"]["fault"] == "inner"
     assert threaded == inline

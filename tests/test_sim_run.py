@@ -350,7 +350,8 @@ def test_main_pauses_the_collector_only_for_its_own_process(monkeypatch, tmp_pat
         with pytest.raises(SystemExit):
             cli.main()
         assert frozen == [1]  # at the exit
-        assert not gc.isenabled()  # simulate keeps it paused: the process ends with it
+        # simulate kept it paused to its end; a caller that goes on gets it back enabled
+        assert gc.isenabled() and not cli._common.STATE.gc_paused
         assert os.environ["PYDANTIC_DISABLE_PLUGINS"] == "__all__"
     finally:
         gc.enable()

@@ -137,8 +137,12 @@ def run(
 
 
 def _run_serial(tasks: Sequence[Task], _n: int, finish: Callable[[int, Row], None]) -> None:
-    for i, t in enumerate(tasks):
-        finish(i, analyze_one(t))
+    """One job, one core: each analysis runs its stages on this thread, as a pool worker does."""
+    from bearingdiag.diagnose.pipeline import inline_side_stages
+
+    with inline_side_stages():
+        for i, t in enumerate(tasks):
+            finish(i, analyze_one(t))
 
 
 def _worker_init() -> None:

@@ -122,11 +122,15 @@ def _leave_to_the_os() -> None:
     at once. Nothing is lost: every file is written and closed by then (atomic writes), the
     standard streams are flushed by the interpreter, and ``atexit`` handlers still run. Only
     the process's own run does this; a caller of :func:`main` with its own ``argv`` (tests)
-    keeps its collector.
+    keeps its collector. The collector is enabled again after the freeze: a caller in the same
+    process (``runpy``, a harness that sets ``sys.argv`` and catches :class:`SystemExit`) goes
+    on with a working collector, while the frozen objects stay out of the shutdown's passes.
     """
     import gc
 
     gc.freeze()
+    _common.STATE.gc_paused = False
+    gc.enable()
 
 
 def _click_exceptions() -> Any:

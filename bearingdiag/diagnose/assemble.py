@@ -20,6 +20,7 @@ from bearingdiag.diagnose.context import Context, rpm_to_hz
 from bearingdiag.diagnose.severity import SeverityOptions
 from bearingdiag.diagnose.speed_resolution import SpeedResolution
 from bearingdiag.report import result as rr
+from bearingdiag.report.result_severity import EnvelopeTrend
 
 
 def severity_options(
@@ -65,7 +66,7 @@ def severity_stage(
     fs: float,
     runtime: dict[str, Any],
     x_spectrum: np.ndarray | None = None,
-    envelope_trend: Any = None,
+    envelope_trend: EnvelopeTrend | None = None,
 ) -> Any:
     """The severity of the diagnosed family (:func:`bearingdiag.diagnose.severity.assess`), or
     "not assessed" for a record too short for a verdict; ``x`` None when the unit is unknown,
@@ -105,7 +106,7 @@ class SideStages:
 
     indicators: rr.Indicators
     iso: rr.IsoZone
-    envelope_trend: Any
+    envelope_trend: EnvelopeTrend | None
 
 
 def side_stages(
@@ -193,7 +194,7 @@ def result(
     evidence: list[Any],
     indicators: rr.Indicators,
     iso: rr.IsoZone,
-    severity: Any,
+    severity: rr.Severity | rr.SeverityNotAssessed,
     warnings: list[str],
     timings: dict[str, float],
     art: rr.Artifacts,

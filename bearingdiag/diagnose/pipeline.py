@@ -12,10 +12,12 @@ Method: physics.md §4 (Randall & Antoni 2011; Antoni 2007; Smith & Randall 2015
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import sys
 import threading
 import time
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from typing import Any
 
 from bearingdiag.bearing.corrected import corrected_frequencies
@@ -142,9 +144,13 @@ def analyze(
     prep = prepare(recording)
     prep.spectrum  # noqa: B018 - computed here, before a second thread reads it too
     side = _Side(_side_stages, prep, opts, severity)
-    speed, sdec = _speed(recording, prep, context, opts, rpm_profile, tacho_ppr, tacholess)
-    return _analyze_at_speed(recording, prep, context, opts, speed, sdec, t0,
-                             severity=severity, ses_average=ses_average, side=side)  # fmt: skip
+    try:
+        speed, sdec = _speed(recording, prep, context, opts, rpm_profile, tacho_ppr, tacholess)
+        return _analyze_at_speed(recording, prep, context, opts, speed, sdec, t0,
+                                 severity=severity, ses_average=ses_average, side=side)  # fmt: skip
+    except BaseException:
+        side.join()  # not left running on the record beside the caller's next analysis
+        raise
 
 
 class _Side:
@@ -153,16 +159,21 @@ class _Side:
     The indicators, the ISO zone and the severity's envelope trend bands depend on the record
     alone; numpy and scipy.fft release the GIL, so on a second core they run while the speed
     and band stages do (issue 16), with the same values. In a worker process of a pool (batch,
-    Dask), whose siblings share the cores already, and where threads cannot start, it runs
-    inline."""
+    Dask), in a thread other than the main one (a thread pool's worker: its siblings share the
+    cores already), inside :func:`inline_side_stages` (a serial batch: one job is one core),
+    and where threads cannot start, it runs inline. The thread runs in a copy of the caller's
+    context (``np.errstate`` and other context variables hold there too)."""
 
     def __init__(self, fn: Callable[..., Any], *args: Any) -> None:
         self._out: Any = None
         self._err: BaseException | None = None
         self._thread: threading.Thread | None = None
-        if not _in_pool_worker():
+        if not _run_inline():
             try:
-                self._thread = threading.Thread(target=self._run, args=(fn, args), daemon=True)
+                ctx = contextvars.copy_context()
+                self._thread = threading.Thread(
+                    target=ctx.run, args=(self._run, fn, args), daemon=True
+                )
                 self._thread.start()
                 return
             except RuntimeError:  # no thread can start (interpreter shutting down, limits)
@@ -175,21 +186,45 @@ class _Side:
         except BaseException as exc:  # re-raised in the caller's thread by result()
             self._err = exc
 
-    def result(self) -> Any:
+    def join(self) -> None:
+        """Wait for the second thread, if any, to end."""
         if self._thread is not None:
             self._thread.join()
+
+    def result(self) -> Any:
+        self.join()
         if self._err is not None:
             raise self._err
         return self._out
 
 
-def _in_pool_worker() -> bool:
-    """True in a child process of :mod:`multiprocessing` (a batch or Dask worker)."""
+_INLINE: contextvars.ContextVar[bool] = contextvars.ContextVar("bearingdiag_inline", default=False)
+
+
+@contextlib.contextmanager
+def inline_side_stages() -> Iterator[None]:
+    """Within this block every :func:`analyze` runs its record-only stages inline, on the
+    calling thread (a serial batch: ``--jobs 1`` asks for one core)."""
+    token = _INLINE.set(True)
+    try:
+        yield
+    finally:
+        _INLINE.reset(token)
+
+
+def _run_inline() -> bool:
+    """True where the record-only stages must not take a second thread: inside
+    :func:`inline_side_stages`, off the main thread (a thread pool's worker), or in a child
+    process of :mod:`multiprocessing` (a batch or Dask worker)."""
+    if _INLINE.get() or threading.current_thread() is not threading.main_thread():
+        return True
     mp = sys.modules.get("multiprocessing")
     return mp is not None and mp.parent_process() is not None
 
 
-def _side_stages(prep: Prepared, opts: AnalysisConfig, severity: Any) -> asm.SideStages:
+def _side_stages(
+    prep: Prepared, opts: AnalysisConfig, severity: SeverityOptions | Mapping[str, Any] | None
+) -> asm.SideStages:
     """:func:`~bearingdiag.diagnose.assemble.side_stages` of the prepared record, with the
     trend bands of the severity configuration this call resolves to (none when the call's
     severity options are invalid: the severity stage then reports them)."""

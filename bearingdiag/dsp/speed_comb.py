@@ -201,6 +201,8 @@ def estimate_shaft_speed(
 ) -> SpeedEstimate:
     """Constant shaft speed from the spectral comb of shaft harmonics.
 
+    (About 120 lines: most are this docstring and the argument checks; the search is short.)
+
     Parameters
     ----------
     x : array_like, shape (N,)

@@ -18,7 +18,8 @@ TRACK_LOST_DB = 3.0  # a frame whose best comb beats its median comb by less tha
 TRACK_FULL_DB = 12.0  # ... and by this much or more has confidence 1
 #: Gaussian band of the phase refinement, σ in orders relative to the refined order: it holds
 #: the line's residual spread after the ridge (the ridge is within ~1-2 % of the speed, the
-#: band's ±2σ spans ±6 %) and follows speed changes over ~1/(2π·0.03) ≈ 5 revolutions
+#: band's ±2σ spans ±6 %) and follows speed changes over ~1/(2π·0.03) ≈ 5 revolutions; capped
+#: at 0.2 × the gap to the nearest other comb order and at 0.25 orders (``_refine_phase``)
 REFINE_SIGMA_REL = 0.03
 
 
@@ -263,8 +264,9 @@ def track_speed(
        (Urbanek, Barszcz & Antoni 2013 track an STFT ridge the same way).
     4. Refinement (Bonnardot, Randall & Guillet 2005): resample to the ridge's shaft angle,
        band-pass the strongest shaft harmonic (an integer order of ``orders``) of the record
-       or of its envelope in the angle domain (a Gaussian band of σ = 3 % of the order, the
-       record zero-padded), and read the true angle from the unwrapped phase of its analytic
+       or of its envelope in the angle domain (a Gaussian band of σ = 3 % of the order, at most
+       0.2 × the gap to the nearest other comb order and 0.25 orders; the record
+       zero-padded), and read the true angle from the unwrapped phase of its analytic
        signal; the speed is the derivative of that angle over ±2 revolutions. Two passes. The
        ends (2σ_θ = 1/(π·σ) revolutions, where the band's response is cut) keep the ridge
        values. A ball-pass order is never read: its phase is the cage's angle × Z, which slips

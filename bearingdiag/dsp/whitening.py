@@ -306,7 +306,11 @@ def comb_lines_present(
     fundamental read from an envelope spectrum, and a line's spread by slip); the floor is
     the median |X|² of ±``floor_bins`` bins around it without the window. A bin of a
     continuous spectrum has |X|² ~ Exp with mean median/ln 2, so the largest of W exceeds
-    ln(W/``p_line``) × that mean with probability ≈ ``p_line``: a bin above is a line.
+    ln(W/``p_line``) × that mean with probability ≈ ``p_line``: a bin above is a line. The
+    median of the floor is itself noisy, so on white noise the rate measured is 1–2 % per
+    harmonic at ``p_line`` = 0.01 (3000 records). That rate bounds a false "line"; a missed
+    line is not bounded by ``p_line``. Where no harmonic can be tested (window or floor off
+    the spectrum) the answer is True: nothing shows the lines absent.
 
     Parameters
     ----------
@@ -318,7 +322,7 @@ def comb_lines_present(
     multiples : tuple of int
         Harmonics searched.
     p_line : float
-        Per-harmonic false rate of the line test.
+        Nominal per-harmonic false rate of the line test (measured 1–2 % at 0.01, above).
     rel_window : float
         Relative half-width of the search window beyond its 2 bins.
     floor_bins : int
@@ -333,6 +337,7 @@ def comb_lines_present(
     Randall & Antoni, MSSP 25 (2011) 485, §2.2 (discrete lines against a continuous spectrum).
     """
     df = fs / n
+    tested = 0
     for k in multiples:
         c = k * f0_hz / df
         w = 2 + math.ceil(k * f0_hz * rel_window / df)
@@ -345,10 +350,11 @@ def comb_lines_present(
         fl = np.concatenate((spec[lo:i0], spec[i1:hi]))
         if fl.size < 16:
             continue
+        tested += 1
         mean = float(np.median(fl.real**2 + fl.imag**2)) / math.log(2.0)
         if mean > 0 and peak > math.log((i1 - i0) / p_line) * mean:
             return True
-    return False
+    return tested == 0
 
 
 __all__ = [
