@@ -164,6 +164,23 @@ def test_tacholess_inner_race_run_up_follows_the_envelope_shaft_orders():
     assert cur.method.split("order ")[-1] in ("1", "2", "3")
 
 
+def test_tacholess_ridge_is_not_fooled_by_ball_pass_lines_at_three_halves():
+    # the comb's ball-pass orders (BPFO/f_s and 2x) at 3/2 of the speed land on lines at
+    # 1.5 and 3 x BPFO/f_s (BPFI/BPFO = 1.511 on the SKF 6205: an inner fault's lines), here
+    # six times the shaft lines' amplitude: the full comb prefers 1.5 x the speed. The shaft
+    # orders 1-3 alone (slip-free) share only one line between f and 1.5 f and decide: the
+    # curve follows the truth (a 2400 -> 900 rpm coast-down) and no frame sits at 1.5 x
+    bp = 3.5847755367599223  # SKF 6205 BPFO order
+    c, t, th = _ramp_angle("2400:900", 10.0, fs=5000.0)
+    lines = ((1.0, 0.5), (2.0, 0.5), (3.0, 0.5), (1.5 * bp, 3.0), (3.0 * bp, 3.0))
+    x = sum(a * np.cos(2 * np.pi * o * th) for o, a in lines)
+    x = x + np.random.default_rng(3).standard_normal(t.size)
+    cur = track_speed(x, 5000.0, orders=(1.0, 2.0, 3.0, bp, 2 * bp), rpm_range=(300, 3000))
+    ratio = cur.rpm / c.rpm_at(cur.time_s)
+    assert np.median(np.abs(ratio - 1)) <= 0.005
+    assert not np.any((np.abs(ratio - 1.5) < 0.05) & ~cur.lost)
+
+
 def test_track_speed_loses_noise():
     x = np.random.default_rng(5).standard_normal(50_000)
     cur = track_speed(x, 5000.0, orders=(1, 2, 3), rpm_range=(300, 3000))

@@ -94,7 +94,8 @@ def _comb_score(
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
     """Notes steps 1–2 (and 5) of :func:`track_speed`: STFT prominence (per cell the better of
     the record's and, given ``ed``, its envelope's) and the multi-order comb score on the log
-    grid; returns (frame times, grid, score (grid × frames), hop)."""
+    grid; returns (frame times, grid, score (grid × frames), slip-free score (the integer
+    orders alone, same shape), hop)."""
     f_bins, t_fr, pk, hop = _prominence(xd, fsd, frame_s, dur)
     if ed is not None:
         pk = np.maximum(pk, _prominence(ed, fsd, frame_s, dur)[2])
@@ -102,7 +103,11 @@ def _comb_score(
     n_g = math.floor(math.log(f_hi / f_lo) / math.log1p(TRACK_GRID_REL)) + 1
     grid = f_lo * (1 + TRACK_GRID_REL) ** np.arange(n_g)
     score = np.sum(comb_parts(pk, df, grid, ords), axis=0) / ords.size
-    return t_fr, grid, score, hop
+    # the slip-free comb: the shaft orders alone (integer orders), whose lines keep their ratio
+    # to the speed; a ball-pass order slips with the cage (Notes step 6)
+    shaft = ords[np.isclose(ords, np.rint(ords))]
+    slip_free = np.sum(comb_parts(pk, df, grid, shaft), axis=0) / max(1, shaft.size)
+    return t_fr, grid, score, slip_free, hop
 
 
 def comb_parts(
@@ -164,6 +169,43 @@ def _relative_ambiguity(
         if ratio > out:
             out, r_out = ratio, r
     return out, r_out
+
+
+#: ratio a frame's ridge is checked against on the slip-free (shaft-order) comb: at 3/2 of the
+#: speed the comb's ball-pass orders land on BPFI/f_s ≈ 1.51 · BPFO/f_s and 2·BPFI/f_s (SKF
+#: 6205: an inner fault's lines), so a ridge at 3/2 · f can win; its 2/3 is checked. The
+#: reverse (a ridge at 2/3 · f) has no such mechanism (its ball-pass orders land on no
+#: bearing line) and is not checked. An integer comb cannot tell f from f/2 or 2f (its lines
+#: are each other's harmonics), but it tells f from 3/2 · f: of orders 1-3 one line is shared
+SLIP_FREE_RATIOS = (2 / 3,)
+#: the slip-free comb at the candidate must beat the ridge's by the tracker's "found" margin
+SLIP_FREE_MARGIN_DB = TRACK_LOST_DB
+
+
+def _resolve_three_halves(slip_free: np.ndarray, path: np.ndarray) -> tuple[np.ndarray, int]:
+    """Per frame, move the ridge to r × itself (r in :data:`SLIP_FREE_RATIOS`, the best grid
+    point within ±1 %) where the slip-free comb there beats the ridge's own by at least
+    :data:`SLIP_FREE_MARGIN_DB` (the tracker's "found" margin); returns (path, frames moved).
+
+    The multi-order comb mixes slip-free shaft orders with ball-pass orders, which slip and
+    which at 3/2 of the speed land on another fault's lines (BPFI/BPFO ≈ 1.5): a frame's
+    comb can prefer 3/2 × the speed. The shaft orders alone decide (the harmonic-ambiguity
+    check of tacholess IFE: Peeters et al., MSSP 129 (2019) 407; Schmidt, Heyns & de
+    Villiers, MSSP 100 (2018) 630: the ridge's candidates judged on more evidence).
+    """
+    n_g, n_t = slip_free.shape
+    w = round(0.01 / TRACK_GRID_REL)
+    cols = np.arange(n_t)
+    own = slip_free[path, cols]
+    out, gain = path.copy(), np.full(n_t, SLIP_FREE_MARGIN_DB)
+    for r in SLIP_FREE_RATIOS:
+        c = path + round(math.log(r) / math.log1p(TRACK_GRID_REL))
+        for t in np.flatnonzero((c - w >= 0) & (c + w < n_g)):
+            seg = slip_free[c[t] - w : c[t] + w + 1, t]
+            k = int(np.argmax(seg))
+            if seg[k] - own[t] >= gain[t]:
+                out[t], gain[t] = c[t] - w + k, seg[k] - own[t]
+    return out, int(np.sum(out != path))
 
 
 def _peak_regions(p: np.ndarray) -> np.ndarray:
@@ -278,12 +320,18 @@ def track_speed(
        shaft and ball-pass orders (tacholess envelope order analysis: Zhao, Lin, Xu & Lei,
        Sensors 13 (2013) 10856). The refinement reads the envelope's shaft harmonic when it
        stands out more than the record's.
+    6. Harmonic-ambiguity check per frame (after 3): where the comb of the integer (shaft)
+       orders alone, whose lines keep their ratio to the speed, scores ≥ 3 dB more at 2/3 of
+       the ridge than at the ridge, the frame moves there (the ball-pass orders of a ridge at
+       3/2 of the speed land on BPFI lines; Peeters et al. 2019, Schmidt et al. 2018).
 
     References
     ----------
     J. Urbanek, T. Barszcz, J. Antoni, Measurement 46 (2013) 1454-1463; Q. Leclère, H. André,
     J. Antoni, MSSP 81 (2016) 375-386; F. Bonnardot, R.B. Randall, F. Guillet, MSSP 19 (2005)
-    766-785; M. Zhao, J. Lin, X. Xu, Y. Lei, Sensors 13 (2013) 10856-10875; physics.md §4.7.
+    766-785; M. Zhao, J. Lin, X. Xu, Y. Lei, Sensors 13 (2013) 10856-10875; C. Peeters,
+    Q. Leclère, J. Antoni et al., MSSP 129 (2019) 407-436 (review of tacholess IFE);
+    S. Schmidt, P.S. Heyns, J.P. de Villiers, MSSP 100 (2018) 630-646; physics.md §4.7.
     """
     x, fs, ords, f_lo, f_hi, f_top = _track_inputs(x, fs, orders, rpm_range)
     dur = x.size / fs
@@ -292,11 +340,12 @@ def track_speed(
     frame_s = V.positive(frame_s, "frame_s")
     xd, fsd = _decimate_for(x - np.mean(x), fs, f_top)
     ed = high_band_envelope(x, fs, xd.size, f_top) if envelope else None
-    t_fr, grid, score, hop = _comb_score(xd, fsd, frame_s, dur, ords, f_lo, f_hi, ed)
+    t_fr, grid, score, slip_free, hop = _comb_score(xd, fsd, frame_s, dur, ords, f_lo, f_hi, ed)
     n_g = grid.size
     dt_fr = hop / fsd
     max_step = max(1, math.ceil(math.log1p(max_rate_per_s * dt_fr) / math.log1p(TRACK_GRID_REL)))
     path = _ridge(score, max_step, penalty=0.01)
+    path, n_moved = _resolve_three_halves(slip_free, path)
     f_r = grid[path]
     best = score[path, np.arange(t_fr.size)]
     gain = best - np.median(score, axis=0)
@@ -310,6 +359,8 @@ def track_speed(
         # amb may exceed 1 (each frame's best within ±1 % of the scaled ridge): no confidence
         conf = np.clip(conf * (1.0 - amb) / (1.0 - SUBHARMONIC_RATIO), 0.0, 1.0)
         amb_note = f"; ambiguous: {r_amb:.3g} x the ridge scores {amb:.2f} of it"
+    if n_moved:
+        amb_note += f"; {n_moved} frame(s) moved to 2/3 of the ridge on the shaft orders' evidence"
     if lost.all():
         return SpeedCurve(
             t_fr,
