@@ -7,6 +7,7 @@ byte-identical whatever the number of workers or the order they finish in.
 from __future__ import annotations
 
 import os
+import sys
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
@@ -138,6 +139,7 @@ def run(
 
 def _run_serial(tasks: Sequence[Task], _n: int, finish: Callable[[int, Row], None]) -> None:
     """One job, one core: each analysis runs its stages on this thread, as a pool worker does."""
+    _import_analysis()
     from bearingdiag.diagnose.pipeline import inline_side_stages
 
     with inline_side_stages():
@@ -146,13 +148,34 @@ def _run_serial(tasks: Sequence[Task], _n: int, finish: Callable[[int, Row], Non
 
 
 def _worker_init() -> None:
-    """Worker start-up: leave Ctrl-C to the parent; one thread per worker process."""
+    """Worker start-up: leave Ctrl-C to the parent; one thread per worker process; the
+    analysis imported with the garbage collector paused (issue 16: importing numpy, scipy and
+    pydantic builds ~10⁵ long-lived objects and almost no garbage, which the collector would
+    traverse over and over; what they built is then frozen, :func:`gc.freeze`, as the CLI's
+    own run does in :func:`bearingdiag.cli._common.resume_gc`)."""
     import signal
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"):
         os.environ.setdefault(var, "1")
     _exit_with_parent()
+    _import_analysis()
+
+
+def _import_analysis() -> None:
+    """Import the analysis every task runs with the garbage collector paused, then freeze
+    what the imports built and resume it (a pool worker's start-up and a serial batch's
+    first task alike)."""
+    import gc
+
+    if "bearingdiag.diagnose.pipeline" in sys.modules or not gc.isenabled():
+        return
+    gc.disable()
+    try:
+        import bearingdiag.diagnose.pipeline  # noqa: F401
+    finally:
+        gc.freeze()
+        gc.enable()
 
 
 def _exit_with_parent() -> None:
