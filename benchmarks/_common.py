@@ -1,9 +1,13 @@
-"""Shared by the accuracy scripts: which code produced the figures, and JSON-safe evidence."""
+"""Shared by the benchmark scripts: which code produced the figures, JSON-safe evidence, and
+the per-stage wall time of a child process."""
 
 from __future__ import annotations
 
+import ast
 import math
 import subprocess
+import sys
+import time
 from pathlib import Path
 from typing import Any
 
@@ -53,3 +57,20 @@ def evidence_doc(ev: Any) -> dict[str, Any]:
         "explained_by": ev.explained_by,
         "notes": list(ev.notes),
     }
+
+
+def stage_split(
+    code: str, args: list[str], stages: tuple[str, ...], env: dict[str, str] | None = None
+) -> dict[str, float]:
+    """Seconds per stage of one ``python -c code *args`` child that prints, as the last line
+    of its stderr, a dict of ``time.time()`` stamps keyed by ``stages`` (the first, "start",
+    taken as its first statement): interpreter start-up (to "start"), each later stage, and
+    exit (the last stamp to the child's end, the interpreter's shutdown)."""
+    t0 = time.time()
+    r = subprocess.run([sys.executable, "-c", code, *args], env=env, check=True,
+                       capture_output=True, text=True)  # fmt: skip
+    t1 = time.time()
+    st = ast.literal_eval(r.stderr.strip().splitlines()[-1])
+    marks = [t0, *(st[k] for k in stages), t1]
+    names = ("interpreter", *stages[1:], "exit")
+    return {n: b - a for n, a, b in zip(names, marks[:-1], marks[1:], strict=True)}

@@ -22,6 +22,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from _common import stage_split
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
@@ -214,20 +215,6 @@ bearingdiag.cli.main()
 SIM_STAGES = ("start", "imports", "numba", "setup", "kernel", "rest", "write")
 
 
-def _sim_split(args: list[str], env: dict[str, str]) -> dict[str, float]:
-    """Seconds per stage of one ``simulate`` process (see :data:`SIM_SPLIT`)."""
-    import ast
-
-    t0 = time.time()
-    r = subprocess.run([sys.executable, "-c", SIM_SPLIT, *args], env=env, check=True,
-                       capture_output=True, text=True)  # fmt: skip
-    t1 = time.time()
-    st = ast.literal_eval(r.stderr.strip().splitlines()[-1])
-    marks = [t0, *(st[k] for k in SIM_STAGES), t1]
-    names = ("interpreter", *SIM_STAGES[1:], "exit")
-    return {n: b - a for n, a, b in zip(names, marks[:-1], marks[1:], strict=True)}
-
-
 def cli_rate(seconds: float, repeat: int) -> float:
     """``bearingdiag simulate`` of ``seconds`` as a whole process, against a floor process that
     imports numpy and numba and calls one cached compiled function (what any numba program
@@ -242,7 +229,7 @@ def cli_rate(seconds: float, repeat: int) -> float:
         runs = []
         for _ in range(repeat):
             runs.append((_child_run(floor, env), _child_run(cmd, env)))
-        splits = [_sim_split(cmd[4:], env) for _ in range(repeat)]
+        splits = [stage_split(SIM_SPLIT, cmd[4:], SIM_STAGES, env) for _ in range(repeat)]
     fw, fc = min(r[0][0] for r in runs), min(r[0][1] for r in runs)
     cw, cc = min(r[1][0] for r in runs), min(r[1][1] for r in runs)
     print(

@@ -26,6 +26,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from _common import stage_split
+
 ROOT = Path(__file__).resolve().parents[1]
 
 FLOOR = """\
@@ -109,28 +111,13 @@ stamps["output"] = time.time()
 STAGES = ("start", "imports", "setup", "analysis", "output")
 
 
-def _split(code: str, args: list[str]) -> dict[str, float]:
-    """Seconds per stage of one child: interpreter start-up, imports, set-up (argument parsing,
-    configuration, reading), analysis, output, exit (the interpreter's shutdown)."""
-    import ast
-
-    t0 = time.time()
-    r = subprocess.run([sys.executable, "-c", code, *args], check=True, capture_output=True,
-                       text=True)  # fmt: skip
-    t1 = time.time()
-    st = ast.literal_eval(r.stderr.strip().splitlines()[-1])
-    marks = [t0, *(st[k] for k in STAGES), t1]
-    names = ("interpreter", *STAGES[1:], "exit")
-    return {n: b - a for n, a, b in zip(names, marks[:-1], marks[1:], strict=True)}
-
-
 def _split_table(wav: Path, n: int) -> str:
     """The median split of the floor and of the tool over ``n`` paired runs, as text."""
     tool_args = [str(wav), "-b", "skf-6205", "--rpm", "1797", "--unit", "m/s^2", "--json"]
     fl, tl = [], []
     for _ in range(n):
-        fl.append(_split(FLOOR_SPLIT, [str(wav)]))
-        tl.append(_split(SPLIT, tool_args))
+        fl.append(stage_split(FLOOR_SPLIT, [str(wav)], STAGES))
+        tl.append(stage_split(SPLIT, tool_args, STAGES))
     lines = [
         f"where the wall time goes ({n} paired runs, median per stage, s):",
         "          interpreter  imports  set-up  analysis  output   exit   total",

@@ -92,7 +92,7 @@ def _comb_score(
     f_lo: float,
     f_hi: float,
     ed: np.ndarray | None = None,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, int]:
     """Notes steps 1–2 (and 5) of :func:`track_speed`: STFT prominence (per cell the better of
     the record's and, given ``ed``, its envelope's) and the multi-order comb score on the log
     grid; returns (frame times, grid, score (grid × frames), slip-free score (the integer
