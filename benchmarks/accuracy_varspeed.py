@@ -4,6 +4,11 @@ Run (from the repository root, a few minutes on 2 shared cores)::
 
     nice -n 10 python benchmarks/accuracy_varspeed.py            # 2 seeds: 16 records of 10 s
     nice -n 10 python benchmarks/accuracy_varspeed.py --seeds 1  # quick look
+    # held out: the tacholess records of seeds the tracker was never tuned on (its own: 7),
+    # the tracker alone (no end-to-end analysis), and the run-ups of other seeds (own: 0, 1)
+    nice -n 10 python benchmarks/accuracy_varspeed.py --only tacholess \\
+        --tacholess-seeds 8 9 11 12 --tracker-only
+    nice -n 10 python benchmarks/accuracy_varspeed.py --only runs --run-seeds 5 6
 
 Every record is simulated by ``bearingdiag.sim.run.simulate`` (SKF 6205, preset ``cwru6205``,
 10 s at 50 kHz) with a varying speed — run-up 600 → 2400 rpm or coast-down 2400 → 600 rpm over
@@ -73,25 +78,36 @@ SECTIONS = ("runs", "drift", "nonlinear", "tacholess", "cost")
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=2, help="seeds per fault and profile")
+    ap.add_argument("--run-seeds", type=int, nargs="+", default=None,
+                    help="explicit seeds of the runs section (default: 0 … --seeds − 1; "
+                         "e.g. held-out 5 6)")  # fmt: skip
+    ap.add_argument("--tacholess-seeds", type=int, nargs="+", default=[7],
+                    help="seeds of the tacholess section (default: 7, the benchmark's own; "
+                         "held out: 8 9 11 12)")  # fmt: skip
+    ap.add_argument(
+        "--tracker-only",
+        action="store_true",
+        help="tacholess section: the tracker against the truth only, no analysis",
+    )
     ap.add_argument("--only", choices=SECTIONS, action="append",
                     help="run only this section (repeatable; default: all)")  # fmt: skip
     args = ap.parse_args(argv)
     print(f"bearingdiag accuracy_varspeed — commit {git_commit()}")
     only = args.only or SECTIONS
     if "runs" in only:
-        _runs(args.seeds)
+        _runs(args.run_seeds if args.run_seeds else list(range(args.seeds)))
     if "drift" in only:
         _drift(args.seeds)
     if "nonlinear" in only:
         _nonlinear(args.seeds)
     if "tacholess" in only:
-        _tacholess()
+        _tacholess(args.tacholess_seeds, analyse=not args.tracker_only)
     if "cost" in only:
         _cost()
     return 0
 
 
-def _runs(n_seeds: int) -> None:
+def _runs(seeds: list[int]) -> None:
     """Run-ups and coast-downs: profile given and tacho channel, every fault."""
     rows = []
     tacho_err: list[float] = []
@@ -99,7 +115,7 @@ def _runs(n_seeds: int) -> None:
     t_sim = 0.0
     for prof_name, prof in PROFILES.items():
         for fault in FAULTS:
-            for seed in range(n_seeds):
+            for seed in seeds:
                 t0 = time.perf_counter()
                 r = simulate(BEARING, 1797.0, fault, duration_s=DURATION_S, seed=100 + seed,
                              rpm_profile=prof, snr_db=0.0,
@@ -251,49 +267,70 @@ def _nonlinear(n_seeds: int) -> None:
                   f"(order {n_ord}/{n}) | {ok[2]}/{n} |", flush=True)  # fmt: skip
 
 
-def _tacholess() -> None:
+#: an unflagged stretch this far from the truth is a wrong speed stated as known
+OFF_REL = 0.10
+
+
+def _tacholess(seeds: list[int], *, analyse: bool = True) -> None:
     """The ridge tracker against the simulator's truth (errors over the record's time), and
-    the analysis of the same records with the tracker's curve."""
+    the analysis of the same records with the tracker's curve (unless not ``analyse``)."""
     # tacholess: the tracker against the truth, sensor-floor noise, a residual unbalance
     print("\n#### Tacholess speed curve (ridge on record + envelope, phase refinement) against the "
-          "simulator's truth")  # fmt: skip
+          f"simulator's truth, seed(s) {', '.join(map(str, seeds))}")  # fmt: skip
     print("| record | noise | median error | p90 error | median error where not lost | "
-          "mean confidence | lost | tacholess analysis (mean rpm given) |")  # fmt: skip
-    print("|---|---|---|---|---|---|---|---|")
+          "mean confidence | lost | unflagged ≥ 10 % off | "
+          "tacholess analysis (mean rpm given) |")  # fmt: skip
+    print("|---|---|---|---|---|---|---|---|---|")
     medians: list[tuple[float, str]] = []
     verdicts: list[tuple[str, str]] = []
-    for prof_name, prof in PROFILES.items():
-        for fault, snr in (("none", None), ("outer", None), ("outer", 0.0), ("inner", 0.0),
-                           ("none", 0.0)):  # fmt: skip
-            r = simulate(BEARING, 1797.0, fault, duration_s=DURATION_S, seed=7,
-                         rpm_profile=prof, snr_db=snr, unbalance_kg_m=1e-3)  # fmt: skip
-            truth = _curve(r.truth)
-            bp = r.truth["expected_orders"]["bpfo"]
-            c = track_speed(r.x, r.fs, orders=(1.0, 2.0, 3.0, bp, 2 * bp), rpm_range=(300, 3000))
-            # the error over the record's time (the curve's knots crowd where it turns fast)
-            tt = np.linspace(0.0, DURATION_S, 2001)
-            err = np.abs(c.rpm_at(tt) / truth.rpm_at(tt) - 1)
-            st = c.stats(DURATION_S)
-            found = np.interp(tt, c.time_s, c.lost.astype(float)) <= 0.5
-            noise = "sensor floor (1 mg)" if snr is None else f"SNR {snr:g} dB"
-            # end to end: no tacho, no profile, the mean rpm given, the tracker forced on
-            rec = Recording(x=r.x, fs=r.fs, unit=r.unit, source="sim")
-            res = analyze(rec, BEARING, rpm=float(truth.stats(DURATION_S)["mean_rpm"]),
-                          tacholess="force", severity={"transmission": "none"})  # fmt: skip
-            sp = res.operating.speed_profile
-            medians.append((float(np.median(err)), f"{prof_name} {fault}, {noise}"))
-            verdicts.append((fault, res.diagnosis.fault))
-            why = "" if res.diagnosis.fault != "unknown" else f" ({sp.reason.split(':')[0]})"
-            print(f"| {prof_name} {fault} | {noise} | {100 * np.median(err):.3f} % | "
-                  f"{100 * np.percentile(err, 90):.3f} % | {100 * np.median(err[found]):.3f} % | "
-                  f"{st['confidence']:.2f} | "
-                  f"{100 * st['lost_fraction']:.0f} % | {res.diagnosis.fault}{why} |",
-                  flush=True)  # fmt: skip
+    unflagged: list[float] = []
+    for seed in seeds:
+        for prof_name, prof in PROFILES.items():
+            for fault, snr in (("none", None), ("outer", None), ("outer", 0.0), ("inner", 0.0),
+                               ("none", 0.0)):  # fmt: skip
+                r = simulate(BEARING, 1797.0, fault, duration_s=DURATION_S, seed=seed,
+                             rpm_profile=prof, snr_db=snr, unbalance_kg_m=1e-3)  # fmt: skip
+                truth = _curve(r.truth)
+                bp = r.truth["expected_orders"]["bpfo"]
+                c = track_speed(r.x, r.fs, orders=(1.0, 2.0, 3.0, bp, 2 * bp),
+                                rpm_range=(300, 3000))  # fmt: skip
+                # the error over the record's time (the curve's knots crowd where it turns fast)
+                tt = np.linspace(0.0, DURATION_S, 2001)
+                err = np.abs(c.rpm_at(tt) / truth.rpm_at(tt) - 1)
+                st = c.stats(DURATION_S)
+                found = np.interp(tt, c.time_s, c.lost.astype(float)) <= 0.5
+                off = float(np.mean(found & (err >= OFF_REL)))
+                unflagged.append(off)
+                noise = "sensor floor (1 mg)" if snr is None else f"SNR {snr:g} dB"
+                label = f"{prof_name} {fault}" + ("" if len(seeds) == 1 else f" s{seed}")
+                verdict = "–"
+                if analyse:
+                    # end to end: no tacho, no profile, the mean rpm given, the tracker forced
+                    rec = Recording(x=r.x, fs=r.fs, unit=r.unit, source="sim")
+                    res = analyze(rec, BEARING, rpm=float(truth.stats(DURATION_S)["mean_rpm"]),
+                                  tacholess="force", severity={"transmission": "none"})  # fmt: skip
+                    sp = res.operating.speed_profile
+                    verdicts.append((fault, res.diagnosis.fault))
+                    verdict = res.diagnosis.fault
+                    if verdict == "unknown":
+                        verdict += f" ({sp.reason.split(':')[0]})"
+                medians.append((float(np.median(err)), f"{label}, {noise}"))
+                med_found = f"{100 * np.median(err[found]):.3f} %" if found.any() else "–"
+                print(f"| {label} | {noise} | {100 * np.median(err):.3f} % | "
+                      f"{100 * np.percentile(err, 90):.3f} % | {med_found} | "
+                      f"{st['confidence']:.2f} | {100 * st['lost_fraction']:.0f} % | "
+                      f"{100 * off:.1f} % | {verdict} |", flush=True)  # fmt: skip
     worst = max(medians)
-    wrong = sum(v not in (f, "unknown") for f, v in verdicts)
+    n_ok = sum(m <= 0.005 for m, _ in medians)
     print(f"\ntacholess speed curve: median error over the record, max over the {len(medians)} "
-          f"records {100 * worst[0]:.3f} % ({worst[1]}; target ≤ 0.5 %); tacholess analyses: "
-          f"{wrong} wrong verdict(s) of {len(verdicts)} (\"unknown\" is not wrong)")  # fmt: skip
+          f"records {100 * worst[0]:.3f} % ({worst[1]}; target ≤ 0.5 %); {n_ok} of "
+          f"{len(medians)} ≤ 0.5 %; time unflagged yet ≥ {100 * OFF_REL:.0f} % off: max "
+          f"{100 * max(unflagged):.1f} %, records with any: "
+          f"{sum(u > 0 for u in unflagged)} of {len(unflagged)}")  # fmt: skip
+    if analyse:
+        wrong = sum(v not in (f, "unknown") for f, v in verdicts)
+        print(f"tacholess analyses: {wrong} wrong verdict(s) of {len(verdicts)} "
+              "(\"unknown\" is not wrong)")  # fmt: skip
 
 
 def _cost() -> None:

@@ -179,6 +179,8 @@ def test_tacholess_ridge_is_not_fooled_by_ball_pass_lines_at_three_halves():
     ratio = cur.rpm / c.rpm_at(cur.time_s)
     assert np.median(np.abs(ratio - 1)) <= 0.005
     assert not np.any((np.abs(ratio - 1.5) < 0.05) & ~cur.lost)
+    # the refinement keeps the ridge's notes: the frames moved are said (they were dropped)
+    assert "moved to 2/3 of the ridge" in cur.method and "phase-refined" in cur.method
 
 
 def test_track_speed_loses_noise():
@@ -210,6 +212,8 @@ def test_frame_speed_check_sees_a_run_up_and_not_a_constant_speed(spec):
     else:
         assert not chk.varies
         assert chk.gain_db < 1.0
+        # at one speed the best constant speed's comb is found wherever the ridge's is
+        assert chk.found_share > 0.9 and chk.unexplained_share == 0.0
 
 
 def test_frame_speed_check_on_noise_says_constant():
@@ -219,6 +223,8 @@ def test_frame_speed_check_on_noise_says_constant():
         x = np.random.default_rng(seed).standard_normal(50_000)
         chk = frame_speed_check([(x, 5000.0, 2250.0)], (1.0, 2.0, 3.0), (500.0, 4500.0))
         assert not chk.varies
+        # no comb is followed: a noise frame's comb is "found" (3 dB) only now and then
+        assert chk.found_share <= 0.5
 
 
 def test_speed_curve_validation():

@@ -309,3 +309,19 @@ def test_a_run_up_given_only_its_mean_rpm_is_not_read_at_one_speed():
     assert "frame-wise comb" in prof.method
     assert any(w.startswith("speed varies over the record") for w in res.warnings)
     assert res.diagnosis.fault in ("outer", "unknown")
+
+
+def test_a_coast_down_whose_comb_gains_little_is_not_called_healthy():
+    # issue 15 item 5 ("unknown rather than a wrong diagnosis"): a ball fault coasting down
+    # 2400 -> 600 rpm in 10 s at 0 dB (simulator's truth), only the mean rpm given. Its comb
+    # (no unbalance: no shaft lines; the cage lines of the ball fault) gains 1.7 dB over the
+    # best constant speed, under the 2 dB that white noise's ridge can gain, so the speed was
+    # taken as constant, the given rpm unchecked, and the bearing called "none". The comb is
+    # followed in ~3/4 of the frames, a third of them where no constant speed's is: the
+    # speed varies, the record goes to the tracker, and a curve it cannot follow is "unknown"
+    r = simulate("skf-6205", 1797.0, "ball", duration_s=10.0, seed=101, rpm_profile="2400:600",
+                 snr_db=0.0, defect_width_mm=0.1778)  # fmt: skip
+    res = analyze(_rec(r), "skf-6205", rpm=1500.0, severity={"transmission": "none"})
+    prof = res.operating.speed_profile
+    assert "frame-wise comb" in prof.method
+    assert res.diagnosis.fault in ("ball", "unknown")

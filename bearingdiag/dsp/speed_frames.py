@@ -31,6 +31,18 @@ FRAME_GRID_REL = 0.01
 VARYING_GAIN_DB = 2.0
 #: ... and span more than this relative range: beyond what the drift search (±5 %) reads
 VARYING_SPREAD = 0.10
+#: or, below that gain, the comb is followed through most of the record — found (≥ 3 dB over
+#: the frame's median comb, the tracker's lost level) in more than this share of the frames;
+#: noise alone makes a frame's comb "found" now and then (≤ 0.2 of the frames on white noise)
+#: — and in at least ``UNEXPLAINED_SHARE`` of the frames the ridge is found where the best
+#: constant speed is not: frames no single speed explains. At a constant speed the best
+#: constant speed is found wherever the ridge is (that share is 0); a weak comb moving with a
+#: run-up (a ball fault's cage lines, a coast-down of 2400 → 600 rpm: 1.7 dB of gain) is
+#: followed in ~3/4 of the frames, a third of them beyond every constant speed
+FOUND_SHARE = 0.5
+#: see ``FOUND_SHARE``: above the ≤ 0.2 at which noise alone makes a frame's comb found, and
+#: in at least ``MIN_FRAMES`` frames (on a 2 s record's 4-5 frames one chance frame is a share)
+UNEXPLAINED_SHARE = 0.25
 #: the ridge may follow at most this relative speed change per second (the tracker's default)
 MAX_RATE_PER_S = 1.0
 #: fewer frames than this cannot tell a moving comb from one frame's noise
@@ -53,6 +65,10 @@ class FrameSpeedCheck:
     n_frames : int
     frame_s : float
         Frame length (s).
+    found_share : float
+        Share of the frames whose ridge comb is found (≥ 3 dB over the frame's median comb).
+    unexplained_share : float
+        Share of the frames whose ridge comb is found while the best constant speed's is not.
     """
 
     ridge_db: float
@@ -61,16 +77,25 @@ class FrameSpeedCheck:
     max_rpm: float
     n_frames: int
     frame_s: float
+    found_share: float = 0.0
+    unexplained_share: float = 0.0
 
     @property
     def varies(self) -> bool:
         """The speed clearly varies: a comb is followed (ridge ≥ 3 dB over the median), the
-        moving ridge beats every constant speed by ≥ ``VARYING_GAIN_DB`` and spans more than
-        ``VARYING_SPREAD``."""
+        ridge spans more than ``VARYING_SPREAD`` and either beats every constant speed by
+        ≥ ``VARYING_GAIN_DB`` or is found in most frames, in ≥ ``UNEXPLAINED_SHARE`` of them
+        (and ≥ ``MIN_FRAMES``) where no constant speed is (``FOUND_SHARE``)."""
+        n_unexplained = round(self.unexplained_share * self.n_frames)
+        moving = self.gain_db >= VARYING_GAIN_DB or (
+            self.found_share > FOUND_SHARE
+            and self.unexplained_share >= UNEXPLAINED_SHARE
+            and n_unexplained >= MIN_FRAMES
+        )
         return bool(
             self.n_frames >= MIN_FRAMES
             and self.ridge_db >= TRACK_LOST_DB
-            and self.gain_db >= VARYING_GAIN_DB
+            and moving
             and self.max_rpm > (1.0 + VARYING_SPREAD) * self.min_rpm
         )
 
@@ -79,7 +104,8 @@ class FrameSpeedCheck:
         return (
             f"frame-wise comb ({self.n_frames} frames of {self.frame_s:.2g} s): ridge "
             f"{self.min_rpm:.0f}–{self.max_rpm:.0f} rpm, {self.gain_db:.1f} dB above the best "
-            "constant speed"
+            f"constant speed, found in {100 * self.found_share:.0f} % of the frames, "
+            f"{100 * self.unexplained_share:.0f} % where no constant speed is"
         )
 
 
@@ -234,13 +260,19 @@ def frame_speed_check(
     score = np.sum(best, axis=0) / ords.size
     step = max(1, math.ceil(math.log1p(MAX_RATE_PER_S * frame_s) / math.log1p(FRAME_GRID_REL)))
     path = _max_ridge(score, step)
-    ridge = float(np.mean(score[path, np.arange(n_fr)]))
-    const = float(np.max(np.mean(score, axis=1)))
-    med = float(np.mean(np.median(score, axis=0)))
+    on_ridge = score[path, np.arange(n_fr)]
+    i_const = int(np.argmax(np.mean(score, axis=1)))
+    med_fr = np.median(score, axis=0)
+    ridge_found = on_ridge - med_fr >= TRACK_LOST_DB
+    const_found = score[i_const] - med_fr >= TRACK_LOST_DB
+    ridge = float(np.mean(on_ridge))
+    const = float(np.mean(score[i_const]))
+    med = float(np.mean(med_fr))
     rpm = grid[path] * 60.0
     return FrameSpeedCheck(
-        ridge - med, ridge - const, float(rpm.min()), float(rpm.max()), n_fr, frame_s
-    )
+        ridge - med, ridge - const, float(rpm.min()), float(rpm.max()), n_fr, frame_s,
+        float(np.mean(ridge_found)), float(np.mean(ridge_found & ~const_found)),
+    )  # fmt: skip
 
 
 __all__ = ["FrameSpeedCheck", "frame_speed_check", "squared_envelope_at"]

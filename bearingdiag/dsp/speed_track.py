@@ -513,7 +513,9 @@ def _refine_phase(
         SpeedSource.TACHOLESS,
         np.concatenate([curve.confidence[head], conf, curve.confidence[tail]]),
         np.concatenate([curve.lost[head], lost, curve.lost[tail]]),
-        curve.method.split("; ")[0] + f"; phase-refined on {src} order {best_o:g}",
+        # the ridge's notes (ambiguity, frames moved) stay; a first pass's refinement note goes
+        "; ".join(n for n in curve.method.split("; ") if not n.startswith("phase-refined"))
+        + f"; phase-refined on {src} order {best_o:g}",
     )
 
 
