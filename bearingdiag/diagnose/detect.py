@@ -14,11 +14,11 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from bearingdiag.diagnose import joint
-from bearingdiag.diagnose.joint import (
-    JointConfig,
-    JointEvidence,
-    significance_db,
+from bearingdiag.diagnose.joint import JointConfig, JointEvidence
+from bearingdiag.diagnose.joint_evidence import (  # noqa: F401  (names of this module's API)
+    SIDEBAND_NOTE,
+    _joint_evidence,
+    _sidebands_confirm,
 )
 from bearingdiag.report.result import FamilyEvidence, HarmonicTest
 
@@ -341,132 +341,6 @@ def evaluate_family(
         sidebands=tuple(sidebands),
         sidebands_confirmed=confirmed,
         notes=notes,
-    )
-
-
-#: the note of a ball series read from its cage-rate sidebands (:func:`_sidebands_confirm`)
-SIDEBAND_NOTE = (
-    "read from its ±FTF sidebands: they lie between the shaft harmonics (non-integer orders), "
-    "which a shaft-synchronous comb does not make; a shaft harmonic modulated at the cage rate "
-    "would: share 0.50 of the confidence"
-)
-
-
-def _sidebands_confirm(jt: joint.JointStatistic, p_level: float, cfg: joint.JointConfig) -> bool:
-    """A ball series whose harmonics all lie on the shaft comb, confirmed by its ±FTF sidebands
-    (k·2·BSF ± FTF, non-integer orders; Randall 2011 §5.5): the whole sum at ``p_level``, the
-    sum without its strongest line and the sidebands without their strongest at ``confirm_p``
-    (methods.md §6, "Undecidable")."""
-    side = [ln.power for ln in jt.lines if ln.order != 0 and not ln.masked]
-    return (
-        jt.p_value < p_level
-        and jt.p_without_strongest < cfg.confirm_p
-        and joint._loo(side) < cfg.confirm_p
-    )
-
-
-def _joint_evidence(
-    view: SESView,
-    spec: FamilySpec,
-    h1: HarmonicTest,
-    harmonics: list[HarmonicTest],
-    sidebands: list[HarmonicTest],
-    confirmed: bool,
-    notes: tuple[str, ...],
-    *,
-    other_windows: np.ndarray,
-    shaft: np.ndarray,
-    shaft_hz: float,
-    p_fa: float,
-    band_method: str,
-    cfg: DetectionConfig,
-    speed_unc_rel: float = 0.0,
-    speed_refined: bool = False,
-) -> JointEvidence:
-    """The family's evidence from the joint test (:func:`~bearingdiag.diagnose.joint.joint_test`),
-    with the per-line tests of :func:`evaluate_family` kept for the report.
-
-    The search window is ±``tolerance`` of the frequency for every family; a cage lag s moves
-    BPFO, BDF and FTF by −s but BPFI by only s·FTF/(f_s − FTF) (≈ 0.6 s; ``slip_gain``,
-    physics.md §2.6), so an inner-race series found further from BPFI than ``tolerance`` ×
-    its slip gain (plus the speed's uncertainty ``speed_unc_rel`` and the guard bins at the
-    highest harmonic pooled, which bound the fundamental's error) needs
-    a slip no rolling element has, and is not the inner race's (Randall & Antoni 2011, §2.1).
-    This holds only where the record itself fixed the speed (``speed_refined``: the shaft comb
-    to ~0.1 %). A given rpm's own error moves every family alike and is bounded by nothing
-    narrower than the family window ``tolerance`` (physics.md §2.6: real fault frequencies
-    deviate 1–2 % from the calculated ones): at an unconfirmed rpm such a series stays
-    detected and keeps half the confidence (``share`` 0.5: the rpm is off by that much, or the
-    series is not the inner race's, with nothing in the record to choose). Refused outright,
-    an inner fault analysed at an rpm 1.8 % off was called "none".
-    """
-    jt = joint.family_joint_test(
-        view, spec, exclude=other_windows, shaft=shaft, shaft_hz=shaft_hz, cfg=cfg
-    )
-    det = jt.passes(p_fa, cfg.joint.confirm_p)
-    gain = abs(spec.slip_gain)
-    share = 1.0
-    if det and jt.f0_hz is not None and 0 < gain < 1:
-        # f0 comes from harmonics up to K: the guard bins at the K-th harmonic bound its error
-        k_max = max((ln.multiple for ln in jt.lines), default=1.0)
-        allowed = (
-            cfg.tolerance * gain + speed_unc_rel + cfg.guard_bins * view.res / (k_max * spec.f_hz)
-        )
-        dev = jt.f0_hz / spec.f_hz - 1.0
-        where = (
-            f"its series at {jt.f0_hz:.2f} Hz lies {100 * dev:+.1f} % from {spec.f_hz:.2f} Hz:"
-            f" beyond the ±{100 * allowed:.1f} % a ±{100 * cfg.tolerance:.0f} % cage slip "
-        )
-        if abs(dev) > allowed and speed_refined:
-            det = False
-            notes = (*notes, where + "(and the speed's uncertainty) moves this family")
-        elif abs(dev) > allowed:
-            # two explanations, nothing in the record to choose: the rpm is off by about dev
-            # (inner race), or the series is not the inner race's; equal priors
-            share = 0.5
-            notes = (
-                *notes,
-                where + "moves this family, or the rpm (not confirmed by a shaft comb) is off "
-                "by that much: share 0.50 of the confidence",
-            )
-    # a series whose predicted harmonics sit on the shaft-harmonic mask cannot be told from the
-    # shaft comb at this record's resolution (issue 14.4: ADI's 2xBSF = 3.98x at 10 Hz, 0.5 Hz bins)
-    k_pred = [k for k in range(1, cfg.joint.n_harmonics + 1) if k * spec.f_hz < view.alpha[-1]]
-    on_shaft = [k for k in k_pred if shaft[min(view.idx(k * spec.f_hz), view.n - 1)]]
-    if len(k_pred) >= 2 and len(k_pred) - len(on_shaft) < 2:
-        notes = (
-            *notes,
-            f"undecidable: harmonics {', '.join(map(str, on_shaft))} of {spec.f_hz:.2f} Hz lie "
-            f"on shaft harmonics at this record's resolution ({view.res:.3g} Hz bins)",
-        )
-        if not det and spec.fault == "ball" and _sidebands_confirm(jt, p_fa, cfg.joint):
-            # the ball series read from its ±FTF sidebands; a shaft comb modulated at the cage
-            # rate makes the same lines around these harmonics: share 0.5 (equal priors)
-            det, share = True, share * 0.5
-            notes = (*notes, SIDEBAND_NOTE)
-    found = h1.found_hz
-    if jt.f0_hz is not None and (found is None or abs(found - jt.f0_hz) > 2 * view.res):
-        found = jt.f0_hz
-    slip = None
-    if found is not None and spec.slip_gain != 0:
-        slip = (found / spec.f_hz - 1.0) / spec.slip_gain
-    return JointEvidence(
-        fault=spec.fault,
-        expected_hz=spec.f_hz,
-        found_hz=found,
-        apparent_slip=slip,
-        margin_db=h1.margin_db,
-        p_value=jt.p_value,
-        detected=bool(det),
-        score_db=significance_db(jt.log10_p) if det else 0.0,
-        band_method=band_method,
-        harmonics=tuple(harmonics),
-        sidebands=tuple(sidebands),
-        sidebands_confirmed=confirmed,
-        notes=notes,
-        joint=jt,
-        p_level=p_fa,
-        share=share,
     )
 
 

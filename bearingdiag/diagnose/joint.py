@@ -50,16 +50,20 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.special import gammaincc
 
+from bearingdiag.diagnose.joint_null import (  # noqa: F401  (names of this module's API)
+    LN2,
+    _loo,
+    _median_q90,
+    gamma_sf,
+    log10_gamma_sf,
+    significance_db,
+    weibull_floor,
+)
 from bearingdiag.report.result import FamilyEvidence, clean_json
 
 if TYPE_CHECKING:
     from bearingdiag.diagnose.detect import DetectionConfig, FamilySpec, SESView
-
-LN2 = math.log(2.0)
-#: ln(ln 10 / ln 2): the Weibull shape is this over ln(q90/median)
-_LOGRATIO = math.log(math.log(10.0) / LN2)
 
 
 @dataclass(frozen=True)
@@ -209,36 +213,6 @@ class JointEvidence(FamilyEvidence):
         return clean_json(d)
 
 
-def significance_db(log10_p: float) -> float:
-    """−10·log10(p): a family's significance on a dB-like scale (p = 1e-6 → 60 dB)."""
-    return float(-10.0 * log10_p)
-
-
-def log10_gamma_sf(s: float, dof: int) -> float:
-    """log10 of :func:`gamma_sf`, finite where the tail underflows (asymptotic series
-    Q(a, s) ≈ s^(a−1)·e^(−s)/Γ(a)·(1 + (a−1)/s), Abramowitz & Stegun 6.5.32)."""
-    q = gamma_sf(s, dof)
-    if q > 1e-280:
-        return math.log10(q)
-    a = float(dof)
-    ln_q = (a - 1) * math.log(s) - s - math.lgamma(a) + math.log1p((a - 1) / s)
-    return ln_q / math.log(10.0)
-
-
-def gamma_sf(s: float, dof: int) -> float:
-    """P(Gamma(dof, 1) > s): the upper tail of a sum of ``dof`` independent Exp(1) variables."""
-    if dof <= 0:
-        return 1.0
-    return float(gammaincc(dof, max(s, 0.0)))
-
-
-def _loo(powers: list[float]) -> float:
-    """p-value of a sum of 2-bin line powers without its strongest line."""
-    if len(powers) < 2:
-        return 1.0
-    return gamma_sf(sum(powers) - max(powers), 2 * (len(powers) - 1))
-
-
 def _summarise(lines: list[LineTerm], n_eff: float, f0: float | None) -> JointStatistic:
     live = [ln for ln in lines if not ln.masked]
     s = float(sum(ln.power for ln in live))
@@ -258,45 +232,6 @@ def _summarise(lines: list[LineTerm], n_eff: float, f0: float | None) -> JointSt
     return JointStatistic(
         s, dof, float(n_eff), float(p), float(p_loo), float(p_h), f0, tuple(lines), lp
     )
-
-
-def _median_q90(vals: np.ndarray) -> tuple[float, float]:
-    """``np.quantile(vals, [0.5, 0.9])`` (its default linear method, the same floats) for a
-    1-D array without NaN, at a tenth of its cost (one partition, no generic machinery): the
-    family tests fit a floor per line, some 150 times per analysis (issue 16)."""
-    n = vals.size
-    pos = []
-    for q in (0.5, 0.9):
-        vi = (n - 1) * q  # numpy's virtual index; at or above n − 1 numpy takes the last value
-        lo = math.floor(vi) if vi < n - 1 else n - 1
-        pos.append((vi, lo, min(lo + 1, n - 1)))
-    s = np.partition(vals, sorted({k for _, lo, hi in pos for k in (lo, hi)}))
-    out = []
-    for vi, lo, hi in pos:
-        a, b = float(s[lo]), float(s[hi])
-        t = vi - (lo if vi < n - 1 else -1)  # numpy's gamma (its index is −1 there)
-        d = b - a
-        out.append(b - d * (1 - t) if t >= 0.5 else a + d * t)  # numpy's _lerp
-    return out[0], out[1]
-
-
-def weibull_floor(vals: np.ndarray, beta_max: float = 2.0) -> tuple[float, float]:
-    """Scale λ and shape β of a Weibull law through the median and 90 % quantile of ``vals``.
-
-    P(A > a) = exp(−(a/λ)^β): the median m gives (m/λ)^β = ln 2, the 90 % quantile q gives
-    (q/λ)^β = ln 10, so β = ln(ln10/ln2)/ln(q/m). The shape is capped at ``beta_max`` (2, the
-    Rayleigh law of Gaussian band noise) and floored at 0.5.
-    """
-    vals = vals[np.isfinite(vals) & (vals > 0)]
-    if vals.size < 8:
-        return float("nan"), float("nan")
-    m, q = _median_q90(vals)
-    if not (m > 0 and q > m):
-        beta = beta_max
-    else:
-        beta = min(beta_max, max(0.5, _LOGRATIO / math.log(q / m)))
-    lam = float(m) / LN2 ** (1.0 / beta)
-    return lam, float(beta)
 
 
 def family_lines(fault: str, n_harm: int, n_sb_harm: int) -> list[tuple[float, int]]:
