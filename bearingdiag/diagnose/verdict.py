@@ -265,6 +265,7 @@ def decide(
         winner, final["ball"], final["cage"] = ball_from_cage(ball, winner)
     if cfg.statistic == "joint":
         won = coincident_share(winner, specs, resolution_hz, cfg)
+        won = rival_share(won, best, final, resolution_hz, cfg)
         if won is not winner:
             final[winner.fault] = won if final.get(winner.fault) is winner else final[winner.fault]
             winner = won
@@ -365,6 +366,73 @@ def coincident_share(
     return winner
 
 
+def rival_share(
+    winner: FamilyEvidence,
+    best: dict[str, FamilyEvidence],
+    final: dict[str, FamilyEvidence],
+    resolution_hz: float,
+    cfg: DetectionConfig,
+) -> FamilyEvidence:
+    """The winner's share against a family it removed through its sideband comb only.
+
+    Explaining away (:func:`explain_away`) takes from a weaker family the lines that fall on
+    the winner's lines, its ±1…3 shaft- or cage-rate sidebands of harmonics 1–3 included:
+    those lines must not be counted twice. But that comb is dense — 36 sidebands and 6
+    harmonics, each ±0.5 % wide, cover almost any fundamental (:func:`shared_line_verdicts`
+    judges pairs on harmonics only for that reason) — so a family removed by it is not
+    shown to be the winner's: it stood on lines the winner's harmonic series does not
+    explain. Shared lines decide nothing (physics.md §4.6 rules 5–6): the family that was
+    detected in its own band and still passes against the winner's harmonics 1–6 stays a
+    rival in the posterior, with its significance as its log-likelihood ratio against the
+    null (equal priors, as in :func:`~bearingdiag.diagnose.detect.confidence`): the winner
+    keeps the share 1/(1 + 10^((s_r − s_w)/10)) and a note names the rival. The verdict is
+    not changed (the stronger family still wins, and the rival is not reported as a
+    secondary call, which needs lines of its own).
+
+    Parameters
+    ----------
+    winner : FamilyEvidence
+        The verdict's family (a :class:`JointEvidence` with a found fundamental, else returned
+        unchanged).
+    best : dict
+        Family → its evidence in its best band, before the verdict.
+    final : dict
+        Family → its evidence after the verdict (explained lines removed).
+    resolution_hz : float
+        Finest SES resolution of the bands compared (Hz).
+    cfg : DetectionConfig
+
+    Returns
+    -------
+    FamilyEvidence
+        ``winner`` itself, or a copy with ``share`` multiplied by its posterior against the
+        strongest rival and a note naming it.
+    """
+    f_w = winner.found_hz
+    if not (isinstance(winner, JointEvidence) and f_w):
+        return winner
+    harmonics = f_w * np.arange(1, 7)
+    rivals = [
+        ev
+        for fam, ev in best.items()
+        if fam not in (winner.fault, "cage")
+        and ev.detected
+        and not final[fam].detected
+        and _explain_away_lines(ev, winner, harmonics, resolution_hz, cfg).detected
+    ]
+    if not rivals:
+        return winner
+    r = max(rivals, key=lambda e: e.score_db)
+    post = 1.0 / (1.0 + 10.0 ** ((r.score_db - winner.score_db) / 10.0))
+    note = (
+        f"{r.fault} was detected too (log10 p {-r.score_db / 10:.1f} against "
+        f"{-winner.score_db / 10:.1f}) and is removed only by lines of this family's sideband "
+        f"comb, not by its harmonics: the shared lines decide nothing: share {post:.4f} of the "
+        "confidence"
+    )
+    return replace(winner, share=winner.share * post, notes=(*winner.notes, note))
+
+
 def ball_from_cage(
     ball: FamilyEvidence, cage: FamilyEvidence
 ) -> tuple[FamilyEvidence, FamilyEvidence, FamilyEvidence]:
@@ -422,5 +490,6 @@ __all__ = [
     "explains",
     "family_lines",
     "release_refused_lines",
+    "rival_share",
     "shared_line_verdicts",
 ]
