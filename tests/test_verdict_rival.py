@@ -21,9 +21,7 @@ from bearingdiag.report.result import HarmonicTest
 
 
 def _ev(fault: str, f0: float, score_db: float, detected: bool = True) -> JointEvidence:
-    hs = tuple(
-        HarmonicTest(k, 0, k * f0, k * f0, 10.0, 1.0, 20.0, 12.0, True) for k in (1, 2, 3)
-    )
+    hs = tuple(HarmonicTest(k, 0, k * f0, k * f0, 10.0, 1.0, 20.0, 12.0, True) for k in (1, 2, 3))
     return JointEvidence(
         fault=fault, expected_hz=f0, found_hz=f0, apparent_slip=0.0, margin_db=20.0,
         p_value=10 ** (-score_db / 10), detected=detected, score_db=score_db,
@@ -66,13 +64,11 @@ def test_specs_of_the_fan_end_bearing_put_the_outer_lines_on_the_inner_comb():
     """The coincidence the first test uses, from the bearing's own kinematics (CWRU FE SKF
     6203 at 1734 rpm: multiples of the shaft rate BPFO 3.053, BPFI 4.947, FTF 0.3817)."""
     f_s = 1734 / 60
-    specs = {
-        s.fault: s
-        for s in family_specs(
-            bpfo_hz=3.053 * f_s, bpfi_hz=4.947 * f_s, bdf_hz=3.987 * f_s, ftf_hz=0.3817 * f_s,
-            shaft_hz=f_s,
-        )  # fmt: skip
-    }
+    fams = family_specs(
+        bpfo_hz=3.053 * f_s, bpfi_hz=4.947 * f_s, bdf_hz=3.987 * f_s, ftf_hz=0.3817 * f_s,
+        shaft_hz=f_s,
+    )  # fmt: skip
+    specs = {s.fault: s for s in fams}
     bpfo, bpfi, ftf = specs["outer"].f_hz, specs["inner"].f_hz, specs["ball"].f_mod_hz
     assert abs(2 * bpfo - (bpfi + 3 * ftf)) < 0.01 * 2 * bpfo
     assert abs(3 * bpfo - (2 * bpfi - 2 * ftf)) < 0.01 * 3 * bpfo
