@@ -1,0 +1,386 @@
+"""An independent phenomenological signal model of localised bearing faults (issue 14: an
+out-of-sample check of detection that does not share the 5-DOF simulator's quirks).
+
+Nothing here imports ``bearingdiag``: the geometry is read from the catalog's YAML with
+``yaml``, the kinematics and every signal part are written out below with numpy/scipy only,
+so the records cannot inherit the tool's DSP or its simulator.
+
+The model (what it is taken from)
+---------------------------------
+**Fault impulses** (McFadden & Smith 1984, "Model for the vibration produced by a single point
+defect in a rolling element bearing", J. Sound Vib. 96:69; Randall & Antoni 2011, "Rolling
+element bearing diagnostics — a tutorial", MSSP 25:485, §2). A localised defect struck by the
+rolling elements gives one impulse per fault period, at the **classical kinematic** fault
+frequency (Harris & Kotzalas 2007, ch. 2)::
+
+    FTF = f_r/2 (1 − d/D cos α)   BPFO = Z·FTF   BPFI = Z (f_r − FTF)
+    BSF = D/(2d) f_r (1 − (d/D cos α)²); a ball (roller) defect strikes both races: 2·BSF.
+
+**Slip** (Antoni & Randall 2003, J. Vib. Acoust. 125:282; Randall & Antoni 2011 §2.1). The
+rolling elements slip: a mean slip s̄ (0–1 %, the cage runs slower than kinematics: BPFO, FTF
+and BSF × (1 − s̄), BPFI = Z (f_r − FTF(1 − s̄))) plus a random jitter of every inter-impulse
+spacing, standard deviation σ = 1–2 % of the mean period. The jitter is **cumulative**
+(a renewal process, t_{k+1} = t_k + T (1 + σ ξ_k)): slip is a fluctuation of the cage's
+*speed*, so it accumulates in the cage angle — a rolling element does not return to where
+kinematics would have put it. This is Antoni & Randall's "pseudo-cyclostationary" model; it
+smears the envelope spectrum's harmonics progressively with order, which a non-cumulative
+jitter about fixed times would not. The truth frequency of a record is the mean rate
+1/T (the kinematic value with the mean slip), at the mean speed.
+
+**Speed drift.** The shaft speed varies slowly by d = 1–3 % ((max − min)/mean) within the
+record, linearly or along a half cosine, up or down. Impulses are placed in the *angle*
+domain (fault cycles) and mapped to time through the integral of the instantaneous speed, so
+the train's rate follows the speed. The tool is given only the mean rpm (total revolutions /
+duration), as a user with a one-number speed reading would.
+
+**Structure.** Each impulse excites one or two structural resonances, SDOF impulse responses
+e^{−ζωt} sin(ω_d t), with f_n uniform in 2–8 kHz (below 0.42 fs; at 12 kHz: 2–5 kHz) and
+ζ = 0.02–0.1. An impulse at a time between samples is rendered exactly (the sampled SDOF
+response of a fractional-delay impulse), through a complex first-order recursion.
+
+**Load-zone modulation and the random part** (Randall & Antoni 2011 §2.1; Antoni 2007,
+"Cyclic spectral analysis of rolling-element bearing signals: facts and fictions", MSSP
+21:597: the impulse amplitudes are random, making the signal cyclostationary rather than
+periodic). Impulse amplitudes are A_k = q(θ_k)·(1 + c ξ_k) with c = 0.1–0.3 and the Stribeck
+distribution q(θ) = (1 − (1/2ε)(1 − cos θ))^n for positive values, else 0 (ε = 0.3–0.5,
+n = 3/2 ball, 10/9 roller):
+
+* outer race: the defect is fixed in the load zone, θ constant: constant mean amplitude;
+* inner race: θ is the shaft angle relative to the load direction (modulation at f_r);
+* ball: θ is the cage angle (modulation at FTF), impacts alternating on the outer and the
+  inner race every half spin; the inner-race hit is weaker (ratio 0.3–0.7, the longer path).
+
+**Interference** (one kind per record; healthy records carry the same): ``imbalance`` (1×),
+``misalignment`` (1×, 2× dominant, 3×), ``looseness`` (harmonics 1–10 falling as k^−½ and
+half orders 0.5–9.5), ``gear`` (a z = 17–41 mesh, harmonics 1–3, amplitude- and
+phase-modulated at the shaft rate: sidebands; Randall 1982, J. Mech. Des. 104:259),
+``impacts`` (Poisson 0.5–5 /s, not periodic, each ringing either the fault's first resonance
+or another mode in 1 kHz–0.45 fs, peak 3–10× the fault impulse's; Antoni & Randall 2006,
+MSSP 20:308 §5), or ``clean``. Shaft-synchronous parts follow the drifting shaft angle.
+Levels are 0…+10 dB against the fault signal's RMS (gear and lines), stated per record.
+
+**SNR, defined.** Fault-signal power over Gaussian white noise power, both over the **full
+band** 0–fs/2: SNR = 10 log10(P_fault / σ²), P_fault the mean square of the modulated,
+resonance-filtered impulse train (before interference). The full band is used because it
+does not depend on a band choice, which is what is tested; the in-band SNR in a resonance
+of bandwidth ≈ 2ζ f_n is higher by ≈ 10 log10(fs / (4 ζ f_n)) dB (≈ 8–24 dB at 50 kHz, less
+at 12 kHz). Healthy records use the same reference power (1), so a healthy record is its
+faulty twin without the fault signal.
+
+This file is benchmark code: it prints nothing and changes nothing in ``bearingdiag``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+from scipy.signal import lfilter
+
+ROOT = Path(__file__).resolve().parents[1]
+CATALOG = ROOT / "configs" / "bearings"
+
+FAULTS = ("outer", "inner", "ball")
+INTERFERENCE = ("clean", "imbalance", "misalignment", "looseness", "gear", "impacts")
+ROLLER_TYPES = ("tapered_roller", "cylindrical_roller", "spherical_roller", "needle_roller")
+
+
+@dataclass(frozen=True)
+class Geometry:
+    """The kinematic geometry of a catalog bearing (read from its YAML, not via bearingdiag)."""
+
+    name: str
+    n_elements: int
+    element_diameter_mm: float
+    pitch_diameter_mm: float
+    contact_angle_deg: float
+    kind: str
+
+    @property
+    def stribeck_n(self) -> float:
+        """Load-deflection exponent: 10/9 line contact (rollers), 3/2 point contact (balls)."""
+        return 10.0 / 9.0 if self.kind in ROLLER_TYPES else 1.5
+
+    def orders(self) -> dict[str, float]:
+        """Classical kinematic fault orders (× shaft rate; Harris & Kotzalas 2007, ch. 2)."""
+        r = (
+            self.element_diameter_mm
+            / self.pitch_diameter_mm
+            * math.cos(math.radians(self.contact_angle_deg))
+        )
+        ftf = 0.5 * (1.0 - r)
+        return {
+            "ftf": ftf,
+            "bpfo": self.n_elements * ftf,
+            "bpfi": self.n_elements * (1.0 - ftf),
+            "bsf": self.pitch_diameter_mm / (2 * self.element_diameter_mm) * (1.0 - r * r),
+        }
+
+
+def load_geometry(name: str) -> Geometry:
+    """The geometry of catalog bearing ``name`` (``configs/bearings/NAME.yaml``)."""
+    doc = yaml.safe_load((CATALOG / f"{name}.yaml").read_text())
+    return Geometry(
+        name=name,
+        n_elements=int(doc["n_elements"]),
+        element_diameter_mm=float(doc["element_diameter_mm"]),
+        pitch_diameter_mm=float(doc["pitch_diameter_mm"]),
+        contact_angle_deg=float(doc.get("contact_angle_deg", 0.0)),
+        kind=str(doc.get("type", "deep_groove_ball")),
+    )
+
+
+@dataclass(frozen=True)
+class Params:
+    """Every parameter of one record (drawn by :func:`draw_params`, or given)."""
+
+    bearing: str
+    fault: str  # outer / inner / ball / none
+    rpm_mean: float
+    fs: float
+    duration_s: float
+    snr_db: float
+    interference: str
+    drift: float  # signed (max − min)/mean of the shaft speed; 0 = constant
+    drift_shape: str  # "linear" or "cosine"
+    mean_slip: float
+    jitter: float  # std of the inter-impulse spacing / mean period
+    resonances_hz: tuple[float, ...]
+    damping: tuple[float, ...]
+    resonance_gains: tuple[float, ...]
+    load_eps: float
+    amp_cv: float
+    inner_hit_ratio: float
+    interference_db: float
+    seed: int
+
+
+@dataclass
+class Record:
+    """A generated record and its truth."""
+
+    x: np.ndarray
+    fs: float
+    params: Params
+    truth: dict[str, Any] = field(default_factory=dict)
+
+
+def draw_params(
+    rng: np.random.Generator,
+    *,
+    bearing: str,
+    fault: str,
+    rpm_range: tuple[float, float],
+    fs: float,
+    snr_db: float,
+    interference: str,
+    drift: bool,
+    duration_range: tuple[float, float] = (3.0, 10.0),
+    seed: int = 0,
+) -> Params:
+    """Draw the continuous parameters of one record within the model's stated ranges."""
+    n_res = int(rng.integers(1, 3))
+    hi = min(8000.0, 0.42 * fs)
+    res = tuple(float(f) for f in np.sort(rng.uniform(2000.0, hi, n_res)))
+    gains = (1.0, *(float(g) for g in rng.uniform(0.3, 1.0, n_res - 1)))
+    d = float(rng.uniform(0.01, 0.03) * rng.choice((-1.0, 1.0))) if drift else 0.0
+    return Params(
+        bearing=bearing,
+        fault=fault,
+        rpm_mean=float(rng.uniform(*rpm_range)),
+        fs=float(fs),
+        duration_s=float(np.round(rng.uniform(*duration_range), 2)),
+        snr_db=float(snr_db),
+        interference=interference,
+        drift=d,
+        drift_shape=str(rng.choice(("linear", "cosine"))),
+        mean_slip=float(rng.uniform(0.0, 0.01)),
+        jitter=float(rng.uniform(0.01, 0.02)),
+        resonances_hz=res,
+        damping=tuple(float(z) for z in rng.uniform(0.02, 0.1, n_res)),
+        resonance_gains=gains,
+        load_eps=float(rng.uniform(0.3, 0.5)),
+        amp_cv=float(rng.uniform(0.1, 0.3)),
+        inner_hit_ratio=float(rng.uniform(0.3, 0.7)),
+        interference_db=float(rng.uniform(0.0, 10.0)),
+        seed=int(seed),
+    )
+
+
+def speed_profile(p: Params, t: np.ndarray) -> np.ndarray:
+    """Instantaneous shaft rate (Hz) at times ``t``: mean ``rpm_mean/60``, total drift
+    ``p.drift`` ((max − min)/mean, signed: > 0 speeds up), linear or half-cosine."""
+    u = t / p.duration_s  # 0 … 1
+    s = u - 0.5 if p.drift_shape == "linear" else -0.5 * np.cos(np.pi * u)  # both mean 0
+    return p.rpm_mean / 60.0 * (1.0 + p.drift * s)
+
+
+def stribeck(theta: np.ndarray, eps: float, n: float) -> np.ndarray:
+    """Load distribution q(θ)/q_max = (1 − (1/2ε)(1 − cos θ))^n, zero outside the load zone."""
+    base = 1.0 - (1.0 - np.cos(theta)) / (2.0 * eps)
+    return np.where(base > 0, np.clip(base, 0, None) ** n, 0.0)
+
+
+def _impulse_angles(rng: np.random.Generator, total_cycles: float, jitter: float) -> np.ndarray:
+    """Cumulative (renewal) jitter: fault-cycle positions of the impulses, spacing 1 ± σ."""
+    n = int(total_cycles * 1.1) + 10
+    steps = 1.0 + jitter * rng.standard_normal(n)
+    ang = rng.uniform(0, 1) + np.concatenate(([0.0], np.cumsum(steps)))
+    return ang[ang < total_cycles]
+
+
+def render_impulses(
+    times_s: np.ndarray, amps: np.ndarray, n: int, fs: float, f_n: float, zeta: float
+) -> np.ndarray:
+    """Σ_k A_k h(t − t_k) on the sample grid, h(t) = e^{−ζωt} sin(ω_d t) for t ≥ 0 (unit peak
+    scale), exact for impulses between samples: each impulse enters as a complex weight at the
+    next sample, then the complex one-pole recursion y[m] = z y[m−1] + u[m] rings it."""
+    w = 2 * math.pi * f_n
+    pole = complex(-zeta * w, w * math.sqrt(1 - zeta * zeta))
+    z = np.exp(pole / fs)
+    idx = np.ceil(times_s * fs).astype(np.int64)
+    keep = idx < n
+    idx, tk, ak = idx[keep], times_s[keep], amps[keep]
+    u = np.zeros(n, dtype=np.complex128)
+    np.add.at(u, idx, ak * np.exp(pole * (idx / fs - tk)))
+    return lfilter([1.0], [1.0, -z], u).imag
+
+
+def fault_signal(p: Params, rng: np.random.Generator) -> tuple[np.ndarray, dict[str, Any]]:
+    """The fault's impulse train through its resonances, unit RMS; and its truth."""
+    geo = load_geometry(p.bearing)
+    o = geo.orders()
+    n = round(p.duration_s * p.fs)
+    # fine time grid for the phase integrals (1 kHz is far above the drift's bandwidth)
+    tg = np.linspace(0.0, p.duration_s, max(int(p.duration_s * 1000), 2) + 1)
+    fr = speed_profile(p, tg)
+    shaft_rev = np.concatenate(([0.0], np.cumsum(0.5 * (fr[1:] + fr[:-1]) * np.diff(tg))))
+    ftf = o["ftf"] * (1.0 - p.mean_slip)
+    rate = {
+        "outer": geo.n_elements * ftf,
+        "inner": geo.n_elements * (1.0 - ftf),
+        "ball": 2.0 * o["bsf"] * (1.0 - p.mean_slip),
+    }[p.fault]
+    cycles = shaft_rev * rate  # fault cycles vs time
+    ang = _impulse_angles(rng, float(cycles[-1]), p.jitter)
+    t_k = np.interp(ang, cycles, tg)
+    rev_k = np.interp(t_k, tg, shaft_rev)
+    th0 = rng.uniform(0, 2 * math.pi)
+    nq = geo.stribeck_n
+    if p.fault == "outer":
+        q = np.full(t_k.size, 1.0)
+    elif p.fault == "inner":
+        q = stribeck(2 * math.pi * rev_k + th0, p.load_eps, nq)
+    else:  # ball: cage-rate load zone; alternate impacts on the outer and the inner race
+        q = stribeck(2 * math.pi * rev_k * ftf + th0, p.load_eps, nq)
+        q = q * np.where(np.arange(t_k.size) % 2 == 0, 1.0, p.inner_hit_ratio)
+    a = q * np.clip(1.0 + p.amp_cv * rng.standard_normal(t_k.size), 0.0, None)
+    x = np.zeros(n)
+    for f_n, zeta, g in zip(p.resonances_hz, p.damping, p.resonance_gains, strict=True):
+        x += g * render_impulses(t_k, a, n, p.fs, f_n, zeta)
+    rms = float(np.sqrt(np.mean(x * x)))
+    peak = float(np.max(np.abs(x)))
+    x = x / rms
+    truth = {
+        "fault_hz": rate * p.rpm_mean / 60.0,  # mean impulse rate at the mean speed
+        "order": rate,
+        "kinematic_hz": {k: v * p.rpm_mean / 60.0 for k, v in o.items()},
+        "n_impulses": int(t_k.size),
+        "impulse_times_s": t_k,
+        "impulse_peak_over_rms": peak / rms,
+    }
+    return x, truth
+
+
+def _tone_sum(rev: np.ndarray, orders_amps: list[tuple[float, float]], rng) -> np.ndarray:
+    out = np.zeros_like(rev)
+    for k, a in orders_amps:
+        out += a * np.cos(2 * math.pi * k * rev + rng.uniform(0, 2 * math.pi))
+    return out
+
+
+def interference(
+    p: Params, rng: np.random.Generator, rev: np.ndarray, peak_fault: float
+) -> np.ndarray:
+    """The record's interference (shaft angle ``rev`` in revolutions at each sample), RMS
+    ``interference_db`` over the fault signal's unit RMS (impacts: by peak, see below)."""
+    n = rev.size
+    level = 10 ** (p.interference_db / 20)
+    kind = p.interference
+    if kind == "clean":
+        return np.zeros(n)
+    if kind == "impacts":  # Poisson arrivals, not periodic
+        k = rng.poisson(rng.uniform(0.5, 5.0) * p.duration_s)
+        t0 = np.sort(rng.uniform(0, p.duration_s, k))
+        out = np.zeros(n)
+        for t in t0:
+            same = rng.uniform() < 0.5
+            f_n = p.resonances_hz[0] if same else rng.uniform(1000.0, 0.45 * p.fs)
+            amp = np.array([rng.uniform(3.0, 10.0) * peak_fault])
+            out += render_impulses(np.array([t]), amp, n, p.fs, f_n, float(rng.uniform(0.02, 0.1)))
+        return out
+    if kind == "imbalance":
+        y = _tone_sum(rev, [(1, 1.0)], rng)
+    elif kind == "misalignment":
+        y = _tone_sum(rev, [(1, 0.5), (2, 1.0), (3, 0.3)], rng)
+    elif kind == "looseness":
+        parts = [(k, k**-0.5) for k in range(1, 11)]
+        parts += [(k + 0.5, rng.uniform(0.3, 0.5) * (k + 0.5) ** -0.5) for k in range(10)]
+        y = _tone_sum(rev, parts, rng)
+    elif kind == "gear":
+        z = int(rng.integers(17, 42))
+        y = np.zeros(n)
+        sh = 2 * math.pi * rev
+        for h, a in ((1, 1.0), (2, 0.5), (3, 0.25)):
+            if h * z * p.rpm_mean / 60 > 0.45 * p.fs:
+                continue
+            am = 1.0 + rng.uniform(0.2, 0.5) * np.cos(sh + rng.uniform(0, 2 * math.pi))
+            pm = rng.uniform(0.1, 0.3) * np.sin(sh + rng.uniform(0, 2 * math.pi))
+            y += a * am * np.cos(h * z * sh + pm + rng.uniform(0, 2 * math.pi))
+    else:
+        raise ValueError(f"unknown interference {kind!r}")
+    return y * level / float(np.sqrt(np.mean(y * y)))
+
+
+def generate(p: Params) -> Record:
+    """One record: fault signal (unit RMS; absent when healthy) + interference + noise."""
+    rng = np.random.default_rng(np.random.SeedSequence([p.seed, 1984]))
+    n = round(p.duration_s * p.fs)
+    t = np.arange(n) / p.fs
+    fr = speed_profile(p, t)
+    rev = np.concatenate(([0.0], np.cumsum(0.5 * (fr[1:] + fr[:-1]) / p.fs)))
+    truth: dict[str, Any] = {}
+    if p.fault != "none":
+        x, truth = fault_signal(p, rng)
+        peak = truth["impulse_peak_over_rms"]
+    else:  # the same reference: the peak an outer-race train of this structure would have
+        x = np.zeros(n)
+        peak = fault_signal(replace(p, fault="outer"), rng)[1]["impulse_peak_over_rms"]
+    x = x + interference(p, np.random.default_rng([p.seed, 2]), rev, peak)
+    noise_rng = np.random.default_rng([p.seed, 3])
+    x = x + noise_rng.standard_normal(n) * 10 ** (-p.snr_db / 20)
+    fr_g = speed_profile(p, np.linspace(0.0, p.duration_s, 1001))
+    truth["drift_measured"] = float((fr_g.max() - fr_g.min()) / fr_g.mean())
+    truth["rpm_mean"] = float(rev[-1] / (n / p.fs) * 60.0) if n > 1 else p.rpm_mean
+    truth["rpm_min"], truth["rpm_max"] = float(fr.min() * 60), float(fr.max() * 60)
+    return Record(x=x, fs=p.fs, params=p, truth=truth)
+
+
+__all__ = [
+    "FAULTS",
+    "INTERFERENCE",
+    "Geometry",
+    "Params",
+    "Record",
+    "draw_params",
+    "fault_signal",
+    "generate",
+    "load_geometry",
+    "render_impulses",
+    "speed_profile",
+    "stribeck",
+]

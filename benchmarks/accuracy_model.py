@@ -1,0 +1,384 @@
+"""Detection accuracy of ``bearingdiag.analyze`` on an **independent** signal model, against the
+baseline (issue 14: an out-of-sample check that shares nothing with the 5-DOF simulator).
+
+Run (from the repository root)::
+
+    python benchmarks/accuracy_model.py --quick            # 216 records, ~1-2 min on 2 cores
+    python benchmarks/accuracy_model.py --quick --seed 7   # the same design, other draws
+    python benchmarks/accuracy_model.py                    # 648 records
+    python benchmarks/accuracy_model.py --quick --out model.json   # per-record JSON evidence
+
+The records come from ``benchmarks/_phenom.py`` (McFadden & Smith 1984; Antoni & Randall 2003;
+Randall & Antoni 2011 §2; Antoni 2007; its docstring defines every part and the SNR: fault-signal
+power over white-noise power, full band). Four catalog bearings — SKF 6205 deep-groove ball,
+NSK 7314 B angular-contact ball, 32208 tapered roller and the FAG 807811 double-row tapered-roller
+railway axlebox unit — at speeds drawn in their range, 12 or 50 kHz, 3–10 s, with one kind of
+interference per record (clean, imbalance, misalignment, looseness, gear mesh, Poisson impacts)
+and a slow 1–3 % speed drift in about half of them. Healthy records carry the same interference.
+
+Each record is diagnosed twice on the same samples:
+
+* the tool: ``analyze(recording, bearing, rpm=mean rpm)`` — the bearing and a one-number speed,
+  no load, no clearance, as a user would give them (the drift is left for the tool to find);
+* the baseline (``benchmarks/baseline.py``): the SES of the raw signal over the full band with
+  the per-line §4.6 rule at the frequencies the tool predicts from the same inputs.
+
+Printed: right family per SNR × fault, detection rate (any fault called on a faulty record),
+false alarms on the healthy records per interference kind, the same per bearing / fs / drift,
+and the calibration of the tool's calls at confidence ≥ 0.9.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime as _dt
+import itertools
+import json
+import os
+import sys
+import time
+import traceback
+import zlib
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+HERE = Path(__file__).resolve().parent
+if str(HERE) not in sys.path:
+    sys.path.insert(0, str(HERE))
+sys.path.insert(0, str(ROOT))  # this checkout's code, which git_commit() labels
+
+import _phenom as ph  # noqa: E402  (benchmarks/_phenom.py)
+import baseline as bl  # noqa: E402  (benchmarks/baseline.py)
+from _common import evidence_doc, finite, git_commit  # noqa: E402
+from accuracy_sim import _cell, print_calibration  # noqa: E402
+
+#: catalog bearing → shaft speed range (rpm) of its typical use
+BEARINGS: dict[str, tuple[float, float]] = {
+    "skf-6205": (900.0, 3000.0),
+    "nsk-7314b": (600.0, 1800.0),
+    "trb-32208": (600.0, 1800.0),
+    "fag-807811": (300.0, 1200.0),  # railway axlebox: ≈ 50–210 km/h on 0.92 m wheels
+}
+FAULTS = ph.FAULTS
+METHODS = ("tool", "baseline")
+VERDICTS = ("none", "outer", "inner", "ball", "cage", "unknown", "error")
+DESIGNS: dict[str, dict[str, Any]] = {
+    # faulty: bearings × faults × SNR × reps (interference kinds cycled); healthy: bearings ×
+    # interference kinds × healthy SNR × healthy seeds
+    "quick": {
+        "snr_db": (10.0, 0.0, -5.0, -10.0, -15.0, -20.0, -25.0),
+        "reps": 2,
+        "healthy_snr_db": (10.0, -10.0),
+        "healthy_seeds": 1,
+        "duration_s": (3.0, 10.0),
+    },
+    "full": {
+        "snr_db": (10.0, 0.0, -5.0, -10.0, -15.0, -20.0, -25.0),
+        "reps": 6,
+        "healthy_snr_db": (10.0, -5.0, -20.0),
+        "healthy_seeds": 2,
+        "duration_s": (3.0, 10.0),
+    },
+}
+
+
+def make_cases(design: dict[str, Any], seed: int) -> list[dict[str, Any]]:
+    """The records as dicts of parameters; the drawn ones come from a stable hash of the case
+    and ``seed`` (fs and drift are drawn 50/50; interference kinds are cycled, so every kind
+    meets every bearing, fault and SNR level over the reps)."""
+    cases: list[dict[str, Any]] = []
+    kinds = ph.INTERFERENCE
+
+    def add(tag: str, bearing: str, fault: str, snr: float, kind: str) -> None:
+        s = zlib.crc32(f"{tag}|{seed}".encode()) & 0x7FFFFFFF
+        rng = np.random.default_rng(s)
+        fs = float(rng.choice((12_000.0, 50_000.0)))
+        drift = bool(rng.uniform() < 0.5)
+        p = ph.draw_params(
+            rng,
+            bearing=bearing,
+            fault=fault,
+            rpm_range=BEARINGS[bearing],
+            fs=fs,
+            snr_db=snr,
+            interference=kind,
+            drift=drift,
+            duration_range=design["duration_s"],
+            seed=s,
+        )
+        cases.append({"params": p})
+
+    for (bi, b), (fi, f), (si, snr), r in itertools.product(
+        enumerate(BEARINGS), enumerate(FAULTS), enumerate(design["snr_db"]), range(design["reps"])
+    ):
+        kind = kinds[(bi * 3 + fi + si + r * 3) % len(kinds)]
+        add(f"{b}|{f}|{snr}|{r}", b, f, snr, kind)
+    for b, kind, snr, r in itertools.product(
+        BEARINGS, kinds, design["healthy_snr_db"], range(design["healthy_seeds"])
+    ):
+        add(f"{b}|none|{kind}|{snr}|{r}", b, "none", snr, kind)
+    return cases
+
+
+def _tool_doc(res: Any) -> dict[str, Any]:
+    """What the findings read: verdict, speed check, band and its candidates, families."""
+    op, band, dg = res.operating, res.band, res.diagnosis
+    prof = op.speed_profile
+    return {
+        "verdict": dg.fault,
+        "confidence": finite(dg.confidence),
+        "also": list(dg.also_detected),
+        "reason": dg.reason,
+        "hints": [{"kind": h.kind, "reason": h.reason} for h in dg.machine_hints],
+        "rpm": finite(op.rpm),
+        "rpm_given": finite(op.rpm_given),
+        "rpm_refined": bool(op.rpm_refined),
+        "rpm_estimated": finite(op.rpm_estimated),
+        "rpm_disagreement_pct": finite(op.rpm_disagreement_pct),
+        "domain": getattr(prof, "domain", None) if prof is not None else None,
+        "profile_reason": getattr(prof, "reason", None) if prof is not None else None,
+        "band": {
+            "method": band.method,
+            "center_hz": finite(band.center_hz),
+            "bandwidth_hz": finite(band.bandwidth_hz),
+            "impulsive_z": finite(band.impulsive_z),
+            "impulsive": bool(band.impulsive),
+            "min_band_hz": finite(band.min_band_hz),
+            "candidates": [
+                {
+                    "method": c.method,
+                    "center_hz": finite(c.center_hz),
+                    "bandwidth_hz": finite(c.bandwidth_hz),
+                    "impulsive_z": finite(c.impulsive_z),
+                }
+                for c in band.candidates
+            ],
+        },
+        "evidence": [{**evidence_doc(e), "p_value": finite(e.p_value)} for e in res.evidence],
+        "expected_hz": {
+            k: float(v) for k, v in vars(res.frequencies.corrected).items() if k.endswith("_hz")
+        },
+    }
+
+
+def run_case(case: dict[str, Any]) -> dict[str, Any]:
+    """Generate one record and diagnose it with both methods (runs in a worker process)."""
+    from bearingdiag.bearing.corrected import corrected_frequencies
+    from bearingdiag.bearing.geometry import load_bearing
+    from bearingdiag.diagnose.pipeline import analyze
+    from bearingdiag.io import Recording
+
+    p: ph.Params = case["params"]
+    doc: dict[str, Any] = {k: v for k, v in vars(p).items()}
+    t0 = time.perf_counter()
+    rec = ph.generate(p)
+    doc["gen_s"] = time.perf_counter() - t0
+    doc["truth"] = {k: v for k, v in rec.truth.items() if k != "impulse_times_s"}
+    rpm = rec.truth["rpm_mean"]
+    bearing = load_bearing(p.bearing)
+    try:
+        t1 = time.perf_counter()
+        res = analyze(
+            Recording(x=rec.x, fs=rec.fs, unit="m/s^2", source=f"phenom seed {p.seed}"),
+            bearing,
+            rpm=rpm,
+            keep_artifacts=False,
+            **case.get("options", {}),
+        )
+        doc["tool"] = {**_tool_doc(res), "seconds": time.perf_counter() - t1}
+    except Exception as exc:
+        doc["tool"] = {"verdict": "error", "error": f"{type(exc).__name__}: {exc}",
+                       "traceback": traceback.format_exc()}  # fmt: skip
+    try:
+        fr = corrected_frequencies(bearing, rpm).as_dict()
+        co = {k: float(v) for k, v in fr["corrected"].items() if k.endswith("_hz")}
+        b = bl.baseline_diagnose(rec.x, rec.fs, co)
+        doc["baseline"] = {
+            "verdict": b.fault,
+            "evidence": [evidence_doc(e) for e in b.evidence],
+        }
+    except Exception as exc:
+        doc["baseline"] = {"verdict": "error", "error": f"{type(exc).__name__}: {exc}",
+                           "traceback": traceback.format_exc()}  # fmt: skip
+    for m in METHODS:
+        v = doc[m]["verdict"]
+        doc[m]["correct"] = v == p.fault
+        doc[m]["called"] = v not in ("none", "error", "unknown")
+    return doc
+
+
+# ---------------------------------------------------------------------------------- report
+def _frac(sel: list[dict], m: str, key: str) -> str:
+    k = sum(1 for d in sel if d[m][key])
+    return f"{100 * k / len(sel):.0f} % ({k}/{len(sel)})" if sel else "–"
+
+
+def _fa(sel: list[dict], m: str) -> str:
+    k = sum(1 for d in sel if d[m]["called"])
+    return f"{k}/{len(sel)}"
+
+
+def _fa_verdicts(sel: list[dict], m: str) -> str:
+    vv = {v: sum(1 for d in sel if d[m]["verdict"] == v) for v in VERDICTS if v != "none"}
+    return ", ".join(f"{k} {n}" for k, n in vv.items() if n) or "–"
+
+
+def print_report(docs: list[dict], design: dict[str, Any]) -> None:
+    p = print
+    faulty = [d for d in docs if d["fault"] != "none"]
+    healthy = [d for d in docs if d["fault"] == "none"]
+    p("\n## Right family per SNR (tool | baseline)\n")
+    heads = [f"{f} fault" for f in FAULTS] + ["all faulty", "detection rate (any fault called)"]
+    p("| SNR dB | " + " | ".join(heads) + " |")
+    p("|---" * (len(heads) + 1) + "|")
+    for snr in design["snr_db"]:
+        at = [d for d in faulty if d["snr_db"] == snr]
+        cells = [
+            f"{_cell([d for d in at if d['fault'] == f], 'tool')} \\| "
+            f"{_cell([d for d in at if d['fault'] == f], 'baseline')}"
+            for f in FAULTS
+        ]
+        cells.append(f"{_cell(at, 'tool')} \\| {_cell(at, 'baseline')}")
+        cells.append(f"{_frac(at, 'tool', 'called')} \\| {_frac(at, 'baseline', 'called')}")
+        p(f"| {snr:g} | " + " | ".join(cells) + " |")
+    cells = [
+        f"{_cell([d for d in faulty if d['fault'] == f], 'tool')} \\| "
+        f"{_cell([d for d in faulty if d['fault'] == f], 'baseline')}"
+        for f in FAULTS
+    ]
+    cells.append(f"{_cell(faulty, 'tool')} \\| {_cell(faulty, 'baseline')}")
+    cells.append(f"{_frac(faulty, 'tool', 'called')} \\| {_frac(faulty, 'baseline', 'called')}")
+    p("| all | " + " | ".join(cells) + " |")
+
+    p("\n## False alarms on healthy records, per interference kind (tool | baseline)\n")
+    p("| interference | false alarms | tool's verdicts | baseline's verdicts |")
+    p("|---|---|---|---|")
+    for kind in (*ph.INTERFERENCE, "all"):
+        sel = healthy if kind == "all" else [d for d in healthy if d["interference"] == kind]
+        p(
+            f"| {kind} | {_fa(sel, 'tool')} \\| {_fa(sel, 'baseline')} | "
+            f"{_fa_verdicts(sel, 'tool')} | {_fa_verdicts(sel, 'baseline')} |"
+        )
+
+    p("\n## Per condition: right family on faulty records; false alarms (tool | baseline)\n")
+    p("| factor | value | right family | detection rate | false alarms |")
+    p("|---|---|---|---|---|")
+    factors = (
+        ("bearing", lambda d: d["bearing"]),
+        ("fs", lambda d: f"{d['fs'] / 1000:g} kHz"),
+        ("drift", lambda d: "1–3 %" if d["drift"] else "none"),
+        ("interference", lambda d: d["interference"]),
+    )
+    for name, key in factors:
+        for v in dict.fromkeys(key(d) for d in docs):
+            f_sel = [d for d in faulty if key(d) == v]
+            h_sel = [d for d in healthy if key(d) == v]
+            p(
+                f"| {name} | {v} | {_cell(f_sel, 'tool')} \\| {_cell(f_sel, 'baseline')} | "
+                f"{_frac(f_sel, 'tool', 'called')} \\| {_frac(f_sel, 'baseline', 'called')} | "
+                f"{_fa(h_sel, 'tool')} \\| {_fa(h_sel, 'baseline')} |"
+            )
+
+    p("\n## Confusion (rows: truth; columns: verdict)\n")
+    p("| truth | " + " | ".join(f"tool: {v}" for v in VERDICTS) + " | | ", end="")
+    p(" | ".join(f"baseline: {v}" for v in VERDICTS) + " |")
+    p("|---" * (2 * len(VERDICTS) + 2) + "|")
+    for f in (*FAULTS, "none"):
+        sel = [d for d in docs if d["fault"] == f]
+        ct = [str(sum(1 for d in sel if d["tool"]["verdict"] == v)) for v in VERDICTS]
+        cb = [str(sum(1 for d in sel if d["baseline"]["verdict"] == v)) for v in VERDICTS]
+        p(f"| {f} | " + " | ".join(ct) + " | | " + " | ".join(cb) + " |")
+    k_t = sum(1 for d in docs if d["tool"]["correct"])
+    k_b = sum(1 for d in docs if d["baseline"]["correct"])
+    n = len(docs)
+    p(
+        f"\nAll records (faulty: right family; healthy: 'none'): tool {k_t}/{n} = {k_t / n:.2f}, "
+        f"baseline {k_b}/{n} = {k_b / n:.2f}."
+    )
+    print_calibration(docs, "independent signal model")
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--quick", action="store_true", help="the small design (216 records)")
+    ap.add_argument("--seed", type=int, default=0, help="draws of every record (default 0)")
+    ap.add_argument("--out", type=Path, help="write per-record results as JSON here")
+    ap.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1), help="processes")
+    ap.add_argument("--limit", type=int, help="only the first N records (smoke)")
+    ap.add_argument("--opt", action="append", metavar="KEY=VALUE", help="analyze() option")
+    args = ap.parse_args(argv)
+    from accuracy_sim import parse_options
+
+    import bearingdiag
+
+    name = "quick" if args.quick else "full"
+    design = DESIGNS[name]
+    cases = make_cases(design, args.seed)
+    if args.limit is not None:
+        cases = cases[:: max(len(cases) // args.limit, 1)][: args.limit]
+    options = parse_options(args.opt)
+    if options:
+        cases = [{**c, "options": options} for c in cases]
+    t0 = time.perf_counter()
+    docs: list[dict] = []
+    n = len(cases)
+    step = max(n // 10, 1)
+    if args.jobs > 1 and n > 1:
+        with ProcessPoolExecutor(max_workers=args.jobs) as ex:
+            for i, d in enumerate(ex.map(run_case, cases, chunksize=2), 1):
+                docs.append(d)
+                if i % step == 0 or i == n:
+                    print(f"[{i}/{n}] {time.perf_counter() - t0:.0f} s", file=sys.stderr)
+    else:
+        for i, c in enumerate(cases, 1):
+            docs.append(run_case(c))
+            if i % step == 0 or i == n:
+                print(f"[{i}/{n}] {time.perf_counter() - t0:.0f} s", file=sys.stderr)
+    elapsed = time.perf_counter() - t0
+    now = _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%d %H:%M UTC")
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    print(
+        f"# bearingdiag {bearingdiag.__version__} (git {git_commit() or '?'}), {now}: "
+        f"independent signal model (benchmarks/_phenom.py), {name} design, seed {args.seed}, "
+        f"{n} records in {elapsed:.0f} s with {args.jobs} process(es), load {load:.1f}"
+    )
+    print(
+        f"bearings {', '.join(BEARINGS)}; SNR {list(design['snr_db'])} dB (fault-signal power "
+        "over white-noise power, full band); 12/50 kHz, "
+        f"{design['duration_s'][0]:g}–{design['duration_s'][1]:g} s; healthy at "
+        f"{list(design['healthy_snr_db'])} dB"
+    )
+    print(f"baseline: {bl.NAME}")
+    print_report(docs, design)
+    errs = [d for d in docs if any(d[m]["verdict"] == "error" for m in METHODS)]
+    if errs:
+        print(f"\n{len(errs)} record(s) raised errors; see stderr and the JSON.")
+    for d in errs[:5]:
+        msg = d["tool"].get("error") or d["baseline"].get("error")
+        tb = d["tool"].get("traceback") or d["baseline"].get("traceback")
+        where = f"{d['bearing']} {d['fault']} seed {d['seed']}"
+        print(f"ERROR in {where}: {msg}\n{tb}", file=sys.stderr)
+    if args.out:
+        args.out.parent.mkdir(parents=True, exist_ok=True)
+        out = {
+            "schema": "bearingdiag.validation.model/1",
+            "version": bearingdiag.__version__,
+            "git": git_commit(),
+            "date": now,
+            "design": name,
+            "seed": args.seed,
+            "baseline": bl.NAME,
+            "elapsed_s": elapsed,
+            "cases": docs,
+        }
+        args.out.write_text(json.dumps(out, indent=1, default=float) + "\n")
+        print(f"\nper-record results: {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
