@@ -33,10 +33,20 @@ domain (fault cycles) and mapped to time through the integral of the instantaneo
 the train's rate follows the speed. The tool is given only the mean rpm (total revolutions /
 duration), as a user with a one-number speed reading would.
 
-**Structure.** Each impulse excites one or two structural resonances, SDOF impulse responses
-e^{−ζωt} sin(ω_d t), with f_n uniform in 2–8 kHz (below 0.42 fs; at 12 kHz: 2–5 kHz) and
-ζ = 0.02–0.1. An impulse at a time between samples is rendered exactly (the sampled SDOF
-response of a fractional-delay impulse), through a complex first-order recursion.
+**Structure.** Each impact excites one or two structural resonances (SDOF modes, f_n uniform
+in 2–8 kHz and below 0.42 fs — at 12 kHz: 2–5 kHz — damping ratio ζ = 0.02–0.1). The
+accelerometer sees each mode's **acceleration response to a step in the contact force**, the
+rolling element's entry into the defect (Sawalhi & Randall 2011, MSSP 25:846, §2: entry is a
+step, the sharp exit an impulse): h(t) = Im[(p/|p|) e^{pt}], p = −ζω_n + iω_d, i.e.
+e^{−ζω_n t}(√(1−ζ²) cos ω_d t − ζ sin ω_d t). It has zero mean — a mounted structure's
+velocity returns to rest after each impact — so its spectrum falls as f below the mode
+(∝ f/f_n · 2ζ of its peak). The plain decaying sine e^{−ζωt} sin(ω_d t) often drawn for this
+model has a non-zero mean: a net velocity change per impact, whose low-frequency response is
+2ζ of the peak response (14–28 dB below) instead of 2ζ·f/f_n — lines at the first fault
+harmonics that no accelerometer record has that strongly (and that the tool's
+varying-compliance test reads as a healthy bearing's signature). An
+impact at a time between samples is rendered exactly (the sampled response of a
+fractional-delay step), through a complex first-order recursion.
 
 **Load-zone modulation and the random part** (Randall & Antoni 2011 §2.1; Antoni 2007,
 "Cyclic spectral analysis of rolling-element bearing signals: facts and fictions", MSSP
@@ -55,9 +65,10 @@ n = 3/2 ball, 10/9 roller):
 half orders 0.5–9.5), ``gear`` (a z = 17–41 mesh, harmonics 1–3, amplitude- and
 phase-modulated at the shaft rate: sidebands; Randall 1982, J. Mech. Des. 104:259),
 ``impacts`` (Poisson 0.5–5 /s, not periodic, each ringing either the fault's first resonance
-or another mode in 1 kHz–0.45 fs, peak 3–10× the fault impulse's; Antoni & Randall 2006,
-MSSP 20:308 §5), or ``clean``. Shaft-synchronous parts follow the drifting shaft angle.
-Levels are 0…+10 dB against the fault signal's RMS (gear and lines), stated per record.
+or another mode in 1 kHz–0.45 fs, peak 1–4× that of a fault impact at the load zone's centre;
+Antoni & Randall 2006, MSSP 20:308 §5), or ``clean``. Shaft-synchronous parts follow the
+drifting shaft angle. Levels are 0…+10 dB against the fault signal's RMS (gear and lines),
+stated per record.
 
 **SNR, defined.** Fault-signal power over Gaussian white noise power, both over the **full
 band** 0–fs/2: SNR = 10 log10(P_fault / σ²), P_fault the mean square of the modulated,
@@ -236,18 +247,29 @@ def _impulse_angles(rng: np.random.Generator, total_cycles: float, jitter: float
 def render_impulses(
     times_s: np.ndarray, amps: np.ndarray, n: int, fs: float, f_n: float, zeta: float
 ) -> np.ndarray:
-    """Σ_k A_k h(t − t_k) on the sample grid, h(t) = e^{−ζωt} sin(ω_d t) for t ≥ 0 (unit peak
-    scale), exact for impulses between samples: each impulse enters as a complex weight at the
-    next sample, then the complex one-pole recursion y[m] = z y[m−1] + u[m] rings it."""
+    """Σ_k A_k h(t − t_k) on the sample grid, h(t) = Im[(p/|p|) e^{pt}] for t ≥ 0 (the
+    acceleration response of the mode to a unit force step, peak ≈ 1, zero mean), exact for
+    impacts between samples: each enters as a complex weight at the next sample, then the
+    complex one-pole recursion y[m] = z y[m−1] + u[m] rings it."""
     w = 2 * math.pi * f_n
     pole = complex(-zeta * w, w * math.sqrt(1 - zeta * zeta))
     z = np.exp(pole / fs)
     idx = np.ceil(times_s * fs).astype(np.int64)
     keep = idx < n
     idx, tk, ak = idx[keep], times_s[keep], amps[keep]
+    c = ak * (pole / abs(pole)) * np.exp(pole * (idx / fs - tk))
     u = np.zeros(n, dtype=np.complex128)
-    np.add.at(u, idx, ak * np.exp(pole * (idx / fs - tk)))
-    return lfilter([1.0], [1.0, -z], u).imag
+    np.add.at(u, idx, c)
+    y = lfilter([1.0], [1.0, -z], u).imag
+    # The sampled response's sum is not exactly the continuous one's zero (the step's jump
+    # falls between samples): remove each impact's residual Σ_m Im[c z^m] = Im[c/(1 − z)]
+    # through a short Hann pulse (half a period of the mode), so the train's mean is zero
+    # and its low-frequency content is the mode's own.
+    m = max(round(fs / f_n), 3)
+    kern = np.hanning(m + 2)[1:-1]
+    corr = np.zeros(n)
+    np.add.at(corr, idx, -(c / (1.0 - z)).imag)
+    return y + np.convolve(corr, kern / kern.sum())[:n]
 
 
 def fault_signal(p: Params, rng: np.random.Generator) -> tuple[np.ndarray, dict[str, Any]]:
@@ -283,15 +305,20 @@ def fault_signal(p: Params, rng: np.random.Generator) -> tuple[np.ndarray, dict[
     for f_n, zeta, g in zip(p.resonances_hz, p.damping, p.resonance_gains, strict=True):
         x += g * render_impulses(t_k, a, n, p.fs, f_n, zeta)
     rms = float(np.sqrt(np.mean(x * x)))
-    peak = float(np.max(np.abs(x)))
     x = x / rms
+    # peak of one impact of unit amplitude (q = 1, the load zone's centre), in the same scale
+    m = int(0.01 * p.fs)
+    one = sum(
+        g * render_impulses(np.array([0.0]), np.array([1.0]), m, p.fs, f_n, zeta)
+        for f_n, zeta, g in zip(p.resonances_hz, p.damping, p.resonance_gains, strict=True)
+    )
     truth = {
         "fault_hz": rate * p.rpm_mean / 60.0,  # mean impulse rate at the mean speed
         "order": rate,
         "kinematic_hz": {k: v * p.rpm_mean / 60.0 for k, v in o.items()},
         "n_impulses": int(t_k.size),
         "impulse_times_s": t_k,
-        "impulse_peak_over_rms": peak / rms,
+        "unit_impact_peak": float(np.max(np.abs(one))) / rms,
     }
     return x, truth
 
@@ -320,7 +347,7 @@ def interference(
         for t in t0:
             same = rng.uniform() < 0.5
             f_n = p.resonances_hz[0] if same else rng.uniform(1000.0, 0.45 * p.fs)
-            amp = np.array([rng.uniform(3.0, 10.0) * peak_fault])
+            amp = np.array([rng.uniform(1.0, 4.0) * peak_fault])
             out += render_impulses(np.array([t]), amp, n, p.fs, f_n, float(rng.uniform(0.02, 0.1)))
         return out
     if kind == "imbalance":
@@ -356,10 +383,10 @@ def generate(p: Params) -> Record:
     truth: dict[str, Any] = {}
     if p.fault != "none":
         x, truth = fault_signal(p, rng)
-        peak = truth["impulse_peak_over_rms"]
+        peak = truth["unit_impact_peak"]
     else:  # the same reference: the peak an outer-race train of this structure would have
         x = np.zeros(n)
-        peak = fault_signal(replace(p, fault="outer"), rng)[1]["impulse_peak_over_rms"]
+        peak = fault_signal(replace(p, fault="outer"), rng)[1]["unit_impact_peak"]
     x = x + interference(p, np.random.default_rng([p.seed, 2]), rev, peak)
     noise_rng = np.random.default_rng([p.seed, 3])
     x = x + noise_rng.standard_normal(n) * 10 ** (-p.snr_db / 20)
