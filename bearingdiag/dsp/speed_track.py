@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 
@@ -92,14 +93,16 @@ def _comb_score(
     f_lo: float,
     f_hi: float,
     ed: np.ndarray | None = None,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, int]:
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, int, list[np.ndarray], float]:
     """Notes steps 1–2 (and 5) of :func:`track_speed`: STFT prominence (per cell the better of
     the record's and, given ``ed``, its envelope's) and the multi-order comb score on the log
     grid; returns (frame times, grid, score (grid × frames), slip-free score (the integer
-    orders alone, same shape), hop)."""
+    orders alone, same shape), hop, the prominence of each signal, bin spacing)."""
     f_bins, t_fr, pk, hop = _prominence(xd, fsd, frame_s, dur)
+    pks = [pk]
     if ed is not None:
-        pk = np.maximum(pk, _prominence(ed, fsd, frame_s, dur)[2])
+        pks.append(_prominence(ed, fsd, frame_s, dur)[2])
+        pk = np.maximum(pk, pks[1])
     df = f_bins[1] - f_bins[0]
     n_g = math.floor(math.log(f_hi / f_lo) / math.log1p(TRACK_GRID_REL)) + 1
     grid = f_lo * (1 + TRACK_GRID_REL) ** np.arange(n_g)
@@ -108,7 +111,7 @@ def _comb_score(
     # to the speed; a ball-pass order slips with the cage (Notes step 6)
     shaft = ords[np.isclose(ords, np.rint(ords))]
     slip_free = np.sum(comb_parts(pk, df, grid, shaft), axis=0) / max(1, shaft.size)
-    return t_fr, grid, score, slip_free, hop
+    return t_fr, grid, score, slip_free, hop, pks, df
 
 
 def comb_parts(
@@ -342,9 +345,50 @@ def track_speed(
     frame_s = V.positive(frame_s, "frame_s")
     xd, fsd = _decimate_for(x - np.mean(x), fs, f_top)
     ed = high_band_envelope(x, fs, xd.size, f_top) if envelope else None
-    t_fr, grid, score, slip_free, hop = _comb_score(xd, fsd, frame_s, dur, ords, f_lo, f_hi, ed)
+    t_fr, grid, score, slip_free, hop, pks, df = _comb_score(
+        xd, fsd, frame_s, dur, ords, f_lo, f_hi, ed
+    )
+    curve = _ridge_curve(t_fr, grid, score, slip_free, hop / fsd, max_rate_per_s, f_lo)
+    note = f"tacholess ridge, orders {', '.join(f'{o:g}' for o in ords)}, {frame_s:.3g} s frames"
+    curve = replace(curve, method=note + curve.method)
+    if curve.lost.all() or not refine:
+        return curve
+    signals = [xd] if ed is None else [xd, ed]
+    for _ in range(2):
+        curve = _refine_phase(signals, fsd, curve, ords) or curve
+    # Notes 7: the comb of the lines the record shows along the refined curve
+    from bearingdiag.dsp.speed_select import orders_shown, selected_score
+
+    kept = orders_shown(signals, fsd, curve, ords)
+    if kept is None:
+        return curve
+    score, slip_free = selected_score(pks, df, grid, kept)
+    second = _ridge_curve(t_fr, grid, score, slip_free, hop / fsd, max_rate_per_s, f_lo)
+    if second.lost.all():
+        return curve
+    shown = "; ".join(
+        f"{'envelope' if i else 'record'} {', '.join(f'{o:g}' for o in os_)}"
+        for i, os_ in enumerate(kept) if os_
+    )  # fmt: skip
+    curve = replace(second, method=note + f"; comb of the lines shown ({shown})" + second.method)
+    for _ in range(2):
+        curve = _refine_phase(signals, fsd, curve, ords) or curve
+    return curve
+
+
+def _ridge_curve(
+    t_fr: np.ndarray,
+    grid: np.ndarray,
+    score: np.ndarray,
+    slip_free: np.ndarray,
+    dt_fr: float,
+    max_rate_per_s: float,
+    f_lo: float,
+) -> SpeedCurve:
+    """Notes 3 and 6 of :func:`track_speed`: the Viterbi ridge through ``score``, the
+    harmonic-ambiguity check on ``slip_free``, confidence and lost flags, sub-grid offsets;
+    the curve's method holds only the ridge's notes ("; ambiguous …", "; … moved …")."""
     n_g = grid.size
-    dt_fr = hop / fsd
     max_step = max(1, math.ceil(math.log1p(max_rate_per_s * dt_fr) / math.log1p(TRACK_GRID_REL)))
     path = _ridge(score, max_step, penalty=0.01)
     path, n_moved = _resolve_three_halves(slip_free, path)
@@ -365,13 +409,9 @@ def track_speed(
         amb_note += f"; {n_moved} frame(s) moved to 2/3 of the ridge on the shaft orders' evidence"
     if lost.all():
         return SpeedCurve(
-            t_fr,
-            f_r * 60.0,
-            SpeedSource.TACHOLESS,
-            0.0,
-            True,
-            "tacholess ridge: no shaft-order comb found (lost)",
-        )
+            t_fr, f_r * 60.0, SpeedSource.TACHOLESS, 0.0, True,
+            ": no shaft-order comb found (lost)",
+        )  # fmt: skip
     # sub-grid refinement of each frame on the comb score (parabola through 3 grid points)
     off = np.zeros(t_fr.size)
     inner = (path > 0) & (path < n_g - 1)
@@ -385,20 +425,7 @@ def track_speed(
     f_r = f_lo * (1 + TRACK_GRID_REL) ** (path + off)
     if lost.any():
         f_r[lost] = np.interp(t_fr[lost], t_fr[~lost], f_r[~lost])
-    curve = SpeedCurve(
-        t_fr,
-        f_r * 60.0,
-        SpeedSource.TACHOLESS,
-        conf,
-        lost,
-        f"tacholess ridge, orders {', '.join(f'{o:g}' for o in ords)}, {frame_s:.3g} s frames"
-        + amb_note,
-    )
-    if refine:
-        signals = [xd] if ed is None else [xd, ed]
-        for _ in range(2):
-            curve = _refine_phase(signals, fsd, curve, ords) or curve
-    return curve
+    return SpeedCurve(t_fr, f_r * 60.0, SpeedSource.TACHOLESS, conf, lost, amb_note)
 
 
 def high_band_envelope(
