@@ -131,4 +131,64 @@ def selected_score(
     return score, slip_free
 
 
-__all__ = ["line_prominence_db", "orders_shown", "selected_score"]
+#: the coherence window of :func:`unconfirmed_steps` (shaft revolutions; hop half of it)
+CONFIRM_WINDOW_REV = 16.0
+
+
+def unconfirmed_steps(
+    signals: list[np.ndarray],
+    fsd: float,
+    curve: SpeedCurve,
+    ords: np.ndarray,
+    kept: tuple[tuple[float, ...], ...] | None = None,
+) -> np.ndarray:
+    """Steps of ``curve`` that no window of ``CONFIRM_WINDOW_REV`` revolutions along it
+    confirms: resampled to the curve's shaft angle, no comb line (the orders ``kept`` per
+    signal, else every order of ``ords`` in every signal) stands ≥ ``DETECT_DB`` over its
+    neighbourhood in the window's order spectrum.
+
+    A correct speed curve makes the comb's lines coherent in the angle domain (Fyfe & Munck
+    1997): over 16 revolutions a line ≥ 12 dB over its neighbourhood; a ridge that follows
+    noise (a frame's comb "found" at 3–5 dB by chance, where the record holds no line at the
+    true speed) leaves the window without one (noise makes a bin 12 dB over the median with
+    a probability of ~1e-5). Steps outside every window (a record under 16 revolutions) are
+    not judged.
+
+    Returns
+    -------
+    ndarray of bool, shape (K,)
+        True where the curve's speed is not confirmed by the record (Peeters et al., MSSP 129
+        (2019) 407: the order spectrum's coherence as the check of a tacholess estimate).
+    """
+    t = np.arange(signals[0].size) / fsd
+    theta = curve.shaft_angle_rev(t)
+    n_r = 2 ** math.ceil(math.log2(4 * float(ords.max())))
+    grid = np.arange(theta[0], theta[-1], 1.0 / n_r)
+    out = np.zeros(curve.time_s.size, dtype=bool)
+    nw = int(CONFIRM_WINDOW_REV * n_r)
+    if grid.size < nw:
+        return out
+    tg = np.interp(grid, theta, t)
+    sigs = [np.interp(grid, theta, s) for s in signals]
+    if kept is None:
+        kept = tuple(tuple(float(o) for o in ords) for _ in signals)
+    win = np.hanning(nw)
+    o_ax = np.fft.rfftfreq(nw, 1.0 / n_r)
+    covered = np.zeros(out.size, dtype=bool)
+    confirmed = np.zeros(out.size, dtype=bool)
+    for i in range(0, grid.size - nw + 1, nw // 2):
+        ok = False
+        for xs, os_ in zip(sigs, kept, strict=True):
+            seg = xs[i : i + nw]
+            mag = np.abs(np.fft.rfft((seg - seg.mean()) * win))
+            if any(line_prominence_db(mag, o_ax, o, CONFIRM_WINDOW_REV) >= DETECT_DB for o in os_):
+                ok = True
+                break
+        inside = (curve.time_s >= tg[i]) & (curve.time_s <= tg[i + nw - 1])
+        covered |= inside
+        if ok:
+            confirmed |= inside
+    return covered & ~confirmed
+
+
+__all__ = ["line_prominence_db", "orders_shown", "selected_score", "unconfirmed_steps"]

@@ -360,20 +360,39 @@ def track_speed(
     from bearingdiag.dsp.speed_select import orders_shown, selected_score
 
     kept = orders_shown(signals, fsd, curve, ords)
-    if kept is None:
+    if kept is not None:
+        score, slip_free = selected_score(pks, df, grid, kept)
+        second = _ridge_curve(t_fr, grid, score, slip_free, hop / fsd, max_rate_per_s, f_lo)
+        if not second.lost.all():
+            shown = "; ".join(
+                f"{'envelope' if i else 'record'} {', '.join(f'{o:g}' for o in os_)}"
+                for i, os_ in enumerate(kept) if os_
+            )  # fmt: skip
+            curve = replace(
+                second, method=note + f"; comb of the lines shown ({shown})" + second.method
+            )
+            for _ in range(2):
+                curve = _refine_phase(signals, fsd, curve, ords) or curve
+        else:
+            kept = None
+    return _confirm(signals, fsd, curve, ords, kept)
+
+
+def _confirm(signals, fsd, curve, ords, kept) -> SpeedCurve:
+    """Notes 8 of :func:`track_speed`: steps no coherent window along the curve confirms are
+    flagged lost (confidence 0), their speed kept."""
+    from bearingdiag.dsp.speed_select import unconfirmed_steps
+
+    bad = unconfirmed_steps(signals, fsd, curve, ords, kept) & ~curve.lost
+    if not bad.any():
         return curve
-    score, slip_free = selected_score(pks, df, grid, kept)
-    second = _ridge_curve(t_fr, grid, score, slip_free, hop / fsd, max_rate_per_s, f_lo)
-    if second.lost.all():
-        return curve
-    shown = "; ".join(
-        f"{'envelope' if i else 'record'} {', '.join(f'{o:g}' for o in os_)}"
-        for i, os_ in enumerate(kept) if os_
-    )  # fmt: skip
-    curve = replace(second, method=note + f"; comb of the lines shown ({shown})" + second.method)
-    for _ in range(2):
-        curve = _refine_phase(signals, fsd, curve, ords) or curve
-    return curve
+    return replace(
+        curve,
+        lost=curve.lost | bad,
+        confidence=np.where(bad, 0.0, curve.confidence),
+        method=curve.method + f"; {100 * bad.mean():.0f} % of the steps unconfirmed by the "
+        "angle-domain lines (lost)",
+    )
 
 
 def _ridge_curve(
