@@ -43,6 +43,16 @@ def _longest_stretch(curve: SpeedCurve) -> tuple[float, float] | None:
     return out
 
 
+def samples_per_rev(fsd: float, curve: SpeedCurve, ords: np.ndarray) -> int:
+    """Angle-domain samples per revolution: a power of 2 holding the comb (4 × its highest
+    order) and at least the signal's own rate at the curve's slowest speed, so that the
+    resampling folds no noise from above the angle domain's Nyquist order into it (linear
+    interpolation to a coarser grid has no anti-aliasing filter; at 600 rpm a 32-per-rev grid
+    folded a 1.9 kHz record's noise ~6 times onto its lines)."""
+    f_min = float(np.min(curve.rpm)) / 60.0
+    return int(2 ** math.ceil(math.log2(max(4 * float(ords.max()), fsd / f_min))))
+
+
 def line_prominence_db(mag: np.ndarray, o_ax: np.ndarray, order: float, n_rev: float) -> float:
     """Prominence (dB) of the line at ``order`` in an order spectrum ``mag`` (axis ``o_ax``)
     of ``n_rev`` revolutions: its largest bin within ±(2 % + 2 bins) over the median of the
@@ -96,7 +106,7 @@ def orders_shown(
     n_rev = float(theta[-1] - theta[0])
     if n_rev < MIN_STRETCH_REV:
         return None
-    n_r = 2 ** math.ceil(math.log2(4 * float(ords.max())))  # samples/rev: the comb below n_r/4
+    n_r = samples_per_rev(fsd, curve, ords)
     grid = np.arange(theta[0], theta[-1], 1.0 / n_r)
     o_ax = np.fft.rfftfreq(grid.size, 1.0 / n_r)
     win = np.hanning(grid.size)
@@ -162,7 +172,7 @@ def unconfirmed_steps(
     """
     t = np.arange(signals[0].size) / fsd
     theta = curve.shaft_angle_rev(t)
-    n_r = 2 ** math.ceil(math.log2(4 * float(ords.max())))
+    n_r = samples_per_rev(fsd, curve, ords)
     grid = np.arange(theta[0], theta[-1], 1.0 / n_r)
     out = np.zeros(curve.time_s.size, dtype=bool)
     nw = int(CONFIRM_WINDOW_REV * n_r)
@@ -176,7 +186,10 @@ def unconfirmed_steps(
     o_ax = np.fft.rfftfreq(nw, 1.0 / n_r)
     covered = np.zeros(out.size, dtype=bool)
     confirmed = np.zeros(out.size, dtype=bool)
-    for i in range(0, grid.size - nw + 1, nw // 2):
+    starts = list(range(0, grid.size - nw + 1, nw // 2))
+    if starts[-1] != grid.size - nw:  # the last window ends with the record
+        starts.append(grid.size - nw)
+    for i in starts:
         ok = False
         for xs, os_ in zip(sigs, kept, strict=True):
             seg = xs[i : i + nw]
@@ -184,11 +197,19 @@ def unconfirmed_steps(
             if any(line_prominence_db(mag, o_ax, o, CONFIRM_WINDOW_REV) >= DETECT_DB for o in os_):
                 ok = True
                 break
-        inside = (curve.time_s >= tg[i]) & (curve.time_s <= tg[i + nw - 1])
+        lo = -np.inf if i == 0 else tg[i]  # the first and last windows hold the ends
+        hi = np.inf if i == starts[-1] else tg[i + nw - 1]
+        inside = (curve.time_s >= lo) & (curve.time_s <= hi)
         covered |= inside
         if ok:
             confirmed |= inside
     return covered & ~confirmed
 
 
-__all__ = ["line_prominence_db", "orders_shown", "selected_score", "unconfirmed_steps"]
+__all__ = [
+    "line_prominence_db",
+    "orders_shown",
+    "samples_per_rev",
+    "selected_score",
+    "unconfirmed_steps",
+]

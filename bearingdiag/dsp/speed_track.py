@@ -361,8 +361,10 @@ def track_speed(
 
     kept = orders_shown(signals, fsd, curve, ords)
     if kept is not None:
-        score, slip_free = selected_score(pks, df, grid, kept)
-        second = _ridge_curve(t_fr, grid, score, slip_free, hop / fsd, max_rate_per_s, f_lo)
+        score2, slip2 = selected_score(pks, df, grid, kept)
+        second = _ridge_curve(
+            t_fr, grid, score2, slip2, hop / fsd, max_rate_per_s, f_lo, judge=score
+        )
         if not second.lost.all():
             shown = "; ".join(
                 f"{'envelope' if i else 'record'} {', '.join(f'{o:g}' for o in os_)}"
@@ -403,20 +405,24 @@ def _ridge_curve(
     dt_fr: float,
     max_rate_per_s: float,
     f_lo: float,
+    judge: np.ndarray | None = None,
 ) -> SpeedCurve:
     """Notes 3 and 6 of :func:`track_speed`: the Viterbi ridge through ``score``, the
-    harmonic-ambiguity check on ``slip_free``, confidence and lost flags, sub-grid offsets;
-    the curve's method holds only the ridge's notes ("; ambiguous …", "; … moved …")."""
+    harmonic-ambiguity check on ``slip_free``, confidence and lost flags (from ``judge``, the
+    full comb's score, when given: the second comb chooses the path, the confidence keeps
+    its meaning), sub-grid offsets; the curve's method holds only the ridge's notes
+    ("; ambiguous …", "; … moved …")."""
     n_g = grid.size
     max_step = max(1, math.ceil(math.log1p(max_rate_per_s * dt_fr) / math.log1p(TRACK_GRID_REL)))
     path = _ridge(score, max_step, penalty=0.01)
     path, n_moved = _resolve_three_halves(slip_free, path)
     f_r = grid[path]
-    best = score[path, np.arange(t_fr.size)]
-    gain = best - np.median(score, axis=0)
+    ref = score if judge is None else judge
+    best = ref[path, np.arange(t_fr.size)]
+    gain = best - np.median(ref, axis=0)
     conf = np.clip((gain - TRACK_LOST_DB) / (TRACK_FULL_DB - TRACK_LOST_DB), 0.0, 1.0)
     lost = gain < TRACK_LOST_DB
-    amb, r_amb = _relative_ambiguity(score, path, best)
+    amb, r_amb = _relative_ambiguity(ref, path, best)
     amb_note = ""
     if amb > SUBHARMONIC_RATIO:
         # the ridge scaled by a small ratio explains the comb nearly as well (e.g. 3/2: the
