@@ -262,7 +262,7 @@ def track_speed(
 ) -> SpeedCurve:
     """Tacholess instantaneous shaft speed from the vibration (multi-order ridge tracking).
 
-    The function is long for its documentation (this docstring is ~65 of its lines); the steps
+    The function is long for its documentation (this docstring is ~75 of its lines); the steps
     of the Notes are the helpers above it.
 
     Parameters
@@ -329,6 +329,12 @@ def track_speed(
        orders alone, whose lines keep their ratio to the speed, scores ≥ 3 dB more at 2/3 of
        the ridge than at the ridge, the frame moves there (the ball-pass orders of a ridge at
        3/2 of the speed land on BPFI lines; Peeters et al. 2019, Schmidt et al. 2018).
+    7. Second comb (:mod:`bearingdiag.dsp.speed_select`): each comb order of the record and of
+       the envelope is kept only if its line stands ≥ 12 dB along the refined curve over its
+       longest confidently found stretch; the ridge (steps 3 and 6) is followed again on the
+       kept orders, its confidence and lost flags still read on the full comb, and refined.
+    8. Coherent confirmation: a step that no 16-revolution window along the final curve
+       confirms (no comb line ≥ 12 dB in the window's order spectrum) is flagged lost.
 
     References
     ----------
@@ -408,9 +414,9 @@ def _ridge_curve(
     judge: np.ndarray | None = None,
 ) -> SpeedCurve:
     """Notes 3 and 6 of :func:`track_speed`: the Viterbi ridge through ``score``, the
-    harmonic-ambiguity check on ``slip_free``, confidence and lost flags (from ``judge``, the
-    full comb's score, when given: the second comb chooses the path, the confidence keeps
-    its meaning), sub-grid offsets; the curve's method holds only the ridge's notes
+    harmonic-ambiguity check on ``slip_free``, lost flags (the path's own comb not found),
+    confidence (from ``judge``, the full comb's score, when given: the second comb measures
+    the path, the confidence keeps its meaning), sub-grid offsets; the curve's method holds only the ridge's notes
     ("; ambiguous …", "; … moved …")."""
     n_g = grid.size
     max_step = max(1, math.ceil(math.log1p(max_rate_per_s * dt_fr) / math.log1p(TRACK_GRID_REL)))
@@ -418,10 +424,12 @@ def _ridge_curve(
     path, n_moved = _resolve_three_halves(slip_free, path)
     f_r = grid[path]
     ref = score if judge is None else judge
-    best = ref[path, np.arange(t_fr.size)]
+    cols_all = np.arange(t_fr.size)
+    best = ref[path, cols_all]
     gain = best - np.median(ref, axis=0)
     conf = np.clip((gain - TRACK_LOST_DB) / (TRACK_FULL_DB - TRACK_LOST_DB), 0.0, 1.0)
-    lost = gain < TRACK_LOST_DB
+    # lost where the path's own comb is not found (its speed is then interpolated)
+    lost = score[path, cols_all] - np.median(score, axis=0) < TRACK_LOST_DB
     amb, r_amb = _relative_ambiguity(ref, path, best)
     amb_note = ""
     if amb > SUBHARMONIC_RATIO:
