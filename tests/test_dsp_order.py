@@ -160,8 +160,13 @@ def test_tacholess_inner_race_run_up_follows_the_envelope_shaft_orders():
     err = np.abs(cur.rpm_at(tt) / truth.rpm_at(tt) - 1)
     assert np.median(err) <= 0.005
     # read on a shaft harmonic (never on a ball-pass order, whose phase slips with the cage)
+    import re
+
+    refined = re.findall(
+        r"phase-refined on the (?:envelope|record)'s order (\S+?)(?:;|$)", cur.method
+    )
     assert "the envelope's order" in cur.method
-    assert cur.method.split("order ")[-1] in ("1", "2", "3")
+    assert refined and refined[-1] in ("1", "2", "3")
 
 
 def test_tacholess_ridge_is_not_fooled_by_ball_pass_lines_at_three_halves():

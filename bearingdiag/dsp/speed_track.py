@@ -398,8 +398,8 @@ def _confirm(signals, fsd, curve, ords, kept) -> SpeedCurve:
         curve,
         lost=curve.lost | bad,
         confidence=np.where(bad, 0.0, curve.confidence),
-        method=curve.method + f"; {100 * bad.mean():.0f} % of the steps unconfirmed by the "
-        "angle-domain lines (lost)",
+        method=curve.method + f"; {int(bad.sum())} step(s) unconfirmed by the angle-domain "
+        "lines (lost)",
     )
 
 
@@ -416,8 +416,8 @@ def _ridge_curve(
     """Notes 3 and 6 of :func:`track_speed`: the Viterbi ridge through ``score``, the
     harmonic-ambiguity check on ``slip_free``, lost flags (the path's own comb not found),
     confidence (from ``judge``, the full comb's score, when given: the second comb measures
-    the path, the confidence keeps its meaning), sub-grid offsets; the curve's method holds only the ridge's notes
-    ("; ambiguous …", "; … moved …")."""
+    the path, the confidence keeps its meaning), sub-grid offsets; the curve's method holds
+    only the ridge's notes ("; ambiguous …", "; … moved …")."""
     n_g = grid.size
     max_step = max(1, math.ceil(math.log1p(max_rate_per_s * dt_fr) / math.log1p(TRACK_GRID_REL)))
     path = _ridge(score, max_step, penalty=0.01)
