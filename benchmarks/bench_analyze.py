@@ -1,8 +1,12 @@
 """Speed and memory of `analyze` on a 10 s, 50 kHz recording (and peak RSS on 60 s).
 
-Targets (design.md): in-process ≤ 0.25 s; whole CLI run ≤ 1.5 s; peak memory for a 60 s
-record ≤ 400 MB. Prints per-stage times and the ratio to one ``numpy.fft.rfft`` of the same
-record (the floor of any spectral method), measured in the same process.
+Targets (design.md, issue 16): in-process ≤ 0.1 s; whole CLI run ≤ 1.5 s; peak memory for a
+60 s record ≤ 400 MB. Prints per-stage times and the ratio to one ``numpy.fft.rfft`` of the
+same record (the floor of any spectral method), measured in the same process.
+
+The 0.1 s is the issue's figure on its own machine, where the analysis took 147 ms = 32× one
+rfft, i.e. its rfft took 4.6 ms: there 0.1 s is ≈ 22× one rfft. On another machine the ratio
+is the target that travels (``RATIO_TARGET``); both are printed.
 
 Run: ``python benchmarks/bench_analyze.py``.
 """
@@ -31,6 +35,10 @@ from bearingdiag.io import write_sidecar, write_wav
 from bearingdiag.io.recording import Recording
 
 FS = 50_000.0
+#: the in-process target as measured by the issue: 0.1 s on a machine whose rfft of this record
+#: took 147 ms / 32 = 4.6 ms, i.e. 0.1 s / 4.6 ms ≈ 22 rffts
+TARGET_S = 0.1
+RATIO_TARGET = TARGET_S / (0.147 / 32)
 
 
 def _record(duration_s: float) -> np.ndarray:
@@ -65,7 +73,9 @@ def main() -> None:
     print(f"load average (1, 5, 15 min): {load}  (times are meaningful below ~1.5 on 2 cores)")
     print(f"numpy.fft.rfft (baseline)   {1e3 * t_fft:8.1f} ms")
     print(
-        f"analyze, in-process         {1e3 * t_an:8.1f} ms  ratio {t_an / t_fft:6.1f}x  (≤ 250 ms)"
+        f"analyze, in-process         {1e3 * t_an:8.1f} ms  ratio {t_an / t_fft:6.1f}x  "
+        f"(≤ {1e3 * TARGET_S:.0f} ms; ≤ {RATIO_TARGET:.0f}x one rfft: the issue's 0.1 s on its "
+        "machine, where 147 ms was 32x)"
     )
     # the record-only stages (indicators, ISO zone, trend bands) run on a second thread: the
     # process's CPU time is the work done, the wall time above what a caller waits

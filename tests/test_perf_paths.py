@@ -111,8 +111,9 @@ def test_speed_comb_from_the_record_spectrum_equals_its_own_fft():
 
 def test_record_only_stages_on_a_second_thread_give_the_inline_result(monkeypatch):
     """Indicators, ISO zone and envelope trend bands computed alongside the speed and band
-    stages (pipeline._Side) give the very result of computing them in turn, as a pool worker
-    does (an SKF 6205 inner-race fault simulated by tests/synth.py)."""
+    stages, and the pre-whitened bands alongside the raw ones (pipeline._Side, a
+    diagnose._threads.SideThread), give the very result of computing them in turn, as a pool
+    worker does (an SKF 6205 inner-race fault simulated by tests/synth.py)."""
     from synth import impulse_train
 
     from bearingdiag.bearing.geometry import load_bearing
@@ -135,7 +136,9 @@ def test_record_only_stages_on_a_second_thread_give_the_inline_result(monkeypatc
     threaded = pipeline.analyze(rec, b, rpm=1797).to_dict()
     with pipeline.inline_side_stages():  # as a serial batch runs it
         inline = pipeline.analyze(rec, b, rpm=1797).to_dict()
-    assert sides == [True, False]  # the main thread's analysis took a second one, then not
+    # the main thread's analysis took a second thread twice (record-only stages, whitened
+    # bands), the serial batch's none
+    assert sides == [True, True, False, False]
     threaded.pop("timings_s", None), inline.pop("timings_s", None)
     assert threaded["diagnosis"]["fault"] == "inner"
     assert threaded == inline
@@ -152,4 +155,18 @@ def test_an_error_on_the_second_thread_is_raised_by_analyze(monkeypatch):
     rng = np.random.default_rng(2)
     rec = Recording(rng.standard_normal(40_000), 20_000.0, "m/s^2")
     with pytest.raises(RuntimeError, match="side stage failed"):
+        pipeline.analyze(rec, "skf-6205", rpm=1797)
+
+
+def test_an_error_in_the_whitened_bands_thread_is_raised_by_analyze(monkeypatch):
+    from bearingdiag.diagnose import bands, pipeline
+    from bearingdiag.io.recording import Recording
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("whitened bands failed")
+
+    monkeypatch.setattr(bands, "_whitened_bands", broken)
+    rng = np.random.default_rng(2)
+    rec = Recording(rng.standard_normal(40_000), 20_000.0, "m/s^2")
+    with pytest.raises(RuntimeError, match="whitened bands failed"):
         pipeline.analyze(rec, "skf-6205", rpm=1797)

@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from bearingdiag.diagnose._threads import SideThread
 from bearingdiag.diagnose.config import AnalysisConfig
 from bearingdiag.dsp.whitening import line_bins, without_shaft_lines
 from bearingdiag.errors import ParameterError
@@ -97,38 +98,70 @@ def candidate_bands(
     # The pre-whitened band has no discrete part left to beat (every line is flattened to the
     # noise level), so it may start right above the cyclic frequencies the rule examines.
     f_lo_cpw = min(alpha_max, f_lo) if opts.cpw_low_band else f_lo
-    bands: dict[str, Band] = {}
-    kg_raw = kg_w = None
-    # X/|X| once for both whitened bands (the same spectrum)
-    white = whiten(spec) if {"kurtogram-cpw", "cpw"} & set(opts.bands) else None
-    for name in opts.bands:
-        if name == "kurtogram":
-            xk = _raw_kurtogram_input(spec, n, fs, f_lo, opts)
-            bands[name], kg_raw = _kurtogram_band(xk, spec, n, fs, f_max, alpha_max, opts, f_lo)
-            del xk
-        elif name == "kurtogram-low":
-            low = low_kurtogram_band(spec, n, fs, f_max, shaft_hz, alpha_max, f_lo, opts)
-            if low is not None:
-                bands[name] = low
-        elif name == "kurtogram-cpw":
-            # the kurtogram of the pre-whitened signal (discrete part removed): every band
-            # above the cyclic frequencies examined is eligible (issue 14.2, methods.md §4)
-            bands[name], kg_w = whitened_kurtogram_band(
-                spec, n, fs, f_max, alpha_max, f_lo_cpw, opts, white=white
-            )
-        elif name == "cpw":
-            bands[name] = _cpw_band(spec, n, fs, f_lo_cpw, alpha_max, white=white)
-        else:
-            raise ParameterError(
-                f"unknown band method {name!r} (kurtogram, kurtogram-low, kurtogram-cpw, cpw)"
-            )
-    del white
+    unknown = [nm for nm in opts.bands if nm not in _BAND_METHODS]
+    if unknown:
+        raise ParameterError(
+            f"unknown band method {unknown[0]!r} (kurtogram, kurtogram-low, kurtogram-cpw, cpw)"
+        )
+    # the pre-whitened bands on a second core while the raw ones are computed here: the same
+    # code on the same inputs, so the same values (diagnose/_threads.py; issue 16)
+    white_names = tuple(nm for nm in opts.bands if nm in ("kurtogram-cpw", "cpw"))
+    side = SideThread(_whitened_bands, spec, n, fs, f_max, alpha_max, f_lo_cpw, opts, white_names)
+    raw: dict[str, Band] = {}
+    kg_raw = None
+    try:
+        for name in opts.bands:
+            if name == "kurtogram":
+                xk = _raw_kurtogram_input(spec, n, fs, f_lo, opts)
+                raw[name], kg_raw = _kurtogram_band(xk, spec, n, fs, f_max, alpha_max, opts, f_lo)
+                del xk
+            elif name == "kurtogram-low":
+                low = low_kurtogram_band(spec, n, fs, f_max, shaft_hz, alpha_max, f_lo, opts)
+                if low is not None:
+                    raw[name] = low
+    finally:
+        side.join()
+    white_bands, kg_w = side.result()
+    both = {**raw, **white_bands}
+    bands = {nm: both[nm] for nm in opts.bands if nm in both}
     if opts.detection.line_p > 0:
         bands = random_part_ses(
             bands, spec, n, fs, alpha_max, opts.detection.line_p, opts.detection.joint.confirm_p
         )
     del spec
     return bands, (kg_raw if kg_raw is not None else kg_w), f_lo, alpha_max
+
+
+_BAND_METHODS = ("kurtogram", "kurtogram-low", "kurtogram-cpw", "cpw")
+
+
+def _whitened_bands(
+    spec: np.ndarray,
+    n: int,
+    fs: float,
+    f_max: float,
+    alpha_max: float,
+    f_lo_cpw: float,
+    opts: AnalysisConfig,
+    names: tuple[str, ...],
+) -> tuple[dict[str, Band], Any]:
+    """The pre-whitened candidate bands ``names`` (``kurtogram-cpw``, ``cpw``) of
+    :func:`candidate_bands`, and the whitened record's kurtogram (None when not computed)."""
+    out: dict[str, Band] = {}
+    kg_w = None
+    if not names:
+        return out, kg_w
+    white = whiten(spec)  # X/|X| once for both whitened bands (the same spectrum)
+    for name in names:
+        if name == "kurtogram-cpw":
+            # the kurtogram of the pre-whitened signal (discrete part removed): every band
+            # above the cyclic frequencies examined is eligible (issue 14.2, methods.md §4)
+            out[name], kg_w = whitened_kurtogram_band(
+                spec, n, fs, f_max, alpha_max, f_lo_cpw, opts, white=white
+            )
+        else:
+            out[name] = _cpw_band(spec, n, fs, f_lo_cpw, alpha_max, white=white)
+    return out, kg_w
 
 
 def random_part_ses(

@@ -12,17 +12,15 @@ Method: physics.md §4 (Randall & Antoni 2011; Antoni 2007; Smith & Randall 2015
 
 from __future__ import annotations
 
-import contextlib
-import contextvars
-import sys
-import threading
 import time
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Mapping
 from typing import Any
 
 from bearingdiag.bearing.corrected import corrected_frequencies
 from bearingdiag.bearing.geometry import Bearing
 from bearingdiag.diagnose import assemble as asm
+from bearingdiag.diagnose._threads import SideThread
+from bearingdiag.diagnose._threads import inline_side_stages as inline_side_stages  # batch
 from bearingdiag.diagnose.bands import _most_impulsive
 from bearingdiag.diagnose.config import AnalysisConfig, default_config
 from bearingdiag.diagnose.context import Context, Overrides, resolve_context
@@ -153,73 +151,8 @@ def analyze(
         raise
 
 
-class _Side:
-    """``fn(*args)`` on a second thread, its result (or exception) on :meth:`result`.
-
-    The indicators, the ISO zone and the severity's envelope trend bands depend on the record
-    alone; numpy and scipy.fft release the GIL, so on a second core they run while the speed
-    and band stages do (issue 16), with the same values. In a worker process of a pool (batch,
-    Dask), in a thread other than the main one (a thread pool's worker: its siblings share the
-    cores already), inside :func:`inline_side_stages` (a serial batch: one job is one core),
-    and where threads cannot start, it runs inline. The thread runs in a copy of the caller's
-    context (``np.errstate`` and other context variables hold there too)."""
-
-    def __init__(self, fn: Callable[..., Any], *args: Any) -> None:
-        self._out: Any = None
-        self._err: BaseException | None = None
-        self._thread: threading.Thread | None = None
-        if not _run_inline():
-            try:
-                ctx = contextvars.copy_context()
-                self._thread = threading.Thread(
-                    target=ctx.run, args=(self._run, fn, args), daemon=True
-                )
-                self._thread.start()
-                return
-            except RuntimeError:  # no thread can start (interpreter shutting down, limits)
-                self._thread = None
-        self._run(fn, args)
-
-    def _run(self, fn: Callable[..., Any], args: tuple[Any, ...]) -> None:
-        try:
-            self._out = fn(*args)
-        except BaseException as exc:  # re-raised in the caller's thread by result()
-            self._err = exc
-
-    def join(self) -> None:
-        """Wait for the second thread, if any, to end."""
-        if self._thread is not None:
-            self._thread.join()
-
-    def result(self) -> Any:
-        self.join()
-        if self._err is not None:
-            raise self._err
-        return self._out
-
-
-_INLINE: contextvars.ContextVar[bool] = contextvars.ContextVar("bearingdiag_inline", default=False)
-
-
-@contextlib.contextmanager
-def inline_side_stages() -> Iterator[None]:
-    """Within this block every :func:`analyze` runs its record-only stages inline, on the
-    calling thread (a serial batch: ``--jobs 1`` asks for one core)."""
-    token = _INLINE.set(True)
-    try:
-        yield
-    finally:
-        _INLINE.reset(token)
-
-
-def _run_inline() -> bool:
-    """True where the record-only stages must not take a second thread: inside
-    :func:`inline_side_stages`, off the main thread (a thread pool's worker), or in a child
-    process of :mod:`multiprocessing` (a batch or Dask worker)."""
-    if _INLINE.get() or threading.current_thread() is not threading.main_thread():
-        return True
-    mp = sys.modules.get("multiprocessing")
-    return mp is not None and mp.parent_process() is not None
+#: the record-only stages' thread (kept under its former name)
+_Side = SideThread
 
 
 def _side_stages(
