@@ -158,15 +158,15 @@ def test_an_error_on_the_second_thread_is_raised_by_analyze(monkeypatch):
         pipeline.analyze(rec, "skf-6205", rpm=1797)
 
 
-def test_an_error_in_the_whitened_bands_thread_is_raised_by_analyze(monkeypatch):
+def test_an_error_in_the_side_bands_thread_is_raised_by_analyze(monkeypatch):
     from bearingdiag.diagnose import bands, pipeline
     from bearingdiag.io.recording import Recording
 
     def broken(*args, **kwargs):
-        raise RuntimeError("whitened bands failed")
+        raise RuntimeError("side bands failed")
 
-    monkeypatch.setattr(bands, "_whitened_bands", broken)
+    monkeypatch.setattr(bands, "_side_bands", broken)
     rng = np.random.default_rng(2)
     rec = Recording(rng.standard_normal(40_000), 20_000.0, "m/s^2")
-    with pytest.raises(RuntimeError, match="whitened bands failed"):
+    with pytest.raises(RuntimeError, match="side bands failed"):
         pipeline.analyze(rec, "skf-6205", rpm=1797)

@@ -103,26 +103,25 @@ def candidate_bands(
         raise ParameterError(
             f"unknown band method {unknown[0]!r} (kurtogram, kurtogram-low, kurtogram-cpw, cpw)"
         )
-    # the pre-whitened bands on a second core while the raw ones are computed here: the same
-    # code on the same inputs, so the same values (diagnose/_threads.py; issue 16)
-    white_names = tuple(nm for nm in opts.bands if nm in ("kurtogram-cpw", "cpw"))
-    side = SideThread(_whitened_bands, spec, n, fs, f_max, alpha_max, f_lo_cpw, opts, white_names)
+    # the low and pre-whitened bands on a second core while the raw kurtogram band is computed
+    # here: the same code on the same inputs, so the same values (diagnose/_threads.py; issue 16)
+    side_names = tuple(nm for nm in opts.bands if nm != "kurtogram")
+    side = SideThread(
+        _side_bands, side_names, spec, n, fs, f_max, shaft_hz, alpha_max, f_lo, f_lo_cpw, opts
+    )
     raw: dict[str, Band] = {}
     kg_raw = None
     try:
-        for name in opts.bands:
-            if name == "kurtogram":
-                xk = _raw_kurtogram_input(spec, n, fs, f_lo, opts)
-                raw[name], kg_raw = _kurtogram_band(xk, spec, n, fs, f_max, alpha_max, opts, f_lo)
-                del xk
-            elif name == "kurtogram-low":
-                low = low_kurtogram_band(spec, n, fs, f_max, shaft_hz, alpha_max, f_lo, opts)
-                if low is not None:
-                    raw[name] = low
+        if "kurtogram" in opts.bands:
+            xk = _raw_kurtogram_input(spec, n, fs, f_lo, opts)
+            raw["kurtogram"], kg_raw = _kurtogram_band(
+                xk, spec, n, fs, f_max, alpha_max, opts, f_lo
+            )
+            del xk
     finally:
         side.join()
-    white_bands, kg_w = side.result()
-    both = {**raw, **white_bands}
+    side_bands, kg_w = side.result()
+    both = {**raw, **side_bands}
     bands = {nm: both[nm] for nm in opts.bands if nm in both}
     if opts.detection.line_p > 0:
         bands = random_part_ses(
@@ -135,31 +134,37 @@ def candidate_bands(
 _BAND_METHODS = ("kurtogram", "kurtogram-low", "kurtogram-cpw", "cpw")
 
 
-def _whitened_bands(
+def _side_bands(
+    names: tuple[str, ...],
     spec: np.ndarray,
     n: int,
     fs: float,
     f_max: float,
+    shaft_hz: float,
     alpha_max: float,
+    f_lo: float,
     f_lo_cpw: float,
     opts: AnalysisConfig,
-    names: tuple[str, ...],
 ) -> tuple[dict[str, Band], Any]:
-    """The pre-whitened candidate bands ``names`` (``kurtogram-cpw``, ``cpw``) of
-    :func:`candidate_bands`, and the whitened record's kurtogram (None when not computed)."""
+    """The candidate bands ``names`` of :func:`candidate_bands` other than the raw kurtogram
+    band (``kurtogram-low``, ``kurtogram-cpw``, ``cpw``), and the whitened record's kurtogram
+    (None when not computed)."""
     out: dict[str, Band] = {}
     kg_w = None
-    if not names:
-        return out, kg_w
-    white = whiten(spec)  # X/|X| once for both whitened bands (the same spectrum)
+    # X/|X| once for both whitened bands (the same spectrum)
+    white = whiten(spec) if {"kurtogram-cpw", "cpw"} & set(names) else None
     for name in names:
-        if name == "kurtogram-cpw":
+        if name == "kurtogram-low":
+            low = low_kurtogram_band(spec, n, fs, f_max, shaft_hz, alpha_max, f_lo, opts)
+            if low is not None:
+                out[name] = low
+        elif name == "kurtogram-cpw":
             # the kurtogram of the pre-whitened signal (discrete part removed): every band
             # above the cyclic frequencies examined is eligible (issue 14.2, methods.md §4)
             out[name], kg_w = whitened_kurtogram_band(
                 spec, n, fs, f_max, alpha_max, f_lo_cpw, opts, white=white
             )
-        else:
+        elif name == "cpw":
             out[name] = _cpw_band(spec, n, fs, f_lo_cpw, alpha_max, white=white)
     return out, kg_w
 
