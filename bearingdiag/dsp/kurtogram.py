@@ -9,13 +9,18 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
-from functools import lru_cache
 
 import numpy as np
 import scipy.fft as sfft
 
 from bearingdiag.dsp import _validate as V
-from bearingdiag.dsp._kurtogram_filters import FIR1_16, FIR1_24, _filters  # noqa: F401 (re-exported)
+from bearingdiag.dsp._kurtogram_filters import (  # noqa: F401 (re-exported)
+    FIR1_16,
+    FIR1_24,
+    _filters,
+    _Responses,
+    _responses,
+)
 from bearingdiag.errors import ParameterError
 
 LOG2_3_M1 = math.log2(3.0) - 1.0  # 0.585: offset of the ternary levels
@@ -156,116 +161,6 @@ def _full_spectrum_of_real(r: np.ndarray, n: int) -> np.ndarray:
     m = n - half.shape[-1]
     full[..., half.shape[-1] :] = np.conj(half[..., 1 : m + 1][..., ::-1])
     return full
-
-
-# (prototype row, ν·24 (shift in units of n/24), constant)
-_FILTER_SPEC = {
-    "h": (0, 3, np.exp(2j * np.pi * 1 / 8)),
-    "g": (1, 9, np.exp(1j * np.pi * 19 / 4) * np.exp(2j * np.pi * 3 / 8)),
-    "h1": (2, 2, np.exp(2j * np.pi * 2 / 12)),
-    "h2": (2, 6, np.exp(2j * np.pi * 2 * 3 / 12)),
-    "h3": (2, 10, np.exp(2j * np.pi * 2 * 5 / 12)),
-}
-
-
-class _Responses:
-    """DFTs of Antoni's filters, times their decimation phase, on the bins of any tree level.
-
-    Each complex filter is a real prototype p modulated by e^{j2πνn} (times a constant C): h =
-    lp·e^{j2πn/8}; g[i] = h[15 − i]·(−1)^(i+1) = e^{jπ·19/4}·lp[15 − i]·e^{j2π(3/8)i}; h1, h2,
-    h3 = lp1·e^{j2πνn} with ν = 1/12, 3/12, 5/12. Keeping MATLAB sample s+1 of every q
-    (s = q − 1) multiplies the spectrum by e^{j2πsl/n}, i.e. advances p by s samples. So on n
-    bins F[l]·e^{j2πsl/n} = C·e^{j2πsν}·P_s[l − νn], and on the n/2^k bins of level k it is the
-    same sequence taken every 2^k-th bin. Only the three real half-spectra P_s are stored.
-    """
-
-    def __init__(self, n: int):
-        if n % 24:
-            raise ValueError("n must be a multiple of 24")  # internal invariant
-        lp = FIR1_16
-        lp1 = FIR1_24
-        self.n = n
-        self.half = np.empty((3, n // 2 + 1), dtype=np.complex128)
-        z = np.zeros(n)
-        for i, (taps, adv) in enumerate(((lp, 1), (lp[15::-1], 1), (lp1, 2))):
-            z[:] = 0.0
-            z[n - adv :] = taps[:adv]  # the taps advanced by ``adv`` samples (circularly)
-            z[: taps.size - adv] = taps[adv:]
-            self.half[i] = sfft.rfft(z)
-        self._half32: np.ndarray | None = None
-
-    def _halves(self, dtype) -> np.ndarray:
-        """The half-spectra in ``dtype`` (complex64: a copy, made once)."""
-        if dtype == np.complex128:
-            return self.half
-        if self._half32 is None:
-            self._half32 = self.half.astype(np.complex64)
-        return self._half32
-
-    def _take(
-        self, row: int, start: int, stop: int, step: int, out: np.ndarray, c: complex
-    ) -> None:
-        """out[:] = c·P_row[start:stop:step] with P the full (Hermitian) spectrum, stop <= n."""
-        n = self.n
-        hh = self._halves(out.dtype)[row]
-        nh = n // 2  # bins 0..nh come straight from the half spectrum
-        cnt_lo = 0 if start > nh else (min(stop, nh + 1) - start + step - 1) // step
-        cnt_lo = min(cnt_lo, out.size)
-        if cnt_lo > 0:
-            np.multiply(hh[start : start + step * cnt_lo : step], c, out=out[:cnt_lo])
-        j = start + step * cnt_lo
-        rest = out.size - cnt_lo
-        if rest > 0:
-            # P[j] = conj(P[n − j]) for j > n/2, and c·conj(p) = conj(conj(c)·p)
-            idx0 = n - j
-            seg = hh[idx0 : idx0 - step * rest if idx0 - step * rest >= 0 else None : -step]
-            dst = out[cnt_lo:]
-            np.multiply(seg[:rest], np.conj(c), out=dst)
-            np.conjugate(dst, out=dst)
-
-    def get(
-        self,
-        name: str,
-        k: int,
-        scale: float = 1.0,
-        l0: int = 0,
-        count: int | None = None,
-        out: np.ndarray | None = None,
-    ) -> np.ndarray:
-        """Response of filter ``name`` on bins l0 .. l0 + count − 1 of the n/2^k bins of level
-        k (decimation phase included), times ``scale`` (written into ``out`` if given)."""
-        row, nu24, const = _FILTER_SPEC[name]
-        n = self.n
-        step = 2**k
-        if count is None:
-            count = n // step - l0
-        shift = nu24 * n // 24
-        if out is None:
-            out = np.empty(count, dtype=np.complex128)
-        # bin l sits at P[step·l − shift], wrapping to n + step·l − shift below 0
-        l_wrap = -(-shift // step)
-        na = max(0, min(l_wrap, l0 + count) - l0)
-        cs = complex(const * scale)
-        if na > 0:
-            self._take(row, n - shift + step * l0, n, step, out[:na], cs)
-        if na < count:
-            self._take(row, step * max(l0, l_wrap) - shift, n, step, out[na:], cs)
-        return out
-
-
-@lru_cache(maxsize=4)
-def _responses_cached(n: int) -> _Responses:
-    return _Responses(n)
-
-
-def _responses(n: int) -> _Responses:
-    """Filter responses for length n, cached for the last four lengths up to 2^20 samples
-    (≤ 25 MB each).
-
-    An analysis takes up to three kurtograms of three lengths (the raw record, the whitened
-    one, the decimated low band: :mod:`bearingdiag.diagnose.bands`); with room for only two
-    lengths each of them rebuilt its responses on every call."""
-    return _responses_cached(n) if n <= 2**20 else _Responses(n)
 
 
 _STACK_MAX = 2**20  # above this many samples per level, the memory-lean (chunked) path
