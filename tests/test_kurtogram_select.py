@@ -77,3 +77,20 @@ def test_small_tree_in_double_and_no_eligible_cell():
     np.testing.assert_array_equal(kg.kwav, ref.kwav)  # below 2^15 samples: double
     assert best == _double_choice(ref, elig)
     assert kurtogram_select(x, FS, 4, eligible=lambda lv, i, nb: False)[1] is None
+
+
+@pytest.mark.parametrize("n", [259200, 64800, 42240])
+@pytest.mark.parametrize("dtype", [np.complex64, np.complex128])
+def test_level_responses_are_the_responses_on_each_levels_bins(n, dtype):
+    """_LevelFilters derives level k + 1's filter responses from level k's every other bin;
+    they are the responses on that level's bins (_Responses.get), the same numbers."""
+    resp = K._responses(n)
+    lf = K._LevelFilters(resp, dtype)
+    for kind, names, scale in (("binary", ("h", "g"), 0.5), ("ternary", ("h1", "h2", "h3"), 1 / 3)):
+        for k in range(6):
+            if n % 2**k or (n // 2**k) % 3:
+                break
+            got = lf.get(kind, k)
+            for b, name in enumerate(names):
+                ref = resp.get(name, k, scale, out=np.empty(n // 2**k, dtype=dtype))
+                assert np.array_equal(got[b], ref), (kind, k, name)

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from typing import ClassVar
 
 import numpy as np
 import scipy.fft as sfft
@@ -163,6 +164,41 @@ def _full_spectrum_of_real(r: np.ndarray, n: int) -> np.ndarray:
     return full
 
 
+class _LevelFilters:
+    """The filters' responses on the bins of each level of the tree, level after level.
+
+    Bin l of level k sits at P[2^k·l − shift] (:meth:`_Responses.get`), so level k + 1's
+    responses are level k's every other bin: each level's is a contiguous copy of a stride-2
+    slice of the level before, rather than a gather with stride 2^k from the full spectrum
+    (the same products, bit for bit, fetched in cache order; issue 16). Only the current
+    level's arrays are kept."""
+
+    _KINDS: ClassVar[dict[str, tuple[tuple[str, ...], float]]] = {
+        "binary": (("h", "g"), 0.5),
+        "ternary": (("h1", "h2", "h3"), 1 / 3),
+    }
+
+    def __init__(self, resp: _Responses, dtype) -> None:
+        self._resp, self._dtype = resp, dtype
+        self._cur: dict[str, tuple[int, np.ndarray]] = {}
+
+    def get(self, kind: str, k: int) -> np.ndarray:
+        """The responses (rows: h, g or h1, h2, h3) on the n/2^k bins of level k."""
+        names, scale = self._KINDS[kind]
+        cur = self._cur.get(kind)
+        if cur is None or cur[0] > k:
+            r = np.empty((len(names), self._resp.n // 2**k), dtype=self._dtype)
+            for b, name in enumerate(names):
+                self._resp.get(name, k, scale, out=r[b])
+        else:
+            kk, r = cur
+            while kk < k:
+                r = np.ascontiguousarray(r[:, ::2])
+                kk += 1
+        self._cur[kind] = (k, r)
+        return r
+
+
 _STACK_MAX = 2**20  # above this many samples per level, the memory-lean (chunked) path
 _CHUNK = 2**18  # complex elements per chunk in the memory-lean path
 #: single precision (:func:`bearingdiag.dsp.kurtogram_select.kurtogram_select`) only for trees
@@ -211,18 +247,29 @@ def _fold(s3: np.ndarray, r: np.ndarray) -> np.ndarray:
 
 
 def _binary_level(
-    spec, resp: _Responses, k: int, opt: str, floor: float, workers, power: bool = False
+    spec,
+    resp: _Responses,
+    k: int,
+    opt: str,
+    floor: float,
+    workers,
+    power: bool = False,
+    lf: _LevelFilters | None = None,
 ):
     """Split every node of level k in two: children spectra and their kurtosis (and with
-    ``power`` the children's mean power: only on the stacked path, in single precision)."""
+    ``power`` the children's mean power: only on the stacked path, in single precision);
+    ``lf``: the level responses of the tree being computed (:class:`_LevelFilters`)."""
     nodes, nk = spec.shape
     m = nk // 2
     s3 = spec.reshape(nodes, 2, m)
     lean = nk * nodes > _STACK_MAX
     if not lean:
-        r = np.empty((2, nk), dtype=spec.dtype)
-        resp.get("h", k, 0.5, out=r[0])
-        resp.get("g", k, 0.5, out=r[1])
+        if lf is not None:
+            r = lf.get("binary", k)
+        else:
+            r = np.empty((2, nk), dtype=spec.dtype)
+            resp.get("h", k, 0.5, out=r[0])
+            resp.get("g", k, 0.5, out=r[1])
         ad = _fold(s3, r.reshape(2, 2, m))
         del r
     else:
@@ -257,17 +304,28 @@ def _binary_level(
 
 
 def _ternary_level(
-    spec, resp: _Responses, k: int, opt: str, floor: float, workers, power: bool = False
+    spec,
+    resp: _Responses,
+    k: int,
+    opt: str,
+    floor: float,
+    workers,
+    power: bool = False,
+    lf: _LevelFilters | None = None,
 ):
     """Kurtosis of the ternary split (level k + 1.585) of every node of level k (and with
-    ``power`` their mean power: only on the stacked path, in single precision)."""
+    ``power`` their mean power: only on the stacked path, in single precision); ``lf`` as
+    for :func:`_binary_level`."""
     nodes, nk = spec.shape
     m = nk // 3
     s3 = spec.reshape(nodes, 3, m)
     if nk * nodes <= _STACK_MAX or power:
-        r = np.empty((3, nk), dtype=spec.dtype)
-        for b, f in enumerate(("h1", "h2", "h3")):
-            resp.get(f, k, 1 / 3, out=r[b])
+        if lf is not None:
+            r = lf.get("ternary", k)
+        else:
+            r = np.empty((3, nk), dtype=spec.dtype)
+            for b, f in enumerate(("h1", "h2", "h3")):
+                resp.get(f, k, 1 / 3, out=r[b])
         t = _fold(s3, r.reshape(3, 3, m))
         del r
         c = sfft.ifft(t.reshape(3 * nodes, m), axis=-1, workers=workers, overwrite_x=True)
@@ -397,18 +455,19 @@ def _kurtogram(x, fs, nlevel, max_fault_hz, opt, workers, *, single: bool):
         ctx = (spec, resp, opt, floor, workers)
         spec = spec.astype(np.complex64)
         pd, pq = [np.ones(1)], []  # power of each cell relative to the record's
+    lf = _LevelFilters(resp, spec.dtype)
     for k in range(big_l):
         if k <= big_l - 2:  # ternary split of the level-k nodes -> level k + 1.585
-            kt = _ternary_level(spec, resp, k, opt, floor, workers, power=single)
+            kt = _ternary_level(spec, resp, k, opt, floor, workers, power=single, lf=lf)
             if single:
                 kt, et = kt
                 pq.append(et / p_rec)
             kq.append(kt)
-        spec, kk, *ek = _binary_level(spec, resp, k, opt, floor, workers, power=single)
+        spec, kk, *ek = _binary_level(spec, resp, k, opt, floor, workers, power=single, lf=lf)
         if single:
             pd.append(ek[0] / p_rec)
         kd.append(kk)
-    del spec
+    del spec, lf
 
     ncol = 3 * 2**big_l
     kwav = np.zeros((2 * big_l, ncol))
