@@ -318,8 +318,10 @@ def _raw_kurtogram_input(
     n_k = min(n, opts.kurtogram_max_samples)
     hp = spec.copy()
     hp[: math.ceil(f_hp * n / fs)] = 0.0
-    xk = sfft.irfft(hp, n=n)[:n_k]
+    xk = sfft.irfft(hp, n=n, overwrite_x=True)
     del hp
+    if n_k < n:  # the start only: the rest is not kept while the kurtogram runs
+        xk = xk[:n_k].copy()
     if opts.drs:
         from bearingdiag.dsp.whitening import discrete_random_separation
 
@@ -537,7 +539,9 @@ def whitened_kurtogram_band(
     # band *selection* on a quarter of the raw kurtogram's samples: the whitened record has no
     # strong lines to resolve, and the SES still uses the whole record
     n_k = min(n, opts.kurtogram_max_samples // 4)
-    xk = sfft.irfft(white, n=n)[:n_k]
+    xk = sfft.irfft(white, n=n)
+    if n_k < n:  # the start only: the rest is not kept while the kurtogram runs
+        xk = xk[:n_k].copy()
     band, kg = _kurtogram_band(xk, white, n, fs, f_max, alpha_max_hz, opts, f_lo)
     return replace(band, method="kurtogram-cpw"), kg
 

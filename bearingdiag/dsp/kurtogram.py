@@ -156,7 +156,27 @@ def _smooth_below(m: int) -> int:
 
 def _full_spectrum_of_real(r: np.ndarray, n: int) -> np.ndarray:
     """Full DFT (length n, last axis) of real rows from their rfft."""
-    half = sfft.rfft(r, n, axis=-1)
+    return _full_from_half(sfft.rfft(r, n, axis=-1), n)
+
+
+class _DoubleSpectrum:
+    """The level-0 spectrum in double for the cells recomputed in double
+    (:func:`bearingdiag.dsp.kurtogram_select._exact_cell`): kept as the rfft while the tree
+    runs in single precision, the full (1, n) spectrum built on the first call and kept (the
+    same numbers as :func:`_full_spectrum_of_real`; 2 bytes per sample less during the tree)."""
+
+    def __init__(self, half: np.ndarray, n: int) -> None:
+        self._half, self._n = half, n
+        self._full: np.ndarray | None = None
+
+    def __call__(self) -> np.ndarray:
+        if self._full is None:
+            self._full = _full_from_half(self._half, self._n)[None, :]
+        return self._full
+
+
+def _full_from_half(half: np.ndarray, n: int) -> np.ndarray:
+    """Full DFT (length n, last axis) of real rows from their rfft ``half``."""
     full = np.empty((*half.shape[:-1], n), dtype=np.complex128)
     full[..., : half.shape[-1]] = half
     m = n - half.shape[-1]
@@ -171,7 +191,7 @@ class _LevelFilters:
     responses are level k's every other bin: each level's is a contiguous copy of a stride-2
     slice of the level before, rather than a gather with stride 2^k from the full spectrum
     (the same products, bit for bit, fetched in cache order; issue 16). Only the current
-    level's arrays are kept."""
+    level's arrays are kept, from level 1 on."""
 
     _KINDS: ClassVar[dict[str, tuple[tuple[str, ...], float]]] = {
         "binary": (("h", "g"), 0.5),
@@ -185,8 +205,10 @@ class _LevelFilters:
     def get(self, kind: str, k: int) -> np.ndarray:
         """The responses (rows: h, g or h1, h2, h3) on the n/2^k bins of level k."""
         names, scale = self._KINDS[kind]
-        cur = self._cur.get(kind)
-        if cur is None or cur[0] > k:
+        cur = self._cur.pop(kind, None)
+        if cur is None or cur[0] > k or k <= 1:
+            # levels 0 and 1 (strides 1 and 2) straight from the spectrum: the largest
+            # arrays are not kept beside the tree's own
             r = np.empty((len(names), self._resp.n // 2**k), dtype=self._dtype)
             for b, name in enumerate(names):
                 self._resp.get(name, k, scale, out=r[b])
@@ -195,7 +217,8 @@ class _LevelFilters:
             while kk < k:
                 r = np.ascontiguousarray(r[:, ::2])
                 kk += 1
-        self._cur[kind] = (k, r)
+        if k >= 1:
+            self._cur[kind] = (k, r)
         return r
 
 
@@ -448,11 +471,12 @@ def _kurtogram(x, fs, nlevel, max_fault_hz, opt, workers, *, single: bool):
 
     kd = [_kurt_rows(xs[None, :], opt, floor)]  # level 0: the raw (real) signal
     kq = []
-    spec = _full_spectrum_of_real(xs, n_used)[None, :]  # (nodes, length)
+    half = sfft.rfft(xs, n_used, axis=-1)
     del xs
+    spec = _full_from_half(half, n_used)[None, :]  # (nodes, length)
     ctx = None
     if single:
-        ctx = (spec, resp, opt, floor, workers)
+        ctx = (_DoubleSpectrum(half, n_used), resp, opt, floor, workers)
         spec = spec.astype(np.complex64)
         pd, pq = [np.ones(1)], []  # power of each cell relative to the record's
     lf = _LevelFilters(resp, spec.dtype)
@@ -467,7 +491,7 @@ def _kurtogram(x, fs, nlevel, max_fault_hz, opt, workers, *, single: bool):
         if single:
             pd.append(ek[0] / p_rec)
         kd.append(kk)
-    del spec, lf
+    del spec, lf, half
 
     ncol = 3 * 2**big_l
     kwav = np.zeros((2 * big_l, ncol))

@@ -48,6 +48,7 @@ def _exact_cell(ctx, row: int, i: int) -> float:
     the tree only, by the operations of the full tree (so it equals :func:`fast_kurtogram`'s
     value)."""
     spec, resp, opt, floor, workers = ctx
+    spec = spec() if callable(spec) else spec  # kurtogram._DoubleSpectrum
     k = (row + 1) // 2 if row % 2 else row // 2 - 1  # binary level of the node (or parent)
     node_i = i if row % 2 else i // 3
     node, b = spec, 0
