@@ -151,9 +151,10 @@ def _side_bands(
     (None when not computed)."""
     out: dict[str, Band] = {}
     kg_w = None
-    # X/|X| once for both whitened bands (the same spectrum)
+    # X/|X| once for both whitened bands (the same spectrum); the whitened kurtogram band,
+    # computed last, may then zero its low bins in place (no second copy)
     white = whiten(spec) if {"kurtogram-cpw", "cpw"} & set(names) else None
-    for name in names:
+    for name in sorted(names, key=lambda nm: nm == "kurtogram-cpw"):
         if name == "kurtogram-low":
             low = low_kurtogram_band(spec, n, fs, f_max, shaft_hz, alpha_max, f_lo, opts)
             if low is not None:
@@ -162,7 +163,7 @@ def _side_bands(
             # the kurtogram of the pre-whitened signal (discrete part removed): every band
             # above the cyclic frequencies examined is eligible (issue 14.2, methods.md §4)
             out[name], kg_w = whitened_kurtogram_band(
-                spec, n, fs, f_max, alpha_max, f_lo_cpw, opts, white=white
+                spec, n, fs, f_max, alpha_max, f_lo_cpw, opts, white=white, overwrite_white=True
             )
         elif name == "cpw":
             out[name] = _cpw_band(spec, n, fs, f_lo_cpw, alpha_max, white=white)
@@ -504,6 +505,7 @@ def whitened_kurtogram_band(
     opts: AnalysisConfig,
     *,
     white: np.ndarray | None = None,
+    overwrite_white: bool = False,
 ) -> tuple[Band, Any]:
     """The fast-kurtogram band of the cepstrally pre-whitened record and its SES.
 
@@ -525,7 +527,10 @@ def whitened_kurtogram_band(
         Lowest eligible band edge (Hz).
     opts : AnalysisConfig
     white : numpy.ndarray, optional
-        :func:`whiten` of ``spec`` when the caller has it already (it is not modified).
+        :func:`whiten` of ``spec`` when the caller has it already (it is not modified unless
+        ``overwrite_white``).
+    overwrite_white : bool
+        ``white`` may be modified (its last reader: no copy of it is made).
 
     Returns
     -------
@@ -534,7 +539,10 @@ def whitened_kurtogram_band(
     """
     import scipy.fft as sfft
 
-    white = whiten(spec) if white is None else white.copy()
+    if white is None:
+        white = whiten(spec)
+    elif not overwrite_white:
+        white = white.copy()
     white[: math.ceil(f_lo * n / fs)] = 0.0
     # band *selection* on a quarter of the raw kurtogram's samples: the whitened record has no
     # strong lines to resolve, and the SES still uses the whole record

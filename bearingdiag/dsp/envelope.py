@@ -148,10 +148,7 @@ def _analytic_band_from_rfft(
             f"band_hz = ({f1:g}, {f2:g}) Hz holds fewer than 2 frequency bins at resolution "
             f"{df:g} Hz; widen the band or use a longer record"
         )
-    xa = spec[k1 : k2 + 1] * 2.0
-    if n % 2 == 0 and k2 == n // 2:
-        xa[-1] *= 0.5  # the Nyquist bin is its own mirror image
-    nb = xa.size
+    nb = k2 + 1 - k1
     if decimate:
         # 2·nb + 4 keeps every lag of |z|² (and the Hann window's ±1-bin spread) below Nyquist
         m = sfft.next_fast_len(max(math.ceil(pad_factor * nb), 2 * nb + 4, 16))
@@ -162,7 +159,12 @@ def _analytic_band_from_rfft(
     else:
         m, offset = n, k1
     full = np.zeros(m, dtype=dtype)
-    full[offset : offset + nb] = xa
+    # 2·X in the band, written straight into the band signal's spectrum (no band-sized copy
+    # in double beside it: the same products, ×2 and ×½ being exact)
+    xa = full[offset : offset + nb]
+    np.multiply(spec[k1 : k2 + 1], 2.0, out=xa, casting="same_kind")
+    if n % 2 == 0 and k2 == n // 2:
+        xa[-1] *= 0.5  # the Nyquist bin is its own mirror image
     del xa
     z = sfft.ifft(full, overwrite_x=True)
     z *= m / n

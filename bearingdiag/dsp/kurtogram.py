@@ -184,6 +184,10 @@ def _full_from_half(half: np.ndarray, n: int) -> np.ndarray:
     return full
 
 
+#: the first level whose responses :class:`_LevelFilters` keeps (to derive the next one's)
+_LF_FROM = 2
+
+
 class _LevelFilters:
     """The filters' responses on the bins of each level of the tree, level after level.
 
@@ -191,7 +195,7 @@ class _LevelFilters:
     responses are level k's every other bin: each level's is a contiguous copy of a stride-2
     slice of the level before, rather than a gather with stride 2^k from the full spectrum
     (the same products, bit for bit, fetched in cache order; issue 16). Only the current
-    level's arrays are kept, from level 1 on."""
+    level's arrays are kept, from level ``_LF_FROM`` on."""
 
     _KINDS: ClassVar[dict[str, tuple[tuple[str, ...], float]]] = {
         "binary": (("h", "g"), 0.5),
@@ -206,8 +210,8 @@ class _LevelFilters:
         """The responses (rows: h, g or h1, h2, h3) on the n/2^k bins of level k."""
         names, scale = self._KINDS[kind]
         cur = self._cur.pop(kind, None)
-        if cur is None or cur[0] > k or k <= 1:
-            # levels 0 and 1 (strides 1 and 2) straight from the spectrum: the largest
+        if cur is None or cur[0] > k or k <= _LF_FROM:
+            # the first levels (strides 1 to 4) straight from the spectrum: the largest
             # arrays are not kept beside the tree's own
             r = np.empty((len(names), self._resp.n // 2**k), dtype=self._dtype)
             for b, name in enumerate(names):
@@ -217,9 +221,34 @@ class _LevelFilters:
             while kk < k:
                 r = np.ascontiguousarray(r[:, ::2])
                 kk += 1
-        if k >= 1:
+        if k >= _LF_FROM:
             self._cur[kind] = (k, r)
         return r
+
+    def rows(self, kind: str, k: int, q: int):
+        """Level k's responses as one (q, n/2^k/q) array per filter, for :func:`_fold`: at
+        level 0 in single precision built one filter at a time (:class:`_LazyRows`: the
+        largest responses are not all held at once), else views of :meth:`get`."""
+        names, scale = self._KINDS[kind]
+        if k == 0 and self._dtype == np.complex64:
+            return _LazyRows(self._resp, names, scale, q, self._dtype)
+        r = self.get(kind, k)
+        return r.reshape(len(names), q, r.shape[1] // q)
+
+
+class _LazyRows:
+    """Level 0's response of each filter, as a (q, n/q) array built when indexed."""
+
+    def __init__(self, resp: _Responses, names, scale: float, q: int, dtype) -> None:
+        self._resp, self._names, self._scale, self._q, self._dtype = resp, names, scale, q, dtype
+
+    def __len__(self) -> int:
+        return len(self._names)
+
+    def __getitem__(self, f: int) -> np.ndarray:
+        n = self._resp.n
+        row = self._resp.get(self._names[f], 0, self._scale, out=np.empty(n, self._dtype))
+        return row.reshape(self._q, n // self._q)
 
 
 _STACK_MAX = 2**20  # above this many samples per level, the memory-lean (chunked) path
@@ -252,20 +281,23 @@ def _fold_chunked(s3: np.ndarray, resp: _Responses, name: str, k: int, scale: fl
             dst += s3[:, p, l0 : l0 + cnt] * resp.get(name, k, scale, p * m + l0, cnt)
 
 
-def _fold(s3: np.ndarray, r: np.ndarray) -> np.ndarray:
+def _fold(s3: np.ndarray, r) -> np.ndarray:
     """out[i, f] = Σ_p s3[i, p]·r[f, p]: each filter's response times the parent spectrum,
     folded for the decimation. In double by ``einsum`` (the reference values); in single by
-    multiply-adds, about twice as fast."""
+    multiply-adds, about twice as fast, one filter at a time (``r`` may then be
+    :class:`_LazyRows`)."""
     if s3.dtype == np.complex128:
         return np.einsum("ipm,fpm->ifm", s3, r)
     nodes, q, m = s3.shape
-    out = np.empty((nodes, r.shape[0], m), dtype=s3.dtype)
+    out = np.empty((nodes, len(r), m), dtype=s3.dtype)
     tmp = np.empty((nodes, m), dtype=s3.dtype)
-    for f in range(r.shape[0]):
-        np.multiply(s3[:, 0], r[f, 0], out=out[:, f])
+    for f in range(len(r)):
+        rf = r[f]  # (q, m); built here when ``r`` is a :class:`_LazyRows`
+        np.multiply(s3[:, 0], rf[0], out=out[:, f])
         for p in range(1, q):
-            np.multiply(s3[:, p], r[f, p], out=tmp)
+            np.multiply(s3[:, p], rf[p], out=tmp)
             out[:, f] += tmp
+        del rf
     return out
 
 
@@ -288,12 +320,12 @@ def _binary_level(
     lean = nk * nodes > _STACK_MAX
     if not lean:
         if lf is not None:
-            r = lf.get("binary", k)
+            r = lf.rows("binary", k, 2)
         else:
             r = np.empty((2, nk), dtype=spec.dtype)
             resp.get("h", k, 0.5, out=r[0])
             resp.get("g", k, 0.5, out=r[1])
-        ad = _fold(s3, r.reshape(2, 2, m))
+        ad = _fold(s3, r if lf is not None else r.reshape(2, 2, m))
         del r
     else:
         ad = np.empty((nodes, 2, m), dtype=np.complex128)
@@ -344,12 +376,12 @@ def _ternary_level(
     s3 = spec.reshape(nodes, 3, m)
     if nk * nodes <= _STACK_MAX or power:
         if lf is not None:
-            r = lf.get("ternary", k)
+            r = lf.rows("ternary", k, 3)
         else:
             r = np.empty((3, nk), dtype=spec.dtype)
             for b, f in enumerate(("h1", "h2", "h3")):
                 resp.get(f, k, 1 / 3, out=r[b])
-        t = _fold(s3, r.reshape(3, 3, m))
+        t = _fold(s3, r if lf is not None else r.reshape(3, 3, m))
         del r
         c = sfft.ifft(t.reshape(3 * nodes, m), axis=-1, workers=workers, overwrite_x=True)
         return _kurt_rows(c[:, 16:], opt, floor, inplace=True, power=power)
