@@ -136,23 +136,22 @@ def test_record_only_stages_on_a_second_thread_give_the_inline_result(monkeypatc
     threaded = pipeline.analyze(rec, b, rpm=1797).to_dict()
     with pipeline.inline_side_stages():  # as a serial batch runs it
         inline = pipeline.analyze(rec, b, rpm=1797).to_dict()
-    # the main thread's analysis took a second thread three times (trend bands, candidate
-    # bands, indicators and ISO zone), the serial batch's none
-    assert sides == [True, True, True, False, False, False]
+    # the main thread's analysis took a second thread twice (record-only stages, whitened
+    # bands), the serial batch's none
+    assert sides == [True, True, False, False]
     threaded.pop("timings_s", None), inline.pop("timings_s", None)
     assert threaded["diagnosis"]["fault"] == "inner"
     assert threaded == inline
 
 
-@pytest.mark.parametrize("stage", ["trend_stage", "record_blocks"])
-def test_an_error_on_the_second_thread_is_raised_by_analyze(monkeypatch, stage):
+def test_an_error_on_the_second_thread_is_raised_by_analyze(monkeypatch):
     from bearingdiag.diagnose import assemble, pipeline
     from bearingdiag.io.recording import Recording
 
     def broken(*args, **kwargs):
         raise RuntimeError("side stage failed")
 
-    monkeypatch.setattr(assemble, stage, broken)
+    monkeypatch.setattr(assemble, "side_stages", broken)
     rng = np.random.default_rng(2)
     rec = Recording(rng.standard_normal(40_000), 20_000.0, "m/s^2")
     with pytest.raises(RuntimeError, match="side stage failed"):

@@ -120,31 +120,14 @@ def side_stages(
 ) -> SideStages:
     """Indicators, ISO zone and (for ``trend_bands_hz``) the trend bands of ``x_sev`` (the
     start of ``x`` the severity reads; its rfft is ``spec`` when it is the whole record)."""
-    trend = trend_stage(x, fs, spec, trend_bands_hz, x_sev)
-    return SideStages(*record_blocks(x, fs, opts, relative, spec), trend)
-
-
-def trend_stage(
-    x: np.ndarray,
-    fs: float,
-    spec: np.ndarray,
-    trend_bands_hz: Mapping[str, tuple[float, float]] | None,
-    x_sev: np.ndarray | None,
-) -> EnvelopeTrend | None:
-    """The severity's envelope trend bands of ``x_sev`` (:func:`side_stages`), or None."""
     from bearingdiag.diagnose.severity.content import envelope_trend_bands
 
-    if trend_bands_hz is None or x_sev is None or not fs:
-        return None
-    x_spec = spec if x_sev.size == x.size else None
-    return envelope_trend_bands(x_sev, fs, trend_bands_hz, x_spec)
-
-
-def record_blocks(
-    x: np.ndarray, fs: float, opts: AnalysisConfig, relative: bool, spec: np.ndarray
-) -> tuple[rr.Indicators, rr.IsoZone]:
-    """The record's indicators and ISO 10816 zone (:func:`side_stages`)."""
-    return indicator_block(x, fs, relative), iso_block(x, fs, opts, relative, spec)
+    trend = None
+    if trend_bands_hz is not None and x_sev is not None and fs:
+        x_spec = spec if x_sev.size == x.size else None
+        trend = envelope_trend_bands(x_sev, fs, trend_bands_hz, x_spec)
+    ind = indicator_block(x, fs, relative)
+    return SideStages(ind, iso_block(x, fs, opts, relative, spec), trend)
 
 
 def artifacts(

@@ -141,10 +141,7 @@ def analyze(
         raise ParameterError("pass either context= or bearing/rpm/loads/clearance, not both")
     prep = prepare(recording)
     prep.spectrum  # noqa: B018 - computed here, before a second thread reads it too
-    # the severity's trend bands beside the speed stage; the indicators and the ISO zone
-    # beside the detection (:func:`_analyze_at_speed`): the second core then has one task at
-    # a time beside the candidate bands' (diagnose/bands.py)
-    side = _Side(_trend_stage, prep, opts, severity)
+    side = _Side(_side_stages, prep, opts, severity)
     try:
         speed, sdec = _speed(recording, prep, context, opts, rpm_profile, tacho_ppr, tacholess)
         return _analyze_at_speed(recording, prep, context, opts, speed, sdec, t0,
@@ -158,10 +155,10 @@ def analyze(
 _Side = SideThread
 
 
-def _trend_stage(
+def _side_stages(
     prep: Prepared, opts: AnalysisConfig, severity: SeverityOptions | Mapping[str, Any] | None
-) -> Any:
-    """:func:`~bearingdiag.diagnose.assemble.trend_stage` of the prepared record, with the
+) -> asm.SideStages:
+    """:func:`~bearingdiag.diagnose.assemble.side_stages` of the prepared record, with the
     trend bands of the severity configuration this call resolves to (none when the call's
     severity options are invalid: the severity stage then reports them)."""
     try:
@@ -169,7 +166,7 @@ def _trend_stage(
     except Exception:  # reported where the severity stage resolves them
         bands_hz = None
     x_sev = None if prep.relative else prep.x[: opts.segment_max_samples]
-    return asm.trend_stage(prep.x, prep.fs, prep.spectrum, bands_hz, x_sev)
+    return asm.side_stages(prep.x, prep.fs, opts, prep.relative, prep.spectrum, bands_hz, x_sev)
 
 
 def _speed(
@@ -213,8 +210,7 @@ def _analyze_at_speed(
     side: _Side | None = None,
 ) -> rr.Result:
     """Frequencies, record span, bands, families, indicators, severity, result (timed);
-    ``side``: the severity's trend bands started ahead (:class:`_Side` of
-    :func:`_trend_stage`), else computed here."""
+    ``side``: the record-only stages started ahead (:class:`_Side`), else computed here."""
     timings: dict[str, float] = {"speed": time.perf_counter() - t0}
     x, fs, b = prep.x, prep.fs, ctx.bearing
     freqs = corrected_frequencies(
@@ -231,18 +227,14 @@ def _analyze_at_speed(
                     ses_average=ses_average, spec=prep.spectrum)  # fmt: skip
     timings["bands"] = time.perf_counter() - t1
     t2 = time.perf_counter()
-    blocks = _Side(asm.record_blocks, x, fs, opts, prep.relative, prep.spectrum)
-    try:
-        det = detection_stage(bs, freqs, span, refined=bool(speed.rpm_refined), opts=opts,
-                              x=x, fs=fs, sdec=sdec)  # fmt: skip
-    finally:
-        blocks.join()
+    det = detection_stage(bs, freqs, span, refined=bool(speed.rpm_refined), opts=opts,
+                          x=x, fs=fs, sdec=sdec)  # fmt: skip
     timings["detect"] = time.perf_counter() - t2
     t3 = time.perf_counter()
     if side is None:
-        side = _Side(_trend_stage, prep, opts, severity)
-    trend = side.result()
-    ind, iso = blocks.result()
+        side = _Side(_side_stages, prep, opts, severity)
+    ss = side.result()
+    ind, iso = ss.indicators, ss.iso
     timings["indicators"] = time.perf_counter() - t3
     shown = det.bands[det.win_band] if det.win_band else _most_impulsive(det.bands)
     operating = asm.operating_block(speed, ctx, freqs)
@@ -255,7 +247,7 @@ def _analyze_at_speed(
         opts=opts, x=x_sev, fs=fs, runtime=runtime,
         # the record's spectrum when the trend bands read the whole (mean-removed) record
         x_spectrum=prep.spectrum if x_sev is not None and x_sev.size == x.size else None,
-        envelope_trend=trend,
+        envelope_trend=ss.envelope_trend,
     )  # fmt: skip
     timings["severity"] = time.perf_counter() - t4
     if "cache" in runtime:
