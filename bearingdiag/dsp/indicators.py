@@ -101,13 +101,14 @@ def indicators(x, fs: float | None = None) -> Indicators:
     mu = float(np.mean(x))
     xc = x - mu
     ax = np.abs(xc)
-    x2 = xc * xc
-    m2 = float(np.sum(x2)) / n
-    rms = float(np.sqrt(m2))
     peak = float(np.max(ax))
     mean_abs = float(np.sum(ax)) / n
     np.sqrt(ax, out=ax)
     sqrt_mean = float(np.sum(ax)) / n
+    x2 = np.multiply(xc, xc, out=ax)  # |x|'s buffer: two full-length arrays, not three
+    del ax
+    m2 = float(np.sum(x2)) / n
+    rms = float(np.sqrt(m2))
     if m2 > 0:
         kurt = float(np.dot(x2, x2)) / n / m2**2
         skew = float(np.dot(x2, xc)) / n / m2**1.5
