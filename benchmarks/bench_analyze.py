@@ -61,11 +61,13 @@ def main() -> None:
     b = load_bearing("skf-6205")
     analyze(rec, b, rpm=1797)  # warm-up: imports, caches
     t_fft = _median(lambda: np.fft.rfft(x), 20)
-    runs, cpu = [], []
+    runs, cpu, cpu_main = [], [], []
     for _ in range(7):
-        c0 = time.process_time()
+        c0, m0 = time.process_time(), time.thread_time()
         runs.append(analyze(rec, b, rpm=1797))
         cpu.append(time.process_time() - c0)
+        cpu_main.append(time.thread_time() - m0)
+    t_fft_cpu = min(_thread_cpu(lambda: np.fft.rfft(x)) for _ in range(20))
     t_an = statistics.median(r.timings_s["total"] for r in runs)
     c_an = statistics.median(cpu)
     load = ", ".join(f"{v:.2f}" for v in os.getloadavg())
@@ -80,6 +82,14 @@ def main() -> None:
     # the record-only stages (indicators, ISO zone, trend bands) run on a second thread: the
     # process's CPU time is the work done, the wall time above what a caller waits
     print(f"  CPU time of the process     {1e3 * c_an:8.1f} ms  ratio {c_an / t_fft:6.1f}x")
+    # on a loaded machine the wall times above are inflated; the calling thread's CPU time
+    # (its own work, not its waits for the second thread) against one rfft's is a bound
+    # that holds there too (the best of the runs, as the least disturbed)
+    c_main = min(cpu_main)
+    print(
+        f"  CPU time of the calling thread {1e3 * c_main:5.1f} ms  ratio "
+        f"{c_main / t_fft_cpu:6.1f}x one rfft's CPU time ({1e3 * t_fft_cpu:.1f} ms; best runs)"
+    )
     for k in runs[0].timings_s:
         if k != "total":
             v = statistics.median(r.timings_s[k] for r in runs)
@@ -110,6 +120,12 @@ def main() -> None:
             )
         else:
             print("peak RSS: GNU time not found (apt-get install time)")
+
+
+def _thread_cpu(fn) -> float:
+    t0 = time.thread_time()
+    fn()
+    return time.thread_time() - t0
 
 
 def _peak_mb(gnu_time: str, cmd: list[str]) -> float:
