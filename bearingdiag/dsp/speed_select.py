@@ -19,7 +19,6 @@ import numpy as np
 
 from bearingdiag.dsp.speed_comb import DETECT_DB
 from bearingdiag.dsp.speed_curve import SpeedCurve
-from bearingdiag.dsp.speed_track import comb_parts
 
 #: a stretch read for the comb's lines must hold at least this many shaft revolutions (the
 #: prominence's reference band spans ±20 bins of 1/n_rev orders around each order)
@@ -123,24 +122,6 @@ def orders_shown(
     return tuple(kept)
 
 
-def selected_score(
-    pks: list[np.ndarray], df: float, grid: np.ndarray, kept: tuple[tuple[float, ...], ...]
-) -> tuple[np.ndarray, np.ndarray]:
-    """The comb score (grid × frames) of the orders ``kept`` per signal (their STFT
-    prominences ``pks``, bin spacing ``df``): per order the better of the signals that show
-    it, the mean over the distinct orders; and the same for its integer (slip-free) orders."""
-    per_order: dict[float, np.ndarray] = {}
-    for pk, os_ in zip(pks, kept, strict=True):
-        if not os_:
-            continue
-        for o, part in zip(os_, comb_parts(pk, df, grid, np.asarray(os_)), strict=True):
-            per_order[o] = part if o not in per_order else np.maximum(per_order[o], part)
-    score = sum(per_order.values()) / len(per_order)
-    shaft = [p for o, p in per_order.items() if abs(o - round(o)) < 1e-9]
-    slip_free = sum(shaft) / len(shaft) if shaft else np.zeros_like(score)
-    return score, slip_free
-
-
 #: the coherence window of :func:`unconfirmed_steps` (shaft revolutions; hop half of it)
 CONFIRM_WINDOW_REV = 16.0
 
@@ -210,6 +191,5 @@ __all__ = [
     "line_prominence_db",
     "orders_shown",
     "samples_per_rev",
-    "selected_score",
     "unconfirmed_steps",
 ]

@@ -363,7 +363,7 @@ def track_speed(
     for _ in range(2):
         curve = _refine_phase(signals, fsd, curve, ords) or curve
     # Notes 7: the comb of the lines the record shows along the refined curve
-    from bearingdiag.dsp.speed_select import orders_shown, selected_score
+    from bearingdiag.dsp.speed_select import orders_shown
 
     kept = orders_shown(signals, fsd, curve, ords)
     if kept is not None:
@@ -459,6 +459,24 @@ def _ridge_curve(
     if lost.any():
         f_r[lost] = np.interp(t_fr[lost], t_fr[~lost], f_r[~lost])
     return SpeedCurve(t_fr, f_r * 60.0, SpeedSource.TACHOLESS, conf, lost, amb_note)
+
+
+def selected_score(
+    pks: list[np.ndarray], df: float, grid: np.ndarray, kept: tuple[tuple[float, ...], ...]
+) -> tuple[np.ndarray, np.ndarray]:
+    """The comb score (grid × frames) of the orders ``kept`` per signal (their STFT
+    prominences ``pks``, bin spacing ``df``): per order the better of the signals that show
+    it, the mean over the distinct orders; and the same for its integer (slip-free) orders."""
+    per_order: dict[float, np.ndarray] = {}
+    for pk, os_ in zip(pks, kept, strict=True):
+        if not os_:
+            continue
+        for o, part in zip(os_, comb_parts(pk, df, grid, np.asarray(os_)), strict=True):
+            per_order[o] = part if o not in per_order else np.maximum(per_order[o], part)
+    score = sum(per_order.values()) / len(per_order)
+    shaft = [p for o, p in per_order.items() if abs(o - round(o)) < 1e-9]
+    slip_free = sum(shaft) / len(shaft) if shaft else np.zeros_like(score)
+    return score, slip_free
 
 
 def high_band_envelope(
@@ -579,4 +597,4 @@ def _refine_phase(
     )
 
 
-__all__ = ["comb_parts", "high_band_envelope", "track_speed"]
+__all__ = ["comb_parts", "high_band_envelope", "selected_score", "track_speed"]
