@@ -25,7 +25,8 @@ Each record is diagnosed twice on the same samples:
 
 Printed: right family per SNR × fault, detection rate (any fault called on a faulty record),
 false alarms on the healthy records per interference kind, the same per bearing / fs / drift,
-and the calibration of the tool's calls at confidence ≥ 0.9.
+the calibration of the tool's calls at confidence ≥ 0.9, and the tool's failures grouped by
+the mechanism its own evidence names (notes, p-values, bands, speed reason).
 """
 
 from __future__ import annotations
@@ -300,6 +301,72 @@ def print_report(docs: list[dict], design: dict[str, Any]) -> None:
         f"baseline {k_b}/{n} = {k_b / n:.2f}."
     )
     print_calibration(docs, "independent signal model")
+    print_mechanisms(docs)
+
+
+def mechanism(d: dict) -> str | None:
+    """Why the tool's verdict on one record is not right, read from its own evidence (the
+    first that applies), or None when it is right."""
+    t, fault = d["tool"], d["fault"]
+    v = t["verdict"]
+    if t["correct"]:
+        return None
+    if v == "error":
+        return "error"
+    if v == "unknown":
+        ratio = t["rpm"] / d["truth"]["rpm_mean"] if t.get("rpm") else 1.0
+        tail = f", speed read at {ratio:.2f}×" if abs(ratio - 1) > 0.1 else ""
+        return f"unknown: {(t.get('reason') or '').split(':')[0]}{tail}"
+    if fault == "none":
+        return f"false alarm: {v}"
+    if v != "none":
+        return f"wrong family: {v}"
+    ev = next((e for e in t.get("evidence", []) if e["fault"] == fault), None)
+    if ev is None:
+        return "family not tested"
+    notes = " ".join(ev["notes"])
+    for key, label in (
+        ("varying compliance makes", f"refused as varying compliance ({t.get('domain')} domain)"),
+        ("deterministic", "refused by the random-part re-test"),
+        ("beyond the", "refused: beyond the slip range"),
+        ("not impulsive", "band not impulsive"),
+        ("undecidable", "undecidable on the shaft comb"),
+    ):
+        if key in notes:
+            return label
+    if ev["explained_by"]:
+        return f"explained by {ev['explained_by']}"
+    if ev["p_value"] is not None and ev["p_value"] < 1e-4:
+        return "significant, not confirmed (p < 1e-4, no note)"
+    zs = [c["impulsive_z"] or 0.0 for c in t["band"]["candidates"]]
+    if d["interference"] == "impacts" and zs and max(zs) > 100:
+        return "no line above the null; the impacts hold the most impulsive band (z > 100)"
+    return "no line above the null"
+
+
+def print_mechanisms(docs: list[dict]) -> None:
+    """The tool's failures grouped by :func:`mechanism`, with where they occur."""
+    p = print
+    p("\n## Why the tool is not right, from its own evidence (first mechanism that applies)\n")
+    p("| mechanism | records | SNR dB | drift | interference | baseline right |")
+    p("|---|---|---|---|---|---|")
+    groups: dict[str, list[dict]] = {}
+    for d in docs:
+        k = mechanism(d)
+        if k is not None:
+            groups.setdefault(k, []).append(d)
+    for k, sel in sorted(groups.items(), key=lambda kv: -len(kv[1])):
+        snr = sorted({d["snr_db"] for d in sel}, reverse=True)
+        n_drift = sum(1 for d in sel if d["drift"])
+        kinds: dict[str, int] = {}
+        for d in sel:
+            kinds[d["interference"]] = kinds.get(d["interference"], 0) + 1
+        kk = ", ".join(f"{a} {b}" for a, b in sorted(kinds.items(), key=lambda x: -x[1]))
+        right = sum(1 for d in sel if d["baseline"]["correct"])
+        p(
+            f"| {k} | {len(sel)} | {', '.join(f'{x:g}' for x in snr)} | {n_drift}/{len(sel)} "
+            f"| {kk} | {right} |"
+        )
 
 
 def main(argv: list[str] | None = None) -> int:
