@@ -263,7 +263,7 @@ def render_impulses(
     y = lfilter([1.0], [1.0, -z], u).imag
     # The sampled response's sum is not exactly the continuous one's zero (the step's jump
     # falls between samples): remove each impact's residual Σ_m Im[c z^m] = Im[c/(1 − z)]
-    # through a short Hann pulse (half a period of the mode), so the train's mean is zero
+    # through a short Hann pulse (one period of the mode), so the train's mean is zero
     # and its low-frequency content is the mode's own.
     m = max(round(fs / f_n), 3)
     kern = np.hanning(m + 2)[1:-1]
