@@ -1,8 +1,12 @@
 """Speed and memory of `analyze` on a 10 s, 50 kHz recording (and peak RSS on 60 s).
 
-Targets (design.md): in-process ≤ 0.25 s; whole CLI run ≤ 1.5 s; peak memory for a 60 s
-record ≤ 400 MB. Prints per-stage times and the ratio to one ``numpy.fft.rfft`` of the same
-record (the floor of any spectral method), measured in the same process.
+Targets (design.md, issue 16): in-process ≤ 0.1 s; whole CLI run ≤ 1.5 s; peak memory for a
+60 s record ≤ 400 MB. Prints per-stage times and the ratio to one ``numpy.fft.rfft`` of the
+same record (the floor of any spectral method), measured in the same process.
+
+The 0.1 s is the issue's figure on its own machine, where the analysis took 147 ms = 32× one
+rfft, i.e. its rfft took 4.6 ms: there 0.1 s is ≈ 22× one rfft. On another machine the ratio
+is the target that travels (``RATIO_TARGET``); both are printed.
 
 Run: ``python benchmarks/bench_analyze.py``.
 """
@@ -31,6 +35,10 @@ from bearingdiag.io import write_sidecar, write_wav
 from bearingdiag.io.recording import Recording
 
 FS = 50_000.0
+#: the in-process target as measured by the issue: 0.1 s on a machine whose rfft of this record
+#: took 147 ms / 32 = 4.6 ms, i.e. 0.1 s / 4.6 ms ≈ 22 rffts
+TARGET_S = 0.1
+RATIO_TARGET = TARGET_S / (0.147 / 32)
 
 
 def _record(duration_s: float) -> np.ndarray:
@@ -53,11 +61,13 @@ def main() -> None:
     b = load_bearing("skf-6205")
     analyze(rec, b, rpm=1797)  # warm-up: imports, caches
     t_fft = _median(lambda: np.fft.rfft(x), 20)
-    runs, cpu = [], []
+    runs, cpu, cpu_main = [], [], []
     for _ in range(7):
-        c0 = time.process_time()
+        c0, m0 = time.process_time(), time.thread_time()
         runs.append(analyze(rec, b, rpm=1797))
         cpu.append(time.process_time() - c0)
+        cpu_main.append(time.thread_time() - m0)
+    t_fft_cpu = min(_thread_cpu(lambda: np.fft.rfft(x)) for _ in range(20))
     t_an = statistics.median(r.timings_s["total"] for r in runs)
     c_an = statistics.median(cpu)
     load = ", ".join(f"{v:.2f}" for v in os.getloadavg())
@@ -65,11 +75,21 @@ def main() -> None:
     print(f"load average (1, 5, 15 min): {load}  (times are meaningful below ~1.5 on 2 cores)")
     print(f"numpy.fft.rfft (baseline)   {1e3 * t_fft:8.1f} ms")
     print(
-        f"analyze, in-process         {1e3 * t_an:8.1f} ms  ratio {t_an / t_fft:6.1f}x  (≤ 250 ms)"
+        f"analyze, in-process         {1e3 * t_an:8.1f} ms  ratio {t_an / t_fft:6.1f}x  "
+        f"(≤ {1e3 * TARGET_S:.0f} ms; ≤ {RATIO_TARGET:.0f}x one rfft: the issue's 0.1 s on its "
+        "machine, where 147 ms was 32x)"
     )
     # the record-only stages (indicators, ISO zone, trend bands) run on a second thread: the
     # process's CPU time is the work done, the wall time above what a caller waits
     print(f"  CPU time of the process     {1e3 * c_an:8.1f} ms  ratio {c_an / t_fft:6.1f}x")
+    # on a loaded machine the wall times above are inflated; the calling thread's CPU time
+    # (its own work, not its waits for the second thread) against one rfft's is a bound
+    # that holds there too (the best of the runs, as the least disturbed)
+    c_main = min(cpu_main)
+    print(
+        f"  CPU time of the calling thread {1e3 * c_main:5.1f} ms  ratio "
+        f"{c_main / t_fft_cpu:6.1f}x one rfft's CPU time ({1e3 * t_fft_cpu:.1f} ms; best runs)"
+    )
     for k in runs[0].timings_s:
         if k != "total":
             v = statistics.median(r.timings_s[k] for r in runs)
@@ -100,6 +120,12 @@ def main() -> None:
             )
         else:
             print("peak RSS: GNU time not found (apt-get install time)")
+
+
+def _thread_cpu(fn) -> float:
+    t0 = time.thread_time()
+    fn()
+    return time.thread_time() - t0
 
 
 def _peak_mb(gnu_time: str, cmd: list[str]) -> float:
