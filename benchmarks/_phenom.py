@@ -74,7 +74,7 @@ stated per record.
 band** 0–fs/2: SNR = 10 log10(P_fault / σ²), P_fault the mean square of the modulated,
 resonance-filtered impulse train (before interference). The full band is used because it
 does not depend on a band choice, which is what is tested; the in-band SNR in a resonance
-of bandwidth ≈ 2ζ f_n is higher by ≈ 10 log10(fs / (4 ζ f_n)) dB (≈ 8–24 dB at 50 kHz, less
+of bandwidth ≈ 2ζ f_n is higher by ≈ 10 log10(fs / (4 ζ f_n)) dB (≈ 12–25 dB at 50 kHz, 8–19 dB
 at 12 kHz). Healthy records use the same reference power (1), so a healthy record is its
 faulty twin without the fault signal.
 
