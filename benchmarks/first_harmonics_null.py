@@ -47,7 +47,7 @@ def main() -> int:
         rec = Recording(x=sim.x, fs=sim.fs, unit=sim.unit, source=f"sim healthy {i}")
         got = []
         for on in (True, False):
-            families._no_first_harmonics = test if on else (lambda evs, band: False)
+            families._no_first_harmonics = test if on else (lambda evs, band, *a: False)
             try:
                 r = analyze(rec, b, rpm=rpm, radial_load_n=load, clearance_um=cl,
                             keep_artifacts=False)  # fmt: skip

@@ -122,9 +122,13 @@ def detection_stage(
         () if in_orders else shaft_lines(x[: opts.kurtogram_max_samples], fs, float(fr.shaft_hz))
     )
     force = rotating_load(lines, MACHINE_PROMINENT_DB)
+    # in orders the first-harmonics test reads the record's order spectrum (the bands' random
+    # part, a spectrum in Hz, is dropped there): computed only if a BPFO series asks for it
+    lines_in = _OrderSpectrum(x, fs, sdec.curve, float(fr.bpfo_hz) / per) if in_orders else None
     diagnosis, evidence, win_band = detect_families(
         bands, freqs, test_cage=span.test_cage, resolved=span.resolved, short=span.short,
         refined=refined, opts=opts, per=per, floor_hz=bs.f_lo_hz, shaft_force=force,
+        record_spectrum=lines_in,
     )  # fmt: skip
     if in_orders and span.resolved and not span.short:
         diagnosis["domain"] = "order"
@@ -157,12 +161,16 @@ def detect_families(
     per: float = 1.0,
     floor_hz: float = 0.0,
     shaft_force: bool = False,
+    record_spectrum: Any = None,
 ) -> tuple[dict[str, Any], list[FamilyEvidence], str | None]:
     """Every family in every candidate band, then the verdict (``unknown`` when ``short``).
 
     ``shaft_force``: the record carries a shaft-synchronous (rotating) load
     (:func:`rotating_load`), so the inner-race family is tested against the record's random
-    part as the outer-race family always is (:func:`random_part_gate`)."""
+    part as the outer-race family always is (:func:`random_part_gate`).
+    ``record_spectrum``: in the order domain (``per`` ≠ 1), a callable returning the record's
+    order spectrum as ``(rfft, n, samples per rev)`` for the first-harmonics test
+    (:func:`_no_first_harmonics`); in Hz the bands' random part carries the record's spectrum."""
     c = freqs.corrected
     specs = detect.family_specs(
         bpfo_hz=float(c.bpfo_hz) / per,
@@ -216,7 +224,17 @@ def detect_families(
         # unless the series lacks the first harmonics that are a varying compliance's strongest
         # lines (a spall's flat comb: _no_first_harmonics)
         refuse = _has_bpfo_series(per_band[name])
-        if refuse and low and per == 1.0 and _no_first_harmonics(per_band[name], band):
+        own = record_spectrum if per != 1.0 else None
+        if (
+            refuse
+            and low
+            and (per == 1.0 or own is not None)
+            and (
+                _no_first_harmonics(per_band[name], band, own)
+                if own is not None
+                else _no_first_harmonics(per_band[name], band)
+            )
+        ):
             refuse = False
             per_band[name] = [_with_note(ev, _NOT_VC) if ev.fault == "outer" else ev
                               for ev in per_band[name]]  # fmt: skip
@@ -331,7 +349,7 @@ _NOT_VC = (
 )
 
 
-def _no_first_harmonics(evs: list[FamilyEvidence], band: Band) -> bool:
+def _no_first_harmonics(evs: list[FamilyEvidence], band: Band, record_spectrum: Any = None) -> bool:
     """True when the BPFO series found in ``band`` (below the floor) has none of its first
     three harmonics k·f₀ in the record's spectrum: the series is then not a varying compliance.
 
@@ -346,15 +364,73 @@ def _no_first_harmonics(evs: list[FamilyEvidence], band: Band) -> bool:
     (:func:`~bearingdiag.dsp.whitening.comb_lines_present`) is kept below the floor: what
     the varying compliance makes is refused as before. Any line there — a varying
     compliance, a shaft harmonic near k·BPFO (ADI: BPFO ≈ 3.05 f_s) — keeps the refusal.
-    Needs the record's spectrum (``Band.random_part``); without it the rule stays."""
+    Needs the record's spectrum (``Band.random_part``); without it the rule stays.
+
+    In the order domain (a varying speed) the same statement holds in orders: the varying
+    compliance is locked to the cage, so its first harmonics are lines at k·f₀ *orders* in the
+    record's order spectrum, where a plain spectrum smears them over the speed's range.
+    ``record_spectrum`` then returns that spectrum (:class:`_OrderSpectrum`) and ``found_hz``
+    is in orders."""
     from bearingdiag.dsp.whitening import comb_lines_present
 
-    part = band.random_part
     ev = next((e for e in evs if e.fault == "outer" and e.detected), None)
-    if part is None or ev is None or not ev.found_hz:
+    if ev is None or not ev.found_hz:
         return False
-    spec, n, fs, _ = part.record_spectrum()
+    if record_spectrum is not None:
+        spec, n, fs = record_spectrum()
+    elif band.random_part is not None:
+        spec, n, fs, _ = band.random_part.record_spectrum()
+    else:
+        return False
     return not comb_lines_present(spec, n, fs, float(ev.found_hz), (1, 2, 3))
+
+
+class _OrderSpectrum:
+    """The record's order spectrum up to its BPFO's third harmonic and the floor around it,
+    computed on first call and kept (the first-harmonics test in orders).
+
+    The record is band-limited to those orders at the fastest speed (ideal FFT filter) and
+    decimated by the Fourier method, then resampled to uniform shaft angle along ``curve``
+    (computed order tracking, Fyfe & Munck 1997, :func:`~bearingdiag.dsp.order.angular_resample`)
+    at 2^m samples per revolution, enough that nothing folds. Returns ``(rfft, n,
+    samples per rev)``: bins of 1/n_rev orders, read by
+    :func:`~bearingdiag.dsp.whitening.comb_lines_present` with orders for Hz."""
+
+    def __init__(self, x: np.ndarray, fs: float, curve: Any, bpfo_order: float) -> None:
+        self._x, self._fs, self._curve, self._f0 = x, fs, curve, bpfo_order
+        self._out: tuple[np.ndarray, int, float] | None = None
+
+    def __call__(self) -> tuple[np.ndarray, int, float]:
+        if self._out is None:
+            self._out = self._compute()
+        return self._out
+
+    def _compute(self) -> tuple[np.ndarray, int, float]:
+        import scipy.fft as sfft
+
+        from bearingdiag.dsp.order import angular_resample
+
+        x, fs = self._x, self._fs
+        n = x.size
+        t_s = n / fs
+        st = self._curve.stats(t_s)
+        f_min, f_max = st["min_rpm"] / 60.0, st["max_rpm"] / 60.0
+        n_rev = max(float(self._curve.shaft_angle_rev(np.array([t_s]))[0]), 1.0)
+        # the third harmonic (+ 2 % slip), its search window and its 60-bin floor, in orders
+        top = 3.06 * self._f0 + 70.0 / n_rev + 1.0
+        f_hi = top * f_max * 1.02
+        df = fs / n
+        i_hi = min(math.ceil(f_hi / df), n // 2)
+        lp = sfft.rfft(x - x.mean())[: i_hi + 1]
+        # twice the Nyquist rate the band needs: the cubic interpolation of the resampling
+        # stays exact to well under the line test's resolution
+        n_d = 4 * i_hi
+        xd = sfft.irfft(lp, n=n_d)
+        ang = self._curve.shaft_angle_rev(np.arange(n_d) * (t_s / n_d))
+        # orders up to f_hi / f_min fill the angle domain; its Nyquist must lie above them
+        n_r = 2 ** math.ceil(math.log2(max(2.2 * f_hi / f_min, 8.0)))
+        x_th, _ = angular_resample(xd, n_d / t_s, ang, n_r, anti_alias=False)
+        return sfft.rfft(x_th - x_th.mean()), x_th.size, float(n_r)
 
 
 def _within_slip(ev: FamilyEvidence, tolerance: float) -> FamilyEvidence:
