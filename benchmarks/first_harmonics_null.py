@@ -2,7 +2,8 @@
 
 Run (from the repository root)::
 
-    python benchmarks/first_harmonics_null.py        # 180 records, ~5 min on one core
+    python benchmarks/first_harmonics_null.py            # 180 records, ~5 min on one core
+    python benchmarks/first_harmonics_null.py --orders   # 66 healthy + 16 spalls, drifting
 
 Below the demodulation floor a BPFO series is refused as a healthy bearing's varying compliance
 unless the record's spectrum lacks its first harmonics k·f₀, k = 1–3
@@ -11,6 +12,13 @@ healthy records — the null calibration's five bearings × 600/1800/3000 rpm ×
 5/40 µm × +10/−5/−10 dB, seeds other than ``null_calibration.py``'s — twice, with the test and
 with the refusal unconditional (the rule before it), and prints every verdict that differs and
 the fault verdicts of each.
+
+``--orders``: the same test in the order domain (``families._OrderSpectrum``: the record's order
+spectrum). 66 simulated healthy records of 3 s whose speed drifts (+2 % at 1800 rpm over the
+five bearings, 500/3000 N, 5/40 µm, +10/−5/−10 dB; −3 % at 600 rpm for the SKF 6205 and the FAG
+807811 at 3000 N, 40 µm), and the quick grid's wide (0.53 mm) outer spalls on the SKF 6205 at
+1797 rpm with +2 % and −3 % drift at −5/−10 dB, each diagnosed in orders (the profile given)
+with and without the test.
 """
 
 from __future__ import annotations
@@ -29,7 +37,73 @@ from _common import git_commit  # noqa: E402
 BEARINGS = ("skf-6205", "skf-6203", "er-10k", "nsk-7314b", "fag-807811")
 
 
+def orders_cases() -> list[tuple[str, str, float, float, float, float, float, float, int]]:
+    """(kind, bearing, rpm, load N, clearance µm, SNR dB, drift, width mm or 0, seed)."""
+    out = []
+    for i, (b, cl, load, snr) in enumerate(itertools.product(BEARINGS, (5.0, 40.0),
+                                           (500.0, 3000.0), (10.0, -5.0, -10.0))):  # fmt: skip
+        out.append(("healthy", b, 1800.0, load, cl, snr, 0.02, 0.0, 900 + i))
+    for j, (b, snr) in enumerate(itertools.product(("skf-6205", "fag-807811"),
+                                                   (10.0, -5.0, -10.0))):  # fmt: skip
+        out.append(("healthy", b, 600.0, 3000.0, 40.0, snr, -0.03, 0.0, 960 + j))
+    for d, snr, cl, load in itertools.product((0.02, -0.03), (-5.0, -10.0), (5.0, 50.0),
+                                              (500.0, 2000.0)):  # fmt: skip
+        out.append(("wide outer spall", "skf-6205", 1797.0, load, cl, snr, d, 0.5334, 11))
+    return out
+
+
+def main_orders() -> int:
+    import bearingdiag
+    from bearingdiag.diagnose import families
+    from bearingdiag.diagnose.pipeline import analyze
+    from bearingdiag.dsp.speed_curve import parse_rpm_spec
+    from bearingdiag.io import Recording
+    from bearingdiag.sim.run import simulate
+
+    test = families._no_first_harmonics
+    t0 = time.perf_counter()
+    rows, count = [], {}
+    todo = orders_cases()
+    for kind, b, r, load, cl, snr, d, w, seed in todo:
+        prof = f"{r * (1 - d / 2):.4f}:{r * (1 + d / 2):.4f}"
+        kw = {"defect_width_mm": w} if w else {}
+        sim = simulate(bearing=b, rpm=r, fault="outer" if w else "none", clearance_um=cl,
+                       radial_load_n=load, duration_s=3.0, snr_db=snr, seed=seed,
+                       rpm_profile=prof, **kw)  # fmt: skip
+        rec = Recording(x=sim.x, fs=sim.fs, unit=sim.unit, source=f"sim {kind} {seed}")
+        got = []
+        for on in (True, False):
+            families._no_first_harmonics = test if on else (lambda evs, band, *a: False)
+            try:
+                res = analyze(rec, b, rpm_profile=parse_rpm_spec(prof, 3.0), radial_load_n=load,
+                              clearance_um=cl, keep_artifacts=False)  # fmt: skip
+            finally:
+                families._no_first_harmonics = test
+            dom = res.operating.speed_profile.domain if res.operating.speed_profile else "?"
+            got.append((res.fault, res.diagnosis.confidence, dom))
+        c = count.setdefault(kind, [0, 0, 0])
+        c[0] += 1
+        c[1] += got[0][0] != "none"
+        c[2] += got[1][0] != "none"
+        if got[0][0] != got[1][0]:
+            rows.append((kind, f"{b} {r:g} rpm {100 * d:+g} % {load:g} N {cl:g} µm {snr:g} dB",
+                         got))  # fmt: skip
+    print(f"# bearingdiag {bearingdiag.__version__} (git {git_commit() or '?'}): {len(todo)} "
+          f"records of 3 s in {time.perf_counter() - t0:.0f} s, analysed in orders\n")  # fmt: skip
+    print("| set | records | fault verdicts with the test | without |")
+    print("|---|---|---|---|")
+    for kind, (n, a, b0) in count.items():
+        print(f"| {kind} | {n} | {a} | {b0} |")
+    print("\n| set | record | with the test | without |")
+    print("|---|---|---|---|")
+    for kind, label, ((f1, c1, d1), (f0, c0, d0)) in rows:
+        print(f"| {kind} | {label} | {f1} ({c1}, {d1}) | {f0} ({c0}, {d0}) |")
+    return 0
+
+
 def main() -> int:
+    if "--orders" in sys.argv[1:]:
+        return main_orders()
     import bearingdiag
     from bearingdiag.diagnose import families
     from bearingdiag.diagnose.pipeline import analyze

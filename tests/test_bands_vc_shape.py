@@ -95,3 +95,59 @@ def test_comb_lines_present_finds_a_line_and_keeps_its_false_rate_on_noise():
     assert not comb_lines_present(sfft.rfft(x), n, fs, f0, (1, 3))
     # no harmonic testable (beyond Nyquist): nothing shows the lines absent
     assert comb_lines_present(sfft.rfft(x), n, fs, 6_000.0, (1, 2, 3))
+
+
+# the same test in the order domain (a drifting speed, given as a profile): the varying
+# compliance is locked to the cage, so its first harmonics are lines at k·f₀ orders in the
+# record's order spectrum (families._OrderSpectrum), which a plain spectrum smears
+_R, _DRIFT = 1797.0, 0.02
+_PROFILE = f"{_R * (1 - _DRIFT / 2):.4f}:{_R * (1 + _DRIFT / 2):.4f}"
+
+
+def _run_orders(fault: str, *, load_n: float, cl_um: float, snr_db: float, seed: int, **kw):
+    from bearingdiag.dsp.speed_curve import parse_rpm_spec
+
+    sim = simulate(bearing="skf-6205", rpm=_R, fault=fault, clearance_um=cl_um,
+                   radial_load_n=load_n, duration_s=3.0, snr_db=snr_db, seed=seed,
+                   rpm_profile=_PROFILE, **kw)  # fmt: skip
+    rec = Recording(x=sim.x, fs=sim.fs, unit=sim.unit, source=f"sim {fault} {seed}")
+    res = analyze(rec, "skf-6205", rpm_profile=parse_rpm_spec(_PROFILE, 3.0),
+                  radial_load_n=load_n, clearance_um=cl_um, keep_artifacts=False)  # fmt: skip
+    assert res.operating.speed_profile.domain == "order"
+    return sim, res
+
+
+def test_a_wide_outer_spall_with_drift_is_found_below_the_floor_in_orders():
+    sim, res = _run_orders("outer", load_n=2000.0, cl_um=5.0, snr_db=-10.0, seed=11,
+                           defect_width_mm=0.5334)  # fmt: skip
+    assert res.fault == "outer", res.diagnosis
+    ev = res.family("outer")
+    assert abs(ev.found_hz / sim.truth["expected_hz"]["bpfo"] - 1.0) < 0.02
+    assert families._NOT_VC in ev.notes, ev.notes
+
+
+@pytest.mark.parametrize(("cl_um", "load_n", "snr_db"), [(5.0, 2000.0, -10.0), (50.0, 500.0, 10.0)])
+def test_a_healthy_bearings_vc_series_in_orders_keeps_its_first_harmonics(
+    cl_um, load_n, snr_db, monkeypatch
+):
+    seen: dict = {}
+    decide = families.decide
+
+    def capture(per_band, bands, *a, **kw):
+        seen.update(per_band)
+        return decide(per_band, bands, *a, **kw)
+
+    monkeypatch.setattr(families, "decide", capture)
+    sim, res = _run_orders("none", load_n=load_n, cl_um=cl_um, snr_db=snr_db, seed=7)
+    assert res.fault == "none", res.diagnosis
+    low = next(e for e in seen["kurtogram-low"] if e.fault == "outer")
+    assert not low.detected
+    assert any("varying compliance" in n for n in low.notes), low.notes
+    # the compliance's first harmonics are lines in the record's order spectrum
+    from bearingdiag.dsp.speed_curve import parse_rpm_spec
+
+    c = res.frequencies.corrected
+    f0 = float(c.bpfo_hz / c.shaft_hz)  # orders
+    order = families._OrderSpectrum(sim.x, sim.fs, parse_rpm_spec(_PROFILE, 3.0), f0)
+    spec, n, per_rev = order()
+    assert comb_lines_present(spec, n, per_rev, f0, (1, 2, 3))
