@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from bearingdiag.diagnose._threads import SideThread
 from bearingdiag.diagnose.config import AnalysisConfig
 from bearingdiag.dsp.whitening import line_bins, without_shaft_lines
 from bearingdiag.errors import ParameterError
@@ -97,38 +98,76 @@ def candidate_bands(
     # The pre-whitened band has no discrete part left to beat (every line is flattened to the
     # noise level), so it may start right above the cyclic frequencies the rule examines.
     f_lo_cpw = min(alpha_max, f_lo) if opts.cpw_low_band else f_lo
-    bands: dict[str, Band] = {}
-    kg_raw = kg_w = None
-    # X/|X| once for both whitened bands (the same spectrum)
-    white = whiten(spec) if {"kurtogram-cpw", "cpw"} & set(opts.bands) else None
-    for name in opts.bands:
-        if name == "kurtogram":
+    unknown = [nm for nm in opts.bands if nm not in _BAND_METHODS]
+    if unknown:
+        raise ParameterError(
+            f"unknown band method {unknown[0]!r} (kurtogram, kurtogram-low, kurtogram-cpw, cpw)"
+        )
+    # the low and pre-whitened bands on a second core while the raw kurtogram band is computed
+    # here: the same code on the same inputs, so the same values (diagnose/_threads.py; issue 16)
+    side_names = tuple(nm for nm in opts.bands if nm != "kurtogram")
+    side = SideThread(
+        _side_bands, side_names, spec, n, fs, f_max, shaft_hz, alpha_max, f_lo, f_lo_cpw, opts
+    )
+    raw: dict[str, Band] = {}
+    kg_raw = None
+    try:
+        if "kurtogram" in opts.bands:
             xk = _raw_kurtogram_input(spec, n, fs, f_lo, opts)
-            bands[name], kg_raw = _kurtogram_band(xk, spec, n, fs, f_max, alpha_max, opts, f_lo)
+            raw["kurtogram"], kg_raw = _kurtogram_band(
+                xk, spec, n, fs, f_max, alpha_max, opts, f_lo
+            )
             del xk
-        elif name == "kurtogram-low":
-            low = low_kurtogram_band(spec, n, fs, f_max, shaft_hz, alpha_max, f_lo, opts)
-            if low is not None:
-                bands[name] = low
-        elif name == "kurtogram-cpw":
-            # the kurtogram of the pre-whitened signal (discrete part removed): every band
-            # above the cyclic frequencies examined is eligible (issue 14.2, methods.md §4)
-            bands[name], kg_w = whitened_kurtogram_band(
-                spec, n, fs, f_max, alpha_max, f_lo_cpw, opts, white=white
-            )
-        elif name == "cpw":
-            bands[name] = _cpw_band(spec, n, fs, f_lo_cpw, alpha_max, white=white)
-        else:
-            raise ParameterError(
-                f"unknown band method {name!r} (kurtogram, kurtogram-low, kurtogram-cpw, cpw)"
-            )
-    del white
+    finally:
+        side.join()
+    side_bands, kg_w = side.result()
+    both = {**raw, **side_bands}
+    bands = {nm: both[nm] for nm in opts.bands if nm in both}
     if opts.detection.line_p > 0:
         bands = random_part_ses(
             bands, spec, n, fs, alpha_max, opts.detection.line_p, opts.detection.joint.confirm_p
         )
     del spec
     return bands, (kg_raw if kg_raw is not None else kg_w), f_lo, alpha_max
+
+
+_BAND_METHODS = ("kurtogram", "kurtogram-low", "kurtogram-cpw", "cpw")
+
+
+def _side_bands(
+    names: tuple[str, ...],
+    spec: np.ndarray,
+    n: int,
+    fs: float,
+    f_max: float,
+    shaft_hz: float,
+    alpha_max: float,
+    f_lo: float,
+    f_lo_cpw: float,
+    opts: AnalysisConfig,
+) -> tuple[dict[str, Band], Any]:
+    """The candidate bands ``names`` of :func:`candidate_bands` other than the raw kurtogram
+    band (``kurtogram-low``, ``kurtogram-cpw``, ``cpw``), and the whitened record's kurtogram
+    (None when not computed)."""
+    out: dict[str, Band] = {}
+    kg_w = None
+    # X/|X| once for both whitened bands (the same spectrum); the whitened kurtogram band,
+    # computed last, may then zero its low bins in place (no second copy)
+    white = whiten(spec) if {"kurtogram-cpw", "cpw"} & set(names) else None
+    for name in sorted(names, key=lambda nm: nm == "kurtogram-cpw"):
+        if name == "kurtogram-low":
+            low = low_kurtogram_band(spec, n, fs, f_max, shaft_hz, alpha_max, f_lo, opts)
+            if low is not None:
+                out[name] = low
+        elif name == "kurtogram-cpw":
+            # the kurtogram of the pre-whitened signal (discrete part removed): every band
+            # above the cyclic frequencies examined is eligible (issue 14.2, methods.md §4)
+            out[name], kg_w = whitened_kurtogram_band(
+                spec, n, fs, f_max, alpha_max, f_lo_cpw, opts, white=white, overwrite_white=True
+            )
+        elif name == "cpw":
+            out[name] = _cpw_band(spec, n, fs, f_lo_cpw, alpha_max, white=white)
+    return out, kg_w
 
 
 def random_part_ses(
@@ -280,8 +319,10 @@ def _raw_kurtogram_input(
     n_k = min(n, opts.kurtogram_max_samples)
     hp = spec.copy()
     hp[: math.ceil(f_hp * n / fs)] = 0.0
-    xk = sfft.irfft(hp, n=n)[:n_k]
+    xk = sfft.irfft(hp, n=n, overwrite_x=True)
     del hp
+    if n_k < n:  # the start only: the rest is not kept while the kurtogram runs
+        xk = xk[:n_k].copy()
     if opts.drs:
         from bearingdiag.dsp.whitening import discrete_random_separation
 
@@ -464,6 +505,7 @@ def whitened_kurtogram_band(
     opts: AnalysisConfig,
     *,
     white: np.ndarray | None = None,
+    overwrite_white: bool = False,
 ) -> tuple[Band, Any]:
     """The fast-kurtogram band of the cepstrally pre-whitened record and its SES.
 
@@ -485,7 +527,10 @@ def whitened_kurtogram_band(
         Lowest eligible band edge (Hz).
     opts : AnalysisConfig
     white : numpy.ndarray, optional
-        :func:`whiten` of ``spec`` when the caller has it already (it is not modified).
+        :func:`whiten` of ``spec`` when the caller has it already (it is not modified unless
+        ``overwrite_white``).
+    overwrite_white : bool
+        ``white`` may be modified (its last reader: no copy of it is made).
 
     Returns
     -------
@@ -494,12 +539,17 @@ def whitened_kurtogram_band(
     """
     import scipy.fft as sfft
 
-    white = whiten(spec) if white is None else white.copy()
+    if white is None:
+        white = whiten(spec)
+    elif not overwrite_white:
+        white = white.copy()
     white[: math.ceil(f_lo * n / fs)] = 0.0
     # band *selection* on a quarter of the raw kurtogram's samples: the whitened record has no
     # strong lines to resolve, and the SES still uses the whole record
     n_k = min(n, opts.kurtogram_max_samples // 4)
-    xk = sfft.irfft(white, n=n)[:n_k]
+    xk = sfft.irfft(white, n=n)
+    if n_k < n:  # the start only: the rest is not kept while the kurtogram runs
+        xk = xk[:n_k].copy()
     band, kg = _kurtogram_band(xk, white, n, fs, f_max, alpha_max_hz, opts, f_lo)
     return replace(band, method="kurtogram-cpw"), kg
 
