@@ -94,3 +94,14 @@ def test_right_inner_calls_stay_confident(real_data_dir, rid):
     rec = read(real_data_dir / f"{rid}.wav")
     res = analyze(rec, bearing_from_sidecar(rec.meta["bearing"], rid))
     assert res.fault == "inner" and res.diagnosis.confidence >= 0.9, res.diagnosis
+
+
+@pytest.mark.realdata
+def test_a_cage_rate_series_beside_a_race_call_does_not_doubt_it(real_data_dir):
+    """``cwru_258_de`` is an outer-race fault whose record also holds a strong FTF series
+    (cage-rate load modulation comes with race faults). The cage is never the verdict beside
+    a race family, so it takes no share of the outer call's confidence (it was 0.0)."""
+    rid = "cwru_258_de"
+    rec = read(real_data_dir / f"{rid}.wav")
+    res = analyze(rec, bearing_from_sidecar(rec.meta["bearing"], rid))
+    assert res.fault == "outer" and res.diagnosis.confidence >= 0.9, res.diagnosis

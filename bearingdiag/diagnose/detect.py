@@ -397,7 +397,7 @@ def confidence(winner: FamilyEvidence, others: list[FamilyEvidence]) -> float:
     """Confidence of a fault verdict from the joint statistics.
 
     ``(1 − p)`` of the winner times its posterior share against the strongest other detected
-    family, taking each family's significance −log10 p as its log-likelihood ratio against
+    family that could be the verdict (not the cage beside a race or ball winner), taking each family's significance −log10 p as its log-likelihood ratio against
     the null (equal priors): ``1 / (1 + 10^((s₂ − s₁)/10))`` with s in dB
     (:func:`significance_db`). The calibration is checked on the simulated grid
     (``benchmarks/accuracy_sim.py``: of the calls at ≥ 0.9, the share that is right).
@@ -407,6 +407,11 @@ def confidence(winner: FamilyEvidence, others: list[FamilyEvidence]) -> float:
     """
     conf = 1.0 - min(max(winner.p_value, 0.0), 1.0)
     conf *= min(max(float(getattr(winner, "share", 1.0)), 0.0), 1.0)
+    if winner.fault != "cage":
+        # cage-rate (FTF) lines come with race and ball faults (load modulation), and the cage
+        # is never the verdict beside a race or rolling-element family (verdict.decide): it is
+        # no alternative to the winner, whose posterior is shared with possible verdicts only
+        others = [o for o in others if o.fault != "cage"]
     if others:
         s2 = max(o.score_db for o in others)
         conf /= 1.0 + 10.0 ** ((s2 - winner.score_db) / 10.0)
