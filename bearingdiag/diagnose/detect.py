@@ -397,10 +397,11 @@ def confidence(winner: FamilyEvidence, others: list[FamilyEvidence]) -> float:
     """Confidence of a fault verdict from the joint statistics.
 
     ``(1 − p)`` of the winner times its posterior share against the strongest other detected
-    family that could be the verdict (not the cage beside a race or ball winner), taking each family's significance −log10 p as its log-likelihood ratio against
-    the null (equal priors): ``1 / (1 + 10^((s₂ − s₁)/10))`` with s in dB
-    (:func:`significance_db`). The calibration is checked on the simulated grid
-    (``benchmarks/accuracy_sim.py``: of the calls at ≥ 0.9, the share that is right).
+    family that could be the verdict (not the cage beside a race or ball winner), taking each
+    family's significance −log10 p as its log-likelihood ratio against the null (equal
+    priors): ``1 / (1 + 10^((s₂ − s₁)/10))`` with s in dB (:func:`significance_db`).
+    The calibration is checked on the simulated grid (``benchmarks/accuracy_sim.py``: of the
+    calls at ≥ 0.9, the share that is right).
     A winner whose lines another family explains as well (``JointEvidence.share`` < 1: a ball
     verdict read from the cage-rate modulation alone, which a cage fault would also make)
     keeps only its share of the posterior.
