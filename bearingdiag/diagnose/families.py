@@ -298,6 +298,8 @@ def random_part_gate(
         jt = getattr(again, "joint", None)
         p_h = jt.p_harmonics if jt is not None else (0.0 if again.detected else 1.0)
         if p_h < cfg.joint.confirm_p:
+            if isinstance(ev, detect.JointEvidence):  # a random carrier (verdict.random_carrier)
+                out[i] = replace(out[i], random_carrier=True)
             continue
         out[i] = _with_note(
             replace(ev, detected=False, score_db=0.0),
@@ -400,9 +402,12 @@ def decide(
         cands = []
         for name, evs in per_band.items():
             ev = next(e for e in evs if e.fault == fam)
-            if not bands[name].z >= opts.impulsive_z and ev.detected:
-                ev = replace(ev, detected=False, score_db=0.0)
-                ev = _with_note(ev, f"band '{name}' is not impulsive (z = {bands[name].z:.1f})")
+            if ev.detected and not bands[name].z >= opts.impulsive_z:
+                z = f"band '{name}' is not impulsive (z = {bands[name].z:.1f})"
+                if verdict.random_carrier(ev, bands[name]):  # impacts in noise: kept
+                    ev = _with_note(ev, z + verdict.RANDOM_CARRIER_NOTE)
+                else:
+                    ev = _with_note(replace(ev, detected=False, score_db=0.0), z)
             cands.append(ev)
         cands.sort(key=lambda e: (e.detected, e.score_db, e.margin_db), reverse=True)
         best[fam] = cands[0]

@@ -204,6 +204,10 @@ class JointEvidence(FamilyEvidence):
     #: compliance for a race series at low carriers only,
     #: :func:`bearingdiag.diagnose.carrier.carrier_share`)
     share: float = 1.0
+    #: the series is carried by the record's random part: its band holds no discrete part, or
+    #: the series survived the removal of the discrete lines
+    #: (:func:`bearingdiag.diagnose.verdict.random_carrier`)
+    random_carrier: bool = False
 
     def to_dict(self) -> dict:
         d = {k: v for k, v in self.__dict__.items() if k not in ("joint",)}

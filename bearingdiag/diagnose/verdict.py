@@ -19,6 +19,7 @@ from bearingdiag.diagnose.joint import JointEvidence, significance_db
 from bearingdiag.report.result import FamilyEvidence
 
 if TYPE_CHECKING:
+    from bearingdiag.diagnose.bands import Band
     from bearingdiag.diagnose.detect import DetectionConfig, FamilySpec
 
 
@@ -433,6 +434,48 @@ def rival_share(
     return replace(winner, share=winner.share * post, notes=(*winner.notes, note))
 
 
+#: appended to "band … is not impulsive" when :func:`random_carrier` keeps the series
+RANDOM_CARRIER_NOTE = (
+    ", but its series is carried by the record's random part (no discrete lines make it): "
+    "impacts in noise, whose kurtosis the noise dilutes: kept"
+)
+
+
+def random_carrier(ev: FamilyEvidence, band: Band) -> bool:
+    """True when ``ev``'s series in ``band`` is carried by the record's random part.
+
+    The impulsiveness gate (methods.md §5) refuses a family found in a band whose kurtosis is
+    Gaussian, because the periodic vibrations that mimic a fault — a healthy bearing's varying
+    compliance, shaft and gear lines and their beats — are periodic but not impulsive. All of
+    them are *discrete* lines in the record's spectrum; a localized defect's impacts, with
+    random amplitudes and slip, are not (Antoni & Randall 2002; Randall & Antoni 2011, §2.2;
+    Antoni 2007, MSSP 21:597, "facts and fictions"). And kurtosis is the wrong witness for
+    impacts in noise: a band's excess kurtosis is the impacts' own divided by (1 + N/S)²
+    (Antoni 2006, MSSP 20:282), so at an in-band SNR below 0 dB a dense train (an outer race's,
+    constant in amplitude) is not kurtotic while its SES series is highly significant. So a
+    series is kept in a band that is not impulsive when its carrier is shown to be random:
+    the band's spectrum holds no discrete part (no more line bins than a continuous spectrum
+    has by chance, ``Band.random_amplitude`` is None), or the series survived the removal of
+    the discrete lines (``JointEvidence.random_carrier``, set by
+    :func:`~bearingdiag.diagnose.families.random_part_gate`). Every other rule still applies
+    (the varying-compliance rule below the floor, the carrier share, the confirmations).
+
+    Parameters
+    ----------
+    ev : FamilyEvidence
+        A detected family in ``band``.
+    band : Band
+        The band it was found in (its ``random_part`` attached by the band stage).
+
+    Returns
+    -------
+    bool
+    """
+    if getattr(ev, "random_carrier", False):
+        return True
+    return band.random_part is not None and band.random_amplitude is None
+
+
 def ball_from_cage(
     ball: FamilyEvidence, cage: FamilyEvidence
 ) -> tuple[FamilyEvidence, FamilyEvidence, FamilyEvidence]:
@@ -489,6 +532,7 @@ __all__ = [
     "explain_away",
     "explains",
     "family_lines",
+    "random_carrier",
     "release_refused_lines",
     "rival_share",
     "shared_line_verdicts",
