@@ -9,13 +9,19 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
-from functools import lru_cache
+from typing import ClassVar
 
 import numpy as np
 import scipy.fft as sfft
 
 from bearingdiag.dsp import _validate as V
-from bearingdiag.dsp._kurtogram_filters import FIR1_16, FIR1_24, _filters  # noqa: F401 (re-exported)
+from bearingdiag.dsp._kurtogram_filters import (  # noqa: F401 (re-exported)
+    FIR1_16,
+    FIR1_24,
+    _filters,
+    _Responses,
+    _responses,
+)
 from bearingdiag.errors import ParameterError
 
 LOG2_3_M1 = math.log2(3.0) - 1.0  # 0.585: offset of the ternary levels
@@ -150,7 +156,27 @@ def _smooth_below(m: int) -> int:
 
 def _full_spectrum_of_real(r: np.ndarray, n: int) -> np.ndarray:
     """Full DFT (length n, last axis) of real rows from their rfft."""
-    half = sfft.rfft(r, n, axis=-1)
+    return _full_from_half(sfft.rfft(r, n, axis=-1), n)
+
+
+class _DoubleSpectrum:
+    """The level-0 spectrum in double for the cells recomputed in double
+    (:func:`bearingdiag.dsp.kurtogram_select._exact_cell`): kept as the rfft while the tree
+    runs in single precision, the full (1, n) spectrum built on the first call and kept (the
+    same numbers as :func:`_full_spectrum_of_real`; 2 bytes per sample less during the tree)."""
+
+    def __init__(self, half: np.ndarray, n: int) -> None:
+        self._half, self._n = half, n
+        self._full: np.ndarray | None = None
+
+    def __call__(self) -> np.ndarray:
+        if self._full is None:
+            self._full = _full_from_half(self._half, self._n)[None, :]
+        return self._full
+
+
+def _full_from_half(half: np.ndarray, n: int) -> np.ndarray:
+    """Full DFT (length n, last axis) of real rows from their rfft ``half``."""
     full = np.empty((*half.shape[:-1], n), dtype=np.complex128)
     full[..., : half.shape[-1]] = half
     m = n - half.shape[-1]
@@ -158,114 +184,71 @@ def _full_spectrum_of_real(r: np.ndarray, n: int) -> np.ndarray:
     return full
 
 
-# (prototype row, ν·24 (shift in units of n/24), constant)
-_FILTER_SPEC = {
-    "h": (0, 3, np.exp(2j * np.pi * 1 / 8)),
-    "g": (1, 9, np.exp(1j * np.pi * 19 / 4) * np.exp(2j * np.pi * 3 / 8)),
-    "h1": (2, 2, np.exp(2j * np.pi * 2 / 12)),
-    "h2": (2, 6, np.exp(2j * np.pi * 2 * 3 / 12)),
-    "h3": (2, 10, np.exp(2j * np.pi * 2 * 5 / 12)),
-}
+#: the first level whose responses :class:`_LevelFilters` keeps (to derive the next one's)
+_LF_FROM = 2
 
 
-class _Responses:
-    """DFTs of Antoni's filters, times their decimation phase, on the bins of any tree level.
+class _LevelFilters:
+    """The filters' responses on the bins of each level of the tree, level after level.
 
-    Each complex filter is a real prototype p modulated by e^{j2πνn} (times a constant C): h =
-    lp·e^{j2πn/8}; g[i] = h[15 − i]·(−1)^(i+1) = e^{jπ·19/4}·lp[15 − i]·e^{j2π(3/8)i}; h1, h2,
-    h3 = lp1·e^{j2πνn} with ν = 1/12, 3/12, 5/12. Keeping MATLAB sample s+1 of every q
-    (s = q − 1) multiplies the spectrum by e^{j2πsl/n}, i.e. advances p by s samples. So on n
-    bins F[l]·e^{j2πsl/n} = C·e^{j2πsν}·P_s[l − νn], and on the n/2^k bins of level k it is the
-    same sequence taken every 2^k-th bin. Only the three real half-spectra P_s are stored.
-    """
+    Bin l of level k sits at P[2^k·l − shift] (:meth:`_Responses.get`), so level k + 1's
+    responses are level k's every other bin: each level's is a contiguous copy of a stride-2
+    slice of the level before, rather than a gather with stride 2^k from the full spectrum
+    (the same products, bit for bit, fetched in cache order; issue 16). Only the current
+    level's arrays are kept, from level ``_LF_FROM`` on."""
 
-    def __init__(self, n: int):
-        if n % 24:
-            raise ValueError("n must be a multiple of 24")  # internal invariant
-        lp = FIR1_16
-        lp1 = FIR1_24
-        self.n = n
-        self.half = np.empty((3, n // 2 + 1), dtype=np.complex128)
-        z = np.zeros(n)
-        for i, (taps, adv) in enumerate(((lp, 1), (lp[15::-1], 1), (lp1, 2))):
-            z[:] = 0.0
-            z[n - adv :] = taps[:adv]  # the taps advanced by ``adv`` samples (circularly)
-            z[: taps.size - adv] = taps[adv:]
-            self.half[i] = sfft.rfft(z)
-        self._half32: np.ndarray | None = None
+    _KINDS: ClassVar[dict[str, tuple[tuple[str, ...], float]]] = {
+        "binary": (("h", "g"), 0.5),
+        "ternary": (("h1", "h2", "h3"), 1 / 3),
+    }
 
-    def _halves(self, dtype) -> np.ndarray:
-        """The half-spectra in ``dtype`` (complex64: a copy, made once)."""
-        if dtype == np.complex128:
-            return self.half
-        if self._half32 is None:
-            self._half32 = self.half.astype(np.complex64)
-        return self._half32
+    def __init__(self, resp: _Responses, dtype) -> None:
+        self._resp, self._dtype = resp, dtype
+        self._cur: dict[str, tuple[int, np.ndarray]] = {}
 
-    def _take(
-        self, row: int, start: int, stop: int, step: int, out: np.ndarray, c: complex
-    ) -> None:
-        """out[:] = c·P_row[start:stop:step] with P the full (Hermitian) spectrum, stop <= n."""
-        n = self.n
-        hh = self._halves(out.dtype)[row]
-        nh = n // 2  # bins 0..nh come straight from the half spectrum
-        cnt_lo = 0 if start > nh else (min(stop, nh + 1) - start + step - 1) // step
-        cnt_lo = min(cnt_lo, out.size)
-        if cnt_lo > 0:
-            np.multiply(hh[start : start + step * cnt_lo : step], c, out=out[:cnt_lo])
-        j = start + step * cnt_lo
-        rest = out.size - cnt_lo
-        if rest > 0:
-            # P[j] = conj(P[n − j]) for j > n/2, and c·conj(p) = conj(conj(c)·p)
-            idx0 = n - j
-            seg = hh[idx0 : idx0 - step * rest if idx0 - step * rest >= 0 else None : -step]
-            dst = out[cnt_lo:]
-            np.multiply(seg[:rest], np.conj(c), out=dst)
-            np.conjugate(dst, out=dst)
+    def get(self, kind: str, k: int) -> np.ndarray:
+        """The responses (rows: h, g or h1, h2, h3) on the n/2^k bins of level k."""
+        names, scale = self._KINDS[kind]
+        cur = self._cur.pop(kind, None)
+        if cur is None or cur[0] > k or k <= _LF_FROM:
+            # the first levels (strides 1 to 4) straight from the spectrum: the largest
+            # arrays are not kept beside the tree's own
+            r = np.empty((len(names), self._resp.n // 2**k), dtype=self._dtype)
+            for b, name in enumerate(names):
+                self._resp.get(name, k, scale, out=r[b])
+        else:
+            kk, r = cur
+            while kk < k:
+                r = np.ascontiguousarray(r[:, ::2])
+                kk += 1
+        if k >= _LF_FROM:
+            self._cur[kind] = (k, r)
+        return r
 
-    def get(
-        self,
-        name: str,
-        k: int,
-        scale: float = 1.0,
-        l0: int = 0,
-        count: int | None = None,
-        out: np.ndarray | None = None,
-    ) -> np.ndarray:
-        """Response of filter ``name`` on bins l0 .. l0 + count − 1 of the n/2^k bins of level
-        k (decimation phase included), times ``scale`` (written into ``out`` if given)."""
-        row, nu24, const = _FILTER_SPEC[name]
-        n = self.n
-        step = 2**k
-        if count is None:
-            count = n // step - l0
-        shift = nu24 * n // 24
-        if out is None:
-            out = np.empty(count, dtype=np.complex128)
-        # bin l sits at P[step·l − shift], wrapping to n + step·l − shift below 0
-        l_wrap = -(-shift // step)
-        na = max(0, min(l_wrap, l0 + count) - l0)
-        cs = complex(const * scale)
-        if na > 0:
-            self._take(row, n - shift + step * l0, n, step, out[:na], cs)
-        if na < count:
-            self._take(row, step * max(l0, l_wrap) - shift, n, step, out[na:], cs)
-        return out
+    def rows(self, kind: str, k: int, q: int):
+        """Level k's responses as one (q, n/2^k/q) array per filter, for :func:`_fold`: at
+        level 0 in single precision built one filter at a time (:class:`_LazyRows`: the
+        largest responses are not all held at once), else views of :meth:`get`."""
+        names, scale = self._KINDS[kind]
+        if k == 0 and self._dtype == np.complex64:
+            return _LazyRows(self._resp, names, scale, q, self._dtype)
+        r = self.get(kind, k)
+        return r.reshape(len(names), q, r.shape[1] // q)
 
 
-@lru_cache(maxsize=4)
-def _responses_cached(n: int) -> _Responses:
-    return _Responses(n)
+class _LazyRows:
+    """Level 0's response of each filter, as a (q, n/q) array built when indexed."""
 
+    def __init__(self, resp: _Responses, names, scale: float, q: int, dtype) -> None:
+        self._resp, self._names, self._scale, self._q, self._dtype = resp, names, scale, q, dtype
 
-def _responses(n: int) -> _Responses:
-    """Filter responses for length n, cached for the last four lengths up to 2^20 samples
-    (≤ 25 MB each).
+    def __len__(self) -> int:
+        return len(self._names)
 
-    An analysis takes up to three kurtograms of three lengths (the raw record, the whitened
-    one, the decimated low band: :mod:`bearingdiag.diagnose.bands`); with room for only two
-    lengths each of them rebuilt its responses on every call."""
-    return _responses_cached(n) if n <= 2**20 else _Responses(n)
+    def __getitem__(self, f: int) -> np.ndarray:
+        n = self._resp.n
+        row = self._resp.get(self._names[f], 0, self._scale, out=np.empty(n, self._dtype))
+        return row.reshape(self._q, n // self._q)
 
 
 _STACK_MAX = 2**20  # above this many samples per level, the memory-lean (chunked) path
@@ -298,37 +281,51 @@ def _fold_chunked(s3: np.ndarray, resp: _Responses, name: str, k: int, scale: fl
             dst += s3[:, p, l0 : l0 + cnt] * resp.get(name, k, scale, p * m + l0, cnt)
 
 
-def _fold(s3: np.ndarray, r: np.ndarray) -> np.ndarray:
+def _fold(s3: np.ndarray, r) -> np.ndarray:
     """out[i, f] = Σ_p s3[i, p]·r[f, p]: each filter's response times the parent spectrum,
     folded for the decimation. In double by ``einsum`` (the reference values); in single by
-    multiply-adds, about twice as fast."""
+    multiply-adds, about twice as fast, one filter at a time (``r`` may then be
+    :class:`_LazyRows`)."""
     if s3.dtype == np.complex128:
         return np.einsum("ipm,fpm->ifm", s3, r)
     nodes, q, m = s3.shape
-    out = np.empty((nodes, r.shape[0], m), dtype=s3.dtype)
+    out = np.empty((nodes, len(r), m), dtype=s3.dtype)
     tmp = np.empty((nodes, m), dtype=s3.dtype)
-    for f in range(r.shape[0]):
-        np.multiply(s3[:, 0], r[f, 0], out=out[:, f])
+    for f in range(len(r)):
+        rf = r[f]  # (q, m); built here when ``r`` is a :class:`_LazyRows`
+        np.multiply(s3[:, 0], rf[0], out=out[:, f])
         for p in range(1, q):
-            np.multiply(s3[:, p], r[f, p], out=tmp)
+            np.multiply(s3[:, p], rf[p], out=tmp)
             out[:, f] += tmp
+        del rf
     return out
 
 
 def _binary_level(
-    spec, resp: _Responses, k: int, opt: str, floor: float, workers, power: bool = False
+    spec,
+    resp: _Responses,
+    k: int,
+    opt: str,
+    floor: float,
+    workers,
+    power: bool = False,
+    lf: _LevelFilters | None = None,
 ):
     """Split every node of level k in two: children spectra and their kurtosis (and with
-    ``power`` the children's mean power: only on the stacked path, in single precision)."""
+    ``power`` the children's mean power: only on the stacked path, in single precision);
+    ``lf``: the level responses of the tree being computed (:class:`_LevelFilters`)."""
     nodes, nk = spec.shape
     m = nk // 2
     s3 = spec.reshape(nodes, 2, m)
     lean = nk * nodes > _STACK_MAX
     if not lean:
-        r = np.empty((2, nk), dtype=spec.dtype)
-        resp.get("h", k, 0.5, out=r[0])
-        resp.get("g", k, 0.5, out=r[1])
-        ad = _fold(s3, r.reshape(2, 2, m))
+        if lf is not None:
+            r = lf.rows("binary", k, 2)
+        else:
+            r = np.empty((2, nk), dtype=spec.dtype)
+            resp.get("h", k, 0.5, out=r[0])
+            resp.get("g", k, 0.5, out=r[1])
+        ad = _fold(s3, r if lf is not None else r.reshape(2, 2, m))
         del r
     else:
         ad = np.empty((nodes, 2, m), dtype=np.complex128)
@@ -362,18 +359,29 @@ def _binary_level(
 
 
 def _ternary_level(
-    spec, resp: _Responses, k: int, opt: str, floor: float, workers, power: bool = False
+    spec,
+    resp: _Responses,
+    k: int,
+    opt: str,
+    floor: float,
+    workers,
+    power: bool = False,
+    lf: _LevelFilters | None = None,
 ):
     """Kurtosis of the ternary split (level k + 1.585) of every node of level k (and with
-    ``power`` their mean power: only on the stacked path, in single precision)."""
+    ``power`` their mean power: only on the stacked path, in single precision); ``lf`` as
+    for :func:`_binary_level`."""
     nodes, nk = spec.shape
     m = nk // 3
     s3 = spec.reshape(nodes, 3, m)
     if nk * nodes <= _STACK_MAX or power:
-        r = np.empty((3, nk), dtype=spec.dtype)
-        for b, f in enumerate(("h1", "h2", "h3")):
-            resp.get(f, k, 1 / 3, out=r[b])
-        t = _fold(s3, r.reshape(3, 3, m))
+        if lf is not None:
+            r = lf.rows("ternary", k, 3)
+        else:
+            r = np.empty((3, nk), dtype=spec.dtype)
+            for b, f in enumerate(("h1", "h2", "h3")):
+                resp.get(f, k, 1 / 3, out=r[b])
+        t = _fold(s3, r if lf is not None else r.reshape(3, 3, m))
         del r
         c = sfft.ifft(t.reshape(3 * nodes, m), axis=-1, workers=workers, overwrite_x=True)
         return _kurt_rows(c[:, 16:], opt, floor, inplace=True, power=power)
@@ -495,25 +503,27 @@ def _kurtogram(x, fs, nlevel, max_fault_hz, opt, workers, *, single: bool):
 
     kd = [_kurt_rows(xs[None, :], opt, floor)]  # level 0: the raw (real) signal
     kq = []
-    spec = _full_spectrum_of_real(xs, n_used)[None, :]  # (nodes, length)
+    half = sfft.rfft(xs, n_used, axis=-1)
     del xs
+    spec = _full_from_half(half, n_used)[None, :]  # (nodes, length)
     ctx = None
     if single:
-        ctx = (spec, resp, opt, floor, workers)
+        ctx = (_DoubleSpectrum(half, n_used), resp, opt, floor, workers)
         spec = spec.astype(np.complex64)
         pd, pq = [np.ones(1)], []  # power of each cell relative to the record's
+    lf = _LevelFilters(resp, spec.dtype)
     for k in range(big_l):
         if k <= big_l - 2:  # ternary split of the level-k nodes -> level k + 1.585
-            kt = _ternary_level(spec, resp, k, opt, floor, workers, power=single)
+            kt = _ternary_level(spec, resp, k, opt, floor, workers, power=single, lf=lf)
             if single:
                 kt, et = kt
                 pq.append(et / p_rec)
             kq.append(kt)
-        spec, kk, *ek = _binary_level(spec, resp, k, opt, floor, workers, power=single)
+        spec, kk, *ek = _binary_level(spec, resp, k, opt, floor, workers, power=single, lf=lf)
         if single:
             pd.append(ek[0] / p_rec)
         kd.append(kk)
-    del spec
+    del spec, lf, half
 
     ncol = 3 * 2**big_l
     kwav = np.zeros((2 * big_l, ncol))
