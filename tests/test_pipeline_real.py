@@ -67,8 +67,7 @@ KNOWN_MISSES = {
     "cwru_122_de": _DT + "ball passes only in 13 of 126 cells, a BPFO comb (26.8 dB) is "
     "stronger; impacts locked to the cage (Z 7.9) as a ball defect's are",
     "cwru_119_de": "Smith & Randall grade N1. " + _DT + "ball passes in 17 cells without "
-    "harmonic 3 (-inf), impacts locked to the cage (Z 5.8); an outer-race series (28.5 dB) "
-    "at low carriers only (2.4-3 kHz, a band of z 2.3) is called instead, at confidence 0.5",
+    "harmonic 3 (-inf), impacts locked to the cage (Z 5.8), kurtogram band not impulsive",
     "cwru_282_fe": _DT + "ball passes in 2 of 126 cells (best 9.6/7.9/12.6 dB vs 12.7); "
     "impacts locked to the cage (Z 7.2)",
     "adi_0600_hor_gs_balo_wa_11lb_y": "outer race at 600 rpm, its BPFO series weak (h1 3.7 "

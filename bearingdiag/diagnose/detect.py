@@ -70,6 +70,12 @@ class DetectionConfig:
         (:func:`bearingdiag.diagnose.bands.remove_discrete_lines`): a bin above
         log2(1/line_p) × its local median is a line (a continuous spectrum's bin is one with
         probability ``line_p``); 0 keeps every line.
+    random_carrier : bool
+        Off by default (an option, docs/validation.md): a family found in a band that is not
+        impulsive stays detected when its series is carried by the record's random part
+        (:func:`bearingdiag.diagnose.verdict.random_carrier`). It finds impact trains in noise
+        whose kurtosis the noise dilutes, and the simulator's healthy tapered-roller units'
+        load-zone entry, an impact train as well, with them.
     """
 
     p_fa: float = 1e-3
@@ -85,6 +91,7 @@ class DetectionConfig:
     joint: JointConfig = field(default_factory=JointConfig)
     line_p: float = 0.01
     carrier_gate: bool = False
+    random_carrier: bool = False
 
 
 def rayleigh_threshold(n_bins: int, p_fa: float) -> float:

@@ -404,7 +404,8 @@ def decide(
             ev = next(e for e in evs if e.fault == fam)
             if ev.detected and not bands[name].z >= opts.impulsive_z:
                 z = f"band '{name}' is not impulsive (z = {bands[name].z:.1f})"
-                if verdict.random_carrier(ev, bands[name]):  # impacts in noise: kept
+                keep = opts.detection.random_carrier and verdict.random_carrier(ev, bands[name])
+                if keep:  # impacts in noise (an option, off by default)
                     ev = _with_note(ev, z + verdict.RANDOM_CARRIER_NOTE)
                 else:
                     ev = _with_note(replace(ev, detected=False, score_db=0.0), z)
