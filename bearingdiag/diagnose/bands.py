@@ -19,6 +19,7 @@ from bearingdiag.diagnose.random_part import (  # noqa: F401 (re-exported)
     RandomPart,
     random_part_ses,
     remove_discrete_lines,
+    whiten,
 )
 from bearingdiag.dsp.whitening import without_shaft_lines
 from bearingdiag.errors import ParameterError
@@ -352,13 +353,6 @@ def _kurtogram_band(
         resolution_hz=fs / n,
     )
     return band, kg
-
-
-def whiten(spec: np.ndarray) -> np.ndarray:
-    """X/|X| (bins with |X| = 0 stay 0): cepstral pre-whitening in the frequency domain
-    (Sawalhi & Randall 2011; Borghesani et al. 2013)."""
-    mag = np.abs(spec)
-    return np.divide(spec, mag, out=np.zeros_like(spec), where=mag > 0)
 
 
 def whitened_kurtogram_band(

@@ -1,5 +1,6 @@
 """The record's random part for the candidate bands (:mod:`bearingdiag.diagnose.bands`): its
-spectrum without the discrete lines, and each band's SES of it, computed on first use.
+spectrum without the discrete lines, and each band's SES of it, computed on first use; and the
+cepstral pre-whitening X/|X| both the whitened bands and their random part use.
 
 Methods: Antoni & Randall, *J. Vib. Acoust.* 124 (2002) 165; Randall & Antoni, MSSP 25
 (2011) 485, §2.2.
@@ -84,7 +85,6 @@ class RandomPart:
     def _compute(self, b: Band) -> np.ndarray | None:
         from scipy.special import bdtrc  # binom.sf without importing scipy.stats (~0.4 s)
 
-        from bearingdiag.diagnose.bands import whiten
         from bearingdiag.dsp.envelope import ses_from_rfft
 
         spec, n, fs = self._spec, self._n, self._fs
@@ -159,4 +159,11 @@ def remove_discrete_lines(spec: np.ndarray, p_line: float, block_bins: int = 64)
     return out
 
 
-__all__ = ["RandomPart", "random_part_ses", "remove_discrete_lines"]
+def whiten(spec: np.ndarray) -> np.ndarray:
+    """X/|X| (bins with |X| = 0 stay 0): cepstral pre-whitening in the frequency domain
+    (Sawalhi & Randall 2011; Borghesani et al. 2013)."""
+    mag = np.abs(spec)
+    return np.divide(spec, mag, out=np.zeros_like(spec), where=mag > 0)
+
+
+__all__ = ["RandomPart", "random_part_ses", "remove_discrete_lines", "whiten"]
