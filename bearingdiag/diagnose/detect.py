@@ -70,6 +70,12 @@ class DetectionConfig:
         (:func:`bearingdiag.diagnose.bands.remove_discrete_lines`): a bin above
         log2(1/line_p) × its local median is a line (a continuous spectrum's bin is one with
         probability ``line_p``); 0 keeps every line.
+    random_carrier : bool
+        Off by default (an option, docs/validation.md): a family found in a band that is not
+        impulsive stays detected when its series is carried by the record's random part
+        (:func:`bearingdiag.diagnose.verdict.random_carrier`). It finds impact trains in noise
+        whose kurtosis the noise dilutes, and the simulator's healthy tapered-roller units'
+        load-zone entry, an impact train as well, with them.
     """
 
     p_fa: float = 1e-3
@@ -85,6 +91,7 @@ class DetectionConfig:
     joint: JointConfig = field(default_factory=JointConfig)
     line_p: float = 0.01
     carrier_gate: bool = False
+    random_carrier: bool = False
 
 
 def rayleigh_threshold(n_bins: int, p_fa: float) -> float:
@@ -397,16 +404,22 @@ def confidence(winner: FamilyEvidence, others: list[FamilyEvidence]) -> float:
     """Confidence of a fault verdict from the joint statistics.
 
     ``(1 − p)`` of the winner times its posterior share against the strongest other detected
-    family, taking each family's significance −log10 p as its log-likelihood ratio against
-    the null (equal priors): ``1 / (1 + 10^((s₂ − s₁)/10))`` with s in dB
-    (:func:`significance_db`). The calibration is checked on the simulated grid
-    (``benchmarks/accuracy_sim.py``: of the calls at ≥ 0.9, the share that is right).
+    family that could be the verdict (not the cage beside a race or ball winner), taking each
+    family's significance −log10 p as its log-likelihood ratio against the null (equal
+    priors): ``1 / (1 + 10^((s₂ − s₁)/10))`` with s in dB (:func:`significance_db`).
+    The calibration is checked on the simulated grid (``benchmarks/accuracy_sim.py``: of the
+    calls at ≥ 0.9, the share that is right).
     A winner whose lines another family explains as well (``JointEvidence.share`` < 1: a ball
     verdict read from the cage-rate modulation alone, which a cage fault would also make)
     keeps only its share of the posterior.
     """
     conf = 1.0 - min(max(winner.p_value, 0.0), 1.0)
     conf *= min(max(float(getattr(winner, "share", 1.0)), 0.0), 1.0)
+    if winner.fault != "cage":
+        # cage-rate (FTF) lines come with race and ball faults (load modulation), and the cage
+        # is never the verdict beside a race or rolling-element family (verdict.decide): it is
+        # no alternative to the winner, whose posterior is shared with possible verdicts only
+        others = [o for o in others if o.fault != "cage"]
     if others:
         s2 = max(o.score_db for o in others)
         conf /= 1.0 + 10.0 ** ((s2 - winner.score_db) / 10.0)
