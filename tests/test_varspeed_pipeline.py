@@ -325,3 +325,47 @@ def test_a_coast_down_whose_comb_gains_little_is_not_called_healthy():
     prof = res.operating.speed_profile
     assert "frame-wise comb" in prof.method
     assert res.diagnosis.fault in ("ball", "unknown")
+
+
+_STEADY = {  # drawn by the independent signal model (benchmarks/_phenom.py), seed 101, drift 0
+    "looseness": dict(bearing="fag-807811", rpm_mean=783.894457633495, fs=12000.0,
+                      duration_s=9.22, snr_db=-10.0, interference_db=2.0136598603958333,
+                      mean_slip=0.0098298551636673, jitter=0.014290103416890673,
+                      resonances_hz=(4657.081441422784,), damping=(0.029964765905681468,),
+                      load_eps=0.33312437017561647, amp_cv=0.2885560985578154,
+                      inner_hit_ratio=0.38930474660633785, seed=531974723),
+    "imbalance": dict(bearing="fag-807811", rpm_mean=916.0841845672181, fs=50000.0,
+                      duration_s=4.94, snr_db=-15.0, interference_db=9.61948709193006,
+                      mean_slip=0.0035430374948811727, jitter=0.011349010238365587,
+                      resonances_hz=(6677.313531953316,), damping=(0.09728006377067963,),
+                      load_eps=0.40715340541074396, amp_cv=0.2799673088084813,
+                      inner_hit_ratio=0.47740756838726883, seed=1749165756),
+}  # fmt: skip
+
+
+@pytest.mark.parametrize("kind", sorted(_STEADY))
+def test_a_steady_record_with_shaft_lines_is_analysed_at_its_given_speed(kind):
+    # issue 15 (review of 161a34d): an outer-race fault at a constant speed (the model's
+    # truth: drift 0) under a strong 1x line (imbalance) or looseness' harmonics and 1/2
+    # orders, given its true rpm. The frame-wise ridge, a per-frame maximum over the grid,
+    # is "found" where the constant speed's row is not by multiple testing alone and
+    # zig-zags (494-854 rpm about 784 rpm) or drifts like a random walk (330 -> 755 rpm
+    # about 916 rpm): it was taken for a speed change, tracked, and the fault lost to
+    # "unknown". No monotone trend carries it: the record stays in the time domain
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    import _phenom as ph
+
+    p = ph.Params(fault="outer", interference=kind, drift=0.0, drift_shape="linear",
+                  resonance_gains=(1.0,), **_STEADY[kind])  # fmt: skip
+    rec = ph.generate(p)
+    res = analyze(
+        Recording(x=rec.x, fs=rec.fs, unit="m/s^2", source="phenom"),
+        p.bearing,
+        rpm=rec.truth["rpm_mean"],
+    )
+    assert res.operating.speed_profile.domain == "time"
+    assert not any(w.startswith("speed varies over the record") for w in res.warnings)
+    assert res.diagnosis.fault == "outer"

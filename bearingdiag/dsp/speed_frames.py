@@ -34,15 +34,28 @@ VARYING_SPREAD = 0.10
 #: or, below that gain, the comb is followed through most of the record — found (≥ 3 dB over
 #: the frame's median comb, the tracker's lost level) in more than this share of the frames;
 #: noise alone makes a frame's comb "found" now and then (≤ 0.2 of the frames on white noise)
-#: — and in at least ``UNEXPLAINED_SHARE`` of the frames the ridge is found where the best
-#: constant speed is not: frames no single speed explains. At a constant speed the best
-#: constant speed is found wherever the ridge is (that share is 0); a weak comb moving with a
-#: run-up (a ball fault's cage lines, a coast-down of 2400 → 600 rpm: 1.7 dB of gain) is
-#: followed in ~3/4 of the frames, a third of them beyond every constant speed
+#: — in at least ``UNEXPLAINED_SHARE`` of the frames where the best constant speed's is not,
+#: and the ridge follows one monotone trend (``TREND_P``). A weak comb moving with a run-up (a
+#: ball fault's cage lines, a coast-down of 2400 → 600 rpm: 1.7 dB of gain) is followed in
+#: ~3/4 of the frames, a third of them beyond every constant speed. At a constant speed that
+#: share is *not* 0: the ridge is a per-frame maximum over ±50 % of the grid, the constant
+#: speed one fixed row at the same 3 dB level, so the ridge is "found" where the row is not
+#: by multiple testing alone (a steady 1× line, looseness' ½ orders: the ridge zig-zags over
+#: 891–1367 rpm about a steady 1060 rpm, or sits on 0.45× of it)
 FOUND_SHARE = 0.5
 #: see ``FOUND_SHARE``: above the ≤ 0.2 at which noise alone makes a frame's comb found, and
 #: in at least ``MIN_FRAMES`` frames (on a 2 s record's 4-5 frames one chance frame is a share)
 UNEXPLAINED_SHARE = 0.25
+#: see ``FOUND_SHARE``: the weak branch's ridge must follow a monotone trend — Kendall's τ of
+#: its speed against the frames' times significant at this level, and the Theil–Sen trend
+#: spanning more than ``VARYING_SPREAD``. A machine's inertia makes a run-up or coast-down a
+#: smooth trend over the record; the max-over-grid ridge of a steady comb jumps frame to frame.
+#: The level is strict because the ridge's steps are bounded (±50 % per frame): it moves like a
+#: random walk, whose neighbouring frames are dependent and whose τ is significant far more
+#: often than the nominal level says (a steady 916 rpm record's ridge drifted 330 → 755 rpm
+#: over 9 frames at p = 0.009). Reached by ~8 frames in order of a 9-frame record, 8e-6 on the
+#: 2400 → 600 rpm coast-down's 19 frames
+TREND_P = 0.001
 #: the ridge may follow at most this relative speed change per second (the tracker's default)
 MAX_RATE_PER_S = 1.0
 #: fewer frames than this cannot tell a moving comb from one frame's noise
@@ -69,6 +82,10 @@ class FrameSpeedCheck:
         Share of the frames whose ridge comb is found (≥ 3 dB over the frame's median comb).
     unexplained_share : float
         Share of the frames whose ridge comb is found while the best constant speed's is not.
+    trend_p : float
+        Two-sided p-value of Kendall's τ between the frames' times and the ridge's speed.
+    trend_spread : float
+        Relative speed change of the ridge's Theil–Sen trend over the frames.
     """
 
     ridge_db: float
@@ -79,18 +96,23 @@ class FrameSpeedCheck:
     frame_s: float
     found_share: float = 0.0
     unexplained_share: float = 0.0
+    trend_p: float = 1.0
+    trend_spread: float = 0.0
 
     @property
     def varies(self) -> bool:
         """The speed clearly varies: a comb is followed (ridge ≥ 3 dB over the median), the
         ridge spans more than ``VARYING_SPREAD`` and either beats every constant speed by
         ≥ ``VARYING_GAIN_DB`` or is found in most frames, in ≥ ``UNEXPLAINED_SHARE`` of them
-        (and ≥ ``MIN_FRAMES``) where no constant speed is (``FOUND_SHARE``)."""
+        (and ≥ ``MIN_FRAMES``) where no constant speed is, along a monotone trend
+        (``FOUND_SHARE``, ``TREND_P``)."""
         n_unexplained = round(self.unexplained_share * self.n_frames)
         moving = self.gain_db >= VARYING_GAIN_DB or (
             self.found_share > FOUND_SHARE
             and self.unexplained_share >= UNEXPLAINED_SHARE
             and n_unexplained >= MIN_FRAMES
+            and self.trend_p <= TREND_P
+            and self.trend_spread > VARYING_SPREAD
         )
         return bool(
             self.n_frames >= MIN_FRAMES
@@ -105,7 +127,8 @@ class FrameSpeedCheck:
             f"frame-wise comb ({self.n_frames} frames of {self.frame_s:.2g} s): ridge "
             f"{self.min_rpm:.0f}–{self.max_rpm:.0f} rpm, {self.gain_db:.1f} dB above the best "
             f"constant speed, found in {100 * self.found_share:.0f} % of the frames, "
-            f"{100 * self.unexplained_share:.0f} % where no constant speed is"
+            f"{100 * self.unexplained_share:.0f} % where no constant speed is, trend "
+            f"{100 * self.trend_spread:.0f} % (Kendall p {self.trend_p:.2g})"
         )
 
 
@@ -233,7 +256,9 @@ def frame_speed_check(
     most 100 %/s of relative change (Urbanek, Barszcz & Antoni 2013). At a constant speed the
     best single grid row collects the comb in every frame, and the ridge gains only what its
     freedom fits to noise; when the speed moves, the lines leave every row and the ridge gains
-    what they carry.
+    what they carry. A ridge that gains less counts only along a monotone trend (Kendall's τ,
+    the Theil–Sen slope): the per-frame maximum over the grid is found where one fixed row is
+    not by multiple testing alone.
 
     References
     ----------
@@ -269,10 +294,26 @@ def frame_speed_check(
     const = float(np.mean(score[i_const]))
     med = float(np.mean(med_fr))
     rpm = grid[path] * 60.0
+    trend_p, trend_spread = _trend(path, FRAME_GRID_REL)
     return FrameSpeedCheck(
         ridge - med, ridge - const, float(rpm.min()), float(rpm.max()), n_fr, frame_s,
         float(np.mean(ridge_found)), float(np.mean(ridge_found & ~const_found)),
+        trend_p, trend_spread,
     )  # fmt: skip
+
+
+def _trend(path: np.ndarray, grid_rel: float) -> tuple[float, float]:
+    """Kendall's τ p-value of a ridge's grid rows against the frame index, and the relative
+    speed change of its Theil–Sen line over the frames (rows on a ``grid_rel`` log grid);
+    (1, 0) for a ridge that never moves (Sen 1968, J. Am. Stat. Assoc. 63, 1379-1389)."""
+    from scipy.stats import kendalltau, theilslopes
+
+    if np.ptp(path) == 0:
+        return 1.0, 0.0
+    t = np.arange(path.size, dtype=np.float64)
+    p = float(kendalltau(t, path).pvalue)
+    slope = float(theilslopes(path.astype(np.float64), t).slope)
+    return (p if math.isfinite(p) else 1.0), math.expm1(abs(slope) * t[-1] * math.log1p(grid_rel))
 
 
 __all__ = ["FrameSpeedCheck", "frame_speed_check", "squared_envelope_at"]
