@@ -89,8 +89,12 @@ DESIGNS: dict[str, dict[str, Any]] = {
 
 def make_cases(design: dict[str, Any], seed: int) -> list[dict[str, Any]]:
     """The records as dicts of parameters; the drawn ones come from a stable hash of the case
-    and ``seed`` (fs and drift are drawn 50/50; interference kinds are cycled, so every kind
-    meets every bearing, fault and SNR level over the reps)."""
+    and ``seed`` (fs and drift are drawn 50/50). Interference kinds are assigned, not drawn:
+    within every (fault, SNR) cell each kind occurs ⌊n/6⌋ or ⌈n/6⌉ times over its n
+    (bearing, rep) slots, and within every (bearing, fault) cell likewise over SNR × reps, so
+    per-SNR and per-fault cells are comparable. (Until session 16's review the assignment
+    ``(3·bearing + fault + SNR + 3·rep) mod 6`` met only 2 of the 6 kinds per (fault, SNR)
+    cell.) Healthy records cross every kind with every bearing and SNR."""
     cases: list[dict[str, Any]] = []
     kinds = ph.INTERFERENCE
 
@@ -116,7 +120,10 @@ def make_cases(design: dict[str, Any], seed: int) -> list[dict[str, Any]]:
     for (bi, b), (fi, f), (si, snr), r in itertools.product(
         enumerate(BEARINGS), enumerate(FAULTS), enumerate(design["snr_db"]), range(design["reps"])
     ):
-        kind = kinds[(bi * 3 + fi + si + r * 3) % len(kinds)]
+        # consecutive (bearing, rep) slots of one (fault, SNR) cell take consecutive kinds, so
+        # each cell meets every kind as evenly as its size allows (quick: 8 slots, each kind 1–2
+        # times; full: 24, each 4 times); the fault and SNR shifts balance (bearing, fault) too
+        kind = kinds[(bi * design["reps"] + r + fi + si) % len(kinds)]
         add(f"{b}|{f}|{snr}|{r}", b, f, snr, kind)
     for b, kind, snr, r in itertools.product(
         BEARINGS, kinds, design["healthy_snr_db"], range(design["healthy_seeds"])
