@@ -319,6 +319,7 @@ def fault_signal(p: Params, rng: np.random.Generator) -> tuple[np.ndarray, dict[
         "n_impulses": int(t_k.size),
         "impulse_times_s": t_k,
         "unit_impact_peak": float(np.max(np.abs(one))) / rms,
+        "train_peak": float(np.max(np.abs(x))),  # the train's largest sample (unit RMS)
     }
     return x, truth
 
@@ -331,7 +332,11 @@ def _tone_sum(rev: np.ndarray, orders_amps: list[tuple[float, float]], rng) -> n
 
 
 def interference(
-    p: Params, rng: np.random.Generator, rev: np.ndarray, peak_fault: float
+    p: Params,
+    rng: np.random.Generator,
+    rev: np.ndarray,
+    peak_fault: float,
+    impact_range: tuple[float, float] = (1.0, 4.0),
 ) -> np.ndarray:
     """The record's interference (shaft angle ``rev`` in revolutions at each sample), RMS
     ``interference_db`` over the fault signal's unit RMS (impacts: by peak, see below)."""
@@ -347,7 +352,7 @@ def interference(
         for t in t0:
             same = rng.uniform() < 0.5
             f_n = p.resonances_hz[0] if same else rng.uniform(1000.0, 0.45 * p.fs)
-            amp = np.array([rng.uniform(1.0, 4.0) * peak_fault])
+            amp = np.array([rng.uniform(*impact_range) * peak_fault])
             out += render_impulses(np.array([t]), amp, n, p.fs, f_n, float(rng.uniform(0.02, 0.1)))
         return out
     if kind == "imbalance":
@@ -373,8 +378,20 @@ def interference(
     return y * level / float(np.sqrt(np.mean(y * y)))
 
 
-def generate(p: Params) -> Record:
-    """One record: fault signal (unit RMS; absent when healthy) + interference + noise."""
+#: Poisson impacts' peak: (low, high) multiple of a reference fault peak, and the reference.
+#: "unit": one fault impact at the load zone's centre (the design since 5bc03a2); "train": the
+#: fault train's largest sample (the first design, 425b351, 3–10×; kept to reproduce it)
+IMPACT_LEVELS: dict[str, tuple[float, float, str]] = {
+    "unit-1-4": (1.0, 4.0, "unit_impact_peak"),
+    "train-3-10": (3.0, 10.0, "train_peak"),
+}
+
+
+def generate(p: Params, impact_level: str = "unit-1-4") -> Record:
+    """One record: fault signal (unit RMS; absent when healthy) + interference + noise.
+    ``impact_level`` names the Poisson impacts' level (:data:`IMPACT_LEVELS`); the random
+    draws are the same for every level."""
+    lo, hi, ref = IMPACT_LEVELS[impact_level]
     rng = np.random.default_rng(np.random.SeedSequence([p.seed, 1984]))
     n = round(p.duration_s * p.fs)
     t = np.arange(n) / p.fs
@@ -383,11 +400,11 @@ def generate(p: Params) -> Record:
     truth: dict[str, Any] = {}
     if p.fault != "none":
         x, truth = fault_signal(p, rng)
-        peak = truth["unit_impact_peak"]
+        peak = truth[ref]
     else:  # the same reference: the peak an outer-race train of this structure would have
         x = np.zeros(n)
-        peak = fault_signal(replace(p, fault="outer"), rng)[1]["unit_impact_peak"]
-    x = x + interference(p, np.random.default_rng([p.seed, 2]), rev, peak)
+        peak = fault_signal(replace(p, fault="outer"), rng)[1][ref]
+    x = x + interference(p, np.random.default_rng([p.seed, 2]), rev, peak, (lo, hi))
     noise_rng = np.random.default_rng([p.seed, 3])
     x = x + noise_rng.standard_normal(n) * 10 ** (-p.snr_db / 20)
     fr_g = speed_profile(p, np.linspace(0.0, p.duration_s, 1001))

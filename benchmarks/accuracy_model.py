@@ -183,7 +183,7 @@ def run_case(case: dict[str, Any]) -> dict[str, Any]:
     p: ph.Params = case["params"]
     doc: dict[str, Any] = {k: v for k, v in vars(p).items()}
     t0 = time.perf_counter()
-    rec = ph.generate(p)
+    rec = ph.generate(p, case.get("impact_level", "unit-1-4"))
     doc["gen_s"] = time.perf_counter() - t0
     doc["truth"] = {k: v for k, v in rec.truth.items() if k != "impulse_times_s"}
     rpm = rec.truth["rpm_mean"]
@@ -384,6 +384,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1), help="processes")
     ap.add_argument("--limit", type=int, help="only the first N records (smoke)")
     ap.add_argument("--opt", action="append", metavar="KEY=VALUE", help="analyze() option")
+    ap.add_argument("--interference", choices=ph.INTERFERENCE, help="only the records of this kind")
+    ap.add_argument(
+        "--impact-level",
+        choices=tuple(ph.IMPACT_LEVELS),
+        default="unit-1-4",
+        help="Poisson impacts' level: unit-1-4 (default) or the first design's train-3-10",
+    )
     args = ap.parse_args(argv)
     from accuracy_sim import parse_options
 
@@ -392,6 +399,10 @@ def main(argv: list[str] | None = None) -> int:
     name = "quick" if args.quick else "full"
     design = DESIGNS[name]
     cases = make_cases(design, args.seed)
+    if args.interference is not None:
+        cases = [c for c in cases if c["params"].interference == args.interference]
+    if args.impact_level != "unit-1-4":
+        cases = [{**c, "impact_level": args.impact_level} for c in cases]
     if args.limit is not None:
         cases = cases[:: max(len(cases) // args.limit, 1)][: args.limit]
     options = parse_options(args.opt)
@@ -419,6 +430,8 @@ def main(argv: list[str] | None = None) -> int:
         f"# bearingdiag {bearingdiag.__version__} (git {git_commit() or '?'}), {now}: "
         f"independent signal model (benchmarks/_phenom.py), {name} design, seed {args.seed}, "
         f"{n} records in {elapsed:.0f} s with {args.jobs} process(es), load {load:.1f}"
+        + (f"; only {args.interference}" if args.interference else "")
+        + (f"; impacts {args.impact_level}" if args.impact_level != "unit-1-4" else "")
     )
     print(
         f"bearings {', '.join(BEARINGS)}; SNR {list(design['snr_db'])} dB (fault-signal power "

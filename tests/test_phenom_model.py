@@ -88,3 +88,40 @@ def test_impulse_times_carry_the_stated_drift(drift):
     assert rec.truth["drift_measured"] == pytest.approx(abs(drift), rel=1e-3)
     assert rec.truth["rpm_mean"] == pytest.approx(p.rpm_mean, rel=1e-4)
     assert 0.5 * (rate0 + rate1) == pytest.approx(rec.truth["fault_hz"], rel=0.01)
+
+
+@pytest.mark.parametrize("design", ["quick", "full"])
+def test_every_interference_kind_meets_every_fault_and_snr_cell(design):
+    """The design, not a draw: in every (fault, SNR) cell of faulty records each interference
+    kind occurs ⌊n/6⌋ or ⌈n/6⌉ times over the cell's n records (and likewise per (bearing,
+    fault)), so per-SNR and per-fault rates compare like with like; healthy records cross every
+    kind with every bearing and healthy SNR."""
+    import accuracy_model as am
+
+    d = am.DESIGNS[design]
+    params = [c["params"] for c in am.make_cases(d, seed=3)]
+    faulty = [p for p in params if p.fault != "none"]
+    kinds = ph.INTERFERENCE
+    for key in (("fault", "snr_db"), ("bearing", "fault")):
+        cells: dict[tuple, list[str]] = {}
+        for p in faulty:
+            cells.setdefault(tuple(getattr(p, k) for k in key), []).append(p.interference)
+        for cell, got in cells.items():
+            counts = [got.count(k) for k in kinds]
+            lo, hi = len(got) // len(kinds), -(-len(got) // len(kinds))
+            assert min(counts) >= lo and max(counts) <= hi, (key, cell, counts)
+    healthy = {(p.bearing, p.interference, p.snr_db) for p in params if p.fault == "none"}
+    assert len(healthy) == len(am.BEARINGS) * len(kinds) * len(d["healthy_snr_db"])
+
+
+def test_impact_level_changes_only_the_impacts():
+    """The first design's impact level (train-3-10) redraws nothing: the record differs from
+    the default one only by the impacts, which are larger."""
+    p = _params(interference="impacts", duration_s=3.0, seed=5)
+    a, b = ph.generate(p), ph.generate(p, "train-3-10")
+    c = ph.generate(_params(interference="clean", duration_s=3.0, seed=5))
+    ia, ib = a.x - c.x, b.x - c.x
+    assert np.max(np.abs(ia)) > 0
+    k = np.max(np.abs(ib)) / np.max(np.abs(ia))
+    assert 1.5 < k < 15
+    assert np.corrcoef(ia, ib)[0, 1] > 0.99
