@@ -151,3 +151,22 @@ def test_a_healthy_bearings_vc_series_in_orders_keeps_its_first_harmonics(
     order = families._OrderSpectrum(sim.x, sim.fs, parse_rpm_spec(_PROFILE, 3.0), f0)
     spec, n, per_rev = order()
     assert comb_lines_present(spec, n, per_rev, f0, (1, 2, 3))
+
+
+def test_a_healthy_tapered_roller_series_in_orders_gets_the_confidence_it_gets_in_hz():
+    # FAG 807811, 1800 rpm +2 %, 500 N, 40 µm, −5 dB (first_harmonics_null.py --orders, seed
+    # 955): healthy, its rollers' load-zone entry an impact train without first harmonics. In
+    # Hz the carrier share gives such a series 0.5 (nothing in the carriers above); in orders
+    # that share is not measured, and before it went through at confidence 1.0
+    from bearingdiag.dsp.speed_curve import parse_rpm_spec
+
+    prof = f"{1800.0 * 0.99:.4f}:{1800.0 * 1.01:.4f}"
+    sim = simulate(bearing="fag-807811", rpm=1800.0, fault="none", clearance_um=40.0,
+                   radial_load_n=500.0, duration_s=3.0, snr_db=-5.0, seed=955,
+                   rpm_profile=prof)  # fmt: skip
+    rec = Recording(x=sim.x, fs=sim.fs, unit=sim.unit, source="sim healthy fag 955")
+    res = analyze(rec, "fag-807811", rpm_profile=parse_rpm_spec(prof, 3.0), radial_load_n=500.0,
+                  clearance_um=40.0, keep_artifacts=False)  # fmt: skip
+    assert res.operating.speed_profile.domain == "order"
+    if res.fault != "none":
+        assert res.diagnosis.confidence <= 0.5, res.diagnosis

@@ -107,9 +107,12 @@ def detection_stage(
     x: np.ndarray,
     fs: float,
     sdec: Any = None,
+    spec: np.ndarray | None = None,
 ) -> Detection:
     """Families in every band, the verdict (orders documented when in orders), machine hints;
-    the evidence and bands come back in Hz (severity and plots read Hz at the mean speed)."""
+    the evidence and bands come back in Hz (severity and plots read Hz at the mean speed).
+    ``spec``: ``scipy.fft.rfft(x)`` if the caller has it (read only; the order spectrum of the
+    first-harmonics test starts from it)."""
     from bearingdiag.diagnose import order_domain as _od
     from bearingdiag.diagnose.machine import machine_hints, shaft_lines
 
@@ -124,7 +127,9 @@ def detection_stage(
     force = rotating_load(lines, MACHINE_PROMINENT_DB)
     # in orders the first-harmonics test reads the record's order spectrum (the bands' random
     # part, a spectrum in Hz, is dropped there): computed only if a BPFO series asks for it
-    lines_in = _OrderSpectrum(x, fs, sdec.curve, float(fr.bpfo_hz) / per) if in_orders else None
+    lines_in = (
+        _OrderSpectrum(x, fs, sdec.curve, float(fr.bpfo_hz) / per, spec=spec) if in_orders else None
+    )
     diagnosis, evidence, win_band = detect_families(
         bands, freqs, test_cage=span.test_cage, resolved=span.resolved, short=span.short,
         refined=refined, opts=opts, per=per, floor_hz=bs.f_lo_hz, shaft_force=force,
@@ -250,7 +255,7 @@ def detect_families(
             per_band[name] = [_within_slip(ev, cfg.tolerance) for ev in per_band[name]]
     if resolved:
         diagnosis, evidence, win_band = decide(
-            per_band, bands, specs, opts, gated=gated, shaft_unc_hz=shaft_unc
+            per_band, bands, specs, opts, gated=gated, shaft_unc_hz=shaft_unc, orders=per != 1.0
         )
     else:
         diagnosis, evidence, win_band = {"fault": "none", "also_detected": []}, [], None
@@ -396,10 +401,22 @@ class _OrderSpectrum:
     (computed order tracking, Fyfe & Munck 1997, :func:`~bearingdiag.dsp.order.angular_resample`)
     at 2^m samples per revolution, enough that nothing folds. Returns ``(rfft, n,
     samples per rev)``: bins of 1/n_rev orders, read by
-    :func:`~bearingdiag.dsp.whitening.comb_lines_present` with orders for Hz."""
+    :func:`~bearingdiag.dsp.whitening.comb_lines_present` with orders for Hz.
 
-    def __init__(self, x: np.ndarray, fs: float, curve: Any, bpfo_order: float) -> None:
+    Cost: the record's full-length rfft (``spec``, the prepared record's spectrum that the
+    bands already computed, is reused when given; only its bins up to the band's top are
+    read), an inverse FFT of ~4·i_hi samples and the angular resampling of those."""
+
+    def __init__(
+        self,
+        x: np.ndarray,
+        fs: float,
+        curve: Any,
+        bpfo_order: float,
+        spec: np.ndarray | None = None,
+    ) -> None:
         self._x, self._fs, self._curve, self._f0 = x, fs, curve, bpfo_order
+        self._spec = spec if spec is not None and spec.size == x.size // 2 + 1 else None
         self._out: tuple[np.ndarray, int, float] | None = None
 
     def __call__(self) -> tuple[np.ndarray, int, float]:
@@ -423,7 +440,10 @@ class _OrderSpectrum:
         f_hi = top * f_max * 1.02
         df = fs / n
         i_hi = min(math.ceil(f_hi / df), n // 2)
-        lp = sfft.rfft(x - x.mean())[: i_hi + 1]
+        # the mean removed: bin 0 of the record's rfft set to zero (a copy: spec is read-only)
+        full = self._spec if self._spec is not None else sfft.rfft(x)
+        lp = np.array(full[: i_hi + 1])
+        lp[0] = 0.0
         # twice the Nyquist rate the band needs: the cubic interpolation of the resampling
         # stays exact to well under the line test's resolution
         n_d = 4 * i_hi
@@ -468,10 +488,12 @@ def decide(
     *,
     gated: tuple[str, ...] = ("outer",),
     shaft_unc_hz: float = 0.0,
+    orders: bool = False,
 ) -> tuple[dict[str, Any], list[FamilyEvidence], str | None]:
     """Best band per family among impulsive bands; strongest family wins; explain away; the
     winner's share against a healthy bearing's varying compliance (``gated`` families,
-    :func:`~bearingdiag.diagnose.carrier.carrier_share`) enters its confidence."""
+    :func:`~bearingdiag.diagnose.carrier.carrier_share`) enters its confidence. ``orders``:
+    the bands are in orders, where that share cannot be measured (:func:`_untested_share`)."""
     spec_of = {s.fault: s for s in specs}
     best: dict[str, FamilyEvidence] = {}
     for fam in spec_of:
@@ -502,12 +524,43 @@ def decide(
             winner, bands[winner.band_method], specs, families=gated, shaft_hz=shaft,
             shaft_unc_hz=shaft_unc_hz, cfg=opts.detection,
         )  # fmt: skip
+        if orders:
+            won = _untested_share(won)
         final = [won if e is winner else e for e in final]
         winner = won
         diag["confidence"] = detect.confidence(winner, others)
     else:
         diag["confidence"] = confidence(winner, others)
+        if orders and _NOT_VC in winner.notes:
+            diag["confidence"] = float(round(diag["confidence"] * _UNTESTED_SHARE, 4))
     return diag, final, winner.band_method
+
+
+#: the carrier share of a series with nothing in the carriers above it (p_u = 1)
+_UNTESTED_SHARE = 0.5
+
+
+def _untested_share(winner: FamilyEvidence) -> FamilyEvidence:
+    """In orders, an outer-race series kept below the floor (:func:`_no_first_harmonics`)
+    keeps the share 0.5 of its confidence that the same series gets in Hz when the carriers
+    above its band hold nothing.
+
+    The carrier share (:func:`~bearingdiag.diagnose.carrier.carrier_share`) reads the record's
+    whitened spectrum in Hz, which the order domain does not carry, so there it is not
+    measured. A series below the floor without first harmonics is what a spall's flat comb
+    makes and also what a healthy loaded bearing's load-zone entry makes (validation.md,
+    "Sensitivity below the floor": the FAG 807811 at 1800 rpm, outer at 1.0 in orders before
+    this, 0.5 in Hz); untested, it keeps the share of the case where the test finds nothing,
+    so the same evidence gets the same confidence in both domains. The verdict stands."""
+    if winner.fault != "outer" or _NOT_VC not in winner.notes:
+        return winner
+    note = (
+        "in orders the carriers above the band are not tested (the carrier share reads a "
+        f"spectrum in Hz): share {_UNTESTED_SHARE:.2f} of the confidence, as a series below the "
+        "floor with nothing above it gets in Hz"
+    )
+    share = float(getattr(winner, "share", 1.0)) * _UNTESTED_SHARE
+    return replace(winner, share=share, notes=(*winner.notes, note))
 
 
 def _resolution(bands: dict[str, Band], best: dict[str, FamilyEvidence]) -> float:

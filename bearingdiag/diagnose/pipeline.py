@@ -228,7 +228,7 @@ def _analyze_at_speed(
     timings["bands"] = time.perf_counter() - t1
     t2 = time.perf_counter()
     det = detection_stage(bs, freqs, span, refined=bool(speed.rpm_refined), opts=opts,
-                          x=x, fs=fs, sdec=sdec)  # fmt: skip
+                          x=x, fs=fs, sdec=sdec, spec=prep.spectrum)  # fmt: skip
     timings["detect"] = time.perf_counter() - t2
     t3 = time.perf_counter()
     if side is None:
