@@ -8,11 +8,14 @@ The 0.1 s is the issue's figure on its own machine, where the analysis took 147 
 rfft, i.e. its rfft took 4.6 ms: there 0.1 s is ≈ 22× one rfft. On another machine the ratio
 is the target that travels (``RATIO_TARGET``); both are printed.
 
-Run: ``python benchmarks/bench_analyze.py``.
+Run: ``python benchmarks/bench_analyze.py``; ``--threads`` adds a paired comparison, in the
+same process, of one analysis' side work on one second thread (diagnose/_threads.py's lane,
+the default) against a thread of its own per piece (the former way: up to three threads).
 """
 
 from __future__ import annotations
 
+import contextlib
 import os
 import shutil
 import statistics
@@ -30,6 +33,7 @@ from synth import impulse_train
 
 from bearingdiag.bearing.geometry import load_bearing
 from bearingdiag.bearing.kinematics import characteristic_frequencies
+from bearingdiag.diagnose import _threads, pipeline
 from bearingdiag.diagnose.pipeline import analyze
 from bearingdiag.io import write_sidecar, write_wav
 from bearingdiag.io.recording import Recording
@@ -61,12 +65,14 @@ def main() -> None:
     b = load_bearing("skf-6205")
     analyze(rec, b, rpm=1797)  # warm-up: imports, caches
     t_fft = _median(lambda: np.fft.rfft(x), 20)
-    runs, cpu, cpu_main = [], [], []
-    for _ in range(7):
-        c0, m0 = time.process_time(), time.thread_time()
-        runs.append(analyze(rec, b, rpm=1797))
-        cpu.append(time.process_time() - c0)
-        cpu_main.append(time.thread_time() - m0)
+    runs, cpu, cpu_main, cpu_side = [], [], [], []
+    with _side_cpu() as side_s:
+        for _ in range(7):
+            c0, m0, s0 = time.process_time(), time.thread_time(), sum(side_s)
+            runs.append(analyze(rec, b, rpm=1797))
+            cpu.append(time.process_time() - c0)
+            cpu_main.append(time.thread_time() - m0)
+            cpu_side.append(sum(side_s) - s0)
     t_fft_cpu = min(_thread_cpu(lambda: np.fft.rfft(x)) for _ in range(20))
     t_an = statistics.median(r.timings_s["total"] for r in runs)
     c_an = statistics.median(cpu)
@@ -79,17 +85,24 @@ def main() -> None:
         f"(≤ {1e3 * TARGET_S:.0f} ms; ≤ {RATIO_TARGET:.0f}x one rfft: the issue's 0.1 s on its "
         "machine, where 147 ms was 32x)"
     )
-    # the record-only stages (indicators, ISO zone, trend bands) run on a second thread: the
-    # process's CPU time is the work done, the wall time above what a caller waits
+    # the record-only stages (indicators, ISO zone, trend bands) and the whitened bands run on
+    # a second thread: the process's CPU time is the work done, the wall time above what a
+    # caller waits
     print(f"  CPU time of the process     {1e3 * c_an:8.1f} ms  ratio {c_an / t_fft:6.1f}x")
-    # on a loaded machine the wall times above are inflated; the calling thread's CPU time
-    # (its own work, not its waits for the second thread) against one rfft's is a bound
-    # that holds there too (the best of the runs, as the least disturbed)
-    c_main = min(cpu_main)
+    # on a loaded machine the wall times above are inflated. The larger of the two threads'
+    # CPU times (calling thread; second thread) is a LOWER bound on the wall time of the
+    # analysis on two free cores (it leaves out the waits of one thread for the other), shown
+    # against one rfft's CPU time (the best of the runs, as the least disturbed)
+    c_main, c_side = min(cpu_main), min(cpu_side)
+    c_crit = min(max(m, sd) for m, sd in zip(cpu_main, cpu_side, strict=True))
     print(
-        f"  CPU time of the calling thread {1e3 * c_main:5.1f} ms  ratio "
-        f"{c_main / t_fft_cpu:6.1f}x one rfft's CPU time ({1e3 * t_fft_cpu:.1f} ms; best runs)"
+        f"  CPU time, larger thread     {1e3 * c_crit:8.1f} ms  ratio "
+        f"{c_crit / t_fft_cpu:6.1f}x one rfft's CPU time ({1e3 * t_fft_cpu:.1f} ms; a lower "
+        f"bound on the wall time; calling thread {1e3 * c_main:.1f} ms, second thread "
+        f"{1e3 * c_side:.1f} ms; best runs)"
     )
+    if "--threads" in sys.argv[1:]:
+        _paired_threads(rec, b)
     for k in runs[0].timings_s:
         if k != "total":
             v = statistics.median(r.timings_s[k] for r in runs)
@@ -120,6 +133,55 @@ def main() -> None:
             )
         else:
             print("peak RSS: GNU time not found (apt-get install time)")
+
+
+@contextlib.contextmanager
+def _side_cpu():
+    """The CPU time (s) of every piece of side work run off the calling thread, appended to
+    the list yielded (each piece's ``time.thread_time`` on its own thread)."""
+    out: list[float] = []
+    real = _threads.SideThread._run
+
+    def timed(self, fn, args, err):
+        t0 = time.thread_time()
+        try:
+            real(self, fn, args, err)
+        finally:
+            if err is not None:  # run off the calling thread (inline pieces pass err=None)
+                out.append(time.thread_time() - t0)
+
+    _threads.SideThread._run = timed
+    try:
+        yield out
+    finally:
+        _threads.SideThread._run = real
+
+
+def _paired_threads(rec: Recording, b, pairs: int = 15) -> None:
+    """Wall time of the lane (one second thread per analysis) against a thread per piece
+    (pipeline.side_lane replaced by a no-op: the former way), alternated run by run in this
+    process; prints the median of the per-pair ratios."""
+    lane = pipeline.side_lane
+    ratios, t_lane, t_own = [], [], []
+    for i in range(pairs):
+        ts = {}
+        for arm in ("lane", "own") if i % 2 == 0 else ("own", "lane"):
+            pipeline.side_lane = lane if arm == "lane" else contextlib.nullcontext
+            try:
+                t0 = time.perf_counter()
+                analyze(rec, b, rpm=1797)
+                ts[arm] = time.perf_counter() - t0
+            finally:
+                pipeline.side_lane = lane
+        t_lane.append(ts["lane"])
+        t_own.append(ts["own"])
+        ratios.append(ts["lane"] / ts["own"])
+    print(
+        f"threads, paired ({pairs} pairs, alternated): one second thread "
+        f"{1e3 * statistics.median(t_lane):.1f} ms, a thread per piece "
+        f"{1e3 * statistics.median(t_own):.1f} ms; median ratio lane/own "
+        f"{statistics.median(ratios):.3f} (< 1: the lane is faster)"
+    )
 
 
 def _thread_cpu(fn) -> float:

@@ -130,7 +130,7 @@ def test_record_only_stages_on_a_second_thread_give_the_inline_result(monkeypatc
 
     def init(self, *a):
         real_init(self, *a)
-        sides.append(self._thread is not None)
+        sides.append(self._thread is not None or self._future is not None)
 
     monkeypatch.setattr(pipeline._Side, "__init__", init)
     threaded = pipeline.analyze(rec, b, rpm=1797).to_dict()

@@ -4,7 +4,9 @@ An analysis holds independent pieces of work — the record-only stages (indicat
 the severity's envelope trend bands) beside the speed and band stages, the pre-whitened
 candidate bands beside the raw ones. numpy and scipy.fft release the GIL, so on a second core
 they run at the same time, with the same values (each piece is the same code on the same
-inputs; no sum is split between threads). Where a second core is not the analysis' to take —
+inputs; no sum is split between threads). One analysis takes one second thread at most
+(:func:`side_lane`): its pieces queue there, in the order they are started, so an analysis
+runs on two cores, never more. Where a second core is not the analysis' to take —
 a worker process of a pool (batch, Dask), a thread other than the main one (a thread pool's
 worker: its siblings share the cores already), a serial batch (:func:`inline_side_stages`:
 ``--jobs 1`` asks for one core) — every piece runs inline, in turn (issue 16).
@@ -17,45 +19,66 @@ import contextvars
 import sys
 import threading
 from collections.abc import Callable, Iterator
+from concurrent.futures import Future, ThreadPoolExecutor
 from typing import Any
 
+import numpy as np
+
 _INLINE: contextvars.ContextVar[bool] = contextvars.ContextVar("bearingdiag_inline", default=False)
+_LANE: contextvars.ContextVar[ThreadPoolExecutor | None] = contextvars.ContextVar(
+    "bearingdiag_side_lane", default=None
+)
 
 
 class SideThread:
     """``fn(*args)`` on a second thread, its result (or exception) on :meth:`result`.
 
-    Runs inline where :func:`run_inline` says so, and where threads cannot start. The thread
-    runs in a copy of the caller's context (``np.errstate`` and other context variables hold
-    there too). A caller that leaves early (an exception) calls :meth:`join` first, so that
-    the thread is not left running beside the caller's next work."""
+    Runs inline where :func:`run_inline` says so, and where threads cannot start. Within
+    :func:`side_lane` it queues on the lane's one thread (behind the pieces started before
+    it); elsewhere it starts a thread of its own. It runs in a copy of the caller's context
+    (context variables hold there) under the caller's ``np.errstate`` (``np.geterr()`` taken
+    here and set there: on numpy < 2 errstate is thread-local, not a context variable). A
+    caller that leaves early (an exception) calls :meth:`join` first, so that the piece is not
+    left running beside the caller's next work."""
 
     def __init__(self, fn: Callable[..., Any], *args: Any) -> None:
         self._out: Any = None
         self._err: BaseException | None = None
         self._thread: threading.Thread | None = None
+        self._future: Future[None] | None = None
         if not run_inline():
+            ctx = contextvars.copy_context()
+            call = (self._run, fn, args, np.geterr())
+            lane = _LANE.get()
             try:
-                ctx = contextvars.copy_context()
-                self._thread = threading.Thread(
-                    target=ctx.run, args=(self._run, fn, args), daemon=True
-                )
-                self._thread.start()
+                if lane is not None:
+                    self._future = lane.submit(ctx.run, *call)
+                else:
+                    self._thread = threading.Thread(target=ctx.run, args=call, daemon=True)
+                    self._thread.start()
                 return
             except RuntimeError:  # no thread can start (interpreter shutting down, limits)
-                self._thread = None
-        self._run(fn, args)
+                self._thread = self._future = None
+        self._run(fn, args, None)
 
-    def _run(self, fn: Callable[..., Any], args: tuple[Any, ...]) -> None:
+    def _run(
+        self, fn: Callable[..., Any], args: tuple[Any, ...], err: dict[str, str] | None
+    ) -> None:
         try:
-            self._out = fn(*args)
+            if err is None:
+                self._out = fn(*args)
+            else:
+                with np.errstate(**err):
+                    self._out = fn(*args)
         except BaseException as exc:  # re-raised in the caller's thread by result()
             self._err = exc
 
     def join(self) -> None:
-        """Wait for the second thread, if any, to end."""
+        """Wait for the piece, if it runs on another thread, to end."""
         if self._thread is not None:
             self._thread.join()
+        if self._future is not None:
+            self._future.result()  # _run keeps fn's exception: none is raised here
 
     def result(self) -> Any:
         """``fn(*args)``'s value, once the thread has ended; its exception is raised here."""
@@ -63,6 +86,25 @@ class SideThread:
         if self._err is not None:
             raise self._err
         return self._out
+
+
+@contextlib.contextmanager
+def side_lane() -> Iterator[None]:
+    """Within this block (one analysis) every :class:`SideThread` started on this thread
+    queues on one second thread, started at the first piece and ended when the block ends
+    (after its last piece): an analysis takes two cores at most. Where :func:`run_inline`
+    says so, or inside another lane, nothing changes (the pieces run inline, or on the outer
+    lane)."""
+    if run_inline() or _LANE.get() is not None:
+        yield
+        return
+    pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="bearingdiag-side")
+    token = _LANE.set(pool)
+    try:
+        yield
+    finally:
+        _LANE.reset(token)
+        pool.shutdown(wait=True)
 
 
 @contextlib.contextmanager
@@ -87,4 +129,4 @@ def run_inline() -> bool:
     return mp is not None and mp.parent_process() is not None
 
 
-__all__ = ["SideThread", "inline_side_stages", "run_inline"]
+__all__ = ["SideThread", "inline_side_stages", "run_inline", "side_lane"]

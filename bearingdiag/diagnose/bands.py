@@ -112,8 +112,12 @@ def candidate_bands(
     # the low and pre-whitened bands on a second core while the raw kurtogram band is computed
     # here: the same code on the same inputs, so the same values (diagnose/_threads.py; issue 16)
     side_names = tuple(nm for nm in opts.bands if nm != "kurtogram")
-    side = SideThread(
-        _side_bands, side_names, spec, n, fs, f_max, shaft_hz, alpha_max, f_lo, f_lo_cpw, opts
+    side = (
+        SideThread(
+            _side_bands, side_names, spec, n, fs, f_max, shaft_hz, alpha_max, f_lo, f_lo_cpw, opts
+        )
+        if side_names  # nothing to run beside: no thread
+        else None
     )
     raw: dict[str, Band] = {}
     kg_raw = None
@@ -125,8 +129,9 @@ def candidate_bands(
             )
             del xk
     finally:
-        side.join()
-    side_bands, kg_w = side.result()
+        if side is not None:
+            side.join()
+    side_bands, kg_w = side.result() if side is not None else ({}, None)
     both = {**raw, **side_bands}
     bands = {nm: both[nm] for nm in opts.bands if nm in both}
     if opts.detection.line_p > 0:

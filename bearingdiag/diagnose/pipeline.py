@@ -19,7 +19,7 @@ from typing import Any
 from bearingdiag.bearing.corrected import corrected_frequencies
 from bearingdiag.bearing.geometry import Bearing
 from bearingdiag.diagnose import assemble as asm
-from bearingdiag.diagnose._threads import SideThread
+from bearingdiag.diagnose._threads import SideThread, side_lane
 from bearingdiag.diagnose._threads import inline_side_stages as inline_side_stages  # batch
 from bearingdiag.diagnose.bands import _most_impulsive
 from bearingdiag.diagnose.config import AnalysisConfig, default_config
@@ -141,14 +141,19 @@ def analyze(
         raise ParameterError("pass either context= or bearing/rpm/loads/clearance, not both")
     prep = prepare(recording)
     prep.spectrum  # noqa: B018 - computed here, before a second thread reads it too
-    side = _Side(_side_stages, prep, opts, severity)
-    try:
-        speed, sdec = _speed(recording, prep, context, opts, rpm_profile, tacho_ppr, tacholess)
-        return _analyze_at_speed(recording, prep, context, opts, speed, sdec, t0,
-                                 severity=severity, ses_average=ses_average, side=side)  # fmt: skip
-    except BaseException:
-        side.join()  # not left running on the record beside the caller's next analysis
-        raise
+    # one second thread for the analysis: the record-only stages, then the bands' side work
+    # queued behind them (diagnose/_threads.py); the lane ends with the analysis
+    with side_lane():
+        side = _Side(_side_stages, prep, opts, severity)
+        try:
+            speed, sdec = _speed(recording, prep, context, opts, rpm_profile, tacho_ppr,
+                                 tacholess)  # fmt: skip
+            return _analyze_at_speed(recording, prep, context, opts, speed, sdec, t0,
+                                     severity=severity, ses_average=ses_average,
+                                     side=side)  # fmt: skip
+        except BaseException:
+            side.join()  # not left running on the record beside the caller's next analysis
+            raise
 
 
 #: the record-only stages' thread (kept under its former name)

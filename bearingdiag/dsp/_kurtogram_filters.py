@@ -120,6 +120,8 @@ class _Responses:
             z[n - adv :] = taps[:adv]  # the taps advanced by ``adv`` samples (circularly)
             z[: taps.size - adv] = taps[adv:]
             self.half[i] = sfft.rfft(z)
+        # shared by the threads of an analysis (and cached across analyses): only read
+        self.half.setflags(write=False)
         self._half32: np.ndarray | None = None
 
     def _halves(self, dtype) -> np.ndarray:
@@ -127,7 +129,9 @@ class _Responses:
         if dtype == np.complex128:
             return self.half
         if self._half32 is None:
-            self._half32 = self.half.astype(np.complex64)
+            half32 = self.half.astype(np.complex64)
+            half32.setflags(write=False)
+            self._half32 = half32
         return self._half32
 
     def _take(

@@ -1,0 +1,141 @@
+"""The side work of one analysis (diagnose/_threads.py; issue 16): one second thread at most,
+none when there is nothing to run beside, the caller's floating-point error handling on it,
+and the arrays it shares with the calling thread read-only."""
+
+from __future__ import annotations
+
+import threading
+
+import numpy as np
+import pytest
+
+from bearingdiag.diagnose import _threads
+
+
+def _inner_race_record():
+    """An SKF 6205 inner-race fault at 1797 rpm (tests/synth.py), 2 s at 20 kHz."""
+    from synth import impulse_train
+
+    from bearingdiag.bearing.geometry import load_bearing
+    from bearingdiag.bearing.kinematics import characteristic_frequencies
+    from bearingdiag.io.recording import Recording
+
+    b = load_bearing("skf-6205")
+    f = characteristic_frequencies(b, 1797)
+    x = impulse_train(f.bpfi_hz, 20_000.0, 2.0, f_mod=f.shaft_hz, snr_db=-5, seed=4)
+    return Recording(x, 20_000.0, "m/s^2"), b
+
+
+def _record_threads(monkeypatch) -> list[tuple[int, float, float]]:
+    """(thread ident, start, end) of every piece of side work; the first piece is held 0.3 s
+    so that a piece started beside it on another thread would overlap it."""
+    import time
+
+    seen: list[tuple[int, float, float]] = []
+    started: list[float] = []
+    real = _threads.SideThread._run
+
+    def run(self, fn, args, err):
+        t0 = time.monotonic()
+        started.append(t0)
+        if len(started) == 1:
+            time.sleep(0.3)
+        try:
+            real(self, fn, args, err)
+        finally:
+            seen.append((threading.get_ident(), t0, time.monotonic()))
+
+    monkeypatch.setattr(_threads.SideThread, "_run", run)
+    return seen
+
+
+def test_an_analysis_runs_its_side_work_on_one_second_thread(monkeypatch):
+    """The record-only stages and the whitened bands (both side pieces of the default
+    configuration) run on one thread, not the caller's, one after the other (never two at
+    once beside the caller: an analysis takes two cores at most); the lane's thread has
+    ended when analyze returns."""
+    from bearingdiag.diagnose import pipeline
+
+    rec, b = _inner_race_record()
+    before = threading.active_count()
+    seen = _record_threads(monkeypatch)
+    res = pipeline.analyze(rec, b, rpm=1797)
+    assert res.fault == "inner"
+    assert len(seen) == 2
+    assert {ident for ident, _, _ in seen} != {threading.get_ident()}
+    (_, _, e0), (_, s1, _) = sorted(seen, key=lambda p: p[1])
+    assert s1 >= e0  # the second piece started after the first had ended
+    assert threading.active_count() == before
+
+
+def test_no_side_thread_when_only_the_raw_kurtogram_band_is_asked(monkeypatch):
+    """bands=("kurtogram",): nothing runs beside the raw kurtogram band, so the band stage
+    starts no piece (only the record-only stages run on the second thread)."""
+    from bearingdiag.diagnose import bands, pipeline
+
+    rec, b = _inner_race_record()
+    started = []
+    real_side = bands.SideThread
+
+    def spy(fn, *args):
+        started.append(fn.__name__)
+        return real_side(fn, *args)
+
+    monkeypatch.setattr(bands, "SideThread", spy)
+    pipeline.analyze(rec, b, rpm=1797, bands=("kurtogram",))
+    assert started == []
+    pipeline.analyze(rec, b, rpm=1797)
+    assert started == ["_side_bands"]
+
+
+@pytest.mark.parametrize("lane", [True, False])
+def test_the_callers_errstate_holds_on_the_second_thread(lane):
+    """np.errstate set by the caller holds where the piece runs (on a lane's thread or a
+    thread of its own): on numpy < 2 errstate is thread-local, so it is passed, not inherited.
+    1/0 in float64 then raises FloatingPointError there, and the caller gets it."""
+
+    def divide():
+        return np.geterr()["divide"], np.float64(1.0) / np.float64(0.0)
+
+    with _threads.side_lane() if lane else _nothing():
+        with np.errstate(divide="raise"):
+            side = _threads.SideThread(divide)
+            assert side._thread is not None or side._future is not None  # not inline
+            with pytest.raises(FloatingPointError):
+                side.result()
+        with np.errstate(divide="ignore"):
+            got = _threads.SideThread(divide).result()
+    assert got[0] == "ignore" and got[1] == np.inf
+
+
+class _nothing:
+    def __enter__(self):
+        return None
+
+    def __exit__(self, *exc):
+        return False
+
+
+def test_an_in_place_write_into_the_shared_spectrum_raises():
+    """prep.spectrum is read by both threads: writing into it fails loudly."""
+    from bearingdiag.diagnose.prepare import prepare
+
+    rec, _ = _inner_race_record()
+    prep = prepare(rec)
+    spec = prep.spectrum
+    with pytest.raises(ValueError, match="read-only"):
+        spec[0] = 0.0
+    with pytest.raises(ValueError, match="read-only"):
+        spec *= 2.0
+
+
+def test_an_in_place_write_into_the_kurtogram_filter_responses_raises():
+    """The cached filter responses (_Responses.half, and its complex64 copy) are read by both
+    threads' kurtograms: writing into them fails loudly."""
+    from bearingdiag.dsp._kurtogram_filters import _responses
+
+    resp = _responses(2400)
+    with pytest.raises(ValueError, match="read-only"):
+        resp.half[0, 0] = 0.0
+    with pytest.raises(ValueError, match="read-only"):
+        resp._halves(np.complex64)[0, 0] = 0.0
