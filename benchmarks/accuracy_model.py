@@ -89,8 +89,12 @@ DESIGNS: dict[str, dict[str, Any]] = {
 
 def make_cases(design: dict[str, Any], seed: int) -> list[dict[str, Any]]:
     """The records as dicts of parameters; the drawn ones come from a stable hash of the case
-    and ``seed`` (fs and drift are drawn 50/50; interference kinds are cycled, so every kind
-    meets every bearing, fault and SNR level over the reps)."""
+    and ``seed`` (fs and drift are drawn 50/50). Interference kinds are assigned, not drawn:
+    within every (fault, SNR) cell each kind occurs ⌊n/6⌋ or ⌈n/6⌉ times over its n
+    (bearing, rep) slots, and within every (bearing, fault) cell likewise over SNR × reps, so
+    per-SNR and per-fault cells are comparable. (Until session 16's review the assignment
+    ``(3·bearing + fault + SNR + 3·rep) mod 6`` met only 2 of the 6 kinds per (fault, SNR)
+    cell.) Healthy records cross every kind with every bearing and SNR."""
     cases: list[dict[str, Any]] = []
     kinds = ph.INTERFERENCE
 
@@ -116,7 +120,10 @@ def make_cases(design: dict[str, Any], seed: int) -> list[dict[str, Any]]:
     for (bi, b), (fi, f), (si, snr), r in itertools.product(
         enumerate(BEARINGS), enumerate(FAULTS), enumerate(design["snr_db"]), range(design["reps"])
     ):
-        kind = kinds[(bi * 3 + fi + si + r * 3) % len(kinds)]
+        # consecutive (bearing, rep) slots of one (fault, SNR) cell take consecutive kinds, so
+        # each cell meets every kind as evenly as its size allows (quick: 8 slots, each kind 1–2
+        # times; full: 24, each 4 times); the fault and SNR shifts balance (bearing, fault) too
+        kind = kinds[(bi * design["reps"] + r + fi + si) % len(kinds)]
         add(f"{b}|{f}|{snr}|{r}", b, f, snr, kind)
     for b, kind, snr, r in itertools.product(
         BEARINGS, kinds, design["healthy_snr_db"], range(design["healthy_seeds"])
@@ -176,7 +183,7 @@ def run_case(case: dict[str, Any]) -> dict[str, Any]:
     p: ph.Params = case["params"]
     doc: dict[str, Any] = {k: v for k, v in vars(p).items()}
     t0 = time.perf_counter()
-    rec = ph.generate(p)
+    rec = ph.generate(p, case.get("impact_level", "unit-1-4"))
     doc["gen_s"] = time.perf_counter() - t0
     doc["truth"] = {k: v for k, v in rec.truth.items() if k != "impulse_times_s"}
     rpm = rec.truth["rpm_mean"]
@@ -377,6 +384,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1), help="processes")
     ap.add_argument("--limit", type=int, help="only the first N records (smoke)")
     ap.add_argument("--opt", action="append", metavar="KEY=VALUE", help="analyze() option")
+    ap.add_argument("--interference", choices=ph.INTERFERENCE, help="only the records of this kind")
+    ap.add_argument(
+        "--impact-level",
+        choices=tuple(ph.IMPACT_LEVELS),
+        default="unit-1-4",
+        help="Poisson impacts' level: unit-1-4 (default) or the first design's train-3-10",
+    )
     args = ap.parse_args(argv)
     from accuracy_sim import parse_options
 
@@ -385,6 +399,10 @@ def main(argv: list[str] | None = None) -> int:
     name = "quick" if args.quick else "full"
     design = DESIGNS[name]
     cases = make_cases(design, args.seed)
+    if args.interference is not None:
+        cases = [c for c in cases if c["params"].interference == args.interference]
+    if args.impact_level != "unit-1-4":
+        cases = [{**c, "impact_level": args.impact_level} for c in cases]
     if args.limit is not None:
         cases = cases[:: max(len(cases) // args.limit, 1)][: args.limit]
     options = parse_options(args.opt)
@@ -412,6 +430,8 @@ def main(argv: list[str] | None = None) -> int:
         f"# bearingdiag {bearingdiag.__version__} (git {git_commit() or '?'}), {now}: "
         f"independent signal model (benchmarks/_phenom.py), {name} design, seed {args.seed}, "
         f"{n} records in {elapsed:.0f} s with {args.jobs} process(es), load {load:.1f}"
+        + (f"; only {args.interference}" if args.interference else "")
+        + (f"; impacts {args.impact_level}" if args.impact_level != "unit-1-4" else "")
     )
     print(
         f"bearings {', '.join(BEARINGS)}; SNR {list(design['snr_db'])} dB (fault-signal power "
