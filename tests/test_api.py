@@ -52,3 +52,25 @@ def test_no_module_imports_the_package_face_for_its_version():
         text = p.read_text(encoding="utf-8")
         face = r"from bearingdiag import __version__|bearingdiag\.__version__"
         assert not re.search(face, text), p
+
+
+def test_a_constant_speed_analyze_does_not_import_scipy_stats():
+    """Issue 16 item 1: a plain analyze imports only what it uses. ``scipy.stats`` (with
+    scipy.optimize, interpolate, sparse, spatial) cost a constant-speed analyze's first call
+    ~0.6 s when the speed check's trend test imported it for every record."""
+    import subprocess
+    import sys
+
+    probe = (
+        "import sys, numpy as np, bearingdiag as bd\n"
+        "from bearingdiag.bearing.geometry import load_bearing\n"
+        "from bearingdiag.io.recording import Recording\n"
+        "fs = 50000.0; t = np.arange(int(5 * fs)) / fs\n"
+        "rng = np.random.default_rng(3)\n"
+        "x = 0.3 * rng.standard_normal(t.size) + np.sin(2 * np.pi * 29.95 * t)\n"
+        "x[(np.arange(0, 5, 1 / 107.4) * fs).astype(int)] += 25.0\n"
+        "bd.analyze(Recording(x, fs, 'm/s^2'), load_bearing('skf-6205'), rpm=1797)\n"
+        "print('scipy.stats' in sys.modules)"
+    )
+    out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=120)
+    assert out.stdout.strip() == "False", out.stdout + out.stderr

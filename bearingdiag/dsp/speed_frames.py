@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.fft as sfft
@@ -86,6 +86,9 @@ class FrameSpeedCheck:
         Two-sided p-value of Kendall's τ between the frames' times and the ridge's speed.
     trend_spread : float
         Relative speed change of the ridge's Theil–Sen trend over the frames.
+    trend_tested : bool
+        Whether the trend was computed (only where it decides, :attr:`trend_decides`);
+        otherwise ``trend_p`` is 1 and ``trend_spread`` 0.
     """
 
     ridge_db: float
@@ -98,6 +101,24 @@ class FrameSpeedCheck:
     unexplained_share: float = 0.0
     trend_p: float = 1.0
     trend_spread: float = 0.0
+    trend_tested: bool = False
+
+    @property
+    def trend_decides(self) -> bool:
+        """Whether the monotone-trend test can change :attr:`varies`: the weak branch's other
+        conditions hold and the strong branch (``VARYING_GAIN_DB``) does not. Only then is the
+        trend computed: its ``scipy.stats`` import costs a plain constant-speed ``analyze``
+        ~0.6 s and ~40 MB on its first call (issue 16)."""
+        n_unexplained = round(self.unexplained_share * self.n_frames)
+        return bool(
+            self.n_frames >= MIN_FRAMES
+            and self.ridge_db >= TRACK_LOST_DB
+            and self.gain_db < VARYING_GAIN_DB
+            and self.found_share > FOUND_SHARE
+            and self.unexplained_share >= UNEXPLAINED_SHARE
+            and n_unexplained >= MIN_FRAMES
+            and self.max_rpm > (1.0 + VARYING_SPREAD) * self.min_rpm
+        )
 
     @property
     def varies(self) -> bool:
@@ -127,8 +148,12 @@ class FrameSpeedCheck:
             f"frame-wise comb ({self.n_frames} frames of {self.frame_s:.2g} s): ridge "
             f"{self.min_rpm:.0f}–{self.max_rpm:.0f} rpm, {self.gain_db:.1f} dB above the best "
             f"constant speed, found in {100 * self.found_share:.0f} % of the frames, "
-            f"{100 * self.unexplained_share:.0f} % where no constant speed is, trend "
-            f"{100 * self.trend_spread:.0f} % (Kendall p {self.trend_p:.2g})"
+            f"{100 * self.unexplained_share:.0f} % where no constant speed is, "
+            + (
+                f"trend {100 * self.trend_spread:.0f} % (Kendall p {self.trend_p:.2g})"
+                if self.trend_tested
+                else "trend not needed"
+            )
         )
 
 
@@ -294,12 +319,14 @@ def frame_speed_check(
     const = float(np.mean(score[i_const]))
     med = float(np.mean(med_fr))
     rpm = grid[path] * 60.0
-    trend_p, trend_spread = _trend(path, FRAME_GRID_REL)
-    return FrameSpeedCheck(
+    check = FrameSpeedCheck(
         ridge - med, ridge - const, float(rpm.min()), float(rpm.max()), n_fr, frame_s,
         float(np.mean(ridge_found)), float(np.mean(ridge_found & ~const_found)),
-        trend_p, trend_spread,
     )  # fmt: skip
+    if not check.trend_decides:
+        return check
+    trend_p, trend_spread = _trend(path, FRAME_GRID_REL)
+    return replace(check, trend_p=trend_p, trend_spread=trend_spread, trend_tested=True)
 
 
 def _trend(path: np.ndarray, grid_rel: float) -> tuple[float, float]:
