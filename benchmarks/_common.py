@@ -8,6 +8,7 @@ import math
 import subprocess
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -57,6 +58,32 @@ def evidence_doc(ev: Any) -> dict[str, Any]:
         "explained_by": ev.explained_by,
         "notes": list(ev.notes),
     }
+
+
+def run_cases(
+    run_case: Callable[[Any], dict], cases: list, jobs: int, *, chunksize: int, reports: int
+) -> list[dict]:
+    """Each case's document from ``run_case``, in order: on ``jobs`` processes when more than
+    one, else in this process; about ``reports`` progress lines on stderr."""
+    t0 = time.perf_counter()
+    n = len(cases)
+    step = max(n // reports, 1)
+    docs: list[dict] = []
+    if jobs > 1 and n > 1:
+        from concurrent.futures import ProcessPoolExecutor
+
+        with ProcessPoolExecutor(max_workers=jobs) as ex:
+            it = ex.map(run_case, cases, chunksize=chunksize)
+            for i, d in enumerate(it, 1):
+                docs.append(d)
+                if i % step == 0 or i == n:
+                    print(f"[{i}/{n}] {time.perf_counter() - t0:.0f} s", file=sys.stderr)
+    else:
+        for i, c in enumerate(cases, 1):
+            docs.append(run_case(c))
+            if i % step == 0 or i == n:
+                print(f"[{i}/{n}] {time.perf_counter() - t0:.0f} s", file=sys.stderr)
+    return docs
 
 
 def stage_split(

@@ -40,7 +40,6 @@ import sys
 import time
 import traceback
 import zlib
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
@@ -54,7 +53,7 @@ sys.path.insert(0, str(ROOT))  # this checkout's code, which git_commit() labels
 
 import _phenom as ph  # noqa: E402  (benchmarks/_phenom.py)
 import baseline as bl  # noqa: E402  (benchmarks/baseline.py)
-from _common import evidence_doc, finite, git_commit  # noqa: E402
+from _common import evidence_doc, finite, git_commit, run_cases  # noqa: E402
 from accuracy_sim import _cell, print_calibration  # noqa: E402
 
 #: catalog bearing → shaft speed range (rpm) of its typical use
@@ -409,27 +408,14 @@ def main(argv: list[str] | None = None) -> int:
     if options:
         cases = [{**c, "options": options} for c in cases]
     t0 = time.perf_counter()
-    docs: list[dict] = []
-    n = len(cases)
-    step = max(n // 10, 1)
-    if args.jobs > 1 and n > 1:
-        with ProcessPoolExecutor(max_workers=args.jobs) as ex:
-            for i, d in enumerate(ex.map(run_case, cases, chunksize=2), 1):
-                docs.append(d)
-                if i % step == 0 or i == n:
-                    print(f"[{i}/{n}] {time.perf_counter() - t0:.0f} s", file=sys.stderr)
-    else:
-        for i, c in enumerate(cases, 1):
-            docs.append(run_case(c))
-            if i % step == 0 or i == n:
-                print(f"[{i}/{n}] {time.perf_counter() - t0:.0f} s", file=sys.stderr)
+    docs = run_cases(run_case, cases, args.jobs, chunksize=2, reports=10)
     elapsed = time.perf_counter() - t0
     now = _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%d %H:%M UTC")
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     print(
         f"# bearingdiag {bearingdiag.__version__} (git {git_commit() or '?'}), {now}: "
         f"independent signal model (benchmarks/_phenom.py), {name} design, seed {args.seed}, "
-        f"{n} records in {elapsed:.0f} s with {args.jobs} process(es), load {load:.1f}"
+        f"{len(cases)} records in {elapsed:.0f} s with {args.jobs} process(es), load {load:.1f}"
         + (f"; only {args.interference}" if args.interference else "")
         + (f"; impacts {args.impact_level}" if args.impact_level != "unit-1-4" else "")
     )

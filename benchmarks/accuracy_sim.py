@@ -44,7 +44,6 @@ import sys
 import time
 import traceback
 import zlib
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
@@ -60,7 +59,7 @@ sys.path.insert(0, str(ROOT))
 
 import _sim_groups as sg  # noqa: E402  (benchmarks/_sim_groups.py)
 import baseline as bl  # noqa: E402  (benchmarks/baseline.py)
-from _common import evidence_doc, finite, git_commit  # noqa: E402
+from _common import evidence_doc, finite, git_commit, run_cases  # noqa: E402
 
 BEARING = "skf-6205"
 RPM = 1797.0
@@ -534,20 +533,8 @@ def main(argv: list[str] | None = None) -> int:
     if options:
         cases = [{**c, "options": options} for c in cases]
     t0 = time.perf_counter()
-    docs: list[dict] = []
+    docs = run_cases(run_case, cases, args.jobs, chunksize=4, reports=20)
     n = len(cases)
-    step = max(n // 20, 1)
-    if args.jobs > 1 and n > 1:
-        with ProcessPoolExecutor(max_workers=args.jobs) as ex:
-            for i, d in enumerate(ex.map(run_case, cases, chunksize=4), 1):
-                docs.append(d)
-                if i % step == 0 or i == n:
-                    print(f"[{i}/{n}] {time.perf_counter() - t0:.0f} s", file=sys.stderr)
-    else:
-        for i, c in enumerate(cases, 1):
-            docs.append(run_case(c))
-            if i % step == 0 or i == n:
-                print(f"[{i}/{n}] {time.perf_counter() - t0:.0f} s", file=sys.stderr)
     elapsed = time.perf_counter() - t0
     snrs = list(grid["snr_db"])
     grid_docs = [d for d in docs if "group" not in d]

@@ -108,7 +108,7 @@ class FrameSpeedCheck:
         """Whether the monotone-trend test can change :attr:`varies`: the weak branch's other
         conditions hold and the strong branch (``VARYING_GAIN_DB``) does not. Only then is the
         trend computed: its ``scipy.stats`` import costs a plain constant-speed ``analyze``
-        ~0.6 s and ~40 MB on its first call (issue 16)."""
+        ~0.6 s and ~45 MB on its first call (issue 16; bench_startup, 2026-12-17)."""
         n_unexplained = round(self.unexplained_share * self.n_frames)
         return bool(
             self.n_frames >= MIN_FRAMES
