@@ -63,3 +63,92 @@ def test_the_600_rpm_ball_bearing_alarm_is_none_with_the_rule():
     on = DetectionConfig(load_zone_rule=True)
     res = analyze(rec, "skf-6205", rpm=600.0, detection=on, keep_artifacts=False, **kw)
     assert res.fault == "none", res.diagnosis
+
+
+# ---------------------------------------------------------------- could the carriers above show it
+def _mode_train(noise_rms: float, seed: int = 3, duration_s: float = 2.0):
+    """An outer-race impact train (100 Hz, 1 % cumulative jitter) whose every impact is a force
+    step ringing one structural mode (3 kHz, ζ = 0.05; the acceleration response of
+    ``benchmarks/_phenom.py``'s model), plus white noise, at 20 kHz."""
+    import numpy as np
+    from scipy.signal import fftconvolve
+
+    rng = np.random.default_rng(seed)
+    fs = 20_000.0
+    n = int(duration_s * fs)
+    t_imp = np.cumsum(0.01 * (1 + 0.01 * rng.standard_normal(int(duration_s * 100) + 50)))
+    x = np.zeros(n)
+    idx = (t_imp * fs).astype(int)
+    x[idx[idx < n]] = 1.0
+    wn, zeta = 2 * np.pi * 3000.0, 0.05
+    th = np.arange(int(0.01 * fs)) / fs
+    h = np.exp(-zeta * wn * th) * (
+        np.sqrt(1 - zeta**2) * np.cos(wn * np.sqrt(1 - zeta**2) * th)
+        - zeta * np.sin(wn * np.sqrt(1 - zeta**2) * th)
+    )
+    sig = fftconvolve(x, h)[:n]
+    sig /= np.std(sig)
+    return sig + noise_rms * rng.standard_normal(n), fs
+
+
+def _upper_prediction(x, fs):
+    """The expected p above the band (``band_rules.expected_upper_p``) and the joint test's
+    p there, for the outer family at 100 Hz in the band 2.5–3.5 kHz."""
+    import numpy as np
+    import scipy.fft as sfft
+
+    from bearingdiag.diagnose import band_rules, carrier, detect
+    from bearingdiag.diagnose.bands import Band
+    from bearingdiag.dsp.envelope import ses_from_rfft
+
+    spec = sfft.rfft(x - x.mean())
+    n = x.size
+    ses = ses_from_rfft(spec, n, fs, (2500.0, 3500.0), alpha_max_hz=600.0)
+    band = Band("kurtogram", 3000.0, 1000.0, None, 0.0, 1.0, ses.alpha_hz, ses.amplitude,
+                ses.dc, ses.resolution_hz)  # fmt: skip
+    (lo, hi), up = carrier.upper_band_ses(band, (spec, n, fs, 600.0))
+    cfg = detect.DetectionConfig()
+    specs = detect.family_specs(bpfo_hz=100.0, bpfi_hz=162.0, bdf_hz=131.0, ftf_hz=11.0,
+                                shaft_hz=27.0, test_cage=False)  # fmt: skip
+    outer = next(s for s in specs if s.fault == "outer")
+    view = detect.SESView(up.alpha_hz, up.amplitude, up.resolution_hz)
+    jt = carrier.joint_in_view(view, outer, specs, shaft_hz=27.0, shaft_unc_hz=0.1, cfg=cfg)
+    p_exp = band_rules.expected_upper_p(
+        (spec, n, fs), band, (lo, hi), 100.0, (ses.amplitude, ses.resolution_hz, ses.dc),
+        (up.amplitude, up.resolution_hz, up.dc), n_harmonics=4, n_eff=jt.n_eff,
+    )  # fmt: skip
+    assert np.isfinite(p_exp)
+    return p_exp, jt.p_value
+
+
+def test_a_step_response_rings_above_its_mode_at_least_as_predicted():
+    """Physics truth (an SDOF mode's response to a force step: the mass line times the step's
+    1/f above resonance): where the prediction says the carriers above would show the series,
+    a single-mode impact train — the least a spall rings above its band — does show it there."""
+    p_exp, p_up = _upper_prediction(*_mode_train(0.05))
+    assert p_exp < 1e-3
+    assert p_up < 0.01
+
+
+def test_a_spall_whose_carriers_above_are_noise_is_not_judged_by_its_absence_there():
+    """The same impacts under 200× more noise: the band still shows the series, the carriers
+    above are noise (its test there finds nothing), and the prediction says so: they could not
+    have shown it, so its absence there says nothing about a varying compliance (the rule
+    keeps the series)."""
+    import scipy.fft as sfft
+
+    from bearingdiag.diagnose import carrier, detect
+    from bearingdiag.dsp.envelope import ses_from_rfft
+
+    x, fs = _mode_train(10.0)
+    ses = ses_from_rfft(sfft.rfft(x - x.mean()), x.size, fs, (2500.0, 3500.0), alpha_max_hz=600.0)
+    specs = detect.family_specs(bpfo_hz=100.0, bpfi_hz=162.0, bdf_hz=131.0, ftf_hz=11.0,
+                                shaft_hz=27.0, test_cage=False)  # fmt: skip
+    outer = next(s for s in specs if s.fault == "outer")
+    view = detect.SESView(ses.alpha_hz, ses.amplitude, ses.resolution_hz)
+    jt = carrier.joint_in_view(view, outer, specs, shaft_hz=27.0, shaft_unc_hz=0.1,
+                               cfg=detect.DetectionConfig())  # fmt: skip
+    assert jt.p_value < 0.01  # the band shows the series
+    p_exp, p_up = _upper_prediction(x, fs)
+    assert p_up >= 0.01
+    assert p_exp >= 0.01

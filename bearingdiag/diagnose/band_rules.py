@@ -10,7 +10,7 @@ Sunnersjö, J. Sound Vib. 58 (1978) 363; Fyfe & Munck, MSSP 11 (1997) 187.
 from __future__ import annotations
 
 import math
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -187,6 +187,34 @@ class _OrderSpectrum:
             self._out = self._compute()
         return self._out
 
+    def raw_spectrum(self) -> tuple[np.ndarray, int, float]:
+        """The record's rfft (Hz), its length and fs."""
+        import scipy.fft as sfft
+
+        full = self._spec if self._spec is not None else sfft.rfft(self._x)
+        return full, self._x.size, self._fs
+
+    def upper_ses(self, band: Band) -> tuple[tuple[float, float], Band] | None:
+        """The envelope *order* spectrum of the pre-whitened record above ``band`` (its upper
+        edge → fs/2, Hz) and those carriers, as an order band; None when less than an octave
+        lies above (:func:`~bearingdiag.diagnose.carrier.upper_band_hz`)."""
+        from bearingdiag.diagnose.order_domain import order_band
+
+        upper = carrier.upper_band_hz(band, self._fs)
+        if upper is None or band.alpha_hz.size == 0:
+            return None
+        lo, hi = upper
+        full, n, fs = self.raw_spectrum()
+        above = replace(band, center_hz=(lo + hi) / 2, bandwidth_hz=hi - lo, random_part=None)
+        return upper, order_band(above, full, n, fs, self._curve, float(band.alpha_hz[-1]), True)
+
+    def in_band_ses(self, band: Band, max_order: float) -> Band:
+        """``band``'s squared envelope order spectrum of the raw (not whitened) record."""
+        from bearingdiag.diagnose.order_domain import order_band
+
+        full, n, fs = self.raw_spectrum()
+        return order_band(band, full, n, fs, self._curve, max_order, False)
+
     def upper_test(
         self,
         band: Band,
@@ -198,22 +226,13 @@ class _OrderSpectrum:
         cfg: detect.DetectionConfig,
     ) -> tuple[tuple[float, float], Any] | None:
         """The carrier test in orders: family ``spec``'s joint test in the envelope *order*
-        spectrum of the pre-whitened record above ``band`` (its upper edge → fs/2, Hz), as
+        spectrum of the pre-whitened record above ``band`` (:meth:`upper_ses`), as
         :func:`~bearingdiag.diagnose.carrier.upper_band_test` does in Hz; None when less
         than an octave lies above. ``band`` is an order band (``alpha_hz`` in orders)."""
-        import scipy.fft as sfft
-
-        from bearingdiag.diagnose.order_domain import order_band
-
-        upper = carrier.upper_band_hz(band, self._fs)
-        if upper is None or band.alpha_hz.size == 0:
+        got = self.upper_ses(band)
+        if got is None:
             return None
-        lo, hi = upper
-        full = self._spec if self._spec is not None else sfft.rfft(self._x)
-        above = replace(band, center_hz=(lo + hi) / 2, bandwidth_hz=hi - lo, random_part=None)
-        ob = order_band(
-            above, full, self._x.size, self._fs, self._curve, float(band.alpha_hz[-1]), True
-        )
+        upper, ob = got
         view = detect.SESView(ob.alpha_hz, ob.amplitude, ob.resolution_hz)
         jt = carrier.joint_in_view(
             view, spec, specs, shaft_hz=shaft_hz, shaft_unc_hz=shaft_unc_hz, cfg=cfg
@@ -269,8 +288,192 @@ def _within_slip(ev: FamilyEvidence, tolerance: float) -> FamilyEvidence:
     )
 
 
+def _depths(amplitude: np.ndarray, res: float, dc: float, f0: float, k_max: int) -> list:
+    """The series' SES lines k·f₀ (k = 1…``k_max``) over the SES's ``dc``: the peak within
+    ±(2 bins + 1 %) of each harmonic less the median of the 30 bins beyond either side (None
+    where the harmonic and its floor leave the SES)."""
+    out: list[float | None] = []
+    for k in range(1, k_max + 1):
+        i = round(k * f0 / res)
+        w = int(2 + 0.01 * k * f0 / res)
+        if i - w - 30 < 1 or i + w + 31 > amplitude.size or not dc > 0:
+            out.append(None)
+            continue
+        fl = np.concatenate((amplitude[i - w - 30 : i - w], amplitude[i + w + 1 : i + w + 31]))
+        out.append(max(float(amplitude[i - w : i + w + 1].max() - np.median(fl)), 0.0) / dc)
+    return out
+
+
+def _floor_scales(amplitude: np.ndarray, res: float, f0: float, k_max: int) -> list:
+    """The Rayleigh scale λ of an SES's floor at k·f₀ (k = 1…``k_max``): the median of the
+    30 bins beyond ±(2 bins + 1 %) on either side over √ln 2 (a Rayleigh law's median is
+    λ·√ln 2; the joint test normalises each bin to (a/λ)², Exp(1) under that null)."""
+    out: list[float | None] = []
+    for k in range(1, k_max + 1):
+        i = round(k * f0 / res)
+        w = int(2 + 0.01 * k * f0 / res)
+        if i - w - 30 < 1 or i + w + 31 > amplitude.size:
+            out.append(None)
+            continue
+        fl = np.concatenate((amplitude[i - w - 30 : i - w], amplitude[i + w + 1 : i + w + 31]))
+        out.append(float(np.median(fl)) / math.sqrt(math.log(2.0)))
+    return out
+
+
+def expected_upper_p(
+    raw: tuple[np.ndarray, int, float],
+    band: Band,
+    upper: tuple[float, float],
+    f0: float,
+    inside: tuple[np.ndarray, float, float],
+    above: tuple[np.ndarray, float, float],
+    *,
+    n_harmonics: int,
+    n_eff: float,
+) -> float:
+    """The p-value the joint test above ``band`` is expected to give if the impacts that make
+    the series in the band rang the carriers above it as the least a step response does.
+
+    Absence above counts only where the carriers above could have shown the series: at a
+    low S/N the noise there hides what the impacts put above the band, and a series absent
+    above is then no sign of a varying compliance. Under "the same impacts ring above":
+
+    * the impacts' share of the band's power, ρ_b, from the series' depth in the band's raw
+      SES: an impact train's squared envelope has lines 2·m_k·P_imp at k·f₀ over its mean
+      P_imp (m_k ≤ 1; ``SES`` doubles the one-sided lines), so ρ_b ≥ max_k d_k / 2 with d_k
+      the k-th line over the SES's dc (``inside``: amplitude, resolution, dc);
+    * above the band the impacts' power density falls no faster than a single mode's
+      response to a force step does above its resonance, (f_top/f)² (the mass line times
+      the step's 1/f; every other mode of the structure adds to it, physics.md §3.2–3.3),
+      from ρ_b times the record's power density in the band's top quarter;
+    * so each carrier above is the impacts' by ρ(f) = min(1, that density / the record's
+      density at f), and whitening (which weighs every carrier alike, Borghesani et al. 2013)
+      gives the band above the mean share ρ_u; the series' lines there are d_k·ρ_u/ρ_b of the
+      whitened SES's dc (``above``), each over that SES's floor scale λ_k at k·f₀:
+      z_k = (d_k·ρ_u/ρ_b·dc_u / λ_k)² (the joint test's normalised power, Exp(1) per bin
+      under the null), and the expected statistic Σ (2 + z_k) over the harmonics (two bins
+      per line) gives the p-value, times the grid search's ``n_eff``.
+
+    ``raw``: the record's rfft, its length and fs (Hz). Returns 1 when nothing can be read.
+    References: Randall & Antoni, MSSP 25 (2011) 485 (SES of an impact train);
+    Antoni & Borghesani, MSSP 114 (2019) 290 (the joint statistic's null)."""
+    from bearingdiag.diagnose.joint_null import gamma_sf
+
+    spec, n, fs = raw
+    d = _depths(*inside, f0, n_harmonics)
+    known = [x for x in d if x is not None]
+    if not known or max(known) <= 0:
+        return 1.0
+    rho_b = min(1.0, max(known) / 2.0)
+    lo_b = band.center_hz - band.bandwidth_hz / 2
+    top = band.center_hz + band.bandwidth_hz / 2
+    df = fs / n
+    p = np.abs(spec) ** 2
+    i_lo, i_top = max(int(lo_b / df), 1), min(int(top / df), p.size - 1)
+    # the record's power density in the band's top quarter, the carriers above in blocks
+    q = max(int((i_top - i_lo) / 4), 1)
+    s4 = float(np.mean(p[i_top - q : i_top]))
+    f4 = (i_top - 0.5 * q) * df
+    i_hi = min(int(upper[1] / df), p.size - 1)
+    n_blk = (i_hi - i_top) // max(q, 8)
+    if n_blk < 1 or not s4 > 0:
+        return 1.0
+    blk = max(q, 8)
+    dens = p[i_top : i_top + n_blk * blk].reshape(n_blk, blk).mean(axis=1)
+    f_blk = (i_top + (np.arange(n_blk) + 0.5) * blk) * df
+    # above the band the impacts' density falls as a mode's response to a force step falls
+    # far above its resonance: f^-2 (the mass line times the step's 1/f)
+    imp = rho_b * s4 * (f4 / f_blk) ** 2
+    rho_u = float(np.mean(np.minimum(1.0, imp / np.maximum(dens, 1e-300))))
+    amp_u, res_u, dc_u = above
+    lam = _floor_scales(amp_u, res_u, f0, n_harmonics)
+    stat, dof = 0.0, 0
+    for dk, lk in zip(d, lam, strict=True):
+        if dk is None or lk is None or not lk > 0:
+            continue
+        stat += 2.0 + (dk * rho_u / rho_b * dc_u / lk) ** 2
+        dof += 2
+    if dof == 0:
+        return 1.0
+    return min(1.0, n_eff * gamma_sf(stat, dof))
+
+
 #: the start of the note of a series refused by :func:`load_zone_rule`
 _LZ_NOTE = "a healthy loaded bearing's varying compliance at any carrier"
+#: the start of the note of a series :func:`load_zone_rule` cannot tell from a varying
+#: compliance (absent above where the carriers above could not have shown it); the winner
+#: keeps the share :data:`_LZ_UNTOLD_SHARE` of its confidence (equal priors, likelihood
+#: ratio 1), which replaces the carrier share (the same doubt, carrier.carrier_share)
+_LZ_UNTOLD = carrier.UNTOLD_NOTE
+_LZ_UNTOLD_SHARE = 0.5
+
+
+@dataclass(frozen=True)
+class _LoadZoneEvidence:
+    """What :func:`load_zone_rule` reads: the carriers above (Hz) and the series' joint
+    p-value there, its first lines k (k·f₀ in the record's spectrum) and the p-value the
+    test above is expected to give had the series' impacts rung those carriers."""
+
+    upper_hz: tuple[float, float]
+    p_upper: float
+    firsts: tuple[int, ...]
+    p_expected: float
+
+
+def _load_zone_evidence(
+    ev: FamilyEvidence,
+    band: Band,
+    s: detect.FamilySpec,
+    specs: list[detect.FamilySpec],
+    record_spectrum: Any,
+    *,
+    shaft_hz: float,
+    shaft_unc_hz: float,
+    cfg: detect.DetectionConfig,
+) -> _LoadZoneEvidence | None:
+    """Conditions (a) and (b) of :func:`load_zone_rule` and the visibility of (a)
+    (:func:`expected_upper_p`); None when either fails or cannot be read."""
+    from bearingdiag.dsp.whitening import comb_lines_present
+
+    f0 = float(ev.found_hz)
+    rs = _spectrum_of(band, record_spectrum)
+    if rs is None:
+        return None
+    firsts = tuple(k for k in (1, 2, 3) if comb_lines_present(*rs, f0, (k,)))
+    if not firsts:  # (b) fails: no varying compliance's own lines
+        return None
+    if record_spectrum is not None:
+        got = record_spectrum.upper_ses(band)
+        raw = record_spectrum.raw_spectrum()
+    else:
+        spectrum = band.random_part.record_spectrum()
+        got = carrier.upper_band_ses(band, spectrum)
+        raw = spectrum[:3]
+    if got is None:
+        return None
+    upper, up = got
+    view = detect.SESView(up.alpha_hz, up.amplitude, up.resolution_hz)
+    jt = carrier.joint_in_view(
+        view, s, specs, shaft_hz=shaft_hz, shaft_unc_hz=shaft_unc_hz, cfg=cfg
+    )
+    if jt.p_value < cfg.joint.confirm_p:  # (a) fails: the series rings the modes above
+        return None
+    k_max = cfg.joint.n_harmonics
+    top = (k_max + 0.5) * f0 + 40.0 * band.resolution_hz
+    if record_spectrum is not None:
+        ib = record_spectrum.in_band_ses(band, top)
+        inside = (ib.amplitude, ib.resolution_hz, ib.dc)
+    else:
+        from bearingdiag.dsp.envelope import ses_from_rfft
+
+        edges = (band.center_hz - band.bandwidth_hz / 2, band.center_hz + band.bandwidth_hz / 2)
+        ses = ses_from_rfft(*raw, edges, alpha_max_hz=top)
+        inside = (ses.amplitude, ses.resolution_hz, ses.dc)
+    p_exp = expected_upper_p(
+        raw, band, upper, f0, inside, (up.amplitude, up.resolution_hz, up.dc),
+        n_harmonics=k_max, n_eff=jt.n_eff,
+    )  # fmt: skip
+    return _LoadZoneEvidence(upper, float(jt.p_value), firsts, float(p_exp))
 
 
 def load_zone_rule(
@@ -282,11 +485,15 @@ def load_zone_rule(
     shaft_hz: float,
     shaft_unc_hz: float,
     cfg: detect.DetectionConfig,
+    refuse: bool = True,
 ) -> list[FamilyEvidence]:
     """A BPFO series that lives at low carriers only **and** whose first lines k·f₀ (k = 1–3)
     are in the record's spectrum is a healthy loaded bearing's varying compliance, at any
     carrier frequency: not a fault (a note names the VC and the lines), and the lines it
-    explains are no other family's evidence.
+    explains are no other family's evidence — where the carriers above could have shown the
+    series. Where they could not, or with ``refuse`` False (``DetectionConfig.load_zone_rule``
+    off, the default), the series is kept and keeps the share 1/2 of its confidence: a varying
+    compliance explains the same evidence as well.
 
     A loaded bearing's load zone moves the ring as a rigid body each time an element enters
     and leaves it (Sunnersjö 1978; Tiwari et al. 2000 with clearance): a quasi-static
@@ -300,44 +507,56 @@ def load_zone_rule(
     first lines are in the raw spectrum (:func:`~bearingdiag.dsp.whitening.comb_lines_present`),
     where a spall's zero-mean impact response leaves them under the noise (physics.md §3.3).
     Either alone changes nothing: a spall under a VC comb rings the modes above (a fails), a
-    wide smooth spall rings none but makes no first lines (b fails). Needs the record's
-    spectrum (Hz: ``Band.random_part``; orders: ``record_spectrum``, an
-    :class:`_OrderSpectrum`) and an octave of carriers above the band; otherwise as before.
+    wide smooth spall rings none but makes no first lines (b fails). (a) counts only where the
+    test above is expected to find the series had its impacts rung those carriers
+    (:func:`expected_upper_p` < ``confirm_p``): absence that the noise there explains is no
+    sign of a varying compliance. Needs the record's spectrum (Hz: ``Band.random_part``;
+    orders: ``record_spectrum``, an :class:`_OrderSpectrum`) and an octave of carriers above
+    the band; otherwise as before.
     """
-    from bearingdiag.dsp.whitening import comb_lines_present
-
     i = next((j for j, e in enumerate(evs) if e.fault == "outer" and e.detected), None)
     if i is None or not evs[i].found_hz:
         return evs
     ev = evs[i]
     s = next(sp for sp in specs if sp.fault == "outer")
+    lz = _load_zone_evidence(
+        ev, band, s, specs, record_spectrum, shaft_hz=shaft_hz, shaft_unc_hz=shaft_unc_hz,
+        cfg=cfg,
+    )  # fmt: skip
+    if lz is None:
+        return evs
     f0 = float(ev.found_hz)
-    rs = _spectrum_of(band, record_spectrum)
-    if rs is None:
-        return evs
-    firsts = [k for k in (1, 2, 3) if comb_lines_present(*rs, f0, (k,))]
-    if not firsts:  # (b) fails: no varying compliance's own lines
-        return evs
-    kw = {"shaft_hz": shaft_hz, "shaft_unc_hz": shaft_unc_hz, "cfg": cfg}
-    if record_spectrum is not None:
-        got = record_spectrum.upper_test(band, s, specs, **kw)
-    else:
-        got = carrier.upper_band_test(
-            band, s, specs, spectrum=band.random_part.record_spectrum(), **kw
-        )
-    if got is None:
-        return evs
-    (lo, hi), jt = got
-    if jt.p_value < cfg.joint.confirm_p:  # (a) fails: the series rings the modes above
-        return evs
     unit = "Hz" if record_spectrum is None else "orders"
-    ks = ", ".join(f"{k}×{f0:.3g}" for k in firsts)
+    lo, hi = lz.upper_hz
+    ks = ", ".join(f"{k}×{f0:.3g}" for k in lz.firsts)
+    seen = lz.p_expected < cfg.joint.confirm_p
+    if not (refuse and seen):
+        # kept; a varying compliance explains the same evidence as well (its first lines are
+        # there, and nothing above tells them apart): the verdict keeps the share 1/2
+        why = (
+            "the load-zone rule, which refuses it, is off"
+            if seen
+            else f"those carriers could not have shown it: expected p {lz.p_expected:.1e} had "
+            "its impacts rung them"
+        )
+        out = list(evs)
+        kept = _with_note(
+            ev,
+            f"{_LZ_UNTOLD}: absent from the whitened carriers above the band ({lo:.0f}–{hi:.0f} "
+            f"Hz, p {lz.p_upper:.1e}) and the record's spectrum holds its first lines ({ks} "
+            f"{unit}); {why}: kept, share {_LZ_UNTOLD_SHARE:.2f} of the confidence",
+        )
+        if isinstance(kept, detect.JointEvidence):
+            kept = replace(kept, share=kept.share * _LZ_UNTOLD_SHARE)
+        out[i] = kept
+        return out
     out = list(evs)
     out[i] = _with_note(
         replace(ev, detected=False, score_db=0.0),
         f"{_LZ_NOTE}: its series is absent from the whitened "
-        f"carriers above the band ({lo:.0f}–{hi:.0f} Hz, p {jt.p_value:.1e}) and the record's "
-        f"spectrum holds its first lines ({ks} {unit}), which a spall's impacts do not make",
+        f"carriers above the band ({lo:.0f}–{hi:.0f} Hz, p {lz.p_upper:.1e}; expected p "
+        f"{lz.p_expected:.1e} had its impacts rung them) and the record's spectrum holds its "
+        f"first lines ({ks} {unit}), which a spall's impacts do not make",
     )
     ftf = next((sp.f_mod_hz for sp in specs if sp.fault == "ball"), None)
     return verdict.release_refused_lines(

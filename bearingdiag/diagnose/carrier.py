@@ -60,6 +60,9 @@ if TYPE_CHECKING:
 
 #: families whose series a healthy bearing's varying compliance mimics
 RACE_FAMILIES = ("outer", "inner")
+#: the note's start of a series the load-zone rule kept but cannot tell from a varying
+#: compliance (``band_rules._LZ_UNTOLD``): its share is already that doubt's
+UNTOLD_NOTE = "as well a healthy loaded bearing's varying compliance"
 
 
 def upper_band_hz(band: Band, fs: float) -> tuple[float, float] | None:
@@ -86,18 +89,32 @@ def upper_band_test(
     Returns the carriers tested (Hz) and the statistic, or None when less than an octave of
     carriers lies above the band (:func:`upper_band_hz`).
     """
+    got = upper_band_ses(band, spectrum)
+    if got is None:
+        return None
+    from bearingdiag.diagnose import detect
+
+    upper, ses = got
+    view = detect.SESView(ses.alpha_hz, ses.amplitude, ses.resolution_hz)
+    return upper, joint_in_view(view, spec, specs, shaft_hz=shaft_hz, shaft_unc_hz=shaft_unc_hz,
+                                cfg=cfg)  # fmt: skip
+
+
+def upper_band_ses(
+    band: Band, spectrum: tuple[np.ndarray, int, float, float]
+) -> tuple[tuple[float, float], Any] | None:
+    """The SES of the pre-whitened record above ``band`` (its upper edge → fs/2) and those
+    carriers (Hz), or None when they span less than an octave (:func:`upper_band_hz`);
+    ``spectrum``: ``(rfft, n, fs, alpha_max_hz)`` of the record."""
     spec_rfft, n, fs, alpha_max = spectrum
     upper = upper_band_hz(band, fs)
     if upper is None:
         return None
-    from bearingdiag.diagnose import detect
     from bearingdiag.diagnose.bands import whiten
     from bearingdiag.dsp.envelope import ses_from_rfft
 
     ses = ses_from_rfft(whiten(spec_rfft), n, fs, upper, alpha_max_hz=alpha_max, dtype=np.complex64)
-    view = detect.SESView(ses.alpha_hz, ses.amplitude, ses.resolution_hz)
-    return upper, joint_in_view(view, spec, specs, shaft_hz=shaft_hz, shaft_unc_hz=shaft_unc_hz,
-                                cfg=cfg)  # fmt: skip
+    return upper, ses
 
 
 def joint_in_view(
@@ -147,6 +164,8 @@ def carrier_share(
     """
     part = band.random_part
     if not (winner.fault in families and isinstance(winner, JointEvidence) and part is not None):
+        return winner
+    if any(n.startswith(UNTOLD_NOTE) for n in winner.notes):  # the same doubt, already shared
         return winner
     spec = next(s for s in specs if s.fault == winner.fault)
     got = upper_band_test(
@@ -249,5 +268,6 @@ __all__ = [
     "carrier_share",
     "joint_in_view",
     "upper_band_hz",
+    "upper_band_ses",
     "upper_band_test",
 ]

@@ -266,11 +266,13 @@ def detect_families(
                 spectrum=part.record_spectrum() if orders_test is None else None,
             )  # fmt: skip
         # at any carrier: a BPFO series at low carriers only with its first lines in the
-        # record's spectrum is a loaded bearing's varying compliance (load_zone_rule)
-        if cfg.load_zone_rule and not low and _has_bpfo_series(per_band[name]):
+        # record's spectrum is a loaded bearing's varying compliance (load_zone_rule; off:
+        # the series keeps the share 1/2 of its confidence)
+        if not low and _has_bpfo_series(per_band[name]):
             per_band[name] = load_zone_rule(
                 per_band[name], band, specs, record_spectrum=record_spectrum if per != 1.0
                 else None, shaft_hz=shaft_hz, shaft_unc_hz=shaft_unc, cfg=cfg,
+                refuse=cfg.load_zone_rule,
             )  # fmt: skip
         # below the demodulation floor a BPFO series is a loaded bearing's varying compliance;
         # where the band shows no BPFO series there is none to refuse or to explain lines with
