@@ -18,13 +18,16 @@ import math
 import numpy as np
 import pytest
 
+from bearingdiag.diagnose.config import AnalysisConfig
 from bearingdiag.diagnose.detect import DetectionConfig, SESView, _shaft_mask
 from bearingdiag.diagnose.joint import JointConfig, joint_test
 
 RES = 0.1  # Hz: a 10 s record
 N_BINS = 12_000  # SES up to 1200 Hz
 CFG = DetectionConfig()
-P_LEVEL = CFG.p_fa / (4 * 4)  # four families × four candidate bands (detect_families)
+#: the level detect_families tests a family at: p_fa over four families × the default bands
+#: (five since the targeted band, whose own level is lower still by its cell count)
+P_LEVEL = CFG.p_fa / (4 * len(AnalysisConfig().bands))
 
 
 def _loadzone_q2(eps: float = 0.3, m_max: int = 3) -> np.ndarray:

@@ -38,3 +38,33 @@ def test_cage_rate_note_in_orders():
     assert "found 0.416 orders" in won.notes[-1] and "Hz" not in won.notes[-1]
     hz, _, _ = ball_from_cage(_ev("ball", 57.7), _ev("cage", 4.16))
     assert "found 4.16 Hz" in hz.notes[-1]
+
+
+def test_order_domain_at_one_revolution_per_second_says_orders():
+    """In the order domain every frequency is divided by the mean shaft frequency; at 60 rpm
+    that is 1 Hz, so the division leaves the numbers as they are and only the declared unit
+    says they are orders. A ball series at 2·BSF = 4.000 orders (its harmonics on the shaft
+    comb: undecidable) must be noted in orders there, as at any other speed."""
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from bearingdiag.diagnose.bands import Band
+    from bearingdiag.diagnose.config import AnalysisConfig
+    from bearingdiag.diagnose.families import detect_families
+
+    res = 0.01  # orders: 100 revolutions
+    n = 4000
+    amp = np.random.default_rng(3).rayleigh(1.0, n)
+    band = Band(
+        method="kurtogram", center_hz=3000.0, bandwidth_hz=1000.0, level=None, kurtosis=10.0,
+        null_sigma=1.0, alpha_hz=np.arange(n) * res, amplitude=amp, dc=1.0, resolution_hz=res,
+    )  # fmt: skip
+    fr = SimpleNamespace(bpfo_hz=3.05, bpfi_hz=4.95, bdf_hz=4.0, ftf_hz=0.38, shaft_hz=1.0)
+    _, evidence, _ = detect_families(
+        {"kurtogram": band}, SimpleNamespace(corrected=fr), test_cage=False, resolved=True,
+        short=False, refined=True, opts=AnalysisConfig(), per=1.0, unit="orders",
+    )  # fmt: skip
+    ball = next(e for e in evidence if e.fault == "ball")
+    note = next(t for t in ball.notes if t.startswith("undecidable"))
+    assert "of 4.000 orders" in note and "Hz" not in note, note

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from bearingdiag.diagnose.joint import JointConfig, JointEvidence, freq_text
+from bearingdiag.diagnose.joint import FrequencyUnit, JointConfig, JointEvidence, freq_text
 from bearingdiag.diagnose.joint_evidence import (  # noqa: F401  (names of this module's API)
     SIDEBAND_NOTE,
     _joint_evidence,
@@ -133,7 +133,7 @@ class FamilySpec:
     slip_gain: float  # d f / d slip / f: −1 for BPFO/FTF/BDF, +FTF/(f_s−FTF) for BPFI
     #: what ``f_hz`` and ``f_mod_hz`` are counted in: "Hz", or "orders" (multiples of the shaft
     #: speed) in the order domain, where every frequency of the detection is an order
-    unit: str = "Hz"
+    unit: FrequencyUnit = "Hz"
 
     def fmt(self, f: float | None) -> str:
         """A frequency of this family's domain with its unit, for a note ("148.43 Hz",
@@ -452,7 +452,7 @@ def family_specs(
     ftf_hz: float,
     shaft_hz: float,
     test_cage: bool = True,
-    unit: str = "Hz",
+    unit: FrequencyUnit = "Hz",
 ) -> list[FamilySpec]:
     """The families searched: outer (BPFO), inner (BPFI, ±f_s sidebands), ball (BDF = 2·BSF,
     ±FTF sidebands) and, when the record holds enough cage periods, cage (FTF).

@@ -30,6 +30,7 @@ from bearingdiag.diagnose.band_rules import (
 )
 from bearingdiag.diagnose.bands import Band, candidate_bands
 from bearingdiag.diagnose.config import AnalysisConfig
+from bearingdiag.diagnose.joint import FrequencyUnit
 from bearingdiag.diagnose.targeted import with_multiplicity
 from bearingdiag.report.result import FamilyEvidence
 
@@ -156,7 +157,8 @@ def detection_stage(
     )
     diagnosis, evidence, win_band = detect_families(
         bands, freqs, test_cage=span.test_cage, resolved=span.resolved, short=span.short,
-        refined=refined, opts=opts, per=per, floor_hz=bs.f_lo_hz, shaft_force=force,
+        refined=refined, opts=opts, per=per, unit="orders" if in_orders else "Hz",
+        floor_hz=bs.f_lo_hz, shaft_force=force,
         record_spectrum=lines_in,
     )  # fmt: skip
     if in_orders and span.resolved and not span.short:
@@ -188,6 +190,7 @@ def detect_families(
     refined: bool,
     opts: AnalysisConfig,
     per: float = 1.0,
+    unit: FrequencyUnit = "Hz",
     floor_hz: float = 0.0,
     shaft_force: bool = False,
     record_spectrum: Any = None,
@@ -199,10 +202,13 @@ def detect_families(
     of the method (docs/methods.md §4); each step is a function in ``band_rules``/``carrier``,
     and splitting the loop would pass its dozen per-band locals between functions.
 
+    ``per``, ``unit``: every frequency is divided by ``per`` (1 in Hz, the mean shaft
+    frequency in Hz in the order domain) and counted in ``unit`` ("Hz" or "orders"; the notes
+    say which).
     ``shaft_force``: the record carries a shaft-synchronous (rotating) load
     (:func:`rotating_load`), so the inner-race family is tested against the record's random
     part as the outer-race family always is (:func:`random_part_gate`).
-    ``record_spectrum``: in the order domain (``per`` ≠ 1), a callable returning the record's
+    ``record_spectrum``: in the order domain (``unit`` "orders"), a callable returning the record's
     order spectrum as ``(rfft, n, samples per rev)`` for the first-harmonics test
     (:func:`_no_first_harmonics`); in Hz the bands' random part carries the record's spectrum."""
     c = freqs.corrected
@@ -213,8 +219,11 @@ def detect_families(
         ftf_hz=float(c.ftf_hz) / per,
         shaft_hz=float(c.shaft_hz) / per,
         test_cage=test_cage,
-        unit="Hz" if per == 1.0 else "orders",
+        unit=unit,
     )
+    if unit == "Hz" and per != 1.0:
+        raise ValueError(f"frequencies divided by {per} are not in Hz")
+    in_orders = unit == "orders"
     cfg = opts.detection
     p_eff = cfg.p_fa / (len(specs) * len(bands))
     shaft_hz = float(c.shaft_hz) / per
@@ -258,8 +267,8 @@ def detect_families(
         part = band.random_part
         veto = cfg.carrier_gate or band.method == "targeted"
         # (in orders the same test in the envelope order spectrum above the band)
-        orders_test = getattr(record_spectrum, "upper_test", None) if per != 1.0 else None
-        if veto and ((part is not None and per == 1.0) or orders_test is not None):
+        orders_test = getattr(record_spectrum, "upper_test", None) if in_orders else None
+        if veto and ((part is not None and not in_orders) or orders_test is not None):
             per_band[name] = carrier.carrier_breadth_gate(
                 per_band[name], band, specs, families=gated, shaft_hz=shaft_hz,
                 shaft_unc_hz=shaft_unc, cfg=cfg, upper_test=orders_test,
@@ -269,7 +278,7 @@ def detect_families(
         # record's spectrum is a loaded bearing's varying compliance (load_zone_rule)
         if cfg.load_zone_rule and not low and _has_bpfo_series(per_band[name]):
             per_band[name] = load_zone_rule(
-                per_band[name], band, specs, record_spectrum=record_spectrum if per != 1.0
+                per_band[name], band, specs, record_spectrum=record_spectrum if in_orders
                 else None, shaft_hz=shaft_hz, shaft_unc_hz=shaft_unc, cfg=cfg,
             )  # fmt: skip
         # below the demodulation floor a BPFO series is a loaded bearing's varying compliance;
@@ -277,11 +286,11 @@ def detect_families(
         # unless the series lacks the first harmonics that are a varying compliance's strongest
         # lines (a spall's flat comb: _no_first_harmonics)
         refuse = _has_bpfo_series(per_band[name])
-        own = record_spectrum if per != 1.0 else None
+        own = record_spectrum if in_orders else None
         if (
             refuse
             and low
-            and (per == 1.0 or own is not None)
+            and (not in_orders or own is not None)
             and (
                 _no_first_harmonics(per_band[name], band, own)
                 if own is not None
@@ -307,7 +316,7 @@ def detect_families(
             ]
     if resolved:
         diagnosis, evidence, win_band = decide(
-            per_band, bands, specs, opts, gated=gated, shaft_unc_hz=shaft_unc, orders=per != 1.0
+            per_band, bands, specs, opts, gated=gated, shaft_unc_hz=shaft_unc, orders=in_orders
         )
     else:
         diagnosis, evidence, win_band = {"fault": "none", "also_detected": []}, [], None

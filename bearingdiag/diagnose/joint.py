@@ -50,7 +50,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
@@ -67,6 +67,11 @@ from bearingdiag.report.result import FamilyEvidence, clean_json
 
 if TYPE_CHECKING:
     from bearingdiag.diagnose.detect import DetectionConfig, FamilySpec, SESView
+
+
+#: what a family's frequencies are counted in: Hz, or orders (multiples of the shaft speed) in
+#: the order domain, where every frequency of the detection is an order
+FrequencyUnit = Literal["Hz", "orders"]
 
 
 @dataclass(frozen=True)
@@ -235,7 +240,7 @@ class JointEvidence(FamilyEvidence):
         return clean_json(d)
 
 
-def freq_text(f: float | None, unit: str) -> str:
+def freq_text(f: float | None, unit: FrequencyUnit) -> str:
     """``f`` with its unit for a note: two decimals in Hz, three in orders (multiples of the
     shaft speed: the order domain's every frequency)."""
     if f is None:
@@ -573,6 +578,7 @@ def family_joint_test(
 
 
 __all__ = [
+    "FrequencyUnit",
     "JointConfig",
     "JointEvidence",
     "JointStatistic",

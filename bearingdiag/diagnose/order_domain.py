@@ -350,16 +350,38 @@ def orders_doc(evidence: list[Any]) -> tuple[Any, ...]:
     return tuple(FamilyOrder(e.fault, e.expected_hz, e.found_hz, e.detected) for e in evidence)
 
 
-def _bearing_orders(bearing: Any) -> dict[str, float]:
+@dataclass(frozen=True)
+class FaultOrders:
+    """A bearing's kinematic fault frequencies as orders (multiples of the shaft speed), the
+    unit of the speed path's searches (physics.md §2.1, at zero slip)."""
+
+    bpfo_orders: float
+    bpfi_orders: float
+    #: ball defect frequency 2·BSF
+    bdf_orders: float
+    ftf_orders: float
+
+    @property
+    def fastest_orders(self) -> float:
+        """The highest of the race and ball families' fundamentals (BPFO, BPFI, BDF)."""
+        return max(self.bpfo_orders, self.bpfi_orders, self.bdf_orders)
+
+    @property
+    def slowest_orders(self) -> float:
+        """The lowest of the race and ball families' fundamentals (BPFO, BPFI, BDF)."""
+        return min(self.bpfo_orders, self.bpfi_orders, self.bdf_orders)
+
+
+def _bearing_orders(bearing: Any) -> FaultOrders:
     from bearingdiag.bearing.kinematics import characteristic_frequencies
 
     fr = characteristic_frequencies(bearing, 60.0)  # 1 rev/s: frequencies are orders
-    return {
-        "bpfo": float(fr.bpfo_hz),
-        "bpfi": float(fr.bpfi_hz),
-        "bdf": float(fr.bdf_hz),
-        "ftf": float(fr.ftf_hz),
-    }
+    return FaultOrders(
+        bpfo_orders=float(fr.bpfo_hz),
+        bpfi_orders=float(fr.bpfi_hz),
+        bdf_orders=float(fr.bdf_hz),
+        ftf_orders=float(fr.ftf_hz),
+    )
 
 
 def resolve(
@@ -388,8 +410,8 @@ def resolve(
 
     dur = x.size / fs
     orders = _bearing_orders(bearing)
-    hi_order = 3 * max(orders["bpfi"], orders["bdf"], orders["bpfo"])
-    slow_order = min(orders["bpfo"], orders["bpfi"], orders["bdf"])
+    hi_order = 3 * orders.fastest_orders
+    slow_order = orders.slowest_orders
     curve: SpeedCurve | None = None
     tacho = getattr(recording, "tacho", None)
     if tacho is not None:

@@ -23,7 +23,7 @@ from bearingdiag.dsp.speed_given import GIVEN_BAND
 from bearingdiag.errors import ParameterError
 
 if TYPE_CHECKING:
-    from bearingdiag.diagnose.order_domain import SpeedOptions
+    from bearingdiag.diagnose.order_domain import FaultOrders, SpeedOptions
     from bearingdiag.diagnose.speed_resolution import SpeedResolution
     from bearingdiag.dsp.speed_comb import SpeedEstimate
     from bearingdiag.dsp.speed_frames import FrameSpeedCheck
@@ -192,11 +192,12 @@ class DriftEnvelope:
     whole: bool
 
 
-def _line_orders(orders: dict[str, float]) -> tuple[float, ...]:
+def _line_orders(orders: FaultOrders) -> tuple[float, ...]:
     """The envelope lines the drift search sharpens (fault families, their 2nd harmonics)."""
+    o = orders
     return (
-        orders["bpfo"], orders["bpfi"], orders["bdf"] / 2, orders["bdf"],
-        2 * orders["bpfo"], 2 * orders["bpfi"],
+        o.bpfo_orders, o.bpfi_orders, o.bdf_orders / 2, o.bdf_orders,
+        2 * o.bpfo_orders, 2 * o.bpfi_orders,
     )  # fmt: skip
 
 
@@ -204,7 +205,7 @@ def drift_envelope(
     x: np.ndarray,
     fs: float,
     rpm: float,
-    orders: dict[str, float],
+    orders: FaultOrders,
     dur: float,
     opts: SpeedOptions,
     *,
@@ -223,8 +224,8 @@ def drift_envelope(
         Its sampling rate (Hz).
     rpm : float
         The mean speed (rpm).
-    orders : dict of str to float
-        The fault orders (``bpfo``, ``bpfi``, ``bdf``, ``ftf``: frequency / shaft frequency).
+    orders : FaultOrders
+        The fault orders (frequency / shaft frequency).
     dur : float
         The record's duration (s).
     opts : SpeedOptions
@@ -243,7 +244,7 @@ def drift_envelope(
     f0 = rpm / 60.0
     slip = 0.03
     f_top = max(_line_orders(orders)) * (1 + slip) * (1 + MAX_DRIFT) * f0
-    lo = opts.min_band_factor * max(orders["bpfo"], orders["bpfi"], orders["bdf"]) * f0
+    lo = opts.min_band_factor * orders.fastest_orders * f0
     hi = 0.45 * fs
     if hi <= 1.5 * lo or dur * f0 < MIN_REVOLUTIONS:
         return None
@@ -263,7 +264,7 @@ def drift_curve(
     x: np.ndarray,
     fs: float,
     rpm: float,
-    orders: dict[str, float],
+    orders: FaultOrders,
     dur: float,
     opts: SpeedOptions,
     *,
@@ -333,7 +334,7 @@ def frame_check(
     x: np.ndarray,
     fs: float,
     dec: tuple[np.ndarray, float],
-    orders: dict[str, float],
+    orders: FaultOrders,
     rpm_range: tuple[float, float],
     *,
     spec: np.ndarray | None = None,
@@ -351,7 +352,7 @@ def frame_check(
         Its sampling rate (Hz).
     dec : (ndarray, float)
         The decimated record and its rate (Hz), from :func:`decimated_for_comb`.
-    orders : dict of str to float
+    orders : FaultOrders
         The fault orders (frequency / shaft frequency); the comb uses BPFO's.
     rpm_range : (float, float)
         The speeds searched (rpm).
@@ -368,7 +369,7 @@ def frame_check(
     if not rpm_range[0] < rpm_range[1]:
         return None
     xd, fsd = dec
-    ords = tracker_orders(orders["bpfo"])
+    ords = tracker_orders(orders.bpfo_orders)
     signals = [(xd, fsd, 0.45 * fsd)]
     if xd.size < x.size:  # the envelope at the decimated rate (at full rate it is not cheap)
         import scipy.fft as sfft
@@ -388,7 +389,7 @@ def from_vibration(
     x: np.ndarray,
     fs: float,
     speed: SpeedResolution,
-    orders: dict[str, float],
+    orders: FaultOrders,
     dur: float,
     hi_order: float,
     opts: SpeedOptions,
@@ -411,7 +412,7 @@ def from_vibration(
     tol = max(0.5 * SMEAR_BINS / (hi_order * float(speed.rpm) / 60.0 * dur), 0.002)
     r0 = float(speed.rpm)
     lo = max(60.0, r0 / 3.0)
-    hi = min(r0 * 3.0, fs / 2 / (2.1 * orders["bpfo"]) * 60.0)
+    hi = min(r0 * 3.0, fs / 2 / (2.1 * orders.bpfo_orders) * 60.0)
     frames_note = ""
     halves = None
     if mode != "force":
@@ -435,7 +436,7 @@ def from_vibration(
         curve = track_speed(
             x[: opts.segment_max_samples * 4],
             fs,
-            orders=tracker_orders(orders["bpfo"]),
+            orders=tracker_orders(orders.bpfo_orders),
             rpm_range=(lo, hi),
             rpm_given=None if speed.rpm_given is None else float(speed.rpm_given),
         )

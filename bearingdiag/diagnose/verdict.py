@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from bearingdiag.diagnose.joint import JointEvidence, freq_text, significance_db
+from bearingdiag.diagnose.joint import FrequencyUnit, JointEvidence, freq_text, significance_db
 from bearingdiag.diagnose.joint_null import rival_posterior
 from bearingdiag.report.result import FamilyEvidence
 
@@ -479,7 +479,7 @@ def random_carrier(ev: FamilyEvidence, band: Band) -> bool:
 
 
 def ball_from_cage(
-    ball: FamilyEvidence, cage: FamilyEvidence, *, unit: str = "Hz"
+    ball: FamilyEvidence, cage: FamilyEvidence, *, unit: FrequencyUnit = "Hz"
 ) -> tuple[FamilyEvidence, FamilyEvidence, FamilyEvidence]:
     """A cage-rate series alone is read as a rolling-element defect's modulation (issue 14.4).
 
