@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from functools import lru_cache
 from typing import ClassVar
 
 import numpy as np
@@ -135,11 +136,14 @@ def _kurt_rows(
     return (k, pw) if power else k
 
 
+@lru_cache(maxsize=64)
 def _smooth_below(m: int) -> int:
     """Largest 11-smooth integer <= m: every node length of the tree is then FFT-friendly.
 
     (A prime factor in the node length sends pocketfft to Bluestein's algorithm, ~10x slower.)
-    The loss is below 2 % for m >= 1000 and 0.4 % on average.
+    The loss is below 2 % for m >= 1000 and 0.4 % on average. Cached: the search is a Python
+    loop over every 11-smooth integer up to m (~0.5 ms for m ~ 10⁴, per tree), and an
+    analysis' three trees recur with every record of the same length.
     """
     best = 1
     stack = [(1, 0)]

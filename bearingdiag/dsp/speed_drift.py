@@ -276,12 +276,20 @@ class _AngleReader:
         d = np.asarray(ks, dtype=float) * self.step
         g = np.broadcast_to(np.asarray(gam, dtype=float), d.shape)
         if not g.any():
-            # the time of each angle step: f̄(t + δ(t²/2T − t/2)) = θ, solved for t
+            # the time of each angle step: f̄(t + δ(t²/2T − t/2)) = θ, solved for t, i.e.
+            # (−b1 + √(b1² + 4·a2·θ)) / (2·a2), and θ/b1 where a2 = 0 (in place: the same
+            # operations, one array)
             a2 = (f0 * d / (2 * T))[:, None]
             b1 = (f0 * (1 - d / 2))[:, None]
             safe = np.where(a2 == 0, 1.0, a2)
-            root = np.sqrt(b1 * b1 + 4 * a2 * grid)
-            tq = np.where(a2 != 0, (-b1 + root) / (2 * safe), grid / b1)
+            tq = (4 * a2) * grid
+            tq += b1 * b1
+            np.sqrt(tq, out=tq)
+            tq -= b1
+            tq /= 2 * safe
+            flat = np.flatnonzero(a2[:, 0] == 0)
+            if flat.size:
+                tq[flat] = grid / b1[flat]
         else:
             t_s = self.t_s
             u = t_s / T
@@ -292,12 +300,24 @@ class _AngleReader:
                     for dk, gk in zip(d, g, strict=True)
                 ]
             )
-        u = np.clip(tq * self.fs, 0.0, n - 1.000001)
+        # linear interpolation ec[i]·(1 − fr) + ec[i + 1]·fr (u ≤ n − 1.000001: i + 1 < n),
+        # in place
+        u = tq
+        u *= self.fs
+        np.clip(u, 0.0, n - 1.000001, out=u)
         i = u.astype(np.int64)
-        fr = u - i
+        fr = u
+        fr -= i
         ec = self.ec
-        ea = ec[i] * (1 - fr) + ec[np.minimum(i + 1, n - 1)] * fr
-        sp = sfft.rfft(ea * self.hann, axis=1)
+        ea = ec[i + 1]
+        ea *= fr
+        np.subtract(1, fr, out=fr)
+        lo = ec[i]
+        lo *= fr
+        ea += lo
+        del lo, fr, i
+        ea *= self.hann
+        sp = sfft.rfft(ea, axis=1)
         return np.abs(sp if cols is None else sp[:, cols]) ** 2
 
     def concentration(self, ks: np.ndarray, gam=0.0) -> np.ndarray:

@@ -170,11 +170,16 @@ def _frame_prominence(x: np.ndarray, fs: float, nper: int, n_fr: int) -> tuple[n
     fr = (fr - fr.mean(axis=1, keepdims=True)) * np.hanning(nper + 1)[:-1]
     mag = np.abs(sfft.rfft(fr, axis=1)).T
     lvl = 20 * np.log10(mag + 1e-12 * (float(mag.max()) + 1e-300))
-    # one frame at a time: scipy's 1-D running median is ~10x faster than the (31, 1)
-    # footprint on the 2-D array, and a median picks the same sample either way
-    med = np.empty_like(lvl)
-    for j in range(lvl.shape[1]):
-        med[:, j] = median_filter(lvl[:, j], size=31, mode="nearest")
+    # every frame's running median (mode "nearest") in one call of scipy's 1-D running
+    # median, ~10x faster than the (31, 1) footprint on the 2-D array and without a call per
+    # frame: the frames end to end, each padded with 15 copies of its edge bins, so that
+    # every window of 31 stays within its own frame and sees what "nearest" gives it (a
+    # median picks the same sample either way)
+    h = 15
+    nb, nf = lvl.shape
+    pad = np.concatenate([np.repeat(lvl[:1], h, axis=0), lvl, np.repeat(lvl[-1:], h, axis=0)])
+    flat = median_filter(np.ascontiguousarray(pad.T).reshape(-1), size=2 * h + 1, mode="nearest")
+    med = flat.reshape(nf, nb + 2 * h)[:, h : h + nb].T
     prom = lvl - med
     pk = np.maximum(prom, np.maximum(np.roll(prom, 1, axis=0), np.roll(prom, -1, axis=0)))
     return pk, fs / nper
