@@ -10,6 +10,7 @@ types cannot drift apart. ``to_dict()`` gives back the same JSON (schema
 from __future__ import annotations
 
 import dataclasses
+import functools
 import types
 import typing
 from collections.abc import Mapping
@@ -45,13 +46,20 @@ def from_mapping(cls: type, data: Mapping[str, Any], where: str = "") -> Any:
     TypeError
         On a key that is not a field of ``cls``, or a missing field without a default.
     """
-    hints = typing.get_type_hints(cls)
-    names = {f.name for f in dataclasses.fields(cls)}
+    hints, names = _fields_of(cls)
     extra = set(data) - names
     if extra:
         raise TypeError(f"{cls.__name__}{where}: unknown keys {sorted(extra)}")
     kw = {k: _convert(hints[k], v, f"{where}.{k}") for k, v in data.items()}
     return cls(**kw)
+
+
+@functools.cache
+def _fields_of(cls: type) -> tuple[dict[str, Any], frozenset[str]]:
+    """The resolved type hints and the field names of the dataclass ``cls``, once per class
+    (``typing.get_type_hints`` evaluates every string annotation again on each call: ~0.4 ms
+    per block, 16 blocks per analysis; issue 16)."""
+    return typing.get_type_hints(cls), frozenset(f.name for f in dataclasses.fields(cls))
 
 
 def _convert(tp: Any, v: Any, where: str) -> Any:

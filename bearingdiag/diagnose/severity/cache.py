@@ -15,10 +15,12 @@ user's folder, never written, so a fresh machine runs no simulation for them.
 from __future__ import annotations
 
 import contextlib
+import copy
 import hashlib
 import json
 import math
 import os
+import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -163,7 +165,7 @@ class GCache:
             return None, "disabled"
         p = self.path(key)
         try:
-            data = p.read_bytes()
+            value = _load(p, key, inputs)
         except OSError:  # absent or unreadable: a shipped entry, else a miss
             value = self._shipped(key, inputs)
             if value is None:
@@ -172,7 +174,6 @@ class GCache:
             STATS.hits += 1
             STATS.shipped_hits += 1
             return value, "hit"
-        value = _valid_value(data, key, inputs)
         if value is None:
             STATS.corrupt += 1
             with contextlib.suppress(OSError):
@@ -186,10 +187,9 @@ class GCache:
         if not self.shipped:
             return None
         try:
-            data = (SHIPPED_DIR / f"{key}.json").read_bytes()
+            return _load(SHIPPED_DIR / f"{key}.json", key, inputs)
         except OSError:
             return None
-        return _valid_value(data, key, inputs)
 
     def put(self, key: str, inputs: dict[str, Any], value: dict[str, Any]) -> bool:
         """Store an entry atomically (``io.write.atomic_path``); ``False`` if it could not."""
@@ -219,6 +219,31 @@ class GCache:
         if not self.folder.is_dir():
             return []
         return sorted(self.folder.glob("*.json"))
+
+
+#: entries this process has verified: file → ((mtime in ns, size, inode), value)
+_VERIFIED: dict[str, tuple[tuple[int, int, int], dict[str, Any]]] = {}
+#: an entry is remembered as verified only when its file is older than this (ns): a later
+#: write then gives it a later modification time, whatever the clock's granularity
+_SETTLED_NS = 2_000_000_000
+
+
+def _load(p: Path, key: str, inputs: dict[str, Any]) -> dict[str, Any] | None:
+    """The value of the entry file ``p`` (a copy), or None when it is corrupt
+    (:func:`_valid_value`); OSError when it cannot be read.
+
+    A file this process verified before and that has not changed since (same modification
+    time, size and inode) is not parsed and checked again: ~1 ms of JSON and SHA-256 per
+    lookup, three lookups per analysis (issue 16)."""
+    st = os.stat(p)
+    sig = (st.st_mtime_ns, st.st_size, st.st_ino)
+    seen = _VERIFIED.get(str(p))
+    if seen is not None and seen[0] == sig:
+        return copy.deepcopy(seen[1])
+    value = _valid_value(p.read_bytes(), key, inputs)
+    if value is not None and time.time_ns() - st.st_mtime_ns > _SETTLED_NS:
+        _VERIFIED[str(p)] = (sig, copy.deepcopy(value))
+    return value
 
 
 def _valid_value(data: bytes, key: str, inputs: dict[str, Any]) -> dict[str, Any] | None:
