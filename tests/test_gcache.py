@@ -51,6 +51,30 @@ def test_a_changed_model_version_misses_every_entry(tmp_path, monkeypatch):
     assert again.simulations == 2 and again.hits == 0
 
 
+def test_an_entry_verified_before_is_checked_again_once_it_changes(tmp_path):
+    """A lookup does not re-parse an entry file this process verified and that has not changed
+    since (issue 16); a file changed afterwards is checked again, and a corrupt one is caught
+    even when its new modification time is as old as the one verified."""
+    store = GCache(tmp_path, shipped=False)
+    assert _factor(store).simulations == 2
+    files = store.entries()
+    old = 1_000_000_000  # 2001: long settled
+    for p in files:
+        os.utime(p, ns=(old, old))
+    assert _factor(store).hits == 2  # verified (and remembered)
+    key = files[0].stem
+    inputs = json.loads(files[0].read_text(encoding="utf-8"))["inputs"]
+    v1, _ = store.get(key, inputs)
+    v1["g"] = -1.0  # a caller's copy: the remembered value is not changed by it
+    assert store.get(key, inputs)[0]["g"] != -1.0
+    doc = json.loads(files[0].read_text(encoding="utf-8"))
+    doc["value"]["g"] *= 2.0  # well-formed, wrong: the checksum must catch it
+    files[0].write_text(json.dumps(doc), encoding="utf-8")
+    os.utime(files[0], ns=(old + 1, old + 1))
+    again = _factor(store)
+    assert (again.corrupt, again.simulations) == (1, 1)
+
+
 def test_the_shipped_entries_are_valid_and_of_the_current_model():
     files = _shipped()
     assert files, "no shipped entries: run python scripts/make_gcache.py"
