@@ -195,17 +195,28 @@ def _floor(
     lo, hi = view.span(centre * (1 - cfg.floor_fraction), centre * (1 + cfg.floor_fraction))
     lo = max(1, min(lo, w[0] - cfg.min_floor_bins))
     hi = min(view.n - 1, max(hi, w[1] + cfg.min_floor_bins))
-    sel = np.zeros(view.n, dtype=bool)
-    sel[lo : hi + 1] = True
-    sel[w[0] : w[1] + 1] = False
-    sel &= ~excl
-    vals = view.amp[sel]
+    # the region lo…hi without the window, as slices of it (O(region), not O(n); issue 16)
+    region = view.amp[lo : hi + 1]
+    out = np.ones(region.size, dtype=bool)
+    out[max(w[0] - lo, 0) : max(w[1] + 1 - lo, 0)] = False
+    vals = region[out & ~excl[lo : hi + 1]]
     if vals.size < 8:  # everything excluded: fall back to the whole region without the window
-        sel[lo : hi + 1] = True
-        sel[w[0] : w[1] + 1] = False
-        vals = view.amp[sel]
-    m = float(np.median(vals)) if vals.size else 0.0
+        vals = region[out]
+    m = _median(vals) if vals.size else 0.0
     return m if m > 0 else float(np.finfo(float).tiny)
+
+
+def _median(vals: np.ndarray) -> float:
+    """``float(np.median(vals))`` of a non-empty 1-D array (numpy's own steps: a partition at
+    the middle order statistics and the last one, their mean, NaN when the last is NaN),
+    without the generic machinery that costs ~10x as much on these short arrays (issue 16)."""
+    n = vals.size
+    h = n // 2
+    kth = (h, n - 1) if n % 2 else (h - 1, h, n - 1)
+    s = np.partition(vals, sorted(set(kth)))
+    if np.isnan(s[-1]):
+        return float("nan")
+    return float(s[h]) if n % 2 else float((s[h - 1] + s[h]) / 2)
 
 
 def _test_line(

@@ -459,9 +459,11 @@ def _line_terms(
         zm = shaft[i_lo : i_hi + 2]
         z = np.where(zm, 1.0, z)
         pos = (mult * grid + order * mod) / res
-        j = np.clip(np.floor(pos).astype(int) - i_lo, 0, seg.size - 2)
+        # np.clip's definition, minimum(maximum(a, lo), hi), without its per-call overhead
+        # (~10 µs on these short arrays, ~400 calls per analysis; issue 16)
+        j = np.minimum(np.maximum(np.floor(pos).astype(int) - i_lo, 0), seg.size - 2)
         contrib.append(z[j] + z[j + 1])
-        all_masked = bool(np.all(zm[np.clip(j, 0, seg.size - 1)]))
+        all_masked = bool(np.all(zm[np.minimum(np.maximum(j, 0), seg.size - 1)]))
         metas.append((mult, order, beta, all_masked))
     return contrib, metas
 
