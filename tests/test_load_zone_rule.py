@@ -152,3 +152,14 @@ def test_a_spall_whose_carriers_above_are_noise_is_not_judged_by_its_absence_the
     p_exp, p_up = _upper_prediction(x, fs)
     assert p_up >= 0.01
     assert p_exp >= 0.01
+
+
+def test_by_default_a_load_zone_comb_is_never_a_confident_fault(healthy):
+    """Simulator truth: no defect. With the rule off (the default) the load-zone comb that
+    satisfies both conditions keeps its verdict but only the share 1/2 of its confidence (a
+    varying compliance explains the same evidence): never a call at more than 0.5, and the
+    note names the varying compliance and the first lines."""
+    res = analyze(healthy, "fag-807811", **_CASE)
+    assert res.fault == "none" or res.diagnosis.confidence <= 0.5, res.diagnosis
+    notes = res.family("outer").notes
+    assert any("varying compliance" in n and "first lines" in n for n in notes), notes
