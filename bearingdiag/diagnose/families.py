@@ -260,11 +260,16 @@ def detect_families(
         # (in orders the same test in the envelope order spectrum above the band)
         orders_test = getattr(record_spectrum, "upper_test", None) if per != 1.0 else None
         if veto and ((part is not None and per == 1.0) or orders_test is not None):
+            untested: list[str] = []  # less than an octave of carriers above: no test
             per_band[name] = carrier.carrier_breadth_gate(
                 per_band[name], band, specs, families=gated, shaft_hz=shaft_hz,
-                shaft_unc_hz=shaft_unc, cfg=cfg, upper_test=orders_test,
-                spectrum=part.record_spectrum() if orders_test is None else None,
+                shaft_unc_hz=shaft_unc, cfg=cfg, spectrum=None,
+                upper_test=_recording_untested(
+                    orders_test, None if orders_test else part.record_spectrum(), untested),
             )  # fmt: skip
+            if untested:
+                per_band[name] = [_untested_above(ev, band) if ev.detected and ev.fault in gated
+                                  else ev for ev in per_band[name]]  # fmt: skip
         # at any carrier: a BPFO series at low carriers only with its first lines in the
         # record's spectrum is a loaded bearing's varying compliance (load_zone_rule)
         if cfg.load_zone_rule and not low and _has_bpfo_series(per_band[name]):
@@ -412,6 +417,42 @@ def _untested_share(winner: FamilyEvidence) -> FamilyEvidence:
     )
     share = float(getattr(winner, "share", 1.0)) * _UNTESTED_SHARE
     return replace(winner, share=share, notes=(*winner.notes, note))
+
+
+def _recording_untested(orders_test: Any, spectrum: Any, untested: list[str]) -> Any:
+    """The carrier veto's test above a band (in orders ``orders_test``, else
+    :func:`~bearingdiag.diagnose.carrier.upper_band_test` on the record's ``spectrum``), noting
+    in ``untested`` the families it could not test (less than an octave above the band)."""
+
+    def test(b: Band, s: detect.FamilySpec, sp: list[detect.FamilySpec], **kw: Any) -> Any:
+        got = (
+            orders_test(b, s, sp, **kw)
+            if orders_test is not None
+            else carrier.upper_band_test(b, s, sp, spectrum=spectrum, **kw)
+        )
+        if got is None:
+            untested.append(s.fault)
+        return got
+
+    return test
+
+
+def _untested_above(ev: FamilyEvidence, band: Band) -> FamilyEvidence:
+    """A race series in a vetoed band (the targeted band) with less than an octave of carriers
+    above it (every cell above the floor of a 12 kHz record; the top cells at 50 kHz): the
+    veto has nothing to test, so it neither refuses nor clears the series, and the evidence
+    says so. The detection and its confidence stand (the carrier share has nothing to test
+    either): refusing it would lose every race fault such a band holds, and halving its
+    confidence (the share 0.5 of a series with nothing above it) moved 13 right calls of the
+    quick grid from 1.0 to 0.5 — sharp 0.18 mm outer spalls whose best cell is the top one at
+    50 kHz, far above the low carriers a healthy bearing's load-zone vibration reaches — and
+    removed no false alarm (validation.md, "The targeted band")."""
+    top = band.center_hz + band.bandwidth_hz / 2
+    note = (
+        f"the carriers above the band (from {top:.0f} Hz) span less than an octave below fs/2: "
+        "the carrier veto has nothing to test there"
+    )
+    return replace(ev, notes=(*ev.notes, note))
 
 
 def _resolution(bands: dict[str, Band], best: dict[str, FamilyEvidence]) -> float:
