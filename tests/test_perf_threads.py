@@ -51,10 +51,11 @@ def _record_threads(monkeypatch) -> list[tuple[int, float, float]]:
 
 
 def test_an_analysis_runs_its_side_work_on_one_second_thread(monkeypatch):
-    """The record-only stages, the whitened bands and the plots' band-passed signal (the side
-    pieces of the default configuration) run on one thread, not the caller's, one after the
-    other (never two at once beside the caller: an analysis takes two cores at most); the
-    lane's thread has ended when analyze returns."""
+    """The indicators (beside the record's spectrum), the other record-only stages, the
+    whitened bands and the plots' band-passed signal (the side pieces of the default
+    configuration) run on one thread, not the caller's, one after the other (never two at
+    once beside the caller: an analysis takes two cores at most); the lane's thread has ended
+    when analyze returns."""
     from bearingdiag.diagnose import pipeline
 
     rec, b = _inner_race_record()
@@ -62,8 +63,8 @@ def test_an_analysis_runs_its_side_work_on_one_second_thread(monkeypatch):
     seen = _record_threads(monkeypatch)
     res = pipeline.analyze(rec, b, rpm=1797)
     assert res.fault == "inner"
-    # the record-only stages, the whitened bands, the plots' band-passed signal
-    assert len(seen) == 3
+    # the indicators, the other record-only stages, the whitened bands, the plots' signal
+    assert len(seen) == 4
     assert threading.get_ident() not in {ident for ident, _, _ in seen}
     assert len({ident for ident, _, _ in seen}) == 1
     pieces = sorted(seen, key=lambda p: p[1])

@@ -117,16 +117,19 @@ def side_stages(
     spec: np.ndarray,
     trend_bands_hz: Mapping[str, tuple[float, float]] | None,
     x_sev: np.ndarray | None,
+    *,
+    indicators: rr.Indicators | None = None,
 ) -> SideStages:
-    """Indicators, ISO zone and (for ``trend_bands_hz``) the trend bands of ``x_sev`` (the
-    start of ``x`` the severity reads; its rfft is ``spec`` when it is the whole record)."""
+    """Indicators (``indicators`` if already computed: :func:`indicator_block`), ISO zone and
+    (for ``trend_bands_hz``) the trend bands of ``x_sev`` (the start of ``x`` the severity
+    reads; its rfft is ``spec`` when it is the whole record)."""
     from bearingdiag.diagnose.severity.content import envelope_trend_bands
 
     trend = None
     if trend_bands_hz is not None and x_sev is not None and fs:
         x_spec = spec if x_sev.size == x.size else None
         trend = envelope_trend_bands(x_sev, fs, trend_bands_hz, x_spec)
-    ind = indicator_block(x, fs, relative)
+    ind = indicator_block(x, fs, relative) if indicators is None else indicators
     return SideStages(ind, iso_block(x, fs, opts, relative, spec), trend)
 
 

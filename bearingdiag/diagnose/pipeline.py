@@ -140,11 +140,18 @@ def analyze(
     elif given != Overrides():
         raise ParameterError("pass either context= or bearing/rpm/loads/clearance, not both")
     prep = prepare(recording)
-    prep.spectrum  # noqa: B018 - computed here, before a second thread reads it too
     # one second thread for the analysis: the record-only stages, then the bands' side work
     # queued behind them (diagnose/_threads.py); the lane ends with the analysis
     with side_lane():
-        side = _Side(_side_stages, prep, opts, severity)
+        # the indicators read the samples only: on the second thread while the record's
+        # spectrum is computed here, before that thread reads it too
+        ind = _Side(asm.indicator_block, prep.x, prep.fs, prep.relative)
+        try:
+            prep.spectrum  # noqa: B018
+        except BaseException:
+            ind.join()
+            raise
+        side = _Side(_side_stages, prep, opts, severity, ind)
         try:
             speed, sdec = _speed(recording, prep, context, opts, rpm_profile, tacho_ppr,
                                  tacholess)  # fmt: skip
@@ -153,6 +160,7 @@ def analyze(
                                      side=side)  # fmt: skip
         except BaseException:
             side.join()  # not left running on the record beside the caller's next analysis
+            ind.join()
             raise
 
 
@@ -161,17 +169,22 @@ _Side = SideThread
 
 
 def _side_stages(
-    prep: Prepared, opts: AnalysisConfig, severity: SeverityOptions | Mapping[str, Any] | None
+    prep: Prepared,
+    opts: AnalysisConfig,
+    severity: SeverityOptions | Mapping[str, Any] | None,
+    ind: SideThread | None = None,
 ) -> asm.SideStages:
     """:func:`~bearingdiag.diagnose.assemble.side_stages` of the prepared record, with the
     trend bands of the severity configuration this call resolves to (none when the call's
-    severity options are invalid: the severity stage then reports them)."""
+    severity options are invalid: the severity stage then reports them); ``ind``: the
+    indicators started ahead (:func:`~bearingdiag.diagnose.assemble.indicator_block`)."""
     try:
         bands_hz = asm.severity_options(severity, opts).resolved_config().envelope_bands_hz
     except Exception:  # reported where the severity stage resolves them
         bands_hz = None
     x_sev = None if prep.relative else prep.x[: opts.segment_max_samples]
-    return asm.side_stages(prep.x, prep.fs, opts, prep.relative, prep.spectrum, bands_hz, x_sev)
+    return asm.side_stages(prep.x, prep.fs, opts, prep.relative, prep.spectrum, bands_hz, x_sev,
+                           indicators=None if ind is None else ind.result())  # fmt: skip
 
 
 def _speed(

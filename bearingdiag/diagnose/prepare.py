@@ -99,9 +99,17 @@ def prepare(recording: Any) -> Prepared:
         warnings.append(unit_warn)
     if x.ndim != 1 or x.size < 1024:
         raise AnalysisError(f"{src(recording)}: recording too short ({x.size} samples)")
-    if not np.all(np.isfinite(x)):
+    # a finite sum has no NaN or Inf among its terms, and over n it is numpy's mean (the
+    # same steps: one pass instead of two; issue 16); the exact test only when it is not
+    with np.errstate(over="ignore", invalid="ignore"):
+        total = np.add.reduce(x)
+    if np.isfinite(total):
+        mean = x.dtype.type(total / x.size)
+    elif not np.all(np.isfinite(x)):
         raise AnalysisError(f"{src(recording)}: recording contains NaN or Inf")
-    x = x - x.mean()
+    else:  # finite samples whose sum overflows
+        mean = x.mean()
+    x = x - mean
     return Prepared(x, fs, meta, warnings, unit_warn, src(recording))
 
 

@@ -264,6 +264,11 @@ class _AngleReader:
     def __init__(self, ec, fs, f0, grid, hann, band, step) -> None:
         self.ec, self.fs, self.f0, self.grid = ec, fs, f0, grid
         self.hann, self.band, self.step = hann, band, step
+        # the band of orders as a slice when it is one run of bins (o_ax is increasing, so
+        # it always is): a view of the spectra instead of a masked copy, the same values
+        on = np.flatnonzero(band)
+        if on.size and on[-1] - on[0] + 1 == on.size:
+            self.band = slice(int(on[0]), int(on[-1]) + 1)
         self.n = ec.size
         self.T = self.n / fs
         self.t_s = np.arange(self.n) / fs
