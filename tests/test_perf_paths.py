@@ -137,9 +137,10 @@ def test_record_only_stages_on_a_second_thread_give_the_inline_result(monkeypatc
     res_t = pipeline.analyze(rec, b, rpm=1797)
     with pipeline.inline_side_stages():  # as a serial batch runs it
         res_i = pipeline.analyze(rec, b, rpm=1797)
-    # the main thread's analysis took the second thread three times (record-only stages,
-    # whitened bands, the plots' band-passed signal), the serial batch's none
-    assert sides == [True, True, True, False, False, False]
+    # the main thread's analysis took the second thread four times (the indicators, the other
+    # record-only stages, whitened bands, the plots' band-passed signal), the serial batch's
+    # none
+    assert sides == [True] * 4 + [False] * 4
     np.testing.assert_array_equal(res_t.artifacts.filtered, res_i.artifacts.filtered)
     assert res_t.artifacts.filtered_band_hz == res_i.artifacts.filtered_band_hz
     threaded, inline = res_t.to_dict(), res_i.to_dict()
