@@ -485,6 +485,7 @@ def mechanism(d: dict) -> str | None:
         ("beyond the", "refused: beyond the slip range"),
         ("not impulsive", "band not impulsive"),
         ("undecidable", "undecidable on the shaft comb"),
+        ("low carriers only: its series is not", "refused: not in the carriers above its band"),
     ):
         if key in notes:
             return label
