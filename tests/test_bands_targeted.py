@@ -120,7 +120,9 @@ def test_the_choice_over_m_cells_keeps_the_false_alarm_rate():
         ms.append(_cells(x, fs, rpm))
         low += min(ps) < alpha
     assert min(ms) >= 15
-    assert low <= 3 * alpha * n_rec + 2  # binomial slack
+    # the bound methods.md states, 3α = 15 % of the records (Bonferroni over the three
+    # families; the seeds are fixed, and the bound is conservative: 0 of 30 measured)
+    assert low <= 3 * alpha * n_rec
 
 
 def test_the_targeted_bands_p_values_carry_the_cells_searched():
@@ -233,3 +235,25 @@ def test_a_drifting_healthy_loaded_bearing_in_orders_has_no_targeted_outer_call(
     # won with an outer-race series at confidence 1.0)
     assert not any(e.detected for e in tgt), [e.notes for e in tgt]
     assert not (res.band.method == "targeted" and res.diagnosis.fault == "outer")
+
+
+def test_a_targeted_band_without_an_octave_above_says_its_veto_had_nothing_to_test():
+    """At 12 kHz every cell above the floor ends within an octave of fs/2, so the carrier veto
+    cannot ask whether a race series rings the carriers above (methods.md §4 item 6): the
+    series stands, unvetoed and at its confidence, and its evidence says the veto had nothing
+    to test. An outer spall ringing 3.5 kHz under Poisson impacts that take the
+    kurtosis-chosen bands, found at BPFO in the targeted band."""
+    fs = 12_000.0
+    f = characteristic_frequencies(load_bearing("skf-6205"), RPM)
+    x = impulse_train(f.bpfo_hz, fs, 4.0, f_res=3_500.0, zeta=0.05, snr_db=-6, seed=1)
+    x = x + _impacts(fs, 4.0, 2.0, 40.0 * np.std(x), 5_000.0, 101)
+    with _targeted_evidence() as got:
+        res = analyze(Recording(x, fs, "m/s^2"), load_bearing("skf-6205"), rpm=RPM,
+                      keep_artifacts=False, bands=WITH)  # fmt: skip
+    tb = next(c for c in res.band.candidates if c.method == "targeted")
+    assert 2 * (tb.center_hz + tb.bandwidth_hz / 2) > fs / 2  # the premise
+    outer = next(e for e in got if e.fault == "outer")
+    assert outer.detected and abs(outer.found_hz / f.bpfo_hz - 1.0) < 0.02
+    assert any("nothing to test" in n for n in outer.notes)
+    assert outer.share == 1.0
+    assert res.diagnosis.fault == "outer"
