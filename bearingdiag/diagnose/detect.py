@@ -85,6 +85,11 @@ class DetectionConfig:
         (:func:`bearingdiag.diagnose.verdict.random_carrier`). It finds impact trains in noise
         whose kurtosis the noise dilutes, and the simulator's healthy tapered-roller units'
         load-zone entry, an impact train as well, with them.
+    flat_comb_ungated : bool
+        Off by default (an option, docs/validation.md "Sensitivity below the floor"): an
+        outer-race series kept below the demodulation floor for want of a varying
+        compliance's first harmonics (methods.md §4 item 5) stays detected in a band that is
+        not impulsive (methods.md §5).
     """
 
     p_fa: float = 1e-3
@@ -102,6 +107,7 @@ class DetectionConfig:
     carrier_gate: bool = False
     load_zone_rule: bool = False
     random_carrier: bool = False
+    flat_comb_ungated: bool = False
 
 
 def rayleigh_threshold(n_bins: int, p_fa: float) -> float:

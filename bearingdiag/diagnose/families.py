@@ -357,8 +357,11 @@ def decide(
             if ev.detected and not bands[name].z >= opts.impulsive_z:
                 z = f"band '{name}' is not impulsive (z = {bands[name].z:.1f})"
                 keep = opts.detection.random_carrier and verdict.random_carrier(ev, bands[name])
+                flat = opts.detection.flat_comb_ungated and fam == "outer" and _NOT_VC in ev.notes
                 if keep:  # impacts in noise (an option, off by default)
                     ev = _with_note(ev, z + verdict.RANDOM_CARRIER_NOTE)
+                elif flat:  # a spall's flat comb below the floor (an option, off by default)
+                    ev = _with_note(ev, z + _FLAT_NOTE)
                 else:
                     ev = _with_note(replace(ev, detected=False, score_db=0.0), z)
             cands.append(ev)
@@ -391,6 +394,12 @@ def decide(
             diag["confidence"] = float(round(diag["confidence"] * _UNTESTED_SHARE, 4))
     return diag, final, winner.band_method
 
+
+#: detection.flat_comb_ungated: why a series in a band that is not impulsive stays detected
+_FLAT_NOTE = (
+    "; kept (option flat_comb_ungated): a BPFO series below the floor without the first "
+    "harmonics of a varying compliance"
+)
 
 #: the carrier share of a series with nothing in the carriers above it (p_u = 1)
 _UNTESTED_SHARE = 0.5
