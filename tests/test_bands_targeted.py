@@ -257,3 +257,53 @@ def test_a_targeted_band_without_an_octave_above_says_its_veto_had_nothing_to_te
     assert any("nothing to test" in n for n in outer.notes)
     assert outer.share == 1.0
     assert res.diagnosis.fault == "outer"
+
+
+def test_the_cells_floor_is_the_families_weibull_floor():
+    """The rating's floor, row by row, is the families' own (joint_null.weibull_floor): the
+    same quantiles, law and caps for every row; a row holding a zero is fitted without it."""
+    from bearingdiag.diagnose.joint_null import weibull_floor, weibull_floor_rows
+
+    rng = np.random.default_rng(0)
+    for n in (9, 16, 61, 400):
+        vals = rng.weibull(rng.uniform(0.4, 3.0, (12, 1)), (12, n)) * 3.0
+        vals[2, 1] = 0.0
+        lam, beta = weibull_floor_rows(vals, 2.0)
+        for r in range(vals.shape[0]):
+            want = weibull_floor(vals[r], 2.0)
+            assert lam[r] == pytest.approx(want[0], rel=1e-12)
+            assert beta[r] == pytest.approx(want[1], rel=1e-12)
+
+
+def _inner_cells(sideband_confirm: bool):
+    """The inner family's rating of 8 cells of Rayleigh noise SES, cell 5 holding a
+    load-zone-modulated inner train: its power in the ±f_s sidebands of its first two
+    harmonics (non-integer orders on the 6205), its harmonics at the floor."""
+    from dataclasses import replace as dc_replace
+
+    from bearingdiag.diagnose import detect
+    from bearingdiag.diagnose.targeted import _rate
+
+    f = characteristic_frequencies(load_bearing("skf-6205"), RPM)
+    specs = detect.family_specs(bpfo_hz=f.bpfo_hz, bpfi_hz=f.bpfi_hz, bdf_hz=2 * f.bsf_hz,
+                                ftf_hz=f.ftf_hz, shaft_hz=f.shaft_hz, test_cage=False)  # fmt: skip
+    inner = next(s for s in specs if s.fault == "inner")
+    res, n_a = 0.25, 3200
+    amp = np.random.default_rng(3).rayleigh(1.0, (8, n_a))
+    for k in (1, 2):
+        for m in (-1, 1):
+            i = round((k * f.bpfi_hz + m * f.shaft_hz) / res)
+            amp[5, i] = amp[5, i + 1] = 9.0
+    cfg = AnalysisConfig().detection
+    cfg = dc_replace(cfg, joint=dc_replace(cfg.joint, sideband_confirm=sideband_confirm))
+    none = np.zeros(n_a, dtype=bool)
+    return _rate(amp, res, inner, cfg, none, none, f.shaft_hz)[:2]
+
+
+def test_the_rating_confirms_an_inner_series_by_its_sidebands_as_the_families_do():
+    """methods.md §6: the inner race's ±f_s sidebands at non-integer orders confirm its
+    series (a load-zone-modulated train puts its power there); the rating counts them as
+    the test does, and without that rule the same cell is not confirmed."""
+    row, lp = _inner_cells(True)
+    assert row == 5 and lp < -6
+    assert _inner_cells(False) == (0, 0.0)

@@ -90,6 +90,65 @@ def _median_q90(vals: np.ndarray) -> tuple[float, float]:
     return out[0], out[1]
 
 
+def weibull_floor_rows(
+    vals: np.ndarray, beta_max: float = 2.0, *, interpolate: bool = True
+) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`weibull_floor` of each row of a 2-D array at once: the same shape law through the
+    median and the 90 % quantile, the same caps, so a row gives what :func:`weibull_floor`
+    gives for it (a row with a value that is not finite and positive is fitted by
+    :func:`weibull_floor` itself, which leaves such values out). The targeted band rates every
+    cell of the kurtogram's tree by the families' own statistic with it
+    (:mod:`~bearingdiag.diagnose.targeted`).
+
+    Parameters
+    ----------
+    vals : ndarray, 2-D
+        One floor region per row.
+    beta_max : float
+        Cap on the shape (2: the Rayleigh law of Gaussian band noise).
+    interpolate : bool
+        The quantiles as :func:`weibull_floor` takes them (numpy's linear method); False:
+        the order statistics at or below them (ranks ⌊(n−1)·q⌋), which the targeted band's
+        rating uses (methods.md §4 item 6: with the interpolated ones one real record's
+        choice between two families' cells, within the two estimators' spread, changed).
+
+    Returns
+    -------
+    (lam, beta) : arrays, one value per row
+    """
+    vals = np.asarray(vals, dtype=float)
+    rows, n = vals.shape
+    lam, beta = np.full(rows, np.nan), np.full(rows, np.nan)
+    if rows == 0 or n < 8:
+        return lam, beta
+    clean = np.all(np.isfinite(vals) & (vals > 0), axis=1)
+    if np.any(clean):
+        v = vals[clean]
+        kth, qs = set(), []
+        for q in (0.5, 0.9):
+            vi = (n - 1) * q
+            lo = math.floor(vi) if vi < n - 1 else n - 1
+            hi = min(lo + 1, n - 1) if interpolate else lo
+            kth.update((lo, hi))
+            qs.append((vi - (lo if vi < n - 1 else -1) if interpolate else 0.0, lo, hi))
+        s = np.partition(v, sorted(kth), axis=1)
+        m_q = []
+        for t, lo, hi in qs:
+            a, b = s[:, lo], s[:, hi]
+            d = b - a
+            m_q.append(b - d * (1 - t) if t >= 0.5 else a + d * t)  # numpy's _lerp
+        m, q = m_q
+        ok = (m > 0) & (q > m)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            b_fit = np.clip(_LOGRATIO / np.log(np.where(ok, q / m, 2.0)), 0.5, beta_max)
+        b_c = np.where(ok, b_fit, beta_max)
+        beta[clean] = b_c
+        lam[clean] = m / LN2 ** (1.0 / b_c)
+    for r in np.flatnonzero(~clean):
+        lam[r], beta[r] = weibull_floor(vals[r], beta_max)
+    return lam, beta
+
+
 def weibull_floor(vals: np.ndarray, beta_max: float = 2.0) -> tuple[float, float]:
     """Scale λ and shape β of a Weibull law through the median and 90 % quantile of ``vals``.
 

@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from bearingdiag.diagnose.joint_null import LN2, gamma_sf, log10_gamma_sf, significance_db
+from bearingdiag.diagnose.joint_null import significance_db
 
 #: a cell must span at least this many times the highest cyclic frequency examined: the
 #: squared envelope of a band B wide carries cyclic frequencies up to B only, from the B − α
@@ -107,19 +107,39 @@ def _cell_ses(
 
 
 def _rate(
-    amp: np.ndarray, res: float, spec: Any, cfg: Any, avoid: np.ndarray, shaft: np.ndarray
-) -> np.ndarray:
-    """log10 p of the family ``spec``'s joint statistic in every row (cell) of ``amp``, 0 where
-    the series is not confirmed without its strongest line and by its harmonics.
+    amp: np.ndarray,
+    res: float,
+    spec: Any,
+    cfg: Any,
+    avoid: np.ndarray,
+    shaft: np.ndarray,
+    shaft_hz: float = 0.0,
+    bound: float = 0.0,
+) -> tuple[int, float, tuple[int, float] | None]:
+    """The cell (row of ``amp``) where family ``spec``'s joint statistic is most significant
+    *and confirmed*, and its log10 p ((0, 0.0) when no cell's confirmed series beats
+    ``bound``, a log10 p already reached); and the strongest cell and its log10 p, confirmed
+    or not (None when the family has no line in the SES).
 
-    The joint test's statistic (:func:`~bearingdiag.diagnose.joint.joint_test`) computed for
-    all cells at once: each line's floor is the region ±``floor_fraction`` of its frequency
-    (≥ ``min_floor_bins`` a side) without the line's own search range and the ``avoid`` bins
-    (other families' windows, shaft harmonics), fitted by a Weibull law through its median and
-    90 % quantile (β ≤ ``beta_max``); shaft bins count z = 1; one fundamental for all lines
-    on the slip grid. (The joint test's second pass with the family's own sidebands out of
-    the floor is left out: a rating, not the test.)"""
-    from bearingdiag.diagnose.joint import family_lines
+    The joint test (:func:`~bearingdiag.diagnose.joint.joint_test`) for all cells at once,
+    with the families' own floor and confirmation: each line's floor is the region
+    ±``floor_fraction`` of its frequency (≥ ``min_floor_bins`` a side) without the line's own
+    search range and the ``avoid`` bins (other families' windows, shaft harmonics), fitted by
+    :func:`~bearingdiag.diagnose.joint_null.weibull_floor_rows` (the Weibull law of
+    :func:`~bearingdiag.diagnose.joint_null.weibull_floor`, row by row, through the order
+    statistics at the median and 90 % rank rather than numpy's interpolated quantiles: see
+    there); shaft bins count
+    z = 1 and a line wholly on them is left out; one fundamental for all lines on the slip
+    grid. A cell counts when its series passes the families' confirmation
+    (:meth:`~bearingdiag.diagnose.joint.JointStatistic.passes`: without its strongest line,
+    and by its series — the harmonics, the ball's read with and without its BSF line, the inner
+    race's harmonics with its ±f_s sidebands at non-integer orders; methods.md §6), computed
+    by the same code (:func:`~bearingdiag.diagnose.joint._summarise`). Left out, a rating and
+    not the test: the second pass with the family's own sidebands out of the floor, and the
+    mirror test. The lines counted are the same in every cell, so the cells are visited in
+    decreasing order of their sum (increasing p) and the first confirmed one is the best."""
+    from bearingdiag.diagnose.joint import LineTerm, _off_comb, _summarise, family_lines
+    from bearingdiag.diagnose.joint_null import weibull_floor_rows
 
     jc = cfg.joint
     rows, n_a = amp.shape
@@ -129,14 +149,14 @@ def _rate(
     top = (n_a - 3) * res
     lines = [(k, o) for k, o in family_lines(spec.fault, jc.n_harmonics, jc.sideband_harmonics)
              if k * f_lo + o * mod > 2 * res and k * f_hi + o * mod < top]  # fmt: skip
-    out = np.zeros(rows)
-    if not lines:
-        return out
+    if not lines or rows == 0:
+        return 0, 0.0, None
     k_max = max(k for k, _ in lines)
     grid = np.arange(f_lo, f_hi + res / (4 * k_max), res / (2 * k_max))
     n_eff = max(1.0, max((k * (f_hi - f_lo)) / res + 1.0 for k, _ in lines))
     c = np.empty((len(lines), rows, grid.size))
-    ln10_ln2 = math.log(math.log(10.0) / LN2)
+    betas = np.empty((len(lines), rows))
+    masked = np.zeros(len(lines), dtype=bool)
     for j, (k, o) in enumerate(lines):
         lo_hz, hi_hz = k * f_lo + o * mod, k * f_hi + o * mod
         i_lo, i_hi = max(math.floor(lo_hz / res) - 1, 1), min(math.ceil(hi_hz / res) + 2, n_a - 1)
@@ -147,36 +167,45 @@ def _rate(
         idx = np.r_[r_lo:i_lo, i_hi + 1 : r_hi + 1]
         keep = idx[~avoid[idx]]
         idx = keep if keep.size >= 16 else idx
-        k50, k90 = (idx.size - 1) // 2, (9 * (idx.size - 1)) // 10
-        part = np.partition(amp[:, idx], (k50, k90), axis=1)
-        med, q90 = part[:, k50], part[:, k90]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            beta = ln10_ln2 / np.log(q90 / med)
-        beta = np.where(np.isfinite(beta) & (q90 > med), np.clip(beta, 0.5, jc.beta_max), 2.0)
-        beta = np.minimum(beta, jc.beta_max)
-        lam = med / LN2 ** (1.0 / beta)
+        lam, betas[j] = weibull_floor_rows(amp[:, idx], jc.beta_max, interpolate=False)
         seg = amp[:, i_lo : i_hi + 2]
         with np.errstate(divide="ignore", invalid="ignore"):
-            z = np.where(lam[:, None] > 0, (seg / lam[:, None]) ** beta[:, None], 1.0)
-        z[:, shaft[i_lo : i_hi + 2]] = 1.0
+            z = np.where(lam[:, None] > 0, (seg / lam[:, None]) ** betas[j][:, None], 1.0)
+        zm = shaft[i_lo : i_hi + 2]
+        z[:, zm] = 1.0
         b = np.clip(np.floor((k * grid + o * mod) / res).astype(int) - i_lo, 0, seg.shape[1] - 2)
         c[j] = z[:, b] + z[:, b + 1]
-    ib = np.argmax(c.sum(axis=0), axis=1)
-    at = c[:, np.arange(rows), ib]  # (lines, rows): each line's power at the best f0
-    harm = np.array([o == 0 and float(k).is_integer() for k, o in lines])
-    for r in range(rows):
-        v = at[:, r]
-        if _loo(v) >= jc.confirm_p or _loo(v[harm]) >= jc.confirm_p:
-            continue
-        out[r] = min(0.0, math.log10(n_eff) + log10_gamma_sf(float(v.sum()), 2 * v.size))
-    return out
-
-
-def _loo(v: np.ndarray) -> float:
-    """p-value of the sum without its strongest term (Gamma(2(L−1)) null), 1 for < 2 terms."""
-    if v.size < 2:
-        return 1.0
-    return float(gamma_sf(float(v.sum() - v.max()), 2 * (v.size - 1)))
+        masked[j] = bool(np.all(zm[b]))
+    if masked.all():
+        return 0, 0.0, None
+    total = c[~masked].sum(axis=0)  # (rows, grid): the sum over the lines that count
+    ib = np.argmax(total, axis=1)
+    s_best = total[np.arange(rows), ib]
+    side_conf = spec.fault == "inner" and mod > 0 and jc.sideband_confirm
+    top_cell: tuple[int, float] | None = None  # the strongest cell, confirmed or not
+    for r in np.argsort(-s_best, kind="stable"):
+        f0 = float(grid[ib[r]])
+        terms = [
+            LineTerm(
+                multiple=k,
+                order=o,
+                expected_hz=k * spec.f_hz + o * mod,
+                at_hz=k * f0 + o * mod,
+                power=float(c[j, r, ib[r]]),
+                beta=float(betas[j, r]),
+                masked=bool(masked[j]),
+                confirms=bool(side_conf and o != 0 and _off_comb(k * f0, shaft_hz, tol, g * res)),
+            )
+            for j, (k, o) in enumerate(lines)
+        ]
+        st = _summarise(terms, n_eff, f0)
+        if top_cell is None:
+            top_cell = (int(r), st.log10_p)
+        if st.log10_p >= bound:
+            break
+        if st.p_without_strongest < jc.confirm_p and st.p_confirm < jc.confirm_p:
+            return int(r), st.log10_p, top_cell
+    return 0, 0.0, top_cell
 
 
 def select_cell(
@@ -198,8 +227,8 @@ def select_cell(
     ``alpha_max_hz`` wide and at least half above ``f_lo_hz`` (the raw kurtogram band's
     floor, so no fault line examined and no low-frequency discrete part lies in them). Each is
     rated by each family's joint statistic in its SES up to ``alpha_max_hz`` (a single-
-    precision batched FFT band method; the floor fitted per block), confirmed as the joint
-    test confirms (without its strongest line, by its harmonics).
+    precision batched FFT band method), with the families' own floor and confirmation
+    (:func:`_rate`).
 
     Returns
     -------
@@ -219,15 +248,19 @@ def select_cell(
     view = SESView(np.arange(n_alpha) * res, np.zeros(n_alpha), res)
     shaft = _shaft_mask(view, shaft_hz, shaft_unc_hz, cfg)
     best: tuple[float, int, str] = (0.0, 0, "")
+    strongest: tuple[float, int, str] = (0.0, 0, "")
     for s in specs:
         avoid = other_windows(view, specs, s.fault, cfg) | shaft
-        r = _rate(amp, res, s, cfg, avoid, shaft)
-        j = int(np.argmin(r))
-        if r[j] < best[0]:
-            best = (float(r[j]), j, s.fault)
-    # nothing confirmed anywhere: the first cell (the lowest of the finest binary level),
-    # whose SES then shows nothing more than any other's
-    return edges[best[1]], len(edges), best[2], best[0]
+        j, lp, top = _rate(amp, res, s, cfg, avoid, shaft, shaft_hz, bound=best[0])
+        if lp < best[0]:
+            best = (lp, j, s.fault)
+        if top is not None and top[1] < strongest[0]:
+            strongest = (top[1], top[0], s.fault)
+    # nothing confirmed anywhere: the cell of the strongest series, confirmed or not (the
+    # maximum over the same M cells, so the Bonferroni factor holds); the first cell when no
+    # family has any
+    pick = best if best[2] else strongest
+    return edges[pick[1]], len(edges), pick[2], pick[0]
 
 
 def with_multiplicity(ev: Any, m: int, p_level: float) -> Any:
