@@ -116,14 +116,15 @@ def weibull_floor_rows(
     -------
     (lam, beta) : arrays, one value per row
     """
-    vals = np.asarray(vals, dtype=float)
+    vals = np.asarray(vals)
     rows, n = vals.shape
     lam, beta = np.full(rows, np.nan), np.full(rows, np.nan)
     if rows == 0 or n < 8:
         return lam, beta
-    clean = np.all(np.isfinite(vals) & (vals > 0), axis=1)
+    # every value finite and positive (a NaN makes the minimum NaN and the maximum not finite)
+    clean = (vals.min(axis=1) > 0) & np.isfinite(vals.max(axis=1))
     if np.any(clean):
-        v = vals[clean]
+        v = vals if clean.all() else vals[clean]
         kth, qs = set(), []
         for q in (0.5, 0.9):
             vi = (n - 1) * q
@@ -133,8 +134,8 @@ def weibull_floor_rows(
             qs.append((vi - (lo if vi < n - 1 else -1) if interpolate else 0.0, lo, hi))
         s = np.partition(v, sorted(kth), axis=1)
         m_q = []
-        for t, lo, hi in qs:
-            a, b = s[:, lo], s[:, hi]
+        for t, lo, hi in qs:  # the order statistics in float64 (exact from float32)
+            a, b = s[:, lo].astype(float), s[:, hi].astype(float)
             d = b - a
             m_q.append(b - d * (1 - t) if t >= 0.5 else a + d * t)  # numpy's _lerp
         m, q = m_q
