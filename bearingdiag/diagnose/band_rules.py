@@ -104,6 +104,14 @@ def _has_bpfo_series(evs: list[FamilyEvidence]) -> bool:
     return any(ev.fault == "outer" and ev.detected for ev in evs)
 
 
+#: the family-wise false-line rate of the first-lines tests (k = 1, 2, 3 together; the
+#: documented rate, methods.md §4 item 5 and §7): each harmonic is tested at a third of it
+#: (Bonferroni: a false line at any of the three stays ≤ this, where 0.01 per harmonic gave
+#: up to ~3× it)
+P_FIRST_LINES = 0.01
+_P_LINE_EACH = P_FIRST_LINES / 3
+
+
 _NOT_VC = (
     "below the demodulation floor, but the record's spectrum holds none of the series' first "
     "harmonics 1-3, which are a healthy bearing's varying compliance's strongest lines: kept"
@@ -140,7 +148,7 @@ def _no_first_harmonics(evs: list[FamilyEvidence], band: Band, record_spectrum: 
     rs = _spectrum_of(band, record_spectrum)
     if rs is None:
         return False
-    return not comb_lines_present(*rs, float(ev.found_hz), (1, 2, 3))
+    return not comb_lines_present(*rs, float(ev.found_hz), (1, 2, 3), p_line=_P_LINE_EACH)
 
 
 def _spectrum_of(band: Band, record_spectrum: Any) -> tuple[np.ndarray, int, float] | None:
@@ -439,7 +447,10 @@ def _load_zone_evidence(
     rs = _spectrum_of(band, record_spectrum)
     if rs is None:
         return None
-    firsts = tuple(k for k in (1, 2, 3) if comb_lines_present(*rs, f0, (k,)))
+    # each k at a third of the family-wise rate (Bonferroni; P_FIRST_LINES)
+    firsts = tuple(
+        k for k in (1, 2, 3) if comb_lines_present(*rs, f0, (k,), p_line=_P_LINE_EACH)
+    )
     if not firsts:  # (b) fails: no varying compliance's own lines
         return None
     if record_spectrum is not None:
