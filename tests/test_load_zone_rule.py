@@ -121,13 +121,54 @@ def _upper_prediction(x, fs):
     return p_exp, jt.p_value
 
 
-def test_a_step_response_rings_above_its_mode_at_least_as_predicted():
-    """Physics truth (an SDOF mode's response to a force step: the mass line times the step's
-    1/f above resonance): where the prediction says the carriers above would show the series,
-    a single-mode impact train — the least a spall rings above its band — does show it there."""
-    p_exp, p_up = _upper_prediction(*_mode_train(0.05))
+@pytest.mark.parametrize("noise_rms", [0.05, 1.0, 2.0])
+def test_at_high_sn_a_step_response_train_is_predicted_and_found_above(noise_rms):
+    """Physics truth (a single mode's response to a force step reaches the carriers above its
+    band): at a high S/N the prediction says the carriers above would show the series, and the
+    joint test there does find it (p_expected < confirm_p ⇒ p_upper < confirm_p, here)."""
+    p_exp, p_up = _upper_prediction(*_mode_train(noise_rms))
     assert p_exp < 1e-3
     assert p_up < 0.01
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="documented limit (review of session 18, finding 1; methods.md §7): "
+    "expected_upper_p extrapolates f^-2 from the band's top quarter, which sits on the mode's "
+    "flank, and takes p at the expected statistic; between high S/N and the band's threshold "
+    "it predicts 'seen' (p << confirm_p) where the test above finds nothing",
+)
+@pytest.mark.parametrize("noise_rms", [3.0, 5.0, 7.0])
+def test_in_between_a_predicted_series_is_found_above(noise_rms):
+    """Physics truth, as above: where the prediction says "would be seen", the carriers above
+    show the series (p_expected < confirm_p ⇒ p_upper < confirm_p). It does not hold at white
+    noise 3–7× the signal's rms (p_expected 1e-287 to 1e-6, p_upper 0.1 to 1)."""
+    p_exp, p_up = _upper_prediction(*_mode_train(noise_rms))
+    assert not p_exp < 0.01 or p_up < 0.01, (p_exp, p_up)
+
+
+def test_first_lines_false_rate_is_family_wise_over_the_three_harmonics():
+    """Null truth (white noise holds no discrete line): the first-lines test of the load-zone
+    rule's condition (b) and of the exception below the floor (k·f₀, k = 1, 2, 3 together)
+    finds a "line" in at most ~2 % of records, the rate documented for one test at nominal 1 %
+    (``comb_lines_present``: 1–2 % measured, its median floor being noisy). At 1 % per
+    harmonic the three together gave 4.2 % on these records."""
+    from types import SimpleNamespace
+
+    import numpy as np
+    import scipy.fft as sfft
+
+    from bearingdiag.diagnose.band_rules import _no_first_harmonics
+
+    rng = np.random.default_rng(0)
+    fs, n, n_rec = 20_000.0, 40_000, 1000
+    found = 0
+    for _ in range(n_rec):
+        spec = sfft.rfft(rng.standard_normal(n))
+        part = SimpleNamespace(record_spectrum=lambda s=spec: (s, n, fs, None))
+        ev = SimpleNamespace(fault="outer", detected=True, found_hz=rng.uniform(60.0, 140.0))
+        found += not _no_first_harmonics([ev], SimpleNamespace(random_part=part))
+    assert found / n_rec <= 0.03, found
 
 
 def test_a_spall_whose_carriers_above_are_noise_is_not_judged_by_its_absence_there():

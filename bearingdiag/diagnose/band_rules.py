@@ -17,6 +17,7 @@ import numpy as np
 
 from bearingdiag.diagnose import carrier, detect, verdict
 from bearingdiag.diagnose.bands import Band
+from bearingdiag.diagnose.joint import FrequencyUnit
 from bearingdiag.report.result import FamilyEvidence
 
 
@@ -130,7 +131,8 @@ def _no_first_harmonics(evs: list[FamilyEvidence], band: Band, record_spectrum: 
     a comb flat up to k ≈ ball spacing / W (≈ 25 at 0.53 mm), whose first harmonics the
     structure's acceleration response (∝ ω² below its modes) leaves tens of dB under its
     in-band lines. So a BPFO series whose spectrum holds no line at k·f₀, k = 1, 2, 3
-    (:func:`~bearingdiag.dsp.whitening.comb_lines_present`) is kept below the floor: what
+    (:func:`~bearingdiag.dsp.whitening.comb_lines_present`, family-wise
+    :data:`P_FIRST_LINES` over the three) is kept below the floor: what
     the varying compliance makes is refused as before. Any line there — a varying
     compliance, a shaft harmonic near k·BPFO (ADI: BPFO ≈ 3.05 f_s) — keeps the refusal.
     Needs the record's spectrum (``Band.random_part``); without it the rule stays.
@@ -296,27 +298,11 @@ def _within_slip(ev: FamilyEvidence, tolerance: float) -> FamilyEvidence:
     )
 
 
-def _depths(amplitude: np.ndarray, res: float, dc: float, f0: float, k_max: int) -> list:
-    """The series' SES lines k·f₀ (k = 1…``k_max``) over the SES's ``dc``: the peak within
-    ±(2 bins + 1 %) of each harmonic less the median of the 30 bins beyond either side (None
-    where the harmonic and its floor leave the SES)."""
-    out: list[float | None] = []
-    for k in range(1, k_max + 1):
-        i = round(k * f0 / res)
-        w = int(2 + 0.01 * k * f0 / res)
-        if i - w - 30 < 1 or i + w + 31 > amplitude.size or not dc > 0:
-            out.append(None)
-            continue
-        fl = np.concatenate((amplitude[i - w - 30 : i - w], amplitude[i + w + 1 : i + w + 31]))
-        out.append(max(float(amplitude[i - w : i + w + 1].max() - np.median(fl)), 0.0) / dc)
-    return out
-
-
-def _floor_scales(amplitude: np.ndarray, res: float, f0: float, k_max: int) -> list:
-    """The Rayleigh scale λ of an SES's floor at k·f₀ (k = 1…``k_max``): the median of the
-    30 bins beyond ±(2 bins + 1 %) on either side over √ln 2 (a Rayleigh law's median is
-    λ·√ln 2; the joint test normalises each bin to (a/λ)², Exp(1) under that null)."""
-    out: list[float | None] = []
+def _line_windows(amplitude: np.ndarray, res: float, f0: float, k_max: int) -> list:
+    """The series' SES line windows k·f₀ (k = 1…``k_max``): per k, ``(peak, floor median)``
+    — the peak within ±(2 bins + 1 %) of the harmonic and the median of the 30 bins beyond
+    either side — or None where the harmonic and its floor leave the SES."""
+    out: list[tuple[float, float] | None] = []
     for k in range(1, k_max + 1):
         i = round(k * f0 / res)
         w = int(2 + 0.01 * k * f0 / res)
@@ -324,8 +310,29 @@ def _floor_scales(amplitude: np.ndarray, res: float, f0: float, k_max: int) -> l
             out.append(None)
             continue
         fl = np.concatenate((amplitude[i - w - 30 : i - w], amplitude[i + w + 1 : i + w + 31]))
-        out.append(float(np.median(fl)) / math.sqrt(math.log(2.0)))
+        out.append((float(amplitude[i - w : i + w + 1].max()), float(np.median(fl))))
     return out
+
+
+def _depths(amplitude: np.ndarray, res: float, dc: float, f0: float, k_max: int) -> list:
+    """The series' SES lines k·f₀ (k = 1…``k_max``) over the SES's ``dc``: the window's peak
+    less its floor's median (:func:`_line_windows`; None where unread). The peak of a window
+    of several noise bins exceeds their median, so on noise alone a depth is > 0: biased up,
+    as the prediction of :func:`expected_upper_p` is (its limits)."""
+    if not dc > 0:
+        return [None] * k_max
+    return [
+        None if w is None else max(w[0] - w[1], 0.0) / dc
+        for w in _line_windows(amplitude, res, f0, k_max)
+    ]
+
+
+def _floor_scales(amplitude: np.ndarray, res: float, f0: float, k_max: int) -> list:
+    """The Rayleigh scale λ of an SES's floor at k·f₀ (k = 1…``k_max``): the floor's median
+    (:func:`_line_windows`) over √ln 2 (a Rayleigh law's median is λ·√ln 2; the joint test
+    normalises each bin to (a/λ)², Exp(1) under that null)."""
+    r = math.sqrt(math.log(2.0))
+    return [None if w is None else w[1] / r for w in _line_windows(amplitude, res, f0, k_max)]
 
 
 def expected_upper_p(
@@ -339,12 +346,25 @@ def expected_upper_p(
     n_harmonics: int,
     n_eff: float,
 ) -> float:
-    """The p-value the joint test above ``band`` is expected to give if the impacts that make
-    the series in the band rang the carriers above it as the least a step response does.
+    """A rough prediction of the joint test's p-value above ``band`` had the impacts that make
+    the series in the band rung the carriers above it with an f⁻² skirt from the band's top.
 
-    Absence above counts only where the carriers above could have shown the series: at a
-    low S/N the noise there hides what the impacts put above the band, and a series absent
-    above is then no sign of a varying compliance. Under "the same impacts ring above":
+    **What it is not** (review of session 18, finding 1): it is not a bound. The f⁻² skirt is
+    a single mode's step response far above its resonance, but the band's top quarter sits on
+    the mode's flank, which falls faster than f⁻² before the mass line, and a step is the
+    *largest* response (physics.md §3.3: the continuous ``halfsine``/``ballpath`` profiles
+    fall faster still); it returns p at the *expected* statistic, not a quantile of p. So it
+    over-predicts what the carriers above show: on one 3 kHz mode (ζ = 0.05) under a force-step
+    train it says "would be seen" (p ≪ ``confirm_p``) where the test above finds nothing
+    (white noise 3–7× the signal's rms; ``tests/test_load_zone_rule.py``, a strict xfail). It is
+    right at high S/N (both found) and where the band's series is near its threshold (both
+    absent). What it does: with the rule on, a series predicted unseen is kept (never refused
+    by the prediction where it was refused before); a series predicted seen is refused as
+    before the prediction existed, even where the noise explains its absence above.
+
+    The intent: absence above counts only where the carriers above could have shown the
+    series; at a low S/N the noise there hides what the impacts put above the band. Under
+    "the same impacts ring above" (with the limits above):
 
     * the impacts' share of the band's power, ρ_b, from the series' depth in the band's raw
       SES: an impact train's squared envelope has lines 2·m_k·P_imp at k·f₀ over its mean
@@ -448,9 +468,7 @@ def _load_zone_evidence(
     if rs is None:
         return None
     # each k at a third of the family-wise rate (Bonferroni; P_FIRST_LINES)
-    firsts = tuple(
-        k for k in (1, 2, 3) if comb_lines_present(*rs, f0, (k,), p_line=_P_LINE_EACH)
-    )
+    firsts = tuple(k for k in (1, 2, 3) if comb_lines_present(*rs, f0, (k,), p_line=_P_LINE_EACH))
     if not firsts:  # (b) fails: no varying compliance's own lines
         return None
     if record_spectrum is not None:
@@ -496,14 +514,14 @@ def load_zone_rule(
     shaft_hz: float,
     shaft_unc_hz: float,
     cfg: detect.DetectionConfig,
-    refuse: bool = True,
+    unit: FrequencyUnit = "Hz",
 ) -> list[FamilyEvidence]:
     """A BPFO series that lives at low carriers only **and** whose first lines k·f₀ (k = 1–3)
     are in the record's spectrum is a healthy loaded bearing's varying compliance, at any
     carrier frequency: not a fault (a note names the VC and the lines), and the lines it
     explains are no other family's evidence — where the carriers above could have shown the
-    series. Where they could not, or with ``refuse`` False (``DetectionConfig.load_zone_rule``
-    off, the default), the series is kept and keeps the share 1/2 of its confidence: a varying
+    series. Where they could not, or with ``cfg.load_zone_rule`` False (the default), the
+    series is kept and keeps the share 1/2 of its confidence: a varying
     compliance explains the same evidence as well.
 
     A loaded bearing's load zone moves the ring as a rigid body each time an element enters
@@ -521,12 +539,18 @@ def load_zone_rule(
     wide smooth spall rings none but makes no first lines (b fails). (a) counts only where the
     test above is expected to find the series had its impacts rung those carriers
     (:func:`expected_upper_p` < ``confirm_p``): absence that the noise there explains is no
-    sign of a varying compliance. Needs the record's spectrum (Hz: ``Band.random_part``;
-    orders: ``record_spectrum``, an :class:`_OrderSpectrum`) and an octave of carriers above
-    the band; otherwise as before.
+    sign of a varying compliance — a prediction that over-predicts between high S/N and the
+    band's threshold (:func:`expected_upper_p`, its limits). Needs the record's spectrum (Hz:
+    ``Band.random_part``; orders, ``unit`` "orders", the declared unit of ``found_hz``:
+    ``record_spectrum``, an :class:`_OrderSpectrum`) and an octave of carriers above the band;
+    otherwise as before. The share 1/2 applies to a joint-test winner
+    (:class:`~bearingdiag.diagnose.detect.JointEvidence`); the rule statistic has no share, and
+    its note says so.
     """
     i = next((j for j, e in enumerate(evs) if e.fault == "outer" and e.detected), None)
     if i is None or not evs[i].found_hz:
+        return evs
+    if unit == "orders" and record_spectrum is None:  # no spectrum in orders to read
         return evs
     ev = evs[i]
     s = next(sp for sp in specs if sp.fault == "outer")
@@ -537,11 +561,10 @@ def load_zone_rule(
     if lz is None:
         return evs
     f0 = float(ev.found_hz)
-    unit = "Hz" if record_spectrum is None else "orders"
     lo, hi = lz.upper_hz
     ks = ", ".join(f"{k}×{f0:.3g}" for k in lz.firsts)
     seen = lz.p_expected < cfg.joint.confirm_p
-    if not (refuse and seen):
+    if not (cfg.load_zone_rule and seen):
         # kept; a varying compliance explains the same evidence as well (its first lines are
         # there, and nothing above tells them apart): the verdict keeps the share 1/2
         why = (
@@ -551,13 +574,15 @@ def load_zone_rule(
             "its impacts rung them"
         )
         out = list(evs)
+        halve = isinstance(ev, detect.JointEvidence)  # the rule statistic has no share
         kept = _with_note(
             ev,
             f"{_LZ_UNTOLD}: absent from the whitened carriers above the band ({lo:.0f}–{hi:.0f} "
             f"Hz, p {lz.p_upper:.1e}) and the record's spectrum holds its first lines ({ks} "
-            f"{unit}); {why}: kept, share {_LZ_UNTOLD_SHARE:.2f} of the confidence",
+            f"{unit}); {why}: kept"
+            + (f", share {_LZ_UNTOLD_SHARE:.2f} of the confidence" if halve else ""),
         )
-        if isinstance(kept, detect.JointEvidence):
+        if halve:
             kept = replace(kept, share=kept.share * _LZ_UNTOLD_SHARE)
         out[i] = kept
         return out

@@ -285,8 +285,7 @@ def detect_families(
         if not low and _has_bpfo_series(per_band[name]):
             per_band[name] = load_zone_rule(
                 per_band[name], band, specs, record_spectrum=record_spectrum if in_orders
-                else None, shaft_hz=shaft_hz, shaft_unc_hz=shaft_unc, cfg=cfg,
-                refuse=cfg.load_zone_rule,
+                else None, shaft_hz=shaft_hz, shaft_unc_hz=shaft_unc, cfg=cfg, unit=unit,
             )  # fmt: skip
         # below the demodulation floor a BPFO series is a loaded bearing's varying compliance;
         # where the band shows no BPFO series there is none to refuse or to explain lines with
