@@ -259,20 +259,38 @@ def test_a_targeted_band_without_an_octave_above_says_its_veto_had_nothing_to_te
     assert res.diagnosis.fault == "outer"
 
 
-def test_the_cells_floor_is_the_families_weibull_floor():
-    """The rating's floor, row by row, is the families' own (joint_null.weibull_floor): the
-    same quantiles, law and caps for every row; a row holding a zero is fitted without it."""
+def _weibull_through(m: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The Weibull law P(A > a) = exp(−(a/λ)^β) through a median m and a 90 % quantile q:
+    (m/λ)^β = ln 2, (q/λ)^β = ln 10; β in [0.5, 2] (physics.md: Rayleigh band noise)."""
+    beta = np.clip(np.log(np.log(10) / np.log(2)) / np.log(q / m), 0.5, 2.0)
+    return m / np.log(2) ** (1 / beta), beta
+
+
+def test_the_ratings_floor_is_the_weibull_law_through_the_lower_order_statistics():
+    """The rating's mode (interpolate=False): per row, the Weibull law through numpy's "lower"
+    quantiles (ranks ⌊(n−1)·q⌋) at 0.5 and 0.9, float32 rows as the SES gives them; a row
+    holding a zero is fitted on its positive values by the same ranks; and in the default
+    mode a row gives the families' own weibull_floor."""
     from bearingdiag.diagnose.joint_null import weibull_floor, weibull_floor_rows
 
     rng = np.random.default_rng(0)
-    for n in (9, 16, 61, 400):
-        vals = rng.weibull(rng.uniform(0.4, 3.0, (12, 1)), (12, n)) * 3.0
+    for n in (9, 16, 51, 61, 199, 400):
+        vals = (rng.weibull(rng.uniform(0.4, 3.0, (12, 1)), (12, n)) * 3.0).astype(np.float32)
         vals[2, 1] = 0.0
-        lam, beta = weibull_floor_rows(vals, 2.0)
+        lam, beta = weibull_floor_rows(vals, 2.0, interpolate=False)
         for r in range(vals.shape[0]):
-            want = weibull_floor(vals[r], 2.0)
+            v = vals[r][vals[r] > 0].astype(float)
+            m, q = np.quantile(v, [0.5, 0.9], method="lower")
+            want = _weibull_through(np.array(m), np.array(q))
             assert lam[r] == pytest.approx(want[0], rel=1e-12)
             assert beta[r] == pytest.approx(want[1], rel=1e-12)
+        lam_i, beta_i = weibull_floor_rows(vals, 2.0)
+        for r in range(vals.shape[0]):
+            assert (lam_i[r], beta_i[r]) == pytest.approx(weibull_floor(vals[r], 2.0), rel=1e-12)
+    # Rayleigh noise (|complex Gaussian|, σ = 1 a part): shape 2 (the cap), scale √2
+    a = np.abs(rng.standard_normal((4, 4000)) + 1j * rng.standard_normal((4, 4000)))
+    lam, beta = weibull_floor_rows(a.astype(np.float32), 2.0, interpolate=False)
+    assert np.all(beta > 1.85) and lam == pytest.approx(np.full(4, np.sqrt(2.0)), rel=0.05)
 
 
 def _inner_cells(sideband_confirm: bool):

@@ -74,17 +74,17 @@ def _median_q90(vals: np.ndarray) -> tuple[float, float]:
     """``np.quantile(vals, [0.5, 0.9])`` (its default linear method, the same floats) for a
     1-D array without NaN, at a tenth of its cost (one partition, no generic machinery): the
     family tests fit a floor per line, some 150 times per analysis (issue 16)."""
-    n = vals.size
+    n = vals.size  # ≥ 2 (weibull_floor asks 8), so (n − 1)·q < n − 1 for q ≤ 0.9
     pos = []
     for q in (0.5, 0.9):
-        vi = (n - 1) * q  # numpy's virtual index; at or above n − 1 numpy takes the last value
-        lo = math.floor(vi) if vi < n - 1 else n - 1
-        pos.append((vi, lo, min(lo + 1, n - 1)))
+        vi = (n - 1) * q  # numpy's virtual index
+        lo = math.floor(vi)
+        pos.append((vi, lo, lo + 1))
     s = np.partition(vals, sorted({k for _, lo, hi in pos for k in (lo, hi)}))
     out = []
     for vi, lo, hi in pos:
         a, b = float(s[lo]), float(s[hi])
-        t = vi - (lo if vi < n - 1 else -1)  # numpy's gamma (its index is −1 there)
+        t = vi - lo  # numpy's gamma
         d = b - a
         out.append(b - d * (1 - t) if t >= 0.5 else a + d * t)  # numpy's _lerp
     return out[0], out[1]
@@ -94,11 +94,11 @@ def weibull_floor_rows(
     vals: np.ndarray, beta_max: float = 2.0, *, interpolate: bool = True
 ) -> tuple[np.ndarray, np.ndarray]:
     """:func:`weibull_floor` of each row of a 2-D array at once: the same shape law through the
-    median and the 90 % quantile, the same caps, so a row gives what :func:`weibull_floor`
-    gives for it (a row with a value that is not finite and positive is fitted by
-    :func:`weibull_floor` itself, which leaves such values out). The targeted band rates every
-    cell of the kurtogram's tree by the families' own statistic with it
-    (:mod:`~bearingdiag.diagnose.targeted`).
+    median and the 90 % quantile (numpy's :func:`numpy.quantile`, ``method`` "linear" or
+    "lower"), the same caps; a row's values that are not finite and positive are left out, as
+    :func:`weibull_floor` leaves them out, and its quantiles taken the same way as the other
+    rows'. The targeted band rates every cell of the kurtogram's tree by the families' own
+    statistic with it (:mod:`~bearingdiag.diagnose.targeted`).
 
     Parameters
     ----------
@@ -107,10 +107,10 @@ def weibull_floor_rows(
     beta_max : float
         Cap on the shape (2: the Rayleigh law of Gaussian band noise).
     interpolate : bool
-        The quantiles as :func:`weibull_floor` takes them (numpy's linear method); False:
-        the order statistics at or below them (ranks ⌊(n−1)·q⌋), which the targeted band's
-        rating uses (methods.md §4 item 6: with the interpolated ones one real record's
-        choice between two families' cells, within the two estimators' spread, changed).
+        The quantiles as :func:`weibull_floor` takes them (numpy's linear method, so a row
+        gives what :func:`weibull_floor` gives for it); False: the order statistics at or
+        below them (ranks ⌊(n−1)·q⌋, numpy's "lower" method), which the targeted band's
+        rating uses (methods.md §4 item 6).
 
     Returns
     -------
@@ -121,32 +121,28 @@ def weibull_floor_rows(
     lam, beta = np.full(rows, np.nan), np.full(rows, np.nan)
     if rows == 0 or n < 8:
         return lam, beta
+    method = "linear" if interpolate else "lower"
+    m, q = np.full(rows, np.nan), np.full(rows, np.nan)
     # every value finite and positive (a NaN makes the minimum NaN and the maximum not finite)
     clean = (vals.min(axis=1) > 0) & np.isfinite(vals.max(axis=1))
     if np.any(clean):
         v = vals if clean.all() else vals[clean]
-        kth, qs = set(), []
-        for q in (0.5, 0.9):
-            vi = (n - 1) * q
-            lo = math.floor(vi) if vi < n - 1 else n - 1
-            hi = min(lo + 1, n - 1) if interpolate else lo
-            kth.update((lo, hi))
-            qs.append((vi - (lo if vi < n - 1 else -1) if interpolate else 0.0, lo, hi))
-        s = np.partition(v, sorted(kth), axis=1)
-        m_q = []
-        for t, lo, hi in qs:  # the order statistics in float64 (exact from float32)
-            a, b = s[:, lo].astype(float), s[:, hi].astype(float)
-            d = b - a
-            m_q.append(b - d * (1 - t) if t >= 0.5 else a + d * t)  # numpy's _lerp
-        m, q = m_q
-        ok = (m > 0) & (q > m)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            b_fit = np.clip(_LOGRATIO / np.log(np.where(ok, q / m, 2.0)), 0.5, beta_max)
-        b_c = np.where(ok, b_fit, beta_max)
-        beta[clean] = b_c
-        lam[clean] = m / LN2 ** (1.0 / b_c)
-    for r in np.flatnonzero(~clean):
-        lam[r], beta[r] = weibull_floor(vals[r], beta_max)
+        # numpy's quantile; the order statistics are exact in the input's precision (float32
+        # SES), the interpolation runs in float64 as weibull_floor's does
+        mq = np.quantile(v.astype(float) if interpolate else v, (0.5, 0.9), axis=1, method=method)
+        m[clean], q[clean] = mq.astype(float)
+    for r in np.flatnonzero(~clean):  # left out: the values that are not finite and positive
+        v = vals[r][np.isfinite(vals[r]) & (vals[r] > 0)].astype(float)
+        if v.size >= 8:
+            m[r], q[r] = np.quantile(v, (0.5, 0.9), method=method)
+    fit = np.isfinite(m)
+    m, q = m[fit], q[fit]
+    ok = (m > 0) & (q > m)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        b_fit = np.clip(_LOGRATIO / np.log(np.where(ok, q / m, 2.0)), 0.5, beta_max)
+    b_c = np.where(ok, b_fit, beta_max)
+    beta[fit] = b_c
+    lam[fit] = m / LN2 ** (1.0 / b_c)
     return lam, beta
 
 
