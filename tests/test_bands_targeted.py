@@ -121,7 +121,7 @@ def test_the_choice_over_m_cells_keeps_the_false_alarm_rate():
         low += min(ps) < alpha
     assert min(ms) >= 15
     # the bound methods.md states, 3α = 15 % of the records (Bonferroni over the three
-    # families; the seeds are fixed, and the bound is conservative: 0 of 30 measured)
+    # families; the seeds are fixed: 2 of 30 measured with main c224e8d, the bound 4.5)
     assert low <= 3 * alpha * n_rec
 
 
