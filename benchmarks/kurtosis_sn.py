@@ -162,7 +162,7 @@ def _rows(rec, bearing, kw: dict, *, calls: bool):
         b = cap["bands"][name]
         lo, hi = b.center_hz - b.bandwidth_hz / 2, b.center_hz + b.bandwidth_hz / 2
         for ev in evs:
-            kept_low = ev.fault == "outer" and families._NOT_VC in ev.notes
+            kept_low = ev.fault == "outer" and ev.no_first_harmonics
             if not ev.detected or not ev.found_hz or (b.z >= opts.impulsive_z and not kept_low):
                 continue
             sp = band_spectrum(name, spec, x.size, fs, shaft, hi, opts.detection.line_p)

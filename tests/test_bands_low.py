@@ -188,22 +188,37 @@ def test_a_line_near_k_bpfo_is_not_explained_by_a_bpfo_series_the_band_does_not_
     assert not (outer.detected and outer.band_method == "kurtogram-low")
 
 
-def test_the_flat_comb_option_keeps_a_wide_outer_spall_the_gate_refuses():
-    """``detection.flat_comb_ungated`` (off by default; methods.md §4, "Tried for the wide
-    outer spalls at −10 dB"): a wide (0.53 mm) outer spall at −10 dB, whose BPFO series lies
-    below the floor without a varying compliance's first harmonics in a band that is not
-    impulsive, is found with the option and refused without it (the simulator's truth)."""
+def _wide_outer_spall_below_the_floor() -> tuple[Recording, dict]:
+    """A wide (0.53 mm) outer spall at −10 dB whose BPFO series lies below the floor without a
+    varying compliance's first harmonics, in a band that is not impulsive."""
     sim = simulate(bearing="skf-6205", rpm=1797.0, fault="outer", clearance_um=50.0,
                    radial_load_n=500.0, duration_s=1.0, snr_db=-10.0, seed=497015832,
                    defect_width_mm=0.5334)  # fmt: skip
-    rec = Recording(x=sim.x, fs=sim.fs, unit=sim.unit)
     kw = dict(rpm=1797.0, radial_load_n=500.0, clearance_um=50.0, keep_artifacts=False)
-    plain = analyze(rec, "skf-6205", **kw)
-    assert plain.diagnosis.fault == "none"
-    low = next(e for e in plain.evidence if e.fault == "outer")
-    assert any("not impulsive" in n for n in low.notes)
+    return Recording(x=sim.x, fs=sim.fs, unit=sim.unit), kw
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="known miss (methods.md §4, 'Tried for the wide outer spalls at −10 dB'): by "
+    "default the impulsiveness gate refuses a BPFO series below the floor in a band that is "
+    "not impulsive, which a wide spall's flat comb is as much as a healthy bearing's "
+    "load-zone entry; the option flat_comb_ungated, off, would keep it",
+)
+def test_a_wide_outer_spall_below_the_floor_is_found_by_default():
+    """The simulator's truth (outer) by default: fails today, the gate refuses the series."""
+    rec, kw = _wide_outer_spall_below_the_floor()
+    assert analyze(rec, "skf-6205", **kw).diagnosis.fault == "outer"
+
+
+def test_the_flat_comb_option_keeps_a_wide_outer_spall_the_gate_refuses():
+    """``detection.flat_comb_ungated`` (off by default; methods.md §4, "Tried for the wide
+    outer spalls at −10 dB"): the wide outer spall's series below the floor, in a band that
+    is not impulsive, is found with the option (the simulator's truth)."""
+    rec, kw = _wide_outer_spall_below_the_floor()
     res = analyze(rec, "skf-6205", detection=detect.DetectionConfig(flat_comb_ungated=True), **kw)
     assert res.diagnosis.fault == "outer"
     outer = res.family("outer")
     assert outer.band_method == "kurtogram-low" and abs(outer.apparent_slip) < 0.02
+    assert any("not impulsive" in n for n in outer.notes)  # the premise: the gate's case
     assert any("flat_comb_ungated" in n for n in outer.notes)

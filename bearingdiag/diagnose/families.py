@@ -304,8 +304,11 @@ def detect_families(
             )
         ):
             refuse = False
-            per_band[name] = [_with_note(ev, _NOT_VC) if ev.fault == "outer" else ev
-                              for ev in per_band[name]]  # fmt: skip
+            per_band[name] = [
+                replace(_with_note(ev, _NOT_VC), no_first_harmonics=True)
+                if ev.fault == "outer" else ev
+                for ev in per_band[name]
+            ]  # fmt: skip
         if refuse:
             per_band[name] = detect.varying_compliance_rule(
                 per_band[name],
@@ -367,7 +370,7 @@ def decide(
             if ev.detected and not bands[name].z >= opts.impulsive_z:
                 z = f"band '{name}' is not impulsive (z = {bands[name].z:.1f})"
                 keep = opts.detection.random_carrier and verdict.random_carrier(ev, bands[name])
-                flat = opts.detection.flat_comb_ungated and fam == "outer" and _NOT_VC in ev.notes
+                flat = opts.detection.flat_comb_ungated and fam == "outer" and ev.no_first_harmonics
                 if keep:  # impacts in noise (an option, off by default)
                     ev = _with_note(ev, z + verdict.RANDOM_CARRIER_NOTE)
                 elif flat:  # a spall's flat comb below the floor (an option, off by default)
@@ -400,7 +403,7 @@ def decide(
         diag["confidence"] = detect.confidence(winner, others)
     else:
         diag["confidence"] = confidence(winner, others)
-        if orders and _NOT_VC in winner.notes:
+        if orders and winner.no_first_harmonics:
             diag["confidence"] = float(round(diag["confidence"] * _UNTESTED_SHARE, 4))
     return diag, final, winner.band_method
 
@@ -427,7 +430,7 @@ def _untested_share(winner: FamilyEvidence) -> FamilyEvidence:
     "Sensitivity below the floor": the FAG 807811 at 1800 rpm, outer at 1.0 in orders before
     this, 0.5 in Hz); untested, it keeps the share of the case where the test finds nothing,
     so the same evidence gets the same confidence in both domains. The verdict stands."""
-    if winner.fault != "outer" or _NOT_VC not in winner.notes:
+    if winner.fault != "outer" or not winner.no_first_harmonics:
         return winner
     note = (
         "in orders the carriers above the band are not tested (the carrier share reads a "

@@ -273,10 +273,12 @@ class _AngleReader:
         self.T = self.n / fs
         self.t_s = np.arange(self.n) / fs
 
-    def spectra(self, ks: np.ndarray, gam=0.0, cols: np.ndarray | None = None) -> np.ndarray:
+    def spectra(
+        self, ks: np.ndarray, gam=0.0, cols: np.ndarray | slice | None = None
+    ) -> np.ndarray:
         """Power spectra over orders of the envelope read along δ = ks·step and γ = gam
-        (one per row; gam a number or one per row); only the orders ``cols`` (a mask or
-        indices) if given."""
+        (one per row; gam a number or one per row); only the orders ``cols`` (a mask,
+        indices or a slice) if given."""
         f0, T, grid, n = self.f0, self.T, self.grid, self.n
         d = np.asarray(ks, dtype=float) * self.step
         g = np.broadcast_to(np.asarray(gam, dtype=float), d.shape)

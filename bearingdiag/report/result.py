@@ -297,9 +297,14 @@ class FamilyEvidence:
     sidebands_confirmed: bool = False
     explained_by: str | None = None
     notes: tuple[str, ...] = ()
+    #: an outer-race series below the demodulation floor kept because the record holds none of
+    #: its first harmonics 1–3 (a varying compliance's strongest lines): the later rules key on
+    #: it; the document states it in ``notes`` (so it is not serialised a second time)
+    no_first_harmonics: bool = False
 
     def to_dict(self) -> dict[str, Any]:
-        d = {k: v for k, v in self.__dict__.items() if k not in ("harmonics", "sidebands")}
+        skip = ("harmonics", "sidebands", "no_first_harmonics")
+        d = {k: v for k, v in self.__dict__.items() if k not in skip}
         d["harmonics"] = [h.to_dict() for h in self.harmonics]
         d["sidebands"] = [s.to_dict() for s in self.sidebands]
         return clean_json(d)
