@@ -319,3 +319,21 @@ def test_inner_series_beyond_what_cage_slip_moves_bpfi_is_not_the_inner_race():
     assert got[0.022, True].p_value < 1e-10 and not got[0.022, True].detected
     assert any("cage slip" in n for n in got[0.022, True].notes)
     assert got[0.022, False].detected
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_floor_median_is_numpys_median(dtype):
+    """The floor's fast median (detect._median, issue 16) is the sample median np.median
+    defines: the middle order statistic, or the mean of the two middle ones for an even count,
+    in the array's own precision; NaN when any value is NaN. Odd and even lengths 1–400, with
+    ties (values rounded to a coarse grid) and without."""
+    rng = np.random.default_rng(20261217)
+    for n in range(1, 401):
+        x = rng.exponential(1.0, n).astype(dtype)
+        for vals in (x, np.round(x * 4) / 4):  # continuous, and many ties
+            vals = vals.astype(dtype)
+            assert detect._median(vals) == float(np.median(vals)), (n, dtype)
+        with_nan = x.copy()
+        with_nan[rng.integers(n)] = np.nan
+        assert math.isnan(detect._median(with_nan)), (n, dtype)
+        assert math.isnan(float(np.median(with_nan)))

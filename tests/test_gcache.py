@@ -75,6 +75,23 @@ def test_an_entry_verified_before_is_checked_again_once_it_changes(tmp_path):
     assert (again.corrupt, again.simulations) == (1, 1)
 
 
+def test_the_verified_entries_stay_bounded_and_still_hit(tmp_path, monkeypatch):
+    """The process-wide memory of verified entries is bounded (emptied when full): a batch over
+    many records does not grow it without limit, and a forgotten entry is verified again from
+    its file (a hit, not a simulation)."""
+    monkeypatch.setattr(gcache, "_VERIFIED", {})
+    monkeypatch.setattr(gcache, "_VERIFIED_MAX", 1)
+    store = GCache(tmp_path, shipped=False)
+    assert _factor(store).simulations == 2
+    old = 1_000_000_000  # 2001: long settled, so remembered as verified
+    for p in store.entries():
+        os.utime(p, ns=(old, old))
+    for _ in range(3):
+        c = _factor(store)
+        assert (c.hits, c.simulations, c.corrupt) == (2, 0, 0)
+        assert len(gcache._VERIFIED) <= 1
+
+
 def test_the_shipped_entries_are_valid_and_of_the_current_model():
     files = _shipped()
     assert files, "no shipped entries: run python scripts/make_gcache.py"

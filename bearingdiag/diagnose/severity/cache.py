@@ -221,8 +221,12 @@ class GCache:
         return sorted(self.folder.glob("*.json"))
 
 
-#: entries this process has verified: file → ((mtime in ns, size, inode), value)
+#: entries this process has verified: file → ((mtime in ns, size, inode), value). Process-wide
+#: and shared by threads without a lock: under the GIL each dict get/set/clear is atomic, and the
+#: race it leaves is two threads verifying the same file and storing the same value. Bounded by
+#: emptying it when full (a forgotten entry is only verified again from its file).
 _VERIFIED: dict[str, tuple[tuple[int, int, int], dict[str, Any]]] = {}
+_VERIFIED_MAX = 1024
 #: an entry is remembered as verified only when its file is older than this (ns): a later
 #: write then gives it a later modification time, whatever the clock's granularity
 _SETTLED_NS = 2_000_000_000
@@ -242,6 +246,8 @@ def _load(p: Path, key: str, inputs: dict[str, Any]) -> dict[str, Any] | None:
         return copy.deepcopy(seen[1])
     value = _valid_value(p.read_bytes(), key, inputs)
     if value is not None and time.time_ns() - st.st_mtime_ns > _SETTLED_NS:
+        if len(_VERIFIED) >= _VERIFIED_MAX:
+            _VERIFIED.clear()
         _VERIFIED[str(p)] = (sig, copy.deepcopy(value))
     return value
 
