@@ -7,17 +7,26 @@ draws) and the tool's own harmonic sum (:func:`bearingdiag.diagnose.joint.joint_
 with everything a real analysis does not know given to it:
 
 * the **true fundamental** (the record's mean impulse rate): no slip search, n_eff = 1;
-* **oracle bands** around the fault's true resonance f_n (half-widths 0.5, 1, 2 and 4 × ζ·f_n,
-  at least 1.5 × the fault rate);
+* **oracle bands** around **each** of the record's resonances f_n (the model gives 1–2 and every
+  impact rings all of them; half-widths 0.5, 1, 2 and 4 × ζ·f_n, at least 1.5 × the fault rate),
+  and, with two modes, bands spanning both (the same half-widths beyond the outer modes);
 * for a drifting record also the **true speed curve** (the squared envelope resampled to
   uniform shaft angle: the order domain with a perfect tacho);
 * the **best number of harmonics K = 1…8** pooled.
 
 The smallest p-value over all those choices, chosen in hindsight, is optimistic: it is a lower
 bound on what the sum could reach in any of these bands. The tool tests each family at
-p_fa / (families × bands) = 10⁻³/20 = 5·10⁻⁵ and, searching the slip window, multiplies by
-n_eff ≈ 10²; a record whose bound stays above 5·10⁻⁵ holds too little in its SES for any
-harmonic sum at the tool's false-alarm rate, whatever its K, band or speed.
+p_fa / (families × bands) (``diagnose/families.py``), read here from the default
+:class:`~bearingdiag.diagnose.config.AnalysisConfig`: p_fa = 10⁻³, its 5 bands, and 4 families
+(3 when the record is shorter than ``min_periods`` cage periods: no cage test,
+``diagnose/prepare.py``), so 5·10⁻⁵ or 6.7·10⁻⁵; searching the slip window multiplies p by
+n_eff ≈ 10². A record whose bound stays above its level holds too little in its SES for the
+tool's harmonic sum at the tool's false-alarm rate, whatever its K, its speed, or a band around
+any of its resonances.
+
+For the record's bound the script also prints the **in-band S/N** in the band the bound chose:
+the fault signal's power over everything else's (interference, noise) between the band's edges,
+each component generated separately with the record's own draws.
 
 Run (from the repository root; first the model run whose misses are examined)::
 
@@ -45,10 +54,12 @@ sys.path.insert(0, str(ROOT))
 import _phenom as ph  # noqa: E402
 from accuracy_model import DESIGNS, make_cases, mechanism  # noqa: E402
 
+from bearingdiag.diagnose.config import AnalysisConfig  # noqa: E402
 from bearingdiag.diagnose.joint import JointConfig, joint_test  # noqa: E402
 
-#: the level the tool tests one family in one band at (p_fa 1e-3 over 4 families × 5 bands)
-LEVEL = 1e-3 / (4 * 5)
+_CFG = AnalysisConfig()
+#: the level the tool tests one family in one band at when all 4 families are tested
+LEVEL = _CFG.detection.p_fa / (4 * len(_CFG.bands))
 BAND_HALF_ZETA = (0.5, 1.0, 2.0, 4.0)
 K_MAX = 8
 
@@ -68,35 +79,71 @@ def _ses(x: np.ndarray, fs: float, lo_hz: float, hi_hz: float, rev: np.ndarray |
     return np.abs(sfft.rfft(e - e.mean())) / e.size, spr / grid.size
 
 
-def bound(params: ph.Params) -> tuple[float, str]:
-    """The smallest p-value of the family's harmonic sum over the oracle choices, and which."""
+def level(params: ph.Params, ftf_hz: float) -> float:
+    """The level the tool tests one family in one band of this record at: p_fa over families ×
+    bands, the cage family tested only over ``min_periods`` cage periods (``prepare.py``)."""
+    n_fam = 4 if params.duration_s >= _CFG.min_periods / ftf_hz else 3
+    return _CFG.detection.p_fa / (n_fam * len(_CFG.bands))
+
+
+def _oracle_bands(params: ph.Params, f_hz: float) -> list[tuple[str, float, float]]:
+    """(name, lo Hz, hi Hz): around each resonance, and spanning all of them when there are two."""
+    out = []
+    modes = list(zip(params.resonances_hz, params.damping, strict=True))
+    for c in BAND_HALF_ZETA:
+        halves = [max(c * z * fn, 1.5 * f_hz) for fn, z in modes]
+        for i, ((fn, _), h) in enumerate(zip(modes, halves, strict=True)):
+            out.append((f"mode {i + 1}, ±{c:g}·ζ·f_n", fn - h, fn + h))
+        if len(modes) > 1:
+            lo = min(fn - h for (fn, _), h in zip(modes, halves, strict=True))
+            hi = max(fn + h for (fn, _), h in zip(modes, halves, strict=True))
+            out.append((f"all modes, ±{c:g}·ζ·f_n beyond", lo, hi))
+    return out
+
+
+def _band_power(spec: np.ndarray, f: np.ndarray, lo_hz: float, hi_hz: float) -> float:
+    return float(np.sum(np.abs(spec[(f >= lo_hz) & (f <= hi_hz)]) ** 2))
+
+
+def bound(params: ph.Params) -> tuple[float, str, float, float]:
+    """The smallest p-value of the family's harmonic sum over the oracle choices, which choice,
+    the in-band S/N (dB) in that choice's band, and the record's level."""
     rec = ph.generate(params)
     fam = params.fault
     f_hz = rec.truth["fault_hz"]
     shaft_hz = rec.truth["rpm_mean"] / 60.0
-    mod_hz = {"outer": None, "inner": shaft_hz, "ball": rec.truth["kinematic_hz"]["ftf"]}[fam]
-    fn, zeta = params.resonances_hz[0], params.damping[0]
+    ftf_hz = rec.truth["kinematic_hz"]["ftf"]
+    mod_hz = {"outer": None, "inner": shaft_hz, "ball": ftf_hz}[fam]
     t = np.arange(rec.x.size) / rec.fs
     fr = ph.speed_profile(params, t)
     rev = np.concatenate(([0.0], np.cumsum(0.5 * (fr[1:] + fr[:-1]) / rec.fs)))
     domains = ("time", "order") if params.drift else ("time",)
-    best, how = 1.0, ""
-    for c in BAND_HALF_ZETA:
-        half = max(c * zeta * fn, 1.5 * f_hz)
+    best, how, best_band = 1.0, "", (0.0, 0.0)
+    none = np.zeros(0, dtype=bool)
+    for name, lo, hi in _oracle_bands(params, f_hz):
         for dom in domains:
-            amp, res = _ses(rec.x, rec.fs, fn - half, fn + half, rev if dom == "order" else None)
+            amp, res = _ses(rec.x, rec.fs, lo, hi, rev if dom == "order" else None)
             f0, fm = (f_hz, mod_hz)
             if dom == "order":
                 f0, fm = rec.truth["order"], (None if mod_hz is None else mod_hz / shaft_hz)
-            none = np.zeros(amp.size, dtype=bool)
+            if none.size != amp.size:
+                none = np.zeros(amp.size, dtype=bool)
             for k in range(1, K_MAX + 1):
                 jt = joint_test(
                     res, amp, fault=fam, f_hz=f0, f_mod_hz=fm, tolerance=0.0, guard_bins=0,
                     exclude=none, shaft=none, cfg=JointConfig(n_harmonics=k),
                 )  # fmt: skip
                 if jt.p_value < best:
-                    best, how = jt.p_value, f"{dom}, band ±{c:g}·ζ·f_n, K = {k}"
-    return best, how
+                    best, how, best_band = jt.p_value, f"{dom}, {name}, K = {k}", (lo, hi)
+    # the fault signal alone, from the same draws generate() made it with (its first use of rng)
+    sig = ph.fault_signal(
+        params, np.random.default_rng(np.random.SeedSequence([params.seed, 1984]))
+    )[0]
+    f = np.arange(rec.x.size // 2 + 1) * rec.fs / rec.x.size
+    p_sig = _band_power(sfft.rfft(sig), f, *best_band)
+    p_rest = _band_power(sfft.rfft(rec.x - sig), f, *best_band)
+    snr_db = 10 * np.log10(p_sig / p_rest) if p_sig > 0 and p_rest > 0 else float("nan")
+    return best, how, float(snr_db), level(params, ftf_hz)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -110,29 +157,57 @@ def main(argv: list[str] | None = None) -> int:
     cases = make_cases(DESIGNS["quick"], int(doc["seed"]))
     print(
         f"# harmonic-sum bound on the misses of {args.model_json.name} (git {doc.get('git')}, "
-        f"seed {doc['seed']}); level {LEVEL:.0e} per family and band\n"
+        f"seed {doc['seed']}); level p_fa {_CFG.detection.p_fa:g} / (families × "
+        f"{len(_CFG.bands)} bands) per family and band: {LEVEL:.1e} with 4 families\n"
     )
-    print("| record | SNR dB | drift | interference | smallest p (oracle) | where |")
-    print("|---|---|---|---|---|---|")
-    ps = []
+    print(
+        "| record | SNR dB | drift | interference | smallest p (oracle) | level "
+        "| where | in-band S/N dB |"
+    )
+    print("|---|---|---|---|---|---|---|---|")
+    rows = []
     for i, d in enumerate(doc["cases"]):
         m = mechanism(d)
         if d["fault"] == "none" or m is None or not m.startswith("no line above the null"):
             continue
         p = cases[i]["params"]
-        pb, how = bound(p)
-        ps.append(pb)
+        pb, how, snr, lev = bound(p)
+        rows.append((pb, lev, snr, how, p.drift != 0.0))
         print(
             f"| {p.bearing} {p.fault} {p.fs / 1000:g} kHz {p.duration_s:.1f} s | {p.snr_db:g} "
-            f"| {100 * p.drift:+.1f} % | {p.interference} | {pb:.1e} | {how} |",
+            f"| {100 * p.drift:+.1f} % | {p.interference} | {pb:.1e} | {lev:.1e} | {how} "
+            f"| {snr:.1f} |",
             flush=True,
         )
-    a = np.array(ps)
+    if not rows:
+        print("\nno misses 'no line above the null'")
+        return 0
+    pb, lev, snr = (np.array([r[i] for r in rows]) for i in range(3))
+    above = pb >= lev
+    k_of = np.array([int(r[3].rsplit("K = ", 1)[1]) for r in rows])
+    n_orders = sum(
+        1 for r, a in zip(rows, above, strict=True) if not a and r[3].startswith("order")
+    )
     print(
-        f"\n{a.size} misses 'no line above the null': the oracle bound stays at or above the "
-        f"level {LEVEL:.0e} in {(a >= LEVEL).sum()}, below it in {(a < LEVEL).sum()} "
-        f"(below {LEVEL / 100:.0e}, what a slip search over ~100 positions needs: "
-        f"{(a < LEVEL / 100).sum()})"
+        f"\n{pb.size} misses 'no line above the null': the oracle bound stays at or above its "
+        f"record's level in {above.sum()}, below it in {(~above).sum()} (of those, only in "
+        f"orders: {n_orders}; "
+        f"below level/100, what a slip search over ~100 positions needs: {(pb < lev / 100).sum()})"
+    )
+    print(
+        f"in-band S/N in the bound's band: {np.nanmin(snr):.1f} to {np.nanmax(snr):.1f} dB "
+        f"(median {np.nanmedian(snr):.1f}); of those at or above the level: "
+        + (
+            f"{np.nanmin(snr[above]):.1f} to {np.nanmax(snr[above]):.1f} dB"
+            if above.any()
+            else "none"
+        )
+    )
+    n_mode2 = sum(1 for r in rows if "mode 2" in r[3])
+    n_all = sum(1 for r in rows if "all modes" in r[3])
+    print(
+        f"best K ≤ 3 in {(k_of <= 3).sum()} of {k_of.size}; the bound's band around mode 2 in "
+        f"{n_mode2}, spanning both modes in {n_all}"
     )
     return 0
 
