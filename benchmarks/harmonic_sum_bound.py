@@ -161,10 +161,10 @@ def main(argv: list[str] | None = None) -> int:
         f"{len(_CFG.bands)} bands) per family and band: {LEVEL:.1e} with 4 families\n"
     )
     print(
-        "| record | SNR dB | drift | interference | smallest p (oracle) | level "
-        "| where | in-band S/N dB |"
+        "| record | SNR dB | drift | interference | impacts hold the band | smallest p (oracle) "
+        "| level | where | in-band S/N dB |"
     )
-    print("|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|")
     rows = []
     for i, d in enumerate(doc["cases"]):
         m = mechanism(d)
@@ -172,10 +172,12 @@ def main(argv: list[str] | None = None) -> int:
             continue
         p = cases[i]["params"]
         pb, how, snr, lev = bound(p)
-        rows.append((pb, lev, snr, how, p.drift != 0.0))
+        captured = m != "no line above the null"  # "...; the impacts hold the most impulsive band"
+        rows.append((pb, lev, snr, how, captured))
         print(
             f"| {p.bearing} {p.fault} {p.fs / 1000:g} kHz {p.duration_s:.1f} s | {p.snr_db:g} "
-            f"| {100 * p.drift:+.1f} % | {p.interference} | {pb:.1e} | {lev:.1e} | {how} "
+            f"| {100 * p.drift:+.1f} % | {p.interference} | {'yes' if captured else 'no'} "
+            f"| {pb:.1e} | {lev:.1e} | {how} "
             f"| {snr:.1f} |",
             flush=True,
         )
@@ -194,15 +196,14 @@ def main(argv: list[str] | None = None) -> int:
         f"orders: {n_orders}; "
         f"below level/100, what a slip search over ~100 positions needs: {(pb < lev / 100).sum()})"
     )
-    print(
-        f"in-band S/N in the bound's band: {np.nanmin(snr):.1f} to {np.nanmax(snr):.1f} dB "
-        f"(median {np.nanmedian(snr):.1f}); of those at or above the level: "
-        + (
-            f"{np.nanmin(snr[above]):.1f} to {np.nanmax(snr[above]):.1f} dB"
-            if above.any()
-            else "none"
-        )
-    )
+    cap = np.array([r[4] for r in rows])
+    for name, sel in (("plain misses", ~cap), ("impacts hold the band", cap)):
+        for label, sub in (("all", sel), ("at or above the level", sel & above)):
+            v = snr[sub & np.isfinite(snr)]
+            span = (
+                f"{v.min():.1f} to {v.max():.1f} dB (median {np.median(v):.1f})" if v.size else "-"
+            )
+            print(f"in-band S/N in the bound's band, {name}, {label} ({sub.sum()}): {span}")
     n_mode2 = sum(1 for r in rows if "mode 2" in r[3])
     n_all = sum(1 for r in rows if "all modes" in r[3])
     print(
