@@ -239,15 +239,11 @@ class _OrderSpectrum:
         spectrum of the pre-whitened record above ``band`` (:meth:`upper_ses`), as
         :func:`~bearingdiag.diagnose.carrier.upper_band_test` does in Hz; None when less
         than an octave lies above. ``band`` is an order band (``alpha_hz`` in orders)."""
-        got = self.upper_ses(band)
-        if got is None:
-            return None
-        upper, ob = got
-        view = detect.SESView(ob.alpha_hz, ob.amplitude, ob.resolution_hz)
-        jt = carrier.joint_in_view(
-            view, spec, specs, shaft_hz=shaft_hz, shaft_unc_hz=shaft_unc_hz, cfg=cfg
-        )
-        return upper, jt
+        got = carrier.joint_above(
+            self.upper_ses(band), spec, specs, shaft_hz=shaft_hz, shaft_unc_hz=shaft_unc_hz,
+            cfg=cfg,
+        )  # fmt: skip
+        return None if got is None else (got[0], got[2])
 
     def _compute(self) -> tuple[np.ndarray, int, float]:
         import scipy.fft as sfft
@@ -478,13 +474,12 @@ def _load_zone_evidence(
         spectrum = band.random_part.record_spectrum()
         got = carrier.upper_band_ses(band, spectrum)
         raw = spectrum[:3]
-    if got is None:
-        return None
-    upper, up = got
-    view = detect.SESView(up.alpha_hz, up.amplitude, up.resolution_hz)
-    jt = carrier.joint_in_view(
-        view, s, specs, shaft_hz=shaft_hz, shaft_unc_hz=shaft_unc_hz, cfg=cfg
+    tested = carrier.joint_above(
+        got, s, specs, shaft_hz=shaft_hz, shaft_unc_hz=shaft_unc_hz, cfg=cfg
     )
+    if tested is None:
+        return None
+    upper, up, jt = tested
     if jt.p_value < cfg.joint.confirm_p:  # (a) fails: the series rings the modes above
         return None
     k_max = cfg.joint.n_harmonics

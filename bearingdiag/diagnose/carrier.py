@@ -89,15 +89,33 @@ def upper_band_test(
     Returns the carriers tested (Hz) and the statistic, or None when less than an octave of
     carriers lies above the band (:func:`upper_band_hz`).
     """
-    got = upper_band_ses(band, spectrum)
+    got = joint_above(upper_band_ses(band, spectrum), spec, specs, shaft_hz=shaft_hz,
+                      shaft_unc_hz=shaft_unc_hz, cfg=cfg)  # fmt: skip
+    return None if got is None else (got[0], got[2])
+
+
+def joint_above(
+    got: tuple[tuple[float, float], Any] | None,
+    spec: FamilySpec,
+    specs: list[FamilySpec],
+    *,
+    shaft_hz: float,
+    shaft_unc_hz: float,
+    cfg: DetectionConfig,
+) -> tuple[tuple[float, float], Any, JointStatistic] | None:
+    """Family ``spec``'s joint test in the SES of the carriers above a band, as
+    :func:`upper_band_ses` (Hz) or ``families._OrderSpectrum.upper_ses`` (orders) returned
+    it: the carriers, that SES and the statistic; None when ``got`` is None (less than an
+    octave above). One place for the carrier test of :func:`upper_band_test`, its order-domain
+    twin and the load-zone rule."""
     if got is None:
         return None
     from bearingdiag.diagnose import detect
 
     upper, ses = got
     view = detect.SESView(ses.alpha_hz, ses.amplitude, ses.resolution_hz)
-    return upper, joint_in_view(view, spec, specs, shaft_hz=shaft_hz, shaft_unc_hz=shaft_unc_hz,
-                                cfg=cfg)  # fmt: skip
+    jt = joint_in_view(view, spec, specs, shaft_hz=shaft_hz, shaft_unc_hz=shaft_unc_hz, cfg=cfg)
+    return upper, ses, jt
 
 
 def upper_band_ses(
