@@ -423,12 +423,13 @@ def expected_upper_p(
 
 
 #: the start of the note of a series refused by :func:`load_zone_rule`
+#: (``FamilyEvidence.load_zone`` "refused")
 _LZ_NOTE = "a healthy loaded bearing's varying compliance at any carrier"
 #: the start of the note of a series :func:`load_zone_rule` cannot tell from a varying
 #: compliance (absent above where the carriers above could not have shown it); the winner
 #: keeps the share :data:`_LZ_UNTOLD_SHARE` of its confidence (equal priors, likelihood
 #: ratio 1), which replaces the carrier share (the same doubt, carrier.carrier_share)
-_LZ_UNTOLD = carrier.UNTOLD_NOTE
+_LZ_UNTOLD = "as well a healthy loaded bearing's varying compliance"
 _LZ_UNTOLD_SHARE = 0.5
 
 
@@ -579,11 +580,11 @@ def load_zone_rule(
         )
         if halve:
             kept = replace(kept, share=kept.share * _LZ_UNTOLD_SHARE)
-        out[i] = kept
+        out[i] = replace(kept, load_zone="kept")
         return out
     out = list(evs)
     out[i] = _with_note(
-        replace(ev, detected=False, score_db=0.0),
+        replace(ev, detected=False, score_db=0.0, load_zone="refused"),
         f"{_LZ_NOTE}: its series is absent from the whitened "
         f"carriers above the band ({lo:.0f}–{hi:.0f} Hz, p {lz.p_upper:.1e}; expected p "
         f"{lz.p_expected:.1e} had its impacts rung them) and the record's spectrum holds its "

@@ -60,9 +60,6 @@ if TYPE_CHECKING:
 
 #: families whose series a healthy bearing's varying compliance mimics
 RACE_FAMILIES = ("outer", "inner")
-#: the note's start of a series the load-zone rule kept but cannot tell from a varying
-#: compliance (``band_rules._LZ_UNTOLD``): its share is already that doubt's
-UNTOLD_NOTE = "as well a healthy loaded bearing's varying compliance"
 
 
 def upper_band_hz(band: Band, fs: float) -> tuple[float, float] | None:
@@ -183,7 +180,7 @@ def carrier_share(
     part = band.random_part
     if not (winner.fault in families and isinstance(winner, JointEvidence) and part is not None):
         return winner
-    if any(n.startswith(UNTOLD_NOTE) for n in winner.notes):  # the same doubt, already shared
+    if winner.load_zone == "kept":  # the load-zone rule's doubt, the same, already shared
         return winner
     spec = next(s for s in specs if s.fault == winner.fault)
     got = upper_band_test(

@@ -19,7 +19,6 @@ import numpy as np
 
 from bearingdiag.diagnose import carrier, detect, verdict
 from bearingdiag.diagnose.band_rules import (
-    _LZ_NOTE,
     _NOT_VC,
     _has_bpfo_series,
     _no_first_harmonics,
@@ -379,7 +378,7 @@ def decide(
                     ev = _with_note(replace(ev, detected=False, score_db=0.0), z)
             cands.append(ev)
         # a series refused as the load zone's varying compliance is the one shown (its note)
-        cands.sort(key=lambda e: (e.detected, e.score_db, _LZ_NOTE in " ".join(e.notes),
+        cands.sort(key=lambda e: (e.detected, e.score_db, e.load_zone == "refused",
                                   e.margin_db), reverse=True)  # fmt: skip
         best[fam] = cands[0]
     ball_by_band = {name: e for name, evs in per_band.items() for e in evs if e.fault == "ball"}

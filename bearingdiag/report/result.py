@@ -301,9 +301,14 @@ class FamilyEvidence:
     #: its first harmonics 1–3 (a varying compliance's strongest lines): the later rules key on
     #: it; the document states it in ``notes`` (so it is not serialised a second time)
     no_first_harmonics: bool = False
+    #: what the load-zone rule (``band_rules.load_zone_rule``) made of a BPFO series: "refused"
+    #: as a healthy loaded bearing's varying compliance, "kept" at the share 1/2 because
+    #: nothing tells it from one, None where it did not apply; the later rules key on it, the
+    #: document states it in ``notes``
+    load_zone: typing.Literal["refused", "kept"] | None = None
 
     def to_dict(self) -> dict[str, Any]:
-        skip = ("harmonics", "sidebands", "no_first_harmonics")
+        skip = ("harmonics", "sidebands", "no_first_harmonics", "load_zone")
         d = {k: v for k, v in self.__dict__.items() if k not in skip}
         d["harmonics"] = [h.to_dict() for h in self.harmonics]
         d["sidebands"] = [s.to_dict() for s in self.sidebands]
