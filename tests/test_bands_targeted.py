@@ -228,13 +228,30 @@ def test_a_drifting_healthy_loaded_bearing_in_orders_has_no_targeted_outer_call(
     readily as in Hz; it does not ring the whitened carriers above the band, so in orders too
     the carrier veto (``_OrderSpectrum.upper_test``) refuses it there, as it does in Hz."""
     rec, rpm = _drifting_vc_record("none")
-    res = analyze(rec, load_bearing("trb-32208"), rpm=rpm, keep_artifacts=False)
+    # the targeted band's own evidence, whatever band wins (the evidence shown is the winning
+    # band's: without the veto in orders the targeted band won with an outer-race series at
+    # confidence 1.0)
+    with _targeted_evidence() as got:
+        res = analyze(rec, load_bearing("trb-32208"), rpm=rpm, keep_artifacts=False)
     assert res.operating.speed_profile.domain == "order"
-    tgt = [e for e in res.evidence if e.fault == "outer" and e.band_method == "targeted"]
-    # (the evidence shown is the winning band's: without the veto in orders the targeted band
-    # won with an outer-race series at confidence 1.0)
+    tgt = [e for e in got if e.fault == "outer"]
+    assert tgt, "the targeted band was not searched"
     assert not any(e.detected for e in tgt), [e.notes for e in tgt]
+    assert any("low carriers only" in n for e in tgt for n in e.notes), [e.notes for e in tgt]
     assert not (res.band.method == "targeted" and res.diagnosis.fault == "outer")
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="open (validation.md, 'Healthy loaded bearings: varying compliance'): the model's "
+    "healthy load-zone comb wins in the kurtogram band: 'outer' at confidence 1.0, which the "
+    "load-zone rule does not reach (no note), like the --healthy-vc set's alarms left at 1.0",
+)
+def test_a_drifting_healthy_loaded_bearing_in_orders_is_not_called_faulty():
+    """Model truth: no defect (the record of the test above), whatever band wins."""
+    rec, rpm = _drifting_vc_record("none")
+    res = analyze(rec, load_bearing("trb-32208"), rpm=rpm, keep_artifacts=False)
+    assert res.diagnosis.fault == "none"
 
 
 def test_a_targeted_band_without_an_octave_above_says_its_veto_had_nothing_to_test():
@@ -280,7 +297,8 @@ def test_the_ratings_floor_is_the_weibull_law_through_the_lower_order_statistics
         lam, beta = weibull_floor_rows(vals, 2.0, interpolate=False)
         for r in range(vals.shape[0]):
             v = vals[r][vals[r] > 0].astype(float)
-            m, q = np.quantile(v, [0.5, 0.9], method="lower")
+            s = np.sort(v)  # order statistics of rank floor((n - 1) q)
+            m, q = s[(v.size - 1) // 2], s[int((v.size - 1) * 0.9)]
             want = _weibull_through(np.array(m), np.array(q))
             assert lam[r] == pytest.approx(want[0], rel=1e-12)
             assert beta[r] == pytest.approx(want[1], rel=1e-12)
@@ -324,4 +342,5 @@ def test_the_rating_confirms_an_inner_series_by_its_sidebands_as_the_families_do
     the test does, and without that rule the same cell is not confirmed."""
     row, lp = _inner_cells(True)
     assert row == 5 and lp < -6
-    assert _inner_cells(False) == (0, 0.0)
+    row, lp = _inner_cells(False)  # nothing confirmed: no cell rated (log p 0)
+    assert lp == 0.0 and row != 5

@@ -67,7 +67,8 @@ def test_a_drifting_record_with_looseness_given_its_mean_rpm_is_diagnosed(name):
     prof = res.operating.speed_profile
     assert prof.domain == "order"
     assert abs(prof.mean_rpm / rec.truth["rpm_mean"] - 1) < 0.01
-    assert (prof.max_rpm - prof.min_rpm) / prof.mean_rpm < 2 * abs(p.drift)
+    # the tracked curve spans the drift (not a flat profile), within twice it
+    assert 0.5 * abs(p.drift) < (prof.max_rpm - prof.min_rpm) / prof.mean_rpm < 2 * abs(p.drift)
     assert res.diagnosis.fault == p.fault
 
 
