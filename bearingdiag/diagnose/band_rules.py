@@ -312,12 +312,13 @@ _LZ_UNTOLD_SHARE = 0.5
 class _LoadZoneEvidence:
     """What :func:`load_zone_rule` reads: the carriers above (Hz) and the series' joint
     p-value there, its first lines k (k·f₀ in the record's spectrum) and the p-value the
-    test above is expected to give had the series' impacts rung those carriers."""
+    test above is expected to give had the series' impacts rung those carriers (None when
+    not computed: with the rule off it would change only the note)."""
 
     upper_hz: tuple[float, float]
     p_upper: float
     firsts: tuple[int, ...]
-    p_expected: float
+    p_expected: float | None
 
 
 def _load_zone_evidence(
@@ -330,9 +331,16 @@ def _load_zone_evidence(
     shaft_hz: float,
     shaft_unc_hz: float,
     cfg: detect.DetectionConfig,
+    carriers_above: list[tuple[float, float, float]] | None = None,
 ) -> _LoadZoneEvidence | None:
     """Conditions (a) and (b) of :func:`load_zone_rule` and the visibility of (a)
-    (:func:`expected_upper_p`); None when either fails or cannot be read."""
+    (:func:`expected_upper_p`); None when either fails or cannot be read.
+
+    The visibility is computed only with the rule on (``cfg.load_zone_rule``): off, the
+    series keeps the share 1/2 whatever it says, so it would change the note only (one raw
+    SES of the band saved). ``carriers_above``, when given, receives the carrier test above
+    the band in Hz, ``(lo_hz, hi_hz, p)``, for the carrier share to reuse
+    (:func:`~bearingdiag.diagnose.carrier.carrier_share`)."""
     from bearingdiag.dsp.whitening import comb_lines_present
 
     f0 = float(ev.found_hz)
@@ -356,8 +364,12 @@ def _load_zone_evidence(
     if tested is None:
         return None
     upper, up, jt = tested
+    if carriers_above is not None and record_spectrum is None:
+        carriers_above.append((float(upper[0]), float(upper[1]), float(jt.p_value)))
     if jt.p_value < cfg.joint.confirm_p:  # (a) fails: the series rings the modes above
         return None
+    if not cfg.load_zone_rule:  # the prediction would change the note only
+        return _LoadZoneEvidence(upper, float(jt.p_value), firsts, None)
     k_max = cfg.joint.n_harmonics
     top = (k_max + 0.5) * f0 + 40.0 * band.resolution_hz
     if record_spectrum is not None:
@@ -425,22 +437,28 @@ def load_zone_rule(
         return evs
     ev = evs[i]
     s = next(sp for sp in specs if sp.fault == "outer")
+    above: list[tuple[float, float, float]] = []
     lz = _load_zone_evidence(
         ev, band, s, specs, record_spectrum, shaft_hz=shaft_hz, shaft_unc_hz=shaft_unc_hz,
-        cfg=cfg,
+        cfg=cfg, carriers_above=above,
     )  # fmt: skip
     if lz is None:
+        if above:  # the carrier share reads this test instead of repeating it
+            out = list(evs)
+            out[i] = replace(ev, carriers_above=above[0])
+            return out
         return evs
     f0 = float(ev.found_hz)
     lo, hi = lz.upper_hz
     ks = ", ".join(f"{k}×{f0:.3g}" for k in lz.firsts)
-    seen = lz.p_expected < cfg.joint.confirm_p
+    seen = lz.p_expected is not None and lz.p_expected < cfg.joint.confirm_p
     if not (cfg.load_zone_rule and seen):
         # kept; a varying compliance explains the same evidence as well (its first lines are
-        # there, and nothing above tells them apart): the verdict keeps the share 1/2
+        # there, and nothing above tells them apart): the verdict keeps the share 1/2. With
+        # the rule off the prediction is not computed (it would change this note only)
         why = (
             "the load-zone rule, which refuses it, is off"
-            if seen
+            if lz.p_expected is None
             else f"those carriers could not have shown it: expected p {lz.p_expected:.1e} had "
             "its impacts rung them"
         )

@@ -182,19 +182,23 @@ def carrier_share(
         return winner
     if winner.load_zone == "kept":  # the load-zone rule's doubt, the same, already shared
         return winner
-    spec = next(s for s in specs if s.fault == winner.fault)
-    got = upper_band_test(
-        band, spec, specs, spectrum=part.record_spectrum(), shaft_hz=shaft_hz,
-        shaft_unc_hz=shaft_unc_hz, cfg=cfg,
-    )  # fmt: skip
-    if got is None:
-        return winner
-    (lo, hi), jt = got
-    share = 1.0 / (1.0 + min(max(jt.p_value, 0.0), 1.0))
+    if winner.carriers_above is not None:  # the load-zone rule tested them already
+        lo, hi, p_u = winner.carriers_above
+    else:
+        spec = next(s for s in specs if s.fault == winner.fault)
+        got = upper_band_test(
+            band, spec, specs, spectrum=part.record_spectrum(), shaft_hz=shaft_hz,
+            shaft_unc_hz=shaft_unc_hz, cfg=cfg,
+        )  # fmt: skip
+        if got is None:
+            return winner
+        (lo, hi), jt = got
+        p_u = jt.p_value
+    share = 1.0 / (1.0 + min(max(p_u, 0.0), 1.0))
     if share > 0.99:
         return winner
     note = (
-        f"carriers above the band ({lo:.0f}–{hi:.0f} Hz, whitened): p {jt.p_value:.1e}; a "
+        f"carriers above the band ({lo:.0f}–{hi:.0f} Hz, whitened): p {p_u:.1e}; a "
         "series at low carriers only is what a healthy loaded bearing's varying compliance also "
         f"makes: share {share:.2f} of the confidence"
     )

@@ -306,9 +306,13 @@ class FamilyEvidence:
     #: nothing tells it from one, None where it did not apply; the later rules key on it, the
     #: document states it in ``notes``
     load_zone: typing.Literal["refused", "kept"] | None = None
+    #: the carrier test above the band the load-zone rule made (Hz, found there: ``(lo_hz,
+    #: hi_hz, p_value)``), which the carrier share reuses instead of repeating it; internal,
+    #: not serialised (the carrier share's note states it)
+    carriers_above: tuple[float, float, float] | None = None
 
     def to_dict(self) -> dict[str, Any]:
-        skip = ("harmonics", "sidebands", "no_first_harmonics", "load_zone")
+        skip = ("harmonics", "sidebands", "no_first_harmonics", "load_zone", "carriers_above")
         d = {k: v for k, v in self.__dict__.items() if k not in skip}
         d["harmonics"] = [h.to_dict() for h in self.harmonics]
         d["sidebands"] = [s.to_dict() for s in self.sidebands]
