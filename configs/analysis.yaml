@@ -59,6 +59,7 @@ detection:                 # family detection (physics.md §4.6; docs/methods.md
   load_zone_rule: false    # option: BPFO series at low carriers only + first lines k=1-3 in the spectrum = varying compliance
   random_carrier: false    # option: a series carried by the random part counts in a non-impulsive band
   flat_comb_ungated: false # option: a BPFO series below the floor without first harmonics counts in a non-impulsive band
+  carrier_gap_octave: false # option: carriers above a band start an octave above its top (not the band's own mode)
   statistic: joint         # one harmonic-sum test per family (diagnose/joint.py); "rule": §4.6
   joint:                   # the joint test (docs/methods.md §6)
     n_harmonics: 4         # harmonics 1..4 pooled

@@ -207,13 +207,14 @@ class _OrderSpectrum:
         full = self._spec if self._spec is not None else sfft.rfft(self._x)
         return full, self._x.size, self._fs
 
-    def upper_ses(self, band: Band) -> tuple[tuple[float, float], Band] | None:
+    def upper_ses(self, band: Band, gap: bool = False) -> tuple[tuple[float, float], Band] | None:
         """The envelope *order* spectrum of the pre-whitened record above ``band`` (its upper
-        edge → fs/2, Hz) and those carriers, as an order band; None when less than an octave
-        lies above (:func:`~bearingdiag.diagnose.carrier.upper_band_hz`)."""
+        edge → fs/2, Hz; ``gap``: from an octave above it) and those carriers, as an order
+        band; None when less than an octave lies above
+        (:func:`~bearingdiag.diagnose.carrier.upper_band_hz`)."""
         from bearingdiag.diagnose.order_domain import order_band
 
-        upper = carrier.upper_band_hz(band, self._fs)
+        upper = carrier.upper_band_hz(band, self._fs, gap)
         if upper is None or band.alpha_hz.size == 0:
             return None
         lo, hi = upper
@@ -243,7 +244,8 @@ class _OrderSpectrum:
         :func:`~bearingdiag.diagnose.carrier.upper_band_test` does in Hz; None when less
         than an octave lies above. ``band`` is an order band (``alpha_hz`` in orders)."""
         got = carrier.joint_above(
-            self.upper_ses(band), spec, specs, shaft_hz=shaft_hz, shaft_unc_hz=shaft_unc_hz,
+            self.upper_ses(band, cfg.carrier_gap_octave), spec, specs, shaft_hz=shaft_hz,
+            shaft_unc_hz=shaft_unc_hz,
             cfg=cfg,
         )  # fmt: skip
         return None if got is None else (got[0], got[2])
@@ -352,11 +354,11 @@ def _load_zone_evidence(
     if not firsts:  # (b) fails: no varying compliance's own lines
         return None
     if record_spectrum is not None:
-        got = record_spectrum.upper_ses(band)
+        got = record_spectrum.upper_ses(band, cfg.carrier_gap_octave)
         raw = record_spectrum.raw_spectrum()
     else:
         spectrum = band.random_part.record_spectrum()
-        got = carrier.upper_band_ses(band, spectrum)
+        got = carrier.upper_band_ses(band, spectrum, gap=cfg.carrier_gap_octave)
         raw = spectrum[:3]
     tested = carrier.joint_above(
         got, s, specs, shaft_hz=shaft_hz, shaft_unc_hz=shaft_unc_hz, cfg=cfg

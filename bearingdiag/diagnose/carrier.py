@@ -62,13 +62,30 @@ if TYPE_CHECKING:
 RACE_FAMILIES = ("outer", "inner")
 
 
-def upper_band_hz(band: Band, fs: float) -> tuple[float, float] | None:
+def upper_band_hz(band: Band, fs: float, gap: bool = False) -> tuple[float, float] | None:
     """The carriers above ``band`` (its upper edge → fs/2), or None when they span less than
-    an octave (the band is at the top of the record's range: nothing above to test)."""
+    an octave (the band is at the top of the record's range: nothing above to test).
+
+    ``gap`` (``DetectionConfig.carrier_gap_octave``): they start an octave above the band's
+    upper edge instead (2·f_top → fs/2, still an octave wide at least). A selected band is
+    narrower than the resonance it sits on and often lies on its lower flank (the kurtogram's
+    1/3–1/24-octave cells); that mode's response to *any* BPFO-periodic excitation — a
+    defect's or a loaded bearing's load-zone entry — fills the carriers just above the band,
+    so there the test reads the band's own mode, not the others. An octave above a mode at
+    the band's edge a single mode's response is ≥ 25 dB under its peak (ζ ≤ 0.05: |H(2f_n)| ≈
+    1/3 of the static response against 1/(2ζ) at f_n): what is found there rang other modes.
+    Where the gap would leave less than an octave above it, the carriers start at the band's
+    edge as without it (a band in the record's top octaves: the test as it was, not none). A
+    band that spans the record's low carriers and its top octave (from below fs/16 to fs/2:
+    the full-band CPW) has nothing above it; with ``gap`` its top octave (fs/4 → fs/2) is the
+    carriers tested, four octaves and more above its low modes."""
     top = band.center_hz + band.bandwidth_hz / 2
+    if gap and 2 * top > fs / 2 and band.center_hz - band.bandwidth_hz / 2 <= fs / 16:
+        return fs / 4, fs / 2
     if not top > 0 or 2 * top > fs / 2:
         return None
-    return top, fs / 2
+    start = 2 * top if gap and 4 * top <= fs / 2 else top
+    return start, fs / 2
 
 
 def upper_band_test(
@@ -86,8 +103,8 @@ def upper_band_test(
     Returns the carriers tested (Hz) and the statistic, or None when less than an octave of
     carriers lies above the band (:func:`upper_band_hz`).
     """
-    got = joint_above(upper_band_ses(band, spectrum), spec, specs, shaft_hz=shaft_hz,
-                      shaft_unc_hz=shaft_unc_hz, cfg=cfg)  # fmt: skip
+    got = joint_above(upper_band_ses(band, spectrum, gap=cfg.carrier_gap_octave), spec, specs,
+                      shaft_hz=shaft_hz, shaft_unc_hz=shaft_unc_hz, cfg=cfg)  # fmt: skip
     return None if got is None else (got[0], got[2])
 
 
@@ -116,13 +133,14 @@ def joint_above(
 
 
 def upper_band_ses(
-    band: Band, spectrum: tuple[np.ndarray, int, float, float]
+    band: Band, spectrum: tuple[np.ndarray, int, float, float], gap: bool = False
 ) -> tuple[tuple[float, float], Any] | None:
-    """The SES of the pre-whitened record above ``band`` (its upper edge → fs/2) and those
-    carriers (Hz), or None when they span less than an octave (:func:`upper_band_hz`);
-    ``spectrum``: ``(rfft, n, fs, alpha_max_hz)`` of the record."""
+    """The SES of the pre-whitened record above ``band`` (its upper edge → fs/2; with
+    ``gap`` from an octave above it) and those carriers (Hz), or None when they span less than
+    an octave (:func:`upper_band_hz`); ``spectrum``: ``(rfft, n, fs, alpha_max_hz)`` of the
+    record."""
     spec_rfft, n, fs, alpha_max = spectrum
-    upper = upper_band_hz(band, fs)
+    upper = upper_band_hz(band, fs, gap)
     if upper is None:
         return None
     from bearingdiag.diagnose.bands import whiten
@@ -249,6 +267,8 @@ def carrier_breadth_gate(
         def upper_test(b: Band, s: FamilySpec, sp: list[FamilySpec], **kw: Any) -> Any:
             return upper_band_test(b, s, sp, spectrum=spectrum, **kw)
 
+    if cfg.carrier_gap_octave:
+        families = (*families, *_on_race_series(evs, specs, families, band.resolution_hz, cfg))
     if upper_test is None or not any(e.detected and e.fault in families for e in evs):
         return evs
     spec_of = {s.fault: s for s in specs}
@@ -279,6 +299,31 @@ def carrier_breadth_gate(
             out, ev, s, band.resolution_hz, cfg, ftf, "low carriers"
         )
     return out
+
+
+def _on_race_series(
+    evs: list[FamilyEvidence],
+    specs: list[FamilySpec],
+    families: tuple[str, ...],
+    resolution_hz: float,
+    cfg: DetectionConfig,
+) -> tuple[str, ...]:
+    """The other families (not the cage) whose found series lies within the slip window of a
+    gated race family's kinematic frequency (``cfg.tolerance`` ± ``guard_bins`` bins; as
+    :func:`~bearingdiag.diagnose.verdict.coincident_share` reads it): their series is the
+    race family's, which a loaded bearing's load zone mimics as well, so the veto tests them
+    too (the paper-train unit: 2·BSF 57.70 Hz, BPFO 58.21 Hz). Only with
+    ``cfg.carrier_gap_octave``."""
+    race = [s for s in specs if s.fault in families]
+    out = []
+    for e in evs:
+        f = e.found_hz
+        if e.fault in families or e.fault == "cage" or not (e.detected and f):
+            continue
+        win = [cfg.tolerance * s.f_hz + cfg.guard_bins * resolution_hz for s in race]
+        if any(abs(f - s.f_hz) <= w for s, w in zip(race, win, strict=True)):
+            out.append(e.fault)
+    return tuple(out)
 
 
 __all__ = [

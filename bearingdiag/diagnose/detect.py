@@ -90,6 +90,12 @@ class DetectionConfig:
         outer-race series kept below the demodulation floor for want of a varying
         compliance's first harmonics (methods.md §4 item 5) stays detected in a band that is
         not impulsive (methods.md §5).
+    carrier_gap_octave : bool
+        Off by default (an option, docs/validation.md "Load-zone entry"): every test of a
+        series in the carriers above its band (the carrier share, the veto, the load-zone
+        rule) reads them from an octave above the band's upper edge instead of from the edge,
+        so that the band's own resonance, whose flank lies above it, is not taken for the
+        other modes a defect rings (:func:`bearingdiag.diagnose.carrier.upper_band_hz`).
     """
 
     p_fa: float = 1e-3
@@ -108,6 +114,7 @@ class DetectionConfig:
     load_zone_rule: bool = False
     random_carrier: bool = False
     flat_comb_ungated: bool = False
+    carrier_gap_octave: bool = False
 
 
 def rayleigh_threshold(n_bins: int, p_fa: float) -> float:

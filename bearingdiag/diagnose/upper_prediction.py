@@ -119,12 +119,14 @@ def expected_upper_p(
     s4 = float(np.mean(p[i_top - q : i_top]))
     f4 = (i_top - 0.5 * q) * df
     i_hi = min(int(upper[1] / df), p.size - 1)
-    n_blk = (i_hi - i_top) // max(q, 8)
+    # the carriers tested above start at upper[0]: the band's top, or an octave above it
+    i_up = min(int(upper[0] / df), p.size - 1) if upper[0] > top else i_top
+    n_blk = (i_hi - i_up) // max(q, 8)
     if n_blk < 1 or not s4 > 0:
         return 1.0
     blk = max(q, 8)
-    dens = p[i_top : i_top + n_blk * blk].reshape(n_blk, blk).mean(axis=1)
-    f_blk = (i_top + (np.arange(n_blk) + 0.5) * blk) * df
+    dens = p[i_up : i_up + n_blk * blk].reshape(n_blk, blk).mean(axis=1)
+    f_blk = (i_up + (np.arange(n_blk) + 0.5) * blk) * df
     # above the band the impacts' density falls as a mode's response to a force step falls
     # far above its resonance: f^-2 (the mass line times the step's 1/f)
     imp = rho_b * s4 * (f4 / f_blk) ** 2
