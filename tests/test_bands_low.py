@@ -222,3 +222,27 @@ def test_the_flat_comb_option_keeps_a_wide_outer_spall_the_gate_refuses():
     assert outer.band_method == "kurtogram-low" and abs(outer.apparent_slip) < 0.02
     assert any("not impulsive" in n for n in outer.notes)  # the premise: the gate's case
     assert any("flat_comb_ungated" in n for n in outer.notes)
+    # the record cannot tell that series from a roller's load-zone entry: at most even odds
+    assert res.diagnosis.confidence <= 0.5
+
+
+def test_the_flat_comb_option_never_calls_a_healthy_load_zone_entry_confidently():
+    """A healthy FAG 807811 at 1800 rpm, 3000 N, 40 µm clearance, −5 dB (the simulator's truth:
+    no fault; ``first_harmonics_null.py``'s seed): its rollers' load-zone entry is a BPFO
+    impact train below the floor without first harmonics, which the option keeps as a
+    spall's flat comb. Nothing in the record separates the two (validation.md, "What was
+    tried for the wide outer spalls below the floor"; ``benchmarks/load_zone_edges.py``), so
+    a call the option makes there stands at no more than even odds, and by default the
+    record is healthy."""
+    sim = simulate("fag-807811", 1800.0, "none", radial_load_n=3000.0, clearance_um=40.0,
+                   duration_s=1.0, snr_db=-5.0, seed=7166)  # fmt: skip
+    rec = Recording(x=sim.x, fs=sim.fs, unit=sim.unit)
+    kw = dict(rpm=1800.0, radial_load_n=3000.0, clearance_um=40.0, keep_artifacts=False)
+    assert analyze(rec, "fag-807811", **kw).diagnosis.fault == "none"
+    res = analyze(rec, "fag-807811", detection=detect.DetectionConfig(flat_comb_ungated=True),
+                  **kw)  # fmt: skip
+    # the option's known cost (validation.md): it calls this healthy record outer, and then
+    # only at even odds, saying why
+    assert res.diagnosis.fault == "outer"
+    assert res.diagnosis.confidence <= 0.5, res.diagnosis
+    assert any("load-zone entry" in n for n in res.family("outer").notes)

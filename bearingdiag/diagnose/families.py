@@ -362,6 +362,7 @@ def decide(
     the bands are in orders, where that share cannot be measured (:func:`_untested_share`)."""
     spec_of = {s.fault: s for s in specs}
     best: dict[str, FamilyEvidence] = {}
+    flat_kept: set[tuple[str, str]] = set()  # (family, band) kept by flat_comb_ungated
     for fam in spec_of:
         cands = []
         for name, evs in per_band.items():
@@ -374,6 +375,7 @@ def decide(
                     ev = _with_note(ev, z + verdict.RANDOM_CARRIER_NOTE)
                 elif flat:  # a spall's flat comb below the floor (an option, off by default)
                     ev = _with_note(ev, z + _FLAT_NOTE)
+                    flat_kept.add((fam, ev.band_method))
                 else:
                     ev = _with_note(replace(ev, detected=False, score_db=0.0), z)
             cands.append(ev)
@@ -404,14 +406,26 @@ def decide(
         diag["confidence"] = confidence(winner, others)
         if orders and winner.no_first_harmonics:
             diag["confidence"] = float(round(diag["confidence"] * _UNTESTED_SHARE, 4))
+    if (winner.fault, winner.band_method) in flat_kept:
+        diag["confidence"] = min(diag["confidence"], _FLAT_CAP)
     return diag, final, winner.band_method
 
 
 #: detection.flat_comb_ungated: why a series in a band that is not impulsive stays detected
 _FLAT_NOTE = (
     "; kept (option flat_comb_ungated): a BPFO series below the floor without the first "
-    "harmonics of a varying compliance"
+    "harmonics of a varying compliance; possibly a healthy roller's load-zone entry, which "
+    "the record cannot tell from a spall there: confidence at most 0.5"
 )
+
+#: detection.flat_comb_ungated: the confidence of a series the option keeps is at most even
+#: odds. Such a series is an impact train at BPFO below the floor in a band that is not
+#: impulsive, without first harmonics and with nothing in the carriers above; a wide spall
+#: and a healthy bearing's load-zone entry both make it, and nothing measured in the record
+#: separates the two (the two-edge pattern of the load zone, the envelope's harmonic decay, a
+#: healthy twin's modulation depth: ``benchmarks/load_zone_edges.py``, validation.md). Of two
+#: explanations the evidence does not order, the fault is given no more than half.
+_FLAT_CAP = 0.5
 
 #: the carrier share of a series with nothing in the carriers above it (p_u = 1)
 _UNTESTED_SHARE = 0.5
