@@ -1,4 +1,4 @@
-"""Does anything in the record tell a wide outer spall from a roller's load-zone entry below the floor?
+"""Can the record tell a wide outer spall from a roller's load-zone entry below the floor?
 
 Run (from the repository root)::
 
@@ -57,6 +57,8 @@ sys.path.insert(0, str(HERE))
 from _common import git_commit  # noqa: E402
 
 BEARINGS = ("skf-6205", "skf-6203", "er-10k", "nsk-7314b", "fag-807811")  # first_harmonics_null
+#: the healthy twin's SNR: practically noise-free (simulate()'s snr_db=None adds its default noise)
+TWIN_SNR_DB = 60.0
 
 
 def load_zone_pitches(bearing: str, load_n: float, clearance_um: float) -> tuple[float, float]:
@@ -96,8 +98,8 @@ def _harmonics(e: np.ndarray, fs: float, f0: float, ks: list[int]) -> np.ndarray
 
 def record_stats(x: np.ndarray, fs: float, kw: dict) -> dict | None:
     """The statistics of the module docstring in the tool's low band (None: no low band)."""
-    from bearingdiag.bearing.corrected import corrected_frequencies
     from bearingdiag.bearing.contact import hertz_constants
+    from bearingdiag.bearing.corrected import corrected_frequencies
     from bearingdiag.bearing.geometry import load_bearing
     from bearingdiag.diagnose.bands import candidate_bands
     from bearingdiag.diagnose.config import AnalysisConfig
@@ -128,7 +130,7 @@ def record_stats(x: np.ndarray, fs: float, kw: dict) -> dict | None:
     tri = np.array([1.0 - k * f0 / width for k in ks])
     h = np.abs(_harmonics(e, fs, f0, ks)) / tri
     # the SES floor at h1: median of ±10 % around it without ±3 bins
-    c = int(round(f0 * n / fs))
+    c = round(f0 * n / fs)
     w = max(int(0.1 * c), 20)
     floor = float(np.median(np.concatenate((ses[max(c - w, 1) : c - 3], ses[c + 4 : c + w]))))
     h1_over_floor = float(abs(_harmonics(e, fs, f0, [1])[0]) * np.sum(e) / max(floor, 1e-300))
@@ -156,7 +158,7 @@ def record_stats(x: np.ndarray, fs: float, kw: dict) -> dict | None:
         pp = pred - a @ np.linalg.lstsq(a, pred, rcond=None)[0]
         r_raw = float(np.corrcoef(rr, pp)[0, 1])
     twin_kw = {k: v for k, v in kw.items() if k not in ("fault", "defect_width_mm", "snr_db")}
-    twin = simulate(**{**twin_kw, "fault": "none", "snr_db": None})
+    twin = simulate(**{**twin_kw, "fault": "none", "snr_db": TWIN_SNR_DB})
     et = _band_envelope(twin.x, twin.fs, lo, hi)
     depth_twin = float(abs(_harmonics(et, twin.fs, f0, [1])[0]) / tri[0])
     return {"band": (lo, hi), "z": float(band.z), "n_l": n_l, "h1_floor": h1_over_floor,
@@ -168,10 +170,9 @@ def record_stats(x: np.ndarray, fs: float, kw: dict) -> dict | None:
 def cases(few: bool) -> list[tuple[str, str, dict]]:
     """(set, label, simulate() keywords) for every record examined."""
     out = []
-    for i, (b, rpm, load, cl, snr) in enumerate(
-        itertools.product(BEARINGS, (600.0, 1800.0, 3000.0), (500.0, 3000.0), (5.0, 40.0),
-                          (10.0, -5.0, -10.0))  # fmt: skip
-    ):
+    grid = itertools.product(BEARINGS, (600.0, 1800.0, 3000.0), (500.0, 3000.0), (5.0, 40.0),
+                             (10.0, -5.0, -10.0))  # fmt: skip
+    for i, (b, rpm, load, cl, snr) in enumerate(grid):
         kw = dict(bearing=b, rpm=rpm, fault="none", radial_load_n=load, clearance_um=cl,
                   duration_s=1.0, snr_db=snr, seed=7000 + i)  # fmt: skip
         label = f"{b} {rpm:g} rpm {load:g} N {cl:g} µm {snr:g} dB"
