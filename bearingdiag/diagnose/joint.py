@@ -63,6 +63,7 @@ from bearingdiag.diagnose.joint_null import (  # noqa: F401  (names of this modu
     significance_db,
     weibull_floor,
 )
+from bearingdiag.diagnose.joint_shaft import _mirrored, _off_comb
 from bearingdiag.report.result import FamilyEvidence, clean_json
 
 if TYPE_CHECKING:
@@ -94,9 +95,9 @@ class JointConfig:
     floor_fraction, min_floor_bins : float, int
         Floor region: ±10 % of the line frequency and at least 30 bins a side.
     mirror_ratio, mirror_window : float
-        Mirror test (:func:`_mirrored`): a line within ``mirror_window`` (relative) of a shaft
-        harmonic is the shaft's when its mirror image holds ≥ ``mirror_ratio`` of its power
-        (6 dB below it).
+        Mirror test (:func:`~bearingdiag.diagnose.joint_shaft._mirrored`): a line within
+        ``mirror_window`` (relative) of a shaft harmonic is the shaft's when its mirror image
+        holds ≥ ``mirror_ratio`` of its power (6 dB below it).
     """
 
     n_harmonics: int = 4
@@ -118,7 +119,8 @@ class LineTerm:
     (0 = the harmonic itself), ``power`` the normalised power of its two bins at the found
     fundamental (2 on average under the null), ``beta`` the fitted floor shape. ``confirms``:
     a sideband that counts in the series' confirmation (an inner-race sideband of a harmonic
-    that lies outside every shaft harmonic's slip window, :func:`_off_comb`).
+    that lies outside every shaft harmonic's slip window,
+    :func:`~bearingdiag.diagnose.joint_shaft._off_comb`).
     """
 
     multiple: float
@@ -394,18 +396,6 @@ def joint_test(
     return _summarise(lines, n_eff, f0)
 
 
-def _off_comb(f_hz: float, shaft_hz: float, tolerance: float, guard_hz: float) -> bool:
-    """True when ``f_hz`` lies outside the slip window (± ``tolerance``, ± ``guard_hz``) of every
-    shaft harmonic n·f_s: a line there cannot be a shaft line moved by slip or by the rpm's
-    error, so it is a non-integer order. A modulation sideband k·f ± m·f_s has the same gap to
-    the shaft comb as its harmonic k·f, so it is a non-integer order exactly when that is
-    (issue 14.3)."""
-    if shaft_hz <= 0:
-        return False
-    n = round(f_hz / shaft_hz)
-    return n < 1 or abs(f_hz - n * shaft_hz) > tolerance * f_hz + guard_hz
-
-
 def _own_positions(fault: str, f0: float, mod: float, n_harm: int) -> np.ndarray:
     """Where the family puts its lines at fundamental ``f0``: harmonics 1…K, for inner and
     ball their ±1…3 sidebands at ``mod`` (for ball the cage rate FTF), for ball also the BSF
@@ -485,51 +475,6 @@ def _best(contrib: list[np.ndarray], metas: list[tuple[float, int, float, bool]]
     """Index of the grid fundamental with the largest sum over the unmasked lines."""
     live = [c for c, m in zip(contrib, metas, strict=True) if not m[3]]
     return int(np.argmax(np.sum(live, axis=0))) if live else 0
-
-
-def _mirrored(
-    amplitude: np.ndarray,
-    res: float,
-    at_hz: float,
-    shaft_hz: float,
-    power: float,
-    cfg,
-    own_at: np.ndarray | None = None,
-) -> bool:
-    """True when a line near a shaft harmonic n·f_s has a mirror partner at 2n·f_s − f.
-
-    Amplitude or phase modulation of a shaft line (speed fluctuation, electrical pole-pass
-    modulation of a motor) puts *symmetric* sidebands around n·f_s; a bearing line near a
-    shaft harmonic has no partner on the other side. A line within the slip window of a shaft
-    harmonic whose mirror holds at least ``mirror_ratio`` of its power is therefore the
-    shaft's, not evidence for the family — unless the mirror image is itself one of the
-    family's own lines (``own_at``, e.g. a ball defect's cage-rate sideband), which the family
-    predicts and a shaft modulation does not explain better. The mirror need not stand above
-    the noise itself: a modulation's sidebands are often unequal (amplitude and phase
-    modulation together), and asking the weaker one to be a line of its own (p < 0.01) called
-    4 of the 17 healthy ADI records "inner" (session 17, docs/validation.md). The price: a
-    bearing line near a shaft harmonic at 3× the floor's mean power (normalised 6.7) is masked
-    by a noise mirror about half the time (two Exp(1) bins exceed 1.7 with probability 0.49).
-    """
-    n_ord = round(at_hz / shaft_hz)
-    if n_ord < 1:
-        return False
-    gap = at_hz - n_ord * shaft_hz
-    if abs(gap) < 1.5 * res or abs(gap) > cfg.mirror_window * at_hz + 2 * res:
-        return False
-    m = n_ord * shaft_hz - gap
-    if own_at is not None and own_at.size:
-        d = np.abs(own_at - m)
-        if np.any((d <= 1.5 * res) & (np.abs(own_at - at_hz) > 1.5 * res)):
-            return False
-    i = math.floor(m / res)
-    j = math.floor(at_hz / res)
-    if i < 1 or i + 1 >= amplitude.size or j + 1 >= amplitude.size:
-        return False
-    # the mirror's power on the line's own floor scale: the ratio of the two bin pairs
-    a_line = float(amplitude[j] ** 2 + amplitude[j + 1] ** 2)
-    a_mir = float(amplitude[i] ** 2 + amplitude[i + 1] ** 2)
-    return a_line > 0 and a_mir >= cfg.mirror_ratio * a_line and power > 0
 
 
 def family_joint_test(
