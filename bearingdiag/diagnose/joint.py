@@ -63,7 +63,7 @@ from bearingdiag.diagnose.joint_null import (  # noqa: F401  (names of this modu
     significance_db,
     weibull_floor,
 )
-from bearingdiag.diagnose.joint_shaft import _mirrored, _off_comb
+from bearingdiag.diagnose.joint_shaft import _mirrored, _off_comb, offset_pattern, resolved
 from bearingdiag.report.result import FamilyEvidence, clean_json
 
 if TYPE_CHECKING:
@@ -373,6 +373,19 @@ def joint_test(
     own_at = _own_positions(fault, f0, mod, cfg.n_harmonics)
     side_conf = fault == "inner" and mod > 0 and cfg.sideband_confirm
     slip = (tolerance, guard_bins * res)
+    # a fundamental inside a shaft harmonic's slip window puts every harmonic inside one (the
+    # relative gap is the same at every k): there the record's resolution decides which of
+    # its sidebands are non-integer orders, unless the lines are the shaft comb modulated at
+    # a constant offset (issue 14.3; methods.md §6)
+    by_res = (
+        side_conf
+        and not _off_comb(f0, shaft_hz, *slip)
+        and not offset_pattern(amplitude, res, f0, shaft_hz, cfg.n_harmonics)
+    )
+
+    def _confirms(f_k: float) -> bool:
+        return _off_comb(f_k, shaft_hz, *slip) or (by_res and resolved(f_k, res, shaft))
+
     for c, (mult, order, beta, masked) in zip(contrib, metas, strict=True):
         at = mult * f0 + order * mod
         if (
@@ -390,7 +403,7 @@ def joint_test(
                 power=float(c[ib]),
                 beta=beta,
                 masked=masked,
-                confirms=bool(side_conf and order != 0 and _off_comb(mult * f0, shaft_hz, *slip)),
+                confirms=bool(side_conf and order != 0 and _confirms(mult * f0)),
             )
         )
     return _summarise(lines, n_eff, f0)

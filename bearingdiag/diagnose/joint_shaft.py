@@ -11,6 +11,8 @@ import math
 
 import numpy as np
 
+LN2 = math.log(2.0)
+
 
 def _off_comb(f_hz: float, shaft_hz: float, tolerance: float, guard_hz: float) -> bool:
     """True when ``f_hz`` lies outside the slip window (± ``tolerance``, ± ``guard_hz``) of every
@@ -67,3 +69,61 @@ def _mirrored(
     a_line = float(amplitude[j] ** 2 + amplitude[j + 1] ** 2)
     a_mir = float(amplitude[i] ** 2 + amplitude[i + 1] ** 2)
     return a_line > 0 and a_mir >= cfg.mirror_ratio * a_line and power > 0
+
+
+#: a constant-offset line counts as a line when its two bins' power over the local floor mean
+#: exceeds this: the p = 0.01 level of two Exp(1) bins (e^-x·(1 + x) = 0.01)
+OFFSET_LINE_Z = 6.64
+#: the local floor of :func:`offset_pattern`: ± this many bins around the position
+OFFSET_FLOOR_BINS = 30
+
+
+def resolved(f_hz: float, res: float, shaft: np.ndarray) -> bool:
+    """True when a line at ``f_hz`` is resolved from the shaft comb at the record's resolution:
+    the two bins straddling it and one more a side lie outside the shaft-harmonic mask
+    ``shaft`` (±1 bin plus n × the speed's uncertainty around n·f_s,
+    :func:`bearingdiag.diagnose.detect._shaft_mask`): with the speed the record fixed, a shaft
+    line cannot be there, so the line is a non-integer order."""
+    i = math.floor(f_hz / res)
+    lo, hi = max(i - 1, 0), min(i + 2, shaft.size - 1)
+    return lo <= hi and not bool(np.any(shaft[lo : hi + 1]))
+
+
+def offset_pattern(
+    amplitude: np.ndarray, res: float, f0: float, shaft_hz: float, n_harm: int
+) -> bool:
+    """True when the lines near the shaft harmonics are the shaft comb modulated at a constant
+    offset rather than a series at ``f0``.
+
+    A series whose fundamental f0 = n·f_s + g lies near a shaft harmonic puts its harmonic k at
+    k·n·f_s + k·g: its gap to the shaft comb grows with k (issue 14.3). A modulation of the
+    shaft comb at the rate g (a speed fluctuation, a motor's pole pass) puts its lines at
+    m·f_s ± g, the same offset at every harmonic. At k = 1 the two coincide; at k ≥ 2 the
+    modulation's line sits at k·n·f_s + g, the series' at k·n·f_s + k·g. The pattern is the
+    modulation's when, at some k = 2…``n_harm``, the modulation's position holds a line (its
+    two bins above the p = 0.01 level of noise over the local floor mean, the median power
+    of ±30 bins over ln 2) stronger than the series' own position. Under noise alone that
+    happens in ~1 % of records per harmonic, so a low-S/N series whose higher harmonics are in
+    the floor keeps its sidebands.
+    """
+    if shaft_hz <= 0:
+        return False
+    n = round(f0 / shaft_hz)
+    g = f0 - n * shaft_hz
+    if n < 1 or abs(g) < 2 * res:
+        return False
+    p = amplitude.astype(float) ** 2
+
+    def pair(f: float) -> float:
+        i = math.floor(f / res)
+        return float(p[i] + p[i + 1]) if 1 <= i < p.size - 1 else 0.0
+
+    for k in range(2, n_harm + 1):
+        f_mod, f_ser = k * n * shaft_hz + g, k * f0
+        i = math.floor(f_mod / res)
+        if i + OFFSET_FLOOR_BINS >= p.size or i - OFFSET_FLOOR_BINS < 1:
+            break
+        mean = float(np.median(p[i - OFFSET_FLOOR_BINS : i + OFFSET_FLOOR_BINS + 1])) / LN2
+        if mean > 0 and pair(f_mod) > OFFSET_LINE_Z * mean and pair(f_mod) > pair(f_ser):
+            return True
+    return False
