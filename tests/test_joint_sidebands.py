@@ -21,6 +21,7 @@ import pytest
 from bearingdiag.diagnose.config import AnalysisConfig
 from bearingdiag.diagnose.detect import DetectionConfig, SESView, _shaft_mask
 from bearingdiag.diagnose.joint import JointConfig, joint_test
+from bearingdiag.diagnose.joint_shaft import resolved
 
 RES = 0.1  # Hz: a 10 s record
 N_BINS = 12_000  # SES up to 1200 Hz
@@ -128,3 +129,86 @@ def test_modulated_shaft_lines_near_bpfi_and_its_sidebands_are_not_a_series(seed
     assert not any(ln.confirms for ln in jt.lines)
     assert jt.p_confirm == jt.p_harmonics
     assert jt.p_value < P_LEVEL  # the lines are there and strong
+
+
+#: the 32208 tapered-roller bearing's BPFI in shaft orders (catalog geometry, physics.md §2.1
+#: at zero slip): 9.875, 1.3 % from the 10th shaft harmonic, inside its ±2 % slip window
+BPFI_32208 = 9.8746
+
+
+def _near_comb_inner(f_s: float, seed: int, a1: float, sigma: float = 0.02):
+    bpfi = BPFI_32208 * f_s
+    return bpfi, _ses(_inner_train_lines(f_s, bpfi, a1=a1, sigma=sigma), seed)
+
+
+def test_near_comb_inner_train_counts_the_sidebands_the_resolution_separates():
+    """An inner-race train whose BPFI lies inside the 10th shaft harmonic's slip window (the
+    32208 at 1590 rpm, f_s = 26.5 Hz): every harmonic k·BPFI lies within 1.3 % of 10k·f_s, so
+    the slip window never shows one of its sidebands to be a non-integer order. At 0.1 Hz bins
+    the gap k·0.125 f_s = 3.3k Hz is 33k bins, far outside the shaft lines' mask (±1 bin ± n ×
+    0.1 % of f_s), and the sidebands of harmonics 1 and 2 count: in 20 noise draws at a level
+    where cumulative slip has sunk the harmonics above the first, the harmonics alone confirm
+    the series in 5, the reading with the resolved sidebands in 15. Every record holds the
+    fault."""
+    f_s = 26.5
+    old = new = 0
+    for seed in range(20):
+        bpfi, amp = _near_comb_inner(f_s, seed, a1=3.5)
+        jt = _inner(f_s, bpfi, JointConfig(), amp)
+        assert {ln.multiple for ln in jt.lines if ln.confirms} == {1.0, 2.0}
+        new += jt.passes(P_LEVEL, 0.01)
+        old += _inner(f_s, bpfi, JointConfig(sideband_confirm=False), amp).passes(P_LEVEL, 0.01)
+    assert old <= 8 and new >= 13 and new >= old + 6, (old, new)
+
+
+def test_a_near_comb_line_is_resolved_only_where_the_speed_is_fixed():
+    """The 32208's BPFI lies 3.3 Hz above 10·f_s (f_s = 26.5 Hz) and its second harmonic 6.6 Hz
+    above 20·f_s. With the speed fixed to 0.1 % (the shaft comb's refinement) the masks around
+    those harmonics span ±0.37 and ±0.63 Hz, and both lines are resolved from the comb; with
+    an rpm known to 1.5 % only (one the record did not confirm) they span ±4.1 and ±8.0 Hz, and
+    neither is: no shaft line can be excluded there."""
+    f_s = 26.5
+    view = SESView(np.arange(N_BINS) * RES, np.ones(N_BINS), RES)
+    for unc, want in ((0.001, True), (0.015, False)):
+        mask = _shaft_mask(view, f_s, unc * f_s, CFG)
+        for k in (1, 2):
+            assert resolved(k * BPFI_32208 * f_s, RES, mask) is want, (unc, k)
+
+
+def test_near_comb_one_line_is_rarely_a_series():
+    """One strong line at the near-comb BPFI (10·f_s + 3.3 Hz, a shaft line's one-sided
+    sideband, say) in 300 noise draws: the guards "without its strongest line" and the
+    confirmation pass in 20 with the resolved sidebands counted, 12 with the harmonics alone
+    (measured; between the shaft harmonics, at 5.415 f_s, 8 and 6). The sidebands' reading
+    raises this rate by under 3 points; the family-wise level itself is the sum's (noise alone
+    reaches it in none of the 300)."""
+    f_s = 26.5
+    bpfi = BPFI_32208 * f_s
+    one = noise = 0
+    for s in range(300):
+        one += _inner(f_s, bpfi, JointConfig(), _ses({bpfi: 8.0}, 3000 + s)).passes(P_LEVEL, 0.01)
+        noise += _inner(f_s, bpfi, JointConfig(), _ses({}, 2000 + s)).passes(P_LEVEL, 0.01)
+    assert noise == 0 and one <= 24, (noise, one)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_near_comb_modulated_shaft_comb_is_not_a_series(seed):
+    """A healthy machine at the 32208's BPFI: shaft harmonics 9×, 10×, 11×, 20×, 21× modulated
+    at a constant offset g = −0.125 f_s (their upper partners at 1/25 of the power, so the
+    mirror test passes them) put lines exactly at BPFI and BPFI ± f_s. At 2·BPFI the series
+    predicts 20·f_s + 2g, the modulation 20·f_s + g: a line there and none at 2·BPFI is the
+    comb's pattern (:func:`~bearingdiag.diagnose.joint_shaft.offset_pattern`), so the
+    resolution does not make the sidebands count, and the confirmation is the harmonics'
+    alone, as before."""
+    f_s = 26.5
+    bpfi = BPFI_32208 * f_s
+    g = bpfi - 10 * f_s
+    lines = {}
+    for n in (9, 10, 11, 20, 21):
+        lines[n * f_s] = 12.0
+        lines[n * f_s + g] = 5.0
+        lines[n * f_s - g] = 1.0
+    jt = _inner(f_s, bpfi, JointConfig(), _ses(lines, seed))
+    assert jt.p_value < P_LEVEL  # the lines are there and strong
+    assert not any(ln.confirms for ln in jt.lines)
+    assert jt.p_confirm == jt.p_harmonics
