@@ -28,10 +28,18 @@ For the record's bound the script also prints the **in-band S/N** in the band th
 the fault signal's power over everything else's (interference, noise) between the band's edges,
 each component generated separately with the record's own draws.
 
+``--true-speed`` asks a narrower question of every **drifting** faulty record the tool missed
+(any mechanism): what would a perfect drift check give? The record is analysed again by the
+tool itself, unchanged, with the model's true speed curve as its ``rpm_profile`` (a perfect
+tacho: the order domain wherever the drift smears the lines), and the script counts the records
+it then gets right. That is the most any drift estimate can recover for the tool as it is; the
+bound above also gives the band and the fundamental.
+
 Run (from the repository root; first the model run whose misses are examined)::
 
     python benchmarks/accuracy_model.py --quick --seed 0 --out m0.json
     python benchmarks/harmonic_sum_bound.py m0.json
+    python benchmarks/harmonic_sum_bound.py --true-speed m0.json
 """
 
 from __future__ import annotations
@@ -146,15 +154,60 @@ def bound(params: ph.Params) -> tuple[float, str, float, float]:
     return best, how, float(snr_db), level(params, ftf_hz)
 
 
+def true_speed(doc: dict, cases: list[dict]) -> int:
+    """``--true-speed``: the drifting misses analysed by the tool with the true speed curve."""
+    from bearingdiag.bearing.geometry import load_bearing
+    from bearingdiag.diagnose.pipeline import analyze
+    from bearingdiag.dsp.speed import SpeedCurve, SpeedSource
+    from bearingdiag.io import Recording
+
+    print(f"# drifting misses of git {doc.get('git')}, seed {doc['seed']}, with the true speed\n")
+    print("| record | SNR dB | drift | interference | mechanism | with the true speed curve |")
+    print("|---|---|---|---|---|---|")
+    n = right = 0
+    for i, d in enumerate(doc["cases"]):
+        m = mechanism(d)
+        p = cases[i]["params"]
+        if d["fault"] == "none" or m is None or not p.drift:
+            continue
+        rec = ph.generate(p)
+        t = np.linspace(0.0, p.duration_s, 201)
+        rpm = 60.0 * ph.speed_profile(p, t)
+        curve = SpeedCurve(t, rpm, SpeedSource.PROFILE, np.ones(t.size), np.zeros(t.size, bool),
+                           "the model's true speed")  # fmt: skip
+        res = analyze(
+            Recording(x=rec.x, fs=rec.fs, unit="m/s^2", source=f"phenom seed {p.seed}"),
+            load_bearing(p.bearing), rpm=rec.truth["rpm_mean"], rpm_profile=curve,
+            keep_artifacts=False,
+        )  # fmt: skip
+        v = res.diagnosis.fault
+        n += 1
+        right += v == p.fault
+        print(
+            f"| {p.bearing} {p.fault} {p.fs / 1000:g} kHz {p.duration_s:.1f} s | {p.snr_db:g} "
+            f"| {100 * p.drift:+.1f} % {p.drift_shape} | {p.interference} | {m} "
+            f"| {v} {res.diagnosis.confidence:.2f} |",
+            flush=True,
+        )
+    print(f"\n{n} drifting misses; right with the true speed curve: {right}")
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("model_json", type=Path, help="accuracy_model.py --quick --out's file")
+    ap.add_argument(
+        "--true-speed", action="store_true",
+        help="instead: the tool on the drifting misses, given the true speed curve",
+    )  # fmt: skip
     args = ap.parse_args(argv)
     doc = json.loads(args.model_json.read_text())
     if doc.get("design") != "quick":
         print(f"{args.model_json}: only the quick design is supported", file=sys.stderr)
         return 2
     cases = make_cases(DESIGNS["quick"], int(doc["seed"]))
+    if args.true_speed:
+        return true_speed(doc, cases)
     print(
         f"# harmonic-sum bound on the misses of {args.model_json.name} (git {doc.get('git')}, "
         f"seed {doc['seed']}); level p_fa {_CFG.detection.p_fa:g} / (families × "
