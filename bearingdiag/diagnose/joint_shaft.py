@@ -112,18 +112,20 @@ def offset_pattern(
     g = f0 - n * shaft_hz
     if n < 1 or abs(g) < 2 * res:
         return False
-    p = amplitude.astype(float) ** 2
+    a = amplitude
+    w = OFFSET_FLOOR_BINS
 
     def pair(f: float) -> float:
         i = math.floor(f / res)
-        return float(p[i] + p[i + 1]) if 1 <= i < p.size - 1 else 0.0
+        return float(a[i] ** 2 + a[i + 1] ** 2) if 1 <= i < a.size - 1 else 0.0
 
     for k in range(2, n_harm + 1):
         f_mod, f_ser = k * n * shaft_hz + g, k * f0
         i = math.floor(f_mod / res)
-        if i + OFFSET_FLOOR_BINS >= p.size or i - OFFSET_FLOOR_BINS < 1:
+        if i + w >= a.size or i - w < 1 or math.floor(f_ser / res) + 1 >= a.size:
             break
-        mean = float(np.median(p[i - OFFSET_FLOOR_BINS : i + OFFSET_FLOOR_BINS + 1])) / LN2
+        # the local floor's mean power: the median of the powers over ln 2 (exponential)
+        mean = float(np.median(a[i - w : i + w + 1].astype(float) ** 2)) / LN2
         if mean > 0 and pair(f_mod) > OFFSET_LINE_Z * mean and pair(f_mod) > pair(f_ser):
             return True
     return False
