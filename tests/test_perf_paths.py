@@ -137,10 +137,10 @@ def test_record_only_stages_on_a_second_thread_give_the_inline_result(monkeypatc
     res_t = pipeline.analyze(rec, b, rpm=1797)
     with pipeline.inline_side_stages():  # as a serial batch runs it
         res_i = pipeline.analyze(rec, b, rpm=1797)
-    # the main thread's analysis took the second thread four times (the indicators, the other
-    # record-only stages, whitened bands, the plots' band-passed signal), the serial batch's
-    # none
-    assert sides == [True] * 4 + [False] * 4
+    # the main thread's analysis took the second thread five times (the indicators, the speed's
+    # drift search, whitened bands, the other record-only stages, the plots' band-passed
+    # signal), the serial batch's none (its drift search is no piece: it runs in turn)
+    assert sides == [True] * 5 + [False] * 4
     np.testing.assert_array_equal(res_t.artifacts.filtered, res_i.artifacts.filtered)
     assert res_t.artifacts.filtered_band_hz == res_i.artifacts.filtered_band_hz
     threaded, inline = res_t.to_dict(), res_i.to_dict()

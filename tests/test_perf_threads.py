@@ -51,11 +51,11 @@ def _record_threads(monkeypatch) -> list[tuple[int, float, float]]:
 
 
 def test_an_analysis_runs_its_side_work_on_one_second_thread(monkeypatch):
-    """The indicators (beside the record's spectrum), the other record-only stages, the
-    whitened bands and the plots' band-passed signal (the side pieces of the default
-    configuration) run on one thread, not the caller's, one after the other (never two at
-    once beside the caller: an analysis takes two cores at most); the lane's thread has ended
-    when analyze returns."""
+    """The indicators (beside the record's spectrum), the speed stage's drift search, the
+    whitened bands, the other record-only stages and the plots' band-passed signal (the side
+    pieces of the default configuration) run on one thread, not the caller's, one after the
+    other (never two at once beside the caller: an analysis takes two cores at most); the
+    lane's thread has ended when analyze returns."""
     from bearingdiag.diagnose import pipeline
 
     rec, b = _inner_race_record()
@@ -63,8 +63,9 @@ def test_an_analysis_runs_its_side_work_on_one_second_thread(monkeypatch):
     seen = _record_threads(monkeypatch)
     res = pipeline.analyze(rec, b, rpm=1797)
     assert res.fault == "inner"
-    # the indicators, the other record-only stages, the whitened bands, the plots' signal
-    assert len(seen) == 4
+    # the indicators, the drift search, the whitened bands, the other record-only stages, the
+    # plots' signal
+    assert len(seen) == 5
     assert threading.get_ident() not in {ident for ident, _, _ in seen}
     assert len({ident for ident, _, _ in seen}) == 1
     pieces = sorted(seen, key=lambda p: p[1])
@@ -171,3 +172,60 @@ def test_an_analysis_calls_no_threaded_dot_product_on_a_long_vector(monkeypatch)
     mom = _Pooled()
     mom.add(np.asarray(rec.x, float))
     assert long_calls == []
+
+
+def test_a_deferred_piece_runs_at_the_callers_fill_point_only():
+    """A Deferred piece of a lane runs at the first fill() on the thread that started it (once;
+    not at a fill() of another thread), or at result() when no fill point came; its exception
+    is raised by result(), where the caller reads it. Outside a lane fill() runs nothing."""
+    calls: list[str] = []
+
+    def piece(tag):
+        calls.append(tag)
+        if tag == "bad":
+            raise ValueError("deferred failed")
+        return tag
+
+    with _threads.side_lane():
+        a = _threads.Deferred(piece, "a")
+        bad = _threads.Deferred(piece, "bad")
+        # a fill() on the lane's thread (a side piece) is not the caller's: nothing runs there
+        _threads.SideThread(_threads.fill).result()
+        assert calls == []
+        _threads.fill()
+        assert calls == ["a", "bad"]
+        _threads.fill()
+        assert a.result() == "a" and calls == ["a", "bad"]  # run once
+        with pytest.raises(ValueError, match="deferred failed"):
+            bad.result()
+        late = _threads.Deferred(piece, "late")
+        assert late.result() == "late"  # no fill point: run at result()
+    outside = _threads.Deferred(piece, "outside")
+    _threads.fill()
+    assert calls == ["a", "bad", "late"]
+    assert outside.result() == "outside"
+
+
+def test_the_trend_bands_in_two_parts_are_the_trend_of_all_bands():
+    """The severity's trend bands are computed in two parts (the widest beside the detection,
+    the others at the speed stage's fill point): merged, they are the one call's result, band
+    for band, in the configuration's order."""
+    from bearingdiag.diagnose import pipeline
+    from bearingdiag.diagnose.config import default_config
+    from bearingdiag.diagnose.prepare import prepare
+    from bearingdiag.diagnose.severity.content import envelope_trend_bands
+
+    rec, _ = _inner_race_record()
+    prep, opts = prepare(rec), default_config()
+    bands_hz = pipeline._trend_bands(None, opts)
+    assert len(bands_hz) == 4
+    widest = pipeline._trend_part(bands_hz, prep.fs, widest=True)
+    rest = pipeline._trend_part(bands_hz, prep.fs, widest=False)
+    # at 20 kHz ENV4 (5-40 kHz) is cut at 10 kHz: ENV3 (0.5-10 kHz) is the widest
+    assert list(widest) == ["ENV3"] and set(rest) == {"ENV1", "ENV2", "ENV4"}
+    merged = pipeline._merged_trend(
+        bands_hz, pipeline._trend(prep, opts, rest), pipeline._trend(prep, opts, widest)
+    )
+    one = envelope_trend_bands(prep.x, prep.fs, bands_hz, prep.spectrum)
+    assert merged == one
+    assert [eb.name for eb in merged.bands] == list(bands_hz)

@@ -1,8 +1,10 @@
 """Work of one analysis on a second core: :class:`SideThread` and where it runs inline.
 
-An analysis holds independent pieces of work — the record-only stages (indicators, ISO zone,
-the severity's envelope trend bands) beside the speed and band stages, the pre-whitened
-candidate bands beside the raw ones. numpy and scipy.fft release the GIL, so on a second core
+An analysis holds independent pieces of work — the indicators beside the record's spectrum,
+the speed's drift search beside its frame check, the pre-whitened and targeted candidate bands
+beside the raw and low ones, the ISO zone and the widest trend band beside the detection, and
+:class:`Deferred` pieces (the other trend bands) run where the calling thread would wait
+(:func:`fill`). numpy and scipy.fft release the GIL, so on a second core
 they run at the same time, with the same values (each piece is the same code on the same
 inputs; no sum is split between threads). One analysis takes one second thread at most
 (:func:`side_lane`): its pieces queue there, in the order they are started, so an analysis
@@ -34,6 +36,11 @@ import numpy as np
 _INLINE: contextvars.ContextVar[bool] = contextvars.ContextVar("bearingdiag_inline", default=False)
 _LANE: contextvars.ContextVar[ThreadPoolExecutor | None] = contextvars.ContextVar(
     "bearingdiag_side_lane", default=None
+)
+#: the calling thread's deferred pieces of the current lane (:class:`Deferred`) and that
+#: thread's ident: :func:`fill` runs them there only
+_FILL: contextvars.ContextVar[tuple[int, list[Deferred]] | None] = contextvars.ContextVar(
+    "bearingdiag_fill", default=None
 )
 
 
@@ -95,6 +102,58 @@ class SideThread:
         return self._out
 
 
+class Deferred:
+    """``fn(*args)`` on the calling thread, at its first :func:`fill` point or, at the latest,
+    at :meth:`result`.
+
+    For work that may run at any time before its result is needed: a fill point is where the
+    calling thread would otherwise wait for a :class:`SideThread` (the drift search of the
+    speed stage: diagnose/speed_vibration.py), so the piece takes that thread's idle time
+    instead of a later stage's. Within :func:`side_lane` it is registered for the lane's
+    :func:`fill` points; elsewhere it runs at :meth:`result`. The same code on the same
+    inputs, so the same values wherever it runs."""
+
+    def __init__(self, fn: Callable[..., Any], *args: Any) -> None:
+        self._fn: Callable[..., Any] | None = fn
+        self._args = args
+        self._out: Any = None
+        self._err: BaseException | None = None
+        fill_list = _FILL.get()
+        if fill_list is not None and fill_list[0] == threading.get_ident():
+            fill_list[1].append(self)
+
+    def run(self) -> None:
+        """Compute the piece now (once; its exception is kept for :meth:`result`)."""
+        fn, self._fn = self._fn, None
+        if fn is None:
+            return
+        try:
+            self._out = fn(*self._args)
+        except Exception as exc:  # re-raised by result(), where the caller reads it
+            self._err = exc
+        finally:
+            self._args = ()
+
+    def result(self) -> Any:
+        """``fn(*args)``'s value (computed now if no fill point ran it); its exception is
+        raised here."""
+        self.run()
+        if self._err is not None:
+            raise self._err
+        return self._out
+
+
+def fill() -> None:
+    """Run the :class:`Deferred` pieces of the current lane not run yet, when called on the
+    thread that started them (elsewhere, and outside a lane, nothing)."""
+    fill_list = _FILL.get()
+    if fill_list is None or fill_list[0] != threading.get_ident():
+        return
+    pending, fill_list[1][:] = list(fill_list[1]), []
+    for d in pending:
+        d.run()
+
+
 @contextlib.contextmanager
 def side_lane() -> Iterator[None]:
     """Within this block (one analysis) every :class:`SideThread` started on this thread
@@ -107,9 +166,11 @@ def side_lane() -> Iterator[None]:
         return
     pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="bearingdiag-side")
     token = _LANE.set(pool)
+    token_fill = _FILL.set((threading.get_ident(), []))
     try:
         yield
     finally:
+        _FILL.reset(token_fill)
         _LANE.reset(token)
         pool.shutdown(wait=True)
 
@@ -136,4 +197,4 @@ def run_inline() -> bool:
     return mp is not None and mp.parent_process() is not None
 
 
-__all__ = ["SideThread", "inline_side_stages", "run_inline", "side_lane"]
+__all__ = ["Deferred", "SideThread", "fill", "inline_side_stages", "run_inline", "side_lane"]

@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from bearingdiag.diagnose._threads import SideThread
+from bearingdiag.diagnose._threads import SideThread, fill
 from bearingdiag.diagnose.config import AnalysisConfig
 from bearingdiag.diagnose.random_part import (  # noqa: F401 (re-exported)
     RandomPart,
@@ -122,11 +122,11 @@ def candidate_bands(
             f"unknown band method {unknown[0]!r} (kurtogram, kurtogram-low, kurtogram-cpw, cpw, "
             "targeted)"
         )
-    # the low and pre-whitened bands on a second core while the raw kurtogram band is computed
-    # here: the same code on the same inputs, so the same values (diagnose/_threads.py; issue 16)
-    side_names = tuple(
-        nm for nm in opts.bands if nm != "kurtogram" and (nm != "targeted" or families)
-    )
+    # the pre-whitened and targeted bands on a second core while the raw and low kurtogram
+    # bands are computed here: the same code on the same inputs, so the same values
+    # (diagnose/_threads.py; issue 16)
+    here = ("kurtogram", "kurtogram-low")
+    side_names = tuple(nm for nm in opts.bands if nm not in here and (nm != "targeted" or families))
     side_args = (spec, n, fs, f_max, shaft_hz, alpha_max, f_lo, f_lo_cpw, opts, families)
     # nothing to run beside: no thread
     side = SideThread(_side_bands, side_names, *side_args) if side_names else None
@@ -139,6 +139,11 @@ def candidate_bands(
                 xk, spec, n, fs, f_max, alpha_max, opts, f_lo
             )
             del xk
+        if "kurtogram-low" in opts.bands:
+            low = low_kurtogram_band(spec, n, fs, f_max, shaft_hz, alpha_max, f_lo, opts)
+            if low is not None:
+                raw["kurtogram-low"] = low
+        fill()  # the caller's deferred pieces, if any are left, before the wait
     finally:
         if side is not None:
             side.join()

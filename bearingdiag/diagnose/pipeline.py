@@ -14,12 +14,13 @@ from __future__ import annotations
 
 import time
 from collections.abc import Mapping
+from dataclasses import replace
 from typing import Any
 
 from bearingdiag.bearing.corrected import corrected_frequencies
 from bearingdiag.bearing.geometry import Bearing
 from bearingdiag.diagnose import assemble as asm
-from bearingdiag.diagnose._threads import SideThread, side_lane
+from bearingdiag.diagnose._threads import Deferred, SideThread, side_lane
 from bearingdiag.diagnose._threads import inline_side_stages as inline_side_stages  # batch
 from bearingdiag.diagnose.bands import _most_impulsive
 from bearingdiag.diagnose.config import AnalysisConfig, default_config
@@ -36,6 +37,7 @@ from bearingdiag.diagnose.severity import SeverityOptions
 from bearingdiag.diagnose.speed_resolution import SpeedResolution
 from bearingdiag.errors import ParameterError
 from bearingdiag.report import result as rr
+from bearingdiag.report.result_severity import EnvelopeTrend
 
 # Every analyze needs these stages: imported with this module (scipy.fft, scipy.ndimage, the
 # severity model) rather than inside the first call (issue 16); the CLI imports this module only
@@ -151,16 +153,18 @@ def analyze(
         except BaseException:
             ind.join()
             raise
-        side = _Side(_side_stages, prep, opts, severity, ind)
+        # the severity's trend bands but the widest: on this thread where it would wait for
+        # the second one (the speed stage's drift search); the widest beside the detection
+        bands_hz = _trend_bands(severity, opts)
+        rest = Deferred(_trend, prep, opts, _trend_part(bands_hz, prep.fs, widest=False))
         try:
             speed, sdec = _speed(recording, prep, context, opts, rpm_profile, tacho_ppr,
                                  tacholess)  # fmt: skip
             return _analyze_at_speed(recording, prep, context, opts, speed, sdec, t0,
                                      severity=severity, ses_average=ses_average,
-                                     side=side)  # fmt: skip
+                                     ind=ind, trend=(bands_hz, rest))  # fmt: skip
         except BaseException:
-            side.join()  # not left running on the record beside the caller's next analysis
-            ind.join()
+            ind.join()  # not left running on the record beside the caller's next analysis
             raise
 
 
@@ -173,18 +177,67 @@ def _side_stages(
     opts: AnalysisConfig,
     severity: SeverityOptions | Mapping[str, Any] | None,
     ind: SideThread | None = None,
+    bands_hz: Mapping[str, tuple[float, float]] | str | None = "all",
 ) -> asm.SideStages:
     """:func:`~bearingdiag.diagnose.assemble.side_stages` of the prepared record, with the
-    trend bands of the severity configuration this call resolves to (none when the call's
-    severity options are invalid: the severity stage then reports them); ``ind``: the
-    indicators started ahead (:func:`~bearingdiag.diagnose.assemble.indicator_block`)."""
-    try:
-        bands_hz = asm.severity_options(severity, opts).resolved_config().envelope_bands_hz
-    except Exception:  # reported where the severity stage resolves them
-        bands_hz = None
+    trend bands ``bands_hz`` (default: all those of the severity configuration this call
+    resolves to, :func:`_trend_bands`); ``ind``: the indicators started ahead
+    (:func:`~bearingdiag.diagnose.assemble.indicator_block`)."""
+    if isinstance(bands_hz, str):
+        bands_hz = _trend_bands(severity, opts)
     x_sev = None if prep.relative else prep.x[: opts.segment_max_samples]
     return asm.side_stages(prep.x, prep.fs, opts, prep.relative, prep.spectrum, bands_hz, x_sev,
                            indicators=None if ind is None else ind.result())  # fmt: skip
+
+
+def _trend_bands(
+    severity: SeverityOptions | Mapping[str, Any] | None, opts: AnalysisConfig
+) -> Mapping[str, tuple[float, float]] | None:
+    """The trend bands of the severity configuration this call resolves to (None when the
+    call's severity options are invalid: the severity stage then reports them)."""
+    try:
+        return asm.severity_options(severity, opts).resolved_config().envelope_bands_hz
+    except Exception:  # reported where the severity stage resolves them
+        return None
+
+
+def _trend_part(
+    bands_hz: Mapping[str, tuple[float, float]] | None, fs: float, *, widest: bool
+) -> dict[str, tuple[float, float]] | None:
+    """The widest of the trend bands below Nyquist (the costliest: its analytic signal is the
+    longest), or the others; None as ``bands_hz`` is."""
+    if bands_hz is None:
+        return None
+    width = {nm: min(hi, fs / 2) - lo for nm, (lo, hi) in bands_hz.items()}
+    top = max(width, key=width.__getitem__, default=None)
+    return {nm: b for nm, b in bands_hz.items() if (nm == top) == widest}
+
+
+def _trend(
+    prep: Prepared, opts: AnalysisConfig, bands_hz: Mapping[str, tuple[float, float]] | None
+) -> EnvelopeTrend | None:
+    """The trend bands ``bands_hz`` of the record's start the severity reads, as
+    :func:`~bearingdiag.diagnose.assemble.side_stages` computes them (None where it does)."""
+    from bearingdiag.diagnose.severity.content import envelope_trend_bands
+
+    x_sev = None if prep.relative else prep.x[: opts.segment_max_samples]
+    if bands_hz is None or x_sev is None or not prep.fs:
+        return None
+    x_spec = prep.spectrum if x_sev.size == prep.x.size else None
+    return envelope_trend_bands(x_sev, prep.fs, bands_hz, x_spec)
+
+
+def _merged_trend(
+    bands_hz: Mapping[str, tuple[float, float]] | None,
+    a: EnvelopeTrend | None,
+    b: EnvelopeTrend | None,
+) -> EnvelopeTrend | None:
+    """The trend of every band of ``bands_hz``, in their order, from its two parts."""
+    if a is None or b is None or bands_hz is None:
+        return a if b is None else b
+    order = list(bands_hz)
+    both = sorted((*a.bands, *b.bands), key=lambda eb: order.index(eb.name))
+    return replace(a, bands=tuple(both))
 
 
 def _speed(
@@ -225,10 +278,19 @@ def _analyze_at_speed(
     *,
     severity: SeverityOptions | Mapping[str, Any] | None,
     ses_average: Any,
-    side: _Side | None = None,
+    ind: _Side | None = None,
+    trend: tuple[Any, Deferred] | None = None,
 ) -> rr.Result:
     """Frequencies, record span, bands, families, indicators, severity, result (timed);
-    ``side``: the record-only stages started ahead (:class:`_Side`), else computed here."""
+    ``ind``: the indicators started ahead (:func:`~bearingdiag.diagnose.assemble.indicator_block`
+    on a :class:`_Side`), else computed with the other record-only stages; ``trend``: the
+    trend bands resolved ahead (:func:`_trend_bands`) and the :class:`Deferred` trend of all
+    but the widest (:func:`_trend_part`), else all computed with the other record-only stages.
+
+    The other record-only stages (ISO zone, the widest trend band) start on the second thread
+    once the bands are chosen: the detection then runs here beside them, while that thread
+    would otherwise be idle (during the speed stage it searches the speed's drift, during the
+    band stage it computes the side bands; diagnose/_threads.py)."""
     timings: dict[str, float] = {"speed": time.perf_counter() - t0}
     x, fs, b = prep.x, prep.fs, ctx.bearing
     freqs = corrected_frequencies(
@@ -244,14 +306,24 @@ def _analyze_at_speed(
     bs = band_stage(x, fs, span.f_max_hz, float(fr.shaft_hz), opts, sdec=sdec,
                     ses_average=ses_average, spec=prep.spectrum, fault_hz=fr)  # fmt: skip
     timings["bands"] = time.perf_counter() - t1
+    if trend is None:
+        side = _Side(_side_stages, prep, opts, severity, ind)
+    else:
+        side = _Side(_side_stages, prep, opts, severity, ind,
+                     _trend_part(trend[0], fs, widest=True))  # fmt: skip
     t2 = time.perf_counter()
-    det = detection_stage(bs, freqs, span, refined=bool(speed.rpm_refined), opts=opts,
-                          x=x, fs=fs, sdec=sdec, spec=prep.spectrum)  # fmt: skip
+    try:
+        det = detection_stage(bs, freqs, span, refined=bool(speed.rpm_refined), opts=opts,
+                              x=x, fs=fs, sdec=sdec, spec=prep.spectrum)  # fmt: skip
+    except BaseException:
+        side.join()
+        raise
     timings["detect"] = time.perf_counter() - t2
     t3 = time.perf_counter()
-    if side is None:
-        side = _Side(_side_stages, prep, opts, severity)
     ss = side.result()
+    if trend is not None:
+        ss = replace(ss, envelope_trend=_merged_trend(trend[0], trend[1].result(),
+                                                      ss.envelope_trend))  # fmt: skip
     ind, iso = ss.indicators, ss.iso
     timings["indicators"] = time.perf_counter() - t3
     shown = det.bands[det.win_band] if det.win_band else _most_impulsive(det.bands)

@@ -419,11 +419,9 @@ def from_vibration(
         dec = decimated_for_comb(x, fs, r0, spec=spec)
         halves = halves_speeds(x, fs, r0, decimated=dec)
         if not _halves_differ(halves, tol):
-            env = drift_envelope(x, fs, r0, orders, dur, opts, spec=spec)
-            drift = drift_curve(x, fs, r0, orders, dur, opts, spec=spec, env=env)
+            drift, check = _drift_and_frames(x, fs, r0, orders, dur, opts, dec, (lo, hi), spec)
             if drift is not None:
                 return speed, drift
-            check = frame_check(x, fs, dec, orders, (lo, hi), spec=spec)
             if check is None or not check.varies:
                 why = "the speed does not vary beyond the line width"
                 return flat_profile(speed, dur, why), None
@@ -476,6 +474,51 @@ def from_vibration(
         rpm_estimate_note="mean of the speed curve tracked from the signal",
     )
     return speed, curve
+
+
+def _drift_and_frames(
+    x: np.ndarray,
+    fs: float,
+    rpm: float,
+    orders: FaultOrders,
+    dur: float,
+    opts: SpeedOptions,
+    dec: tuple[np.ndarray, float],
+    rpm_range: tuple[float, float],
+    spec: np.ndarray | None,
+) -> tuple[SpeedCurve | None, FrameSpeedCheck | None]:
+    """:func:`drift_curve` and, when it finds no drift, :func:`frame_check` (None otherwise).
+
+    The drift search runs on the analysis' second thread while the frame check runs here
+    (diagnose/_threads.py: the same code on the same inputs, so the same values; issue 16);
+    where the analysis runs inline, the frame check is computed only when no drift was found,
+    as it is read only then. The caller's :class:`~bearingdiag.diagnose._threads.Deferred`
+    pieces run here too, before the wait for the drift search."""
+    from bearingdiag.diagnose._threads import SideThread, fill, run_inline
+
+    def drift_of() -> SpeedCurve | None:
+        env = drift_envelope(x, fs, rpm, orders, dur, opts, spec=spec)
+        return drift_curve(x, fs, rpm, orders, dur, opts, spec=spec, env=env)
+
+    if run_inline():
+        drift = drift_of()
+        return drift, None if drift is not None else frame_check(
+            x, fs, dec, orders, rpm_range, spec=spec
+        )
+    job = SideThread(drift_of)
+    try:
+        check = frame_check(x, fs, dec, orders, rpm_range, spec=spec)
+        fill()  # the caller's deferred pieces, while the drift search runs on
+    except Exception:
+        # read only when no drift is found: raised only then, as when it ran after the drift
+        if job.result() is not None:
+            return job.result(), None
+        raise
+    except BaseException:
+        job.join()
+        raise
+    drift = job.result()
+    return drift, None if drift is not None else check
 
 
 def _or_halves_ramp(
