@@ -13,10 +13,11 @@ uses N cores, and a serial batch one (issue 16).
 
 from __future__ import annotations
 
+import contextlib
 import os
 import sys
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -94,9 +95,6 @@ def run(
     """
     t0 = time.perf_counter()
     out = Path(out_dir) if out_dir is not None else None
-    if out is not None:
-        out.mkdir(parents=True, exist_ok=True)
-        remove_stale_temporaries(out)
     done: dict[int, Row] = {}
     total = len(tasks)
 
@@ -123,7 +121,10 @@ def run(
         backend = "in-process" if n == 1 else f"processes:{n}"
         runner = _run_serial if n == 1 else _run_pool
         arg = n
-    try:
+    try:  # an interrupt from here on (the folder made, no task run yet) is an interrupted run
+        if out is not None:
+            out.mkdir(parents=True, exist_ok=True)
+            remove_stale_temporaries(out)
         runner(tasks, arg, finish)
     except KeyboardInterrupt:
         interrupted = True
@@ -209,23 +210,34 @@ def _run_pool(tasks: Sequence[Task], n: int, finish: Callable[[int, Row], None])
     task fails with ``BrokenProcessPool``. Tasks start in submission order, so the culprit is
     among the first ``n + 1`` unfinished ones; those are rerun one at a time on a single
     worker (each crash there names its task exactly), and the rest go back to ``n`` workers.
+
+    Ctrl-C and SIGTERM stop it at the next safe point, within :data:`_POLL_S` (see
+    :func:`_signals_at_safe_points`).
     """
     queue = list(range(len(tasks)))
-    while queue:
-        broken = _pool_round(tasks, queue, n, finish)
-        suspects, queue = broken[: n + 1], broken[n + 1 :]
-        while suspects:
-            left = _pool_round(tasks, suspects, 1, finish)
-            if left:
-                crash = RuntimeError("the worker process died analysing it")
-                finish(left[0], _crash_row(tasks[left[0]], crash))
-            suspects = left[1:]
+    with _signals_at_safe_points() as stop_point:
+        while queue:
+            broken = _pool_round(tasks, queue, n, finish, stop_point)
+            suspects, queue = broken[: n + 1], broken[n + 1 :]
+            while suspects:
+                left = _pool_round(tasks, suspects, 1, finish, stop_point)
+                if left:
+                    crash = RuntimeError("the worker process died analysing it")
+                    finish(left[0], _crash_row(tasks[left[0]], crash))
+                suspects = left[1:]
 
 
 def _pool_round(
-    tasks: Sequence[Task], indices: Sequence[int], n: int, finish: Callable[[int, Row], None]
+    tasks: Sequence[Task],
+    indices: Sequence[int],
+    n: int,
+    finish: Callable[[int, Row], None],
+    stop_point: Callable[[], None],
 ) -> list[int]:
-    """Run ``indices`` on a fresh pool; return those left unfinished by a broken pool, in order."""
+    """Run ``indices`` on a fresh pool; return those left unfinished by a broken pool, in order.
+
+    ``stop_point()`` raises the interrupt a signal left pending; it is called only here, where
+    this thread holds no lock of the executor's."""
     import multiprocessing as mp
     from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
     from concurrent.futures.process import BrokenProcessPool
@@ -241,7 +253,8 @@ def _pool_round(
         futs = {ex.submit(analyze_one, tasks[i]): i for i in indices}
         todo = set(futs)
         while todo:
-            ready, todo = wait(todo, return_when=FIRST_COMPLETED)
+            stop_point()
+            ready, todo = wait(todo, timeout=_POLL_S, return_when=FIRST_COMPLETED)
             for f in sorted(ready, key=lambda f: futs[f]):
                 i = futs.pop(f)  # drop the future: it holds the rendered report
                 try:
@@ -260,9 +273,14 @@ def _pool_round(
 
 
 def _stop_pool(ex: Any) -> None:
-    """Cancel queued tasks and terminate the workers now (do not wait for running ones)."""
-    import contextlib
+    """Cancel queued tasks and terminate the workers now (do not wait for running ones).
 
+    A worker terminated while it writes its result (a rendered report is ~0.3 MB, several
+    pipe buffers) leaves the executor's manager thread reading the rest of that message
+    forever, and ``shutdown(wait=True)`` joins that thread: the batch would hang. So once the
+    workers are dead, this process's write end of the result pipe, the last one open, is
+    closed: the manager thread's read ends (end of file), it marks the pool broken and exits.
+    """
     # take the worker handles first: shutdown() forgets them
     procs = list((getattr(ex, "_processes", None) or {}).values())
     for proc in procs:
@@ -271,7 +289,67 @@ def _stop_pool(ex: Any) -> None:
     for proc in procs:
         with contextlib.suppress(Exception):
             proc.join(timeout=5)
+            if proc.is_alive():  # terminate() ignored (stopped, or in a signal-proof wait)
+                proc.kill()
+                proc.join(timeout=5)
+    writer = getattr(getattr(ex, "_result_queue", None), "_writer", None)
+    if writer is not None and not any(p.is_alive() for p in procs):
+        with contextlib.suppress(Exception):
+            writer.close()
     ex.shutdown(wait=True, cancel_futures=True)
+
+
+#: How often the pool's loop looks for a pending Ctrl-C or SIGTERM (s): the stop's latency.
+_POLL_S = 0.1
+
+
+@contextlib.contextmanager
+def _signals_at_safe_points() -> Iterator[Callable[[], None]]:
+    """Hold Ctrl-C and SIGTERM until the caller's next ``stop_point()`` call.
+
+    A Python signal handler runs in the main thread between any two bytecodes, and the
+    ``KeyboardInterrupt`` it raises (Ctrl-C; the CLI's SIGTERM handler raises it too) could
+    land inside :func:`concurrent.futures.wait` while it holds some futures' locks (its
+    ``_AcquireFutures`` loop takes them one by one and has no ``finally``). Those locks are
+    then never released; the executor's manager thread blocks on the next of them it
+    touches, and the stop's ``shutdown(wait=True)`` waits for that thread forever. So while a
+    pool runs, each Python handler of SIGINT and SIGTERM is replaced by one that only records
+    the signal; ``stop_point()`` then calls the original handler (which raises) where no
+    executor lock is held. A signal recorded after the last ``stop_point()`` is delivered
+    when the block ends. Outside the main thread (no signal reaches it) nothing changes.
+
+    Yields
+    ------
+    callable
+        ``stop_point()``: call the original handler of a recorded signal, if any.
+    """
+    import signal
+    import threading
+
+    pending: list[int] = []
+    saved: dict[int, Any] = {}
+
+    def record(signum: int, _frame: object) -> None:
+        pending.append(signum)
+
+    def stop_point() -> None:
+        if pending:
+            signum = pending[0]
+            pending.clear()
+            saved[signum](signum, None)
+
+    try:  # a signal while the handlers are swapped: the finally restores what was saved
+        if threading.current_thread() is threading.main_thread():
+            for signum in (signal.SIGINT, signal.SIGTERM):
+                handler = signal.getsignal(signum)
+                if callable(handler):  # SIG_DFL / SIG_IGN stay as they are
+                    saved[signum] = handler
+                    signal.signal(signum, record)
+        yield stop_point
+    finally:
+        for signum, handler in saved.items():
+            signal.signal(signum, handler)
+    stop_point()
 
 
 def _crash_row(task: Task, exc: BaseException) -> Row:

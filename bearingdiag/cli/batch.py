@@ -264,14 +264,18 @@ def _execute(
         stop["signal"] = signum
         raise KeyboardInterrupt
 
-    old_term = signal.signal(signal.SIGTERM, on_term)
     where = (
         f"Dask scheduler {scheduler}" if scheduler else f"{jobs or os.cpu_count() or 1} process(es)"
     )
-    if progress.bar is None:
-        err(f"{len(tasks)} recordings, {where}, output in {out}")
+    old_term = signal.signal(signal.SIGTERM, on_term)
     try:
-        progress.start(len(tasks))
+        try:
+            if progress.bar is None:
+                err(f"{len(tasks)} recordings, {where}, output in {out}")
+            progress.start(len(tasks))
+        except KeyboardInterrupt:  # stopped before the run began (bt.run handles it after)
+            err("interrupted: no recording analysed")
+            raise typer.Exit(143 if stop["signal"] == signal.SIGTERM else 130) from None
         try:
             outcome = bt.run(
                 tasks, out, jobs=jobs, scheduler=scheduler, on_row=progress.on_row, sink=sink
