@@ -63,6 +63,7 @@ from bearingdiag.diagnose.joint_null import (  # noqa: F401  (names of this modu
     significance_db,
     weibull_floor,
 )
+from bearingdiag.diagnose.joint_shaft import _mirrored, _off_comb, offset_pattern, resolved
 from bearingdiag.report.result import FamilyEvidence, clean_json
 
 if TYPE_CHECKING:
@@ -94,9 +95,9 @@ class JointConfig:
     floor_fraction, min_floor_bins : float, int
         Floor region: ±10 % of the line frequency and at least 30 bins a side.
     mirror_ratio, mirror_window : float
-        Mirror test (:func:`_mirrored`): a line within ``mirror_window`` (relative) of a shaft
-        harmonic is the shaft's when its mirror image holds ≥ ``mirror_ratio`` of its power
-        (6 dB below it).
+        Mirror test (:func:`~bearingdiag.diagnose.joint_shaft._mirrored`): a line within
+        ``mirror_window`` (relative) of a shaft harmonic is the shaft's when its mirror image
+        holds ≥ ``mirror_ratio`` of its power (6 dB below it).
     """
 
     n_harmonics: int = 4
@@ -118,7 +119,8 @@ class LineTerm:
     (0 = the harmonic itself), ``power`` the normalised power of its two bins at the found
     fundamental (2 on average under the null), ``beta`` the fitted floor shape. ``confirms``:
     a sideband that counts in the series' confirmation (an inner-race sideband of a harmonic
-    that lies outside every shaft harmonic's slip window, :func:`_off_comb`).
+    that lies outside every shaft harmonic's slip window,
+    :func:`~bearingdiag.diagnose.joint_shaft._off_comb`).
     """
 
     multiple: float
@@ -371,6 +373,19 @@ def joint_test(
     own_at = _own_positions(fault, f0, mod, cfg.n_harmonics)
     side_conf = fault == "inner" and mod > 0 and cfg.sideband_confirm
     slip = (tolerance, guard_bins * res)
+    # a fundamental inside a shaft harmonic's slip window puts every harmonic inside one (the
+    # relative gap is the same at every k): there the record's resolution decides which of
+    # its sidebands are non-integer orders, unless the lines are the shaft comb modulated at
+    # a constant offset (issue 14.3; methods.md §6)
+    by_res = (
+        side_conf
+        and not _off_comb(f0, shaft_hz, *slip)
+        and not offset_pattern(amplitude, res, f0, shaft_hz, cfg.n_harmonics)
+    )
+
+    def _confirms(f_k: float) -> bool:
+        return _off_comb(f_k, shaft_hz, *slip) or (by_res and resolved(f_k, res, shaft))
+
     for c, (mult, order, beta, masked) in zip(contrib, metas, strict=True):
         at = mult * f0 + order * mod
         if (
@@ -388,22 +403,10 @@ def joint_test(
                 power=float(c[ib]),
                 beta=beta,
                 masked=masked,
-                confirms=bool(side_conf and order != 0 and _off_comb(mult * f0, shaft_hz, *slip)),
+                confirms=bool(side_conf and order != 0 and _confirms(mult * f0)),
             )
         )
     return _summarise(lines, n_eff, f0)
-
-
-def _off_comb(f_hz: float, shaft_hz: float, tolerance: float, guard_hz: float) -> bool:
-    """True when ``f_hz`` lies outside the slip window (± ``tolerance``, ± ``guard_hz``) of every
-    shaft harmonic n·f_s: a line there cannot be a shaft line moved by slip or by the rpm's
-    error, so it is a non-integer order. A modulation sideband k·f ± m·f_s has the same gap to
-    the shaft comb as its harmonic k·f, so it is a non-integer order exactly when that is
-    (issue 14.3)."""
-    if shaft_hz <= 0:
-        return False
-    n = round(f_hz / shaft_hz)
-    return n < 1 or abs(f_hz - n * shaft_hz) > tolerance * f_hz + guard_hz
 
 
 def _own_positions(fault: str, f0: float, mod: float, n_harm: int) -> np.ndarray:
@@ -485,51 +488,6 @@ def _best(contrib: list[np.ndarray], metas: list[tuple[float, int, float, bool]]
     """Index of the grid fundamental with the largest sum over the unmasked lines."""
     live = [c for c, m in zip(contrib, metas, strict=True) if not m[3]]
     return int(np.argmax(np.sum(live, axis=0))) if live else 0
-
-
-def _mirrored(
-    amplitude: np.ndarray,
-    res: float,
-    at_hz: float,
-    shaft_hz: float,
-    power: float,
-    cfg,
-    own_at: np.ndarray | None = None,
-) -> bool:
-    """True when a line near a shaft harmonic n·f_s has a mirror partner at 2n·f_s − f.
-
-    Amplitude or phase modulation of a shaft line (speed fluctuation, electrical pole-pass
-    modulation of a motor) puts *symmetric* sidebands around n·f_s; a bearing line near a
-    shaft harmonic has no partner on the other side. A line within the slip window of a shaft
-    harmonic whose mirror holds at least ``mirror_ratio`` of its power is therefore the
-    shaft's, not evidence for the family — unless the mirror image is itself one of the
-    family's own lines (``own_at``, e.g. a ball defect's cage-rate sideband), which the family
-    predicts and a shaft modulation does not explain better. The mirror need not stand above
-    the noise itself: a modulation's sidebands are often unequal (amplitude and phase
-    modulation together), and asking the weaker one to be a line of its own (p < 0.01) called
-    4 of the 17 healthy ADI records "inner" (session 17, docs/validation.md). The price: a
-    bearing line near a shaft harmonic at 3× the floor's mean power (normalised 6.7) is masked
-    by a noise mirror about half the time (two Exp(1) bins exceed 1.7 with probability 0.49).
-    """
-    n_ord = round(at_hz / shaft_hz)
-    if n_ord < 1:
-        return False
-    gap = at_hz - n_ord * shaft_hz
-    if abs(gap) < 1.5 * res or abs(gap) > cfg.mirror_window * at_hz + 2 * res:
-        return False
-    m = n_ord * shaft_hz - gap
-    if own_at is not None and own_at.size:
-        d = np.abs(own_at - m)
-        if np.any((d <= 1.5 * res) & (np.abs(own_at - at_hz) > 1.5 * res)):
-            return False
-    i = math.floor(m / res)
-    j = math.floor(at_hz / res)
-    if i < 1 or i + 1 >= amplitude.size or j + 1 >= amplitude.size:
-        return False
-    # the mirror's power on the line's own floor scale: the ratio of the two bin pairs
-    a_line = float(amplitude[j] ** 2 + amplitude[j + 1] ** 2)
-    a_mir = float(amplitude[i] ** 2 + amplitude[i + 1] ** 2)
-    return a_line > 0 and a_mir >= cfg.mirror_ratio * a_line and power > 0
 
 
 def family_joint_test(
