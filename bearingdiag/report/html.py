@@ -20,6 +20,7 @@ from bearingdiag.report.wording import (
     BAND_METHODS,
     COLUMN_NOTES,
     METHODS_DOC,
+    band_column_note,
     band_text,
     impulsiveness_text,
 )
@@ -204,6 +205,7 @@ def report_context(
                 "harmonics": f"{sum(1 for h in hs if h.get('passed'))}/{len(hs)}",
                 "sidebands": f"{sum(1 for s in sb if s.get('passed'))}/{len(sb)}" if sb else "—",
                 "sidebands_confirmed": bool(ev.get("sidebands_confirmed")),
+                "band_method": ev.get("band_method") or "",
                 "explained_by": ev.get("explained_by"),
                 "p_value": ev.get("p_value"),
                 "winner": ev.get("fault") == fault,
@@ -266,6 +268,7 @@ def report_context(
         "band_method_text": BAND_METHODS.get(str(band.get("method")), ""),
         "impulsiveness_text": impulsiveness_text(band),
         "column_notes": COLUMN_NOTES,
+        "band_note": band_column_note(f["band_method"] for f in families),
         "methods_doc": METHODS_DOC,
         "families": families,
         "freq_rows": freq_rows,

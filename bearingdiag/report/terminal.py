@@ -12,6 +12,7 @@ from bearingdiag.report.wording import (
     BAND_METHODS,
     COLUMN_NOTES,
     METHODS_DOC,
+    band_column_note,
     band_text,
     impulsiveness_text,
 )
@@ -163,6 +164,7 @@ def render_result(res: Result, *, timings: bool = False) -> None:
     c.print(_evidence_table(res))
     for col, note in COLUMN_NOTES.items():
         c.print(f"[dim]{col}: {note}[/]")
+    c.print(f"[dim]band: {band_column_note(e.band_method for e in res.evidence)}[/]")
     c.print(f"[dim](method: {METHODS_DOC} §4–7)[/]")
     b = res.band.to_dict()
     what = BAND_METHODS.get(str(b.get("method")))

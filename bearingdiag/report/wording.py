@@ -9,6 +9,7 @@ analysis band and the evidence columns the same way. The methods are explained i
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from typing import Any
 
 #: Where the method behind each column and band is written up.
@@ -32,9 +33,39 @@ COLUMN_NOTES = {
     "margin dB": "the family's fundamental line above the local noise floor of the envelope "
     "spectrum",
     "H2/H3 dB": "the same for its 2nd and 3rd harmonics (–: no line found)",
-    "band": "where the envelope was taken: kurtogram = the most impulsive band (Antoni 2007), "
-    "cpw = the cepstrally pre-whitened signal, whole band (Borghesani et al. 2013)",
 }
+
+#: Each band method in a few words, for the evidence table's ``band`` column.
+BAND_SHORT = {
+    "kurtogram": "the most impulsive band (Antoni 2007)",
+    "kurtogram-low": "the most impulsive band below the demodulation floor (Antoni 2007)",
+    "targeted": "the kurtogram-tree cell whose envelope spectrum holds the strongest fault"
+    " series (Smith et al. 2019)",
+    "cpw": "the cepstrally pre-whitened signal, whole band (Borghesani et al. 2013)",
+    "drs": "after discrete/random separation (Antoni & Randall 2004)",
+    "full": "the whole band",
+}
+
+
+def band_column_note(methods: Iterable[str]) -> str:
+    """The ``band`` column's note: every band method the evidence table names, explained.
+
+    Parameters
+    ----------
+    methods : iterable of str
+        The table's ``band`` column (the evidence's ``band_method``), in row order.
+
+    Returns
+    -------
+    str
+        Starts in lower case; each method once, in the order the table first names it.
+
+    >>> band_column_note(["full", "full"])
+    'where the envelope was taken: full = the whole band'
+    """
+    named = dict.fromkeys(str(m) for m in methods)
+    parts = [f"{m} = {BAND_SHORT.get(m, f'see {METHODS_DOC} §4')}" for m in named]
+    return "where the envelope was taken: " + ", ".join(parts)
 
 
 def _finite(v: Any) -> float | None:
@@ -103,8 +134,10 @@ def impulsiveness_text(band: dict[str, Any], threshold: float = 3.0) -> str:
 
 __all__ = [
     "BAND_METHODS",
+    "BAND_SHORT",
     "COLUMN_NOTES",
     "METHODS_DOC",
+    "band_column_note",
     "band_edges_hz",
     "band_text",
     "impulsiveness_text",
