@@ -12,7 +12,11 @@ included) and the peak RSS of each worker, and checks that both runs wrote byte-
 summaries. Beside the wall times it prints the CPU seconds of each run (the run's process and
 its workers): on a machine shared with other work the wall ratio also measures the others, while
 ``2 × CPU(1 job) / CPU(2 jobs)`` is the speed-up two free cores would give if the work divides
-evenly (what parallel start-up and result transfer cost shows there as extra CPU).
+evenly (what parallel start-up and result transfer cost shows there as extra CPU). A "costs"
+line then splits what the 2-worker run pays that the 1-worker run does not: the CPU outside
+the tasks (each worker's start-up and the parent's share, from the rows' ``cpu_s``), the
+tasks' own CPU on 1 and 2 workers, each worker's start-up in wall time (from ``run()`` to its
+first task) and the idle tail at the end of the queue.
 
 Each configuration runs ``--repeat`` times (default 3), alternating 1 and 2 workers so that a
 change of the machine's load falls on both; the fastest run is kept for the table, and the
@@ -97,13 +101,27 @@ def _child(folder: str, out: str, jobs: int, html: bool) -> None:
     files = bt.discover([folder]).files
     tasks = bt.plan(files, html=html)
     stamps: list[float] = []
-    outcome = bt.run(tasks, out, jobs=jobs, on_row=lambda *_: stamps.append(time.perf_counter()))
+    arrived: list[tuple[float, object]] = []
+
+    def on_row(row: object, *_: object) -> None:
+        stamps.append(time.perf_counter())
+        arrived.append((stamps[-1], row))
+
+    t_run = time.perf_counter()
+    outcome = bt.run(tasks, out, jobs=jobs, on_row=on_row)
     bt.write_reports(outcome, out, html=html)
     wall = time.perf_counter() - t0
     peak: dict[int, float] = {}
     for r in outcome.rows:
         if r.peak_rss_mb is not None:
             peak[r.worker_pid] = max(peak.get(r.worker_pid, 0.0), r.peak_rss_mb)
+    # per worker: when its first task started (its start-up, from run()), when its last
+    # result arrived, and the CPU its tasks used
+    first: dict[int, float] = {}
+    last: dict[int, float] = {}
+    for t, r in arrived:
+        first.setdefault(r.worker_pid, t - r.elapsed_s - t_run)
+        last[r.worker_pid] = t - t_run
     print(
         json.dumps(
             {
@@ -117,6 +135,10 @@ def _child(folder: str, out: str, jobs: int, html: bool) -> None:
                 if len(stamps) > jobs
                 else None,
                 "task_s": sum(r.elapsed_s for r in outcome.rows),
+                "task_cpu_s": sum(r.cpu_s for r in outcome.rows),
+                "startup_s": sorted(first.values()),
+                # the tail: how long the first worker to finish waited for the last one
+                "end_idle_s": max(last.values()) - min(last.values()) if last else 0.0,
                 "peak_rss_mb": sorted(peak.values()),
             }
         )
@@ -162,6 +184,28 @@ def _print_spread(runs: dict[int, list[dict]]) -> None:
     print(
         f"  speed-up: best/best {walls[1][0] / walls[2][0]:.2f}, median/median {med:.2f}, "
         f"best 1 worker / worst 2 workers {walls[1][0] / walls[2][-1]:.2f}"
+    )
+
+
+def _print_costs(runs: dict[int, list[dict]]) -> None:
+    """What the 2-worker run pays that the 1-worker run does not, medians of the repeats:
+    CPU outside the tasks (the workers' start-up and the parent's share), the workers'
+    start-up in wall time (run() to their first task), the idle tail at the end of the
+    queue, and the tasks' own CPU (higher on 2 workers when two busy cores slow each other)."""
+    import statistics
+
+    def med(j: int, key: str) -> float:
+        return statistics.median(float(r[key]) for r in runs[j])
+
+    outside = {j: statistics.median(r["cpu_s"] - r["task_cpu_s"] for r in runs[j]) for j in runs}
+    ups = [statistics.median(r["startup_s"][k] for r in runs[2]) for k in range(2)]
+    up1 = statistics.median(r["startup_s"][0] for r in runs[1])
+    print(
+        f"  costs (medians): CPU outside the tasks {outside[1]:.2f} s (1 worker) vs "
+        f"{outside[2]:.2f} s (2 workers); tasks' CPU {med(1, 'task_cpu_s'):.2f} vs "
+        f"{med(2, 'task_cpu_s'):.2f} s ({med(2, 'task_cpu_s') / med(1, 'task_cpu_s'):.3f}x); "
+        f"2 workers' start-up (run() to first task) {ups[0]:.2f} and {ups[1]:.2f} s, "
+        f"1 worker {up1:.2f} s; idle tail {med(2, 'end_idle_s'):.2f} s"
     )
 
 
@@ -221,6 +265,7 @@ def main(argv: list[str]) -> None:
                 print(f"  {r['errors']} recordings failed: the figures above are not valid")
                 invalid = True
         _print_spread(runs)
+        _print_costs(runs)
         same = (outs[1] / "summary.csv").read_bytes() == (outs[2] / "summary.csv").read_bytes()
         print(f"  summary.csv identical for 1 and 2 workers: {same}")
         verdict.append(thr / base)

@@ -14,10 +14,12 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
 from bearingdiag import batch as bt
+from bearingdiag.batch import backends
 from bearingdiag.errors import ConfigError
 
 REPO = Path(__file__).resolve().parents[1]
@@ -608,6 +610,45 @@ def test_a_worker_that_dies_costs_only_its_own_recording(fleet: Path, tmp_path: 
         if name != "crash":
             assert by_name[name].error is None, by_name[name].error
             assert by_name[name].fault == name.split("_")[1].replace("healthy", "none")
+
+
+def _long_copy(sample: str, dest: Path, repeat: int) -> Path:
+    """The sample recording ``repeat`` times over (a longer record of the same machine)."""
+    import soundfile as sf
+
+    x, fs = sf.read(SAMPLES / f"{sample}.wav", dtype="float32")
+    dest.parent.mkdir(parents=True, exist_ok=True)
+    sf.write(dest, np.tile(x, repeat), fs, subtype="FLOAT")
+    shutil.copyfile(SAMPLES / f"{sample}.yaml", dest.with_suffix(".yaml"))
+    return dest
+
+
+def test_the_largest_recordings_are_submitted_first(tmp_path: Path) -> None:
+    # longest processing time first: the last tasks to start are the short ones, so no
+    # worker is left analysing a long record alone at the end (Graham 1969)
+    src = tmp_path / "in"
+    for name, repeat in (("a", 3), ("b", 1), ("c", 5), ("d", 1), ("e", 3)):
+        _long_copy("outer", src / f"{name}.wav", repeat)
+    tasks = bt.plan(bt.discover([src]).files, html=False)
+    order = [Path(tasks[i].file).stem for i in backends._largest_first(tasks)]
+    assert order == ["c", "a", "e", "b", "d"]  # ties keep the path order
+
+
+def test_a_worker_that_dies_on_the_largest_file_costs_only_that_file(tmp_path: Path) -> None:
+    # the crash is submitted first (largest); the survivors' reruns keep submission order
+    src = tmp_path / "in"
+    _long_copy("healthy", src / "crash.wav", 4)
+    names = ["a_outer", "b_inner", "d_ball", "e_healthy"]
+    for name, sample in zip(names, ("outer", "inner", "ball", "healthy"), strict=True):
+        _copy_sample(sample, src / f"{name}.wav")
+    tasks = bt.plan(bt.discover([src]).files, html=False, analyzer=crashing_analyzer)
+    assert Path(tasks[backends._largest_first(tasks)[0]].file).stem == "crash"
+    outcome = bt.run(tasks, tmp_path / "out", jobs=2)
+    by_name = {Path(r.file).stem: r for r in outcome.rows}
+    assert by_name["crash"].error_kind == "internal" and "died" in by_name["crash"].error
+    for name in names:
+        assert by_name[name].error is None, by_name[name].error
+        assert by_name[name].fault == name.split("_")[1].replace("healthy", "none")
 
 
 def test_help_documents_exit_codes_and_imports_stay_light() -> None:

@@ -147,7 +147,7 @@ def run(
 
 def _run_serial(tasks: Sequence[Task], _n: int, finish: Callable[[int, Row], None]) -> None:
     """One job, one core: each analysis runs its stages on this thread, as a pool worker does."""
-    _import_analysis()
+    _import_analysis(report=any(t.html for t in tasks))
     from bearingdiag.diagnose.pipeline import inline_side_stages
 
     with inline_side_stages():
@@ -155,9 +155,10 @@ def _run_serial(tasks: Sequence[Task], _n: int, finish: Callable[[int, Row], Non
             finish(i, analyze_one(t))
 
 
-def _worker_init() -> None:
+def _worker_init(report: bool = False) -> None:
     """Worker start-up: leave Ctrl-C to the parent; one thread per worker process; the
-    analysis imported with the garbage collector paused (issue 16: importing numpy, scipy and
+    analysis (and with ``report`` the HTML report's modules) imported with the garbage
+    collector paused (issue 16: importing numpy, scipy and
     pydantic builds ~10⁵ long-lived objects and almost no garbage, which the collector would
     traverse over and over; what they built is then frozen, :func:`gc.freeze`, as the CLI's
     own run does in :func:`bearingdiag.cli._common.resume_gc`)."""
@@ -167,20 +168,63 @@ def _worker_init() -> None:
     for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"):
         os.environ.setdefault(var, "1")
     _exit_with_parent()
-    _import_analysis()
+    _import_analysis(report)
 
 
-def _import_analysis() -> None:
-    """Import the analysis every task runs with the garbage collector paused, then freeze
-    what the imports built and resume it (a pool worker's start-up and a serial batch's
-    first task alike)."""
+#: What every task imports on its first call besides the analysis: the readers, the
+#: sidecar's YAML, the severity cache's model version, the Hertz solver (scipy.optimize).
+_TASK_MODULES = (
+    "bearingdiag.io",
+    "soundfile",
+    "yaml",
+    "bearingdiag.sim.params",
+    "scipy.optimize",
+    "scipy.integrate",
+)
+
+#: What rendering an HTML report imports on its first call (matplotlib, jinja2, scipy.signal).
+_REPORT_MODULES = (
+    "bearingdiag.report.html",
+    "bearingdiag.report.plots",
+    "jinja2",
+    "matplotlib.figure",
+    "matplotlib.backends.backend_agg",
+    "matplotlib.patches",
+    "scipy.signal",
+)
+
+
+def _import_analysis(report: bool = False) -> None:
+    """Import what the tasks run with the garbage collector paused, then freeze what the
+    imports built and resume it (a pool worker's start-up and a serial batch's first task
+    alike).
+
+    Besides the analysis, the modules each task would import on its first call
+    (:data:`_TASK_MODULES`, and :data:`_REPORT_MODULES` when the reports are rendered):
+    imported there, after the freeze, matplotlib's objects stayed in the collector's oldest
+    generation, which every full collection of every later report traverses again (issue
+    16: frozen, an HTML task's CPU is ~10 % lower). A module that fails to import here is
+    left to the task that needs it, which reports it on its own row.
+
+    Parameters
+    ----------
+    report : bool
+        The tasks render HTML reports.
+    """
     import gc
+    import importlib
 
+    # a process that imported the analysis already (a library caller's, a test run's) is
+    # left as it is: freezing its heap would keep whatever garbage it holds for good
     if "bearingdiag.diagnose.pipeline" in sys.modules or not gc.isenabled():
         return
     gc.disable()
     try:
         import bearingdiag.diagnose.pipeline  # noqa: F401
+
+        for name in _TASK_MODULES + (_REPORT_MODULES if report else ()):
+            with contextlib.suppress(Exception):
+                importlib.import_module(name)
     finally:
         gc.freeze()
         gc.enable()
@@ -211,10 +255,14 @@ def _run_pool(tasks: Sequence[Task], n: int, finish: Callable[[int, Row], None])
     among the first ``n + 1`` unfinished ones; those are rerun one at a time on a single
     worker (each crash there names its task exactly), and the rest go back to ``n`` workers.
 
+    The largest files are submitted first (:func:`_largest_first`): the last task to start
+    is then a small one, and the workers finish nearly together instead of one analysing a
+    long record alone at the end.
+
     Ctrl-C and SIGTERM stop it at the next safe point, within :data:`_POLL_S` (see
     :func:`_signals_at_safe_points`).
     """
-    queue = list(range(len(tasks)))
+    queue = _largest_first(tasks)
     with _signals_at_safe_points() as stop_point:
         while queue:
             broken = _pool_round(tasks, queue, n, finish, stop_point)
@@ -227,6 +275,25 @@ def _run_pool(tasks: Sequence[Task], n: int, finish: Callable[[int, Row], None])
                 suspects = left[1:]
 
 
+def _largest_first(tasks: Sequence[Task]) -> list[int]:
+    """Task indices by file size, largest first (ties and unreadable sizes in path order).
+
+    The analysis' cost grows with the record's length, and the file's size stands for it
+    (one format per batch as a rule; a compressed FLAC counts for less than it costs). So
+    this is, nearly, the longest-processing-time-first order of list scheduling: on ``m``
+    workers it finishes within 4/3 − 1/(3m) of the best possible, against 2 − 1/m for an
+    arbitrary order (Graham 1969, "Bounds on multiprocessing timing anomalies").
+    """
+
+    def size(i: int) -> int:
+        try:
+            return os.path.getsize(tasks[i].file)
+        except OSError:
+            return 0
+
+    return sorted(range(len(tasks)), key=lambda i: -size(i))
+
+
 def _pool_round(
     tasks: Sequence[Task],
     indices: Sequence[int],
@@ -234,7 +301,8 @@ def _pool_round(
     finish: Callable[[int, Row], None],
     stop_point: Callable[[], None],
 ) -> list[int]:
-    """Run ``indices`` on a fresh pool; return those left unfinished by a broken pool, in order.
+    """Run ``indices`` on a fresh pool, submitted in that order; return those left unfinished
+    by a broken pool, in the same order.
 
     ``stop_point()`` raises the interrupt a signal left pending; it is called only here, where
     this thread holds no lock of the executor's."""
@@ -247,6 +315,7 @@ def _pool_round(
         max_workers=max(1, min(n, len(indices))),
         mp_context=mp.get_context("spawn"),
         initializer=_worker_init,
+        initargs=(any(tasks[i].html for i in indices),),
     )
     broken: list[int] = []
     try:
@@ -269,7 +338,8 @@ def _pool_round(
         _stop_pool(ex)
         raise
     ex.shutdown(wait=True)
-    return sorted(broken)
+    lost = set(broken)
+    return [i for i in indices if i in lost]  # in submission order
 
 
 def _stop_pool(ex: Any) -> None:

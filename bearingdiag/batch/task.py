@@ -125,6 +125,9 @@ class Row:
         The HTML report failed (the analysis and JSON are still good).
     elapsed_s : float
         Wall time of the task in the worker.
+    cpu_s : float
+        CPU time of the task in the worker (all its threads), so a run's CPU outside the
+        tasks (each worker's start-up, the parent's share) can be told from the analyses'.
     worker_pid : int
         Process that ran it.
     peak_rss_mb : float or None
@@ -157,6 +160,7 @@ class Row:
     html_path: str | None = None
     report_error: str | None = None
     elapsed_s: float = 0.0
+    cpu_s: float = 0.0
     worker_pid: int = 0
     peak_rss_mb: float | None = None
     content_sha256: str | None = None
@@ -206,6 +210,7 @@ def analyze_one(task: Task) -> Row:
         ``SystemExit`` pass through).
     """
     t0 = time.perf_counter()
+    c0 = time.process_time()
     p = task.params
     base: dict[str, Any] = {"file": task.file, "stem": task.stem, "asset": p.asset}
     try:
@@ -225,6 +230,7 @@ def analyze_one(task: Task) -> Row:
     return replace(
         row,
         elapsed_s=time.perf_counter() - t0,
+        cpu_s=time.process_time() - c0,
         worker_pid=os.getpid(),
         peak_rss_mb=_peak_rss_mb(),
     )
