@@ -420,8 +420,8 @@ _FLAT_NOTE = (
 
 #: detection.flat_comb_ungated: the confidence of a series the option keeps is at most even
 #: odds. Such a series is an impact train at BPFO below the floor in a band that is not
-#: impulsive, without first harmonics and with nothing in the carriers above; a wide spall
-#: and a healthy bearing's load-zone entry both make it, and nothing measured in the record
+#: impulsive, without first harmonics, at low carriers; a wide spall and a healthy
+#: bearing's load-zone entry both make it, and nothing measured in the record
 #: separates the two (the two-edge pattern of the load zone, the envelope's harmonic decay, a
 #: healthy twin's modulation depth: ``benchmarks/load_zone_edges.py``, validation.md). Of two
 #: explanations the evidence does not order, the fault is given no more than half.
