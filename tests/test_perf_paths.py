@@ -175,3 +175,83 @@ def test_an_error_in_the_side_bands_thread_is_raised_by_analyze(monkeypatch):
     rec = Recording(rng.standard_normal(40_000), 20_000.0, "m/s^2")
     with pytest.raises(RuntimeError, match="side bands failed"):
         pipeline.analyze(rec, "skf-6205", rpm=1797)
+
+
+def test_the_half_length_real_fft_in_single_precision_equals_scipys():
+    """dsp/_fft.py's rfft_head / irfft_head on float32 samples (complex64 bins): the same bins
+    and samples as scipy's real transforms in double, to single-precision rounding (a length
+    with factors 7 and 11, taken by the half-length complex FFT, and an odd one)."""
+    import scipy.fft as sfft
+
+    from bearingdiag.dsp._fft import irfft_head, rfft_head
+
+    rng = np.random.default_rng(3)
+    for m in (400_950, 95_040, 177_147):
+        x = rng.standard_normal(m)
+        ref = sfft.rfft(x)[:2000]
+        got = rfft_head(x.astype(np.float32), 2000)
+        assert got.dtype == np.complex64
+        assert np.max(np.abs(got - ref)) < 1e-6 * np.max(np.abs(ref))
+        spec = np.zeros(m // 2 + 1, dtype=complex)
+        spec[:2000] = ref
+        back = irfft_head(ref.astype(np.complex64), m)
+        assert back.dtype == np.float32
+        want = sfft.irfft(spec, n=m)
+        assert np.max(np.abs(back - want)) < 1e-6 * np.max(np.abs(want))
+
+
+def test_the_trend_bands_in_single_precision_equal_the_double_precision_ones():
+    """The severity's envelope trend bands are computed in single precision (issue 16): their
+    values equal the same method in double (the band's analytic signal at ~2x its bandwidth,
+    |x_a|, ideal low-pass) to 1e-5 relative, far below any trend a user reads."""
+    import math
+
+    import scipy.fft as sfft
+    from synth import impulse_train
+
+    from bearingdiag.diagnose.severity.content import envelope_trend_bands
+    from bearingdiag.sim.params import GRAVITY_M_S2
+
+    fs = 50_000.0
+    x = impulse_train(160.0, fs, 4.0, f_mod=30.0, snr_db=-5, seed=2)
+    bands = {"ENV3": (500.0, 10_000.0), "ENV4": (5_000.0, 40_000.0)}
+    got = envelope_trend_bands(x, fs, bands)
+    n = x.size
+    spec = sfft.rfft(x - x.mean())
+    for eb, (lo, hi) in zip(got.bands, bands.values(), strict=True):
+        top = min(hi, fs / 2)
+        k1, k2 = math.ceil(lo * n / fs), min(n // 2, math.floor(top * n / fs))
+        nb = k2 - k1 + 1
+        m = min(sfft.next_fast_len(2 * nb + 4), n)
+        full = np.zeros(m, dtype=complex)
+        full[:nb] = 2 * spec[k1 : k2 + 1]
+        env = np.abs(sfft.ifft(full)) * (m / n) / GRAVITY_M_S2
+        es = sfft.rfft(env - env.mean())
+        es[np.arange(es.size) * (fs / n) > eb.envelope_lowpass_hz] = 0.0
+        env_f = sfft.irfft(es, m) + env.mean()
+        assert math.isclose(eb.rms_g, float(np.sqrt(np.mean(env_f**2))), rel_tol=1e-5)
+        assert math.isclose(eb.pk_pk_g, float(env_f.max() - env_f.min()), rel_tol=1e-5)
+
+
+def test_the_drift_envelope_at_its_lowest_alias_free_rate_is_the_full_rate_one():
+    """squared_envelope_lowrate forms the band signal at nb + L samples for the L lags of its
+    squared envelope it keeps (no lag kept aliases there), not 2·nb: the low-passed squared
+    envelope equals the one from the band signal at twice its bandwidth, to single-precision
+    rounding (dsp/envelope.py's n_lags)."""
+    import scipy.fft as sfft
+
+    from bearingdiag.dsp.envelope import _analytic_band_from_rfft
+    from bearingdiag.dsp.speed_drift import squared_envelope_lowrate
+
+    rng = np.random.default_rng(5)
+    fs, n = 50_000.0, 2**17
+    x = rng.standard_normal(n)
+    band, f_keep = (2_400.0, 22_500.0), 450.0
+    e, fs_e = squared_envelope_lowrate(x, fs, band, f_keep)
+    spec = sfft.rfft(x)
+    z, fs_z, _ = _analytic_band_from_rfft(spec, n, fs, band, True)  # 2·nb, double
+    full = np.abs(z) ** 2
+    m = e.size
+    ref = sfft.irfft(sfft.rfft(full - full.mean())[: m // 2 + 1], m) * (m / full.size)
+    assert fs_e == fs_z * m / full.size
+    assert np.max(np.abs(e - ref)) < 1e-5 * np.max(np.abs(ref))

@@ -31,7 +31,7 @@ def rfft_head(x: np.ndarray, keep: int) -> np.ndarray:
     Parameters
     ----------
     x : numpy.ndarray
-        Real samples (float64).
+        Real samples (float64, or float32: then in single precision, complex64 bins).
     keep : int
         Bins wanted, 1 <= keep <= x.size // 2 + 1.
 
@@ -42,17 +42,18 @@ def rfft_head(x: np.ndarray, keep: int) -> np.ndarray:
     """
     m = x.size
     keep = min(int(keep), m // 2 + 1)
-    if not _by_half(m) or x.dtype != np.float64:
+    ctype = _COMPLEX.get(x.dtype)
+    if not _by_half(m) or ctype is None:
         return sfft.rfft(x)[:keep]
     half = m // 2
-    z = np.ascontiguousarray(x).view(np.complex128)  # z[t] = x[2t] + i x[2t+1]
+    z = np.ascontiguousarray(x).view(ctype)  # z[t] = x[2t] + i x[2t+1]
     zf = sfft.fft(z)
     k = np.arange(keep)
     a = zf[k % half]
     b = np.conj(zf[(half - k) % half])
     even = 0.5 * (a + b)  # the DFT of x[0::2]
     odd = -0.5j * (a - b)  # the DFT of x[1::2]
-    return even + np.exp(-2j * np.pi * k / m) * odd
+    return even + np.exp(-2j * np.pi * k / m).astype(ctype, copy=False) * odd
 
 
 def irfft_head(head: np.ndarray, m: int) -> np.ndarray:
@@ -62,34 +63,41 @@ def irfft_head(head: np.ndarray, m: int) -> np.ndarray:
     Parameters
     ----------
     head : numpy.ndarray
-        Complex bins 0..K − 1 (the rest are zero), K <= m // 4.
+        Complex bins 0..K − 1 (the rest are zero), K <= m // 4; complex64 bins give the
+        samples in single precision (float32).
     m : int
         Length of the real output.
 
     Returns
     -------
     numpy.ndarray
-        The ``m`` real samples (float64), equal to scipy's irfft to rounding.
+        The ``m`` real samples (float64, or float32 from complex64 bins), equal to scipy's
+        irfft to rounding.
     """
     kk = head.size
+    ctype = np.complex64 if head.dtype == np.complex64 else np.complex128
     if not _by_half(m) or 4 * kk > m:
-        spec = np.zeros(m // 2 + 1, dtype=np.complex128)
+        spec = np.zeros(m // 2 + 1, dtype=ctype)
         spec[:kk] = head
         return sfft.irfft(spec, n=m)
     half = m // 2
-    h = head.astype(np.complex128)
+    h = head.astype(ctype)  # a copy: bin 0 is set below
     h[0] = h[0].real  # irfft reads bin 0 (and the Nyquist bin) as real
     k = np.arange(kk)
-    tw = np.exp(2j * np.pi * k / m)  # W^-k
-    zf = np.zeros(half, dtype=np.complex128)
+    tw = np.exp(2j * np.pi * k / m).astype(ctype, copy=False)  # W^-k
+    zf = np.zeros(half, dtype=ctype)
     # Z[k] = E[k] + i·O[k] with E[k] = (X[k] + X*[M − k])/2, O[k] = (X[k] − X*[M − k])·W^-k/2;
     # X is zero from bin K on, so only k < K (X[k]) and k > M − K (X*[M − k]) are non-zero
     zf[:kk] = 0.5 * h * (1.0 + 1j * tw)
     j = np.arange(1, kk)  # k = M − j
-    twj = np.exp(2j * np.pi * (half - j) / m)
+    twj = np.exp(2j * np.pi * (half - j) / m).astype(ctype, copy=False)
     zf[half - j] += 0.5 * np.conj(h[1:]) * (1.0 - 1j * twj)
     z = sfft.ifft(zf, overwrite_x=True)
-    return z.view(np.float64)  # x[2t] = Re z[t], x[2t+1] = Im z[t]
+    return z.view(np.float32 if ctype is np.complex64 else np.float64)  # x[2t] = Re z[t] …
+
+
+#: the complex type whose view of a real array pairs its samples (dsp/_fft.py's trick)
+_COMPLEX = {np.dtype(np.float64): np.complex128, np.dtype(np.float32): np.complex64}
 
 
 __all__ = ["irfft_head", "rfft_head"]

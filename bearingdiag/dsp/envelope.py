@@ -134,8 +134,16 @@ def _analytic_band_from_rfft(
     decimate: bool,
     pad_factor: float = 2.0,
     dtype: type = np.complex128,
+    n_lags: int | None = None,
 ):
-    """:func:`_analytic_band` from the rfft ``spec`` of an ``n``-sample record."""
+    """:func:`_analytic_band` from the rfft ``spec`` of an ``n``-sample record.
+
+    ``n_lags`` (with ``decimate``): only the lags 0 … n_lags − 1 of ``|z|**2`` will be read
+    (its spectrum's first bins: a low-passed squared envelope). The band signal is then formed
+    at the lowest length that holds them free of aliases, nb + n_lags samples for nb bins (the
+    lag j − j' of two bins aliases onto a kept one only when m < nb + n_lags), instead of
+    2·nb: those bins are the same to rounding; the others, and the kurtosis, are not.
+    """
     df = fs / n
     if band_hz is None:
         f1, f2 = 0.0, fs / 2
@@ -152,6 +160,8 @@ def _analytic_band_from_rfft(
     if decimate:
         # 2·nb + 4 keeps every lag of |z|² (and the Hann window's ±1-bin spread) below Nyquist
         m = sfft.next_fast_len(max(math.ceil(pad_factor * nb), 2 * nb + 4, 16))
+        if n_lags is not None:
+            m = min(m, sfft.next_fast_len(max(nb + int(n_lags), 16)))
         if m >= n:
             m, offset = n, k1
         else:

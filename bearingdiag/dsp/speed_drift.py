@@ -110,14 +110,20 @@ def squared_envelope_lowrate(
     n = x.size
     if spec is None:
         spec = sfft.rfft(x)
-    z, fs_z, _ = _analytic_band_from_rfft(spec, n, fs, band_hz, True, dtype=np.complex64)
+    # ideal low-pass and decimation in the frequency domain: keep 0–f_keep_hz, at a rate of
+    # at least 2.5·f_keep_hz (a fast FFT length); the band signal at the lowest rate that holds
+    # those lags of its squared envelope free of aliases (dsp/envelope.py; issue 16)
+    m = sfft.next_fast_len(max(16, math.ceil(2.5 * f_keep_hz * n / fs)), real=True)
+    z, fs_z, _ = _analytic_band_from_rfft(
+        spec, n, fs, band_hz, True, dtype=np.complex64, n_lags=m // 2 + 1
+    )
+    n_e = z.size
+    if m >= n_e:  # no decimation: the whole squared envelope, every lag
+        z, fs_z, _ = _analytic_band_from_rfft(spec, n, fs, band_hz, True, dtype=np.complex64)
+        n_e = z.size
     del spec
     e = z.real.astype(np.float64) ** 2 + z.imag.astype(np.float64) ** 2
     del z
-    # ideal low-pass and decimation in the frequency domain: keep 0–f_keep_hz, at a rate of
-    # at least 2.5·f_keep_hz (a fast FFT length)
-    n_e = e.size
-    m = sfft.next_fast_len(max(16, math.ceil(2.5 * f_keep_hz * n_e / fs_z)), real=True)
     if m < n_e:
         ee = rfft_head(e - e.mean(), m // 2 + 1)  # the bins kept (dsp/_fft.py)
         e = sfft.irfft(ee, m) * (m / n_e)

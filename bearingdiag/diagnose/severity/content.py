@@ -157,27 +157,29 @@ def envelope_trend_bands(
             continue
         top = min(hi, 0.5 * fs)
         # the band's analytic signal, shifted to baseband and decimated (FFT band method):
-        # its envelope is unchanged and needs only 2x the band's bins
+        # its envelope is unchanged and needs only 2x the band's bins. In single precision
+        # (complex64, float32 envelope; issue 16: the widest band cost ~6 rffts of the record in
+        # double): a trend value's relative rounding is then ~1e-7, the mean and the peak-to-peak
+        # are taken in double
         k1, k2 = max(1, math.ceil(lo / df)), min(n // 2, math.floor(top / df))
         nb = max(k2 - k1 + 1, 1)
         m = min(sfft.next_fast_len(2 * nb + 4), n)
-        full = np.zeros(m, dtype=np.complex128)
-        np.multiply(spec[k1 : k2 + 1], 2.0, out=full[:nb])
+        full = np.zeros(m, dtype=np.complex64)
+        np.multiply(spec[k1 : k2 + 1], 2.0, out=full[:nb], casting="same_kind")
         env = np.abs(sfft.ifft(full, overwrite_x=True))
         del full
-        env *= m / n
-        env /= GRAVITY_M_S2
+        env *= np.float32(m / n / GRAVITY_M_S2)
         lp = min(0.5 * (top - lo), 1000.0)
-        mu = env.mean()
-        env -= mu
+        mu = float(np.mean(env, dtype=np.float64))
+        env -= np.float32(mu)
         # the envelope's spectrum up to the low-pass edge and back (a length with factors 7
         # or 11 by a complex FFT of half the length: dsp/_fft.py, equal to rounding)
         es = rfft_head(env, _first_bin_above(lp, fs * m / n, m, m // 2 + 1))
         del env
         env_f = irfft_head(es, m)
         del es
-        env_f += mu
-        pk_pk = float(env_f.max() - env_f.min())
+        env_f += np.float32(mu)
+        pk_pk = float(env_f.max()) - float(env_f.min())
         np.square(env_f, out=env_f)
         out.append(
             EnvelopeBand(
@@ -186,7 +188,7 @@ def envelope_trend_bands(
                 truncated_by_nyquist=top < hi,
                 envelope_lowpass_hz=lp,
                 pk_pk_g=pk_pk,
-                rms_g=float(np.sqrt(np.mean(env_f))),
+                rms_g=float(np.sqrt(np.mean(env_f, dtype=np.float64))),
             )
         )
     return EnvelopeTrend(TREND_STATUS, tuple(out))
