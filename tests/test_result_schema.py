@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from pathlib import Path
 
@@ -167,3 +168,37 @@ def test_the_targeted_bands_cells_searched_is_in_the_document(outer):
     assert said <= {m} and said, said
     if doc["band"]["method"] == "targeted":
         assert doc["band"]["cells_searched"] == m
+
+
+REAL = Path(__file__).resolve().parents[1] / ".." / "shared" / "data" / "real"
+
+
+@pytest.mark.skipif(
+    not (REAL / "mfpt_outer_vload_1.wav").exists(), reason="needs ../shared/data/real"
+)
+def test_the_carrier_cache_stays_out_of_the_json_and_the_schema():
+    # MFPT's outer race at 25 lbf: the load-zone rule tests the carriers above the band and
+    # hands the test to the carrier share (FamilyEvidence.carriers_above); a cache between two
+    # rules, in no document (the share's note states it, with its units)
+    import subprocess
+    import sys
+
+    wav = REAL / "mfpt_outer_vload_1.wav"
+    res = analyze(read(wav))
+    cached = res.family("outer").carriers_above
+    assert isinstance(cached, rr.UpperCarrierTest) and cached.lo_hz < cached.hi_hz
+    r = subprocess.run(
+        [sys.executable, "-m", "bearingdiag", "analyze", str(wav), "--json"],
+        capture_output=True, text=True, timeout=300, cwd=Path(__file__).resolve().parents[1],
+    )  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    doc = json.loads(r.stdout)
+    assert doc["diagnosis"]["fault"] == "outer"
+    assert all("carriers_above" not in ev for ev in doc["evidence"]), doc["evidence"][0].keys()
+    assert "carriers_above" not in res.to_json()
+    schema = rr.json_schema()
+    assert "carriers_above" not in schema["$defs"]["FamilyEvidence"]["properties"]
+    assert "carriers_above" not in schema["$defs"]["FamilyEvidence"]["required"]
+    jsonschema.validate(doc, schema)
+    # internal: not part of the evidence's equality either
+    assert dataclasses.replace(res.family("outer"), carriers_above=None) == res.family("outer")

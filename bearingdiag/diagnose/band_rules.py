@@ -21,7 +21,7 @@ from bearingdiag.diagnose import carrier, detect, verdict
 from bearingdiag.diagnose.bands import Band
 from bearingdiag.diagnose.joint import FrequencyUnit
 from bearingdiag.diagnose.upper_prediction import expected_upper_p
-from bearingdiag.report.result import FamilyEvidence
+from bearingdiag.report.result import FamilyEvidence, UpperCarrierTest
 
 
 def _with_note(ev: FamilyEvidence, note: str) -> FamilyEvidence:
@@ -333,7 +333,7 @@ def _load_zone_evidence(
     shaft_hz: float,
     shaft_unc_hz: float,
     cfg: detect.DetectionConfig,
-    carriers_above: list[tuple[float, float, float]] | None = None,
+    carriers_above: list[UpperCarrierTest] | None = None,
 ) -> _LoadZoneEvidence | None:
     """Conditions (a) and (b) of :func:`load_zone_rule` and the visibility of (a)
     (:func:`expected_upper_p`); None when either fails or cannot be read.
@@ -341,8 +341,8 @@ def _load_zone_evidence(
     The visibility is computed only with the rule on (``cfg.load_zone_rule``): off, the
     series keeps the share 1/2 whatever it says, so it would change the note only (one raw
     SES of the band saved). ``carriers_above``, when given, receives the carrier test above
-    the band in Hz, ``(lo_hz, hi_hz, p)``, for the carrier share to reuse
-    (:func:`~bearingdiag.diagnose.carrier.carrier_share`)."""
+    the band in Hz (an :class:`~bearingdiag.report.result.UpperCarrierTest`), for the carrier
+    share to reuse (:func:`~bearingdiag.diagnose.carrier.carrier_share`)."""
     from bearingdiag.dsp.whitening import comb_lines_present
 
     f0 = float(ev.found_hz)
@@ -367,7 +367,7 @@ def _load_zone_evidence(
         return None
     upper, up, jt = tested
     if carriers_above is not None and record_spectrum is None:
-        carriers_above.append((float(upper[0]), float(upper[1]), float(jt.p_value)))
+        carriers_above.append(UpperCarrierTest(float(upper[0]), float(upper[1]), float(jt.p_value)))
     if jt.p_value < cfg.joint.confirm_p:  # (a) fails: the series rings the modes above
         return None
     if not cfg.load_zone_rule:  # the prediction would change the note only
@@ -439,7 +439,7 @@ def load_zone_rule(
         return evs
     ev = evs[i]
     s = next(sp for sp in specs if sp.fault == "outer")
-    above: list[tuple[float, float, float]] = []
+    above: list[UpperCarrierTest] = []
     lz = _load_zone_evidence(
         ev, band, s, specs, record_spectrum, shaft_hz=shaft_hz, shaft_unc_hz=shaft_unc_hz,
         cfg=cfg, carriers_above=above,

@@ -201,7 +201,8 @@ def carrier_share(
     if winner.load_zone == "kept":  # the load-zone rule's doubt, the same, already shared
         return winner
     if winner.carriers_above is not None:  # the load-zone rule tested them already
-        lo, hi, p_u = winner.carriers_above
+        above = winner.carriers_above
+        lo, hi, p_u = above.lo_hz, above.hi_hz, above.p_value
     else:
         spec = next(s for s in specs if s.fault == winner.fault)
         got = upper_band_test(

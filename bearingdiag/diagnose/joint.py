@@ -64,7 +64,7 @@ from bearingdiag.diagnose.joint_null import (  # noqa: F401  (names of this modu
     weibull_floor,
 )
 from bearingdiag.diagnose.joint_shaft import _mirrored, _off_comb, offset_pattern, resolved
-from bearingdiag.report.result import FamilyEvidence, clean_json
+from bearingdiag.report.result import FamilyEvidence, clean_json, serialised_items
 
 if TYPE_CHECKING:
     from bearingdiag.diagnose.detect import DetectionConfig, FamilySpec, SESView
@@ -235,7 +235,7 @@ class JointEvidence(FamilyEvidence):
     random_carrier: bool = False
 
     def to_dict(self) -> dict:
-        d = {k: v for k, v in self.__dict__.items() if k not in ("joint",)}
+        d = {k: v for k, v in serialised_items(self).items() if k != "joint"}
         d["harmonics"] = [h.to_dict() for h in self.harmonics]
         d["sidebands"] = [s.to_dict() for s in self.sidebands]
         d["joint"] = self.joint.to_dict() if self.joint is not None else None

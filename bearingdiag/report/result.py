@@ -280,6 +280,32 @@ class HarmonicTest:
 
 
 @dataclass(frozen=True)
+class UpperCarrierTest:
+    """A family's joint test in the whitened carriers above the diagnosis band
+    (:func:`~bearingdiag.diagnose.carrier.upper_band_test`): the carriers tested and the
+    p-value found there."""
+
+    lo_hz: float
+    hi_hz: float
+    p_value: float
+
+
+#: ``field`` metadata of a result field that is internal to the analysis (a cache one rule
+#: hands to a later one): left out of :meth:`FamilyEvidence.to_dict` and of the schema
+INTERNAL = "internal"
+
+
+def serialised_items(block: Any) -> dict[str, Any]:
+    """The fields of the dataclass ``block`` that its JSON carries, by name (those not marked
+    :data:`INTERNAL`)."""
+    return {
+        f.name: getattr(block, f.name)
+        for f in dataclasses.fields(block)
+        if not f.metadata.get(INTERNAL, False)
+    }
+
+
+@dataclass(frozen=True)
 class FamilyEvidence:
     """Evidence for one fault family (outer, inner, ball, cage) in one SES."""
 
@@ -306,14 +332,16 @@ class FamilyEvidence:
     #: nothing tells it from one, None where it did not apply; the later rules key on it, the
     #: document states it in ``notes``
     load_zone: typing.Literal["refused", "kept"] | None = None
-    #: the carrier test above the band the load-zone rule made (Hz, found there: ``(lo_hz,
-    #: hi_hz, p_value)``), which the carrier share reuses instead of repeating it; internal,
-    #: not serialised (the carrier share's note states it)
-    carriers_above: tuple[float, float, float] | None = None
+    #: the carrier test above the band the load-zone rule made, which the carrier share reuses
+    #: instead of repeating it; internal: not serialised, not in the schema, not compared (the
+    #: carrier share's note states it)
+    carriers_above: UpperCarrierTest | None = field(
+        default=None, compare=False, repr=False, metadata={INTERNAL: True}
+    )
 
     def to_dict(self) -> dict[str, Any]:
-        skip = ("harmonics", "sidebands", "no_first_harmonics", "load_zone", "carriers_above")
-        d = {k: v for k, v in self.__dict__.items() if k not in skip}
+        skip = ("harmonics", "sidebands", "no_first_harmonics", "load_zone")
+        d = {k: v for k, v in serialised_items(self).items() if k not in skip}
         d["harmonics"] = [h.to_dict() for h in self.harmonics]
         d["sidebands"] = [s.to_dict() for s in self.sidebands]
         return clean_json(d)
@@ -451,10 +479,11 @@ def _schema_of(tp: Any, defs: dict[str, Any]) -> dict[str, Any]:
 
 def _object_schema(cls: type, defs: dict[str, Any]) -> dict[str, Any]:
     hints = typing.get_type_hints(cls)
-    props = {f.name: _schema_of(hints[f.name], defs) for f in dataclasses.fields(cls)}
+    fields = [f for f in dataclasses.fields(cls) if not f.metadata.get(INTERNAL, False)]
+    props = {f.name: _schema_of(hints[f.name], defs) for f in fields}
     required = sorted(props)
     if getattr(cls, "OMIT_NONE", False):  # optional fields are left out when None
-        required = sorted(f.name for f in dataclasses.fields(cls) if f.default is not None)
+        required = sorted(f.name for f in fields if f.default is not None)
     if cls is SeverityNotAssessed:
         props["class"] = {"type": "null"}
         required = sorted(props)
