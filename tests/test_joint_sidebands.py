@@ -51,12 +51,18 @@ def _ses(lines: dict[float, float], seed: int) -> np.ndarray:
     return np.abs(z)
 
 
-def _inner(f_s: float, bpfi: float, cfg: JointConfig, amp: np.ndarray):
+def _inner(
+    f_s: float, bpfi: float, cfg: JointConfig, amp: np.ndarray, *, refined: bool = True,
+    rel_unc: float = 0.001,
+):  # fmt: skip
+    """The inner family's joint test at shaft rate ``f_s``; by default with the speed the
+    record's shaft comb fixed (``refined``, to 0.1 %, the pipeline's mask uncertainty then)."""
     view = SESView(np.arange(N_BINS) * RES, amp, RES)
     return joint_test(
         RES, amp, fault="inner", f_hz=bpfi, f_mod_hz=f_s, tolerance=CFG.tolerance,
         guard_bins=CFG.guard_bins, exclude=np.zeros(N_BINS, dtype=bool),
-        shaft=_shaft_mask(view, f_s, 0.001 * f_s, CFG), cfg=cfg, shaft_hz=f_s,
+        shaft=_shaft_mask(view, f_s, rel_unc * f_s, CFG), cfg=cfg, shaft_hz=f_s,
+        speed_refined=refined,
     )  # fmt: skip
 
 
@@ -132,7 +138,7 @@ def test_modulated_shaft_lines_near_bpfi_and_its_sidebands_are_not_a_series(seed
 
 
 #: the 32208 tapered-roller bearing's BPFI in shaft orders (catalog geometry, physics.md §2.1
-#: at zero slip): 9.875, 1.3 % from the 10th shaft harmonic, inside its ±2 % slip window
+#: at zero slip): 9.875, 1.3 % below the 10th shaft harmonic, inside its ±2 % slip window
 BPFI_32208 = 9.8746
 
 
@@ -162,8 +168,8 @@ def test_near_comb_inner_train_counts_the_sidebands_the_resolution_separates():
 
 
 def test_a_near_comb_line_is_resolved_only_where_the_speed_is_fixed():
-    """The 32208's BPFI lies 3.3 Hz above 10·f_s (f_s = 26.5 Hz) and its second harmonic 6.6 Hz
-    above 20·f_s. With the speed fixed to 0.1 % (the shaft comb's refinement) the masks around
+    """The 32208's BPFI lies 3.3 Hz below 10·f_s (f_s = 26.5 Hz) and its second harmonic 6.6 Hz
+    below 20·f_s. With the speed fixed to 0.1 % (the shaft comb's refinement) the masks around
     those harmonics span ±0.37 and ±0.63 Hz, and both lines are resolved from the comb; with
     an rpm known to 1.5 % only (one the record did not confirm) they span ±4.1 and ±8.0 Hz, and
     neither is: no shaft line can be excluded there."""
@@ -176,7 +182,7 @@ def test_a_near_comb_line_is_resolved_only_where_the_speed_is_fixed():
 
 
 def test_near_comb_one_line_is_rarely_a_series():
-    """One strong line at the near-comb BPFI (10·f_s + 3.3 Hz, a shaft line's one-sided
+    """One strong line at the near-comb BPFI (10·f_s − 3.3 Hz, a shaft line's one-sided
     sideband, say) in 300 noise draws: the guards "without its strongest line" and the
     confirmation pass in 20 with the resolved sidebands counted, 12 with the harmonics alone
     (measured; between the shaft harmonics, at 5.415 f_s, 8 and 6). The sidebands' reading
@@ -212,3 +218,32 @@ def test_near_comb_modulated_shaft_comb_is_not_a_series(seed):
     assert jt.p_value < P_LEVEL  # the lines are there and strong
     assert not any(ln.confirms for ln in jt.lines)
     assert jt.p_confirm == jt.p_harmonics
+
+
+def test_a_true_shaft_comb_at_an_unconfirmed_rpm_1_3_percent_off_is_not_resolved():
+    """A healthy machine's shaft comb at 600 rpm (f_s = 10 Hz, harmonics 1–12×) analysed at a
+    stated rpm 1.3 % high (607.8 rpm, f_s = 10.13 Hz) that the record did not confirm (the
+    pipeline's mask uncertainty is then 0.3 %). The 32208's predicted BPFI, 9.8746 × 10.13 =
+    100.03 Hz, lies on the true 10th shaft harmonic, and the true 9× and 11× lie where the
+    family puts BPFI ∓ f_s to 0.13 Hz (about a bin). The mask sits around the stated comb
+    (10 × 10.13 = 101.3 Hz ± 0.4 Hz), so the true lines are outside it: read as resolved, they
+    count as non-integer orders and the comb passes as an inner series in every draw. With
+    the speed unconfirmed no sideband counts; the confirmation is the harmonics' alone, and
+    the comb, which ends at 12×, puts nothing at 2·BPFI and above: it passes only where noise
+    lifts one of those harmonics (2 of the 20 draws, measured)."""
+    f_true = 10.0
+    f_s = 1.013 * f_true
+    bpfi = BPFI_32208 * f_s
+    comb = {n * f_true: 6.0 for n in range(1, 13)}
+    kept = read_as_resolved = 0
+    for seed in range(20):
+        amp = _ses(comb, seed)
+        jt = _inner(f_s, bpfi, JointConfig(), amp, refined=False, rel_unc=0.003)
+        assert abs(jt.f0_hz - 10 * f_true) < 0.2, jt.f0_hz  # the series is the true comb
+        assert not any(ln.confirms for ln in jt.lines)
+        assert jt.p_confirm == jt.p_harmonics
+        kept += jt.passes(P_LEVEL, 0.01)
+        old = _inner(f_s, bpfi, JointConfig(), amp, refined=True, rel_unc=0.003)
+        assert any(ln.confirms for ln in old.lines)
+        read_as_resolved += old.passes(P_LEVEL, 0.01)
+    assert read_as_resolved >= 18 and kept <= 4, (read_as_resolved, kept)

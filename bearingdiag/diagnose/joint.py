@@ -306,6 +306,7 @@ def joint_test(
     shaft: np.ndarray,
     cfg: JointConfig,
     shaft_hz: float = 0.0,
+    speed_refined: bool = False,
 ) -> JointStatistic:
     """The harmonic-sum test of one family in one SES.
 
@@ -330,6 +331,12 @@ def joint_test(
     cfg : JointConfig
     shaft_hz : float
         Shaft rate for the mirror test (0: no test).
+    speed_refined : bool
+        The record's shaft comb fixed the speed (to ~0.1 %): only then does an inner-race
+        sideband near the shaft comb count as a non-integer order where the record's
+        resolution puts it outside the shaft mask (:func:`~bearingdiag.diagnose.joint_shaft.
+        resolved`); at an unconfirmed rpm the mask sits where the stated speed puts the comb,
+        and the true comb can lie outside it.
 
     Returns
     -------
@@ -374,11 +381,12 @@ def joint_test(
     side_conf = fault == "inner" and mod > 0 and cfg.sideband_confirm
     slip = (tolerance, guard_bins * res)
     # a fundamental inside a shaft harmonic's slip window puts every harmonic inside one (the
-    # relative gap is the same at every k): there the record's resolution decides which of
-    # its sidebands are non-integer orders, unless the lines are the shaft comb modulated at
-    # a constant offset (issue 14.3; methods.md §6)
+    # relative gap is the same at every k): there, with the speed the record fixed, the
+    # record's resolution decides which of its sidebands are non-integer orders, unless the
+    # lines are the shaft comb modulated at a constant offset (issue 14.3; methods.md §6)
     by_res = (
-        side_conf
+        speed_refined
+        and side_conf
         and not _off_comb(f0, shaft_hz, *slip)
         and not offset_pattern(amplitude, res, f0, shaft_hz, cfg.n_harmonics)
     )
@@ -498,6 +506,7 @@ def family_joint_test(
     shaft: np.ndarray,
     shaft_hz: float,
     cfg: DetectionConfig,
+    speed_refined: bool = False,
 ) -> JointStatistic:
     """The joint statistic of ``spec``'s family in the SES ``view``
     (:func:`~bearingdiag.diagnose.joint.joint_test` with the family's frequencies and the
@@ -517,6 +526,8 @@ def family_joint_test(
         The shaft frequency (Hz).
     cfg : DetectionConfig
         ``tolerance``, ``guard_bins`` and the joint statistic's settings.
+    speed_refined : bool
+        The record's shaft comb fixed the speed (:func:`joint_test`).
 
     Returns
     -------
@@ -534,6 +545,7 @@ def family_joint_test(
         shaft=shaft,
         cfg=cfg.joint,
         shaft_hz=shaft_hz,
+        speed_refined=speed_refined,
     )
 
 

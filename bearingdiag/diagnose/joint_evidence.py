@@ -75,8 +75,9 @@ def _joint_evidence(
     an inner fault analysed at an rpm 1.8 % off was called "none".
     """
     jt = joint.family_joint_test(
-        view, spec, exclude=other_windows, shaft=shaft, shaft_hz=shaft_hz, cfg=cfg
-    )
+        view, spec, exclude=other_windows, shaft=shaft, shaft_hz=shaft_hz, cfg=cfg,
+        speed_refined=speed_refined,
+    )  # fmt: skip
     det = jt.passes(p_fa, cfg.joint.confirm_p)
     gain = abs(spec.slip_gain)
     share = 1.0

@@ -83,7 +83,9 @@ def resolved(f_hz: float, res: float, shaft: np.ndarray) -> bool:
     the two bins straddling it and one more a side lie outside the shaft-harmonic mask
     ``shaft`` (±1 bin plus n × the speed's uncertainty around n·f_s,
     :func:`bearingdiag.diagnose.detect._shaft_mask`): with the speed the record fixed, a shaft
-    line cannot be there, so the line is a non-integer order."""
+    line cannot be there, so the line is a non-integer order. The caller checks that the speed
+    was fixed (:func:`~bearingdiag.diagnose.joint.joint_test`, ``speed_refined``): at a given
+    rpm the mask is centred on the stated comb, and the true one can lie outside it."""
     i = math.floor(f_hz / res)
     lo, hi = max(i - 1, 0), min(i + 2, shaft.size - 1)
     return lo <= hi and not bool(np.any(shaft[lo : hi + 1]))
