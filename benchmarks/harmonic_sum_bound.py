@@ -181,12 +181,13 @@ def true_speed(doc: dict, cases: list[dict]) -> int:
             keep_artifacts=False,
         )  # fmt: skip
         v = res.diagnosis.fault
+        conf = res.diagnosis.confidence  # None for "unknown" (no confidence is given)
         n += 1
         right += v == p.fault
         print(
             f"| {p.bearing} {p.fault} {p.fs / 1000:g} kHz {p.duration_s:.1f} s | {p.snr_db:g} "
             f"| {100 * p.drift:+.1f} % {p.drift_shape} | {p.interference} | {m} "
-            f"| {v} {res.diagnosis.confidence:.2f} |",
+            f"| {v} {'–' if conf is None else f'{conf:.2f}'} |",
             flush=True,
         )
     print(f"\n{n} drifting misses; right with the true speed curve: {right}")

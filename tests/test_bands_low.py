@@ -229,11 +229,12 @@ def test_the_flat_comb_option_keeps_a_wide_outer_spall_the_gate_refuses():
 def test_the_flat_comb_option_never_calls_a_healthy_load_zone_entry_confidently():
     """A healthy FAG 807811 at 1800 rpm, 3000 N, 40 µm clearance, −5 dB (the simulator's truth:
     no fault; ``first_harmonics_null.py``'s seed): its rollers' load-zone entry is a BPFO
-    impact train below the floor without first harmonics, which the option keeps as a
+    impact train below the floor without first harmonics, which the option may keep as a
     spall's flat comb. Nothing in the record separates the two (validation.md, "What was
     tried for the wide outer spalls below the floor"; ``benchmarks/load_zone_edges.py``), so
     a call the option makes there stands at no more than even odds, and by default the
-    record is healthy."""
+    record is healthy. The cap itself is checked on the decision below
+    (:func:`test_decide_caps_a_flat_comb_kept_by_the_option_at_even_odds`)."""
     sim = simulate("fag-807811", 1800.0, "none", radial_load_n=3000.0, clearance_um=40.0,
                    duration_s=1.0, snr_db=-5.0, seed=7166)  # fmt: skip
     rec = Recording(x=sim.x, fs=sim.fs, unit=sim.unit)
@@ -241,8 +242,62 @@ def test_the_flat_comb_option_never_calls_a_healthy_load_zone_entry_confidently(
     assert analyze(rec, "fag-807811", **kw).diagnosis.fault == "none"
     res = analyze(rec, "fag-807811", detection=detect.DetectionConfig(flat_comb_ungated=True),
                   **kw)  # fmt: skip
-    # the option's known cost (validation.md): it calls this healthy record outer, and then
-    # only at even odds, saying why
-    assert res.diagnosis.fault == "outer"
-    assert res.diagnosis.confidence <= 0.5, res.diagnosis
-    assert any("load-zone entry" in n for n in res.family("outer").notes)
+    if res.diagnosis.fault != "none":  # the option's known cost (validation.md), if it calls
+        assert res.diagnosis.confidence <= 0.5, res.diagnosis
+        assert any("load-zone entry" in n for n in res.family(res.fault).notes)
+
+
+def _flat_comb_decision(*, option: bool, no_first_harmonics: bool, z: float):
+    """:func:`~bearingdiag.diagnose.families.decide` on one band below the floor (band
+    statistic ``z`` σ over the Gaussian null) holding a strong BPFO series (harmonics 1–3 at
+    20 dB over a 12 dB threshold) and nothing else (SKF 6205 at 1797 rpm)."""
+    from bearingdiag.diagnose.bands import Band
+    from bearingdiag.diagnose.families import decide
+    from bearingdiag.report.result import FamilyEvidence, HarmonicTest
+
+    f_s = RPM / 60.0
+    specs = [
+        detect.FamilySpec("outer", 3.5848 * f_s, None, -1.0),
+        detect.FamilySpec("inner", 5.4152 * f_s, f_s, 0.66),
+        detect.FamilySpec("ball", 4.7135 * f_s, 0.3983 * f_s, -1.0),
+        detect.FamilySpec("cage", 0.3983 * f_s, None, -1.0),
+    ]
+
+    def ev(spec: detect.FamilySpec, margin_db: float) -> FamilyEvidence:
+        on = margin_db > 12.0
+        hs = tuple(
+            HarmonicTest(k, 0, k * spec.f_hz, k * spec.f_hz, 1.0, 0.1, margin_db, 12.0, on)
+            for k in (1, 2, 3)
+        )
+        return FamilyEvidence(
+            fault=spec.fault, expected_hz=spec.f_hz, found_hz=spec.f_hz if on else None,
+            apparent_slip=0.0 if on else None, margin_db=margin_db,
+            p_value=1e-9 if on else 0.5, detected=on, score_db=2 * margin_db if on else 0.0,
+            band_method="kurtogram-low", harmonics=hs,
+            no_first_harmonics=no_first_harmonics and spec.fault == "outer",
+        )  # fmt: skip
+
+    band = Band("kurtogram-low", 1500.0, 800.0, None, z, 1.0, np.arange(2000.0),
+                np.ones(2000), 1.0, 1.0)  # fmt: skip
+    opts = AnalysisConfig().model_copy(
+        update={"detection": detect.DetectionConfig(flat_comb_ungated=option)}
+    )
+    per = {"kurtogram-low": [ev(specs[0], 20.0)] + [ev(s, 3.0) for s in specs[1:]]}
+    diag, final, _ = decide(per, {"kurtogram-low": band}, specs, opts)
+    return diag, next(e for e in final if e.fault == "outer")
+
+
+def test_decide_caps_a_flat_comb_kept_by_the_option_at_even_odds():
+    """``_FLAT_CAP``: a BPFO series without first harmonics in a band that is not impulsive is
+    what a wide spall and a healthy roller's load-zone entry both make; kept by the option it
+    is called at no more than even odds, saying why. The same evidence in an impulsive band is
+    called at full confidence (the cap is the option's only), and refused without the option
+    or with the first harmonics present (a varying compliance's own lines)."""
+    diag, outer = _flat_comb_decision(option=True, no_first_harmonics=True, z=0.2)
+    assert diag["fault"] == "outer" and diag["confidence"] <= 0.5, diag
+    assert any("flat_comb_ungated" in n and "load-zone entry" in n for n in outer.notes)
+    impulsive, _ = _flat_comb_decision(option=True, no_first_harmonics=True, z=50.0)
+    assert impulsive["fault"] == "outer" and impulsive["confidence"] > 0.9, impulsive
+    for option, firsts in ((False, True), (True, False)):
+        diag, outer = _flat_comb_decision(option=option, no_first_harmonics=firsts, z=0.2)
+        assert diag["fault"] == "none" and not outer.detected, (option, firsts)

@@ -171,8 +171,10 @@ def test_a_near_comb_line_is_resolved_only_where_the_speed_is_fixed():
     """The 32208's BPFI lies 3.3 Hz below 10·f_s (f_s = 26.5 Hz) and its second harmonic 6.6 Hz
     below 20·f_s. With the speed fixed to 0.1 % (the shaft comb's refinement) the masks around
     those harmonics span ±0.37 and ±0.63 Hz, and both lines are resolved from the comb; with
-    an rpm known to 1.5 % only (one the record did not confirm) they span ±4.1 and ±8.0 Hz, and
-    neither is: no shaft line can be excluded there."""
+    an rpm known to 1.5 % only they span ±4.1 and ±8.0 Hz, and neither is: no shaft line can be
+    excluded there. (The pipeline's mask at an rpm the record did not confirm is 0.3 % wide,
+    under which both would still read as resolved although a stated rpm can be off by more:
+    so :func:`joint_test` counts them only with ``speed_refined``, the test at the end.)"""
     f_s = 26.5
     view = SESView(np.arange(N_BINS) * RES, np.ones(N_BINS), RES)
     for unc, want in ((0.001, True), (0.015, False)):
