@@ -76,11 +76,12 @@ def upper_band_hz(band: Band, fs: float, gap: bool = False) -> tuple[float, floa
     accelerance r²|H(r)| (r = f/f_n) tends above the mode to the flat mass line, ~1/(2ζ)
     under its peak — at ζ = 0.05 17.5 dB under it at 2·f_n, 19.9 dB at 10·f_n, 20 dB far
     above. The band's own mode thus fills every carrier above at about −20 dB: a series found
-    an octave above rang other modes *or* stands within ~20 dB of its peak in the band, so
-    the option separates by S/N, not by which modes rang (review 3, finding 14; methods.md
-    §7: the healthy railway unit at +10 dB still rings above). Where the gap would leave less than an octave above it, the carriers start at the band's
-    edge as without it (a band in the record's top octaves: the test as it was, not none). A
-    band that spans the record's low carriers and its top octave (from below fs/16 to fs/2:
+    an octave above rang other modes *or* is strong enough in the band to stand over the
+    noise 20 dB down, so the option separates by S/N, not by which modes rang (review 3,
+    finding 14; methods.md §7: the healthy railway unit at +10 dB still rings above). Where
+    the gap would leave less than an octave above it, the carriers start at the band's edge
+    as without it (a band in the record's top octaves: the test as it was, not none). A band
+    that spans the record's low carriers and its top octave (from below fs/16 to fs/2:
     the full-band CPW) has nothing above it; with ``gap`` its top octave (fs/4 → fs/2), inside
     the band itself, is the carriers tested, four octaves and more above its low modes."""
     top = band.center_hz + band.bandwidth_hz / 2
