@@ -490,7 +490,7 @@ def _no_partial_files(out: Path) -> None:
             assert p.read_text().rstrip().endswith("</html>"), p
 
 
-def _start_and_signal(tmp_path: Path, sig: int, n: int = 24) -> tuple[Path, int, str, float]:
+def _start_and_signal(tmp_path: Path, sig: int, n: int = 24) -> tuple[Path, int, str]:
     """Start a batch of ``n`` recordings, send ``sig`` once two reports exist, wait for it."""
     src = tmp_path / "in"
     for i in range(n):
@@ -512,24 +512,21 @@ def _start_and_signal(tmp_path: Path, sig: int, n: int = 24) -> tuple[Path, int,
                 break
             time.sleep(0.05)
         assert proc.poll() is None, "the batch finished before it could be interrupted"
-        t_sig = time.monotonic()
         proc.send_signal(sig)
         _, stderr = proc.communicate(timeout=60)
-        stop_s = time.monotonic() - t_sig
     finally:
         with contextlib.suppress(ProcessLookupError):
             os.killpg(proc.pid, signal.SIGKILL)  # the group this test created, nothing else
         proc.wait()
-    return out, proc.returncode, stderr, stop_s
+    return out, proc.returncode, stderr
 
 
 @pytest.mark.parametrize(("sig", "code"), [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
 def test_interrupt_keeps_finished_outputs_and_leaves_no_partial_file(
     tmp_path: Path, sig: signal.Signals, code: int
 ) -> None:
-    out, rc, stderr, stop_s = _start_and_signal(tmp_path, sig)
-    assert rc == code, stderr
-    assert stop_s < 15, f"stopping took {stop_s:.1f} s"
+    out, rc, stderr = _start_and_signal(tmp_path, sig)
+    assert rc == code, stderr  # a hang fails _start_and_signal's timeout
     assert "Traceback" not in stderr and "interrupted" in stderr
     _no_partial_files(out)
     rows = _summary(out / "summary.csv")
@@ -546,7 +543,7 @@ def test_interrupt_keeps_finished_outputs_and_leaves_no_partial_file(
 def test_sigkill_leaves_only_hidden_temporaries_which_the_next_run_removes(
     tmp_path: Path,
 ) -> None:
-    out, rc, _, _ = _start_and_signal(tmp_path, signal.SIGKILL, n=12)
+    out, rc, _ = _start_and_signal(tmp_path, signal.SIGKILL, n=12)
     assert rc == -signal.SIGKILL
     visible = [p for p in out.rglob("*") if p.is_file() and not p.name.startswith(".")]
     assert visible

@@ -5,7 +5,10 @@ exact moment that needs luck in a real run: the signal's ``KeyboardInterrupt`` r
 :func:`concurrent.futures.wait` while it holds some futures' locks, and a worker terminated
 while it writes its result (the executor's manager thread then waits for the rest of the
 message forever). Each probe runs in its own process group with a generous deadline: a hang
-fails the test, the deadline is no timing claim.
+fails the test, the deadline is no timing claim. Also here: a worker that dies (no signal
+anywhere) while it holds the result pipe's write lock, a terminal's Ctrl-C to the whole
+process group while the workers start, and a second signal during the stop. POSIX only
+(process groups, SIGKILL).
 """
 
 from __future__ import annotations
@@ -19,9 +22,12 @@ import subprocess
 import sys
 import textwrap
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
+
+pytestmark = pytest.mark.skipif(sys.platform == "win32", reason="POSIX signals and groups")
 
 REPO = Path(__file__).resolve().parents[1]
 SAMPLES = REPO / "sample_data"
@@ -81,6 +87,50 @@ if __name__ == "__main__":
 """
 
 
+# One file's worker dies while it sends its result: it holds the write lock of the result
+# queue, as SimpleQueue.put does, has written the start of a message, and is killed (an
+# out-of-memory kill). No signal reaches the parent. The other files fail in the ordinary way.
+_WORKER_DIES_MID_RESULT = """
+def dies_mid_result(recording, **kw):
+    import pathlib
+    if pathlib.Path(str(getattr(recording, "source", recording))).name != "r01.wav":
+        time.sleep(0.2)
+        raise ValueError("an ordinary failure")
+    f = sys._getframe()
+    while f is not None and "result_queue" not in f.f_locals:
+        f = f.f_back
+    if f is None:  # the executor's worker loop no longer has this local
+        os._exit(97)
+    q = f.f_locals["result_queue"]
+    q._wlock.acquire()
+    os.write(q._writer.fileno(), struct.pack("!i", 300000) + bytes(65536))
+    os._exit(9)
+
+if __name__ == "__main__":
+    outcome = bt.run(bt.plan(sys.argv[1:], html=False, analyzer=dies_mid_result), None, jobs=2)
+    for r in outcome.rows:
+        print(os.path.basename(r.file), r.error_kind, "|", r.error)
+"""
+
+# Every worker ignores SIGTERM (terminate() does nothing) and sleeps; once all are running the
+# parent gets SIGTERM, then, while it waits for them to exit, a second SIGTERM.
+_SECOND_SIGNAL_DURING_THE_STOP = """
+def stubborn(recording, **kw):
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
+    open(os.path.basename(str(getattr(recording, "source", recording))) + ".running", "w").close()
+    time.sleep(HANG_S)
+
+if __name__ == "__main__":
+    import bearingdiag.batch.backends as backends
+
+    backends._TERM_GRACE_S = 2 * HANG_S  # only the second signal can end the wait in time
+    signal.signal(signal.SIGTERM, on_term)
+    outcome = bt.run(bt.plan(sys.argv[1:], html=False, analyzer=stubborn), None, jobs=2)
+    print("interrupted" if outcome.interrupted else "finished",
+          sum(r.error_kind == "interrupted" for r in outcome.rows))
+"""
+
+
 def _recordings(folder: Path, n: int) -> list[str]:
     folder.mkdir(parents=True, exist_ok=True)
     files = []
@@ -93,7 +143,12 @@ def _recordings(folder: Path, n: int) -> list[str]:
     return files
 
 
-def _run_probe(tmp_path: Path, body: str, files: list[str]) -> subprocess.CompletedProcess[str]:
+def _run_probe(
+    tmp_path: Path,
+    body: str,
+    files: list[str],
+    during: Callable[[subprocess.Popen[str]], None] | None = None,
+) -> subprocess.CompletedProcess[str]:
     script = tmp_path / "probe.py"
     script.write_text(_HEADER + f"HANG_S = {HANG_S}\n" + textwrap.dedent(body))
     proc = subprocess.Popen(
@@ -105,12 +160,14 @@ def _run_probe(tmp_path: Path, body: str, files: list[str]) -> subprocess.Comple
         start_new_session=True,  # its own group: the workers are reachable if it hangs
     )
     try:
+        if during is not None:
+            during(proc)
         out, errs = proc.communicate(timeout=HANG_S)
     except subprocess.TimeoutExpired:
         with contextlib.suppress(ProcessLookupError):
             os.killpg(proc.pid, signal.SIGKILL)
         proc.communicate()
-        pytest.fail(f"the batch did not stop within {HANG_S} s of the signal (a hang)")
+        pytest.fail(f"the batch did not end within {HANG_S} s (a hang)")
     finally:
         with contextlib.suppress(ProcessLookupError):
             os.killpg(proc.pid, signal.SIGKILL)  # the group this test created, nothing else
@@ -152,13 +209,11 @@ def test_sigterm_during_the_pools_start_up_stops_cleanly(tmp_path: Path) -> None
         while not out.exists() and proc.poll() is None and time.monotonic() < deadline:
             time.sleep(0.005)  # the folder is made by the run, after the handler is installed
         assert proc.poll() is None, proc.communicate()[1]
-        t_sig = time.monotonic()
         proc.send_signal(signal.SIGTERM)
         try:
             _, stderr = proc.communicate(timeout=HANG_S)
         except subprocess.TimeoutExpired:
             pytest.fail(f"batch did not stop within {HANG_S} s of SIGTERM (a hang)")
-        stop_s = time.monotonic() - t_sig
     finally:
         with contextlib.suppress(ProcessLookupError):
             os.killpg(proc.pid, signal.SIGKILL)
@@ -166,9 +221,109 @@ def test_sigterm_during_the_pools_start_up_stops_cleanly(tmp_path: Path) -> None
     assert proc.returncode == 143, stderr
     assert "Traceback" not in stderr
     assert sum("interrupted" in line for line in stderr.splitlines()) == 1, stderr
-    assert stop_s < 15, f"stopping took {stop_s:.1f} s"
     with open(out / "summary.csv", newline="") as fh:
         rows = list(csv.DictReader(fh))
     assert len(rows) == 8
     assert all(r["error"] == "" or "interrupted" in r["error"] for r in rows)
     assert not [p for p in out.rglob(".*") if p.is_file()]
+
+
+def test_a_worker_dying_while_it_holds_the_result_pipe_is_named_and_the_batch_ends(
+    tmp_path: Path,
+) -> None:
+    """The dead worker's lock is never released: the pool must be ended, not waited for."""
+    files = _recordings(tmp_path / "in", 4)
+    res = _run_probe(tmp_path, _WORKER_DIES_MID_RESULT, files)
+    assert res.returncode == 0, res.stderr
+    rows = dict(line.split(" ", 1) for line in res.stdout.splitlines())
+    assert sorted(rows) == [f"r{i:02d}.wav" for i in range(4)], res.stdout
+    assert rows["r01.wav"].startswith("internal |") and "died" in rows["r01.wav"], res.stdout
+    others = [v for k, v in rows.items() if k != "r01.wav"]
+    assert all("an ordinary failure" in v for v in others), res.stdout
+
+
+def test_a_second_sigterm_during_the_stop_kills_the_stubborn_workers(tmp_path: Path) -> None:
+    """Workers that ignore terminate(): the second signal cuts the wait for them short (the
+    probe sets that wait beyond the hang bound), and the run still returns interrupted."""
+    files = _recordings(tmp_path / "in", 4)
+
+    def signal_twice(proc: subprocess.Popen[str]) -> None:
+        deadline = time.monotonic() + HANG_S
+        while len(list(tmp_path.glob("*.running"))) < 2 and time.monotonic() < deadline:
+            if proc.poll() is not None:
+                return
+            time.sleep(0.05)
+        proc.send_signal(signal.SIGTERM)
+        time.sleep(0.5)  # the stop is waiting for the workers to exit (they never do)
+        proc.send_signal(signal.SIGTERM)
+
+    res = _run_probe(tmp_path, _SECOND_SIGNAL_DURING_THE_STOP, files, during=signal_twice)
+    assert res.returncode == 0, res.stderr
+    assert res.stdout.split() == ["interrupted", "4"], res.stdout + res.stderr
+
+
+@pytest.mark.parametrize("delay_s", [0.1, 0.4])
+def test_ctrl_c_to_the_process_group_while_workers_start_is_one_line(
+    tmp_path: Path, delay_s: float
+) -> None:
+    """A terminal's Ctrl-C reaches every process of the group, the spawning workers too:
+    exit 130 and no traceback from any of them."""
+    src = tmp_path / "in"
+    _recordings(src, 6)
+    out = tmp_path / "out"
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "bearingdiag", "batch", str(src), "--out", str(out), "-j", "2"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        # a shell's background job inherits SIGINT ignored; the test wants Ctrl-C semantics
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+        start_new_session=True,
+    )
+    try:
+        deadline = time.monotonic() + HANG_S
+        while not out.exists() and proc.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.005)
+        assert proc.poll() is None, proc.communicate()[1]
+        time.sleep(delay_s)  # the workers are being spawned or importing the analysis
+        os.killpg(proc.pid, signal.SIGINT)
+        try:
+            _, stderr = proc.communicate(timeout=HANG_S)
+        except subprocess.TimeoutExpired:
+            pytest.fail(f"batch did not stop within {HANG_S} s of Ctrl-C (a hang)")
+    finally:
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+    assert "Traceback" not in stderr, stderr
+    assert proc.returncode == 130, stderr
+
+
+_SECOND_SIGTERM_WHILE_THE_SUMMARY_IS_WRITTEN = """
+import bearingdiag.batch
+
+def write_reports(*args, **kwargs):  # the impatient second signal arrives just now
+    signal.raise_signal(signal.SIGTERM)
+
+bearingdiag.batch.write_reports = write_reports
+
+if __name__ == "__main__":
+    from bearingdiag.cli import main
+
+    sys.argv = ["bearingdiag", "batch", *sys.argv[1:]]
+    main()
+"""
+
+
+def test_sigterm_while_the_summary_is_written_exits_143(tmp_path: Path) -> None:
+    """SIGTERM's exit code is 143 wherever it lands, not the 130 of a Ctrl-C."""
+    _recordings(tmp_path / "in", 1)
+    out = tmp_path / "out"
+    res = _run_probe(
+        tmp_path,
+        _SECOND_SIGTERM_WHILE_THE_SUMMARY_IS_WRITTEN,
+        [str(tmp_path / "in"), "--out", str(out), "-j", "1"],
+    )
+    assert res.returncode == 143, res.stderr
+    assert "Traceback" not in res.stderr
+    assert res.stderr.strip().splitlines()[-1].startswith("bearingdiag: interrupted"), res.stderr

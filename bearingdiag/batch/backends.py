@@ -156,15 +156,17 @@ def _run_serial(tasks: Sequence[Task], _n: int, finish: Callable[[int, Row], Non
 
 
 def _worker_init(report: bool = False) -> None:
-    """Worker start-up: leave Ctrl-C to the parent; one thread per worker process; the
-    analysis (and with ``report`` the HTML report's modules) imported with the garbage
-    collector paused (issue 16: importing numpy, scipy and
+    """Worker start-up: leave Ctrl-C to the parent (it comes held, :func:`_sigint_held`);
+    one thread per worker process; the analysis (and with ``report`` the HTML report's
+    modules) imported with the garbage collector paused (issue 16: importing numpy, scipy and
     pydantic builds ~10⁵ long-lived objects and almost no garbage, which the collector would
     traverse over and over; what they built is then frozen, :func:`gc.freeze`, as the CLI's
     own run does in :func:`bearingdiag.cli._common.resume_gc`)."""
     import signal
 
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # discards a Ctrl-C held since the spawn
+    if hasattr(signal, "pthread_sigmask"):
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
     for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"):
         os.environ.setdefault(var, "1")
     _exit_with_parent()
@@ -299,31 +301,59 @@ def _pool_round(
     indices: Sequence[int],
     n: int,
     finish: Callable[[int, Row], None],
-    stop_point: Callable[[], None],
+    stop_point: _StopPoint,
 ) -> list[int]:
     """Run ``indices`` on a fresh pool, submitted in that order; return those left unfinished
     by a broken pool, in the same order.
 
+    At most ``2 n`` tasks are in flight (submitted, not yet collected): each 0.1 s poll's
+    :func:`concurrent.futures.wait` then costs the same whatever the batch's size (over every
+    future of a 10⁴-file batch it took ~17 % of a core). A worker found dead while the pool
+    is not marked broken within :data:`_DEAD_GRACE_S` died holding the result pipe's write
+    lock, halfway through a message (an out-of-memory kill or a segfault while it sends a
+    rendered report): the other workers wait for that lock and the executor's manager thread
+    for the rest of the message, both forever. The pool is then ended as a stop ends it
+    (:func:`_end_workers`), which breaks it: its unfinished tasks are returned, and the
+    caller's one-at-a-time rerun names the file.
+
     ``stop_point()`` raises the interrupt a signal left pending; it is called only here, where
-    this thread holds no lock of the executor's."""
+    this thread holds no lock of the executor's, and first of all, so that a pending stop
+    spawns no new pool."""
     import multiprocessing as mp
     from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
     from concurrent.futures.process import BrokenProcessPool
 
-    # spawn: workers start clean (no inherited threads or locks) on every platform
-    ex = ProcessPoolExecutor(
-        max_workers=max(1, min(n, len(indices))),
-        mp_context=mp.get_context("spawn"),
-        initializer=_worker_init,
-        initargs=(any(tasks[i].html for i in indices),),
-    )
+    stop_point()
+    workers = max(1, min(n, len(indices)))
+    with _sigint_held():  # spawned workers start with Ctrl-C held until _worker_init
+        # spawn: workers start clean (no inherited threads or locks) on every platform
+        ex = ProcessPoolExecutor(
+            max_workers=workers,
+            mp_context=mp.get_context("spawn"),
+            initializer=_worker_init,
+            initargs=(any(tasks[i].html for i in indices),),
+        )
     broken: list[int] = []
+    waiting = list(reversed(indices))  # not yet submitted; the next one last
+    futs: dict[Any, int] = {}
+
+    def submit_more() -> None:
+        with _sigint_held():  # a submit may spawn a worker (see _sigint_held)
+            while waiting and len(futs) < 2 * workers:
+                try:
+                    futs[ex.submit(analyze_one, tasks[waiting[-1]])] = waiting[-1]
+                except BrokenProcessPool:  # never submitted: unfinished like the rest
+                    broken.extend(reversed(waiting))
+                    waiting.clear()
+                    return
+                waiting.pop()
+
+    dead_since: float | None = None
     try:
-        futs = {ex.submit(analyze_one, tasks[i]): i for i in indices}
-        todo = set(futs)
-        while todo:
+        submit_more()
+        while futs:
             stop_point()
-            ready, todo = wait(todo, timeout=_POLL_S, return_when=FIRST_COMPLETED)
+            ready, _ = wait(list(futs), timeout=_POLL_S, return_when=FIRST_COMPLETED)
             for f in sorted(ready, key=lambda f: futs[f]):
                 i = futs.pop(f)  # drop the future: it holds the rendered report
                 try:
@@ -334,16 +364,65 @@ def _pool_round(
                 except Exception as exc:  # pickling or worker-side failure outside the task
                     row = _crash_row(tasks[i], exc)
                 finish(i, row)
+            submit_more()
+            if ready or getattr(ex, "_broken", False) or not _a_worker_died(ex):
+                dead_since = None
+            elif dead_since is None:
+                dead_since = time.monotonic()
+            elif time.monotonic() - dead_since > _DEAD_GRACE_S:
+                _end_workers(ex, stop_point.pending)
+                ex.shutdown(wait=True)  # the manager thread marks the futures broken
+                dead_since = None
     except BaseException:
-        _stop_pool(ex)
+        _stop_pool(ex, stop_point.pending)
         raise
     ex.shutdown(wait=True)
     lost = set(broken)
     return [i for i in indices if i in lost]  # in submission order
 
 
-def _stop_pool(ex: Any) -> None:
-    """Cancel queued tasks and terminate the workers now (do not wait for running ones).
+#: How long a dead worker may go unnoticed by the executor before the pool is ended (s):
+#: its manager thread sees an ordinary death within one wait of its own (milliseconds).
+_DEAD_GRACE_S = 2.0
+
+#: How long terminated workers get to exit before they are killed, and then to die (s).
+_TERM_GRACE_S = 5.0
+
+
+def _a_worker_died(ex: Any) -> bool:
+    """A worker process of ``ex`` has exited (pool workers exit only at its shutdown)."""
+    try:
+        procs = list(dict(getattr(ex, "_processes", None) or {}).values())
+    except RuntimeError:  # the manager thread changed the dict meanwhile: next poll
+        return False
+    return any(p.exitcode is not None for p in procs)
+
+
+@contextlib.contextmanager
+def _sigint_held() -> Iterator[None]:
+    """Hold (block) SIGINT in this thread while a pool spawns workers.
+
+    A spawned worker inherits the signal mask: a terminal's Ctrl-C, sent to the whole process
+    group, then stays pending in it until :func:`_worker_init` has set it to be ignored
+    (which discards it) and unblocks it, instead of raising a ``KeyboardInterrupt`` with a
+    traceback in its start-up. This process' own SIGINT is delivered when the block ends.
+    Where there is no ``pthread_sigmask`` (Windows) nothing changes."""
+    import signal
+
+    if not hasattr(signal, "pthread_sigmask"):
+        yield
+        return
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, old)
+
+
+def _end_workers(ex: Any, hurry: Callable[[], bool]) -> None:
+    """Terminate every worker of ``ex``, wait for all of them with one deadline
+    (:data:`_TERM_GRACE_S`, cut short when ``hurry()`` — a second stop signal), kill those
+    left, then close this process' write end of the result pipe.
 
     A worker terminated while it writes its result (a rendered report is ~0.3 MB, several
     pipe buffers) leaves the executor's manager thread reading the rest of that message
@@ -352,20 +431,40 @@ def _stop_pool(ex: Any) -> None:
     closed: the manager thread's read ends (end of file), it marks the pool broken and exits.
     """
     # take the worker handles first: shutdown() forgets them
-    procs = list((getattr(ex, "_processes", None) or {}).values())
+    procs = list(dict(getattr(ex, "_processes", None) or {}).values())
     for proc in procs:
         with contextlib.suppress(Exception):
             proc.terminate()
+    _wait_for_exit(procs, _TERM_GRACE_S, hurry)
     for proc in procs:
-        with contextlib.suppress(Exception):
-            proc.join(timeout=5)
-            if proc.is_alive():  # terminate() ignored (stopped, or in a signal-proof wait)
+        if proc.is_alive():  # terminate() ignored (stopped, or in a signal-proof wait)
+            with contextlib.suppress(Exception):
                 proc.kill()
-                proc.join(timeout=5)
+    _wait_for_exit(procs, _TERM_GRACE_S, lambda: False)
     writer = getattr(getattr(ex, "_result_queue", None), "_writer", None)
     if writer is not None and not any(p.is_alive() for p in procs):
         with contextlib.suppress(Exception):
             writer.close()
+
+
+def _wait_for_exit(procs: Sequence[Any], timeout_s: float, hurry: Callable[[], bool]) -> None:
+    """Wait until every process in ``procs`` has exited, ``timeout_s`` passed or ``hurry()``."""
+    from multiprocessing.connection import wait as wait_any
+
+    deadline = time.monotonic() + timeout_s
+    while not hurry():
+        alive = [p for p in procs if p.is_alive()]
+        left = deadline - time.monotonic()
+        if not alive or left <= 0:
+            return
+        with contextlib.suppress(Exception):
+            wait_any([p.sentinel for p in alive], timeout=min(_POLL_S, left))
+
+
+def _stop_pool(ex: Any, hurry: Callable[[], bool] = lambda: False) -> None:
+    """Cancel queued tasks and end the workers now (do not wait for running ones; see
+    :func:`_end_workers`)."""
+    _end_workers(ex, hurry)
     ex.shutdown(wait=True, cancel_futures=True)
 
 
@@ -373,8 +472,29 @@ def _stop_pool(ex: Any) -> None:
 _POLL_S = 0.1
 
 
+class _StopPoint:
+    """``stop_point()`` calls the original handler of a signal recorded since the last call,
+    if any; ``pending()`` says whether one is recorded (during a stop: a second signal)."""
+
+    def __init__(self) -> None:
+        self.signals: list[int] = []
+        self.saved: dict[int, Any] = {}
+
+    def record(self, signum: int, _frame: object) -> None:
+        self.signals.append(signum)
+
+    def pending(self) -> bool:
+        return bool(self.signals)
+
+    def __call__(self) -> None:
+        if self.signals:
+            signum = self.signals[0]
+            self.signals.clear()
+            self.saved[signum](signum, None)
+
+
 @contextlib.contextmanager
-def _signals_at_safe_points() -> Iterator[Callable[[], None]]:
+def _signals_at_safe_points() -> Iterator[_StopPoint]:
     """Hold Ctrl-C and SIGTERM until the caller's next ``stop_point()`` call.
 
     A Python signal handler runs in the main thread between any two bytecodes, and the
@@ -385,39 +505,30 @@ def _signals_at_safe_points() -> Iterator[Callable[[], None]]:
     touches, and the stop's ``shutdown(wait=True)`` waits for that thread forever. So while a
     pool runs, each Python handler of SIGINT and SIGTERM is replaced by one that only records
     the signal; ``stop_point()`` then calls the original handler (which raises) where no
-    executor lock is held. A signal recorded after the last ``stop_point()`` is delivered
-    when the block ends. Outside the main thread (no signal reaches it) nothing changes.
+    executor lock is held. A signal recorded during the stop that follows makes it kill the
+    workers at once (:func:`_end_workers`); one recorded after the last ``stop_point()`` of a
+    run that ends normally is delivered when the block ends. Outside the main thread (no
+    signal reaches it) nothing changes.
 
     Yields
     ------
-    callable
+    _StopPoint
         ``stop_point()``: call the original handler of a recorded signal, if any.
     """
     import signal
     import threading
 
-    pending: list[int] = []
-    saved: dict[int, Any] = {}
-
-    def record(signum: int, _frame: object) -> None:
-        pending.append(signum)
-
-    def stop_point() -> None:
-        if pending:
-            signum = pending[0]
-            pending.clear()
-            saved[signum](signum, None)
-
+    stop_point = _StopPoint()
     try:  # a signal while the handlers are swapped: the finally restores what was saved
         if threading.current_thread() is threading.main_thread():
             for signum in (signal.SIGINT, signal.SIGTERM):
                 handler = signal.getsignal(signum)
                 if callable(handler):  # SIG_DFL / SIG_IGN stay as they are
-                    saved[signum] = handler
-                    signal.signal(signum, record)
+                    stop_point.saved[signum] = handler
+                    signal.signal(signum, stop_point.record)
         yield stop_point
     finally:
-        for signum, handler in saved.items():
+        for signum, handler in stop_point.saved.items():
             signal.signal(signum, handler)
     stop_point()
 
