@@ -274,6 +274,7 @@ def _execute(
                 err(f"{len(tasks)} recordings, {where}, output in {out}")
             progress.start(len(tasks))
         except KeyboardInterrupt:  # stopped before the run began (bt.run handles it after)
+            progress.stop()
             err("interrupted: no recording analysed")
             raise typer.Exit(143 if stop["signal"] == signal.SIGTERM else 130) from None
         try:
@@ -282,22 +283,31 @@ def _execute(
             )
         finally:
             progress.stop()
+        first_signal, stop["signal"] = stop["signal"], None
         # the summary files are written even after an interrupt; a second signal then aborts
         # with --store the index (linking the trend pages) and the JUnit file are the sink's
         no_sink = sink is None
-        bt.write_reports(
-            outcome, out, fail_on=fail_on, junit=junit if no_sink else None, html=html and no_sink
-        )
-        if sink is not None:
-            sink.finish()
-            sink.write_outputs(
-                outcome, out, junit=junit, html=html, fail_on=fail_on, trend_gate=trend_gate
+        try:
+            bt.write_reports(
+                outcome,
+                out,
+                fail_on=fail_on,
+                junit=junit if no_sink else None,
+                html=html and no_sink,
             )
+            if sink is not None:
+                sink.finish()
+                sink.write_outputs(
+                    outcome, out, junit=junit, html=html, fail_on=fail_on, trend_gate=trend_gate
+                )
+        except KeyboardInterrupt:  # the signal of this abort, not the run's first one
+            err("interrupted while writing the summary files")
+            raise typer.Exit(143 if stop["signal"] == signal.SIGTERM else 130) from None
     finally:
         signal.signal(signal.SIGTERM, old_term)
         if sink is not None:
             sink.close()
-    return outcome, stop["signal"]
+    return outcome, first_signal
 
 
 def _finish(
