@@ -192,33 +192,47 @@ def test_a_worker_stopped_while_writing_its_result_does_not_hang_the_stop(
     assert verdict == "interrupted" and int(n_left) == 4, res.stdout
 
 
-def test_sigterm_during_the_pools_start_up_stops_cleanly(tmp_path: Path) -> None:
-    """The signal while the workers are still importing the analysis (none has a result)."""
-    src = tmp_path / "in"
-    _recordings(src, 8)
-    out = tmp_path / "out"
+def _signal_batch_once_started(
+    src: Path, out: Path, send: Callable[[subprocess.Popen[str]], None], what: str
+) -> tuple[int, str]:
+    """Start ``batch -j 2`` on ``src`` in its own process group, call ``send`` once its output
+    folder exists (the run makes it after its handlers are installed), and return its exit
+    code and stderr; a run that does not stop within HANG_S fails the test (a hang)."""
     proc = subprocess.Popen(
         [sys.executable, "-m", "bearingdiag", "batch", str(src), "--out", str(out), "-j", "2"],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
+        # a shell's background job inherits SIGINT ignored; the tests want Ctrl-C semantics
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
         start_new_session=True,
     )
     try:
         deadline = time.monotonic() + HANG_S
         while not out.exists() and proc.poll() is None and time.monotonic() < deadline:
-            time.sleep(0.005)  # the folder is made by the run, after the handler is installed
+            time.sleep(0.005)
         assert proc.poll() is None, proc.communicate()[1]
-        proc.send_signal(signal.SIGTERM)
+        send(proc)
         try:
             _, stderr = proc.communicate(timeout=HANG_S)
         except subprocess.TimeoutExpired:
-            pytest.fail(f"batch did not stop within {HANG_S} s of SIGTERM (a hang)")
+            pytest.fail(f"batch did not stop within {HANG_S} s of {what} (a hang)")
     finally:
         with contextlib.suppress(ProcessLookupError):
             os.killpg(proc.pid, signal.SIGKILL)
         proc.wait()
-    assert proc.returncode == 143, stderr
+    return proc.returncode, stderr
+
+
+def test_sigterm_during_the_pools_start_up_stops_cleanly(tmp_path: Path) -> None:
+    """The signal while the workers are still importing the analysis (none has a result)."""
+    src = tmp_path / "in"
+    _recordings(src, 8)
+    out = tmp_path / "out"
+    rc, stderr = _signal_batch_once_started(
+        src, out, lambda proc: proc.send_signal(signal.SIGTERM), "SIGTERM"
+    )
+    assert rc == 143, stderr
     assert "Traceback" not in stderr
     assert sum("interrupted" in line for line in stderr.splitlines()) == 1, stderr
     with open(out / "summary.csv", newline="") as fh:
@@ -271,32 +285,14 @@ def test_ctrl_c_to_the_process_group_while_workers_start_is_one_line(
     src = tmp_path / "in"
     _recordings(src, 6)
     out = tmp_path / "out"
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "bearingdiag", "batch", str(src), "--out", str(out), "-j", "2"],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-        # a shell's background job inherits SIGINT ignored; the test wants Ctrl-C semantics
-        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
-        start_new_session=True,
-    )
-    try:
-        deadline = time.monotonic() + HANG_S
-        while not out.exists() and proc.poll() is None and time.monotonic() < deadline:
-            time.sleep(0.005)
-        assert proc.poll() is None, proc.communicate()[1]
+
+    def ctrl_c(proc: subprocess.Popen[str]) -> None:
         time.sleep(delay_s)  # the workers are being spawned or importing the analysis
         os.killpg(proc.pid, signal.SIGINT)
-        try:
-            _, stderr = proc.communicate(timeout=HANG_S)
-        except subprocess.TimeoutExpired:
-            pytest.fail(f"batch did not stop within {HANG_S} s of Ctrl-C (a hang)")
-    finally:
-        with contextlib.suppress(ProcessLookupError):
-            os.killpg(proc.pid, signal.SIGKILL)
-        proc.wait()
+
+    rc, stderr = _signal_batch_once_started(src, out, ctrl_c, "Ctrl-C")
     assert "Traceback" not in stderr, stderr
-    assert proc.returncode == 130, stderr
+    assert rc == 130, stderr
 
 
 _SECOND_SIGTERM_WHILE_THE_SUMMARY_IS_WRITTEN = """
