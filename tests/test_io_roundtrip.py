@@ -78,6 +78,11 @@ def test_multichannel_wav_reads_only_the_chosen_channel(tmp_path, signal):
     np.testing.assert_array_equal(default.x, data[:, 0])
     assert default.meta["provenance"]["channel"] == "default"
     assert "first" in default.meta["channel_choice"]
+    # the three channels not analysed are not dropped unseen: the default choice is a warning
+    said = [w for w in default.meta["warnings"] if "4 channels in the file" in w]
+    assert len(said) == 1 and "--channel" in said[0]
+    chosen = read(p, channel=1, unit="g")
+    assert not any("channels in the file" in w for w in chosen.meta["warnings"])
 
 
 def test_multichannel_wav_streams_blocks(tmp_path, signal, monkeypatch):

@@ -240,3 +240,22 @@ def test_a_written_sidecar_is_the_text_yaml_safe_dump_gives(tmp_path):
     )
     assert text == expected
     assert yaml.safe_load(text) == _plain(doc)
+
+
+def test_a_dropout_is_reported_with_where_it_starts(tmp_path):
+    """A stopped recorder leaves a run of one value; sensor noise never holds one for 0.1 s."""
+    import soundfile as sf
+
+    fs = 10_000.0
+    x = np.random.default_rng(3).normal(0.0, 0.1, 30_000)
+    p = tmp_path / "drop.wav"
+    sf.write(p, x, int(fs), subtype="FLOAT")
+    assert not any(w.startswith("dropout") for w in read(p, unit="g").meta["warnings"])
+    x[12_000:20_000] = 0.0  # 0.8 s of zeros from 1.2 s on
+    sf.write(p, x, int(fs), subtype="FLOAT")
+    said = [w for w in read(p, unit="g").meta["warnings"] if w.startswith("dropout")]
+    assert len(said) == 1 and "8000 samples (0.8 s)" in said[0] and "from 1.2 s" in said[0]
+    x[12_000:20_000] = np.random.default_rng(4).normal(0.0, 0.1, 8000)
+    x[5000:5500] = x[5000]  # 50 ms held: shorter than a dropout
+    sf.write(p, x, int(fs), subtype="FLOAT")
+    assert not any(w.startswith("dropout") for w in read(p, unit="g").meta["warnings"])
