@@ -13,6 +13,8 @@ import math
 import numpy as np
 from numba import njit
 
+from bearingdiag.sim._inline import InlinedKernelCompiler
+
 # ---- layout of the parameter vector ``par`` ----------------------------------------------
 M_S, C_S, K_S = 0, 1, 2
 M_H, C_H, K_H = 3, 4, 5
@@ -150,6 +152,15 @@ def shaft_angle(t: float, par: np.ndarray, spd: np.ndarray, shaft: np.ndarray) -
     shaft[1] = w0 + dw * tau / h
 
 
+# fused multiply-add, reassociated sums (the contact loop vectorises) and x/m as x·(1/m): each
+# moves a result by round-off only (the step-size test and the NumPy twin, 1e-9, bound it).
+# No "nnan"/"ninf": a diverging integration must still produce NaN for the caller's check.
+KERNEL_FASTMATH = {"contract", "reassoc", "nsz", "arcp"}
+SEG = 64  # half-steps between direct evaluations of the ball angles' cos/sin (integrate_rk4_var)
+_STAGE_ROW = (0, 1, 1, 0)  # kinematics row of each RK4 stage: t_n, t_n + dt/2 (twice), t_n+1
+_CONSTANT_SPEED = np.zeros((2, 2))  # the speed table integrate_rk4 passes (unused: VAR_ON unset)
+
+
 @njit(cache=True, error_model="numpy")
 def ball_kinematics(
     t: float,
@@ -160,8 +171,8 @@ def ball_kinematics(
     delta: np.ndarray,
 ) -> None:
     """Ball angles φ_j(t) (as cos/sin) and defect depths Δ_j(t) at constant speed: everything
-    that is not state (the reference equations; :func:`integrate_rk4_var` inlines them, with
-    the shaft angle of :func:`shaft_angle` at a varying speed).
+    that is not state (physics.md §3.2, §3.3; the reference form of what
+    :func:`_half_step_kinematics` computes in the kernel).
 
     φ_j = φ₀ + 2π j/Z + ω_c t + ζ_j(t); Δ_j from the outer (stationary), inner (rotating with
     the shaft) or ball (spin angle in the cage frame) defect.
@@ -175,15 +186,7 @@ def ball_kinematics(
     slip_on = par[SLIP_ON] > 0.5
     dp = _defect_tuple(par)
     ballj = int(par[BALL_J])
-    # knot index and fraction of the slip schedule, shared by all balls
-    last = zeta.shape[0] - 1
-    sk = t / par[SLIP_DT]
-    k = int(math.floor(sk))  # noqa: RUF046 (explicit int for numba typing)
-    fr = sk - k
-    if k >= last:
-        k, fr = last - 1, 1.0
-    elif k < 0:
-        k, fr = 0, 0.0
+    k, fr = _slip_knot(t / par[SLIP_DT], zeta.shape[0] - 1)  # shared by all balls
     for j in range(z):
         phi = base + TWO_PI * j / z
         if slip_on:
@@ -191,65 +194,6 @@ def ball_kinematics(
         cphi[j] = math.cos(phi)
         sphi[j] = math.sin(phi)
         delta[j] = _depth(fault, code, j == ballj, phi, ths, spin, dp)
-
-
-@njit(cache=True, error_model="numpy")
-def rhs(
-    t: float,
-    y: np.ndarray,
-    par: np.ndarray,
-    cphi: np.ndarray,
-    sphi: np.ndarray,
-    delta: np.ndarray,
-    dy: np.ndarray,
-    q: np.ndarray,
-) -> None:
-    """dy/dt of the 5-DOF model at constant speed for given ball angles and defect depths
-    (physics.md §3.1; the reference equations that :func:`integrate_rk4_var` inlines).
-
-    Contact resultants F_x = ΣQ_j cos φ_j, F_y = ΣQ_j sin φ_j act on the housing, their negatives
-    on the shaft; Q_j = K_n max(δ_j, 0)^n with δ_j = (x_s−x_h)cos φ_j + (y_s−y_h)sin φ_j − c − Δ_j
-    (or the crowned-roller onset law when ``par[ONSET_D]`` > 0). The unbalance force m e ω_s²
-    turns with the shaft angle ω_s t.
-    """
-    z = int(par[N_BALLS])
-    kn = par[K_N]
-    nexp = par[N_EXP]
-    gap = par[GAP]
-    d_on, a_on, s_on = par[ONSET_D], par[ONSET_A], par[ONSET_S]
-    th = par[OMEGA_S] * t
-    fu = par[F_U]
-    rx = y[0] - y[2]
-    ry = y[1] - y[3]
-    fx = 0.0
-    fy = 0.0
-    for j in range(z):
-        dj = rx * cphi[j] + ry * sphi[j] - gap - delta[j]
-        if dj > 0.0:
-            if d_on > 0.0:
-                qj = _onset_q(dj, kn, nexp, d_on, a_on, s_on)
-            elif nexp == 1.5:
-                qj = kn * dj * math.sqrt(dj)
-            else:
-                qj = kn * dj**nexp
-            fx += qj * cphi[j]
-            fy += qj * sphi[j]
-        else:
-            qj = 0.0
-        q[j] = qj
-    g = par[GRAV]
-    ms, mh, mr = par[M_S], par[M_H], par[M_R]
-    dy[0] = y[5]
-    dy[1] = y[6]
-    dy[2] = y[7]
-    dy[3] = y[8]
-    dy[4] = y[9]
-    dy[5] = (fu * math.cos(th) - par[C_S] * y[5] - par[K_S] * y[0] - fx) / ms
-    dy[6] = (fu * math.sin(th) - ms * g - par[F_R] - par[C_S] * y[6] - par[K_S] * y[1] - fy) / ms
-    dy[7] = (fx - par[C_H] * y[7] - par[K_H] * y[2]) / mh
-    fres = par[C_R] * (y[8] - y[9]) + par[K_R] * (y[3] - y[4])
-    dy[8] = (fy - mh * g - par[C_H] * y[8] - par[K_H] * y[3] - fres) / mh
-    dy[9] = (fres - mr * g) / mr
 
 
 def integrate_rk4(
@@ -273,15 +217,6 @@ def integrate_rk4(
     return integrate_rk4_var(y0, par, zeta, _CONSTANT_SPEED, dt, n_steps, out, out_q, store_q, n0)
 
 
-# fused multiply-add, reassociated sums (the contact loop vectorises) and x/m as x·(1/m): each
-# moves a result by round-off only (the step-size test and the NumPy twin, 1e-9, bound it).
-# No "nnan"/"ninf": a diverging integration must still produce NaN for the caller's check.
-KERNEL_FASTMATH = {"contract", "reassoc", "nsz", "arcp"}
-SEG = 64  # half-steps between direct evaluations of the ball angles' cos/sin (integrate_rk4_var)
-_STAGE_ROW = (0, 1, 1, 0)  # kinematics row of each RK4 stage: t_n, t_n + dt/2 (twice), t_n+1
-_CONSTANT_SPEED = np.zeros((2, 2))  # the speed table integrate_rk4 passes (unused: VAR_ON unset)
-
-
 @njit(cache=True, error_model="numpy")
 def _t_half(m: int, dt: float) -> float:
     """Time of half-step ``m``: t_n = n·dt for m = 2n, t_n + dt/2 for m = 2n + 1."""
@@ -289,7 +224,282 @@ def _t_half(m: int, dt: float) -> float:
     return t + 0.5 * dt if m % 2 == 1 else t
 
 
-@njit(cache=True, error_model="numpy", fastmath=KERNEL_FASTMATH, nogil=True)
+# ---- the kernel's pieces: set-up, kinematics, contact forces, equations of motion, RK4 stage,
+# outputs. numba copies them into the kernel before type inference (inline="always": one
+# function, the kernel's flags) and the kernel's pipeline (bearingdiag.sim._inline) forwards the
+# copies of their arguments: no call and no reference counting in the inner loop.
+_piece = njit(cache=True, error_model="numpy", fastmath=KERNEL_FASTMATH, inline="always")
+
+
+@_piece
+def _kernel_constants(par: np.ndarray) -> tuple:
+    """Set-up: the model's constants, read once from the parameter vector ``par`` (layout
+    ``M_S`` … ``ONSET_S`` above; physics.md §3.1–§3.4).
+
+    Returns
+    -------
+    law : tuple
+        Contact law: K_n, n, c, the onset's δ_t, A and s, onset on, Hertz point contact.
+    body : tuple
+        m_s, c_s, k_s, m_h, c_h, k_h, m_r, c_r, k_r, g, F_r (SI).
+    kin : tuple
+        ω_s, ω_c, ω_b (rad/s), φ₀ (rad), F_u (N), fault, profile and defect-ball codes, slip
+        on, slip knot spacing (s), varying speed on.
+    """
+    d_on = par[ONSET_D]
+    onset = d_on > 0.0
+    nexp = par[N_EXP]
+    hertz_ball = nexp == 1.5 and not onset
+    law = (par[K_N], nexp, par[GAP], d_on, par[ONSET_A], par[ONSET_S], onset, hertz_ball)
+    body = (
+        par[M_S], par[C_S], par[K_S], par[M_H], par[C_H], par[K_H], par[M_R], par[C_R], par[K_R],
+        par[GRAV], par[F_R],
+    )  # fmt: skip
+    kin = (
+        par[OMEGA_S], par[OMEGA_C], par[OMEGA_B], par[PHI0], par[F_U], int(par[FAULT]),
+        int(par[PROFILE]), int(par[BALL_J]), par[SLIP_ON] > 0.5, par[SLIP_DT], par[VAR_ON] > 0.5,
+    )  # fmt: skip
+    return law, body, kin
+
+
+@_piece
+def _slip_knot(sk: float, last: int) -> tuple[int, float]:
+    """Interval k (0 ≤ k < ``last``) and fraction (0 … 1) of the slip schedule ζ_j at
+    ``sk`` = t / knot spacing, clamped to its ends (physics.md §3.2: ζ_j linear between knots)."""
+    k = int(math.floor(sk))  # noqa: RUF046 (explicit int for numba typing)
+    fr = sk - k
+    if k >= last:
+        k, fr = last - 1, 1.0
+    elif k < 0:
+        k, fr = 0, 0.0
+    return k, fr
+
+
+@_piece
+def _segment_rotation(
+    m: int, dt: float, sk: float, kin: tuple, zeta: np.ndarray, rc: np.ndarray, rs: np.ndarray
+) -> bool:
+    """Kinematics: at a segment's start (half-step ``m``, t = ``sk`` × knot spacing), the
+    rotations by ω_j dt/2 of the ball angles and of the shaft angle into ``rc``, ``rs`` (cos,
+    sin; index Z: the shaft), from ``kin`` (:func:`_kernel_constants`) and the slip schedule
+    ``zeta`` (knots × Z, rad).
+
+    φ_j = φ₀ + 2πj/Z + ω_c t + ζ_j(t) (physics.md §3.2) is linear in t between two knots of the
+    slip schedule, so cos φ_j and sin φ_j advance by one complex multiplication per half-step.
+    Returns whether the segment does: not when it crosses a knot or leaves the schedule (every
+    half-step is then evaluated directly).
+    """
+    om_s, om_c, slip_on, slip_dt = kin[0], kin[1], kin[8], kin[9]
+    z = rc.shape[0] - 1
+    k_end = int(math.floor(_t_half(m + SEG - 1, dt) / slip_dt))  # noqa: RUF046
+    raw = int(math.floor(sk))  # noqa: RUF046
+    seg_ok = not slip_on or (raw == k_end and 0 <= raw < zeta.shape[0] - 1)
+    if seg_ok:
+        for j in range(z):
+            w = om_c
+            if slip_on:
+                w += (zeta[raw + 1, j] - zeta[raw, j]) / slip_dt
+            rc[j] = math.cos(w * 0.5 * dt)
+            rs[j] = math.sin(w * 0.5 * dt)
+        rc[z] = math.cos(om_s * 0.5 * dt)
+        rs[z] = math.sin(om_s * 0.5 * dt)
+    return seg_ok
+
+
+@_piece
+def _half_step_kinematics(
+    m: int, dt: float, seg_ok: bool, kin: tuple, dp: tuple,
+    par: np.ndarray, zeta: np.ndarray, spd: np.ndarray,
+    off: np.ndarray, cph: np.ndarray, sph: np.ndarray, dlt: np.ndarray, fu: np.ndarray,
+    rc: np.ndarray, rs: np.ndarray, shaft: np.ndarray,
+) -> bool:  # fmt: skip
+    """Kinematics at half-step ``m`` into row m % 2: cos φ_j, sin φ_j, Δ_j and the unbalance
+    F_u and its direction θ_s (physics.md §3.1–§3.3; :func:`ball_kinematics`, with the shaft
+    angle of :func:`shaft_angle` at a varying speed).
+
+    Parameters
+    ----------
+    m, dt : int, float
+        Half-step, at t = :func:`_t_half` (m, dt); RK4 step (s).
+    seg_ok : bool
+        Whether the current segment advances by rotation (:func:`_segment_rotation`).
+    kin, dp : tuple
+        Kinematic constants of :func:`_kernel_constants`; the defect of :func:`_defect_tuple`.
+    par, zeta, spd : ndarray
+        Parameter vector, slip schedule, speed table of :func:`shaft_angle`.
+    off, cph, sph, dlt, fu : ndarray
+        Ball offsets 2πj/Z; the two latest half-steps' cos φ_j, sin φ_j (2, Z + 1; column Z:
+        θ_s), Δ_j (2, Z; m) and F_u (2; N).
+    rc, rs, shaft : ndarray
+        The segment's rotation (:func:`_segment_rotation`); θ_s and ω_s at a varying speed.
+
+    Returns
+    -------
+    bool
+        ``seg_ok``, renewed at a segment's start.
+    """
+    om_s, om_c, om_b, phi0, fu0, fault, code, ballj, slip_on, slip_dt, var = kin
+    z = off.shape[0]
+    r = m % 2
+    rp = 1 - r
+    rot = not var
+    t = _t_half(m, dt)
+    if var:
+        shaft_angle(t, par, spd, shaft)
+        ths = shaft[0]
+        cage = om_c / om_s * ths
+        spin = om_b / om_s * ths
+        fu[r] = fu0 * (shaft[1] / om_s) ** 2
+    else:
+        ths = om_s * t
+        cage = om_c * t
+        spin = om_b * t
+        fu[r] = fu0
+    sk = t / slip_dt
+    k, fr = _slip_knot(sk, zeta.shape[0] - 1)
+    if rot and m % SEG == 0:  # a new segment: its rotation, unless it crosses a knot
+        seg_ok = _segment_rotation(m, dt, sk, kin, zeta, rc, rs)
+        direct = True
+    else:
+        direct = not (rot and seg_ok)
+    base = phi0 + cage
+    for j in range(z):
+        phi = base + off[j]
+        if slip_on:
+            phi += zeta[k, j] * (1.0 - fr) + zeta[k + 1, j] * fr
+        if direct:
+            cph[r, j] = math.cos(phi)
+            sph[r, j] = math.sin(phi)
+        else:
+            cph[r, j] = cph[rp, j] * rc[j] - sph[rp, j] * rs[j]
+            sph[r, j] = sph[rp, j] * rc[j] + cph[rp, j] * rs[j]
+        dlt[r, j] = _depth(fault, code, j == ballj, phi, ths, spin, dp)
+    if direct:
+        cph[r, z] = math.cos(ths)
+        sph[r, z] = math.sin(ths)
+    else:
+        cph[r, z] = cph[rp, z] * rc[z] - sph[rp, z] * rs[z]
+        sph[r, z] = sph[rp, z] * rc[z] + cph[rp, z] * rs[z]
+    return seg_ok
+
+
+@_piece
+def _contact_forces(
+    yt: np.ndarray, cph: np.ndarray, sph: np.ndarray, dlt: np.ndarray, row: int, law: tuple,
+    q: np.ndarray,
+) -> tuple[float, float]:  # fmt: skip
+    """Contact forces: the loads Q_j into ``q`` (Z) and their resultants on the housing
+    (physics.md §3.1, §3.2; Hertz contacts with clearance, Sawalhi & Randall 2008).
+
+    δ_j = (x_s − x_h) cos φ_j + (y_s − y_h) sin φ_j − c − Δ_j from the state ``yt`` and row
+    ``row`` of ``cph``, ``sph``, ``dlt``; Q_j = K_n max(δ_j, 0)ⁿ, or the crowned-roller onset
+    law (:func:`~bearingdiag.sim.equilibrium.onset_law`), as ``law`` (:func:`_kernel_constants`)
+    says.
+
+    Returns
+    -------
+    fx, fy : float
+        F_x = Σ Q_j cos φ_j and F_y = Σ Q_j sin φ_j (N).
+    """
+    kn, nexp, gap, d_on, a_on, s_on, onset, hertz_ball = law
+    z = q.shape[0]
+    rx = yt[0] - yt[2]
+    ry = yt[1] - yt[3]
+    fx = 0.0
+    fy = 0.0
+    if hertz_ball:  # branch-free, so that the loop vectorises
+        for j in range(z):
+            dj = max(rx * cph[row, j] + ry * sph[row, j] - gap - dlt[row, j], 0.0)
+            qj = kn * dj * math.sqrt(dj)
+            fx += qj * cph[row, j]
+            fy += qj * sph[row, j]
+            q[j] = qj
+    elif onset:
+        for j in range(z):
+            dj = rx * cph[row, j] + ry * sph[row, j] - gap - dlt[row, j]
+            qj = _onset_q(dj, kn, nexp, d_on, a_on, s_on)
+            fx += qj * cph[row, j]
+            fy += qj * sph[row, j]
+            q[j] = qj
+    else:
+        for j in range(z):
+            dj = rx * cph[row, j] + ry * sph[row, j] - gap - dlt[row, j]
+            qj = kn * dj**nexp if dj > 0.0 else 0.0
+            fx += qj * cph[row, j]
+            fy += qj * sph[row, j]
+            q[j] = qj
+    return fx, fy
+
+
+@_piece
+def _equations_of_motion(
+    yt: np.ndarray, fx: float, fy: float, fuc: float, fus: float, body: tuple,
+    kk: np.ndarray, st: int,
+) -> None:  # fmt: skip
+    """Equations of motion: dy/dt of the five masses into row ``st`` of ``kk`` (physics.md
+    §3.1; Sawalhi & Randall 2008, Part I).
+
+    Parameters
+    ----------
+    yt : ndarray, shape (10,)
+        State x_s, y_s, x_h, y_h, y_b and their velocities.
+    fx, fy, fuc, fus : float
+        Contact resultants on the housing (:func:`_contact_forces`); the unbalance F_u cos θ_s
+        and F_u sin θ_s (N).
+    body : tuple
+        Masses, dampings, stiffnesses, g and F_r of :func:`_kernel_constants`.
+    kk, st : ndarray, int
+        The derivatives (stages × 10) and the row to fill.
+    """
+    ms, cs, ks, mh, chd, kh, mr, crd, kr, g, f_r = body
+    kk[st, 0] = yt[5]
+    kk[st, 1] = yt[6]
+    kk[st, 2] = yt[7]
+    kk[st, 3] = yt[8]
+    kk[st, 4] = yt[9]
+    kk[st, 5] = (fuc - cs * yt[5] - ks * yt[0] - fx) / ms
+    kk[st, 6] = (fus - ms * g - f_r - cs * yt[6] - ks * yt[1] - fy) / ms
+    kk[st, 7] = (fx - chd * yt[7] - kh * yt[2]) / mh
+    fres = crd * (yt[8] - yt[9]) + kr * (yt[3] - yt[4])
+    kk[st, 8] = (fy - mh * g - chd * yt[8] - kh * yt[3] - fres) / mh
+    kk[st, 9] = (fres - mr * g) / mr
+
+
+@_piece
+def _stage_state(st: int, y: np.ndarray, kk: np.ndarray, dt: float, yt: np.ndarray) -> None:
+    """RK4 stage: the state at which classical RK4 evaluates stage ``st`` into ``yt``: y,
+    y + dt/2·k₁, y + dt/2·k₂, y + dt·k₃ (physics.md §3.6), with k = ``kk``'s rows."""
+    if st == 0:
+        for i in range(N_STATE):
+            yt[i] = y[i]
+    else:
+        a = dt if st == 3 else 0.5 * dt
+        for i in range(N_STATE):
+            yt[i] = y[i] + a * kk[st - 1, i]
+
+
+@_piece
+def _store_outputs(
+    n: int, y: np.ndarray, kk: np.ndarray, q: np.ndarray,
+    out: np.ndarray, out_q: np.ndarray, store_q: bool,
+) -> None:  # fmt: skip
+    """Outputs: row ``n`` of ``out`` at a step's start, ÿ_b, ÿ_h and ẍ_h from the first stage's
+    derivative ``kk[0]``, y_s − y_h and x_s − x_h from ``y``, and the loads ``q`` into
+    ``out_q`` when ``store_q`` (physics.md §3.6 "Output", §3.7)."""
+    out[n, 0] = kk[0, 9]
+    out[n, 1] = kk[0, 8]
+    out[n, 2] = kk[0, 7]
+    out[n, 3] = y[1] - y[3]
+    out[n, 4] = y[0] - y[2]
+    if store_q:
+        for j in range(q.shape[0]):
+            out_q[n, j] = q[j]
+
+
+@njit(
+    cache=True, error_model="numpy", fastmath=KERNEL_FASTMATH, nogil=True,
+    pipeline_class=InlinedKernelCompiler,
+)  # fmt: skip
 def integrate_rk4_var(
     y0: np.ndarray,
     par: np.ndarray,
@@ -302,43 +512,29 @@ def integrate_rk4_var(
     store_q: bool,
     n0: int = 0,
 ) -> np.ndarray:
-    """Fixed-step classical RK4 from t = n0·dt; returns the final state.
+    """Fixed-step classical RK4 of the 5-DOF model from t = n0·dt; returns the final state
+    (physics.md §3.1–§3.3, §3.6; Sawalhi & Randall, *MSSP* 22 (2008) 1924).
 
     ``out[n]`` holds, at t = (n0 + n)·dt (n = 0 … n_steps−1), the resonator acceleration ÿ_b, the
     housing accelerations ÿ_h and ẍ_h, and the relative displacements y_s−y_h and x_s−x_h;
     ``out_q[n]`` the ball loads when ``store_q``. ``spd`` is the speed table of
     :func:`shaft_angle` (used when ``par[VAR_ON]`` is set).
 
-    The equations are those of :func:`ball_kinematics` and :func:`rhs`, written out in
-    one loop so that no array crosses a call in the inner loop (numba reference-counts every
-    array argument of a call it does not inline, with atomic instructions: they were half the
-    run time). The ball angles are evaluated once per half-step, since RK4's two midpoint
-    stages share their time. At constant speed φ_j(t) and θ_s(t) are linear in t between two
-    knots of the slip schedule, so their cosines and sines advance by one complex
-    multiplication per half-step (a rotation by ω_j dt/2) instead of two libm calls. A segment
-    of :data:`SEG` half-steps starts from a direct evaluation on a grid fixed in absolute
-    time, so restarts and chunked runs give the same bits and the recurrence drifts by at most
-    ~SEG·2⁻⁵² rad; a segment that crosses a knot is evaluated directly throughout.
-
-    Its length (~180 lines) is the reason above: one loop, no calls with arrays inside it.
+    The loop runs over half-steps: the kinematics once per half-step
+    (:func:`_half_step_kinematics`; RK4's two midpoint stages share their time), then at each
+    RK4 stage's state (:func:`_stage_state`) the contact forces (:func:`_contact_forces`) and
+    the equations of motion (:func:`_equations_of_motion`); the outputs at a step's first stage
+    (:func:`_store_outputs`). The pieces are inlined: numba reference-counts every array
+    argument of a call, with atomic instructions, which were half the run time. At constant
+    speed φ_j(t) and θ_s(t) are linear in t between two knots of the slip schedule, so their
+    cosines and sines advance by one complex multiplication per half-step instead of two libm
+    calls (:func:`_segment_rotation`). A segment of :data:`SEG` half-steps starts from a direct
+    evaluation on a grid fixed in absolute time, so restarts and chunked runs give the same bits
+    and the recurrence drifts by at most ~SEG·2⁻⁵² rad.
     """
-    z = int(par[N_BALLS])
-    kn, nexp, gap = par[K_N], par[N_EXP], par[GAP]
-    d_on, a_on, s_on = par[ONSET_D], par[ONSET_A], par[ONSET_S]
-    onset = d_on > 0.0
-    hertz_ball = nexp == 1.5 and not onset
-    ms, cs, ks = par[M_S], par[C_S], par[K_S]
-    mh, chd, kh = par[M_H], par[C_H], par[K_H]
-    mr, crd, kr = par[M_R], par[C_R], par[K_R]
-    g, f_r, fu0 = par[GRAV], par[F_R], par[F_U]
-    om_s, om_c, om_b, phi0 = par[OMEGA_S], par[OMEGA_C], par[OMEGA_B], par[PHI0]
-    fault, code, ballj = int(par[FAULT]), int(par[PROFILE]), int(par[BALL_J])
+    law, body, kin = _kernel_constants(par)
     dp = _defect_tuple(par)
-    slip_on = par[SLIP_ON] > 0.5
-    slip_dt = par[SLIP_DT]
-    var = par[VAR_ON] > 0.5
-    rot = not var
-    last = zeta.shape[0] - 1
+    z = int(par[N_BALLS])
     y = y0.copy()
     kk = np.empty((4, N_STATE))
     yt = np.empty(N_STATE)
@@ -358,125 +554,24 @@ def integrate_rk4_var(
     m_first = 2 * n0
     m_seg = m_first - m_first % SEG
     for m in range(m_seg, 2 * (n0 + n_steps) + 1):
-        # ---- kinematics at half-step m into row m % 2 (what ball_kinematics computes)
-        r = m % 2
-        rp = 1 - r
-        t = _t_half(m, dt)
-        if var:
-            shaft_angle(t, par, spd, shaft)
-            ths = shaft[0]
-            cage = om_c / om_s * ths
-            spin = om_b / om_s * ths
-            fu[r] = fu0 * (shaft[1] / om_s) ** 2
-        else:
-            ths = om_s * t
-            cage = om_c * t
-            spin = om_b * t
-            fu[r] = fu0
-        sk = t / slip_dt
-        k = int(math.floor(sk))  # noqa: RUF046 (explicit int for numba typing)
-        fr = sk - k
-        if k >= last:
-            k, fr = last - 1, 1.0
-        elif k < 0:
-            k, fr = 0, 0.0
-        if rot and m % SEG == 0:  # a new segment: its rotation, unless it crosses a knot
-            k_end = int(math.floor(_t_half(m + SEG - 1, dt) / slip_dt))  # noqa: RUF046
-            raw = int(math.floor(sk))  # noqa: RUF046
-            seg_ok = not slip_on or (raw == k_end and 0 <= raw < last)
-            if seg_ok:
-                for j in range(z):
-                    w = om_c
-                    if slip_on:
-                        w += (zeta[raw + 1, j] - zeta[raw, j]) / slip_dt
-                    rc[j] = math.cos(w * 0.5 * dt)
-                    rs[j] = math.sin(w * 0.5 * dt)
-                rc[z] = math.cos(om_s * 0.5 * dt)
-                rs[z] = math.sin(om_s * 0.5 * dt)
-            direct = True
-        else:
-            direct = not (rot and seg_ok)
-        base = phi0 + cage
-        for j in range(z):
-            phi = base + off[j]
-            if slip_on:
-                phi += zeta[k, j] * (1.0 - fr) + zeta[k + 1, j] * fr
-            if direct:
-                cph[r, j] = math.cos(phi)
-                sph[r, j] = math.sin(phi)
-            else:
-                cph[r, j] = cph[rp, j] * rc[j] - sph[rp, j] * rs[j]
-                sph[r, j] = sph[rp, j] * rc[j] + cph[rp, j] * rs[j]
-            dlt[r, j] = _depth(fault, code, j == ballj, phi, ths, spin, dp)
-        if direct:
-            cph[r, z] = math.cos(ths)
-            sph[r, z] = math.sin(ths)
-        else:
-            cph[r, z] = cph[rp, z] * rc[z] - sph[rp, z] * rs[z]
-            sph[r, z] = sph[rp, z] * rc[z] + cph[rp, z] * rs[z]
+        seg_ok = _half_step_kinematics(
+            m, dt, seg_ok, kin, dp, par, zeta, spd, off, cph, sph, dlt, fu, rc, rs, shaft
+        )
         if m <= m_first:
             continue  # catching up from the segment's start to t = n0·dt
-        # ---- RK4 stages: 0, 1, 2 once the midpoint is known (m odd), 3 at t_n+1 (m even)
+        # RK4 stages 0, 1, 2 once the midpoint is known (m odd), 3 at t_n+1 (m even)
         n = (m - 1) // 2 - n0
-        s_lo, s_hi = (0, 3) if r == 1 else (3, 4)
+        s_lo, s_hi = (0, 3) if m % 2 == 1 else (3, 4)
         for st in range(s_lo, s_hi):
             row = _STAGE_ROW[st]
-            if st == 0:
-                for i in range(N_STATE):
-                    yt[i] = y[i]
-            else:
-                a = dt if st == 3 else 0.5 * dt
-                for i in range(N_STATE):
-                    yt[i] = y[i] + a * kk[st - 1, i]
-            # what rhs computes: Hertz contacts with clearance, then the five masses
-            rx = yt[0] - yt[2]
-            ry = yt[1] - yt[3]
-            fx = 0.0
-            fy = 0.0
-            if hertz_ball:  # branch-free, so that the loop vectorises
-                for j in range(z):
-                    dj = max(rx * cph[row, j] + ry * sph[row, j] - gap - dlt[row, j], 0.0)
-                    qj = kn * dj * math.sqrt(dj)
-                    fx += qj * cph[row, j]
-                    fy += qj * sph[row, j]
-                    q[j] = qj
-            elif onset:  # the crowned-roller onset law (equilibrium.onset_law)
-                for j in range(z):
-                    dj = rx * cph[row, j] + ry * sph[row, j] - gap - dlt[row, j]
-                    qj = _onset_q(dj, kn, nexp, d_on, a_on, s_on)
-                    fx += qj * cph[row, j]
-                    fy += qj * sph[row, j]
-                    q[j] = qj
-            else:
-                for j in range(z):
-                    dj = rx * cph[row, j] + ry * sph[row, j] - gap - dlt[row, j]
-                    qj = kn * dj**nexp if dj > 0.0 else 0.0
-                    fx += qj * cph[row, j]
-                    fy += qj * sph[row, j]
-                    q[j] = qj
+            _stage_state(st, y, kk, dt, yt)
+            fx, fy = _contact_forces(yt, cph, sph, dlt, row, law, q)
             fuc = fu[row] * cph[row, z]
             fus = fu[row] * sph[row, z]
-            kk[st, 0] = yt[5]
-            kk[st, 1] = yt[6]
-            kk[st, 2] = yt[7]
-            kk[st, 3] = yt[8]
-            kk[st, 4] = yt[9]
-            kk[st, 5] = (fuc - cs * yt[5] - ks * yt[0] - fx) / ms
-            kk[st, 6] = (fus - ms * g - f_r - cs * yt[6] - ks * yt[1] - fy) / ms
-            kk[st, 7] = (fx - chd * yt[7] - kh * yt[2]) / mh
-            fres = crd * (yt[8] - yt[9]) + kr * (yt[3] - yt[4])
-            kk[st, 8] = (fy - mh * g - chd * yt[8] - kh * yt[3] - fres) / mh
-            kk[st, 9] = (fres - mr * g) / mr
+            _equations_of_motion(yt, fx, fy, fuc, fus, body, kk, st)
             if st == 0:
-                out[n, 0] = kk[0, 9]
-                out[n, 1] = kk[0, 8]
-                out[n, 2] = kk[0, 7]
-                out[n, 3] = y[1] - y[3]
-                out[n, 4] = y[0] - y[2]
-                if store_q:
-                    for j in range(z):
-                        out_q[n, j] = q[j]
-        if r == 0:
+                _store_outputs(n, y, kk, q, out, out_q, store_q)
+        if m % 2 == 0:  # the step's end: y_n+1 = y_n + dt/6 (k₁ + 2k₂ + 2k₃ + k₄)
             for i in range(N_STATE):
                 y[i] += dt / 6.0 * (kk[0, i] + 2.0 * kk[1, i] + 2.0 * kk[2, i] + kk[3, i])
     return y
@@ -484,13 +579,21 @@ def integrate_rk4_var(
 
 @njit(cache=True, error_model="numpy")
 def rhs_full(t: float, y: np.ndarray, par: np.ndarray, zeta: np.ndarray) -> np.ndarray:
-    """dy/dt as a function of (t, y) alone, for adaptive solvers (benchmark baseline)."""
+    """dy/dt of the 5-DOF model at constant speed as a function of (t, y) alone, for adaptive
+    solvers (the benchmark baseline): the kernel's :func:`_contact_forces` and
+    :func:`_equations_of_motion` at the angles and depths of :func:`ball_kinematics`
+    (physics.md §3.1, §3.2; the unbalance turns with the shaft angle ω_s t).
+    """
     z = int(par[N_BALLS])
-    c = np.empty(z)
-    s = np.empty(z)
-    d = np.empty(z)
+    c = np.empty((1, z))
+    s = np.empty((1, z))
+    d = np.empty((1, z))
     q = np.empty(z)
-    dy = np.empty(N_STATE)
-    ball_kinematics(t, par, zeta, c, s, d)
-    rhs(t, y, par, c, s, d, dy, q)
-    return dy
+    dy = np.empty((1, N_STATE))
+    ball_kinematics(t, par, zeta, c[0], s[0], d[0])
+    law, body, _ = _kernel_constants(par)
+    fx, fy = _contact_forces(y, c, s, d, 0, law, q)
+    th = par[OMEGA_S] * t
+    fu = par[F_U]
+    _equations_of_motion(y, fx, fy, fu * math.cos(th), fu * math.sin(th), body, dy, 0)
+    return dy[0]

@@ -114,7 +114,7 @@ def ball_kinematics_np(
 
 
 def rhs_np(t: float, y: np.ndarray, par: np.ndarray, kin: tuple) -> np.ndarray:
-    """Vectorised twin of :func:`rhs`."""
+    """Vectorised twin of the equations of :func:`~bearingdiag.sim.model.rhs_full`."""
     c, s, d = kin
     dj = (y[0] - y[2]) * c + (y[1] - y[3]) * s - par[GAP] - d
     if par[ONSET_D] > 0.0:  # the crowned-roller onset law (equilibrium.onset_law)
