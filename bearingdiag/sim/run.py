@@ -9,6 +9,7 @@ system (:mod:`bearingdiag.sim.problem`), integrates the 5-DOF model (numba,
 
 from __future__ import annotations
 
+import inspect
 import math
 import threading
 from dataclasses import dataclass, field
@@ -170,15 +171,14 @@ def simulate(
         Varying shaft speed over the record (t = 0 at the record's first sample): a
         :class:`~bearingdiag.dsp.speed.SpeedCurve`, ``"600:2400"`` (linear ramp over the
         record) or ``"sine:MEAN:AMPLITUDE:PERIOD_S"``; ``rpm`` is then ignored. The shaft,
-        cage and ball-spin angles integrate the instantaneous speed (tabulated every 1 ms,
-        exact integral of the piecewise-linear speed), so defect impacts follow it; the
-        unbalance force scales with ω²; slip stays random. The speed is held at its first
-        value during the discarded transient. The truth stores the curve (``rpm_profile``).
+        cage and ball-spin angles integrate it (:func:`~bearingdiag.sim.model.shaft_angle`), so
+        defect impacts follow it; the unbalance force scales with ω²; slip stays random. The
+        speed is held at its first value during the discarded transient. The truth stores the
+        curve (``rpm_profile``).
     crowned_onset_um : float
         Roller bearings only: the transition deflection δ_t (µm) of a crowned roller's contact,
-        Q = A·δ^1.5 (point contact) below it and K_n·(δ − s)^(10/9) (line contact) above, C¹
-        at δ_t (:func:`~bearingdiag.sim.equilibrium.onset_law`). 0 (default) keeps the plain
-        Q = K_n·δ^(10/9) down to δ = 0.
+        Q = A·δ^1.5 below it, K_n·(δ − s)^(10/9) above, C¹ at δ_t (physics.md §3.2,
+        :func:`~bearingdiag.sim.equilibrium.onset_law`); 0 (default): K_n·δ^(10/9) from δ = 0.
     **param_overrides
         Any :class:`~bearingdiag.sim.params.SimParams` field (e.g. ``shaft_stiffness_n_m``).
 
@@ -186,18 +186,12 @@ def simulate(
     -------
     SimulationResult
 
-    Notes
-    -----
-    The function is long for its parameter list (this docstring is ~90 of its lines); the work
-    is in :func:`~bearingdiag.sim.problem.build_problem`, :func:`_integrate` and
-    :func:`_noise_rms`.
-
     Raises
     ------
     ParameterError
         Bad values: unknown fault/profile/preset/unit, negative clearance, non-positive duration,
-        a step above the stability limit, fs too low for the resonator, a defect wider than the
-        ball spacing.
+        a step above the stability limit, fs too low for the resonator, a defect too wide for
+        the ball spacing.
 
     Examples
     --------
@@ -205,6 +199,31 @@ def simulate(
     >>> r.fs, r.x.size
     (50000.0, 5000)
     """
+    args = locals()  # the parameters: the output options and the problem's (_PROBLEM_ARGS)
+    _check_output_options(unit, snr_db, noise_rms, outputs)
+    pb = build_problem(**{k: args[k] for k in _PROBLEM_ARGS}, **param_overrides)
+    signals = _integrate(pb, ["acc_resonator", *[o for o in outputs if o != "acc_resonator"]])
+    x, n_rms = _measured(signals["acc_resonator"], unit, snr_db, noise_rms, seed)
+    truth = _record_truth(pb, unit, seed, snr_db, n_rms, duration_s, bearing)
+    signals = {k: v for k, v in signals.items() if k in outputs}  # the resonator's only if asked
+    return SimulationResult(x, pb.fs, unit, signals, truth, pb.setup.static, list(pb.warnings))
+
+
+# simulate's parameters that define the problem: build_problem's own (all but the output
+# options unit, snr_db, noise_rms and outputs; tests/test_sim_run.py holds the two signatures
+# to each other)
+_PROBLEM_ARGS = tuple(
+    name
+    for name, par in inspect.signature(build_problem).parameters.items()
+    if par.kind is not inspect.Parameter.VAR_KEYWORD
+)
+
+
+def _check_output_options(
+    unit: str, snr_db: float | None, noise_rms: float | None, outputs: tuple[str, ...]
+) -> None:
+    """Refuse bad output options of :func:`simulate` before any work (:class:`ParameterError`
+    naming the option and the allowed values)."""
     if unit not in UNITS:
         raise ParameterError(f"unit must be one of {', '.join(UNITS)}, got {unit!r}")
     if snr_db is not None and noise_rms is not None:
@@ -216,47 +235,44 @@ def simulate(
     for o in outputs:
         if o not in SIGNALS:
             raise ParameterError(f"unknown output {o!r}; choose from {', '.join(SIGNALS)}")
-    pb = build_problem(
-        bearing,
-        rpm,
-        fault,
-        defect_width_mm=defect_width_mm,
-        defect_depth_mm=defect_depth_mm,
-        defect_angle_deg=defect_angle_deg,
-        profile=profile,
-        clearance_um=clearance_um,
-        radial_load_n=radial_load_n,
-        duration_s=duration_s,
-        fs=fs,
-        seed=seed,
-        preset=preset,
-        step_us=step_us,
-        reference=reference,
-        slip=slip,
-        transient_s=transient_s,
-        cage_phase_deg=cage_phase_deg,
-        rpm_profile=rpm_profile,
-        crowned_onset_um=crowned_onset_um,
-        **param_overrides,
-    )
-    s, p, dt, q, fs = pb.setup, pb.params, pb.dt, pb.q, pb.fs
-    warns = list(pb.warnings)
+
+
+def _measured(
+    acc_m_s2: np.ndarray, unit: str, snr_db: float | None, noise_rms: float | None, seed: int
+) -> tuple[np.ndarray, float]:
+    """The sensor signal: the resonator acceleration in ``unit`` plus white Gaussian
+    measurement noise (physics.md §3.6 "Output", step 3), and the noise RMS in ``unit``.
+
+    The noise comes from the second child of ``seed``'s SeedSequence (the first seeds the slip
+    schedule), so the same seed gives the same samples; no noise, no draw.
+    """
     rng_noise = np.random.default_rng(np.random.SeedSequence(int(seed)).spawn(2)[1])
-    wanted = ["acc_resonator", *[o for o in outputs if o != "acc_resonator"]]
-    signals = _integrate(pb, wanted)
     scale = UNITS[unit]
-    clean = signals["acc_resonator"] / scale
+    clean = acc_m_s2 / scale
     n_rms = _noise_rms(clean, snr_db, noise_rms, scale)
     x = clean + rng_noise.normal(0.0, 1.0, clean.size) * n_rms if n_rms > 0 else clean.copy()
-    if "acc_resonator" not in outputs:
-        signals = {k: v for k, v in signals.items() if k in outputs}
+    return x, n_rms
 
+
+def _record_truth(
+    pb: Problem,
+    unit: str,
+    seed: int,
+    snr_db: float | None,
+    n_rms: float,
+    duration_s: float,
+    bearing: str | Path | Bearing,
+) -> dict[str, Any]:
+    """The truth sidecar of a simulation of ``pb`` (:func:`~bearingdiag.sim.truth._truth`):
+    every parameter and derived value, the speed curve when the speed varies, the crowned
+    onset only when set (so the default sidecar stays as it was)."""
+    s = pb.setup
     truth = _truth(
         s,
-        p,
-        dt,
-        q,
-        fs,
+        pb.params,
+        pb.dt,
+        pb.q,
+        pb.fs,
         unit,
         seed,
         snr_db,
@@ -271,9 +287,9 @@ def simulate(
     )
     if pb.speed_curve is not None:
         truth.update(_profile_truth(pb.speed_curve, duration_s, truth["expected_hz"]))
-    if s.cm.onset_m > 0:  # only when set: the default sidecar stays as it was
+    if s.cm.onset_m > 0:
         truth["crowned_onset_um"] = s.cm.onset_m * 1e6
-    return SimulationResult(x, fs, unit, signals, truth, s.static, warns)
+    return truth
 
 
 def _integrate(pb: Problem, wanted: list[str]) -> dict[str, np.ndarray]:
