@@ -93,10 +93,11 @@ def test_onset_on_a_ball_bearing_is_ignored_with_a_warning():
 
 
 def test_reference_rhs_takes_both_branches_of_the_onset_law():
-    """The numba reference ``rhs`` (through ``rhs_full``, the solve_ivp baseline's right-hand
-    side) equals the NumPy twin's with the onset law on, at states where the loaded rollers
-    are in the point-contact branch (δ < δ_t), in the line-contact branch, or in both; and
-    differs from the plain line law there (the branch is really taken)."""
+    """The kernel's own contact forces and equations of motion (through ``rhs_full``, the
+    solve_ivp baseline's right-hand side) equal the NumPy twin's with the onset law on, at
+    states where the loaded rollers are in the point-contact branch (δ < δ_t), in the
+    line-contact branch, or in both; and differ from the plain line law there (the branch is
+    really taken)."""
     pb = build_problem(**FAG, duration_s=0.02, seed=1, crowned_onset_um=1.0)
     par, d_t = pb.par, pb.par[model.ONSET_D]
     off = par.copy()
