@@ -240,7 +240,13 @@ def run_baseline(rec, bearing, band_hz=None) -> dict[str, Any]:
     }
 
 
-def run_record(data_dir: Path, row: dict[str, str], grades: dict[str, str], band_hz=None):
+def load_record(data_dir: Path, row: dict[str, str], grades: dict[str, str]):
+    """One record as the benchmarks load it: ``(doc, recording, bearing)``.
+
+    ``doc`` carries the id, file, data set, truth, grade, duration and stated speed; when the
+    file or its geometry cannot be read, ``recording`` / ``bearing`` are None and ``doc`` says
+    why (``error``) with an "error" verdict for every method. Shared with
+    ``accuracy_segments.py`` (the same records, cut into segments)."""
     from bearingdiag.io import read
 
     rid = row["id"]
@@ -253,7 +259,7 @@ def run_record(data_dir: Path, row: dict[str, str], grades: dict[str, str], band
         doc.update(dataset="?", truth=row.get("fault_type") or "?", grade=None, grade_class=None)
         for m in METHODS:
             doc[m] = {"verdict": "error"}
-        return doc
+        return doc, None, None
     meta = rec.meta
     truth = str(_get(row, meta, "fault_type", "fault", "type") or "none").strip().lower()
     record = str(_get(row, meta, "record", "record") or "")
@@ -278,17 +284,30 @@ def run_record(data_dir: Path, row: dict[str, str], grades: dict[str, str], band
         doc.update(error=f"bearing: {exc}")
         for m in METHODS:
             doc[m] = {"verdict": "error"}
-        return doc
+        return doc, rec, None
+    return doc, rec, bearing
+
+
+def run_methods(rec, bearing, truth: str, band_hz=None) -> dict[str, dict[str, Any]]:
+    """The tool's and the baseline's result on one recording, each with ``correct``."""
+    out: dict[str, dict[str, Any]] = {}
     for name, fn in (("tool", run_tool), ("baseline", run_baseline)):
         try:
-            doc[name] = fn(rec, bearing) if name == "tool" else fn(rec, bearing, band_hz)
+            out[name] = fn(rec, bearing) if name == "tool" else fn(rec, bearing, band_hz)
         except Exception as exc:
-            doc[name] = {
+            out[name] = {
                 "verdict": "error",
                 "error": f"{type(exc).__name__}: {exc}",
                 "traceback": traceback.format_exc(),
             }
-        doc[name]["correct"] = doc[name]["verdict"] == truth
+        out[name]["correct"] = out[name]["verdict"] == truth
+    return out
+
+
+def run_record(data_dir: Path, row: dict[str, str], grades: dict[str, str], band_hz=None):
+    doc, rec, bearing = load_record(data_dir, row, grades)
+    if rec is not None and bearing is not None:
+        doc.update(run_methods(rec, bearing, doc["truth"], band_hz))
     return doc
 
 
