@@ -62,10 +62,13 @@ def _joint_evidence(
 
     The search window is ±``tolerance`` of the frequency for every family; a cage lag s moves
     BPFO, BDF and FTF by −s but BPFI by only s·FTF/(f_s − FTF) (≈ 0.6 s; ``slip_gain``,
-    physics.md §2.6), so an inner-race series found further from BPFI than ``tolerance`` ×
+    physics.md §2.6), so a series found further from its prediction than ``tolerance`` ×
     its slip gain (plus the speed's uncertainty ``speed_unc_rel`` and the guard bins at the
     highest harmonic pooled, which bound the fundamental's error) needs
-    a slip no rolling element has, and is not the inner race's (Randall & Antoni 2011, §2.1).
+    a slip no rolling element has, and is not the family's (Randall & Antoni 2011, §2.1).
+    For the gain-1 families the bound is the window's ±``tolerance`` without the per-line
+    guard bins, which widen it in Hz on a short record (0.5 Hz bins at 2 s: the outer race's
+    BPFO + f_r sideband, 2.7 % below 2·BSF for an SKF 6205, falls in the ball window).
     This holds only where the record itself fixed the speed (``speed_refined``: the shaft comb
     to ~0.1 %). A given rpm's own error moves every family alike and is bounded by nothing
     narrower than the family window ``tolerance`` (physics.md §2.6: real fault frequencies
@@ -81,7 +84,7 @@ def _joint_evidence(
     det = jt.passes(p_fa, cfg.joint.confirm_p)
     gain = abs(spec.slip_gain)
     share = 1.0
-    if det and jt.f0_hz is not None and 0 < gain < 1:
+    if det and jt.f0_hz is not None and 0 < gain <= 1:
         # f0 comes from harmonics up to K: the guard bins at the K-th harmonic bound its error
         k_max = max((ln.multiple for ln in jt.lines), default=1.0)
         allowed = (
@@ -97,8 +100,8 @@ def _joint_evidence(
             det = False
             notes = (*notes, where + "(and the speed's uncertainty) moves this family")
         elif abs(dev) > allowed:
-            # two explanations, nothing in the record to choose: the rpm is off by about dev
-            # (inner race), or the series is not the inner race's; equal priors
+            # two explanations, nothing in the record to choose: the rpm is off by about dev,
+            # or the series is not the family's; equal priors
             share = 0.5
             notes = (
                 *notes,
