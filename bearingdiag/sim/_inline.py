@@ -10,52 +10,66 @@ been written out in it (same numba IR, no reference counting inside the loop).
 
 from __future__ import annotations
 
-from numba.core import ir
-from numba.core.compiler import CompilerBase, DefaultPassBuilder
-from numba.core.compiler_machinery import FunctionPass, register_pass
-from numba.core.ir_utils import build_definitions, replace_vars
-from numba.core.untyped_passes import InlineInlinables
+from typing import Any
+
+try:  # numba's compiler-pipeline API: documented, but its module layout may move in a release
+    from numba.core import ir
+    from numba.core.compiler import CompilerBase, DefaultPassBuilder
+    from numba.core.compiler_machinery import FunctionPass, register_pass
+    from numba.core.ir_utils import build_definitions, replace_vars
+    from numba.core.untyped_passes import InlineInlinables
+except (ImportError, AttributeError):  # pragma: no cover - depends on the installed numba
+    CompilerBase = FunctionPass = None  # type: ignore[assignment,misc]
 
 
-@register_pass(mutates_CFG=False, analysis_only=False)
-class ForwardSingleCopies(FunctionPass):
-    """Replace ``a = b`` (both variables assigned exactly once) by uses of ``b``."""
+if FunctionPass is not None:
 
-    _name = "bearingdiag_forward_single_copies"
+    @register_pass(mutates_CFG=False, analysis_only=False)
+    class ForwardSingleCopies(FunctionPass):
+        """Replace ``a = b`` (both variables assigned exactly once) by uses of ``b``."""
 
-    def __init__(self) -> None:
-        FunctionPass.__init__(self)
+        _name = "bearingdiag_forward_single_copies"
 
-    def run_pass(self, state) -> bool:
-        """Forward the copies; returns whether the IR changed."""
-        blocks = state.func_ir.blocks
-        defs = build_definitions(blocks)
-        forward: dict[str, ir.Var] = {}
-        for block in blocks.values():
-            body = []
-            for stmt in block.body:
-                if (
-                    isinstance(stmt, ir.Assign)
-                    and isinstance(stmt.value, ir.Var)
-                    and len(defs[stmt.target.name]) == 1
-                    and len(defs[stmt.value.name]) == 1
-                ):
-                    forward[stmt.target.name] = stmt.value
-                else:
-                    body.append(stmt)
-            block.body = body
-        if forward:
-            replace_vars(blocks, forward)
-            state.func_ir._definitions = build_definitions(blocks)
-        return bool(forward)
+        def __init__(self) -> None:
+            FunctionPass.__init__(self)
+
+        def run_pass(self, state) -> bool:
+            """Forward the copies; returns whether the IR changed."""
+            blocks = state.func_ir.blocks
+            defs = build_definitions(blocks)
+            forward: dict[str, ir.Var] = {}
+            for block in blocks.values():
+                body = []
+                for stmt in block.body:
+                    if (
+                        isinstance(stmt, ir.Assign)
+                        and isinstance(stmt.value, ir.Var)
+                        and len(defs[stmt.target.name]) == 1
+                        and len(defs[stmt.value.name]) == 1
+                    ):
+                        forward[stmt.target.name] = stmt.value
+                    else:
+                        body.append(stmt)
+                block.body = body
+            if forward:
+                replace_vars(blocks, forward)
+                state.func_ir._definitions = build_definitions(blocks)
+            return bool(forward)
+
+    class InlinedKernelCompiler(CompilerBase):
+        """numba's nopython pipeline with :class:`ForwardSingleCopies` after the inlining pass."""
+
+        def define_pipelines(self) -> list:
+            """The one pipeline."""
+            pm = DefaultPassBuilder.define_nopython_pipeline(self.state)
+            pm.add_pass_after(ForwardSingleCopies, InlineInlinables)
+            pm.finalize()
+            return [pm]
 
 
-class InlinedKernelCompiler(CompilerBase):
-    """numba's nopython pipeline with :class:`ForwardSingleCopies` after the inlining pass."""
-
-    def define_pipelines(self) -> list:
-        """The one pipeline."""
-        pm = DefaultPassBuilder.define_nopython_pipeline(self.state)
-        pm.add_pass_after(ForwardSingleCopies, InlineInlinables)
-        pm.finalize()
-        return [pm]
+#: the keyword arguments of the kernel's ``njit``: numba's default pipeline where this numba
+#: lacks the API above (the same results, the kernel a few times slower: reference counting
+#: in its loop), else the pipeline with the forwarding pass
+KERNEL_PIPELINE: dict[str, Any] = (
+    {} if FunctionPass is None else {"pipeline_class": InlinedKernelCompiler}
+)

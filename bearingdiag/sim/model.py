@@ -13,7 +13,7 @@ import math
 import numpy as np
 from numba import njit
 
-from bearingdiag.sim._inline import InlinedKernelCompiler
+from bearingdiag.sim._inline import KERNEL_PIPELINE
 
 # ---- layout of the parameter vector ``par`` ----------------------------------------------
 M_S, C_S, K_S = 0, 1, 2
@@ -498,7 +498,7 @@ def _store_outputs(
 
 @njit(
     cache=True, error_model="numpy", fastmath=KERNEL_FASTMATH, nogil=True,
-    pipeline_class=InlinedKernelCompiler,
+    **KERNEL_PIPELINE,
 )  # fmt: skip
 def integrate_rk4_var(
     y0: np.ndarray,
