@@ -1,5 +1,5 @@
-"""The single-precision kurtogram map and its exact winner (dsp/kurtogram_select.py) against
-the double-precision fast kurtogram (issue 16: the band chosen must not change)."""
+"""The single-precision kurtogram map and its winner (dsp/kurtogram_select.py) against the
+double-precision fast kurtogram (issue 16: the band chosen must not change)."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from test_dsp_kurtogram import FS, impulses_through_resonance
 
 from bearingdiag.dsp import kurtogram as K
 from bearingdiag.dsp.kurtogram import fast_kurtogram
-from bearingdiag.dsp.kurtogram_select import _exact_cell, kurtogram_select
+from bearingdiag.dsp.kurtogram_select import kurtogram_select
 
 
 def _above(f_lo: float):
@@ -49,43 +49,36 @@ def test_single_map_within_float32_error_and_same_choice(seed):
     lv, i, k = best
     lv_r, i_r, k_r = _double_choice(ref, elig)
     assert (lv, i) == (lv_r, i_r)
-    assert k == pytest.approx(k_r, rel=1e-12, abs=0)  # recomputed in double
+    # the single-precision K (session 21: no longer recomputed in double): float32 rounding
+    assert k == pytest.approx(k_r, rel=1e-5, abs=0) and k != k_r
     assert kg.best_level == ref.best_level and kg.best_fc_hz == ref.best_fc_hz
-    assert kg.best_kurtosis == pytest.approx(ref.best_kurtosis, rel=1e-12, abs=0)
+    assert kg.best_kurtosis == pytest.approx(ref.best_kurtosis, rel=1e-5, abs=0)
     # physics: the impacts ring the 12 kHz resonance, and the chosen band holds it
     bw = FS / 2 / round(2.0**lv)
     assert i * bw <= 12000.0 <= (i + 1) * bw
 
 
-def test_exact_cell_equals_double_map_everywhere():
-    x = impulses_through_resonance(2**17 + 3000, seed=3, sigma=1.0)
-    _, extra = K._kurtogram(x, FS, 4, None, "kurt2", 1, single=True)
-    assert extra is not None
-    ref = fast_kurtogram(x, FS, 4)
-    ctx = extra[2]
-    for r in range(1, ref.levels.size):
-        row = ref.level_row(float(ref.levels[r]))
-        got = [_exact_cell(ctx, r, i) for i in range(row.size)]
-        np.testing.assert_allclose(got, row, rtol=1e-12, atol=1e-300)
+@pytest.mark.parametrize("cut_hz", [6000.0, 15000.0])
+def test_single_map_of_a_band_limited_record_follows_the_double_one_in_every_cell(cut_hz):
+    """A record band-limited above ``cut_hz`` (as the raw kurtogram's input is, above its
+    floor): the cells below hold only the filters' leakage, down to ~1e-16 of the power on
+    the deepest levels, where the float32 rounding of the samples (~1e-14 of it) is of the
+    same order. Their single-precision K still follows the double map's (within 2e-3 of
+    |K| + 2; the filters' leakage dominates), and every cell above the cut within float32
+    error."""
+    import scipy.fft as sfft
 
-
-def test_exact_cells_sharing_their_ancestors_equal_each_computed_alone():
-    """The refiner keeps the path nodes of the cells it computed (issue 16): a cell computed
-    from ancestors kept for an earlier one is the cell computed from the root, bit for bit,
-    in whatever order the cells come, and no node below _MEMO_LEVELS is kept."""
-    from bearingdiag.dsp import kurtogram_select as KS
-
-    x = impulses_through_resonance(2**17 + 3000, seed=4, sigma=1.0)
-    _, extra = K._kurtogram(x, FS, 5, None, "kurt2", 1, single=True)
-    ctx = extra[2]
-    levels = [0.0, 1.0, 1.585, 2.0, 2.585, 3.0, 3.585, 4.0, 4.585, 5.0]
-    cells = [(r, i) for r in range(1, 10) for i in range(round(2.0 ** levels[r]))]
-    alone = {c: _exact_cell(ctx, *c) for c in cells}
-    for order in (cells, cells[::-1], cells[1::2] + cells[0::2]):
-        nodes: dict = {}
-        got = {c: _exact_cell(ctx, *c, nodes) for c in order}
-        assert got == alone
-        assert nodes and max(lv for lv, _ in nodes) == KS._MEMO_LEVELS
+    x = impulses_through_resonance(2**17, seed=5, sigma=0.5)
+    spec = sfft.rfft(x)
+    spec[: round(cut_hz * x.size / FS)] = 0.0
+    xb = sfft.irfft(spec, n=x.size)
+    kg, best = kurtogram_select(xb, FS, 5, eligible=_above(cut_hz))
+    ref = fast_kurtogram(xb, FS, 5)
+    err = np.abs(kg.kwav - ref.kwav) / (np.abs(ref.kwav) + 2.0)
+    assert err.max() < 2e-3
+    above = ref.freq_hz > cut_hz + 1000.0
+    assert err[:, above].max() < 1e-4
+    assert best[:2] == _double_choice(ref, _above(cut_hz))[:2]
 
 
 def test_single_precision_spectrum_is_the_rounded_double_one():

@@ -85,14 +85,17 @@ def _cell_ses(
     batched, in single precision (a rating only)."""
     import scipy.fft as sfft
 
+    from bearingdiag.dsp._fft import fast_len
+
     df = fs / n
     n_half = spec.size - 1
     i_lo = math.ceil(f_lo_hz / df - 1e-9)
     bounds = [round(i * n_half / nb) for i in range(nb + 1)]
     width = max(bounds[i + 1] - bounds[i] for i in range(nb))
     # |z|² of a band of `width` bins has lags below `width`: m ≥ width + n_alpha keeps every
-    # lag up to n_alpha free of aliases
-    m = sfft.next_fast_len(width + n_alpha + 1)
+    # lag up to n_alpha free of aliases (any such m: the same bins to rounding; the fastest
+    # length in single precision, dsp/_fft.py)
+    m = fast_len(width + n_alpha + 1, np.complex64)
     live = [i for i in range(nb) if bounds[i + 1] > i_lo]
     z = np.zeros((len(live), m), dtype=np.complex64)
     for r, i in enumerate(live):

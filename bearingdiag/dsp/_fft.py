@@ -1,13 +1,21 @@
-"""Real FFTs of lengths with factors 7 and 11, by a complex FFT of half the length.
+"""Real FFTs by a complex FFT of half the length, and fast lengths for single precision.
 
-The squared-envelope and envelope-band lengths are chosen fast for the *complex* FFT
-(``scipy.fft.next_fast_len``: 11-smooth), but pocketfft's real transform has no radix-7 or
-radix-11 pass and takes up to twice as long on them (a 485 100-point rfft: 10 ms against 5.8 ms
-for 486 000). An even-length real sequence x is the complex sequence z[t] = x[2t] + i·x[2t+1]
-of half the length (a view, no copy); one complex FFT of z and an O(K) untangling give the
-first K bins of rfft(x), and the inverse way round, a K-bin spectrum's irfft (issue 16). The
-values equal scipy's to rounding (the same transform, another factorisation). Lengths that
-are 5-smooth, or odd, go to ``scipy.fft`` unchanged.
+pocketfft's real transform has no radix-7 or radix-11 pass (a 485 100-point rfft: 10 ms
+against 5.8 ms as a half-length complex one), and on long 5-smooth lengths too it is slower
+than the complex one of half the length when only the first bins are wanted (486 000
+points, 8 000 bins: rfft 4.6 ms, by half 3.7 ms in double, 4.5 against 2.3 in single;
+session 21; the untangling of *every* bin costs more than that saves). An even-length real
+sequence x is the complex sequence z[t] = x[2t] + i·x[2t+1] of half the
+length (a view, no copy); one complex FFT of z and an O(K) untangling give the first K bins
+of rfft(x), and the inverse way round, a K-bin spectrum's irfft (issue 16). The values equal
+scipy's to rounding (the same transform, another factorisation). Odd and short lengths go to
+``scipy.fft`` unchanged.
+
+:func:`fast_len` is the length to pad a transform to: ``scipy.fft.next_fast_len`` (11-smooth)
+in double; in single precision the smallest 5-smooth length, as pocketfft's complex64 passes
+of radix 7 and 11 are 1.4–2.5× slower than a 5-smooth length a few per mille longer
+(485 100 = 2²·3²·5²·7²·11 points: 7.7 ms, 486 000: 5.4 ms; 108 416: 2.0 ms, 109 350:
+0.8 ms; session 21).
 
 Reference: E.O. Brigham, *The Fast Fourier Transform and its Applications* (1988), §9.3
 (two real transforms from one complex one; a 2N-point real transform from an N-point complex
@@ -22,9 +30,54 @@ import numpy as np
 import scipy.fft as sfft
 
 
-def _by_half(m: int) -> bool:
-    """Whether an ``m``-point real FFT is faster as an m/2-point complex one."""
-    return m >= 1024 and m % 2 == 0 and sfft.next_fast_len(m, real=True) != m
+def _by_half(m: int, keep: int | None = None) -> bool:
+    """Whether an ``m``-point real FFT (``keep`` of its bins wanted, None: all) is faster as
+    an m/2-point complex one: on lengths with factors 7 or 11, and on any long length of
+    which an eighth of the bins at most is wanted (the untangling of all bins costs more than
+    the transform saves; module docstring)."""
+    if m < 1024 or m % 2:
+        return False
+    few = keep is not None and m >= 2**16 and 8 * keep <= m
+    return few or sfft.next_fast_len(m, real=True) != m
+
+
+def fast_len(n: int, dtype=np.complex128) -> int:
+    """The length to pad an ``n``-point complex FFT in ``dtype`` to: the smallest 5-smooth
+    length ≥ n in single precision (complex64), else ``scipy.fft.next_fast_len(n)``.
+
+    Parameters
+    ----------
+    n : int
+        Least length, ≥ 1.
+    dtype : numpy dtype
+        The transform's complex type.
+
+    Returns
+    -------
+    int
+        A length ≥ ``n``.
+    """
+    n = int(n)
+    if np.dtype(dtype) != np.complex64 or n <= 16:
+        return sfft.next_fast_len(n)
+    return _smooth5(n)
+
+
+@lru_cache(maxsize=256)
+def _smooth5(n: int) -> int:
+    """The smallest 2^a·3^b·5^c ≥ n."""
+    best = 1 << max(n - 1, 0).bit_length()  # a power of 2 ≥ n
+    p5 = 1
+    while p5 < best:
+        p35 = p5
+        while p35 < best:
+            # the smallest 2^a·p35 ≥ n
+            q = -(-n // p35)
+            cand = p35 * (1 << max(q - 1, 0).bit_length())
+            best = min(best, cand)
+            p35 *= 3
+        p5 *= 5
+    return best
 
 
 def rfft_head(x: np.ndarray, keep: int) -> np.ndarray:
@@ -45,7 +98,7 @@ def rfft_head(x: np.ndarray, keep: int) -> np.ndarray:
     m = x.size
     keep = min(int(keep), m // 2 + 1)
     ctype = _COMPLEX.get(x.dtype)
-    if not _by_half(m) or ctype is None:
+    if not _by_half(m, keep) or ctype is None:
         return sfft.rfft(x)[:keep]
     half = m // 2
     z = np.ascontiguousarray(x).view(ctype)  # z[t] = x[2t] + i x[2t+1]
@@ -133,4 +186,4 @@ _twiddles_kept = lru_cache(maxsize=16)(_twiddles_of)
 _COMPLEX = {np.dtype(np.float64): np.complex128, np.dtype(np.float32): np.complex64}
 
 
-__all__ = ["irfft_head", "rfft_head"]
+__all__ = ["fast_len", "irfft_head", "rfft_head"]

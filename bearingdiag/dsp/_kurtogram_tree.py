@@ -16,14 +16,12 @@ import scipy.fft as sfft
 from bearingdiag.dsp._kurtogram_filters import _Responses
 
 
-def _kurt_rows(
-    c: np.ndarray, opt: str, floor: float, *, inplace: bool = False, power: bool = False
-):
+def _kurt_rows(c: np.ndarray, opt: str, floor: float, *, inplace: bool = False) -> np.ndarray:
     """Antoni's ``kurt`` of each row of ``c`` (complex: −2, real: −3; 'kurt1': −1.27/−1.57).
 
     With ``inplace`` the rows of ``c`` (a view the caller owns) are mean-removed in place. Rows
-    in single precision (complex64) have their moments summed in double. With
-    ``power`` the rows' mean power E|c|² is returned too, as ``(k, e)``.
+    in single precision (complex64) have their moments summed in double. A row whose mean
+    power (E|c|², 'kurt2'; E|c|, 'kurt1') is not above ``floor`` is given 0.
     """
     mu = np.mean(c, axis=-1, keepdims=True)
     if inplace:
@@ -38,15 +36,13 @@ def _kurt_rows(
             e = np.sum(p, axis=-1).astype(np.float64) / n
             np.multiply(p, p, out=a)
             m = np.sum(a, axis=-1).astype(np.float64) / n
-            pw = e
         else:
             e = np.sum(a, axis=-1).astype(np.float64) / n
-            m = pw = np.sum(p, axis=-1).astype(np.float64) / n
+            m = np.sum(p, axis=-1).astype(np.float64) / n
         off = 2.0 if opt == "kurt2" else 1.27
         with np.errstate(divide="ignore", invalid="ignore"):
             k = m / (e * e) - off
-        k = np.where(e > floor, k, 0.0)
-        return (k, pw) if power else k
+        return np.where(e > floor, k, 0.0)
     if np.iscomplexobj(c):
         v = c.view(np.float64) if c.flags.c_contiguous or c.strides[-1] == 16 else None
         if v is None:  # pragma: no cover - rows of our arrays are always unit-stride
@@ -62,32 +58,13 @@ def _kurt_rows(
         e = np.sum(p, axis=-1) / n
         m = np.einsum("ij,ij->i", p, p) / n
         off = off2
-        pw = e
     else:
         e = np.sum(np.sqrt(p), axis=-1) / n
         m = np.sum(p, axis=-1) / n
         off = off1
-        pw = m
     with np.errstate(divide="ignore", invalid="ignore"):
         k = m / (e * e) - off
-    k = np.where(e > floor, k, 0.0)
-    return (k, pw) if power else k
-
-
-class _DoubleSpectrum:
-    """The level-0 spectrum in double for the cells recomputed in double
-    (:func:`bearingdiag.dsp.kurtogram_select._exact_cell`): kept as the rfft while the tree
-    runs in single precision, the full (1, n) spectrum built on the first call and kept (the
-    same numbers as :func:`_full_from_half`; 2 bytes per sample less during the tree)."""
-
-    def __init__(self, half: np.ndarray, n: int) -> None:
-        self._half, self._n = half, n
-        self._full: np.ndarray | None = None
-
-    def __call__(self) -> np.ndarray:
-        if self._full is None:
-            self._full = _full_from_half(self._half, self._n)[None, :]
-        return self._full
+    return np.where(e > floor, k, 0.0)
 
 
 def _full_from_half(half: np.ndarray, n: int, dtype=np.complex128) -> np.ndarray:
@@ -236,12 +213,10 @@ def _binary_level(
     opt: str,
     floor: float,
     workers,
-    power: bool = False,
     lf: _LevelFilters | None = None,
 ):
-    """Split every node of level k in two: children spectra and their kurtosis (and with
-    ``power`` the children's mean power: only on the stacked path, in single precision);
-    ``lf``: the level responses of the tree being computed (:class:`_LevelFilters`)."""
+    """Split every node of level k in two: children spectra and their kurtosis; ``lf``: the
+    level responses of the tree being computed (:class:`_LevelFilters`)."""
     nodes, nk = spec.shape
     m = nk // 2
     s3 = spec.reshape(nodes, 2, m)
@@ -263,13 +238,6 @@ def _binary_level(
     for i in range(0, nodes, per):
         _detail_phase(ad[i : i + per, 1, :])
     spec_next = ad.reshape(2 * nodes, m)
-    if power:
-        c = sfft.ifft(spec_next, axis=-1, workers=workers)
-        ka, ea = _kurt_rows(c[0::2, 16:], opt, floor, inplace=True, power=True)
-        kd, ed = _kurt_rows(c[1::2, 15:], opt, floor, inplace=True, power=True)
-        del c
-        k_out = np.stack([ka, kd], axis=1).reshape(-1)
-        return spec_next, k_out, np.stack([ea, ed], axis=1).reshape(-1)
     if not lean:
         c = sfft.ifft(spec_next, axis=-1, workers=workers)
         ka = _kurt_rows(c[0::2, 16:], opt, floor, inplace=True)
@@ -288,16 +256,14 @@ def _ternary_level(
     opt: str,
     floor: float,
     workers,
-    power: bool = False,
     lf: _LevelFilters | None = None,
 ):
-    """Kurtosis of the ternary split (level k + 1.585) of every node of level k (and with
-    ``power`` their mean power: only on the stacked path, in single precision); ``lf`` as
+    """Kurtosis of the ternary split (level k + 1.585) of every node of level k; ``lf`` as
     for :func:`_binary_level`."""
     nodes, nk = spec.shape
     m = nk // 3
     s3 = spec.reshape(nodes, 3, m)
-    if nk * nodes <= _STACK_MAX or power:
+    if nk * nodes <= _STACK_MAX:
         if lf is not None:
             r = lf.rows("ternary", k, 3)
         else:
@@ -307,7 +273,7 @@ def _ternary_level(
         t = _fold(s3, r if lf is not None else r.reshape(3, 3, m))
         del r
         c = sfft.ifft(t.reshape(3 * nodes, m), axis=-1, workers=workers, overwrite_x=True)
-        return _kurt_rows(c[:, 16:], opt, floor, inplace=True, power=power)
+        return _kurt_rows(c[:, 16:], opt, floor, inplace=True)
     kq = np.empty((nodes, 3))
     t = np.empty((nodes, m), dtype=np.complex128)
     for b, name in enumerate(("h1", "h2", "h3")):

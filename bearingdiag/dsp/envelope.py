@@ -12,7 +12,7 @@ import numpy as np
 import scipy.fft as sfft
 
 from bearingdiag.dsp import _validate as V
-from bearingdiag.dsp._fft import rfft_head
+from bearingdiag.dsp._fft import fast_len, rfft_head
 from bearingdiag.dsp._windows import hann
 from bearingdiag.errors import ParameterError
 
@@ -85,10 +85,11 @@ def _spectrum_of_envelope(
     ``keep`` bins are returned (the same values); ``own``: ``e`` may be overwritten; ``dc``:
     ``float(np.mean(e))`` when the caller has it; ``by_half``: those bins of a length with
     factors 7 or 11 by a complex FFT of half the length (:mod:`bearingdiag.dsp._fft`, equal
-    to rounding).
+    to rounding). ``e`` in single precision (float32) gives its spectrum in single precision
+    too (the amplitudes in double).
     """
     if dc is None:
-        dc = float(np.mean(e))
+        dc = float(np.mean(e, dtype=np.float64))
     if own:
         e -= dc
     else:
@@ -105,8 +106,11 @@ def _spectrum_of_envelope(
         scale = float(m)
     if keep is not None and keep < spec.size:
         spec = spec[:keep]
-    amp = np.abs(spec) / scale
+    amp = np.abs(spec)
     del spec
+    if amp.dtype != np.float64:
+        amp = amp.astype(np.float64)
+    amp /= scale
     if m % 2 == 0 and amp.size == n_bins:
         amp[1:-1] *= 2.0  # the Nyquist bin is its own mirror image
     else:
@@ -158,10 +162,13 @@ def _analytic_band_from_rfft(
         )
     nb = k2 + 1 - k1
     if decimate:
-        # 2·nb + 4 keeps every lag of |z|² (and the Hann window's ±1-bin spread) below Nyquist
-        m = sfft.next_fast_len(max(math.ceil(pad_factor * nb), 2 * nb + 4, 16))
+        # 2·nb + 4 keeps every lag of |z|² (and the Hann window's ±1-bin spread) below Nyquist;
+        # any longer length keeps them too, with the same SES bins and envelope kurtosis to
+        # rounding (|z|⁴'s lags reach 2·nb − 2 < m: its mean over m samples is exact), so the
+        # length is the fastest one for the precision (dsp/_fft.py: 5-smooth in single)
+        m = fast_len(max(math.ceil(pad_factor * nb), 2 * nb + 4, 16), dtype)
         if n_lags is not None:
-            m = min(m, sfft.next_fast_len(max(nb + int(n_lags), 16)))
+            m = min(m, fast_len(max(nb + int(n_lags), 16), dtype))
         if m >= n:
             m, offset = n, k1
         else:
@@ -228,17 +235,19 @@ def ses_from_rfft(
     z, fs_z, bnd = _analytic_band_from_rfft(spec, int(n), fs, band_hz, True, dtype=dtype)
     e = z.real**2
     e += z.imag**2
-    e = e.astype(np.float64, copy=False)
     del z
-    dc0 = float(np.mean(e))
-    k_env = float(np.mean(e * e) / (dc0 * dc0) - 2.0) if dc0 > 0 else 0.0
+    # a single-precision band signal's envelope stays in single precision (float32: its
+    # rounding, ~1e-7 of the envelope, is that of the band signal already), its moments and
+    # the SES amplitudes summed and kept in double
+    dc0 = float(np.mean(e, dtype=np.float64))
+    k_env = float(np.mean(np.square(e), dtype=np.float64) / (dc0 * dc0) - 2.0) if dc0 > 0 else 0.0
     keep = None
     if alpha_max_hz is not None:
         keep = min(e.size // 2 + 1, int(alpha_max_hz * n / fs) + 2)
-    # a single-precision band signal's envelope carries float32 rounding: its spectrum (in
-    # double) by the half-length complex FFT, equal to rounding, at up to half the cost
+    # the bins kept by the half-length complex FFT where it is faster (dsp/_fft.py), equal to
+    # rounding
     alpha, amp, dc = _spectrum_of_envelope(
-        e, int(n), fs_z, window, keep=keep, own=True, dc=dc0, by_half=dtype == np.complex64
+        e, int(n), fs_z, window, keep=keep, own=True, dc=dc0, by_half=True
     )
     return SES(
         alpha_hz=alpha,

@@ -26,7 +26,6 @@ from bearingdiag.dsp._kurtogram_filters import (  # noqa: F401 (re-exported)
 )
 from bearingdiag.dsp._kurtogram_tree import (
     _binary_level,
-    _DoubleSpectrum,
     _full_from_half,
     _kurt_rows,
     _LevelFilters,
@@ -183,15 +182,15 @@ def fast_kurtogram(
     J. Antoni, "Fast computation of the kurtogram for the detection of transient faults", MSSP
     21 (2007) 108-124; J. Antoni, R.B. Randall, MSSP 20 (2006) 308-331.
     """
-    kg, _ = _kurtogram(x, fs, nlevel, max_fault_hz, opt, workers, single=False)
-    return kg
+    return _kurtogram(x, fs, nlevel, max_fault_hz, opt, workers, single=False)
 
 
-def _kurtogram(x, fs, nlevel, max_fault_hz, opt, workers, *, single: bool):
+def _kurtogram(x, fs, nlevel, max_fault_hz, opt, workers, *, single: bool) -> Kurtogram:
     """:func:`fast_kurtogram`, in single precision when ``single`` and the tree's size
-    suits it. Returns ``(kg, None)`` in double; in single ``(kg, (k_raw, power, ctx))``: the
-    map without its best cell yet, the unclamped K and the power of every cell relative to
-    the record's, and what :func:`bearingdiag.dsp.kurtogram_select._exact_cell` needs."""
+    suits it (:data:`_tree._SINGLE_MIN` to :data:`_tree._STACK_MAX` samples): the record's
+    rfft and every level in complex64, level 0's K in double (relative error of a cell's K
+    below 1e-6 on cells holding more than a millionth of the record's power;
+    dsp/kurtogram_select.py)."""
     fs = V.positive(fs, "fs")
     x = V.signal(x, min_len=256)
     opt = V.choice(opt, "opt", KURT_OPTIONS)
@@ -213,46 +212,30 @@ def _kurtogram(x, fs, nlevel, max_fault_hz, opt, workers, *, single: bool):
     n_used = _smooth_below(n // block) * block
     xs = x[:n_used] - np.mean(x[:n_used])
     p_rec = max(float(np.mean(xs * xs)), np.finfo(float).tiny)
-    floor = np.finfo(float).eps * p_rec
     resp = _responses(n_used)
     single = single and _tree._SINGLE_MIN <= n_used <= _tree._STACK_MAX
+    floor = np.finfo(float).eps * p_rec
 
     kd = [_kurt_rows(xs[None, :], opt, floor)]  # level 0: the raw (real) signal
     kq = []
-    half = sfft.rfft(xs, n_used, axis=-1)
+    # (nodes, length): the full spectrum from the rfft, in single precision from the samples
+    # rounded to float32 (a real transform in single precision takes half the time)
+    half = sfft.rfft(xs.astype(np.float32) if single else xs, n_used, axis=-1)
     del xs
-    # (nodes, length); in single precision built so from the rfft (the numbers of the double
-    # spectrum's astype, without it beside)
     spec = _full_from_half(half, n_used, np.complex64 if single else np.complex128)[None, :]
-    ctx = None
-    if single:
-        ctx = (_DoubleSpectrum(half, n_used), resp, opt, floor, workers)
-        pd, pq = [np.ones(1)], []  # power of each cell relative to the record's
+    del half
     lf = _LevelFilters(resp, spec.dtype)
     for k in range(big_l):
         if k <= big_l - 2:  # ternary split of the level-k nodes -> level k + 1.585
-            kt = _ternary_level(spec, resp, k, opt, floor, workers, power=single, lf=lf)
-            if single:
-                kt, et = kt
-                pq.append(et / p_rec)
-            kq.append(kt)
-        spec, kk, *ek = _binary_level(spec, resp, k, opt, floor, workers, power=single, lf=lf)
-        if single:
-            pd.append(ek[0] / p_rec)
+            kq.append(_ternary_level(spec, resp, k, opt, floor, workers, lf=lf))
+        spec, kk = _binary_level(spec, resp, k, opt, floor, workers, lf=lf)
         kd.append(kk)
-    del spec, lf, half
+    del spec, lf
 
     ncol = 3 * 2**big_l
     kwav = np.zeros((2 * big_l, ncol))
     _fill_rows(kwav, kd, kq, big_l)
     kwav = np.where(np.isfinite(kwav) & (kwav > 0), kwav, 0.0)
-    extra = None
-    if single:
-        praw = np.zeros((2 * big_l, ncol))
-        _fill_rows(praw, pd, pq, big_l)
-        kraw = np.zeros((2 * big_l, ncol))
-        _fill_rows(kraw, kd, kq, big_l)  # unclamped, for the error bounds
-        extra = (kraw, praw, ctx)
 
     levels = np.empty(2 * big_l)
     levels[0] = 0.0
@@ -271,9 +254,7 @@ def _kurtogram(x, fs, nlevel, max_fault_hz, opt, workers, *, single: bool):
         fs=fs,
         n_used=n_used,
     )
-    if not single:
-        return _with_best(kg), None
-    return kg, extra
+    return _with_best(kg)
 
 
 def _fill_rows(out: np.ndarray, kd: list, kq: list, big_l: int) -> None:
