@@ -137,10 +137,11 @@ def test_record_only_stages_on_a_second_thread_give_the_inline_result(monkeypatc
     res_t = pipeline.analyze(rec, b, rpm=1797)
     with pipeline.inline_side_stages():  # as a serial batch runs it
         res_i = pipeline.analyze(rec, b, rpm=1797)
-    # the main thread's analysis took the second thread five times (the indicators, the speed's
-    # drift search, whitened bands, the other record-only stages, the plots' band-passed
-    # signal), the serial batch's none (its drift search is no piece: it runs in turn)
-    assert sides == [True] * 5 + [False] * 4
+    # the main thread's analysis took the second thread seven times (the indicators, the
+    # speed's drift search, the three side bands, each queued there and run by the first free
+    # thread, the other record-only stages, the plots' band-passed signal), the serial
+    # batch's none (its drift search and side bands are no pieces: they run in turn)
+    assert sides == [True] * 7 + [False] * 3
     np.testing.assert_array_equal(res_t.artifacts.filtered, res_i.artifacts.filtered)
     assert res_t.artifacts.filtered_band_hz == res_i.artifacts.filtered_band_hz
     threaded, inline = res_t.to_dict(), res_i.to_dict()
@@ -170,7 +171,7 @@ def test_an_error_in_the_side_bands_thread_is_raised_by_analyze(monkeypatch):
     def broken(*args, **kwargs):
         raise RuntimeError("side bands failed")
 
-    monkeypatch.setattr(bands, "_side_bands", broken)
+    monkeypatch.setattr(bands, "_side_band", broken)
     rng = np.random.default_rng(2)
     rec = Recording(rng.standard_normal(40_000), 20_000.0, "m/s^2")
     with pytest.raises(RuntimeError, match="side bands failed"):

@@ -63,9 +63,10 @@ def test_an_analysis_runs_its_side_work_on_one_second_thread(monkeypatch):
     seen = _record_threads(monkeypatch)
     res = pipeline.analyze(rec, b, rpm=1797)
     assert res.fault == "inner"
-    # the indicators, the drift search, the whitened bands, the other record-only stages, the
-    # plots' signal
-    assert len(seen) == 5
+    # the indicators, the drift search, the three side bands (each queued there, and run
+    # there or, when the calling thread reached it first, skipped there), the other
+    # record-only stages, the plots' signal
+    assert len(seen) == 7
     assert threading.get_ident() not in {ident for ident, _, _ in seen}
     assert len({ident for ident, _, _ in seen}) == 1
     pieces = sorted(seen, key=lambda p: p[1])
@@ -81,17 +82,52 @@ def test_no_side_thread_when_only_the_raw_kurtogram_band_is_asked(monkeypatch):
 
     rec, b = _inner_race_record()
     started = []
-    real_side = bands.SideThread
+    real_either = bands.Either
 
     def spy(fn, *args):
-        started.append(fn.__name__)
-        return real_side(fn, *args)
+        started.append(args[0])  # the band's name
+        return real_either(fn, *args)
 
-    monkeypatch.setattr(bands, "SideThread", spy)
+    monkeypatch.setattr(bands, "Either", spy)
     pipeline.analyze(rec, b, rpm=1797, bands=("kurtogram",))
     assert started == []
     pipeline.analyze(rec, b, rpm=1797)
-    assert started == ["_side_bands"]
+    assert started == ["cpw", "targeted", "kurtogram-cpw"]
+
+
+def test_either_runs_where_it_is_reached_first():
+    """An Either piece queued behind a busy lane is run by the caller when it asks first (and
+    skipped on the lane's thread); one the lane started is waited for; the value and an
+    exception are the caller's either way; a dropped piece never runs."""
+    import time
+
+    ran: list[tuple[str, int]] = []
+
+    def piece(name, sleep=0.0):
+        time.sleep(sleep)
+        ran.append((name, threading.get_ident()))
+        if name == "bad":
+            raise ValueError("bad piece")
+        return name.upper()
+
+    me = threading.get_ident()
+    with _threads.side_lane():
+        first = _threads.Either(piece, "first", 0.3)  # the lane's thread takes it at once
+        second = _threads.Either(piece, "second")  # queued behind it
+        bad = _threads.Either(piece, "bad")
+        dropped = _threads.Either(piece, "dropped")
+        time.sleep(0.05)
+        assert second.result() == "SECOND"  # run here: the lane was busy
+        with pytest.raises(ValueError, match="bad piece"):
+            bad.result()
+        dropped.join(run=False)
+        assert first.result() == "FIRST"  # waited for
+    where = dict(ran)
+    assert where["second"] == me and where["bad"] == me and where["first"] != me
+    assert "dropped" not in where and len(ran) == 3
+    with _threads.inline_side_stages():
+        assert _threads.Either(piece, "inline").result() == "INLINE"
+    assert ran[-1] == ("inline", me)
 
 
 @pytest.mark.parametrize("lane", [True, False])

@@ -143,6 +143,69 @@ class Deferred:
         return self._out
 
 
+class Either:
+    """``fn(*args)`` on the lane's second thread or on the calling thread, whichever reaches
+    it first.
+
+    Queued on the lane as a :class:`SideThread` is; the caller's :meth:`result` runs it here
+    when the lane's thread has not started it yet (it is then skipped there), and waits for
+    it otherwise. So pieces the caller would wait for are taken by the first free thread:
+    the caller, done with its own share, takes the last queued pieces while the lane's
+    thread works through the first ones (greedy list scheduling; issue 16). The same code on
+    the same inputs wherever it runs, so the same values; pieces that share an input must
+    not modify it (they may run at the same time). Where :func:`run_inline` says so, or
+    outside a lane, it runs at :meth:`result` (or :meth:`join`: then its value is dropped)."""
+
+    def __init__(self, fn: Callable[..., Any], *args: Any) -> None:
+        self._fn: Callable[..., Any] | None = fn
+        self._args = args
+        self._out: Any = None
+        self._err: BaseException | None = None
+        self._lock = threading.Lock()
+        self._claimed = False
+        self._side: SideThread | None = None
+        if not run_inline() and _LANE.get() is not None:
+            self._side = SideThread(self._from_lane)
+
+    def _claim(self) -> bool:
+        with self._lock:
+            if self._claimed:
+                return False
+            self._claimed = True
+            return True
+
+    def _execute(self) -> None:
+        fn, args = self._fn, self._args
+        self._fn, self._args = None, ()
+        try:
+            self._out = fn(*args)
+        except BaseException as exc:  # re-raised by result(), in the caller's thread
+            self._err = exc
+
+    def _from_lane(self) -> None:
+        if self._claim():
+            self._execute()
+
+    def join(self, run: bool = True) -> None:
+        """Run the piece here if no thread has started it (with ``run``; else it is dropped:
+        a caller that leaves early), or wait for the lane's thread to end it."""
+        if self._claim():
+            if run:
+                self._execute()
+            else:
+                self._fn, self._args = None, ()
+        elif self._side is not None:
+            self._side.join()
+
+    def result(self) -> Any:
+        """``fn(*args)``'s value (computed here if no thread had started it); its exception
+        is raised here."""
+        self.join()
+        if self._err is not None:
+            raise self._err
+        return self._out
+
+
 def fill() -> None:
     """Run the :class:`Deferred` pieces of the current lane not run yet, when called on the
     thread that started them (elsewhere, and outside a lane, nothing)."""
@@ -197,4 +260,12 @@ def run_inline() -> bool:
     return mp is not None and mp.parent_process() is not None
 
 
-__all__ = ["Deferred", "SideThread", "fill", "inline_side_stages", "run_inline", "side_lane"]
+__all__ = [
+    "Deferred",
+    "Either",
+    "SideThread",
+    "fill",
+    "inline_side_stages",
+    "run_inline",
+    "side_lane",
+]

@@ -8,12 +8,13 @@ Methods: Antoni (2007); Sawalhi & Randall (2011); Borghesani et al. (2013).
 from __future__ import annotations
 
 import math
+import threading
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from bearingdiag.diagnose._threads import SideThread, fill
+from bearingdiag.diagnose._threads import Either, fill
 from bearingdiag.diagnose.config import AnalysisConfig
 from bearingdiag.diagnose.random_part import (  # noqa: F401 (re-exported)
     RandomPart,
@@ -122,16 +123,19 @@ def candidate_bands(
             f"unknown band method {unknown[0]!r} (kurtogram, kurtogram-low, kurtogram-cpw, cpw, "
             "targeted)"
         )
-    # the pre-whitened and targeted bands on a second core while the raw and low kurtogram
-    # bands are computed here: the same code on the same inputs, so the same values
-    # (diagnose/_threads.py; issue 16)
-    here = ("kurtogram", "kurtogram-low")
-    side_names = tuple(nm for nm in opts.bands if nm not in here and (nm != "targeted" or families))
+    # the pre-whitened and targeted bands queued on the second core while the raw kurtogram
+    # band is computed here, then the low one; this thread, done with those, takes the side
+    # pieces not started yet (diagnose/_threads.py's Either). The same code on the same inputs
+    # wherever a piece runs, so the same values (issue 16)
     side_args = (spec, n, fs, f_max, shaft_hz, alpha_max, f_lo, f_lo_cpw, opts, families)
-    # nothing to run beside: no thread
-    side = SideThread(_side_bands, side_names, *side_args) if side_names else None
+    white = _SharedWhite(spec) if {"kurtogram-cpw", "cpw"} & set(opts.bands) else None
+    side = [
+        (nm, Either(_side_band, nm, white, *side_args))
+        for nm in _SIDE_ORDER
+        if nm in opts.bands and (nm != "targeted" or families)
+    ]
     raw: dict[str, Band] = {}
-    kg_raw = None
+    kg_raw = kg_w = None
     try:
         if "kurtogram" in opts.bands:
             xk = _raw_kurtogram_input(spec, n, fs, f_lo, opts)
@@ -143,11 +147,17 @@ def candidate_bands(
             low = low_kurtogram_band(spec, n, fs, f_max, shaft_hz, alpha_max, f_lo, opts)
             if low is not None:
                 raw["kurtogram-low"] = low
-        fill()  # the caller's deferred pieces, if any are left, before the wait
+        fill()  # the caller's deferred pieces, if any are left, before the side pieces
+        side_bands: dict[str, Band] = {}
+        for nm, piece in reversed(side):  # the last queued first: the lane works from the front
+            band, kg = piece.result()
+            if band is not None:
+                side_bands[nm] = band
+            if kg is not None:
+                kg_w = kg
     finally:
-        if side is not None:
-            side.join()
-    side_bands, kg_w = side.result() if side is not None else ({}, None)
+        for _, piece in side:
+            piece.join(run=False)
     both = {**raw, **side_bands}
     bands = {nm: both[nm] for nm in opts.bands if nm in both}
     if opts.detection.line_p > 0:
@@ -161,8 +171,31 @@ def candidate_bands(
 _BAND_METHODS = ("kurtogram", "kurtogram-low", "kurtogram-cpw", "cpw", "targeted")
 
 
-def _side_bands(
-    names: tuple[str, ...],
+#: the side pieces in the order they are queued on the second thread (diagnose/_threads.py)
+_SIDE_ORDER = ("cpw", "targeted", "kurtogram-cpw")
+
+
+class _SharedWhite:
+    """:func:`whiten` of the record's spectrum, in single precision, computed once by the
+    first of the pieces that asks (on either thread) and only read then."""
+
+    def __init__(self, spec: np.ndarray) -> None:
+        self._spec: np.ndarray | None = spec
+        self._white: np.ndarray | None = None
+        self._lock = threading.Lock()
+
+    def get(self) -> np.ndarray:
+        with self._lock:
+            if self._white is None:
+                self._white = whiten(self._spec, np.complex64)
+                self._white.flags.writeable = False
+                self._spec = None
+            return self._white
+
+
+def _side_band(
+    name: str,
+    white: _SharedWhite | None,
     spec: np.ndarray,
     n: int,
     fs: float,
@@ -173,33 +206,22 @@ def _side_bands(
     f_lo_cpw: float,
     opts: AnalysisConfig,
     families: list[Any] | None = None,
-) -> tuple[dict[str, Band], Any]:
-    """The candidate bands ``names`` of :func:`candidate_bands` other than the raw kurtogram
-    band (``kurtogram-low``, ``kurtogram-cpw``, ``cpw``, ``targeted``), and the whitened
-    record's kurtogram (None when not computed)."""
-    out: dict[str, Band] = {}
-    kg_w = None
-    # X/|X| once for both whitened bands (the same spectrum); the whitened kurtogram band,
-    # computed last, may then zero its low bins in place (no second copy)
-    white = whiten(spec) if {"kurtogram-cpw", "cpw"} & set(names) else None
-    for name in sorted(names, key=lambda nm: nm == "kurtogram-cpw"):
-        if name == "kurtogram-low":
-            low = low_kurtogram_band(spec, n, fs, f_max, shaft_hz, alpha_max, f_lo, opts)
-            if low is not None:
-                out[name] = low
-        elif name == "kurtogram-cpw":
-            # the kurtogram of the pre-whitened signal (discrete part removed): every band
-            # above the cyclic frequencies examined is eligible (issue 14.2, methods.md §4)
-            out[name], kg_w = whitened_kurtogram_band(
-                spec, n, fs, f_max, alpha_max, f_lo_cpw, opts, white=white, overwrite_white=True
-            )
-        elif name == "cpw":
-            out[name] = _cpw_band(spec, n, fs, f_lo_cpw, alpha_max, white=white)
-        elif name == "targeted" and families:
-            tb = targeted_band(spec, n, fs, families, f_lo, alpha_max, shaft_hz, opts)
-            if tb is not None:
-                out[name] = tb
-    return out, kg_w
+) -> tuple[Band | None, Any]:
+    """One candidate band of :func:`candidate_bands` other than the raw and low kurtogram
+    bands (``kurtogram-cpw``, ``cpw``, ``targeted``) and, for ``kurtogram-cpw``, the
+    whitened record's kurtogram (else None); ``white``: the shared whitened spectrum."""
+    if name == "kurtogram-cpw":
+        # the kurtogram of the pre-whitened signal (discrete part removed): every band
+        # above the cyclic frequencies examined is eligible (issue 14.2, methods.md §4)
+        band, kg_w = whitened_kurtogram_band(
+            spec, n, fs, f_max, alpha_max, f_lo_cpw, opts, white=white.get()
+        )
+        return band, kg_w
+    if name == "cpw":
+        return _cpw_band(spec, n, fs, f_lo_cpw, alpha_max, white=white.get()), None
+    if name == "targeted" and families:
+        return targeted_band(spec, n, fs, families, f_lo, alpha_max, shaft_hz, opts), None
+    return None, None
 
 
 def targeted_band(
@@ -242,7 +264,11 @@ def _raw_kurtogram_input(
 
     n_k = min(n, opts.kurtogram_max_samples)
     i_hp = math.ceil(f_hp * n / fs)
-    hp = np.empty_like(spec)  # the bins from i_hp on copied, the others zeroed: one pass
+    # the bins from i_hp on copied, the others zeroed: one pass, in single precision (the
+    # kurtogram's map is computed in single precision, dsp/kurtogram_select.py: the input's
+    # rounding, ~1e-7 of its rms, is below the map's own; a full-length irfft in complex64
+    # takes half the time of one in complex128)
+    hp = np.empty(spec.shape, dtype=np.complex64)
     hp[:i_hp] = 0.0
     hp[i_hp:] = spec[i_hp:]
     xk = sfft.irfft(hp, n=n, overwrite_x=True)
@@ -459,12 +485,13 @@ def whitened_kurtogram_band(
     import scipy.fft as sfft
 
     if white is None:
-        white = whiten(spec)
+        white = whiten(spec, np.complex64)
     elif not overwrite_white:
         white = white.copy()
     white[: math.ceil(f_lo * n / fs)] = 0.0
     # band *selection* on a quarter of the raw kurtogram's samples: the whitened record has no
-    # strong lines to resolve, and the SES still uses the whole record
+    # strong lines to resolve, and the SES still uses the whole record. A complex64 ``white``
+    # (the pipeline's) gives the record in single precision, as the kurtogram's map reads it
     n_k = min(n, opts.kurtogram_max_samples // 4)
     xk = sfft.irfft(white, n=n)
     if n_k < n:  # the start only: the rest is not kept while the kurtogram runs
@@ -495,7 +522,7 @@ def _cpw_band(
     from bearingdiag.dsp.envelope import ses_from_rfft
 
     if white is None:
-        white = whiten(spec)
+        white = whiten(spec, np.complex64)
     ses = ses_from_rfft(white, n, fs, (f_lo, fs / 2), alpha_max_hz=alpha_max_hz, dtype=np.complex64)
     return _band_of_ses("cpw", ses, f_lo, fs / 2, n, fs)
 
