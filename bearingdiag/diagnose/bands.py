@@ -176,8 +176,9 @@ _SIDE_ORDER = ("cpw", "targeted", "kurtogram-cpw")
 
 
 class _SharedWhite:
-    """:func:`whiten` of the record's spectrum, in single precision, computed once by the
-    first of the pieces that asks (on either thread) and only read then."""
+    """:func:`whiten` of the record's spectrum, computed once by the first of the pieces that
+    asks (on either thread) and only read then (in double: the streamed analysis,
+    diagnose/streaming.py, demodulates the same whitened spectrum)."""
 
     def __init__(self, spec: np.ndarray) -> None:
         self._spec: np.ndarray | None = spec
@@ -187,7 +188,7 @@ class _SharedWhite:
     def get(self) -> np.ndarray:
         with self._lock:
             if self._white is None:
-                self._white = whiten(self._spec, np.complex64)
+                self._white = whiten(self._spec)
                 self._white.flags.writeable = False
                 self._spec = None
             return self._white
@@ -472,10 +473,9 @@ def whitened_kurtogram_band(
         Lowest eligible band edge (Hz).
     opts : AnalysisConfig
     white : numpy.ndarray, optional
-        :func:`whiten` of ``spec`` when the caller has it already (it is not modified unless
-        ``overwrite_white``).
+        :func:`whiten` of ``spec`` when the caller has it already (only read).
     overwrite_white : bool
-        ``white`` may be modified (its last reader: no copy of it is made).
+        Kept for callers of the former API: ``white`` is never modified.
 
     Returns
     -------
@@ -485,15 +485,21 @@ def whitened_kurtogram_band(
     import scipy.fft as sfft
 
     if white is None:
-        white = whiten(spec, np.complex64)
-    elif not overwrite_white:
-        white = white.copy()
-    white[: math.ceil(f_lo * n / fs)] = 0.0
-    # band *selection* on a quarter of the raw kurtogram's samples: the whitened record has no
-    # strong lines to resolve, and the SES still uses the whole record. A complex64 ``white``
-    # (the pipeline's) gives the record in single precision, as the kurtogram's map reads it
+        white = whiten(spec)
+    # the whitened record above f_lo in single precision (the kurtogram's map is computed in
+    # single precision: its input's rounding, ~1e-7, is below the map's own; a full-length
+    # irfft in complex64 takes half the time), built in one pass beside ``white``, which is
+    # only read (the pre-whitened band may read it at the same time on the other thread). Band
+    # *selection* on a quarter of the raw kurtogram's samples: the whitened record has no
+    # strong lines to resolve; the SES uses the whole record's whitened spectrum (its band
+    # lies above f_lo)
+    i_lo = math.ceil(f_lo * n / fs)
+    w32 = np.empty(white.shape, dtype=np.complex64)
+    w32[:i_lo] = 0.0
+    w32[i_lo:] = white[i_lo:]
     n_k = min(n, opts.kurtogram_max_samples // 4)
-    xk = sfft.irfft(white, n=n)
+    xk = sfft.irfft(w32, n=n, overwrite_x=True)
+    del w32
     if n_k < n:  # the start only: the rest is not kept while the kurtogram runs
         xk = xk[:n_k].copy()
     band, kg = _kurtogram_band(xk, white, n, fs, f_max, alpha_max_hz, opts, f_lo)
@@ -522,7 +528,7 @@ def _cpw_band(
     from bearingdiag.dsp.envelope import ses_from_rfft
 
     if white is None:
-        white = whiten(spec, np.complex64)
+        white = whiten(spec)
     ses = ses_from_rfft(white, n, fs, (f_lo, fs / 2), alpha_max_hz=alpha_max_hz, dtype=np.complex64)
     return _band_of_ses("cpw", ses, f_lo, fs / 2, n, fs)
 

@@ -159,15 +159,9 @@ def remove_discrete_lines(spec: np.ndarray, p_line: float, block_bins: int = 64)
     return out
 
 
-def whiten(spec: np.ndarray, dtype=None) -> np.ndarray:
+def whiten(spec: np.ndarray) -> np.ndarray:
     """X/|X| (bins with |X| = 0 stay 0): cepstral pre-whitening in the frequency domain
-    (Sawalhi & Randall 2011; Borghesani et al. 2013). ``dtype``: the output's complex type
-    (default ``spec``'s); complex64 gives unit-modulus bins rounded to single precision, as
-    the whitened bands read them (diagnose/bands.py)."""
-    if dtype is not None and np.dtype(dtype) != spec.dtype:
-        spec = spec.astype(dtype)
-        mag = np.abs(spec)
-        return np.divide(spec, mag, out=spec, where=mag > 0)  # |X| = 0: X is 0 already
+    (Sawalhi & Randall 2011; Borghesani et al. 2013)."""
     mag = np.abs(spec)
     return np.divide(spec, mag, out=np.zeros_like(spec), where=mag > 0)
 

@@ -235,12 +235,12 @@ def ses_from_rfft(
     z, fs_z, bnd = _analytic_band_from_rfft(spec, int(n), fs, band_hz, True, dtype=dtype)
     e = z.real**2
     e += z.imag**2
+    # the spectrum in double: the bins kept then equal a full rfft's to double rounding, as
+    # the streamed analysis (diagnose/streaming.py) takes it without ``alpha_max_hz``
+    e = e.astype(np.float64, copy=False)
     del z
-    # a single-precision band signal's envelope stays in single precision (float32: its
-    # rounding, ~1e-7 of the envelope, is that of the band signal already), its moments and
-    # the SES amplitudes summed and kept in double
-    dc0 = float(np.mean(e, dtype=np.float64))
-    k_env = float(np.mean(np.square(e), dtype=np.float64) / (dc0 * dc0) - 2.0) if dc0 > 0 else 0.0
+    dc0 = float(np.mean(e))
+    k_env = float(np.mean(e * e) / (dc0 * dc0) - 2.0) if dc0 > 0 else 0.0
     keep = None
     if alpha_max_hz is not None:
         keep = min(e.size // 2 + 1, int(alpha_max_hz * n / fs) + 2)
