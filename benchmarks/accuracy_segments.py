@@ -246,6 +246,13 @@ def print_report(docs: list[dict], summary: dict) -> None:
     whole_only = [d["id"] for d in docs if d.get("variant_note", "").startswith("used whole")]
     if whole_only:
         p(f"\nUsed whole (shorter than 2 segments): {', '.join(whole_only)}.")
+    cut = [d for d in docs if d.get("units")]
+    if cut:
+        stable = {m: len(cut) - len(unstable(docs, m)) for m in METHODS}
+        p(
+            f"\nRecords whose every unit gives the whole record's verdict: tool {stable['tool']}"
+            f"/{len(cut)}, baseline {stable['baseline']}/{len(cut)}."
+        )
     for m in METHODS:
         dis = unstable(docs, m)
         p(f"\n## {m}: records whose units disagree with each other or with the whole record\n")

@@ -68,3 +68,4 @@ def test_accuracy_segments_halves_of_a_textbook_outer_race_record(real_data_dir,
     s = doc["summary"]["all records"]["segments"]["tool"]
     assert s["n"] == 2 and s["found"] == 2 and s["false_alarms"] == 0
     assert "records whose units disagree" in res.stdout
+    assert "every unit gives the whole record's verdict: tool 1/1" in res.stdout
