@@ -30,6 +30,7 @@ segment_max_samples: 524288     # 2^19: speed estimate and trend bands see ≤ 1
 speed_tolerance: 0.01          # warn when a confident estimate disagrees by more than 1 %
 speed_confidence_min: 0.3      # an estimate is trusted from this comb confidence (dsp.speed)
 speed_confidence_refine: 0.5   # ... and refines an agreeing given speed from this one
+speed_refine_max: 0.05         # ... up to this disagreement (a motor's slip, 1-5 %); beyond, the given one
 speed_search_max_rpm: 6000.0   # the tacholess search spans [max(120, 3 bins), 6000] rpm
 
 # ---- what a record must hold ----------------------------------------------------------------

@@ -25,15 +25,30 @@ def _machine(fs: float, duration_s: float, shaft_hz: float, seed: int = 2) -> np
     return impulse_train(3.5848 * shaft_hz, fs, duration_s, snr_db=0, seed=seed) + shaft
 
 
-def test_a_confident_estimate_that_disagrees_is_a_warning():
+def test_a_confident_estimate_within_a_motors_slip_is_the_speed_with_a_warning():
+    """A nameplate 1750 rpm for a shaft at 1800 (−2.8 %, an induction motor's slip): the
+    comb measures the speed, the analysis runs at it and finds the outer race it makes."""
     fs = 50_000.0
     rec = Recording(x=_machine(fs, 2.0, 30.0), fs=fs, unit="m/s^2")
-    res = analyze(rec, "skf-6205", rpm=1750.0)  # the shaft turns at 1800 rpm: −2.8 %
+    res = analyze(rec, "skf-6205", rpm=1750.0)
     op = res.operating
-    assert op.rpm_confidence >= 0.3, op
+    assert op.rpm_confidence >= 0.5, op
     assert op.rpm_estimated == pytest.approx(1800.0, rel=2e-3)
-    assert op.rpm == 1750.0 and not op.rpm_refined
-    assert any("speed check: given rpm 1750" in w and "1800" in w for w in res.warnings)
+    assert op.rpm_refined and op.rpm == pytest.approx(1800.0, rel=2e-3) and op.rpm_given == 1750
+    said = [w for w in res.warnings if w.startswith("speed check: given rpm 1750")]
+    assert len(said) == 1 and "1800" in said[0] and "analysed at the signal's speed" in said[0]
+    assert res.fault == "outer"
+
+
+def test_a_confident_estimate_beyond_a_motors_slip_is_a_warning_only():
+    fs = 50_000.0
+    rec = Recording(x=_machine(fs, 2.0, 30.0), fs=fs, unit="m/s^2")
+    res = analyze(rec, "skf-6205", rpm=1680.0)  # the shaft turns at 1800 rpm: +7.1 %
+    op = res.operating
+    assert op.rpm_estimated == pytest.approx(1800.0, rel=2e-3)
+    assert op.rpm == 1680.0 and not op.rpm_refined
+    said = [w for w in res.warnings if w.startswith("speed check: given rpm 1680")]
+    assert len(said) == 1 and "analysed at the given speed" in said[0]
 
 
 def test_an_agreeing_confident_estimate_refines_the_speed_silently():

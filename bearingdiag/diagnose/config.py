@@ -87,6 +87,14 @@ class AnalysisConfig(BaseModel):
     speed_confidence_min, speed_confidence_refine : float
         Comb confidence from which a speed estimate is trusted (checked, or used when no speed
         is given) and from which an agreeing estimate refines the given speed.
+    speed_refine_max : float
+        Largest relative disagreement up to which a comb of confidence ≥
+        ``speed_confidence_refine`` replaces the given speed (with a warning beyond
+        ``speed_tolerance``): a nameplate or set-point speed is off by an induction motor's
+        load-dependent slip, 1–5 % at full load (Chapman, *Electric Machinery Fundamentals*,
+        ch. 6), so a confident comb that close measures the speed the given value only names.
+        Beyond it the given speed is kept (a comb that far off is more likely another shaft or
+        a ratio of this one).
     speed_search_max_rpm : float
         Highest speed the tacholess search considers.
     min_periods : int
@@ -133,6 +141,7 @@ class AnalysisConfig(BaseModel):
     speed_tolerance: float = Field(0.01, gt=0.0, lt=0.5)
     speed_confidence_min: float = Field(0.3, ge=0.0, le=1.0)
     speed_confidence_refine: float = Field(0.5, ge=0.0, le=1.0)
+    speed_refine_max: float = Field(0.05, gt=0.0, lt=0.5)
     speed_search_max_rpm: float = Field(6000.0, gt=0.0)
     min_periods: int = Field(MIN_CAGE_PERIODS, ge=1)
     min_resolved_periods: int = Field(5, ge=1)

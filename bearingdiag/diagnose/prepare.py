@@ -145,8 +145,9 @@ def resolve_speed(
 ) -> SpeedResolution:
     """The nominal speed of the context, checked against (or, if absent, taken from) the signal.
 
-    A nominal speed within ``speed_tolerance`` of a confident shaft line is refined to it
-    (physics.md §4.5, §4.7); a weak comb is never shown as a speed. ``spec``:
+    A nominal speed within ``speed_refine_max`` of a shaft-line comb of confidence ≥
+    ``speed_confidence_refine`` is refined to it (physics.md §4.5, §4.7; a warning beyond
+    ``speed_tolerance``); a weak comb is never shown as a speed. ``spec``:
     ``scipy.fft.rfft(x)`` if the caller has it (only read; used when the whole record is
     searched).
     """
@@ -201,13 +202,16 @@ def resolve_speed(
         return out
     dis = est.rpm / rpm - 1.0
     out = replace(out, rpm_estimated=est.rpm, rpm_disagreement_pct=100 * dis)
+    refine = est.confidence >= opts.speed_confidence_refine and abs(dis) <= opts.speed_refine_max
     if abs(dis) > opts.speed_tolerance:
+        said = "analysed at the signal's speed" if refine else f"analysed at the {source} speed"
         warnings.append(
             f"speed check: {source} rpm {rpm:g} but the signal's shaft line says "
-            f"{est.rpm:.1f} rpm ({100 * dis:+.2f} %, confidence {est.confidence:.2f})"
+            f"{est.rpm:.1f} rpm ({100 * dis:+.2f} %, confidence {est.confidence:.2f}); {said}"
         )
-    elif est.confidence >= opts.speed_confidence_refine:
-        # refine the nominal value with the signal's line (physics.md §4.5, §4.7)
+    if refine:
+        # the nominal value refined with the signal's line (physics.md §4.5, §4.7): within a
+        # motor's slip of the given value, a confident comb measures what the given one names
         out = replace(out, rpm=est.rpm, rpm_refined=True)
     return out
 
