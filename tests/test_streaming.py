@@ -51,6 +51,18 @@ def test_streamed_noise_stays_healthy(tmp_path):
     assert res.fault == "none"
 
 
+def test_a_dropout_anywhere_in_a_streamed_record_is_said_as_read_says_it(tmp_path):
+    """A lost link of 0.4 s across the edge of the 2nd and 3rd blocks (the representative
+    block is another): the whole record's warning, the one read() gives the same samples."""
+    x = noise(FS, 8.0, seed=6)
+    x[2**18 - 8000 : 2**18 + 12_000] = 0.0
+    p = write_wav(tmp_path / "drop.wav", x, FS, unit="m/s^2")
+    res = analyze_blocks(open_long(p, stream=CFG), "skf-6205", rpm=1797.0, stream=CFG)
+    said = [w for w in res.warnings if w.startswith("dropout")]
+    assert said == [w for w in read(p).meta["warnings"] if w.startswith("dropout")]
+    assert len(said) == 1 and "20000 samples (0.4 s)" in said[0]
+
+
 def test_pooled_indicators_are_those_of_the_whole_record(tmp_path):
     x = _inner(6.0)
     p = write_wav(tmp_path / "long.wav", x, FS, unit="m/s^2")

@@ -24,6 +24,7 @@ import numpy as np
 
 from bearingdiag.diagnose.config import AnalysisConfig, StreamConfig
 from bearingdiag.io.blocks import BlockSource, open_blocks
+from bearingdiag.io.dropout import RunTracker
 from bearingdiag.report import result as rr
 from bearingdiag.report.result import Result
 
@@ -152,6 +153,7 @@ class _Averager:
         self.src, self.block, self.to_ms2 = src, block, to_ms2
         self.trend: list[dict[str, float]] = []
         self.pooled = _Pooled()
+        self.runs = RunTracker(src.fs)  # a dropout anywhere in the record (io.dropout)
         self.n_blocks = 0
 
     curve: Any = None  # the record's speed profile (t = 0 at the record's start), if given
@@ -165,6 +167,8 @@ class _Averager:
         n = self.block
         covered = 0
         for start, x in self.src.blocks(n):
+            skip = covered - start if start < covered else 0  # the last block overlaps
+            self.runs.add(start + skip, x[skip:])  # as read: a run spans the block edges
             if self.to_ms2 != 1.0:
                 x *= self.to_ms2
             x -= x.mean()
@@ -336,7 +340,9 @@ def analyze_blocks(
         f"{n / fs:.2f} s; speed and bands from the block at {mid / fs:.1f} s, spectra averaged "
         "over all blocks, indicators pooled (per-block trend in indicators.blocks)"
     )
-    warnings = tuple(w for w in res.warnings if not w.startswith("sidecar n_samples"))
+    # the representative block's own dropout check is superseded by the whole record's
+    warnings = tuple(w for w in res.warnings if not w.startswith(("sidecar n_samples", "dropout:")))
+    warnings = (*warnings, *avg.runs.warnings(fs))
     return replace(
         res, source=source, indicators=ind, operating=operating, warnings=(*warnings, note)
     )

@@ -19,6 +19,7 @@ from bearingdiag.constants import MAX_RPM, STANDARD_GRAVITY_M_S2
 from bearingdiag.errors import BearingDiagError, InputError, ParameterError
 from bearingdiag.io._common import RawChannel, ReadContext, cell_of, fail
 from bearingdiag.io.calibration import Calibration, full_scale_in, parse_sensitivity
+from bearingdiag.io.dropout import dropout_warnings
 from bearingdiag.io.recording import STANDARD_GRAVITY_MS2, Recording, normalize_unit
 from bearingdiag.io.registry import HEAD_BYTES, detect
 from bearingdiag.io.sidecar import META_FIELDS, RESERVED_META, Sidecar, find_sidecar, load_sidecar
@@ -48,12 +49,6 @@ META_RANGES: dict[str, tuple[float, float, str]] = {
 #: exactly on its maximum or minimum (flat tops); an integer one when this many samples sit on the
 #: converter's rails.
 CLIP_MIN_COUNT = 3
-#: A run of identical samples at least this long (and :data:`DROPOUT_MIN_SAMPLES` samples) is
-#: reported as a dropout: a vibration signal with any sensor noise changes from sample to sample,
-#: so a tenth of a second of one value is a stopped recorder, a lost link or a signal below the
-#: converter's resolution, and that part of the record carries no bearing evidence.
-DROPOUT_MIN_S = 0.1
-DROPOUT_MIN_SAMPLES = 1000
 
 _TRACKED = (
     "rpm",
@@ -340,7 +335,7 @@ def _assemble(
         signal_warnings = _signal_warnings(x, raw.int_full_scale)
     warnings.extend(signal_warnings)
     if not any(w.startswith("constant signal") for w in signal_warnings):
-        warnings.extend(_dropout_warning(x, fs))
+        warnings.extend(dropout_warnings(x, fs))
 
     meta["warnings"] = warnings
     meta["provenance"] = prov
@@ -530,25 +525,6 @@ def _validate(
             f"(max({MIN_SAMPLES} samples, {MIN_DURATION_S} s))",
         )
     return x
-
-
-def _dropout_warning(x: npt.NDArray[Any], fs: float) -> list[str]:
-    """The longest run of identical consecutive samples, when it lasts a dropout's length."""
-    need = max(DROPOUT_MIN_SAMPLES, math.ceil(DROPOUT_MIN_S * fs))
-    if x.size < need:
-        return []
-    # run boundaries: where a sample differs from the one before (plus both ends)
-    edges = np.concatenate(([0], np.flatnonzero(x[1:] != x[:-1]) + 1, [x.size]))
-    runs = np.diff(edges)
-    k = int(np.argmax(runs))
-    if runs[k] < need:
-        return []
-    start, n_run = int(edges[k]), int(runs[k])
-    return [
-        f"dropout: {n_run} samples ({n_run / fs:.3g} s) hold the value {float(x[start]):g} from "
-        f"{start / fs:.3g} s on (a stopped recorder, a lost link or a signal below the "
-        "converter's resolution): that part carries no vibration"
-    ]
 
 
 def _signal_warnings(x: npt.NDArray[Any], int_full_scale: float | None) -> list[str]:
