@@ -20,7 +20,8 @@ speed and geometry as ``accuracy_real.py``, and the same calls through
 
 * **segments** (default): the whole record and its non-overlapping segments, halves by default
   or ``--segment-s S`` seconds each (S ≥ 1; the remainder after the last full segment is
-  dropped; a record shorter than 2 × S is used whole and the output says so). Each segment is a
+  dropped; a record shorter than 2 × S adds no segment: it is left out of the segment rows and
+  named under "Used whole"). Each segment is a
   :class:`bearingdiag.io.Recording` of the same metadata (stated speed, geometry, loads).
 * **stated-speed error** (``--rpm-error PCT``, repeatable): the whole record with the stated
   speed multiplied by ``1 + PCT/100``, given to the tool and to the baseline alike.
@@ -291,6 +292,10 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     if args.segment_s is not None and args.segment_s < 1.0:
         ap.error("--segment-s must be at least 1 s")
+    if args.segment_s is not None and args.rpm_error:
+        ap.error("--segment-s and --rpm-error are two runs: give one of them")
+    if any(not -100.0 < e < 100.0 for e in args.rpm_error or ()):
+        ap.error("--rpm-error PCT must lie between -100 and 100 (exclusive)")
     import bearingdiag
     from bearingdiag.io import read
 

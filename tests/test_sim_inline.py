@@ -16,7 +16,7 @@ import pytest
 from numba import njit
 
 from bearingdiag.sim import model
-from bearingdiag.sim._inline import InlinedKernelCompiler
+from bearingdiag.sim._inline import KERNEL_PIPELINE
 from bearingdiag.sim.problem import build_problem
 from bearingdiag.sim.run import simulate
 
@@ -54,7 +54,17 @@ def _increfs(fn, *args) -> int:
     return fn.inspect_llvm(fn.signatures[0]).count("call void @NRT_incref")
 
 
+#: the pipeline's own tests need numba's compiler-pipeline API (sim/_inline.py falls back
+#: to the default pipeline without it; every other test runs either way)
+needs_pipeline = pytest.mark.skipif(
+    not KERNEL_PIPELINE, reason="numba without the compiler-pipeline API: default pipeline"
+)
+
+
+@needs_pipeline
 def test_forwarding_changes_no_result():
+    from bearingdiag.sim._inline import InlinedKernelCompiler
+
     a = np.linspace(0.0, 1.0, 7)
     want = _written_out(a, np.zeros(7), 50)  # pure Python
     assert njit(pipeline_class=InlinedKernelCompiler)(_caller)(a, np.zeros(7), 50) == want
@@ -62,10 +72,13 @@ def test_forwarding_changes_no_result():
 
 
 @pytest.mark.slow
+@needs_pipeline
 def test_the_kernel_counts_references_only_of_its_array_arguments():
     """Compiled afresh (no cache) with its pipeline, the kernel increfs its six array
     arguments once at entry and nothing else; numba's plain inlining increfs the pieces'
     array arguments as well, inside the loop."""
+    from bearingdiag.sim._inline import InlinedKernelCompiler
+
     pb = build_problem("skf-6205", 1797, "outer", duration_s=0.001, seed=1)
     out = np.empty((20, model.N_OUT))
     oq = np.empty((20, 9))

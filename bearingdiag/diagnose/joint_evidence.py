@@ -106,7 +106,7 @@ def _joint_evidence(
             notes = (
                 *notes,
                 where + "moves this family, or the rpm (not confirmed by a shaft comb) is off "
-                "by that much: share 0.50 of the confidence",
+                "by that much: a call on it would share 0.50 of the confidence",
             )
     # a series whose predicted harmonics sit on the shaft-harmonic mask cannot be told from the
     # shaft comb at this record's resolution (issue 14.4: ADI's 2xBSF = 3.98x at 10 Hz, 0.5 Hz bins)

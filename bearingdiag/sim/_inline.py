@@ -6,6 +6,10 @@ last use decrefs it, with atomic instructions, in the kernel's inner loop. This 
 one pass after the inlining that forwards every such copy: a variable assigned once from a
 variable assigned once is replaced by that variable, so the kernel lowers as if its pieces had
 been written out in it (same numba IR, no reference counting inside the loop).
+
+numba's on-disk cache stamps a kernel by its own source file only (``model.py``), not by this
+one: after a change here, touch ``model.py`` (or clear its ``__pycache__``), or every machine
+with a cache keeps running the kernel the old pass compiled.
 """
 
 from __future__ import annotations

@@ -210,7 +210,7 @@ def simulate(
 
 
 # simulate's parameters that define the problem: build_problem's own (all but the output
-# options unit, snr_db, noise_rms and outputs; tests/test_sim_run.py holds the two signatures
+# options unit, snr_db, noise_rms and outputs; tests/test_sim_inline.py holds the two signatures
 # to each other)
 _PROBLEM_ARGS = tuple(
     name
