@@ -134,3 +134,11 @@ def test_a_sample_rate_too_low_for_any_speed_is_refused(tmp_path):
     assert rec.fs == pytest.approx(50.0)
     with pytest.raises(AnalysisError, match="sample rate too low"):
         analyze(rec, "skf-6205")
+
+
+@pytest.mark.parametrize("value", [0.0, 0.5])
+def test_a_constant_signal_is_refused_not_called_healthy(value):
+    """A dead channel records no vibration: 'no bearing fault' would be a verdict on nothing."""
+    rec = Recording(x=np.full(50_000, value), fs=50_000.0, unit="g")
+    with pytest.raises(AnalysisError, match=r"constant signal \(every sample is .* m/s²\)"):
+        analyze(rec, "skf-6205", rpm=1797.0)

@@ -90,7 +90,7 @@ def to_ms2(rec: Any) -> tuple[np.ndarray, str | None]:
 
 
 def prepare(recording: Any) -> Prepared:
-    """The samples in m/s², checked (≥ 1024, finite) and with their mean removed."""
+    """The samples in m/s², checked (≥ 1024, finite, not constant) and with their mean removed."""
     meta = dict(getattr(recording, "meta", {}) or {})
     warnings: list[str] = list(meta.get("warnings", []))
     fs = float(recording.fs)
@@ -109,6 +109,13 @@ def prepare(recording: Any) -> Prepared:
         raise AnalysisError(f"{src(recording)}: recording contains NaN or Inf")
     else:  # finite samples whose sum overflows
         mean = x.mean()
+    if not np.any(x != x[0]):
+        # a dead channel or a disconnected sensor: "no fault" would be a verdict on nothing
+        unit = "counts" if unit_warn else "m/s²"
+        raise AnalysisError(
+            f"{src(recording)}: constant signal (every sample is {float(x[0]):g} {unit}): no "
+            "vibration was recorded; check the sensor, its cable and the channel"
+        )
     x = x - mean
     return Prepared(x, fs, meta, warnings, unit_warn, src(recording))
 
