@@ -99,12 +99,15 @@ def test_either_runs_where_it_is_reached_first():
     """An Either piece queued behind a busy lane is run by the caller when it asks first (and
     skipped on the lane's thread); one the lane started is waited for; the value and an
     exception are the caller's either way; a dropped piece never runs."""
-    import time
 
     ran: list[tuple[str, int]] = []
 
-    def piece(name, sleep=0.0):
-        time.sleep(sleep)
+    started, release = threading.Event(), threading.Event()
+
+    def piece(name, hold=False):
+        if hold:  # the lane's piece: say it runs, then keep the lane busy until released
+            started.set()
+            release.wait(10)
         ran.append((name, threading.get_ident()))
         if name == "bad":
             raise ValueError("bad piece")
@@ -112,15 +115,16 @@ def test_either_runs_where_it_is_reached_first():
 
     me = threading.get_ident()
     with _threads.side_lane():
-        first = _threads.Either(piece, "first", 0.3)  # the lane's thread takes it at once
+        first = _threads.Either(piece, "first", True)  # the lane's thread takes it
         second = _threads.Either(piece, "second")  # queued behind it
         bad = _threads.Either(piece, "bad")
         dropped = _threads.Either(piece, "dropped")
-        time.sleep(0.05)
+        assert started.wait(10)  # the lane holds "first", however late its thread started
         assert second.result() == "SECOND"  # run here: the lane was busy
         with pytest.raises(ValueError, match="bad piece"):
             bad.result()
         dropped.join(run=False)
+        release.set()
         assert first.result() == "FIRST"  # waited for
     where = dict(ran)
     assert where["second"] == me and where["bad"] == me and where["first"] != me

@@ -451,7 +451,6 @@ def whitened_kurtogram_band(
     opts: AnalysisConfig,
     *,
     white: np.ndarray | None = None,
-    overwrite_white: bool = False,
 ) -> tuple[Band, Any]:
     """The fast-kurtogram band of the cepstrally pre-whitened record and its SES.
 
@@ -474,8 +473,6 @@ def whitened_kurtogram_band(
     opts : AnalysisConfig
     white : numpy.ndarray, optional
         :func:`whiten` of ``spec`` when the caller has it already (only read).
-    overwrite_white : bool
-        Kept for callers of the former API: ``white`` is never modified.
 
     Returns
     -------
