@@ -9,6 +9,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import benchmod
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -16,12 +17,7 @@ BENCH = ROOT / "benchmarks"
 
 
 def _segments():
-    sys.path.insert(0, str(BENCH))
-    try:
-        import accuracy_segments
-    finally:
-        sys.path.remove(str(BENCH))
-    return accuracy_segments
+    return benchmod.load("accuracy_segments")
 
 
 def test_segment_bounds_halves_fixed_lengths_and_short_records():

@@ -13,6 +13,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import benchmod
 import numpy as np
 import pytest
 
@@ -47,11 +48,7 @@ def _run(args: list[str], timeout: float = 120) -> subprocess.CompletedProcess:
 
 
 def test_baseline_finds_an_outer_race_fault_and_stays_quiet_on_noise():
-    sys.path.insert(0, str(BENCH))
-    try:
-        import baseline as bl
-    finally:
-        sys.path.remove(str(BENCH))
+    bl = benchmod.load("baseline")
     fs, dur = 20000.0, 4.0
     t = np.arange(int(fs * dur)) / fs
     rng = np.random.default_rng(1)
@@ -201,12 +198,7 @@ def test_accuracy_sim_gear_group(tmp_path):
 
 
 def _detectability():
-    sys.path.insert(0, str(BENCH))
-    try:
-        import detectability
-    finally:
-        sys.path.remove(str(BENCH))
-    return detectability
+    return benchmod.load("detectability")
 
 
 def test_impact_phase_test_locks_onto_the_impact_rate_only():
