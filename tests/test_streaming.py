@@ -63,6 +63,20 @@ def test_a_dropout_anywhere_in_a_streamed_record_is_said_as_read_says_it(tmp_pat
     assert len(said) == 1 and "20000 samples (0.4 s)" in said[0]
 
 
+def test_a_dropout_over_the_middle_block_takes_the_bands_from_a_live_one(tmp_path):
+    """A lost link over the record's middle: the record is not constant, so it is analysed,
+    its speed and bands chosen on the nearest block that carries vibration (not refused as a
+    dead channel, nor analysed on the dead block)."""
+    x = _inner(12.0)
+    x[200_000:400_000] = 0.0  # over the whole middle block (samples 234464..365536)
+    p = write_wav(tmp_path / "midrop.wav", x, FS, unit="m/s^2")
+    res = analyze_blocks(open_long(p, stream=CFG), "skf-6205", rpm=1797.0, stream=CFG)
+    assert res.fault == "inner"  # the simulated truth, read on the live blocks
+    assert any(w.startswith("dropout") for w in res.warnings)
+    (note,) = [w for w in res.warnings if w.startswith("long record")]
+    assert "from the block at 4.7 s" not in note  # the middle block's start, 234464 / FS
+
+
 def test_pooled_indicators_are_those_of_the_whole_record(tmp_path):
     x = _inner(6.0)
     p = write_wav(tmp_path / "long.wav", x, FS, unit="m/s^2")

@@ -254,6 +254,23 @@ def shift_curve(curve: Any, t0_s: float) -> Any:
     )
 
 
+def _representative_block(src: BlockSource, n: int) -> tuple[int, np.ndarray]:
+    """The block the speed and bands are chosen on: the middle one, or where it holds one value
+    (a dropout), the nearest block that carries vibration; the middle one again when none does
+    (then the record is dead and the analysis refuses it as a constant signal)."""
+    mid = max((src.frames - n) // 2, 0)
+    x = src.read(mid, n)
+    if x.size == 0 or np.any(x != x[0]):
+        return mid, x
+    for k in range(1, src.frames // max(n, 1) + 1):
+        for start in (mid - k * n, mid + k * n):
+            start = min(max(start, 0), max(src.frames - n, 0))
+            y = src.read(start, n)
+            if y.size and np.any(y != y[0]):
+                return start, y
+    return mid, x
+
+
 def analyze_blocks(
     src: BlockSource,
     bearing: Any = None,
@@ -292,8 +309,8 @@ def analyze_blocks(
 
     cfg = stream or (config.stream if config is not None else StreamConfig())
     n = min(cfg.block_samples, src.frames)
-    mid = max((src.frames - n) // 2, 0)
-    rep = replace(src.head, x=src.read(mid, n))
+    mid, x_rep = _representative_block(src, n)
+    rep = replace(src.head, x=x_rep)
     to_ms2 = 1.0
     if src.head.unit == "g":
         from bearingdiag.io.recording import STANDARD_GRAVITY_MS2
