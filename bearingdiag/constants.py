@@ -18,4 +18,19 @@ MAX_RPM: float = 200_000.0
 #: ``simulate`` sizes its default record without importing the analysis.
 MIN_CAGE_PERIODS: int = 20
 
-__all__ = ["MAX_RPM", "MIN_CAGE_PERIODS", "STANDARD_GRAVITY_M_S2"]
+#: Mains frequencies, Hz, and the largest steady-state deviation from them (ENTSO-E's maximum
+#: steady-state frequency deviation, ±200 mHz at 50 Hz): an AC machine's electrical lines sit
+#: at their harmonics, and a p-pole-pair machine's synchronous shaft frequency is f / p.
+SUPPLY_FREQUENCIES_HZ: tuple[float, ...] = (50.0, 60.0)
+SUPPLY_DEVIATION: float = 0.004
+#: Pole pairs of the machines whose synchronous speeds are checked (2- to 8-pole motors).
+MAX_POLE_PAIRS: int = 4
+
+__all__ = [
+    "MAX_POLE_PAIRS",
+    "MAX_RPM",
+    "MIN_CAGE_PERIODS",
+    "STANDARD_GRAVITY_M_S2",
+    "SUPPLY_DEVIATION",
+    "SUPPLY_FREQUENCIES_HZ",
+]

@@ -26,18 +26,38 @@ def _machine(fs: float, duration_s: float, shaft_hz: float, seed: int = 2) -> np
 
 
 def test_a_confident_estimate_within_a_motors_slip_is_the_speed_with_a_warning():
-    """A nameplate 1750 rpm for a shaft at 1800 (−2.8 %, an induction motor's slip): the
+    """A nameplate 1720 rpm for a shaft at 1770 (−2.8 %, an induction motor's slip): the
     comb measures the speed, the analysis runs at it and finds the outer race it makes."""
     fs = 50_000.0
-    rec = Recording(x=_machine(fs, 2.0, 30.0), fs=fs, unit="m/s^2")
-    res = analyze(rec, "skf-6205", rpm=1750.0)
+    rec = Recording(x=_machine(fs, 2.0, 29.5), fs=fs, unit="m/s^2")
+    res = analyze(rec, "skf-6205", rpm=1720.0)
     op = res.operating
     assert op.rpm_confidence >= 0.5, op
-    assert op.rpm_estimated == pytest.approx(1800.0, rel=2e-3)
-    assert op.rpm_refined and op.rpm == pytest.approx(1800.0, rel=2e-3) and op.rpm_given == 1750
-    said = [w for w in res.warnings if w.startswith("speed check: given rpm 1750")]
-    assert len(said) == 1 and "1800" in said[0] and "analysed at the signal's speed" in said[0]
+    assert op.rpm_estimated == pytest.approx(1770.0, rel=2e-3)
+    assert op.rpm_refined and op.rpm == pytest.approx(1770.0, rel=2e-3) and op.rpm_given == 1720
+    said = [w for w in res.warnings if w.startswith("speed check: given rpm 1720")]
+    assert len(said) == 1 and "1770" in said[0] and "analysed at the signal's speed" in said[0]
     assert res.fault == "outer"
+
+
+@pytest.mark.parametrize("seed", [1, 2])
+def test_the_mains_comb_at_a_synchronous_speed_is_not_taken_for_the_shaft(seed):
+    """A 2-pole motor at a given 2950 rpm (its slip 1.7 %) on a 50 Hz supply: the electrical
+    lines at 50·h Hz make a comb at the synchronous 3000 rpm. Beyond the 1 % tolerance a comb
+    there is not the shaft's; the analysis stays at 2950 rpm and finds the inner race."""
+    fs, dur = 50_000.0, 4.0
+    t = np.arange(int(fs * dur)) / fs
+    f_r = 2950.0 / 60.0
+    x = impulse_train(5.4152 * f_r, fs, dur, snr_db=0, seed=seed)
+    rms = float(np.std(x))
+    x = x + sum(0.3 * rms / h * np.sin(2 * np.pi * h * f_r * t + h) for h in range(1, 5))
+    x = x + sum(
+        0.5 * rms / (1 if h % 2 == 0 else 2) * np.sin(2 * np.pi * 50.0 * h * t + 0.3 * h)
+        for h in range(1, 9)
+    )
+    res = analyze(Recording(x=x, fs=fs, unit="m/s^2"), "skf-6205", rpm=2950.0)
+    assert res.operating.rpm == 2950.0 and not res.operating.rpm_refined
+    assert res.fault == "inner"
 
 
 def test_a_confident_estimate_beyond_a_motors_slip_is_a_warning_only():

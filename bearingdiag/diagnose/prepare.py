@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 
 from bearingdiag.bearing.geometry import Bearing
+from bearingdiag.constants import MAX_POLE_PAIRS, SUPPLY_DEVIATION, SUPPLY_FREQUENCIES_HZ
 from bearingdiag.diagnose.config import AnalysisConfig
 from bearingdiag.diagnose.context import Context, Source
 from bearingdiag.diagnose.speed_resolution import SpeedResolution
@@ -142,6 +143,18 @@ def check_fs_for_any_speed(b: Bearing, fs: float, n: int, src: str, fs_per_fault
         )
 
 
+def _at_synchronous_speed(f_shaft_hz: float) -> bool:
+    """Whether ``f_shaft_hz`` lies at the synchronous speed of a 1…MAX_POLE_PAIRS pole-pair
+    machine on a 50 or 60 Hz supply (within the supply's deviation). The mains harmonics make a
+    comb there, and a loaded induction motor runs below it by its slip, so a comb there that
+    disagrees with the given speed by more than the tolerance is not taken as the shaft's."""
+    return any(
+        abs(f_shaft_hz * p / f_line - 1.0) <= SUPPLY_DEVIATION
+        for f_line in SUPPLY_FREQUENCIES_HZ
+        for p in range(1, MAX_POLE_PAIRS + 1)
+    )
+
+
 def resolve_speed(
     x: np.ndarray,
     fs: float,
@@ -209,9 +222,14 @@ def resolve_speed(
         return out
     dis = est.rpm / rpm - 1.0
     out = replace(out, rpm_estimated=est.rpm, rpm_disagreement_pct=100 * dis)
-    refine = est.confidence >= opts.speed_confidence_refine and abs(dis) <= opts.speed_refine_max
+    refine = est.confidence >= opts.speed_confidence_refine and (
+        abs(dis) <= opts.speed_tolerance
+        or (abs(dis) <= opts.speed_refine_max and not _at_synchronous_speed(est.f_shaft_hz))
+    )
     if abs(dis) > opts.speed_tolerance:
         said = "analysed at the signal's speed" if refine else f"analysed at the {source} speed"
+        if not refine and _at_synchronous_speed(est.f_shaft_hz):
+            said += " (the comb sits at a mains synchronous speed: it may be the supply's lines)"
         warnings.append(
             f"speed check: {source} rpm {rpm:g} but the signal's shaft line says "
             f"{est.rpm:.1f} rpm ({100 * dis:+.2f} %, confidence {est.confidence:.2f}); {said}"
