@@ -143,13 +143,15 @@ def check_fs_for_any_speed(b: Bearing, fs: float, n: int, src: str, fs_per_fault
         )
 
 
-def _at_synchronous_speed(f_shaft_hz: float) -> bool:
-    """Whether ``f_shaft_hz`` lies at the synchronous speed of a 1…MAX_POLE_PAIRS pole-pair
-    machine on a 50 or 60 Hz supply (within the supply's deviation). The mains harmonics make a
-    comb there, and a loaded induction motor runs below it by its slip, so a comb there that
-    disagrees with the given speed by more than the tolerance is not taken as the shaft's."""
+def _supply_comb(f_shaft_hz: float, orders: tuple[int, ...]) -> bool:
+    """Whether a comb at ``f_shaft_hz`` with lines at ``orders`` could be the mains' own: at the
+    synchronous speed f/p of a p = 1…MAX_POLE_PAIRS pole-pair machine on a 50 or 60 Hz supply
+    (within the supply's deviation), every found order a multiple of p (the supply's harmonics
+    lie at k·f = k·p × f/p). A loaded induction motor runs below that speed by its slip, so such
+    a comb that disagrees with the given speed by more than the tolerance is not taken for the
+    shaft's; an order that is not a multiple of p (a 4-pole machine's 1× line) is the shaft's."""
     return any(
-        abs(f_shaft_hz * p / f_line - 1.0) <= SUPPLY_DEVIATION
+        abs(f_shaft_hz * p / f_line - 1.0) <= SUPPLY_DEVIATION and all(h % p == 0 for h in orders)
         for f_line in SUPPLY_FREQUENCIES_HZ
         for p in range(1, MAX_POLE_PAIRS + 1)
     )
@@ -224,11 +226,14 @@ def resolve_speed(
     out = replace(out, rpm_estimated=est.rpm, rpm_disagreement_pct=100 * dis)
     refine = est.confidence >= opts.speed_confidence_refine and (
         abs(dis) <= opts.speed_tolerance
-        or (abs(dis) <= opts.speed_refine_max and not _at_synchronous_speed(est.f_shaft_hz))
+        or (
+            abs(dis) <= opts.speed_refine_max
+            and not _supply_comb(est.f_shaft_hz, est.harmonics_used)
+        )
     )
     if abs(dis) > opts.speed_tolerance:
         said = "analysed at the signal's speed" if refine else f"analysed at the {source} speed"
-        if not refine and _at_synchronous_speed(est.f_shaft_hz):
+        if not refine and _supply_comb(est.f_shaft_hz, est.harmonics_used):
             said += " (the comb sits at a mains synchronous speed: it may be the supply's lines)"
         warnings.append(
             f"speed check: {source} rpm {rpm:g} but the signal's shaft line says "
