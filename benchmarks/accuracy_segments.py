@@ -95,7 +95,9 @@ def _slim(r: dict[str, Any]) -> dict[str, Any]:
 
 def run_case(case: tuple) -> dict[str, Any]:
     """One record: its whole-record result and each unit's (segments or speed errors)."""
-    data_dir, row, grades, segment_s, rpm_errors = case
+    data_dir, row, grades, segment_s, rpm_errors, options = case
+    ar.OPTIONS.clear()  # a worker process does not see the parent's --opt: it comes with the case
+    ar.OPTIONS.update(options)
     doc, rec, bearing = ar.load_record(data_dir, row, grades)
     doc["units"] = []
     if rec is None or bearing is None:
@@ -289,6 +291,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--limit", type=int, help="only the first N records")
     ap.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1), help="processes")
     ap.add_argument("--out", type=Path, help="write every unit's result as JSON here")
+    ap.add_argument(
+        "--opt", action="append", metavar="KEY=VALUE", help="analyze() option (ablations)"
+    )
     args = ap.parse_args(argv)
     if args.segment_s is not None and args.segment_s < 1.0:
         ap.error("--segment-s must be at least 1 s")
@@ -319,7 +324,10 @@ def main(argv: list[str] | None = None) -> int:
         todo = [t for t in todo if any(k in group(t) for k in keys)]
     if args.limit is not None:
         todo = todo[: args.limit]
-    cases = [(d, r, g, args.segment_s, tuple(args.rpm_error or ())) for d, r, g in todo]
+    from accuracy_sim import parse_options
+
+    options = parse_options(args.opt)
+    cases = [(d, r, g, args.segment_s, tuple(args.rpm_error or ()), options) for d, r, g in todo]
     t0 = time.perf_counter()
     docs = run_cases(run_case, cases, args.jobs, chunksize=1, reports=10)
     elapsed = time.perf_counter() - t0
@@ -331,6 +339,8 @@ def main(argv: list[str] | None = None) -> int:
         if args.rpm_error
         else ("halves" if args.segment_s is None else f"{args.segment_s:g}-s segments")
     )
+    if args.opt:
+        what += f"; options {', '.join(args.opt)}"
     print(
         f"# bearingdiag {bearingdiag.__version__} (git {git_commit() or '?'}), {now}: "
         f"{len(docs)} recordings from {', '.join(ar.rel(d) for d in dirs)}, {what}, "
