@@ -60,24 +60,7 @@ def fast_len(n: int, dtype=np.complex128) -> int:
     n = int(n)
     if np.dtype(dtype) != np.complex64 or n <= 16:
         return sfft.next_fast_len(n)
-    return _smooth5(n)
-
-
-@lru_cache(maxsize=256)
-def _smooth5(n: int) -> int:
-    """The smallest 2^a·3^b·5^c ≥ n."""
-    best = 1 << max(n - 1, 0).bit_length()  # a power of 2 ≥ n
-    p5 = 1
-    while p5 < best:
-        p35 = p5
-        while p35 < best:
-            # the smallest 2^a·p35 ≥ n
-            q = -(-n // p35)
-            cand = p35 * (1 << max(q - 1, 0).bit_length())
-            best = min(best, cand)
-            p35 *= 3
-        p5 *= 5
-    return best
+    return sfft.next_fast_len(n, real=True)  # pocketfft's real lengths: 5-smooth
 
 
 def rfft_head(x: np.ndarray, keep: int) -> np.ndarray:
