@@ -194,6 +194,15 @@ class _SharedWhite:
             return self._white
 
 
+def _above32(spec: np.ndarray, i_lo: int) -> np.ndarray:
+    """``spec`` in single precision with its bins below ``i_lo`` zeroed, in one pass (a new
+    array: ``spec`` is only read) — a kurtogram's input, whose map is single precision."""
+    out = np.empty(spec.shape, dtype=np.complex64)
+    out[:i_lo] = 0.0
+    out[i_lo:] = spec[i_lo:]
+    return out
+
+
 def _side_band(
     name: str,
     white: _SharedWhite | None,
@@ -269,11 +278,7 @@ def _raw_kurtogram_input(
     # kurtogram's map is computed in single precision, dsp/kurtogram_select.py: the input's
     # rounding, ~1e-7 of its rms, is below the map's own; a full-length irfft in complex64
     # takes half the time of one in complex128)
-    hp = np.empty(spec.shape, dtype=np.complex64)
-    hp[:i_hp] = 0.0
-    hp[i_hp:] = spec[i_hp:]
-    xk = sfft.irfft(hp, n=n, overwrite_x=True)
-    del hp
+    xk = sfft.irfft(_above32(spec, i_hp), n=n, overwrite_x=True)
     if n_k < n:  # the start only: the rest is not kept while the kurtogram runs
         xk = xk[:n_k].copy()
     if opts.drs:
@@ -491,12 +496,8 @@ def whitened_kurtogram_band(
     # strong lines to resolve; the SES uses the whole record's whitened spectrum (its band
     # lies above f_lo)
     i_lo = math.ceil(f_lo * n / fs)
-    w32 = np.empty(white.shape, dtype=np.complex64)
-    w32[:i_lo] = 0.0
-    w32[i_lo:] = white[i_lo:]
     n_k = min(n, opts.kurtogram_max_samples // 4)
-    xk = sfft.irfft(w32, n=n, overwrite_x=True)
-    del w32
+    xk = sfft.irfft(_above32(white, i_lo), n=n, overwrite_x=True)
     if n_k < n:  # the start only: the rest is not kept while the kurtogram runs
         xk = xk[:n_k].copy()
     band, kg = _kurtogram_band(xk, white, n, fs, f_max, alpha_max_hz, opts, f_lo)
