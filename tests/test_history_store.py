@@ -256,3 +256,31 @@ def test_two_writers_on_one_sqlite_file_both_finish_with_every_record(tmp_path: 
         assert len(st.analyses("axle-1", "left")) == 150
         assert len(st.analyses("axle-1", "right")) == 150
         assert st.check() == []
+
+
+def test_opening_a_new_sqlite_store_waits_for_another_process_holding_the_file(
+    tmp_path: Path,
+) -> None:
+    # SQLite converts a file to WAL only with exclusive access and does not run the busy
+    # handler for it: a store opened while another process was writing to the new file failed
+    # at once with "database is locked" (two batches starting together on one new store; the
+    # flaky test_two_batches_on_one_sqlite_store_at_once_both_finish). It must wait like every
+    # other write does.
+    import sqlite3
+    import threading
+
+    path = tmp_path / "new.db"
+    holder = sqlite3.connect(path, isolation_level=None, check_same_thread=False)
+    holder.execute("CREATE TABLE first_writer(x)")  # a new file, still in rollback mode
+    holder.execute("BEGIN")
+    holder.execute("INSERT INTO first_writer VALUES (1)")  # a writer mid-transaction
+    release = threading.Timer(0.5, holder.execute, args=("COMMIT",))
+    release.start()
+    try:
+        with HistoryStore(f"sqlite:///{path}") as st:
+            assert st.count() == 0
+            with st.engine.connect() as conn:
+                assert conn.exec_driver_sql("PRAGMA journal_mode").scalar() == "wal"
+    finally:
+        release.join()
+        holder.close()

@@ -5,7 +5,9 @@ and the engines (SQLite in WAL mode with queued writers, PostgreSQL through psyc
 from __future__ import annotations
 
 import os
+import sqlite3
 import sys
+import time
 from pathlib import Path
 from typing import Any
 
@@ -82,6 +84,34 @@ def _first_line(exc: BaseException) -> str:
     return text[:300] or type(exc).__name__
 
 
+def _wal(cur: Any) -> None:
+    """Put an SQLite file in WAL mode, waiting for other processes doing the same.
+
+    The conversion needs exclusive access and SQLite does not run the busy handler for it
+    (``PRAGMA journal_mode``, https://sqlite.org/pragma.html#pragma_journal_mode): two
+    processes opening one new store at once made one fail with "database is locked". WAL
+    is a property of the file, so once any process has converted it there is nothing to do;
+    until then the conversion is retried for up to ``SQLITE_BUSY_TIMEOUT_S``.
+    """
+    deadline = time.monotonic() + SQLITE_BUSY_TIMEOUT_S
+    pause_s = 0.005
+    while True:
+        try:
+            mode = cur.execute("PRAGMA journal_mode").fetchone()[0]
+            if str(mode).lower() == "wal":
+                return
+            mode = cur.execute("PRAGMA journal_mode=WAL").fetchone()[0]
+            if str(mode).lower() in ("wal", "memory"):  # "memory": an in-memory database
+                return
+        except sqlite3.OperationalError as exc:
+            if "locked" not in str(exc) and "busy" not in str(exc):
+                raise
+        if time.monotonic() > deadline:
+            raise sqlite3.OperationalError("database is locked (WAL conversion)")
+        time.sleep(pause_s)
+        pause_s = min(2 * pause_s, 0.1)
+
+
 def _engine(url: str) -> Engine:
     try:
         u = sa.make_url(url)
@@ -105,10 +135,10 @@ def _engine(url: str) -> Engine:
             # SQLAlchemy issues BEGIN itself (below); pysqlite must not start its own
             dbapi_conn.isolation_level = None
             cur = dbapi_conn.cursor()
-            cur.execute("PRAGMA journal_mode=WAL")  # readers never block the one writer
+            cur.execute(f"PRAGMA busy_timeout={int(SQLITE_BUSY_TIMEOUT_S * 1000)}")
+            _wal(cur)  # readers never block the one writer
             cur.execute("PRAGMA synchronous=NORMAL")  # WAL: durable against a killed process
             cur.execute("PRAGMA foreign_keys=ON")
-            cur.execute(f"PRAGMA busy_timeout={int(SQLITE_BUSY_TIMEOUT_S * 1000)}")
             cur.close()
 
         @sa.event.listens_for(engine, "begin")
