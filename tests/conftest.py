@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import atexit
 import os
+import shutil
 import tempfile
 from pathlib import Path
 
@@ -15,6 +17,7 @@ REPO_ROOT = Path(__file__).resolve().parents[1]
 # named by an inherited $BEARINGDIAG_CACHE, which a test that clears or corrupts entries would
 # otherwise empty for the next real run.
 os.environ["BEARINGDIAG_CACHE"] = tempfile.mkdtemp(prefix="bearingdiag-test-cache-")
+atexit.register(shutil.rmtree, os.environ["BEARINGDIAG_CACHE"], ignore_errors=True)
 
 
 def _real_data_dir() -> Path:
