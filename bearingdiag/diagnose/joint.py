@@ -54,7 +54,7 @@ from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
-from bearingdiag.diagnose.joint_lines import _line_geometry, _line_terms
+from bearingdiag.diagnose.joint_lines import _carrier_bound, _line_geometry, _line_terms
 from bearingdiag.diagnose.joint_null import (  # noqa: F401  (names of this module's API)
     LN2,
     _loo,
@@ -99,6 +99,13 @@ class JointConfig:
         Mirror test (:func:`~bearingdiag.diagnose.joint_shaft._mirrored`): a line within
         ``mirror_window`` (relative) of a shaft harmonic is the shaft's when its mirror image
         holds ≥ ``mirror_ratio`` of its power (6 dB below it).
+    sideband_bound : bool
+        A sideband counts at most what its carrier harmonic allows: a non-negative
+        modulation never makes a sideband stronger than its carrier, so a sideband's power
+        is bounded by (√carrier + 2√g)², g the (1 − ``confirm_p``) quantile of a line's
+        null Gamma(2, 1), the two lines' noise
+        (:func:`~bearingdiag.diagnose.joint_lines._carrier_bound`). The fundamental is still
+        chosen on the unbounded sum. False: sidebands count as measured.
     """
 
     n_harmonics: int = 4
@@ -110,6 +117,7 @@ class JointConfig:
     min_floor_bins: int = 30
     mirror_ratio: float = 0.25
     mirror_window: float = 0.02
+    sideband_bound: bool = True
 
 
 @dataclass(frozen=True)
@@ -347,15 +355,8 @@ def joint_test(
     n = amplitude.size
     f_lo = f_hz * (1 - tolerance) - guard_bins * res
     f_hi = f_hz * (1 + tolerance) + guard_bins * res
-    top = (n - 3) * res
     mod = float(f_mod_hz or 0.0)
-    specs = []
-    for mult, order in family_lines(fault, cfg.n_harmonics, cfg.sideband_harmonics):
-        lo_hz = mult * f_lo + order * mod
-        hi_hz = mult * f_hi + order * mod
-        if lo_hz <= 2 * res or hi_hz >= top:
-            continue
-        specs.append((mult, order, lo_hz, hi_hz))
+    specs = _line_specs(fault, f_lo, f_hi, mod, res, (n - 3) * res, cfg)
     if not specs:
         return JointStatistic(0.0, 0, 1.0, 1.0, 1.0, 1.0, None, ())
     k_max = max(s[0] for s in specs)
@@ -377,6 +378,8 @@ def joint_test(
         own = _own_bins(fault, float(grid[ib]), mod, res, n, cfg.n_harmonics)
         contrib, metas = _line_terms(amplitude, specs, geo, avoid | own, shaft, cfg)
         ib = _best(contrib, metas)
+    if cfg.sideband_bound:
+        contrib = _carrier_bound(contrib, metas, geo, shaft, cfg.confirm_p)
     f0 = float(grid[ib])
     lines = []
     own_at = _own_positions(fault, f0, mod, cfg.n_harmonics)
@@ -417,6 +420,21 @@ def joint_test(
             )
         )
     return _summarise(lines, n_eff, f0)
+
+
+def _line_specs(
+    fault: str, f_lo: float, f_hi: float, mod: float, res: float, top: float, cfg: JointConfig
+) -> list[tuple[float, int, float, float]]:
+    """(multiple, sideband order, lowest Hz, highest Hz) of each of the family's lines
+    (:func:`family_lines`) whose search range over the fundamental window ``f_lo``…``f_hi``
+    lies above 2 bins and below ``top``."""
+    specs = []
+    for mult, order in family_lines(fault, cfg.n_harmonics, cfg.sideband_harmonics):
+        lo_hz = mult * f_lo + order * mod
+        hi_hz = mult * f_hi + order * mod
+        if lo_hz > 2 * res and hi_hz < top:
+            specs.append((mult, order, lo_hz, hi_hz))
+    return specs
 
 
 def _own_positions(fault: str, f0: float, mod: float, n_harm: int) -> np.ndarray:

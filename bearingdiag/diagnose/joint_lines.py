@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from bearingdiag.diagnose.joint_null import weibull_floor
+from bearingdiag.diagnose.joint_null import gamma_isf, weibull_floor
 
 if TYPE_CHECKING:
     from bearingdiag.diagnose.joint import JointConfig
@@ -119,3 +119,44 @@ def _line_terms(
         return list(z_all[at] + z_all[at + 1]), metas
     # lines of different precision (a float32 SES, a line without a floor): each its own
     return [z[j] + z[j + 1] for z, j in zip(zs, geo.j, strict=True)], metas
+
+
+def _carrier_bound(
+    contrib: list[np.ndarray],
+    metas: list[tuple[float, int, float, bool]],
+    geo: _Lines,
+    shaft: np.ndarray,
+    noise_p: float,
+) -> list[np.ndarray]:
+    """Each sideband's normalised power bounded, at every grid fundamental, by its carrier's.
+
+    A defect's impact train p(t) (lines P_k at k·f) is amplitude-modulated by a periodic,
+    **non-negative** weight q(t) — the load zone, the transmission path; the squared envelope
+    is an energy — so the SES line at k·f + m·f_mod is P_k·Q_m, and |Q_m| ≤ Q_0 for any
+    q ≥ 0 (|∫q·e^(−iωt)dt| ≤ ∫q dt): a sideband is never stronger than its own carrier
+    harmonic (Randall & Antoni, MSSP 25 (2011) 485, §2.1–2.2: the load-zone modulation of an
+    inner race and of a rolling element; McFadden & Smith, JSV 96 (1984) 69). Jitter smears
+    a carrier and its sidebands alike (the line at k·f + m·f_mod carries harmonic k's phase).
+    Measured, each of the two amplitudes carries the floor's noise: √z_sb ≤ √z_c + |n_c| +
+    |n_sb|, and a line's noise amplitude over its two bins exceeds √g, g the (1 − ``noise_p``)
+    quantile of Gamma(2, 1) (the null of a line's power), with probability ``noise_p``. So a
+    sideband counts at most (√z_c + 2√g)²: power beyond it is another line, not the
+    family's — in CWRU outer-race records the rotating-load comb k·BPFO ± m·f_s, one of whose
+    members lies on a ball family's 2·BSF ± FTF. The bound is min(z_sb, ·), stochastically
+    smaller than z_sb, so the Gamma null of the sum stays conservative. Where the carrier's
+    bins are shaft bins (z = 1, no evidence) or the carrier is not read (beyond the SES), its
+    power is unknown and the sideband is kept as it is.
+    """
+    carrier = {(m, o): i for i, (m, o, _, _) in enumerate(metas) if o == 0}
+    out = list(contrib)
+    n = shaft.size
+    allow = 2.0 * math.sqrt(gamma_isf(noise_p, 2))
+    for i, (mult, order, _, _) in enumerate(metas):
+        c = carrier.get((mult, 0))
+        if order == 0 or c is None:
+            continue
+        j0 = geo.i_lo[c] + geo.j[c]
+        on_shaft = shaft[j0] | shaft[np.minimum(j0 + 1, n - 1)]
+        bound = (np.sqrt(contrib[c]) + allow) ** 2
+        out[i] = np.where(on_shaft, contrib[i], np.minimum(contrib[i], bound))
+    return out

@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.special import gammaincc
+from scipy.special import gammaincc, gammainccinv
 
 LN2 = math.log(2.0)
 #: ln(ln 10 / ln 2): the Weibull shape is this over ln(q90/median)
@@ -61,6 +61,11 @@ def gamma_sf(s: float, dof: int) -> float:
     if dof <= 0:
         return 1.0
     return float(gammaincc(dof, max(s, 0.0)))
+
+
+def gamma_isf(p: float, dof: int) -> float:
+    """The s with P(Gamma(dof, 1) > s) = p: the inverse of :func:`gamma_sf`."""
+    return float(gammainccinv(dof, p))
 
 
 def _loo(powers: list[float]) -> float:
