@@ -284,3 +284,13 @@ def test_opening_a_new_sqlite_store_waits_for_another_process_holding_the_file(
     finally:
         release.join()
         holder.close()
+
+
+def test_a_store_that_cannot_use_wal_opens_in_the_mode_sqlite_gives_it(tmp_path: Path) -> None:
+    # nolock=1 cannot use WAL: SQLite answers the unchanged mode without an error. That is
+    # final, not a lock to wait for (review22 finding 2: the open spun for the busy timeout).
+    url = f"sqlite:///file:{tmp_path / 'nolock.db'}?nolock=1&uri=true"
+    with HistoryStore(url) as st:
+        assert st.count() == 0
+        with st.engine.connect() as conn:
+            assert conn.exec_driver_sql("PRAGMA journal_mode").scalar() != "wal"

@@ -91,7 +91,8 @@ def _wal(cur: Any) -> None:
     (``PRAGMA journal_mode``, https://sqlite.org/pragma.html#pragma_journal_mode): two
     processes opening one new store at once made one fail with "database is locked". WAL
     is a property of the file, so once any process has converted it there is nothing to do;
-    until then the conversion is retried for up to ``SQLITE_BUSY_TIMEOUT_S``.
+    until then a conversion refused as busy or locked is retried for up to
+    ``SQLITE_BUSY_TIMEOUT_S``. A connection that cannot use WAL keeps the mode SQLite gives it.
     """
     deadline = time.monotonic() + SQLITE_BUSY_TIMEOUT_S
     pause_s = 0.005
@@ -100,9 +101,10 @@ def _wal(cur: Any) -> None:
             mode = cur.execute("PRAGMA journal_mode").fetchone()[0]
             if str(mode).lower() == "wal":
                 return
-            mode = cur.execute("PRAGMA journal_mode=WAL").fetchone()[0]
-            if str(mode).lower() in ("wal", "memory"):  # "memory": an in-memory database
-                return
+            # answered without an error, the mode is final: WAL, or what a connection that
+            # cannot use WAL keeps (an in-memory database, ``nolock=1``, the unix-none VFS)
+            cur.execute("PRAGMA journal_mode=WAL")
+            return
         except sqlite3.OperationalError as exc:
             if "locked" not in str(exc) and "busy" not in str(exc):
                 raise
