@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import contextlib
 import contextvars
+import os
 import sys
 import threading
 from collections.abc import Callable, Iterator
@@ -249,6 +250,55 @@ def inline_side_stages() -> Iterator[None]:
         _INLINE.reset(token)
 
 
+#: glibc's mallopt parameters (malloc.h) and the values :func:`keep_freed_memory` sets
+_M_TRIM_THRESHOLD, _M_MMAP_THRESHOLD = -1, -3
+MMAP_THRESHOLD_BYTES = 32 * 2**20
+TRIM_THRESHOLD_BYTES = 64 * 2**20
+#: a user's own malloc settings, which :func:`keep_freed_memory` then leaves alone
+_MALLOC_ENV = ("MALLOC_MMAP_THRESHOLD_", "MALLOC_TRIM_THRESHOLD_", "MALLOC_TOP_PAD_",
+               "MALLOC_MMAP_MAX_", "GLIBC_TUNABLES")  # fmt: skip
+_ALLOCATOR_SET = False
+
+
+def keep_freed_memory() -> bool:
+    """Let the C allocator keep the memory an analysis frees for the next one (glibc only;
+    once per process): arrays below 32 MB from the heap, and up to 64 MB of free heap kept
+    rather than returned to the system.
+
+    An analysis allocates and frees ~60 MB of temporaries (spectra, band signals, the
+    kurtogram's levels). With glibc's default, adaptive thresholds much of it went back to
+    the system at every free and came back as fresh pages at the next allocation: ~14 000
+    page faults per 10 s record, 16 ms of system time beside 200 ms of user time on two
+    threads (issue 16). The values computed do not change. Nothing is done where the
+    environment sets glibc's malloc parameters itself (``MALLOC_*_``, ``GLIBC_TUNABLES``),
+    on other C libraries, or when ``mallopt`` cannot be called.
+
+    Returns
+    -------
+    bool
+        Whether the parameters were set by this call.
+    """
+    global _ALLOCATOR_SET
+    if _ALLOCATOR_SET:
+        return False
+    _ALLOCATOR_SET = True
+    if not sys.platform.startswith("linux") or any(k in os.environ for k in _MALLOC_ENV):
+        return False
+    try:
+        import ctypes
+
+        libc = ctypes.CDLL(None)  # the process's own C library
+        if not hasattr(libc, "gnu_get_libc_version"):  # glibc's: its mallopt has these codes
+            return False
+        mallopt = libc.mallopt
+    except (OSError, AttributeError):
+        return False
+    mallopt.argtypes = [ctypes.c_int, ctypes.c_int]
+    mallopt.restype = ctypes.c_int
+    ok = mallopt(_M_MMAP_THRESHOLD, MMAP_THRESHOLD_BYTES) == 1
+    return bool(ok and mallopt(_M_TRIM_THRESHOLD, TRIM_THRESHOLD_BYTES) == 1)
+
+
 def run_inline() -> bool:
     """True where an analysis must not take a second thread: inside
     :func:`inline_side_stages`, off the main thread (a thread pool's worker, or a
@@ -266,6 +316,7 @@ __all__ = [
     "SideThread",
     "fill",
     "inline_side_stages",
+    "keep_freed_memory",
     "run_inline",
     "side_lane",
 ]
