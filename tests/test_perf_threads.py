@@ -63,10 +63,10 @@ def test_an_analysis_runs_its_side_work_on_one_second_thread(monkeypatch):
     seen = _record_threads(monkeypatch)
     res = pipeline.analyze(rec, b, rpm=1797)
     assert res.fault == "inner"
-    # the indicators, the drift search, the three side bands (each queued there, and run
-    # there or, when the calling thread reached it first, skipped there), the other
-    # record-only stages, the plots' signal
-    assert len(seen) == 7
+    # the indicators, the whitened spectrum, the drift search, the three side bands (each
+    # queued there, and run there or, when the calling thread reached it first, skipped
+    # there), the other record-only stages, the plots' signal
+    assert len(seen) == 8
     assert threading.get_ident() not in {ident for ident, _, _ in seen}
     assert len({ident for ident, _, _ in seen}) == 1
     pieces = sorted(seen, key=lambda p: p[1])
@@ -85,14 +85,46 @@ def test_no_side_thread_when_only_the_raw_kurtogram_band_is_asked(monkeypatch):
     real_either = bands.Either
 
     def spy(fn, *args):
-        started.append(args[0])  # the band's name
+        started.append(args[0] if args else "whitened spectrum")  # the band's name
         return real_either(fn, *args)
 
     monkeypatch.setattr(bands, "Either", spy)
     pipeline.analyze(rec, b, rpm=1797, bands=("kurtogram",))
     assert started == []
     pipeline.analyze(rec, b, rpm=1797)
-    assert started == ["cpw", "targeted", "kurtogram-cpw"]
+    assert started == ["whitened spectrum", "cpw", "targeted", "kurtogram-cpw"]
+
+
+def test_the_whitened_spectrum_is_computed_once_ahead_and_read_by_the_band_stage(monkeypatch):
+    """The whitened spectrum started ahead (bands.whitened_ahead, queued on the second thread
+    behind the indicators) is the one the band stage's two whitened bands read: whiten runs
+    once per analysis, on the record's spectrum, and the bands are those of an analysis that
+    computes it in the band stage (bands=... without the pipeline's prefetch)."""
+    from bearingdiag.diagnose import bands, pipeline
+
+    rec, b = _inner_race_record()
+    calls = []
+    real_whiten = bands.whiten
+
+    def spy(spec):
+        calls.append(spec.size)
+        return real_whiten(spec)
+
+    monkeypatch.setattr(bands, "whiten", spy)
+    ahead = pipeline.analyze(rec, b, rpm=1797)
+    assert calls == [rec.x.size // 2 + 1]
+    monkeypatch.setattr(pipeline, "whitened_ahead", lambda spec: _nothing())
+    calls.clear()
+    inside = pipeline.analyze(rec, b, rpm=1797)
+    assert calls == [rec.x.size // 2 + 1]  # computed in the band stage instead
+    assert ahead.to_dict()["band"] == inside.to_dict()["band"]  # every candidate band
+    assert ahead.to_dict()["evidence"] == inside.to_dict()["evidence"]
+
+
+def _nothing():
+    import contextlib
+
+    return contextlib.nullcontext()
 
 
 def test_either_runs_where_it_is_reached_first():

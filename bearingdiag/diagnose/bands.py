@@ -7,8 +7,11 @@ Methods: Antoni (2007); Sawalhi & Randall (2011); Borghesani et al. (2013).
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import math
 import threading
+from collections.abc import Iterator
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any
 
@@ -128,7 +131,7 @@ def candidate_bands(
     # pieces not started yet (diagnose/_threads.py's Either). The same code on the same inputs
     # wherever a piece runs, so the same values (issue 16)
     side_args = (spec, n, fs, f_max, shaft_hz, alpha_max, f_lo, f_lo_cpw, opts, families)
-    white = _SharedWhite(spec) if {"kurtogram-cpw", "cpw"} & set(opts.bands) else None
+    white = _shared_white(spec) if {"kurtogram-cpw", "cpw"} & set(opts.bands) else None
     side = [
         (nm, Either(_side_band, nm, white, *side_args))
         for nm in _SIDE_ORDER
@@ -192,6 +195,38 @@ class _SharedWhite:
                 self._white.flags.writeable = False
                 self._spec = None
             return self._white
+
+
+#: the whitened spectrum started ahead by :func:`whitened_ahead`: (its spectrum, the shared
+#: computation)
+_AHEAD: contextvars.ContextVar[tuple[np.ndarray, _SharedWhite] | None] = contextvars.ContextVar(
+    "bearingdiag_white_ahead", default=None
+)
+
+
+@contextlib.contextmanager
+def whitened_ahead(spec: np.ndarray) -> Iterator[None]:
+    """Within this block (one analysis) :func:`whiten` of the record's spectrum ``spec`` is
+    queued at once on the analysis' second thread (:class:`~bearingdiag.diagnose._threads.
+    Either`), where it runs while that thread would wait for the speed stage's drift search,
+    and :func:`candidate_bands` of that same array reads it (the same computation, only
+    earlier: the same values). Left running or not started when the block ends, it is
+    waited for or dropped."""
+    shared = _SharedWhite(spec)
+    piece = Either(shared.get)
+    token = _AHEAD.set((spec, shared))
+    try:
+        yield
+    finally:
+        _AHEAD.reset(token)
+        piece.join(run=False)
+
+
+def _shared_white(spec: np.ndarray) -> _SharedWhite:
+    """The whitened spectrum of ``spec`` started ahead (:func:`whitened_ahead`), if it was
+    for this very array, else a new one."""
+    ahead = _AHEAD.get()
+    return ahead[1] if ahead is not None and ahead[0] is spec else _SharedWhite(spec)
 
 
 def _above32(spec: np.ndarray, i_lo: int) -> np.ndarray:

@@ -12,6 +12,7 @@ Method: physics.md §4 (Randall & Antoni 2011; Antoni 2007; Smith & Randall 2015
 
 from __future__ import annotations
 
+import contextlib
 import time
 from collections.abc import Mapping
 from dataclasses import replace
@@ -22,7 +23,7 @@ from bearingdiag.bearing.geometry import Bearing
 from bearingdiag.diagnose import assemble as asm
 from bearingdiag.diagnose._threads import Deferred, SideThread, keep_freed_memory, side_lane
 from bearingdiag.diagnose._threads import inline_side_stages as inline_side_stages  # batch
-from bearingdiag.diagnose.bands import _most_impulsive
+from bearingdiag.diagnose.bands import _most_impulsive, whitened_ahead
 from bearingdiag.diagnose.config import AnalysisConfig, default_config
 from bearingdiag.diagnose.context import Context, Overrides, resolve_context
 from bearingdiag.diagnose.families import band_stage, detection_stage
@@ -161,16 +162,21 @@ def analyze(
         except BaseException:
             ind.join()
             raise
+        # the band stage's whitened spectrum queued behind the indicators: the second thread
+        # computes it while it would wait for the speed stage's drift search
+        white = (whitened_ahead(prep.spectrum) if {"cpw", "kurtogram-cpw"} & set(opts.bands)
+                 else contextlib.nullcontext())  # fmt: skip
         # the severity's trend bands but the widest: on this thread where it would wait for
         # the second one (the speed stage's drift search); the widest beside the detection
         bands_hz = _trend_bands(severity, opts)
         rest = Deferred(_trend, prep, opts, _trend_part(bands_hz, prep.fs, widest=False))
         try:
-            speed, sdec = _speed(recording, prep, context, opts, rpm_profile, tacho_ppr,
-                                 tacholess)  # fmt: skip
-            return _analyze_at_speed(recording, prep, context, opts, speed, sdec, t0,
-                                     severity=severity, ses_average=ses_average,
-                                     ind=ind, trend=(bands_hz, rest))  # fmt: skip
+            with white:
+                speed, sdec = _speed(recording, prep, context, opts, rpm_profile, tacho_ppr,
+                                     tacholess)  # fmt: skip
+                return _analyze_at_speed(recording, prep, context, opts, speed, sdec, t0,
+                                         severity=severity, ses_average=ses_average,
+                                         ind=ind, trend=(bands_hz, rest))  # fmt: skip
         except BaseException:
             ind.join()  # not left running on the record beside the caller's next analysis
             raise
