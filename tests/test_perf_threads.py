@@ -301,3 +301,24 @@ def test_the_trend_bands_in_two_parts_are_the_trend_of_all_bands():
     one = envelope_trend_bands(prep.x, prep.fs, bands_hz, prep.spectrum)
     assert merged == one
     assert [eb.name for eb in merged.bands] == list(bands_hz)
+
+
+def test_the_allocator_keeps_freed_memory_from_a_process_second_analysis_on(monkeypatch):
+    """A process's first analysis runs on glibc's default malloc thresholds (one CLI run keeps
+    its peak memory); from the second on the allocator keeps what an analysis frees
+    (_threads.keep_freed_memory), and never where the environment sets malloc's parameters."""
+    calls = []
+    monkeypatch.setattr(_threads, "_ANALYSES", 0)
+    monkeypatch.setattr(_threads, "keep_freed_memory", lambda: calls.append(1))
+    _threads.an_analysis_starts()
+    assert calls == []
+    _threads.an_analysis_starts()
+    _threads.an_analysis_starts()
+    assert calls == [1, 1]  # keep_freed_memory itself acts once per process
+
+
+def test_keep_freed_memory_leaves_a_users_malloc_settings_alone(monkeypatch):
+    monkeypatch.setattr(_threads, "_ALLOCATOR_SET", False)
+    monkeypatch.setenv("MALLOC_TRIM_THRESHOLD_", "131072")
+    assert _threads.keep_freed_memory() is False
+    assert _threads.keep_freed_memory() is False  # and only once

@@ -258,6 +258,18 @@ TRIM_THRESHOLD_BYTES = 64 * 2**20
 _MALLOC_ENV = ("MALLOC_MMAP_THRESHOLD_", "MALLOC_TRIM_THRESHOLD_", "MALLOC_TOP_PAD_",
                "MALLOC_MMAP_MAX_", "GLIBC_TUNABLES")  # fmt: skip
 _ALLOCATOR_SET = False
+_ANALYSES = 0
+
+
+def an_analysis_starts() -> None:
+    """Count the analyses of this process: from the second one on, the C allocator keeps
+    what they free (:func:`keep_freed_memory`). A process that analyses one record (one CLI
+    run) keeps glibc's defaults and so its peak memory; one that analyses many (a loop, a
+    batch worker) stops paying the page faults of every analysis' temporaries."""
+    global _ANALYSES
+    _ANALYSES += 1
+    if _ANALYSES >= 2:
+        keep_freed_memory()
 
 
 def keep_freed_memory() -> bool:
@@ -266,12 +278,16 @@ def keep_freed_memory() -> bool:
     rather than returned to the system.
 
     An analysis allocates and frees ~60 MB of temporaries (spectra, band signals, the
-    kurtogram's levels). With glibc's default, adaptive thresholds much of it went back to
-    the system at every free and came back as fresh pages at the next allocation: ~14 000
-    page faults per 10 s record, 16 ms of system time beside 200 ms of user time on two
-    threads (issue 16). The values computed do not change. Nothing is done where the
-    environment sets glibc's malloc parameters itself (``MALLOC_*_``, ``GLIBC_TUNABLES``),
-    on other C libraries, or when ``mallopt`` cannot be called.
+    kurtogram's levels). With glibc's default, adaptive thresholds much of it goes back to
+    the system at a free and comes back as fresh pages at the next allocation: ~14 000 page
+    faults per analysis of a 10 s, 50 kHz record, 16 ms of system time beside ~200 ms of
+    user time on two threads, and as many for every block of a streamed record (issue 16).
+    The values computed do not change; a process's peak memory may grow by ~10 MB (the
+    heap's free parts are reused rather than returned), which is why :func:`an_analysis_starts`
+    calls this from a process's second analysis on, and a streamed record's analysis
+    (:mod:`bearingdiag.diagnose.streaming`) at its start. Nothing is done where the
+    environment sets glibc's malloc parameters itself (``MALLOC_*_``, ``GLIBC_TUNABLES``), on
+    other C libraries, or when ``mallopt`` cannot be called.
 
     Returns
     -------
@@ -314,6 +330,7 @@ __all__ = [
     "Deferred",
     "Either",
     "SideThread",
+    "an_analysis_starts",
     "fill",
     "inline_side_stages",
     "keep_freed_memory",
