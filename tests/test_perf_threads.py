@@ -63,9 +63,9 @@ def test_an_analysis_runs_its_side_work_on_one_second_thread(monkeypatch):
     seen = _record_threads(monkeypatch)
     res = pipeline.analyze(rec, b, rpm=1797)
     assert res.fault == "inner"
-    # the indicators, the whitened spectrum, the drift search, the three side bands (each
-    # queued there, and run there or, when the calling thread reached it first, skipped
-    # there), the other record-only stages, the plots' signal
+    # the indicators, the drift search, the three side bands (each queued there, and run
+    # there or, when the calling thread reached it first, skipped there), the other
+    # record-only stages, the spectrum of the plots' signal, the plots' signal
     assert len(seen) == 8
     assert threading.get_ident() not in {ident for ident, _, _ in seen}
     assert len({ident for ident, _, _ in seen}) == 1
@@ -85,21 +85,22 @@ def test_no_side_thread_when_only_the_raw_kurtogram_band_is_asked(monkeypatch):
     real_either = bands.Either
 
     def spy(fn, *args):
-        started.append(args[0] if args else "whitened spectrum")  # the band's name
+        started.append(args[0])  # the band's name
         return real_either(fn, *args)
 
     monkeypatch.setattr(bands, "Either", spy)
     pipeline.analyze(rec, b, rpm=1797, bands=("kurtogram",))
     assert started == []
     pipeline.analyze(rec, b, rpm=1797)
-    assert started == ["whitened spectrum", "cpw", "targeted", "kurtogram-cpw"]
+    assert started == ["cpw", "targeted", "kurtogram-cpw"]
 
 
 def test_the_whitened_spectrum_is_computed_once_ahead_and_read_by_the_band_stage(monkeypatch):
-    """The whitened spectrum started ahead (bands.whitened_ahead, queued on the second thread
-    behind the indicators) is the one the band stage's two whitened bands read: whiten runs
-    once per analysis, on the record's spectrum, and the bands are those of an analysis that
-    computes it in the band stage (bands=... without the pipeline's prefetch)."""
+    """The whitened spectrum computed ahead (bands.whitened_ahead: a Deferred piece of the
+    calling thread, run where it waits for the speed stage's drift search) is the one the
+    band stage's two whitened bands read: whiten runs once per analysis, on the record's
+    spectrum, on the calling thread, and the bands are those of an analysis that computes it
+    in the band stage (without the pipeline's prefetch)."""
     from bearingdiag.diagnose import bands, pipeline
 
     rec, b = _inner_race_record()
@@ -107,16 +108,16 @@ def test_the_whitened_spectrum_is_computed_once_ahead_and_read_by_the_band_stage
     real_whiten = bands.whiten
 
     def spy(spec):
-        calls.append(spec.size)
+        calls.append((spec.size, threading.get_ident()))
         return real_whiten(spec)
 
     monkeypatch.setattr(bands, "whiten", spy)
     ahead = pipeline.analyze(rec, b, rpm=1797)
-    assert calls == [rec.x.size // 2 + 1]
+    assert calls == [(rec.x.size // 2 + 1, threading.get_ident())]
     monkeypatch.setattr(pipeline, "whitened_ahead", lambda spec: _nothing())
     calls.clear()
     inside = pipeline.analyze(rec, b, rpm=1797)
-    assert calls == [rec.x.size // 2 + 1]  # computed in the band stage instead
+    assert [size for size, _ in calls] == [rec.x.size // 2 + 1]  # in the band stage instead
     assert ahead.to_dict()["band"] == inside.to_dict()["band"]  # every candidate band
     assert ahead.to_dict()["evidence"] == inside.to_dict()["evidence"]
 

@@ -140,12 +140,18 @@ def artifacts(
     kurtogram: Any,
     opts: AnalysisConfig,
     spec: np.ndarray | None = None,
+    seg_spec: Any = None,
 ) -> rr.Artifacts:
     """The arrays the plots draw (empty unless ``opts.keep_artifacts``); ``spec`` is
-    ``scipy.fft.rfft(x)`` if the caller has it."""
+    ``scipy.fft.rfft(x)`` if the caller has it, ``seg_spec`` the spectrum of the start of
+    the record the band-passed signal is drawn from
+    (:func:`~bearingdiag.diagnose.bands.band_signal_spectrum`), or a piece computing it (its
+    ``result()`` is read)."""
     if not opts.keep_artifacts:
         return rr.Artifacts()
-    filtered, edges = _band_signal(x, fs, shown, opts, spec)
+    if seg_spec is not None and hasattr(seg_spec, "result"):
+        seg_spec = seg_spec.result()
+    filtered, edges = _band_signal(x, fs, shown, opts, spec, seg_spec)
     return rr.Artifacts(
         ses_alpha_hz=shown.alpha_hz,
         ses_amplitude=shown.amplitude,

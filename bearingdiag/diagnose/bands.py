@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from bearingdiag.diagnose._threads import Either, fill
+from bearingdiag.diagnose._threads import Deferred, Either, fill
 from bearingdiag.diagnose.config import AnalysisConfig
 from bearingdiag.diagnose.random_part import (  # noqa: F401 (re-exported)
     RandomPart,
@@ -207,19 +207,18 @@ _AHEAD: contextvars.ContextVar[tuple[np.ndarray, _SharedWhite] | None] = context
 @contextlib.contextmanager
 def whitened_ahead(spec: np.ndarray) -> Iterator[None]:
     """Within this block (one analysis) :func:`whiten` of the record's spectrum ``spec`` is
-    queued at once on the analysis' second thread (:class:`~bearingdiag.diagnose._threads.
-    Either`), where it runs while that thread would wait for the speed stage's drift search,
-    and :func:`candidate_bands` of that same array reads it (the same computation, only
-    earlier: the same values). Left running or not started when the block ends, it is
-    waited for or dropped."""
+    a :class:`~bearingdiag.diagnose._threads.Deferred` piece of the calling thread: it runs at
+    the first fill point, where that thread waits for the speed stage's drift search on the
+    second one, and :func:`candidate_bands` of that same array reads it (the same
+    computation, only earlier: the same values). Where no fill point runs it, the band stage
+    computes it when first asked, as before."""
     shared = _SharedWhite(spec)
-    piece = Either(shared.get)
+    Deferred(shared.get)  # registered for the lane's fill points (nothing outside a lane)
     token = _AHEAD.set((spec, shared))
     try:
         yield
     finally:
         _AHEAD.reset(token)
-        piece.join(run=False)
 
 
 def _shared_white(spec: np.ndarray) -> _SharedWhite:
@@ -588,16 +587,37 @@ def _band_of_ses(
     )
 
 
-def _band_signal(
-    x: np.ndarray, fs: float, band: Band, opts: AnalysisConfig, spec: np.ndarray | None = None
-) -> tuple[np.ndarray, tuple[float, float]]:
-    """The start of the record band-passed in ``band`` with the SES's own spectral mask
-    (pre-whitened first for the ``cpw`` band), for the report to draw. ``spec``:
-    ``scipy.fft.rfft(x)`` if the caller has it (copied when the start is the whole record)."""
+def band_signal_spectrum(x: np.ndarray, opts: AnalysisConfig) -> np.ndarray | None:
+    """``scipy.fft.rfft`` of the start of the record :func:`_band_signal` band-passes, or None
+    when that start is the whole record (whose spectrum the pipeline has): it depends on no
+    band, so it is computed before the band to draw is known (diagnose/pipeline.py)."""
     import scipy.fft as sfft
 
     seg = x[: min(x.size, opts.filtered_max_samples)]
-    spec = np.array(spec) if spec is not None and seg.size == x.size else sfft.rfft(seg)
+    return None if seg.size == x.size else sfft.rfft(seg)
+
+
+def _band_signal(
+    x: np.ndarray,
+    fs: float,
+    band: Band,
+    opts: AnalysisConfig,
+    spec: np.ndarray | None = None,
+    seg_spec: np.ndarray | None = None,
+) -> tuple[np.ndarray, tuple[float, float]]:
+    """The start of the record band-passed in ``band`` with the SES's own spectral mask
+    (pre-whitened first for the ``cpw`` band), for the report to draw. ``spec``:
+    ``scipy.fft.rfft(x)`` if the caller has it (copied when the start is the whole record);
+    ``seg_spec``: :func:`band_signal_spectrum` if the caller has it (copied)."""
+    import scipy.fft as sfft
+
+    seg = x[: min(x.size, opts.filtered_max_samples)]
+    if spec is not None and seg.size == x.size:
+        spec = np.array(spec)
+    elif seg_spec is not None:
+        spec = np.array(seg_spec)
+    else:
+        spec = sfft.rfft(seg)
     if band.method == "cpw":
         spec = whiten(spec)
     lo = max(band.center_hz - band.bandwidth_hz / 2, 0.0)

@@ -23,7 +23,7 @@ from bearingdiag.bearing.geometry import Bearing
 from bearingdiag.diagnose import assemble as asm
 from bearingdiag.diagnose._threads import Deferred, SideThread, an_analysis_starts, side_lane
 from bearingdiag.diagnose._threads import inline_side_stages as inline_side_stages  # batch
-from bearingdiag.diagnose.bands import _most_impulsive, whitened_ahead
+from bearingdiag.diagnose.bands import _most_impulsive, band_signal_spectrum, whitened_ahead
 from bearingdiag.diagnose.config import AnalysisConfig, default_config
 from bearingdiag.diagnose.context import Context, Overrides, resolve_context
 from bearingdiag.diagnose.families import band_stage, detection_stage
@@ -162,8 +162,8 @@ def analyze(
         except BaseException:
             ind.join()
             raise
-        # the band stage's whitened spectrum queued behind the indicators: the second thread
-        # computes it while it would wait for the speed stage's drift search
+        # the band stage's whitened spectrum: computed here where this thread waits for the
+        # speed stage's drift search (a Deferred piece, beside the trend bands' part)
         white = (whitened_ahead(prep.spectrum) if {"cpw", "kurtogram-cpw"} & set(opts.bands)
                  else contextlib.nullcontext())  # fmt: skip
         # the severity's trend bands but the widest: on this thread where it would wait for
@@ -325,6 +325,9 @@ def _analyze_at_speed(
     else:
         side = _Side(_side_stages, prep, opts, severity, ind,
                      _trend_part(trend[0], fs, widest=True))  # fmt: skip
+    # the plots' band-passed signal's spectrum (no band needed) behind them, where the second
+    # thread has time while the detection runs here
+    seg_spec = _Side(band_signal_spectrum, x, opts) if opts.keep_artifacts else None
     t2 = time.perf_counter()
     try:
         det = detection_stage(bs, freqs, span, refined=bool(speed.rpm_refined), opts=opts,
@@ -332,6 +335,8 @@ def _analyze_at_speed(
                               load_exponent=b.load_exponent)  # fmt: skip
     except BaseException:
         side.join()
+        if seg_spec is not None:
+            seg_spec.join()
         raise
     timings["detect"] = time.perf_counter() - t2
     t3 = time.perf_counter()
@@ -344,7 +349,7 @@ def _analyze_at_speed(
     shown = det.bands[det.win_band] if det.win_band else _most_impulsive(det.bands)
     # the plots' band-passed signal beside the severity stage (the lane's thread is idle by
     # now; the same call on the same inputs, so the same arrays)
-    art = _Side(asm.artifacts, x, fs, shown, bs.kurtogram, opts, prep.spectrum)
+    art = _Side(asm.artifacts, x, fs, shown, bs.kurtogram, opts, prep.spectrum, seg_spec)
     operating = asm.operating_block(speed, ctx, freqs)
     t4 = time.perf_counter()
     runtime: dict[str, Any] = {}
