@@ -26,6 +26,18 @@ SIDEBAND_NOTE = (
 )
 
 
+#: ``explained_by`` of a series detected on lines the shaft comb may make at a speed the record
+#: did not confirm: it explains what rides on its lines but is never called (verdict.decide)
+SHAFT_HARMONICS = "shaft harmonics"
+
+#: the note of such a series (:func:`_joint_evidence`)
+UNCONFIRMED_NOTE = (
+    "not called: at a speed the record's shaft comb does not confirm, the lines found off the "
+    "stated shaft harmonics may be the true ones (a stated speed 1 % high puts the true n-th "
+    "shaft harmonic n % of a shaft order below n × the stated rate)"
+)
+
+
 def _sidebands_confirm(jt: joint.JointStatistic, p_level: float, cfg: joint.JointConfig) -> bool:
     """A ball series whose harmonics all lie on the shaft comb, confirmed by its ±FTF sidebands
     (k·2·BSF ± FTF, non-integer orders; Randall 2011 §5.5): the whole sum at ``p_level``, the
@@ -37,6 +49,53 @@ def _sidebands_confirm(jt: joint.JointStatistic, p_level: float, cfg: joint.Join
         and jt.p_without_strongest < cfg.confirm_p
         and joint._loo(side) < cfg.confirm_p
     )
+
+
+def _shaft_comb_check(
+    view: SESView,
+    spec: FamilySpec,
+    jt: joint.JointStatistic,
+    det: bool,
+    share: float,
+    notes: tuple[str, ...],
+    *,
+    shaft: np.ndarray,
+    p_fa: float,
+    cfg: DetectionConfig,
+    speed_refined: bool,
+) -> tuple[bool, float, tuple[str, ...], bool]:
+    """:func:`_joint_evidence`'s test of a series whose predicted harmonics sit on the
+    shaft-harmonic mask ``shaft``: (detected, share, notes, shaft_only). Such a series cannot be
+    told from the shaft comb at this record's resolution (issue 14.4: ADI's 2xBSF = 3.98x at
+    10 Hz, 0.5 Hz bins): its note says so; at an unconfirmed speed a detected one is
+    ``shaft_only`` (never called, methods.md §2), a ball one confirmed by its ±FTF sidebands
+    is called at half the confidence."""
+    shaft_only = False
+    k_pred = [k for k in range(1, cfg.joint.n_harmonics + 1) if k * spec.f_hz < view.alpha[-1]]
+    on_shaft = [k for k in k_pred if shaft[min(view.idx(k * spec.f_hz), view.n - 1)]]
+    if len(k_pred) >= 2 and len(k_pred) - len(on_shaft) < 2:
+        notes = (
+            *notes,
+            f"undecidable: harmonics {', '.join(map(str, on_shaft))} of {spec.fmt(spec.f_hz)} lie "
+            f"on shaft harmonics at this record's resolution (bins of {spec.fmt(view.res)})",
+        )
+        by_sidebands = spec.fault == "ball" and _sidebands_confirm(jt, p_fa, cfg.joint)
+        if det and not speed_refined and not by_sidebands:
+            # issue 14.4: the series' lines lie off the stated comb, but at a speed the record
+            # did not confirm the true shaft harmonics lie off it too (a stated speed 1 % high
+            # puts the 4th shaft harmonic 1 % below 4 × the stated shaft rate, i.e. in this
+            # family's window off the mask): nothing here tells the two apart. The series stays
+            # detected (its lines explain what rides on them, e.g. cage-rate sidebands) but is
+            # never called (verdict.decide: explained by the shaft harmonics)
+            shaft_only = True
+            notes = (*notes, UNCONFIRMED_NOTE)
+        elif by_sidebands and (not det or not speed_refined):
+            # the ball series read from its ±FTF sidebands (non-integer orders at any speed
+            # within a motor's slip: ±0.38 orders from 4×); a shaft comb modulated at the cage
+            # rate makes the same lines around these harmonics: share 0.5 (equal priors)
+            det, share = True, share * 0.5
+            notes = (*notes, SIDEBAND_NOTE)
+    return det, share, notes, shaft_only
 
 
 def _joint_evidence(
@@ -108,21 +167,10 @@ def _joint_evidence(
                 where + "moves this family, or the rpm (not confirmed by a shaft comb) is off "
                 "by that much: a call on it would share 0.50 of the confidence",
             )
-    # a series whose predicted harmonics sit on the shaft-harmonic mask cannot be told from the
-    # shaft comb at this record's resolution (issue 14.4: ADI's 2xBSF = 3.98x at 10 Hz, 0.5 Hz bins)
-    k_pred = [k for k in range(1, cfg.joint.n_harmonics + 1) if k * spec.f_hz < view.alpha[-1]]
-    on_shaft = [k for k in k_pred if shaft[min(view.idx(k * spec.f_hz), view.n - 1)]]
-    if len(k_pred) >= 2 and len(k_pred) - len(on_shaft) < 2:
-        notes = (
-            *notes,
-            f"undecidable: harmonics {', '.join(map(str, on_shaft))} of {spec.fmt(spec.f_hz)} lie "
-            f"on shaft harmonics at this record's resolution (bins of {spec.fmt(view.res)})",
-        )
-        if not det and spec.fault == "ball" and _sidebands_confirm(jt, p_fa, cfg.joint):
-            # the ball series read from its ±FTF sidebands; a shaft comb modulated at the cage
-            # rate makes the same lines around these harmonics: share 0.5 (equal priors)
-            det, share = True, share * 0.5
-            notes = (*notes, SIDEBAND_NOTE)
+    det, share, notes, shaft_only = _shaft_comb_check(
+        view, spec, jt, det, share, notes, shaft=shaft, p_fa=p_fa, cfg=cfg,
+        speed_refined=speed_refined,
+    )  # fmt: skip
     found = h1.found_hz
     if jt.f0_hz is not None and (found is None or abs(found - jt.f0_hz) > 2 * view.res):
         found = jt.f0_hz
@@ -142,6 +190,7 @@ def _joint_evidence(
         harmonics=tuple(harmonics),
         sidebands=tuple(sidebands),
         sidebands_confirmed=confirmed,
+        explained_by=SHAFT_HARMONICS if shaft_only else None,
         notes=notes,
         joint=jt,
         p_level=p_fa,

@@ -120,7 +120,10 @@ def _halves_differ(halves: tuple[SpeedEstimate, SpeedEstimate] | None, tolerance
     # the tracker then followed machine lines and invented speed changes
     if min(a.confidence, b.confidence) < HALVES_CONFIDENCE:
         return False
-    return abs(a.rpm / b.rpm - 1.0) > tolerance
+    # and apart by more than their own noise: 3 σ of the difference, each half's σ from its
+    # lines (SpeedEstimate.uncertainty_hz: Cramér–Rao bound, interpolator bias, scatter)
+    noise = 3.0 * math.hypot(a.uncertainty_hz / a.f_shaft_hz, b.uncertainty_hz / b.f_shaft_hz)
+    return abs(a.rpm / b.rpm - 1.0) > max(tolerance, noise)
 
 
 def speed_varies(

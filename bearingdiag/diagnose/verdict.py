@@ -15,8 +15,10 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from bearingdiag.diagnose.joint import FrequencyUnit, JointEvidence, freq_text, significance_db
+from bearingdiag.diagnose.joint import JointEvidence, significance_db
+from bearingdiag.diagnose.joint_evidence import SHAFT_HARMONICS
 from bearingdiag.diagnose.joint_null import rival_posterior
+from bearingdiag.diagnose.verdict_cage import ball_from_cage
 from bearingdiag.report.result import FamilyEvidence
 
 if TYPE_CHECKING:
@@ -252,6 +254,12 @@ def _with_note(ev: FamilyEvidence, note: str) -> FamilyEvidence:
     return replace(ev, notes=(*ev.notes, note))
 
 
+def _shaft_only(ev: FamilyEvidence) -> bool:
+    """A series detected on lines the shaft comb may make at a speed the record did not
+    confirm (:func:`~bearingdiag.diagnose.joint_evidence._joint_evidence`)."""
+    return ev.explained_by == SHAFT_HARMONICS
+
+
 def decide(
     best: dict[str, FamilyEvidence],
     specs: list[FamilySpec],
@@ -298,6 +306,8 @@ def decide(
     if not detected:
         return {"fault": "none", "also_detected": []}, [best[f] for f in spec_of], None
     explained_by = shared_line_verdicts(detected, spec_of, resolution_hz, cfg, ftf)
+    # a series on what may be the shaft comb at an unconfirmed speed explains, is never called
+    explained_by.update({e.fault: SHAFT_HARMONICS for e in detected if _shaft_only(e)})
     for b_ev in detected:
         for a_ev in detected:
             if a_ev is b_ev or explained_by.get(a_ev.fault) == b_ev.fault:
@@ -307,7 +317,17 @@ def decide(
                 b_ev, b_spec, a_ev, resolution_hz, cfg, ftf
             ):
                 explained_by.setdefault(b_ev.fault, a_ev.fault)
-    primary = [e for e in detected if e.fault not in explained_by] or detected
+    # (a family explained by such a series rides on what may be the shaft comb too)
+    on_shaft = {e.fault for e in detected if _shaft_only(e)}
+    primary = [e for e in detected if e.fault not in explained_by] or [
+        e for e in detected if e.fault not in on_shaft and explained_by.get(e.fault) not in on_shaft
+    ]
+    if not primary:
+        final_none = [
+            replace(e, detected=False, score_db=0.0) if e.detected else e
+            for e in (best[f] for f in spec_of)
+        ]
+        return {"fault": "none", "also_detected": []}, final_none, None
     primary.sort(key=lambda e: e.fault == "cage")
     winner = primary[0]
     final = {}
@@ -533,55 +553,6 @@ def random_carrier(ev: FamilyEvidence, band: Band) -> bool:
     if getattr(ev, "random_carrier", False):
         return True
     return band.random_part is not None and band.random_amplitude is None
-
-
-def ball_from_cage(
-    ball: FamilyEvidence, cage: FamilyEvidence, *, unit: FrequencyUnit = "Hz"
-) -> tuple[FamilyEvidence, FamilyEvidence, FamilyEvidence]:
-    """A cage-rate series alone is read as a rolling-element defect's modulation (issue 14.4).
-
-    A ball (roller) defect rides the cage: it passes through the load zone once per cage
-    revolution, so its impacts are amplitude-modulated at FTF, and when the spin axis wanders
-    the 2·BSF series itself is smeared while the FTF series stays — the envelope spectrum then
-    shows FTF and its harmonics only (Randall, *Vibration-based Condition Monitoring*, 2011,
-    §5.5; Smith & Randall, MSSP 64–65 (2015) 100, the CWRU ball records graded "P"). An FTF
-    series in an impulsive band with no race or ball series is therefore reported as a ball
-    fault, never as "cage". A cage fault makes the same lines, so the ball verdict keeps only
-    its share of the posterior against it: with both hypotheses explaining the FTF series
-    equally, the ball family's own lines (p-value p_b, likelihood ratio ≤ 1/p_b) decide, share
-    = 1 / (1 + p_b) — one half when the ball lines show nothing (the confidence says so).
-
-    Returns
-    -------
-    winner, ball, cage : FamilyEvidence
-        The ball evidence carrying the cage series' significance (the winner), the same
-        object, and the cage evidence marked as explained by the ball.
-    """
-    p_b = min(max(float(ball.p_value), 0.0), 1.0)
-    note = (
-        f"detected by its cage-rate modulation: an FTF series (p {cage.p_value:.1e}, found "
-        f"{freq_text(cage.found_hz or cage.expected_hz, unit)}) in an impulsive band and no 2xBSF "
-        "series, as a rolling-element defect riding the cage in and out of the load zone "
-        "makes; a cage fault gives the same lines and is not excluded"
-    )
-    won = replace(
-        ball,
-        detected=True,
-        p_value=float(cage.p_value),
-        score_db=float(cage.score_db),
-        explained_by=None,
-        notes=(*ball.notes, note),
-    )
-    if isinstance(won, JointEvidence):
-        won = replace(won, share=1.0 / (1.0 + p_b))
-    cage_out = replace(
-        cage,
-        detected=False,
-        score_db=0.0,
-        explained_by="ball",
-        notes=(*cage.notes, "the cage-rate series is read as the ball defect's modulation"),
-    )
-    return won, won, cage_out
 
 
 __all__ = [

@@ -11,7 +11,7 @@
 from __future__ import annotations
 
 from bearingdiag.dsp.speed_comb import (
-    ACCEPT_BINS,
+    ACCEPT_SIGMA,
     CAP_DB,
     DETECT_DB,
     FLOOR_BINS,
@@ -30,7 +30,7 @@ from bearingdiag.dsp.speed_track import (
 )
 
 __all__ = [
-    "ACCEPT_BINS",
+    "ACCEPT_SIGMA",
     "CAP_DB",
     "DETECT_DB",
     "FLOOR_BINS",

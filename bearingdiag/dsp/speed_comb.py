@@ -7,6 +7,7 @@ Harmonic-comb search near a nominal speed or in a plausible range, with paraboli
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -20,7 +21,8 @@ DETECT_DB = 12.0  # prominence of a harmonic over the local median to count it (
 CAP_DB = 30.0  # a single very strong line must not outvote the comb
 FLOOR_BINS = 31  # running-median width of the local floor (bins)
 SUBHARMONIC_RATIO = 0.8  # free search: f/2 or f/3 wins if it scores this share of f
-ACCEPT_BINS = 0.1  # harmonic consistency (Hann parabolic bias <= 0.016 bin, so ~6x that)
+ACCEPT_SIGMA = 3.0  # a harmonic joins the comb within this many σ of h × the running estimate
+BIAS_RMS_BINS = 0.0113  # RMS of the Hann parabolic interpolator's bias (max 0.016 bin)
 
 
 @dataclass(frozen=True)
@@ -47,6 +49,12 @@ class SpeedEstimate:
         Range of shaft frequencies searched (Hz).
     resolution_hz : float
         Spectral bin spacing fs/N (Hz); the estimate is refined well below it.
+    uncertainty_hz : float
+        Standard deviation of ``f_shaft_hz`` (Hz) from the lines used: each line's
+        :func:`line_sigma_bins` (Cramér–Rao bound at its prominence, interpolator bias, and
+        the record's wander where a line needed it), propagated through the weighted mean of
+        the f_h/h and scaled up by the lines' own scatter (Birge ratio) when they disagree more
+        than that; ``inf`` when no harmonic was found.
     """
 
     f_shaft_hz: float
@@ -57,6 +65,7 @@ class SpeedEstimate:
     prominence_db: tuple[float, ...]
     search_hz: tuple[float, float]
     resolution_hz: float
+    uncertainty_hz: float = float("inf")
 
 
 @dataclass(frozen=True)
@@ -121,42 +130,168 @@ def _search_range(n_harmonics, rpm_nominal, tolerance, rpm_range) -> tuple[int, 
     return nh, f_lo, f_hi
 
 
+def line_sigma_bins(prom_db: float) -> float:
+    """Standard deviation (bins) of a spectral line's interpolated frequency.
+
+    Two terms in quadrature: the Cramér–Rao bound of a tone in noise (Rife & Boorstyn 1974:
+    var(ω̂) = 12/(ρ N²) rad²/sample² for the per-bin peak-to-noise power ratio ρ, i.e.
+    σ = √3/(π√ρ) bins), with ρ = ln 2 · 10^(P/10) read from the line's prominence P over the
+    running median of the log spectrum (the median of an exponential power is ln 2 × its mean;
+    read on the Hann peak, which costs the window's 1.76 dB and the interpolator's efficiency:
+    Monte Carlo of a Hann tone in white noise, P = 11–38 dB, gives 0.92–1.09 × this value with
+    the bias term, tests/test_dsp_speed.py); and the parabolic interpolator's bias on a Hann
+    peak (±0.016 bin, RMS :data:`BIAS_RMS_BINS`).
+
+    A real shaft line is not a pure tone: the speed wanders within the record. A slow wander
+    moves every harmonic's centroid by h × the mean speed, so it widens the lines (and lowers
+    P, which this σ reads) but leaves f_h/h consistent; what it adds beyond that shows as the
+    harmonics' scatter about the comb, which :func:`estimate_shaft_speed` carries into its
+    uncertainty (Birge ratio). A line's own width is not used: on a 2-s record (0.5 Hz bins) a
+    line 1 Hz from a shaft harmonic (ADI's BPFO at 3.05×) merges with it into one wide peak.
+
+    Parameters
+    ----------
+    prom_db : float
+        Peak over the local median of the log-magnitude spectrum (dB).
+
+    Returns
+    -------
+    float
+        σ of the line's frequency in bins.
+    """
+    rho = math.log(2.0) * 10.0 ** (max(prom_db, 0.0) / 10.0)
+    return math.sqrt(3.0 / (math.pi**2 * rho) + BIAS_RMS_BINS**2)
+
+
+#: σ (bins) of a pure line at the detection threshold: sets the search window of a harmonic
+SIGMA_AT_DETECT = line_sigma_bins(DETECT_DB)
+
+
+def _line_in(level: np.ndarray, prom: np.ndarray, lo: int, hi: int):
+    """The highest local maximum of ``level`` in bins ``lo..hi`` as (bin, prominence dB), or
+    None when the window holds none (a slope of a line outside it)."""
+    best = None
+    for k in range(max(lo, 1), min(hi, level.size - 2) + 1):
+        if level[k] >= level[k - 1] and level[k] >= level[k + 1]:
+            if best is None or level[k] > level[best]:
+                best = k
+    if best is None:
+        return None
+    return best, float(prom[best])
+
+
 def _refine_harmonics(
-    level: np.ndarray, prom: np.ndarray, f0: float, df: float, harm: np.ndarray, kmax: int
-) -> tuple[float, tuple[int, ...], float, float, list[float]]:
-    """Notes step 4 of :func:`estimate_shaft_speed`: refine each harmonic near h·f0 and grow the
-    estimate from the lowest; returns (f_est, harmonics used, found share, agreeing share,
-    prominence per harmonic)."""
-    # refine each harmonic on the highest bin near h·f0 (parabolic interpolation of L)
-    cand = []
-    prom_h = []
-    for h in harm:
-        c = h * f0 / df
-        lo = max(1, math.floor(c - 1.5))
-        hi = min(kmax - 1, math.ceil(c + 1.5))
-        k = lo + int(np.argmax(level[lo : hi + 1]))
-        p = float(prom[k])
-        prom_h.append(round(p, 2))
-        if p >= DETECT_DB:
-            cand.append((int(h), (k + _parabolic(level, k)) * df, min(p, CAP_DB)))
-    # grow the estimate from the lowest found harmonic: a harmonic joins when its peak lies
-    # within 0.1 bin (plus the current estimate's own uncertainty scaled by h) of h·f
-    used: list[tuple[int, float, float]] = []
-    for h, fh, p in cand:
-        if used:
-            cur = sum(u[1] / u[0] * u[0] * u[2] for u in used) / sum(u[0] * u[2] for u in used)
-            h_ref = max(u[0] for u in used)
-            if abs(fh - h * cur) > ACCEPT_BINS * df * (1 + h / h_ref):
+    level: np.ndarray,
+    prom: np.ndarray,
+    f0: float,
+    df: float,
+    harm: np.ndarray,
+    kmax: int,
+    wander: Callable[[float], float] | None = None,
+) -> tuple[float, tuple[int, ...], float, float, list[float], float]:
+    """Notes step 4 of :func:`estimate_shaft_speed`: refine each harmonic near h·(running
+    estimate) and grow the estimate from the lowest; returns (f_est, harmonics used, found
+    share, agreeing share, prominence per harmonic, σ of f_est in Hz). ``wander(f)``: the
+    speed's relative wander within the record (:func:`_halves_wander`), asked for only when a
+    line lies beyond its noise tolerance."""
+    used: list[tuple[int, float, float, float]] = []  # (h, f_h Hz, σ_h bins, capped P dB)
+    cand_w: list[float] = []  # capped prominence of every line found (agreeing or not)
+    agree_w = 0.0
+    prom_h: list[float] = []
+    cur, s_cur = f0, 0.0  # running estimate (Hz) and its σ (bins of the fundamental)
+    rel_wander: float | None = None
+    for h in (int(v) for v in harm):
+        # the window: ±1.5 bins around h·f0 until a harmonic is found (the grid's own error),
+        # then h·cur ± (the tolerance of a pure line at DETECT_DB + half a bin: a line's peak
+        # bin lies within ±0.5 bin of it)
+        half = 1.5 if not used else ACCEPT_SIGMA * math.hypot(SIGMA_AT_DETECT, h * s_cur) + 0.5
+        c = h * cur / df
+        lo, hi = max(1, math.floor(c - half)), min(kmax - 1, math.ceil(c + half))
+        line = _line_in(level, prom, lo, hi)
+        prom_h.append(round(float(prom[lo + int(np.argmax(level[lo : hi + 1]))]), 2))
+        if line is None or line[1] < DETECT_DB:
+            continue
+        k, p = line
+        fh = (k + _parabolic(level, k)) * df
+        sig = line_sigma_bins(p)
+        cand_w.append(min(p, CAP_DB))
+        # consistent with h × the running estimate within ACCEPT_SIGMA of both uncertainties
+        # and of the speed's wander within the record (measured only when needed)
+        dev = abs(fh - h * cur) / df
+        if used and dev > ACCEPT_SIGMA * math.hypot(sig, h * s_cur):
+            if rel_wander is None:
+                rel_wander = wander(cur) if wander is not None else 0.0
+            sig = math.hypot(sig, 0.5 * h * cur * rel_wander / df)
+            if dev > ACCEPT_SIGMA * math.hypot(sig, h * s_cur):
                 continue
-        used.append((h, fh, p))
-    if used:
-        f_est = sum(fh / h * h * p for h, fh, p in used) / sum(h * p for h, _, p in used)
-        used_t = tuple(u[0] for u in used)
-        found = sum(1.0 / h for h in used_t) / sum(1.0 / h for h in harm)
-        agree = sum(u[2] for u in used) / sum(c[2] for c in cand)
-    else:
-        f_est, used_t, found, agree = f0, (), 0.0, 0.0
-    return f_est, used_t, found, agree, prom_h
+        agree_w += min(p, CAP_DB)
+        used.append((h, fh, sig, min(p, CAP_DB)))
+        # the mean of f_h/h weighted by h·min(P, 30 dB) (robust: a real line's error has a
+        # floor the Cramér–Rao bound does not see, so its 1/σ² would over-weight the strongest
+        # line), and the σ of that weighted mean (σ of f_h/h is σ_h/h bins)
+        wts = [u[0] * u[3] for u in used]
+        cur = sum(w * u[1] / u[0] for w, u in zip(wts, used, strict=True)) / sum(wts)
+        s_cur = math.sqrt(sum((w * u[2] / u[0]) ** 2 for w, u in zip(wts, used, strict=True)))
+        s_cur /= sum(wts)
+    if not used:
+        return f0, (), 0.0, 0.0, prom_h, float("inf")
+    used_t = tuple(u[0] for u in used)
+    found = sum(1.0 / h for h in used_t) / sum(1.0 / h for h in harm)
+    agree = agree_w / sum(cand_w)
+    # the record's own scatter: when the harmonics disagree by more than their σ say
+    # (Birge ratio > 1), the estimate's σ grows by it
+    if len(used) > 1:
+        chi2 = sum(((fh - h * cur) / df / sig) ** 2 for h, fh, sig, _ in used)
+        s_cur *= math.sqrt(max(1.0, chi2 / (len(used) - 1)))
+    return cur, used_t, found, agree, prom_h, s_cur * df
+
+
+def _levels(spec: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Notes step 1 of :func:`estimate_shaft_speed`: the log-magnitude spectrum L (dB) and its
+    prominence over the running median of :data:`FLOOR_BINS` bins."""
+    from scipy.ndimage import median_filter
+
+    mag = np.abs(spec)
+    tiny = max(float(mag.max()), 1e-300) * 1e-15
+    level = 20 * np.log10(mag + tiny)
+    return level, level - median_filter(level, size=FLOOR_BINS, mode="nearest")
+
+
+def _halves_wander(x: np.ndarray, fs: float, f_hz: float, nh: int) -> float:
+    """The shaft speed's relative change between the record's two halves, beyond what the
+    lines' noise explains (0 when no harmonic is found in both halves).
+
+    Each half's Hann spectrum (bins twice as wide) is searched at h·``f_hz`` ± 1.5 of its bins
+    for h = 1…``nh``; for every harmonic with a line of ≥ :data:`DETECT_DB` in both halves,
+    d_h = (f_a − f_b)/(h·f), and its noise part (the two lines' :func:`line_sigma_bins`) is
+    taken out in quadrature; the median over the harmonics is returned. A speed that drifts by
+    δ over the record puts harmonic h's full-record line between h·f·(1 ± δ/2): its peak is
+    h·f·δ/2 from the mean speed's h-th multiple, which the tolerance of the comb must allow.
+    """
+    half = x.size // 2
+    dfh = fs / half
+    kmax = min(half // 2, math.ceil(nh * f_hz * 1.1 / dfh) + FLOOR_BINS + 2)
+    found: list[list[tuple[float, float]]] = []
+    for seg in (x[:half], x[half : 2 * half]):
+        level, prom = _levels(_hann_spectrum(seg, half, kmax, None))
+        lines = []
+        for h in range(1, nh + 1):
+            c = h * f_hz / dfh
+            ln = _line_in(
+                level, prom, max(1, math.floor(c - 1.5)), min(kmax - 1, math.ceil(c + 1.5))
+            )
+            if ln is None or ln[1] < DETECT_DB:
+                lines.append((math.nan, math.nan))
+            else:
+                lines.append(((ln[0] + _parabolic(level, ln[0])) * dfh, line_sigma_bins(ln[1])))
+        found.append(lines)
+    rel = []
+    for h, ((fa, sa), (fb, sb)) in enumerate(zip(*found, strict=True), start=1):
+        if math.isfinite(fa) and math.isfinite(fb):
+            d = (fa - fb) / (h * f_hz)
+            noise = math.hypot(sa, sb) * dfh / (h * f_hz)
+            rel.append(math.sqrt(max(d * d - noise * noise, 0.0)))
+    return float(np.median(rel)) if rel else 0.0
 
 
 def _margin(grid: np.ndarray, score: np.ndarray, ib: int, f0: float) -> float:
@@ -189,6 +324,31 @@ def _hann_spectrum(x: np.ndarray, nfft: int, kmax: int, spectrum: np.ndarray | N
     return out
 
 
+def _comb_grid(
+    prom: np.ndarray, f_lo: float, f_hi: float, df: float, nh: int, kmax: int, *, free: bool
+) -> tuple[np.ndarray, np.ndarray, int]:
+    """Notes steps 2–3 of :func:`estimate_shaft_speed`: the candidate grid, its comb scores and
+    the index of the comb centre (the octave check only in a ``free`` search)."""
+    # local max over ±1 bin, then sample at h·f on the candidate grid
+    pk = np.maximum(prom, np.maximum(np.roll(prom, 1), np.roll(prom, -1)))
+    grid = np.arange(f_lo, f_hi + df / nh / 2, df / nh)
+    harm = np.arange(1, nh + 1)
+    idx = np.clip(np.rint(np.outer(grid, harm) / df).astype(int), 1, kmax - 1)
+    score = np.clip(pk[idx], 0.0, CAP_DB).mean(axis=1)
+    ib = int(np.argmax(score))
+    if free:
+        # octave check: with the true speed at f/2 or f/3, the comb at f only holds every 2nd
+        # or 3rd harmonic; prefer the sub-multiple when it explains the comb nearly as well
+        for div in (3, 2):
+            j = int(np.argmin(np.abs(grid - grid[ib] / div)))
+            if (
+                abs(grid[j] * div / grid[ib] - 1) < 0.01
+                and score[j] >= SUBHARMONIC_RATIO * score[ib]
+            ):
+                return grid, score, j
+    return grid, score, ib
+
+
 def estimate_shaft_speed(
     x,
     fs: float,
@@ -200,8 +360,6 @@ def estimate_shaft_speed(
     spectrum: np.ndarray | None = None,
 ) -> SpeedEstimate:
     """Constant shaft speed from the spectral comb of shaft harmonics.
-
-    (About 120 lines: most are this docstring and the argument checks; the search is short.)
 
     Parameters
     ----------
@@ -234,11 +392,23 @@ def estimate_shaft_speed(
        min(max P around h·f (±1 bin), 30 dB); the best candidate is the comb centre.
     3. Without a nominal speed, f/2 or f/3 replaces f when it scores >= 0.8 of it (octave
        check: a comb of every 2nd harmonic of the true speed scores well at 2f).
-    4. Near each h·f the highest bin is refined by parabolic interpolation of L (a Hann peak's
-       log-magnitude is nearly parabolic); harmonics with P >= 12 dB are taken from the lowest
-       up while each lies within 0.1·(1 + h/h_max) bin of h times the running estimate
-       (which rejects a mains or other line near a higher harmonic); the estimate is the mean
-       of their f_h/h weighted by h·min(P, 30 dB).
+    4. The harmonics are grown from the lowest: harmonic h is the highest local maximum of L
+       near h × the *running* estimate (±1.5 bins around h·f0 until one is found, then the
+       tolerance below plus half a bin), refined by parabolic interpolation of L (a Hann
+       peak's log-magnitude is nearly parabolic); it counts when P >= 12 dB and joins when
+       |f_h − h·f̂| <= 3·√(σ_h² + h²σ_f̂²), with σ_h its :func:`line_sigma_bins` (Cramér–Rao
+       bound at its prominence and the interpolator's bias) and σ_f̂ the running estimate's;
+       when a line lies beyond that, the speed's wander within the record
+       (:func:`_halves_wander`: the two halves' combs) widens σ_h by h·f̂·δ/2. A line beyond
+       it is another source (a mains or varying-compliance line near a harmonic). The
+       estimate is the mean of the f_h/h weighted by h·min(P, 30 dB) (not 1/σ²: real lines
+       scatter 2–5 × their Cramér–Rao σ, ADI and CWRU alike, so the strongest line would
+       decide alone); its σ (``uncertainty_hz``) is that mean's, scaled by the Birge ratio
+       when the lines scatter beyond their σ. Centring the windows on the running estimate
+       rather than on the grid's comb centre matters on short records: on a 2-s ADI record
+       (0.5 Hz bins) the grid's centre sat at 40.26 Hz, pulled by a 122-Hz line (3.05×) and a
+       201.8-Hz line, while the shaft's lines were at 40.03, 79.97, 160.06 and 199.98 Hz:
+       h·40.26 put the 3rd and 5th windows on the other lines.
     A Rayleigh-distributed noise bin exceeds its median by 12 dB with probability ~0.4 %, so
     about 1 % of noise-only harmonics (3 bins each) count as found.
 
@@ -271,37 +441,18 @@ def estimate_shaft_speed(
     nfft = sfft.next_fast_len(n, real=True)
     df = fs / nfft
     kmax = min(nfft // 2, math.ceil(nh * f_hi * 1.1 / df) + FLOOR_BINS + 2)
-    spec = _hann_spectrum(x, nfft, kmax, spectrum)
-    mag = np.abs(spec)
-    tiny = max(float(mag.max()), 1e-300) * 1e-15
-    level = 20 * np.log10(mag + tiny)
-    from scipy.ndimage import median_filter
+    level, prom = _levels(_hann_spectrum(x, nfft, kmax, spectrum))
 
-    prom = level - median_filter(level, size=FLOOR_BINS, mode="nearest")
-
-    # local max over ±1 bin, then sample at h·f on the candidate grid
-    pk = np.maximum(prom, np.maximum(np.roll(prom, 1), np.roll(prom, -1)))
-    grid = np.arange(f_lo, f_hi + df / nh / 2, df / nh)
-    harm = np.arange(1, nh + 1)
-    idx = np.rint(np.outer(grid, harm) / df).astype(int)
-    idx = np.clip(idx, 1, kmax - 1)
-    sc = np.clip(pk[idx], 0.0, CAP_DB)
-    score = sc.mean(axis=1)
-    ib = int(np.argmax(score))
-    if rpm_nominal is None:
-        # octave check: with the true speed at f/2 or f/3, the comb at f only holds every 2nd
-        # or 3rd harmonic; prefer the sub-multiple when it explains the comb nearly as well
-        for div in (3, 2):
-            j = int(np.argmin(np.abs(grid - grid[ib] / div)))
-            if (
-                abs(grid[j] * div / grid[ib] - 1) < 0.01
-                and score[j] >= SUBHARMONIC_RATIO * score[ib]
-            ):
-                ib = j
-                break
+    grid, score, ib = _comb_grid(prom, f_lo, f_hi, df, nh, kmax, free=rpm_nominal is None)
     f0 = float(grid[ib])
+    harm = np.arange(1, nh + 1)
 
-    f_est, used_t, found, agree, prom_h = _refine_harmonics(level, prom, f0, df, harm, kmax)
+    def wander(f_hz: float) -> float:
+        return _halves_wander(x, fs, f_hz, nh) if n >= 512 else 0.0
+
+    f_est, used_t, found, agree, prom_h, unc = _refine_harmonics(
+        level, prom, f0, df, harm, kmax, wander
+    )
     margin = _margin(grid, score, ib, f0)
     conf = float(np.clip(found * agree * margin, 0.0, 1.0))
     return SpeedEstimate(
@@ -313,6 +464,7 @@ def estimate_shaft_speed(
         prominence_db=tuple(prom_h),
         search_hz=(float(f_lo), float(f_hi)),
         resolution_hz=df,
+        uncertainty_hz=float(unc),
     )
 
 
