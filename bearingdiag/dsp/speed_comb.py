@@ -269,11 +269,12 @@ def _halves_wander(x: np.ndarray, fs: float, f_hz: float, nh: int) -> float:
     h·f·δ/2 from the mean speed's h-th multiple, which the tolerance of the comb must allow.
     """
     half = x.size // 2
-    dfh = fs / half
-    kmax = min(half // 2, math.ceil(nh * f_hz * 1.1 / dfh) + FLOOR_BINS + 2)
+    nfft = sfft.next_fast_len(half, real=True)  # zero-padded as the whole record's (speed)
+    dfh = fs / nfft
+    kmax = min(nfft // 2, math.ceil(nh * f_hz * 1.1 / dfh) + FLOOR_BINS + 2)
     found: list[list[tuple[float, float]]] = []
     for seg in (x[:half], x[half : 2 * half]):
-        level, prom = _levels(_hann_spectrum(seg, half, kmax, None))
+        level, prom = _levels(_hann_spectrum(seg, nfft, kmax, None))
         lines = []
         for h in range(1, nh + 1):
             c = h * f_hz / dfh
