@@ -126,3 +126,22 @@ def test_a_comb_at_the_synchronous_speed_with_no_shaft_comb_at_the_given_speed_i
     said = [w for w in res.warnings if w.startswith("speed check")]
     assert len(said) == 1 and "no shaft comb at the given speed" in said[0], said
     assert res.fault == "none"
+
+
+def _half(rpm: float, sigma_rel: float):
+    from bearingdiag.dsp.speed_comb import SpeedEstimate
+
+    f = rpm / 60
+    return SpeedEstimate(f, rpm, 0.8, "harmonic-comb", (1, 2, 3), (30.0,) * 3, (f * 0.9, f * 1.1),
+                         1.0, uncertainty_hz=sigma_rel * f)  # fmt: skip
+
+
+def test_halves_differ_only_beyond_their_own_noise():
+    """The halves of ADI 1800 rpm "ma" are 0.26 % apart with σ 0.07 % each (2.6 σ of their
+    difference): no evidence of a varying speed. The same gap between halves known to 0.01 %
+    is (26 σ)."""
+    from bearingdiag.diagnose.speed_vibration import _halves_differ
+
+    assert not _halves_differ((_half(1800.0, 7e-4), _half(1804.7, 7e-4)), 0.002)
+    assert _halves_differ((_half(1800.0, 1e-4), _half(1804.7, 1e-4)), 0.002)
+    assert not _halves_differ((_half(1800.0, 1e-4), _half(1802.0, 1e-4)), 0.002)  # < 0.2 %
