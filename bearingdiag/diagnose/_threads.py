@@ -284,10 +284,11 @@ def keep_freed_memory() -> bool:
     user time on two threads, and as many for every block of a streamed record (issue 16).
     The values computed do not change; a process's peak memory may grow by ~10 MB (the
     heap's free parts are reused rather than returned), which is why :func:`an_analysis_starts`
-    calls this from a process's second analysis on, and a streamed record's analysis
-    (:mod:`bearingdiag.diagnose.streaming`) at its start. Nothing is done where the
-    environment sets glibc's malloc parameters itself (``MALLOC_*_``, ``GLIBC_TUNABLES``), on
-    other C libraries, or when ``mallopt`` cannot be called.
+    calls this from a process's second analysis on. A streamed record is one analysis, so it
+    keeps glibc's defaults: set at its start, its blocks took 37 % less CPU (1 h at 50 kHz:
+    15.5 s against 24.4 s) but its peak RSS grew from 166 to 200 MB (session 22). Nothing is
+    done where the environment sets glibc's malloc parameters itself (``MALLOC_*_``,
+    ``GLIBC_TUNABLES``), on other C libraries, or when ``mallopt`` cannot be called.
 
     Returns
     -------

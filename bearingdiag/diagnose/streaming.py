@@ -305,10 +305,8 @@ def analyze_blocks(
     ----------
     Randall & Antoni, MSSP 25 (2011) 485 (SES averaging); Welch, IEEE Trans. AU-15 (1967) 70.
     """
-    from bearingdiag.diagnose._threads import keep_freed_memory
     from bearingdiag.diagnose.pipeline import analyze
 
-    keep_freed_memory()  # every block's temporaries reuse the last one's memory
     cfg = stream or (config.stream if config is not None else StreamConfig())
     n = min(cfg.block_samples, src.frames)
     mid, x_rep = _representative_block(src, n)
