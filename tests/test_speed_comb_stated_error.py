@@ -108,12 +108,10 @@ def test_a_healthy_machine_with_shaft_harmonics_at_a_stated_speed_off_is_not_fau
 
 
 @pytest.mark.parametrize("err", [0.015, 0.02, -0.02])
-def test_a_comb_at_the_synchronous_speed_with_no_shaft_comb_at_the_given_speed_is_the_shaft(err):
-    """A drive set to 3000 rpm (shaft lines at 50·h Hz, the mains synchronous speed of a
-    2-pole machine) stated 1–2 % off: the record holds no comb at the stated speed, so its only
-    comb is the shaft's and the analysis runs at it (the supply's comb hides the shaft's only
-    when both are there: test_the_mains_comb_at_a_synchronous_speed_is_not_taken_for_the_shaft
-    in test_pipeline_checks.py)."""
+def test_a_lone_comb_at_a_synchronous_speed_leaves_the_given_speed(err):
+    """Lines at 50·h Hz only: a drive set to 3000 rpm, or the supply's lines beside a 2-pole
+    motor turning at its slip below it. The comb cannot tell them apart, so a given speed
+    1–2 % away is kept and the warning says why (review22 finding 3)."""
     rng = np.random.default_rng(5)
     t = np.arange(int(FS * DUR)) / FS
     x = sum(
@@ -121,11 +119,30 @@ def test_a_comb_at_the_synchronous_speed_with_no_shaft_comb_at_the_given_speed_i
     )
     x = x + 0.05 * rng.standard_normal(t.size)
     res = analyze(Recording(x=x, fs=FS, unit="m/s^2"), ER10K, rpm=3000.0 * (1 + err))
-    assert res.operating.rpm_refined, res.warnings
-    assert res.operating.rpm == pytest.approx(3000.0, abs=60 * 0.05 * FS / t.size)
+    assert not res.operating.rpm_refined, res.warnings
+    assert res.operating.rpm == pytest.approx(3000.0 * (1 + err))
     said = [w for w in res.warnings if w.startswith("speed check")]
-    assert len(said) == 1 and "no shaft comb at the given speed" in said[0], said
-    assert res.fault == "none"
+    assert len(said) == 1 and "may be the supply's lines" in said[0], said
+
+
+def test_an_induction_motor_below_its_synchronous_speed_keeps_its_inner_call():
+    """Simulated inner-race fault (SKF 6205) on a 2-pole 60 Hz motor at 3540 rpm (1.7 % slip),
+    stated right, with the supply's lines at 60·h Hz and no shaft comb: refining to the
+    supply's 3600 rpm moved every fault frequency by 1.7 % and lost the call (review22
+    finding 3, the simulator's truth: inner)."""
+    from bearingdiag.sim.run import simulate
+
+    r = simulate("skf-6205", 3540.0, "inner", duration_s=4.0, fs=50_000.0, seed=3, snr_db=0)
+    rng = np.random.default_rng(7)
+    t = np.arange(r.x.size) / r.fs
+    s = float(np.std(r.x))
+    x = r.x + sum(
+        s * a * np.cos(2 * np.pi * 60.0 * k * t + rng.uniform(0, 2 * np.pi))
+        for k, a in enumerate((0.5, 0.8, 0.3, 0.3, 0.2, 0.2), start=1)
+    )
+    res = analyze(Recording(x=x, fs=r.fs, unit="m/s^2"), "skf-6205", rpm=3540.0)
+    assert res.operating.rpm == pytest.approx(3540.0), res.warnings
+    assert res.fault == "inner", res.diagnosis
 
 
 def _half(rpm: float, sigma_rel: float):

@@ -166,29 +166,6 @@ def _supply_comb(f_shaft_hz: float, orders: tuple[int, ...]) -> bool:
 REFINED_SPEED_REL = 0.001
 
 
-def _comb_at_given(
-    x: np.ndarray, fs: float, rpm: float, est: Any, c_min: float, spec: np.ndarray | None
-) -> bool:
-    """Whether the record holds a shaft comb of its own at the given ``rpm`` besides the comb
-    ``est`` found at a mains synchronous speed (:func:`_supply_comb`): the search is repeated
-    within half their distance of the given speed, and a comb there is one that is confident
-    (≥ ``c_min``, the level at which a comb is shown as a speed) and lies nearer the given
-    speed than the synchronous one (the other comb's lines, seen from the narrower search's
-    windows, refine back to it). The supply's comb hides the shaft's only when both are
-    there (a motor turning at its slip below the synchronous speed, its shaft lines beside
-    the electrical ones); a record whose only comb is at the synchronous speed shows the
-    shaft there (a drive set to it, the stated speed off), whichever side the stated speed
-    lies on."""
-    from bearingdiag.dsp.speed import estimate_shaft_speed
-
-    half = 0.5 * abs(est.rpm / rpm - 1.0)
-    try:
-        near = estimate_shaft_speed(x, fs, rpm_nominal=rpm, tolerance=half, spectrum=spec)
-    except ParameterError:
-        return False
-    return near.confidence >= c_min and abs(near.rpm - rpm) < abs(near.rpm - est.rpm)
-
-
 def resolve_speed(
     x: np.ndarray,
     fs: float,
@@ -256,11 +233,13 @@ def resolve_speed(
         return out
     dis = est.rpm / rpm - 1.0
     out = replace(out, rpm_estimated=est.rpm, rpm_disagreement_pct=100 * dis)
-    supply = (
-        abs(dis) > opts.speed_tolerance
-        and _supply_comb(est.f_shaft_hz, est.harmonics_used)
-        and _comb_at_given(x, fs, rpm, est, c_min, spec)
-    )
+    # a comb at a mains synchronous speed beyond the tolerance is ambiguous: the supply's lines
+    # beside an induction motor turning at its slip below it (the given speed right), or a
+    # drive set to it (the given speed wrong). Nothing in the comb tells them apart, and a
+    # drive's set-point is rarely stated 1-5 % off while a motor's nameplate often is: the
+    # given speed is kept (review22 finding 3: a 2-pole 60 Hz motor at 3540 rpm with the
+    # supply's lines and no shaft comb lost its right inner call when refined to 3600 rpm)
+    supply = abs(dis) > opts.speed_tolerance and _supply_comb(est.f_shaft_hz, est.harmonics_used)
     # the refined speed is one the record fixes to the precision the analysis then assumes
     precise = est.uncertainty_hz <= REFINED_SPEED_REL * est.f_shaft_hz
     refine = (
@@ -277,15 +256,7 @@ def resolve_speed(
                 f"known to {100 * REFINED_SPEED_REL:.1f} %)"
             )
         if not refine and supply:
-            said += (
-                " (the comb sits at a mains synchronous speed: it may be the supply's lines, "
-                "and the record holds a shaft comb at the given speed too)"
-            )
-        elif refine and _supply_comb(est.f_shaft_hz, est.harmonics_used):
-            said += (
-                " (the comb sits at a mains synchronous speed, but the record holds no shaft "
-                "comb at the given speed: the comb is the shaft's)"
-            )
+            said += " (the comb sits at a mains synchronous speed: it may be the supply's lines)"
         warnings.append(
             f"speed check: {source} rpm {rpm:g} but the signal's shaft line says "
             f"{est.rpm:.1f} rpm ({100 * dis:+.2f} %, confidence {est.confidence:.2f}); {said}"
