@@ -378,9 +378,9 @@ def joint_test(
         own = _own_bins(fault, float(grid[ib]), mod, res, n, cfg.n_harmonics)
         contrib, metas = _line_terms(amplitude, specs, geo, avoid | own, shaft, cfg)
         ib = _best(contrib, metas)
-    if cfg.sideband_bound:
-        contrib = _carrier_bound(contrib, metas, geo, shaft, cfg.confirm_p)
     f0 = float(grid[ib])
+    bound_p = cfg.confirm_p if cfg.sideband_bound else None
+    power = _carrier_bound(contrib, metas, geo, shaft, bound_p, ib)
     lines = []
     own_at = _own_positions(fault, f0, mod, cfg.n_harmonics)
     side_conf = fault == "inner" and mod > 0 and cfg.sideband_confirm
@@ -399,12 +399,12 @@ def joint_test(
     def _confirms(f_k: float) -> bool:
         return _off_comb(f_k, shaft_hz, *slip) or (by_res and resolved(f_k, res, shaft))
 
-    for c, (mult, order, beta, masked) in zip(contrib, metas, strict=True):
+    for pw, (mult, order, beta, masked) in zip(power, metas, strict=True):
         at = mult * f0 + order * mod
         if (
             not masked
             and shaft_hz > 0
-            and _mirrored(amplitude, res, at, shaft_hz, c[ib], cfg, own_at=own_at)
+            and _mirrored(amplitude, res, at, shaft_hz, pw, cfg, own_at=own_at)
         ):
             masked = True
         lines.append(
@@ -413,7 +413,7 @@ def joint_test(
                 order=order,
                 expected_hz=mult * f_hz + order * mod,
                 at_hz=at,
-                power=float(c[ib]),
+                power=pw,
                 beta=beta,
                 masked=masked,
                 confirms=bool(side_conf and order != 0 and _confirms(mult * f0)),

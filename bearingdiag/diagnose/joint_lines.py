@@ -126,9 +126,12 @@ def _carrier_bound(
     metas: list[tuple[float, int, float, bool]],
     geo: _Lines,
     shaft: np.ndarray,
-    noise_p: float,
-) -> list[np.ndarray]:
-    """Each sideband's normalised power bounded, at every grid fundamental, by its carrier's.
+    noise_p: float | None,
+    ib: int,
+) -> list[float]:
+    """Each line's normalised power at grid fundamental ``ib``, a sideband's bounded by its
+    carrier's (``noise_p`` None: no bound). Read at ``ib`` only: the fundamental is chosen on
+    the unbounded sum, so the bound changes no other grid point's use.
 
     A defect's impact train p(t) (lines P_k at k·f) is amplitude-modulated by a periodic,
     **non-negative** weight q(t) — the load zone, the transmission path; the squared envelope
@@ -148,15 +151,15 @@ def _carrier_bound(
     power is unknown and the sideband is kept as it is.
     """
     carrier = {(m, o): i for i, (m, o, _, _) in enumerate(metas) if o == 0}
-    out = list(contrib)
-    n = shaft.size
+    out = [float(c[ib]) for c in contrib]
+    if noise_p is None:  # JointConfig.sideband_bound off: every line as measured
+        return out
     allow = 2.0 * math.sqrt(gamma_isf(noise_p, 2))
     for i, (mult, order, _, _) in enumerate(metas):
         c = carrier.get((mult, 0))
         if order == 0 or c is None:
             continue
-        j0 = geo.i_lo[c] + geo.j[c]
-        on_shaft = shaft[j0] | shaft[np.minimum(j0 + 1, n - 1)]
-        bound = (np.sqrt(contrib[c]) + allow) ** 2
-        out[i] = np.where(on_shaft, contrib[i], np.minimum(contrib[i], bound))
+        j0 = geo.i_lo[c] + int(geo.j[c, ib])
+        if not (shaft[j0] or shaft[min(j0 + 1, shaft.size - 1)]):
+            out[i] = min(out[i], (math.sqrt(out[c]) + allow) ** 2)
     return out
