@@ -14,7 +14,7 @@ import numpy as np
 
 from bearingdiag._version import __version__
 from bearingdiag.bearing.geometry import Bearing
-from bearingdiag.diagnose.bands import Band, _band_signal
+from bearingdiag.diagnose.bands import Band, whiten
 from bearingdiag.diagnose.config import AnalysisConfig
 from bearingdiag.diagnose.context import Context, rpm_to_hz
 from bearingdiag.diagnose.severity import SeverityOptions
@@ -145,7 +145,7 @@ def artifacts(
     """The arrays the plots draw (empty unless ``opts.keep_artifacts``); ``spec`` is
     ``scipy.fft.rfft(x)`` if the caller has it, ``seg_spec`` the spectrum of the start of
     the record the band-passed signal is drawn from
-    (:func:`~bearingdiag.diagnose.bands.band_signal_spectrum`), or a piece computing it (its
+    (:func:`band_signal_spectrum`), or a piece computing it (its
     ``result()`` is read)."""
     if not opts.keep_artifacts:
         return rr.Artifacts()
@@ -311,3 +311,43 @@ def iso_block(
         band_hz=band_hz,
         edition="ISO 10816-3:2009 Annex A",
     )
+
+
+def band_signal_spectrum(x: np.ndarray, opts: AnalysisConfig) -> np.ndarray | None:
+    """``scipy.fft.rfft`` of the start of the record :func:`_band_signal` band-passes, or None
+    when that start is the whole record (whose spectrum the pipeline has): it depends on no
+    band, so it is computed before the band to draw is known (diagnose/pipeline.py)."""
+    import scipy.fft as sfft
+
+    seg = x[: min(x.size, opts.filtered_max_samples)]
+    return None if seg.size == x.size else sfft.rfft(seg)
+
+
+def _band_signal(
+    x: np.ndarray,
+    fs: float,
+    band: Band,
+    opts: AnalysisConfig,
+    spec: np.ndarray | None = None,
+    seg_spec: np.ndarray | None = None,
+) -> tuple[np.ndarray, tuple[float, float]]:
+    """The start of the record band-passed in ``band`` with the SES's own spectral mask
+    (pre-whitened first for the ``cpw`` band), for the report to draw. ``spec``:
+    ``scipy.fft.rfft(x)`` if the caller has it (copied when the start is the whole record);
+    ``seg_spec``: :func:`band_signal_spectrum` if the caller has it (copied)."""
+    import scipy.fft as sfft
+
+    seg = x[: min(x.size, opts.filtered_max_samples)]
+    if spec is not None and seg.size == x.size:
+        spec = np.array(spec)
+    elif seg_spec is not None:
+        spec = np.array(seg_spec)
+    else:
+        spec = sfft.rfft(seg)
+    if band.method == "cpw":
+        spec = whiten(spec)
+    lo = max(band.center_hz - band.bandwidth_hz / 2, 0.0)
+    hi = min(band.center_hz + band.bandwidth_hz / 2, fs / 2)
+    f = np.arange(spec.size) * fs / seg.size
+    spec[(f < lo) | (f > hi)] = 0.0
+    return sfft.irfft(spec, n=seg.size), (float(lo), float(hi))

@@ -587,45 +587,5 @@ def _band_of_ses(
     )
 
 
-def band_signal_spectrum(x: np.ndarray, opts: AnalysisConfig) -> np.ndarray | None:
-    """``scipy.fft.rfft`` of the start of the record :func:`_band_signal` band-passes, or None
-    when that start is the whole record (whose spectrum the pipeline has): it depends on no
-    band, so it is computed before the band to draw is known (diagnose/pipeline.py)."""
-    import scipy.fft as sfft
-
-    seg = x[: min(x.size, opts.filtered_max_samples)]
-    return None if seg.size == x.size else sfft.rfft(seg)
-
-
-def _band_signal(
-    x: np.ndarray,
-    fs: float,
-    band: Band,
-    opts: AnalysisConfig,
-    spec: np.ndarray | None = None,
-    seg_spec: np.ndarray | None = None,
-) -> tuple[np.ndarray, tuple[float, float]]:
-    """The start of the record band-passed in ``band`` with the SES's own spectral mask
-    (pre-whitened first for the ``cpw`` band), for the report to draw. ``spec``:
-    ``scipy.fft.rfft(x)`` if the caller has it (copied when the start is the whole record);
-    ``seg_spec``: :func:`band_signal_spectrum` if the caller has it (copied)."""
-    import scipy.fft as sfft
-
-    seg = x[: min(x.size, opts.filtered_max_samples)]
-    if spec is not None and seg.size == x.size:
-        spec = np.array(spec)
-    elif seg_spec is not None:
-        spec = np.array(seg_spec)
-    else:
-        spec = sfft.rfft(seg)
-    if band.method == "cpw":
-        spec = whiten(spec)
-    lo = max(band.center_hz - band.bandwidth_hz / 2, 0.0)
-    hi = min(band.center_hz + band.bandwidth_hz / 2, fs / 2)
-    f = np.arange(spec.size) * fs / seg.size
-    spec[(f < lo) | (f > hi)] = 0.0
-    return sfft.irfft(spec, n=seg.size), (float(lo), float(hi))
-
-
 def _most_impulsive(bands: dict[str, Band]) -> Band:
     return max(bands.values(), key=lambda b: b.z)

@@ -23,7 +23,7 @@ from bearingdiag.bearing.geometry import Bearing
 from bearingdiag.diagnose import assemble as asm
 from bearingdiag.diagnose._threads import Deferred, SideThread, an_analysis_starts, side_lane
 from bearingdiag.diagnose._threads import inline_side_stages as inline_side_stages  # batch
-from bearingdiag.diagnose.bands import _most_impulsive, band_signal_spectrum, whitened_ahead
+from bearingdiag.diagnose.bands import _most_impulsive, whitened_ahead
 from bearingdiag.diagnose.config import AnalysisConfig, default_config
 from bearingdiag.diagnose.context import Context, Overrides, resolve_context
 from bearingdiag.diagnose.families import band_stage, detection_stage
@@ -327,7 +327,7 @@ def _analyze_at_speed(
                      _trend_part(trend[0], fs, widest=True))  # fmt: skip
     # the plots' band-passed signal's spectrum (no band needed) behind them, where the second
     # thread has time while the detection runs here
-    seg_spec = _Side(band_signal_spectrum, x, opts) if opts.keep_artifacts else None
+    seg_spec = _Side(asm.band_signal_spectrum, x, opts) if opts.keep_artifacts else None
     t2 = time.perf_counter()
     try:
         det = detection_stage(bs, freqs, span, refined=bool(speed.rpm_refined), opts=opts,
