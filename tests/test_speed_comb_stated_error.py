@@ -162,3 +162,22 @@ def test_halves_differ_only_beyond_their_own_noise():
     assert not _halves_differ((_half(1800.0, 7e-4), _half(1804.7, 7e-4)), 0.002)
     assert _halves_differ((_half(1800.0, 1e-4), _half(1804.7, 1e-4)), 0.002)
     assert not _halves_differ((_half(1800.0, 1e-4), _half(1802.0, 1e-4)), 0.002)  # < 0.2 %
+
+
+@pytest.mark.realdata
+@pytest.mark.parametrize("err", [0.01, -0.01])
+def test_a_healthy_adi_record_stated_one_percent_off_is_not_a_ball_fault(real_data_dir, err):
+    """ADI 2400 rpm good bearing (file-name speed; shaft lines at 40.0·h Hz), stated 1 % off:
+    on cf608d4 "ball 1.00" from the true 4th shaft harmonic at 160.0 Hz (2·BSF = 3.98
+    orders), the comb at 40.0 Hz not confident. The record's comb now fixes the speed to a
+    fraction of its 0.5 Hz bins and the line is the shaft's (review22 finding 7: a truth that
+    fails on the old code)."""
+    from bearingdiag.bearing.geometry import bearing_from_sidecar
+    from bearingdiag.io import read
+
+    rid = "adi_2400_gob_gs_balo_wa_11lb_y"
+    rec = read(real_data_dir / f"{rid}.wav")
+    res = analyze(rec, bearing_from_sidecar(rec.meta["bearing"], rid), rpm=2400.0 * (1 + err))
+    assert res.operating.rpm_refined, res.warnings
+    assert res.operating.rpm == pytest.approx(2400.0, rel=1e-3)
+    assert res.fault == "none", res.diagnosis
