@@ -6,14 +6,16 @@ system: a 60 s, 50 kHz analysis then peaks at ~2× its live arrays. Fixing the t
 1 MiB (``mallopt(M_MMAP_THRESHOLD)``, see mallopt(3)) makes every large array its own
 mapping, released as soon as it is freed. The price is a page fault per fresh array, which
 costs throughput when several workers share the cores (a two-worker batch of 10 s records
-fell from 1.6x to 1.2x), so batch workers switch only for long records. Applications (the
-CLI, batch workers) call this; the library never changes process-wide state on its own.
+fell from 1.6x to 1.2x), so batch workers switch only for long records and, for short ones,
+keep what an analysis frees for the next (:func:`keep_freed_memory`). Applications (the
+CLI, batch workers) call these; the library never changes process-wide state on its own.
 """
 
 from __future__ import annotations
 
 import ctypes
 import ctypes.util
+import os
 import sys
 
 M_MMAP_THRESHOLD = -3
@@ -29,3 +31,57 @@ def limit_heap_growth() -> bool:
         return bool(libc.mallopt(M_MMAP_THRESHOLD, THRESHOLD_BYTES))
     except (OSError, AttributeError):
         return False
+
+
+#: glibc's mallopt parameters (malloc.h) and the values :func:`keep_freed_memory` sets
+_M_TRIM_THRESHOLD, _M_MMAP_THRESHOLD = -1, -3
+MMAP_THRESHOLD_BYTES = 32 * 2**20
+TRIM_THRESHOLD_BYTES = 64 * 2**20
+#: a user's own malloc settings, which :func:`keep_freed_memory` then leaves alone
+_MALLOC_ENV = ("MALLOC_MMAP_THRESHOLD_", "MALLOC_TRIM_THRESHOLD_", "MALLOC_TOP_PAD_",
+               "MALLOC_MMAP_MAX_", "GLIBC_TUNABLES")  # fmt: skip
+_ALLOCATOR_SET = False
+
+
+def keep_freed_memory() -> bool:
+    """Let the C allocator keep the memory an analysis frees for the next one (glibc only;
+    once per process): arrays below 32 MB from the heap, and up to 64 MB of free heap kept
+    rather than returned to the system.
+
+    An analysis allocates and frees ~60 MB of temporaries (spectra, band signals, the
+    kurtogram's levels). With glibc's default, adaptive thresholds much of it goes back to
+    the system at a free and comes back as fresh pages at the next allocation: ~14 000 page
+    faults per analysis of a 10 s, 50 kHz record, 16 ms of system time beside ~200 ms of
+    user time on two threads, and as many for every block of a streamed record (issue 16).
+    The values computed do not change. This is process-wide state, so (like
+    :func:`limit_heap_growth`) only an application calls it, for a process that analyses many
+    short records — a batch worker; the library never does on its own (review22 finding 6).
+    The price is memory kept: a program that analysed the 10 s record a few times and then
+    allocated and freed 20 × 10 MB of its own held 233 MB against 159 MB with the defaults
+    (reviewer's measurement), and a streamed 1 h record peaked at 200 MB against 166 MB
+    (while taking 37 % less CPU). Nothing is done where the environment sets glibc's malloc
+    parameters itself (``MALLOC_*_``, ``GLIBC_TUNABLES``), on other C libraries, or when
+    ``mallopt`` cannot be called.
+
+    Returns
+    -------
+    bool
+        Whether the parameters were set by this call.
+    """
+    global _ALLOCATOR_SET
+    if _ALLOCATOR_SET:
+        return False
+    _ALLOCATOR_SET = True
+    if not sys.platform.startswith("linux") or any(k in os.environ for k in _MALLOC_ENV):
+        return False
+    try:
+        libc = ctypes.CDLL(None)  # the process's own C library
+        if not hasattr(libc, "gnu_get_libc_version"):  # glibc's: its mallopt has these codes
+            return False
+        mallopt = libc.mallopt
+    except (OSError, AttributeError):
+        return False
+    mallopt.argtypes = [ctypes.c_int, ctypes.c_int]
+    mallopt.restype = ctypes.c_int
+    ok = mallopt(_M_MMAP_THRESHOLD, MMAP_THRESHOLD_BYTES) == 1
+    return bool(ok and mallopt(_M_TRIM_THRESHOLD, TRIM_THRESHOLD_BYTES) == 1)

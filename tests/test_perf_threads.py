@@ -304,22 +304,37 @@ def test_the_trend_bands_in_two_parts_are_the_trend_of_all_bands():
     assert [eb.name for eb in merged.bands] == list(bands_hz)
 
 
-def test_the_allocator_keeps_freed_memory_from_a_process_second_analysis_on(monkeypatch):
-    """A process's first analysis runs on glibc's default malloc thresholds (one CLI run keeps
-    its peak memory); from the second on the allocator keeps what an analysis frees
-    (_threads.keep_freed_memory), and never where the environment sets malloc's parameters."""
-    calls = []
-    monkeypatch.setattr(_threads, "_ANALYSES", 0)
-    monkeypatch.setattr(_threads, "keep_freed_memory", lambda: calls.append(1))
-    _threads.an_analysis_starts()
-    assert calls == []
-    _threads.an_analysis_starts()
-    _threads.an_analysis_starts()
-    assert calls == [1, 1]  # keep_freed_memory itself acts once per process
+def test_an_analysis_leaves_the_processs_allocator_alone(monkeypatch):
+    """The library never changes process-wide state on its own (_memory.py; review22 finding
+    6: from its second analysis on, analyze set glibc's malloc thresholds for the host
+    program, which then kept its own freed memory too). No C library is even opened."""
+    import ctypes
+
+    from bearingdiag import _memory
+    from bearingdiag.diagnose.pipeline import analyze
+    from bearingdiag.io import Recording
+
+    opened = []
+
+    def no_libc(*args, **kwargs):
+        opened.append(args)
+        raise OSError("no C library in this test")
+
+    monkeypatch.setattr(ctypes, "CDLL", no_libc)
+    monkeypatch.setattr(_memory, "_ALLOCATOR_SET", False)
+    for name in ("_ALLOCATOR_SET", "_ANALYSES"):  # the per-analysis counter it replaced
+        monkeypatch.setattr(_threads, name, 0, raising=False)
+    rng = np.random.default_rng(0)
+    rec = Recording(x=rng.standard_normal(100_000), fs=50_000.0, unit="m/s^2")
+    for _ in range(3):
+        analyze(rec, "skf-6205", rpm=1797.0)
+    assert opened == []
 
 
 def test_keep_freed_memory_leaves_a_users_malloc_settings_alone(monkeypatch):
-    monkeypatch.setattr(_threads, "_ALLOCATOR_SET", False)
+    from bearingdiag import _memory
+
+    monkeypatch.setattr(_memory, "_ALLOCATOR_SET", False)
     monkeypatch.setenv("MALLOC_TRIM_THRESHOLD_", "131072")
-    assert _threads.keep_freed_memory() is False
-    assert _threads.keep_freed_memory() is False  # and only once
+    assert _memory.keep_freed_memory() is False
+    assert _memory.keep_freed_memory() is False  # and only once

@@ -267,8 +267,12 @@ def _analyze(task: Task, base: dict[str, Any]) -> Row:
             from bearingdiag._memory import limit_heap_growth
 
             # a long record's arrays would otherwise fragment the heap (~1.5x peak RSS); short
-            # ones keep glibc's default, whose heap reuse is what lets two workers scale
+            # ones reuse the heap, which is what lets two workers scale
             limit_heap_growth()
+        else:
+            from bearingdiag._memory import keep_freed_memory
+
+            keep_freed_memory()  # a worker analyses many: no page faults for each one's temporaries
         context = resolve_context(rec, _overrides(task.given), _overrides(task.manifest))
         if task.analyzer is None:
             from bearingdiag.diagnose.pipeline import analyze

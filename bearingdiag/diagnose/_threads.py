@@ -25,7 +25,6 @@ from __future__ import annotations
 
 import contextlib
 import contextvars
-import os
 import sys
 import threading
 from collections.abc import Callable, Iterator
@@ -250,72 +249,6 @@ def inline_side_stages() -> Iterator[None]:
         _INLINE.reset(token)
 
 
-#: glibc's mallopt parameters (malloc.h) and the values :func:`keep_freed_memory` sets
-_M_TRIM_THRESHOLD, _M_MMAP_THRESHOLD = -1, -3
-MMAP_THRESHOLD_BYTES = 32 * 2**20
-TRIM_THRESHOLD_BYTES = 64 * 2**20
-#: a user's own malloc settings, which :func:`keep_freed_memory` then leaves alone
-_MALLOC_ENV = ("MALLOC_MMAP_THRESHOLD_", "MALLOC_TRIM_THRESHOLD_", "MALLOC_TOP_PAD_",
-               "MALLOC_MMAP_MAX_", "GLIBC_TUNABLES")  # fmt: skip
-_ALLOCATOR_SET = False
-_ANALYSES = 0
-
-
-def an_analysis_starts() -> None:
-    """Count the analyses of this process: from the second one on, the C allocator keeps
-    what they free (:func:`keep_freed_memory`). A process that analyses one record (one CLI
-    run) keeps glibc's defaults and so its peak memory; one that analyses many (a loop, a
-    batch worker) stops paying the page faults of every analysis' temporaries."""
-    global _ANALYSES
-    _ANALYSES += 1
-    if _ANALYSES >= 2:
-        keep_freed_memory()
-
-
-def keep_freed_memory() -> bool:
-    """Let the C allocator keep the memory an analysis frees for the next one (glibc only;
-    once per process): arrays below 32 MB from the heap, and up to 64 MB of free heap kept
-    rather than returned to the system.
-
-    An analysis allocates and frees ~60 MB of temporaries (spectra, band signals, the
-    kurtogram's levels). With glibc's default, adaptive thresholds much of it goes back to
-    the system at a free and comes back as fresh pages at the next allocation: ~14 000 page
-    faults per analysis of a 10 s, 50 kHz record, 16 ms of system time beside ~200 ms of
-    user time on two threads, and as many for every block of a streamed record (issue 16).
-    The values computed do not change; a process's peak memory may grow by ~10 MB (the
-    heap's free parts are reused rather than returned), which is why :func:`an_analysis_starts`
-    calls this from a process's second analysis on. A streamed record is one analysis, so it
-    keeps glibc's defaults: set at its start, its blocks took 37 % less CPU (1 h at 50 kHz:
-    15.5 s against 24.4 s) but its peak RSS grew from 166 to 200 MB (session 22). Nothing is
-    done where the environment sets glibc's malloc parameters itself (``MALLOC_*_``,
-    ``GLIBC_TUNABLES``), on other C libraries, or when ``mallopt`` cannot be called.
-
-    Returns
-    -------
-    bool
-        Whether the parameters were set by this call.
-    """
-    global _ALLOCATOR_SET
-    if _ALLOCATOR_SET:
-        return False
-    _ALLOCATOR_SET = True
-    if not sys.platform.startswith("linux") or any(k in os.environ for k in _MALLOC_ENV):
-        return False
-    try:
-        import ctypes
-
-        libc = ctypes.CDLL(None)  # the process's own C library
-        if not hasattr(libc, "gnu_get_libc_version"):  # glibc's: its mallopt has these codes
-            return False
-        mallopt = libc.mallopt
-    except (OSError, AttributeError):
-        return False
-    mallopt.argtypes = [ctypes.c_int, ctypes.c_int]
-    mallopt.restype = ctypes.c_int
-    ok = mallopt(_M_MMAP_THRESHOLD, MMAP_THRESHOLD_BYTES) == 1
-    return bool(ok and mallopt(_M_TRIM_THRESHOLD, TRIM_THRESHOLD_BYTES) == 1)
-
-
 def run_inline() -> bool:
     """True where an analysis must not take a second thread: inside
     :func:`inline_side_stages`, off the main thread (a thread pool's worker, or a
@@ -331,10 +264,8 @@ __all__ = [
     "Deferred",
     "Either",
     "SideThread",
-    "an_analysis_starts",
     "fill",
     "inline_side_stages",
-    "keep_freed_memory",
     "run_inline",
     "side_lane",
 ]

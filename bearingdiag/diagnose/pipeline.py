@@ -21,7 +21,7 @@ from typing import Any
 from bearingdiag.bearing.corrected import corrected_frequencies
 from bearingdiag.bearing.geometry import Bearing
 from bearingdiag.diagnose import assemble as asm
-from bearingdiag.diagnose._threads import Deferred, SideThread, an_analysis_starts, side_lane
+from bearingdiag.diagnose._threads import Deferred, SideThread, side_lane
 from bearingdiag.diagnose._threads import inline_side_stages as inline_side_stages  # batch
 from bearingdiag.diagnose.bands import _most_impulsive, whitened_ahead
 from bearingdiag.diagnose.config import AnalysisConfig, default_config
@@ -137,7 +137,6 @@ def analyze(
     MSSP 64–65 (2015) 100; physics.md §4.6 for the decision rule.
     """
     t0 = time.perf_counter()
-    an_analysis_starts()  # from the second on, the allocator keeps what an analysis frees
     opts = (config or default_config()).override(**options)
     given = Overrides(
         bearing=bearing,
