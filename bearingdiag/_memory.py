@@ -23,14 +23,20 @@ THRESHOLD_BYTES = 1 << 20
 
 
 def limit_heap_growth() -> bool:
-    """Fix glibc's mmap threshold at 1 MiB; returns True when applied (Linux/glibc only)."""
+    """Fix glibc's mmap threshold at 1 MiB; returns True when applied (Linux/glibc only).
+
+    It replaces what :func:`keep_freed_memory` set, which a later call sets again: in a batch
+    worker the record in hand decides, not the order of the records before it."""
+    global _ALLOCATOR_SET
     if not sys.platform.startswith("linux"):
         return False
     try:
         libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6")
-        return bool(libc.mallopt(M_MMAP_THRESHOLD, THRESHOLD_BYTES))
+        done = bool(libc.mallopt(M_MMAP_THRESHOLD, THRESHOLD_BYTES))
     except (OSError, AttributeError):
         return False
+    _ALLOCATOR_SET = False
+    return done
 
 
 #: glibc's mallopt parameters (malloc.h) and the values :func:`keep_freed_memory` sets

@@ -338,3 +338,35 @@ def test_keep_freed_memory_leaves_a_users_malloc_settings_alone(monkeypatch):
     monkeypatch.setenv("MALLOC_TRIM_THRESHOLD_", "131072")
     assert _memory.keep_freed_memory() is False
     assert _memory.keep_freed_memory() is False  # and only once
+
+
+def test_the_record_in_hand_decides_a_batch_workers_allocator(monkeypatch):
+    """A worker that analysed a short record (keep_freed_memory), then a long one
+    (limit_heap_growth: 1 MiB), sets the short records' thresholds again for the next short
+    one; before, the once-per-process flag left it at 1 MiB (review22 finding 6)."""
+    import ctypes
+    import types
+
+    from bearingdiag import _memory
+
+    set_to = []
+
+    def mallopt(param, value):
+        set_to.append((param, value))
+        return 1
+
+    libc = types.SimpleNamespace(gnu_get_libc_version=None, mallopt=mallopt)
+    monkeypatch.setattr(ctypes, "CDLL", lambda *a, **k: libc)
+    monkeypatch.setattr(_memory.sys, "platform", "linux")
+    for k in _memory._MALLOC_ENV:
+        monkeypatch.delenv(k, raising=False)
+    monkeypatch.setattr(_memory, "_ALLOCATOR_SET", False)
+    mmap = _memory._M_MMAP_THRESHOLD
+    _memory.keep_freed_memory()
+    _memory.limit_heap_growth()
+    _memory.keep_freed_memory()
+    assert [v for p, v in set_to if p == mmap] == [
+        _memory.MMAP_THRESHOLD_BYTES,
+        _memory.THRESHOLD_BYTES,
+        _memory.MMAP_THRESHOLD_BYTES,
+    ]
