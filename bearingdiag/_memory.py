@@ -14,12 +14,34 @@ CLI, batch workers) call these; the library never changes process-wide state on 
 from __future__ import annotations
 
 import ctypes
-import ctypes.util
 import os
 import sys
+from typing import Any
 
-M_MMAP_THRESHOLD = -3
+#: glibc's mallopt parameters (malloc.h)
+M_TRIM_THRESHOLD, M_MMAP_THRESHOLD = -1, -3
+#: the mmap threshold :func:`limit_heap_growth` fixes
 THRESHOLD_BYTES = 1 << 20
+#: the thresholds :func:`keep_freed_memory` sets
+MMAP_THRESHOLD_BYTES = 32 * 2**20
+TRIM_THRESHOLD_BYTES = 64 * 2**20
+#: a user's own malloc settings, which :func:`keep_freed_memory` then leaves alone
+_MALLOC_ENV = ("MALLOC_MMAP_THRESHOLD_", "MALLOC_TRIM_THRESHOLD_", "MALLOC_TOP_PAD_",
+               "MALLOC_MMAP_MAX_", "GLIBC_TUNABLES")  # fmt: skip
+_ALLOCATOR_SET = False
+
+
+def _libc() -> Any:
+    """The process's own C library with ``mallopt`` typed (Linux only), or None."""
+    if not sys.platform.startswith("linux"):
+        return None
+    try:
+        libc = ctypes.CDLL(None)
+        libc.mallopt.argtypes = [ctypes.c_int, ctypes.c_int]
+        libc.mallopt.restype = ctypes.c_int
+    except (OSError, AttributeError):
+        return None
+    return libc
 
 
 def limit_heap_growth() -> bool:
@@ -28,25 +50,11 @@ def limit_heap_growth() -> bool:
     It replaces what :func:`keep_freed_memory` set, which a later call sets again: in a batch
     worker the record in hand decides, not the order of the records before it."""
     global _ALLOCATOR_SET
-    if not sys.platform.startswith("linux"):
-        return False
-    try:
-        libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6")
-        done = bool(libc.mallopt(M_MMAP_THRESHOLD, THRESHOLD_BYTES))
-    except (OSError, AttributeError):
+    libc = _libc()
+    if libc is None:
         return False
     _ALLOCATOR_SET = False
-    return done
-
-
-#: glibc's mallopt parameters (malloc.h) and the values :func:`keep_freed_memory` sets
-_M_TRIM_THRESHOLD, _M_MMAP_THRESHOLD = -1, -3
-MMAP_THRESHOLD_BYTES = 32 * 2**20
-TRIM_THRESHOLD_BYTES = 64 * 2**20
-#: a user's own malloc settings, which :func:`keep_freed_memory` then leaves alone
-_MALLOC_ENV = ("MALLOC_MMAP_THRESHOLD_", "MALLOC_TRIM_THRESHOLD_", "MALLOC_TOP_PAD_",
-               "MALLOC_MMAP_MAX_", "GLIBC_TUNABLES")  # fmt: skip
-_ALLOCATOR_SET = False
+    return bool(libc.mallopt(M_MMAP_THRESHOLD, THRESHOLD_BYTES))
 
 
 def keep_freed_memory() -> bool:
@@ -78,16 +86,10 @@ def keep_freed_memory() -> bool:
     if _ALLOCATOR_SET:
         return False
     _ALLOCATOR_SET = True
-    if not sys.platform.startswith("linux") or any(k in os.environ for k in _MALLOC_ENV):
+    if any(k in os.environ for k in _MALLOC_ENV):
         return False
-    try:
-        libc = ctypes.CDLL(None)  # the process's own C library
-        if not hasattr(libc, "gnu_get_libc_version"):  # glibc's: its mallopt has these codes
-            return False
-        mallopt = libc.mallopt
-    except (OSError, AttributeError):
+    libc = _libc()
+    if libc is None or not hasattr(libc, "gnu_get_libc_version"):  # glibc's codes only
         return False
-    mallopt.argtypes = [ctypes.c_int, ctypes.c_int]
-    mallopt.restype = ctypes.c_int
-    ok = mallopt(_M_MMAP_THRESHOLD, MMAP_THRESHOLD_BYTES) == 1
-    return bool(ok and mallopt(_M_TRIM_THRESHOLD, TRIM_THRESHOLD_BYTES) == 1)
+    ok = libc.mallopt(M_MMAP_THRESHOLD, MMAP_THRESHOLD_BYTES) == 1
+    return bool(ok and libc.mallopt(M_TRIM_THRESHOLD, TRIM_THRESHOLD_BYTES) == 1)

@@ -361,7 +361,7 @@ def test_the_record_in_hand_decides_a_batch_workers_allocator(monkeypatch):
     for k in _memory._MALLOC_ENV:
         monkeypatch.delenv(k, raising=False)
     monkeypatch.setattr(_memory, "_ALLOCATOR_SET", False)
-    mmap = _memory._M_MMAP_THRESHOLD
+    mmap = _memory.M_MMAP_THRESHOLD
     _memory.keep_freed_memory()
     _memory.limit_heap_growth()
     _memory.keep_freed_memory()

@@ -307,7 +307,8 @@ def decide(
         return {"fault": "none", "also_detected": []}, [best[f] for f in spec_of], None
     explained_by = shared_line_verdicts(detected, spec_of, resolution_hz, cfg, ftf)
     # a series on what may be the shaft comb at an unconfirmed speed explains, is never called
-    explained_by.update({e.fault: SHAFT_HARMONICS for e in detected if _shaft_only(e)})
+    on_shaft = {e.fault for e in detected if _shaft_only(e)}
+    explained_by.update(dict.fromkeys(on_shaft, SHAFT_HARMONICS))
     for b_ev in detected:
         for a_ev in detected:
             if a_ev is b_ev or explained_by.get(a_ev.fault) == b_ev.fault:
@@ -318,7 +319,6 @@ def decide(
             ):
                 explained_by.setdefault(b_ev.fault, a_ev.fault)
     # (a family explained by such a series rides on what may be the shaft comb too)
-    on_shaft = {e.fault for e in detected if _shaft_only(e)}
     primary = [e for e in detected if e.fault not in explained_by] or [
         e for e in detected if e.fault not in on_shaft and explained_by.get(e.fault) not in on_shaft
     ]
