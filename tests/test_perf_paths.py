@@ -84,6 +84,27 @@ def test_half_length_real_ffts_equal_scipys(m):
     np.testing.assert_allclose(irfft_head(ref[:k], m), back, rtol=0, atol=tol)
 
 
+@pytest.mark.parametrize("dtype", [np.complex64, np.complex128])
+@pytest.mark.parametrize("shape", [(1, 259_200), (3, 86_400), (32, 8_100), (5, 7)])
+def test_kurtogram_rows_inverse_ffts_equal_scipys_in_their_precision(shape, dtype):
+    """The trees' inverse FFTs by numpy (dsp/_fft.py: a plan cache of their own) are scipy's
+    transform: the same pocketfft code, so the same values (to the last bit on the builds
+    measured; here to the precision's rounding), and single precision stays single."""
+    from scipy import fft as sfft
+
+    from bearingdiag.dsp._fft import ifft_rows
+
+    rng = np.random.default_rng(shape[1])
+    a = (rng.standard_normal(shape) + 1j * rng.standard_normal(shape)).astype(dtype)
+    ref = sfft.ifft(a, axis=-1)
+    got = ifft_rows(a.copy(), 1, overwrite=True)
+    assert got.dtype == ref.dtype == dtype
+    eps = np.finfo(dtype).eps
+    np.testing.assert_allclose(got, ref, rtol=0, atol=8 * eps * np.abs(ref).max())
+    multi = ifft_rows(a, 2)  # more threads: scipy's own workers
+    np.testing.assert_allclose(multi, ref, rtol=0, atol=8 * eps * np.abs(ref).max())
+
+
 def test_speed_comb_from_the_record_spectrum_equals_its_own_fft():
     """The Hann spectrum from the shared rfft gives the same speed estimate (a 1797 rpm
     shaft comb with harmonics in noise): the same bins to rounding, so the same grid winner

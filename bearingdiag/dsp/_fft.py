@@ -17,6 +17,15 @@ of radix 7 and 11 are 1.4–2.5× slower than a 5-smooth length a few per mille 
 (485 100 = 2²·3²·5²·7²·11 points: 7.7 ms, 486 000: 5.4 ms; 108 416: 2.0 ms, 109 350:
 0.8 ms; session 21).
 
+:func:`ifft_rows` is the inverse complex FFT of the fast kurtogram's node spectra
+(:mod:`bearingdiag.dsp._kurtogram_tree`) by ``numpy.fft`` where numpy computes in the input's
+precision (numpy ≥ 2): the same pocketfft code as ``scipy.fft`` (the values are equal bit for
+bit, tests/test_perf_paths.py), with plans of its own. scipy's pocketfft keeps the plans of
+its last 16 complex64 lengths, and an analysis transforms ~25 distinct ones (13 of them the
+kurtogram trees' node lengths), so each analysis rebuilt every plan: 7.6 ms of twiddles per
+analysis on 25 single transforms (session 23). The trees' lengths on numpy's side leave the
+other 12 within scipy's 16.
+
 Reference: E.O. Brigham, *The Fast Fourier Transform and its Applications* (1988), §9.3
 (two real transforms from one complex one; a 2N-point real transform from an N-point complex
 one).
@@ -61,6 +70,35 @@ def fast_len(n: int, dtype=np.complex128) -> int:
     if np.dtype(dtype) != np.complex64 or n <= 16:
         return sfft.next_fast_len(n)
     return sfft.next_fast_len(n, real=True)  # pocketfft's real lengths: 5-smooth
+
+
+#: numpy.fft computes complex64 in single precision from numpy 2.0 on (before: in double)
+_NUMPY_SINGLE = int(np.__version__.split(".")[0]) >= 2
+
+
+def ifft_rows(a: np.ndarray, workers: int | None = None, *, overwrite: bool = False) -> np.ndarray:
+    """``scipy.fft.ifft(a, axis=-1, workers=workers)`` of complex rows (module docstring).
+
+    Parameters
+    ----------
+    a : numpy.ndarray
+        Complex spectra, one per row (complex64 or complex128).
+    workers : int or None
+        Threads, as for :mod:`scipy.fft`; more than one goes to ``scipy.fft``.
+    overwrite : bool
+        ``a`` may be overwritten (``scipy.fft``'s ``overwrite_x``; numpy does not use it).
+
+    Returns
+    -------
+    numpy.ndarray
+        The inverse transforms of the rows, in ``a``'s precision, equal to scipy's.
+    """
+    if _NUMPY_SINGLE and (workers is None or workers == 1) and a.dtype in _NUMPY_TYPES:
+        return np.fft.ifft(a, axis=-1)
+    return sfft.ifft(a, axis=-1, workers=workers, overwrite_x=overwrite)
+
+
+_NUMPY_TYPES = (np.dtype(np.complex64), np.dtype(np.complex128))
 
 
 def rfft_head(x: np.ndarray, keep: int) -> np.ndarray:
@@ -169,4 +207,4 @@ _twiddles_kept = lru_cache(maxsize=16)(_twiddles_of)
 _COMPLEX = {np.dtype(np.float64): np.complex128, np.dtype(np.float32): np.complex64}
 
 
-__all__ = ["fast_len", "irfft_head", "rfft_head"]
+__all__ = ["fast_len", "ifft_rows", "irfft_head", "rfft_head"]

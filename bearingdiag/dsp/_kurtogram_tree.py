@@ -11,8 +11,8 @@ from __future__ import annotations
 from typing import ClassVar
 
 import numpy as np
-import scipy.fft as sfft
 
+from bearingdiag.dsp._fft import ifft_rows
 from bearingdiag.dsp._kurtogram_filters import _Responses
 
 
@@ -158,7 +158,7 @@ def _kurt_spectra(rows: np.ndarray, drop: int, opt: str, floor: float, workers) 
     per = max(1, (2 * _CHUNK) // m)
     out = np.empty(n_rows)
     for i in range(0, n_rows, per):
-        c = sfft.ifft(rows[i : i + per], axis=-1, workers=workers)
+        c = ifft_rows(rows[i : i + per], workers)
         out[i : i + per] = _kurt_rows(c[:, drop:], opt, floor, inplace=True)
     return out
 
@@ -239,7 +239,7 @@ def _binary_level(
         _detail_phase(ad[i : i + per, 1, :])
     spec_next = ad.reshape(2 * nodes, m)
     if not lean:
-        c = sfft.ifft(spec_next, axis=-1, workers=workers)
+        c = ifft_rows(spec_next, workers)
         ka = _kurt_rows(c[0::2, 16:], opt, floor, inplace=True)
         kd = _kurt_rows(c[1::2, 15:], opt, floor, inplace=True)
         del c
@@ -272,7 +272,7 @@ def _ternary_level(
                 resp.get(f, k, 1 / 3, out=r[b])
         t = _fold(s3, r if lf is not None else r.reshape(3, 3, m))
         del r
-        c = sfft.ifft(t.reshape(3 * nodes, m), axis=-1, workers=workers, overwrite_x=True)
+        c = ifft_rows(t.reshape(3 * nodes, m), workers, overwrite=True)
         return _kurt_rows(c[:, 16:], opt, floor, inplace=True)
     kq = np.empty((nodes, 3))
     t = np.empty((nodes, m), dtype=np.complex128)
