@@ -280,7 +280,7 @@ def test_a_deferred_piece_runs_at_the_callers_fill_point_only():
 
 
 def test_the_trend_bands_in_two_parts_are_the_trend_of_all_bands():
-    """The severity's trend bands are computed in two parts (the widest beside the detection,
+    """The severity's trend bands are computed in two parts (the two widest beside the detection,
     the others at the speed stage's fill point): merged, they are the one call's result, band
     for band, in the configuration's order."""
     from bearingdiag.diagnose import pipeline
@@ -294,8 +294,8 @@ def test_the_trend_bands_in_two_parts_are_the_trend_of_all_bands():
     assert len(bands_hz) == 4
     widest = pipeline._trend_part(bands_hz, prep.fs, widest=True)
     rest = pipeline._trend_part(bands_hz, prep.fs, widest=False)
-    # at 20 kHz ENV4 (5-40 kHz) is cut at 10 kHz: ENV3 (0.5-10 kHz) is the widest
-    assert list(widest) == ["ENV3"] and set(rest) == {"ENV1", "ENV2", "ENV4"}
+    # at 20 kHz ENV4 (5-40 kHz) is cut at 10 kHz: ENV3 (0.5-10 kHz) is the widest, then ENV4
+    assert list(widest) == ["ENV3", "ENV4"] and set(rest) == {"ENV1", "ENV2"}
     merged = pipeline._merged_trend(
         bands_hz, pipeline._trend(prep, opts, rest), pipeline._trend(prep, opts, widest)
     )

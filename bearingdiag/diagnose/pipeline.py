@@ -165,8 +165,8 @@ def analyze(
         # speed stage's drift search (a Deferred piece, beside the trend bands' part)
         white = (whitened_ahead(prep.spectrum) if {"cpw", "kurtogram-cpw"} & set(opts.bands)
                  else contextlib.nullcontext())  # fmt: skip
-        # the severity's trend bands but the widest: on this thread where it would wait for
-        # the second one (the speed stage's drift search); the widest beside the detection
+        # the severity's trend bands but the two widest: on this thread where it would wait
+        # for the second one (the speed stage's drift search); the widest beside the detection
         bands_hz = _trend_bands(severity, opts)
         rest = Deferred(_trend, prep, opts, _trend_part(bands_hz, prep.fs, widest=False))
         try:
@@ -214,16 +214,23 @@ def _trend_bands(
         return None
 
 
+#: the trend bands computed beside the detection, the widest first (the others at the speed
+#: stage's fill point): the detection leaves the second thread ~6 ms idle after the widest
+#: alone, where the speed stage's fill point had no time to spare (session 23's thread-CPU
+#: timeline)
+_SIDE_TREND_BANDS = 2
+
+
 def _trend_part(
     bands_hz: Mapping[str, tuple[float, float]] | None, fs: float, *, widest: bool
 ) -> dict[str, tuple[float, float]] | None:
-    """The widest of the trend bands below Nyquist (the costliest: its analytic signal is the
-    longest), or the others; None as ``bands_hz`` is."""
+    """The :data:`_SIDE_TREND_BANDS` widest of the trend bands below Nyquist (the costliest:
+    their analytic signals are the longest), or the others; None as ``bands_hz`` is."""
     if bands_hz is None:
         return None
     width = {nm: min(hi, fs / 2) - lo for nm, (lo, hi) in bands_hz.items()}
-    top = max(width, key=width.__getitem__, default=None)
-    return {nm: b for nm, b in bands_hz.items() if (nm == top) == widest}
+    top = set(sorted(width, key=width.__getitem__, reverse=True)[:_SIDE_TREND_BANDS])
+    return {nm: b for nm, b in bands_hz.items() if (nm in top) == widest}
 
 
 def _trend(
@@ -298,9 +305,10 @@ def _analyze_at_speed(
     ``ind``: the indicators started ahead (:func:`~bearingdiag.diagnose.assemble.indicator_block`
     on a :class:`_Side`), else computed with the other record-only stages; ``trend``: the
     trend bands resolved ahead (:func:`_trend_bands`) and the :class:`Deferred` trend of all
-    but the widest (:func:`_trend_part`), else all computed with the other record-only stages.
+    but the widest ones (:func:`_trend_part`), else all computed with the other record-only
+    stages.
 
-    The other record-only stages (ISO zone, the widest trend band) start on the second thread
+    The other record-only stages (ISO zone, the widest trend bands) start on the second thread
     once the bands are chosen: the detection then runs here beside them, while that thread
     would otherwise be idle (during the speed stage it searches the speed's drift, during the
     band stage it computes the side bands; diagnose/_threads.py)."""
