@@ -123,6 +123,20 @@ class _Responses:
         # shared by the threads of an analysis (and cached across analyses): only read
         self.half.setflags(write=False)
         self._half32: np.ndarray | None = None
+        self._full32: np.ndarray | None = None
+
+    def full32(self) -> np.ndarray:
+        """The three prototypes' full n-bin spectra P_s in single precision (complex64, rows
+        as :attr:`half`; P[n − j] = conj P[j]), made once and only read: the single-precision
+        tree multiplies by views of them (:class:`~bearingdiag.dsp._kurtogram_tree._LevelFilters`)."""
+        if self._full32 is None:
+            n, nh = self.n, self.n // 2
+            full = np.empty((3, n), dtype=np.complex64)
+            full[:, : nh + 1] = self.half
+            full[:, nh + 1 :] = np.conj(self.half[:, 1 : n - nh][:, ::-1])
+            full.setflags(write=False)
+            self._full32 = full
+        return self._full32
 
     def _halves(self, dtype) -> np.ndarray:
         """The half-spectra in ``dtype`` (complex64: a copy, made once)."""
@@ -154,6 +168,12 @@ class _Responses:
             dst = out[cnt_lo:]
             np.multiply(seg[:rest], np.conj(c), out=dst)
             np.conjugate(dst, out=dst)
+
+    def unit(self, name: str) -> tuple[int, int, complex]:
+        """Filter ``name``'s prototype row, the shift of its bins (bin l of level k sits at
+        P[2^k·l − shift], modulo n) and its constant C (|C| = 1)."""
+        row, nu24, const = _FILTER_SPEC[name]
+        return row, nu24 * self.n // 24, complex(const)
 
     def get(
         self,

@@ -89,7 +89,16 @@ class _LevelFilters:
     responses are level k's every other bin: each level's is a contiguous copy of a stride-2
     slice of the level before, rather than a gather with stride 2^k from the full spectrum
     (the same products, bit for bit, fetched in cache order; issue 16). Only the current
-    level's arrays are kept, from level ``_LF_FROM`` on."""
+    level's arrays are kept, from level ``_LF_FROM`` on.
+
+    In single precision (complex64, :attr:`unit`) :meth:`rows` gives the responses without
+    their constant factor C·scale (|C| = 1, scale ½ for the binary split and ⅓ for the
+    ternary one): the kurtosis of a node is that of any multiple of its signal, so the tree
+    carries its spectra without those factors and compares the node's power with the floor
+    scaled by them (:func:`_unit_floor`). Level 0's responses are then views of the
+    prototypes' spectra (:meth:`_Responses.full32`) and no level's are multiplied out: the
+    products with C·scale were 4.4 ms of the raw kurtogram's 37 (session 23); the map moves
+    by float32 rounding."""
 
     _KINDS: ClassVar[dict[str, tuple[tuple[str, ...], float]]] = {
         "binary": (("h", "g"), 0.5),
@@ -99,6 +108,9 @@ class _LevelFilters:
     def __init__(self, resp: _Responses, dtype) -> None:
         self._resp, self._dtype = resp, dtype
         self._cur: dict[str, tuple[int, np.ndarray]] = {}
+        self._ucur: dict[str, tuple[int, list[np.ndarray]]] = {}
+        #: the responses of :meth:`rows` are without their factor C·scale
+        self.unit = np.dtype(dtype) == np.complex64
 
     def get(self, kind: str, k: int) -> np.ndarray:
         """The responses (rows: h, g or h1, h2, h3) on the n/2^k bins of level k."""
@@ -120,29 +132,65 @@ class _LevelFilters:
         return r
 
     def rows(self, kind: str, k: int, q: int):
-        """Level k's responses as one (q, n/2^k/q) array per filter, for :func:`_fold`: at
-        level 0 in single precision built one filter at a time (:class:`_LazyRows`: the
-        largest responses are not all held at once), else views of :meth:`get`."""
-        names, scale = self._KINDS[kind]
-        if k == 0 and self._dtype == np.complex64:
-            return _LazyRows(self._resp, names, scale, q, self._dtype)
+        """Level k's responses as q parts of n/2^k/q bins per filter, for :func:`_fold`: with
+        :attr:`unit` without their factor C·scale (:meth:`_unit_rows`), else views of
+        :meth:`get`."""
+        names, _ = self._KINDS[kind]
+        if self.unit:
+            return self._unit_rows(kind, names, k, q)
         r = self.get(kind, k)
         return r.reshape(len(names), q, r.shape[1] // q)
 
-
-class _LazyRows:
-    """Level 0's response of each filter, as a (q, n/q) array built when indexed."""
-
-    def __init__(self, resp: _Responses, names, scale: float, q: int, dtype) -> None:
-        self._resp, self._names, self._scale, self._q, self._dtype = resp, names, scale, q, dtype
-
-    def __len__(self) -> int:
-        return len(self._names)
-
-    def __getitem__(self, f: int) -> np.ndarray:
+    def _unit_rows(self, kind: str, names: tuple[str, ...], k: int, q: int) -> list:
+        """Per filter its q parts of level k's responses without C·scale: at level 0 views of
+        the prototypes' spectra (a part that wraps past bin n − 1 copied), from level 1 on
+        one contiguous array per filter, level k + 1's every other bin of level k's."""
+        full = self._resp.full32()
         n = self._resp.n
-        row = self._resp.get(self._names[f], 0, self._scale, out=np.empty(n, self._dtype))
-        return row.reshape(self._q, n // self._q)
+        if k == 0:
+            m = n // q
+            out = []
+            for name in names:
+                row, shift, _ = self._resp.unit(name)
+                p_row = full[row]
+                parts = []
+                for p in range(q):
+                    a = (p * m - shift) % n
+                    wraps = a + m > n
+                    parts.append(np.concatenate((p_row[a:], p_row[: a + m - n])) if wraps
+                                 else p_row[a : a + m])  # fmt: skip
+                out.append(parts)
+            return out
+        cur = self._ucur.pop(kind, None)
+        if cur is None or cur[0] > k:
+            arrs = [self._unit_level(full[self._resp.unit(nm)[0]], nm, k) for nm in names]
+        else:
+            kk, arrs = cur
+            while kk < k:
+                arrs = [np.ascontiguousarray(a[::2]) for a in arrs]
+                kk += 1
+        self._ucur[kind] = (k, arrs)
+        return [a.reshape(q, a.size // q) for a in arrs]
+
+    def _unit_level(self, p_row: np.ndarray, name: str, k: int) -> np.ndarray:
+        """P_row[(2^k·l − shift) mod n] for the n/2^k bins l of level k (two strided runs)."""
+        _, shift, _ = self._resp.unit(name)
+        n, step = self._resp.n, 2**k
+        cnt = n // step
+        l_wrap = min(-(-shift // step), cnt)
+        out = np.empty(cnt, dtype=np.complex64)
+        out[:l_wrap] = p_row[n - shift :: step][:l_wrap]
+        out[l_wrap:] = p_row[step * l_wrap - shift :: step][: cnt - l_wrap]
+        return out
+
+
+def _unit_floor(floor: float, opt: str, lf: _LevelFilters | None, mag: float) -> float:
+    """The floor of a node's mean power (kurt2: E|c|²; kurt1: E|c|) for spectra carried
+    without the factors of magnitude ``mag`` (:class:`_LevelFilters`'s :attr:`unit`), or
+    ``floor`` itself."""
+    if lf is None or not lf.unit:
+        return floor
+    return floor / (mag * mag) if opt == "kurt2" else floor / mag
 
 
 _STACK_MAX = 2**20  # above this many samples per level, the memory-lean (chunked) path
@@ -178,15 +226,15 @@ def _fold_chunked(s3: np.ndarray, resp: _Responses, name: str, k: int, scale: fl
 def _fold(s3: np.ndarray, r) -> np.ndarray:
     """out[i, f] = Σ_p s3[i, p]·r[f, p]: each filter's response times the parent spectrum,
     folded for the decimation. In double by ``einsum`` (the reference values); in single by
-    multiply-adds, about twice as fast, one filter at a time (``r`` may then be
-    :class:`_LazyRows`)."""
+    multiply-adds, about twice as fast, one filter at a time (``r[f][p]``: filter f's part p,
+    :meth:`_LevelFilters.rows`)."""
     if s3.dtype == np.complex128:
         return np.einsum("ipm,fpm->ifm", s3, r)
     nodes, q, m = s3.shape
     out = np.empty((nodes, len(r), m), dtype=s3.dtype)
     tmp = np.empty((nodes, m), dtype=s3.dtype)
     for f in range(len(r)):
-        rf = r[f]  # (q, m); built here when ``r`` is a :class:`_LazyRows`
+        rf = r[f]  # (q, m), or q arrays of m
         np.multiply(s3[:, 0], rf[0], out=out[:, f])
         for p in range(1, q):
             np.multiply(s3[:, p], rf[p], out=tmp)
@@ -239,6 +287,7 @@ def _binary_level(
         _detail_phase(ad[i : i + per, 1, :])
     spec_next = ad.reshape(2 * nodes, m)
     if not lean:
+        floor = _unit_floor(floor, opt, lf, 0.5 ** (k + 1))
         c = ifft_rows(spec_next, workers)
         ka = _kurt_rows(c[0::2, 16:], opt, floor, inplace=True)
         kd = _kurt_rows(c[1::2, 15:], opt, floor, inplace=True)
@@ -273,6 +322,7 @@ def _ternary_level(
         t = _fold(s3, r if lf is not None else r.reshape(3, 3, m))
         del r
         c = ifft_rows(t.reshape(3 * nodes, m), workers, overwrite=True)
+        floor = _unit_floor(floor, opt, lf, 0.5**k / 3)
         return _kurt_rows(c[:, 16:], opt, floor, inplace=True)
     kq = np.empty((nodes, 3))
     t = np.empty((nodes, m), dtype=np.complex128)
