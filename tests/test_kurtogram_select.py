@@ -37,7 +37,7 @@ def _double_choice(kg, eligible):
 
 @pytest.mark.parametrize("seed", [0, 1])
 def test_single_map_within_float32_error_and_same_choice(seed):
-    # 2^17 samples: the tree is computed in single precision (2^15 <= n <= 2^20)
+    # 2^17 samples: the tree is computed in single precision (2^14 <= n <= 2^20)
     x = impulses_through_resonance(2**17, seed=seed, sigma=2.0)
     elig = _above(2400.0)
     kg, best = kurtogram_select(x, FS, 5, eligible=elig)
@@ -96,7 +96,7 @@ def test_small_tree_in_double_and_no_eligible_cell():
     elig = _above(2400.0)
     kg, best = kurtogram_select(x, FS, 4, eligible=elig)
     ref = fast_kurtogram(x, FS, 4)
-    np.testing.assert_array_equal(kg.kwav, ref.kwav)  # below 2^15 samples: double
+    np.testing.assert_array_equal(kg.kwav, ref.kwav)  # below 2^14 samples: double
     assert best == _double_choice(ref, elig)
     assert kurtogram_select(x, FS, 4, eligible=lambda lv, i, nb: False)[1] is None
 

@@ -196,8 +196,10 @@ def _unit_floor(floor: float, opt: str, lf: _LevelFilters | None, mag: float) ->
 _STACK_MAX = 2**20  # above this many samples per level, the memory-lean (chunked) path
 _CHUNK = 2**18  # complex elements per chunk in the memory-lean path
 #: single precision (:func:`bearingdiag.dsp.kurtogram_select.kurtogram_select`) only for trees
-#: of at least this many samples (below, the gain is small) and at most ``_STACK_MAX``
-_SINGLE_MIN = 2**15
+#: of at least this many samples and at most ``_STACK_MAX``: below 2^14 the gain is small
+#: (from 2^14 on ~30 %: 16 896 samples 5.1 → 3.5 ms, 32 256 samples 9.0 → 6.6 ms; session
+#: 23, when the low band's tree of 32 400 samples went single)
+_SINGLE_MIN = 2**14
 
 
 def _kurt_spectra(rows: np.ndarray, drop: int, opt: str, floor: float, workers) -> np.ndarray:

@@ -1,7 +1,7 @@
 """The fast kurtogram's map in single precision and its most impulsive eligible cell.
 
 :func:`kurtogram_select` computes Antoni's fast kurtogram (:mod:`bearingdiag.dsp.kurtogram`) in
-complex64 (trees of 2^15 to 2^20 samples; the record's samples and rfft in single precision
+complex64 (trees of 2^14 to 2^20 samples; the record's samples and rfft in single precision
 too) and picks the most impulsive eligible cell of that map. Its K differs from the
 double-precision map's by float32 rounding: at most 3e-5 of |K| + 2 on any cell of the raw
 kurtograms of ten real records (the input of diagnose/bands.py, session 21; most of it on
@@ -34,7 +34,7 @@ def kurtogram_select(
     """The fast kurtogram and its most impulsive *eligible* cell, the map in single precision.
 
     The map is computed as :func:`fast_kurtogram` does, in single precision (complex64;
-    trees of 2^15 to 2^20 samples, else in double; module docstring for its error). The cell
+    trees of 2^14 to 2^20 samples, else in double; module docstring for its error). The cell
     selected is the first of equal maxima of the eligible cells in level-then-frequency
     order; ``best_level``/``best_fc_hz``/``best_kurtosis`` are the map's maximum over every
     cell.
