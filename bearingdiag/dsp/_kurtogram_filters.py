@@ -128,7 +128,8 @@ class _Responses:
     def full32(self) -> np.ndarray:
         """The three prototypes' full n-bin spectra P_s in single precision (complex64, rows
         as :attr:`half`; P[n − j] = conj P[j]), made once and only read: the single-precision
-        tree multiplies by views of them (:class:`~bearingdiag.dsp._kurtogram_tree._LevelFilters`)."""
+        tree multiplies by views of them
+        (:class:`~bearingdiag.dsp._kurtogram_tree._LevelFilters`)."""
         if self._full32 is None:
             n, nh = self.n, self.n // 2
             full = np.empty((3, n), dtype=np.complex64)
