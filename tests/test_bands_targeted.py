@@ -348,7 +348,8 @@ def test_the_rating_fits_sorted_rows_and_their_fit_is_the_unsorted_rows_fit(monk
         assert np.array_equal(region, np.sort(region, axis=1), equal_nan=True), "unsorted"
         shuffled = rng.permuted(region, axis=1)  # the rows in some spectral order
         got = orig(region, beta_max, **kw)
-        for a, b in zip(got, orig(shuffled, beta_max, **kw), strict=True):
+        unsorted = {k: v for k, v in kw.items() if k != "sorted_rows"}
+        for a, b in zip(got, orig(shuffled, beta_max, **unsorted), strict=True):
             assert np.array_equal(a, b, equal_nan=True)
         seen.append(region.shape[1])
         return got
@@ -370,3 +371,37 @@ def test_the_rating_fits_sorted_rows_and_their_fit_is_the_unsorted_rows_fit(monk
     # the shape of a clean row's law is found (Rayleigh: β = 2)
     _, beta = orig(np.sort(amp[:1, :400], axis=1), 4.0, interpolate=False)
     assert beta[0] == pytest.approx(2.0, abs=0.3)
+
+
+def test_a_sideband_no_carrier_makes_does_not_choose_the_band():
+    """review22 finding 5: the rating bounds each sideband by its carrier harmonic as the joint
+    test does (joint_lines.bound_sideband; a non-negative modulation never makes a sideband
+    stronger than its carrier). Of 8 noise cells, cell 2 holds weak 2·BSF harmonics and a
+    line 13 times their amplitude at 2·BSF + FTF, which no modulation of that train makes;
+    cell 5 a ball train with its ±FTF sidebands below its harmonics. With the bound the
+    rating picks cell 5 in every draw; compared as measured (the rating before), the foreign
+    line chose cell 2 in every draw."""
+    from dataclasses import replace as dc_replace
+
+    from bearingdiag.diagnose import detect
+    from bearingdiag.diagnose.targeted import _rate
+
+    f = characteristic_frequencies(load_bearing("skf-6205"), RPM)
+    specs = detect.family_specs(bpfo_hz=f.bpfo_hz, bpfi_hz=f.bpfi_hz, bdf_hz=2 * f.bsf_hz,
+                                ftf_hz=f.ftf_hz, shaft_hz=f.shaft_hz, test_cage=False)  # fmt: skip
+    ball = next(s for s in specs if s.fault == "ball")
+    res, n_a = 0.25, 3200
+    cfg = AnalysisConfig().detection
+    off = dc_replace(cfg, joint=dc_replace(cfg.joint, sideband_bound=False))
+    none = np.zeros(n_a, dtype=bool)
+    for seed in range(8):
+        amp = np.random.default_rng(seed).rayleigh(1.0 / np.sqrt(2.0), (8, n_a))  # λ = 1
+        for k in (1, 2, 3, 4):
+            amp[2, round(k * ball.f_hz / res)] = 3.0
+            amp[5, round(k * ball.f_hz / res)] = 4.5
+            for m in (-1, 1):
+                if k <= 2:
+                    amp[5, round((k * ball.f_hz + m * ball.f_mod_hz) / res)] = 4.0
+        amp[2, round((ball.f_hz + ball.f_mod_hz) / res)] = 40.0
+        assert _rate(amp, res, ball, cfg, none, none, f.shaft_hz)[0] == 5
+        assert _rate(amp, res, ball, off, none, none, f.shaft_hz)[0] == 2

@@ -209,7 +209,7 @@ def test_line_terms_read_every_line_at_once_as_one_at_a_time():
         avoid = rng.random(n) < 0.05
         want = _line_terms_one_line_at_a_time(amp, res, specs, grid, mod, avoid, shaft, cfg)
         geo = joint_lines._line_geometry(n, res, specs, grid, mod, cfg)
-        got = joint_lines._line_terms(amp, specs, geo, avoid, shaft, cfg)
+        got = joint_lines._line_terms(amp, specs, geo, avoid, shaft, cfg)[:2]
         same_nan = [(m, o, -1.0 if math.isnan(b) else b, a) for m, o, b, a in want[1]]
         assert [(m, o, -1.0 if math.isnan(b) else b, a) for m, o, b, a in got[1]] == same_nan
         for a, b in zip(got[0], want[0], strict=True):

@@ -370,17 +370,17 @@ def joint_test(
     # guard cells of a CFAR detector)
     avoid = exclude | shaft
     geo = _line_geometry(n, res, specs, grid, mod, cfg)
-    contrib, metas = _line_terms(amplitude, specs, geo, avoid, shaft, cfg)
+    contrib, metas, lams = _line_terms(amplitude, specs, geo, avoid, shaft, cfg)
     ib = _best(contrib, metas)
     # (only where the first sum shows something: below its null median nothing is there to
     # recover, and the second pass costs as much as the first)
     if fault in ("inner", "ball") and mod > 0 and _first_p(contrib, metas, ib, n_eff) < 0.5:
         own = _own_bins(fault, float(grid[ib]), mod, res, n, cfg.n_harmonics)
-        contrib, metas = _line_terms(amplitude, specs, geo, avoid | own, shaft, cfg)
+        contrib, metas, lams = _line_terms(amplitude, specs, geo, avoid | own, shaft, cfg)
         ib = _best(contrib, metas)
     f0 = float(grid[ib])
     bound_p = cfg.confirm_p if cfg.sideband_bound else None
-    power = _carrier_bound(contrib, metas, geo, shaft, bound_p, ib)
+    power = _carrier_bound(contrib, metas, lams, geo, amplitude, shaft, bound_p, ib, f0, mod)
     lines = []
     own_at = _own_positions(fault, f0, mod, cfg.n_harmonics)
     side_conf = fault == "inner" and mod > 0 and cfg.sideband_confirm

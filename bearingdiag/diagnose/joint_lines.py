@@ -84,13 +84,15 @@ def _line_terms(
     avoid: np.ndarray,
     shaft: np.ndarray,
     cfg: JointConfig,
-) -> tuple[list[np.ndarray], list[tuple[float, int, float, bool]]]:
-    """Each line's normalised power over the fundamental grid, and (multiple, order, floor
-    shape β, all masked) per line: the floor around the line without the ``avoid`` bins is
-    fitted by :func:`weibull_floor`, shaft bins count z = 1. The two bins of every line at
-    every grid fundamental are read at once from the lines' normalised bins laid end to end
-    (issue 16: one gather instead of a dozen small array operations per line)."""
-    zs, zms, betas = [], [], []
+) -> tuple[list[np.ndarray], list[tuple[float, int, float, bool]], list[float]]:
+    """Each line's normalised power over the fundamental grid, (multiple, order, floor shape
+    β, all masked) per line, and each line's floor scale λ (NaN: no floor): the floor around
+    the line without the ``avoid`` bins is fitted by :func:`weibull_floor`, shaft bins count
+    z = 1. The two bins of every line at every grid fundamental are read at once from the
+    lines' normalised bins laid end to end (issue 16: one gather instead of a dozen small
+    array operations per line). λ and β are what :func:`_carrier_bound` needs to compare two
+    lines in amplitude."""
+    zs, zms, betas, lams = [], [], [], []
     for k in range(len(specs)):
         i_lo, i_hi, r_lo, r_hi = geo.i_lo[k], geo.i_hi[k], geo.r_lo[k], geo.r_hi[k]
         # the floor region without the line's own search range and the avoided bins (slices:
@@ -111,28 +113,83 @@ def _line_terms(
         zs.append(np.where(zm, 1.0, z))
         zms.append(zm)
         betas.append(beta)
+        lams.append(lam if lam > 0 else float("nan"))
     at = geo.j + geo.offset[:, None]
     all_masked = np.concatenate(zms)[at].all(axis=1)
     metas = [(s[0], s[1], b, bool(m)) for s, b, m in zip(specs, betas, all_masked, strict=True)]
     if len({z.dtype for z in zs}) == 1:
         z_all = np.concatenate(zs)
-        return list(z_all[at] + z_all[at + 1]), metas
+        return list(z_all[at] + z_all[at + 1]), metas, lams
     # lines of different precision (a float32 SES, a line without a floor): each its own
-    return [z[j] + z[j + 1] for z, j in zip(zs, geo.j, strict=True)], metas
+    return [z[j] + z[j + 1] for z, j in zip(zs, geo.j, strict=True)], metas, lams
 
 
 def _carrier_bound(
     contrib: list[np.ndarray],
     metas: list[tuple[float, int, float, bool]],
+    lams: list[float],
     geo: _Lines,
+    amplitude: np.ndarray,
     shaft: np.ndarray,
     noise_p: float | None,
     ib: int,
+    grid_f0: float = 0.0,
+    mod: float = 0.0,
 ) -> list[float]:
     """Each line's normalised power at grid fundamental ``ib``, a sideband's bounded by its
-    carrier's (``noise_p`` None: no bound). Read at ``ib`` only: the fundamental is chosen on
-    the unbounded sum, so the bound changes no other grid point's use.
+    carrier's (``noise_p`` None: no bound; :func:`bound_lines`). Read at ``ib`` only: the
+    fundamental is chosen on the unbounded sum, so the bound changes no other grid point's
+    use."""
+    out = np.array([float(c[ib]) for c in contrib])
+    if noise_p is None or not out.size:  # JointConfig.sideband_bound off: as measured
+        return [float(v) for v in out]
+    at = (np.array(geo.i_lo) + geo.j[:, ib])[:, None] + (0, 1)  # (lines, 2)
+    lines = [(m, o) for m, o, _, _ in metas]
+    beta = np.array([m[2] for m in metas], dtype=float)
+    f0 = float(grid_f0)
+    got = bound_lines(out, lines, amplitude[at], ~shaft[at], np.array(lams), beta, f0, mod, noise_p)
+    return [float(v) for v in got]
 
+
+def bound_lines(
+    power: np.ndarray,
+    lines: list[tuple[float, int]],
+    a2: np.ndarray,
+    live2: np.ndarray,
+    lams: np.ndarray,
+    betas: np.ndarray,
+    f0: np.ndarray | float,
+    mod: float,
+    noise_p: float,
+) -> np.ndarray:
+    """A family's line powers with every sideband bounded by its carrier harmonic: the one
+    rule of the joint test (:func:`_carrier_bound`) and of the targeted band's rating
+    (:func:`bearingdiag.diagnose.targeted._rate`), on arrays of any shape (L, ...).
+
+    Parameters
+    ----------
+    power : ndarray (L, ...)
+        The L lines' normalised powers at the fundamental ``f0`` (one per cell in the rating).
+    lines : list of (multiple, order)
+        The L lines (:func:`~bearingdiag.diagnose.joint.family_lines`).
+    a2, live2 : ndarray (L, ..., 2)
+        Each line's two SES bins: amplitudes, and not shaft bins.
+    lams, betas : ndarray (L, ...)
+        Each line's Weibull floor.
+    f0 : float or ndarray (...)
+        The fundamental the lines are read at.
+    mod : float
+        The sideband spacing.
+    noise_p : float
+        Probability that a line's noise amplitude exceeds its allowance √g, g the
+        (1 − ``noise_p``) quantile of Gamma(2, 1).
+
+    Returns
+    -------
+    ndarray (L, ...)
+
+    Notes
+    -----
     A defect's impact train p(t) (lines P_k at k·f) is amplitude-modulated by a periodic,
     **non-negative** weight q(t) — the load zone, the transmission path; the squared envelope
     is an energy — so the SES line at k·f + m·f_mod is P_k·Q_m, and |Q_m| ≤ Q_0 for any
@@ -141,25 +198,23 @@ def _carrier_bound(
     inner race and of a rolling element; McFadden & Smith, JSV 96 (1984) 69). Jitter smears
     a carrier and its sidebands alike (the line at k·f + m·f_mod carries harmonic k's phase).
     Measured, each of the two amplitudes carries the floor's noise: √z_sb ≤ √z_c + |n_c| +
-    |n_sb|, and a line's noise amplitude over its two bins exceeds √g, g the (1 − ``noise_p``)
-    quantile of Gamma(2, 1) (the null of a line's power), with probability ``noise_p``. So a
-    sideband counts at most (√z_c + 2√g)²: power beyond it is another line, not the
-    family's — in CWRU outer-race records the rotating-load comb k·BPFO ± m·f_s, one of whose
-    members lies on a ball family's 2·BSF ± FTF. The bound is min(z_sb, ·), stochastically
-    smaller than z_sb, so the Gamma null of the sum stays conservative. Where the carrier's
-    bins are shaft bins (z = 1, no evidence) or the carrier is not read (beyond the SES), its
-    power is unknown and the sideband is kept as it is.
+    |n_sb|, and a line's noise amplitude over its two bins exceeds √g with probability
+    ``noise_p``. So a sideband counts at most (√z_c + 2√g)²: power beyond it is another
+    line, not the family's — in CWRU outer-race records the rotating-load comb k·BPFO ±
+    m·f_s, one of whose members lies on a ball family's 2·BSF ± FTF. The bound is
+    min(z_sb, ·), stochastically smaller than z_sb, so the Gamma null of the sum stays
+    conservative. Where the carrier's bins are shaft bins (z = 1, no evidence) or the carrier
+    is not read (beyond the SES), its power is unknown and the sideband is kept as it is.
+    (The comparison is of normalised powers z = (a/λ)^β, each line in its own floor: exact
+    only for equal floors with β = 2; review22 finding 4, docs/methods.md §6.)
     """
-    carrier = {(m, o): i for i, (m, o, _, _) in enumerate(metas) if o == 0}
-    out = [float(c[ib]) for c in contrib]
-    if noise_p is None:  # JointConfig.sideband_bound off: every line as measured
+    out = np.array(power, dtype=float)
+    index = {ln: i for i, ln in enumerate(lines)}
+    pairs = [(i, index[(m, 0)]) for i, (m, o) in enumerate(lines) if o and (m, 0) in index]
+    if not pairs:
         return out
-    allow = 2.0 * math.sqrt(gamma_isf(noise_p, 2))
-    for i, (mult, order, _, _) in enumerate(metas):
-        c = carrier.get((mult, 0))
-        if order == 0 or c is None:
-            continue
-        j0 = geo.i_lo[c] + int(geo.j[c, ib])
-        if not (shaft[j0] or shaft[min(j0 + 1, shaft.size - 1)]):
-            out[i] = min(out[i], (math.sqrt(out[c]) + allow) ** 2)
+    sb, car = (np.array(v) for v in zip(*pairs, strict=True))
+    cap = (np.sqrt(out[car]) + 2.0 * math.sqrt(gamma_isf(noise_p, 2))) ** 2
+    known = live2[car].all(axis=-1)  # the carrier's bins are evidence (not shaft bins)
+    out[sb] = np.where(known, np.minimum(out[sb], cap), out[sb])
     return out

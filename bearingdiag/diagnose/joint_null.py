@@ -96,7 +96,7 @@ def _median_q90(vals: np.ndarray) -> tuple[float, float]:
 
 
 def weibull_floor_rows(
-    vals: np.ndarray, beta_max: float = 2.0, *, interpolate: bool = True
+    vals: np.ndarray, beta_max: float = 2.0, *, interpolate: bool = True, sorted_rows: bool = False
 ) -> tuple[np.ndarray, np.ndarray]:
     """:func:`weibull_floor` of each row of a 2-D array at once: the same shape law through the
     median and the 90 % quantile (numpy's :func:`numpy.quantile`, ``method`` "linear" or
@@ -116,6 +116,10 @@ def weibull_floor_rows(
         gives what :func:`weibull_floor` gives for it); False: the order statistics at or
         below them (ranks ⌊(n−1)·q⌋, numpy's "lower" method), which the targeted band's
         rating uses (methods.md §4 item 6).
+    sorted_rows : bool
+        Every row is sorted ascending (the rating sorts them, NaN last): with ``interpolate``
+        False the order statistics of a clean row are read off at ranks ⌊(n−1)·q⌋, numpy's
+        "lower" quantiles without a second partition (the same values; issue 16).
 
     Returns
     -------
@@ -129,8 +133,15 @@ def weibull_floor_rows(
     method = "linear" if interpolate else "lower"
     m, q = np.full(rows, np.nan), np.full(rows, np.nan)
     # every value finite and positive (a NaN makes the minimum NaN and the maximum not finite)
-    clean = (vals.min(axis=1) > 0) & np.isfinite(vals.max(axis=1))
-    if np.any(clean):
+    if sorted_rows and not interpolate:  # ascending, NaN last: the ends decide
+        clean = (vals[:, 0] > 0) & np.isfinite(vals[:, -1])
+    else:
+        clean = (vals.min(axis=1) > 0) & np.isfinite(vals.max(axis=1))
+    if sorted_rows and not interpolate and np.any(clean):
+        ranks = [math.floor((n - 1) * q_) for q_ in (0.5, 0.9)]
+        v = vals if clean.all() else vals[clean]
+        m[clean], q[clean] = v[:, ranks[0]].astype(float), v[:, ranks[1]].astype(float)
+    elif np.any(clean):
         v = vals if clean.all() else vals[clean]
         # numpy's quantile; the order statistics are exact in the input's precision (float32
         # SES), the interpolation runs in float64 as weibull_floor's does

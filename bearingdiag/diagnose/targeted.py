@@ -139,10 +139,16 @@ def _rate(
     (:meth:`~bearingdiag.diagnose.joint.JointStatistic.passes`: without its strongest line,
     and by its series — the harmonics, the ball's read with and without its BSF line, the inner
     race's harmonics with its ±f_s sidebands at non-integer orders; methods.md §6), computed
-    by the same code (:func:`~bearingdiag.diagnose.joint._summarise`). Left out, a rating and
-    not the test: the second pass with the family's own sidebands out of the floor, and the
-    mirror test. The lines counted are the same in every cell, so the cells are visited in
-    decreasing order of their sum (increasing p) and the first confirmed one is the best."""
+    by the same code (:func:`~bearingdiag.diagnose.joint._summarise`). Each sideband counts
+    at most what its carrier harmonic allows, the joint test's bound
+    (:func:`~bearingdiag.diagnose.joint_lines.bound_sideband` on the (lines, cells) powers at
+    each cell's fundamental, chosen on the unbounded sum as in the test;
+    ``JointConfig.sideband_bound``): a line at 2·BSF ± FTF that no modulation of the
+    carrier makes does not choose the band it is rated in. Left out, a rating and not the
+    test: the second pass with the family's own sidebands out of the floor, and the mirror
+    test. The lines counted are the same in every cell, so the cells are visited in
+    decreasing order of their bounded sum (increasing p) and the first confirmed one is the
+    best."""
     from bearingdiag.diagnose.joint import LineTerm, _off_comb, _summarise, family_lines
     from bearingdiag.diagnose.joint_null import weibull_floor_rows
 
@@ -161,6 +167,8 @@ def _rate(
     n_eff = max(1.0, max((k * (f_hi - f_lo)) / res + 1.0 for k, _ in lines))
     c = np.empty((len(lines), rows, grid.size))
     betas = np.empty((len(lines), rows))
+    lams = np.empty((len(lines), rows))
+    at = np.empty((len(lines), grid.size), dtype=int)  # each line's first bin per fundamental
     masked = np.zeros(len(lines), dtype=bool)
     for j, (k, o) in enumerate(lines):
         lo_hz, hi_hz = k * f_lo + o * mod, k * f_hi + o * mod
@@ -177,7 +185,8 @@ def _rate(
         # row (a fit 1.7–3.6× faster on 46 rows of 107–897 bins; issue 16)
         region = amp[:, idx]  # fancy indexing copies: sort the copy in place
         region.sort(axis=1)
-        lam, betas[j] = weibull_floor_rows(region, jc.beta_max, interpolate=False)
+        lam, betas[j] = weibull_floor_rows(region, jc.beta_max, interpolate=False, sorted_rows=True)
+        lams[j] = np.where(lam > 0, lam, np.nan)
         del region
         seg = amp[:, i_lo : i_hi + 2]
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -186,12 +195,22 @@ def _rate(
         z[:, zm] = 1.0
         b = np.clip(np.floor((k * grid + o * mod) / res).astype(int) - i_lo, 0, seg.shape[1] - 2)
         c[j] = z[:, b] + z[:, b + 1]
+        at[j] = i_lo + b
         masked[j] = bool(np.all(zm[b]))
     if masked.all():
         return 0, 0.0, None
     total = c[~masked].sum(axis=0)  # (rows, grid): the sum over the lines that count
     ib = np.argmax(total, axis=1)
-    s_best = total[np.arange(rows), ib]
+    # each line's power at its cell's fundamental, a sideband's bounded by its carrier's as
+    # the joint test bounds it (one rule: joint_lines.bound_sideband), the fundamental chosen
+    # on the unbounded sum as there
+    r_all = np.arange(rows)
+    power = c[:, r_all, ib]  # (lines, rows)
+    if jc.sideband_bound:
+        power = _bounded(
+            power, amp, at[:, ib], lams, betas, lines, shaft, grid[ib], mod, jc.confirm_p
+        )
+    s_best = power[~masked].sum(axis=0)
     side_conf = spec.fault == "inner" and mod > 0 and jc.sideband_confirm
     top_cell: tuple[int, float] | None = None  # the strongest cell, confirmed or not
     for r in np.argsort(-s_best, kind="stable"):
@@ -202,7 +221,7 @@ def _rate(
                 order=o,
                 expected_hz=k * spec.f_hz + o * mod,
                 at_hz=k * f0 + o * mod,
-                power=float(c[j, r, ib[r]]),
+                power=float(power[j, r]),
                 beta=float(betas[j, r]),
                 masked=bool(masked[j]),
                 confirms=bool(side_conf and o != 0 and _off_comb(k * f0, shaft_hz, tol, g * res)),
@@ -217,6 +236,30 @@ def _rate(
         if st.p_without_strongest < jc.confirm_p and st.p_confirm < jc.confirm_p:
             return int(r), st.log10_p, top_cell
     return 0, 0.0, top_cell
+
+
+def _bounded(
+    power: np.ndarray,
+    amp: np.ndarray,
+    at: np.ndarray,
+    lams: np.ndarray,
+    betas: np.ndarray,
+    lines: list[tuple[float, int]],
+    shaft: np.ndarray,
+    f0: np.ndarray,
+    mod: float,
+    noise_p: float,
+) -> np.ndarray:
+    """The lines' powers (lines, rows) at each cell's fundamental ``f0`` (rows) with every
+    sideband bounded as the joint test bounds it
+    (:func:`~bearingdiag.diagnose.joint_lines.bound_lines`, all lines and cells at once):
+    ``at`` (lines, rows) the first of each line's two bins, ``lams``/``betas`` (lines, rows)
+    its floor in each cell."""
+    from bearingdiag.diagnose.joint_lines import bound_lines
+
+    two = np.stack((at, at + 1), axis=-1)  # (lines, rows, 2)
+    a2 = amp[np.arange(power.shape[1])[None, :, None], two]
+    return bound_lines(power, lines, a2, ~shaft[two], lams, betas, f0, mod, noise_p)
 
 
 def select_cell(
