@@ -150,7 +150,6 @@ def _rate(
     decreasing order of their bounded sum (increasing p) and the first confirmed one is the
     best."""
     from bearingdiag.diagnose.joint import LineTerm, _off_comb, _summarise, family_lines
-    from bearingdiag.diagnose.joint_null import weibull_floor_rows
 
     jc = cfg.joint
     rows, n_a = amp.shape
@@ -180,17 +179,10 @@ def _rate(
         idx = np.concatenate((np.arange(r_lo, i_lo), np.arange(i_hi + 1, r_hi + 1)))
         keep = idx[~avoid[idx]]
         idx = keep if keep.size >= 16 else idx
-        # each row sorted first: its order statistics are the same whatever the order of its
-        # values, and numpy's vectorised sort then leaves the quantile's partition a sorted
-        # row (a fit 1.7–3.6× faster on 46 rows of 107–897 bins; issue 16)
-        region = amp[:, idx]  # fancy indexing copies: sort the copy in place
-        region.sort(axis=1)
-        lam, betas[j] = weibull_floor_rows(region, jc.beta_max, interpolate=False, sorted_rows=True)
-        lams[j] = np.where(lam > 0, lam, np.nan)
-        del region
+        lams[j], betas[j] = _sorted_floor(amp[:, idx], jc.beta_max)
         seg = amp[:, i_lo : i_hi + 2]
         with np.errstate(divide="ignore", invalid="ignore"):
-            z = np.where(lam[:, None] > 0, (seg / lam[:, None]) ** betas[j][:, None], 1.0)
+            z = np.where(lams[j][:, None] > 0, (seg / lams[j][:, None]) ** betas[j][:, None], 1.0)
         zm = shaft[i_lo : i_hi + 2]
         z[:, zm] = 1.0
         b = np.clip(np.floor((k * grid + o * mod) / res).astype(int) - i_lo, 0, seg.shape[1] - 2)
@@ -236,6 +228,20 @@ def _rate(
         if st.p_without_strongest < jc.confirm_p and st.p_confirm < jc.confirm_p:
             return int(r), st.log10_p, top_cell
     return 0, 0.0, top_cell
+
+
+def _sorted_floor(region: np.ndarray, beta_max: float) -> tuple[np.ndarray, np.ndarray]:
+    """Each row's Weibull floor (λ, NaN where there is none; β) for the rating
+    (:func:`~bearingdiag.diagnose.joint_null.weibull_floor_rows` through the order statistics
+    at the median and 90 % ranks). ``region`` is a copy (fancy indexing) and is sorted in
+    place first: a row's order statistics are the same whatever the order of its values, and
+    sorted rows are read at their ranks directly (a fit 1.7–3.6× faster on 46 rows of
+    107–897 bins than numpy's quantile; issue 16)."""
+    from bearingdiag.diagnose.joint_null import weibull_floor_rows
+
+    region.sort(axis=1)
+    lam, beta = weibull_floor_rows(region, beta_max, interpolate=False, sorted_rows=True)
+    return np.where(lam > 0, lam, np.nan), beta
 
 
 def _bounded(
