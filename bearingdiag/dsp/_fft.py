@@ -101,7 +101,7 @@ def ifft_rows(a: np.ndarray, workers: int | None = None, *, overwrite: bool = Fa
 _NUMPY_TYPES = (np.dtype(np.complex64), np.dtype(np.complex128))
 
 
-def rfft_head(x: np.ndarray, keep: int) -> np.ndarray:
+def rfft_head(x: np.ndarray, keep: int, *, overwrite: bool = False) -> np.ndarray:
     """The first ``keep`` bins of ``scipy.fft.rfft(x)`` (x real, 1-D).
 
     Parameters
@@ -110,6 +110,9 @@ def rfft_head(x: np.ndarray, keep: int) -> np.ndarray:
         Real samples (float64, or float32: then in single precision, complex64 bins).
     keep : int
         Bins wanted, 1 <= keep <= x.size // 2 + 1.
+    overwrite : bool
+        ``x`` may be overwritten (the half-length transform then runs in its memory: the
+        same values, no array of the record's size beside it).
 
     Returns
     -------
@@ -120,10 +123,10 @@ def rfft_head(x: np.ndarray, keep: int) -> np.ndarray:
     keep = min(int(keep), m // 2 + 1)
     ctype = _COMPLEX.get(x.dtype)
     if not _by_half(m, keep) or ctype is None:
-        return sfft.rfft(x)[:keep]
+        return sfft.rfft(x, overwrite_x=overwrite)[:keep]
     half = m // 2
     z = np.ascontiguousarray(x).view(ctype)  # z[t] = x[2t] + i x[2t+1]
-    zf = sfft.fft(z)
+    zf = sfft.fft(z, overwrite_x=overwrite)
     k = np.arange(keep)
     a = zf[k % half]
     b = np.conj(zf[(half - k) % half])

@@ -102,7 +102,7 @@ def _spectrum_of_envelope(
         spec = rfft_head(e * w, keep) if head else sfft.rfft(e * w)
         scale = float(np.sum(w))
     else:
-        spec = rfft_head(e, keep) if head else sfft.rfft(e, overwrite_x=own)
+        spec = rfft_head(e, keep, overwrite=own) if head else sfft.rfft(e, overwrite_x=own)
         scale = float(m)
     if keep is not None and keep < spec.size:
         spec = spec[:keep]
@@ -188,6 +188,21 @@ def _analytic_band_from_rfft(
     return z, fs * m / n, (f1, f2)
 
 
+def _squared_envelope(z: np.ndarray) -> np.ndarray:
+    """|z|² in double, ``z`` (a band signal the caller drops) overwritten: Re² + Im², the
+    squares in z's precision and their sum in double. In double precision the same numbers
+    as ``z.real**2 + z.imag**2``; from complex64 each square is rounded to float32 and their
+    sum is exact (a float32 rounding of it before session 23). The spectrum is taken in
+    double: the bins kept then equal a full rfft's to double rounding, as the streamed
+    analysis (diagnose/streaming.py) takes it without ``alpha_max_hz``."""
+    e = np.empty(z.shape, dtype=np.float64)
+    np.square(z.real, out=e)
+    im = z.imag
+    np.square(im, out=im)
+    e += im
+    return e
+
+
 def ses_from_rfft(
     spec: np.ndarray,
     n: int,
@@ -233,14 +248,11 @@ def ses_from_rfft(
     fs = V.positive(fs, "fs")
     window = V.choice(window, "window", WINDOWS)
     z, fs_z, bnd = _analytic_band_from_rfft(spec, int(n), fs, band_hz, True, dtype=dtype)
-    e = z.real**2
-    e += z.imag**2
-    # the spectrum in double: the bins kept then equal a full rfft's to double rounding, as
-    # the streamed analysis (diagnose/streaming.py) takes it without ``alpha_max_hz``
-    e = e.astype(np.float64, copy=False)
+    e = _squared_envelope(z)
     del z
     dc0 = float(np.mean(e))
-    k_env = float(np.mean(e * e) / (dc0 * dc0) - 2.0) if dc0 > 0 else 0.0
+    # Σe² by einsum: one pass, no product array beside e (and no BLAS: diagnose/_threads.py)
+    k_env = float(np.einsum("i,i->", e, e) / e.size / (dc0 * dc0) - 2.0) if dc0 > 0 else 0.0
     keep = None
     if alpha_max_hz is not None:
         keep = min(e.size // 2 + 1, int(alpha_max_hz * n / fs) + 2)
