@@ -206,6 +206,23 @@ class Either:
         return self._out
 
 
+class Once:
+    """``fn()``, computed by the first thread that asks (the other waits for it) and only
+    read then: the same code on the same inputs wherever it runs, so the same values."""
+
+    def __init__(self, fn: Callable[[], Any]) -> None:
+        self._fn: Callable[[], Any] | None = fn
+        self._out: Any = None
+        self._lock = threading.Lock()
+
+    def get(self) -> Any:
+        """``fn()``'s value (computed now if no thread has yet)."""
+        with self._lock:
+            if self._fn is not None:
+                self._out, self._fn = self._fn(), None
+            return self._out
+
+
 def fill() -> None:
     """Run the :class:`Deferred` pieces of the current lane not run yet, when called on the
     thread that started them (elsewhere, and outside a lane, nothing)."""
@@ -263,6 +280,7 @@ def run_inline() -> bool:
 __all__ = [
     "Deferred",
     "Either",
+    "Once",
     "SideThread",
     "fill",
     "inline_side_stages",

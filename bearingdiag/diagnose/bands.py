@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from bearingdiag.diagnose._threads import Deferred, Either, fill
+from bearingdiag.diagnose._threads import Deferred, Either, Once, fill
 from bearingdiag.diagnose.config import AnalysisConfig
 from bearingdiag.diagnose.random_part import (  # noqa: F401 (re-exported)
     RandomPart,
@@ -132,14 +132,18 @@ def candidate_bands(
     # wherever a piece runs, so the same values (issue 16)
     side_args = (spec, n, fs, f_max, shaft_hz, alpha_max, f_lo, f_lo_cpw, opts, families)
     white = _shared_white(spec) if {"kurtogram-cpw", "cpw"} & set(opts.bands) else None
+    w_input = (Once(lambda: _whitened_input(white.get(), n, fs, f_lo_cpw, opts))
+               if "kurtogram-cpw" in opts.bands else None)  # fmt: skip
     side = [
-        (nm, Either(_side_band, nm, white, *side_args))
+        (nm, Either(_side_band, nm, white, *side_args, w_input))
         for nm in _SIDE_ORDER
         if nm in opts.bands and (nm != "targeted" or families)
     ]
     raw: dict[str, Band] = {}
     kg_raw = kg_w = None
     try:
+        if w_input is not None:  # here: the second thread reaches its piece last, and this
+            w_input.get()  # one had ~10 ms to spare after the raw and low trees (session 23)
         if "kurtogram" in opts.bands:
             xk = _raw_kurtogram_input(spec, n, fs, f_lo, opts)
             raw["kurtogram"], kg_raw = _kurtogram_band(
@@ -250,17 +254,16 @@ def _side_band(
     f_lo_cpw: float,
     opts: AnalysisConfig,
     families: list[Any] | None = None,
+    w_input: Once | None = None,
 ) -> tuple[Band | None, Any]:
-    """One candidate band of :func:`candidate_bands` other than the raw and low kurtogram
-    bands (``kurtogram-cpw``, ``cpw``, ``targeted``) and, for ``kurtogram-cpw``, the
-    whitened record's kurtogram (else None); ``white``: the shared whitened spectrum."""
+    """A band of :func:`candidate_bands` but the raw and low ones (``kurtogram-cpw``,
+    ``cpw``, ``targeted``), and the whitened kurtogram for ``kurtogram-cpw`` (else None);
+    ``white``, ``w_input``: the shared whitened spectrum and kurtogram input."""
     if name == "kurtogram-cpw":
         # the kurtogram of the pre-whitened signal (discrete part removed): every band
         # above the cyclic frequencies examined is eligible (issue 14.2, methods.md §4)
-        band, kg_w = whitened_kurtogram_band(
-            spec, n, fs, f_max, alpha_max, f_lo_cpw, opts, white=white.get()
-        )
-        return band, kg_w
+        return whitened_kurtogram_band(spec, n, fs, f_max, alpha_max, f_lo_cpw, opts,
+                                       white=white.get(), xk=w_input and w_input.get())  # fmt: skip
     if name == "cpw":
         return _cpw_band(spec, n, fs, f_lo_cpw, alpha_max, white=white.get()), None
     if name == "targeted" and families:
@@ -490,6 +493,7 @@ def whitened_kurtogram_band(
     opts: AnalysisConfig,
     *,
     white: np.ndarray | None = None,
+    xk: np.ndarray | None = None,
 ) -> tuple[Band, Any]:
     """The fast-kurtogram band of the cepstrally pre-whitened record and its SES.
 
@@ -512,30 +516,35 @@ def whitened_kurtogram_band(
     opts : AnalysisConfig
     white : numpy.ndarray, optional
         :func:`whiten` of ``spec`` when the caller has it already (only read).
+    xk : numpy.ndarray, optional
+        :func:`_whitened_input` of ``white`` when the caller has it already (only read).
 
     Returns
     -------
     (Band, Kurtogram)
         The band is labelled ``"kurtogram-cpw"``; its SES is that of the whitened spectrum.
     """
+    white = whiten(spec) if white is None else white
+    xk = _whitened_input(white, n, fs, f_lo, opts) if xk is None else xk
+    band, kg = _kurtogram_band(xk, white, n, fs, f_max, alpha_max_hz, opts, f_lo)
+    return replace(band, method="kurtogram-cpw"), kg
+
+
+def _whitened_input(
+    white: np.ndarray, n: int, fs: float, f_lo: float, opts: AnalysisConfig
+) -> np.ndarray:
+    """The whitened record above ``f_lo``, its start: the whitened kurtogram's input, in
+    single precision as its map (a complex64 irfft takes half the time), ``white`` only read
+    (the pre-whitened band may read it at once). Band *selection* on a quarter of the raw
+    kurtogram's samples: the whitened record has no strong lines to resolve."""
     import scipy.fft as sfft
 
-    if white is None:
-        white = whiten(spec)
-    # the whitened record above f_lo in single precision (the kurtogram's map is computed in
-    # single precision: its input's rounding, ~1e-7, is below the map's own; a full-length
-    # irfft in complex64 takes half the time), built in one pass beside ``white``, which is
-    # only read (the pre-whitened band may read it at the same time on the other thread). Band
-    # *selection* on a quarter of the raw kurtogram's samples: the whitened record has no
-    # strong lines to resolve; the SES uses the whole record's whitened spectrum (its band
-    # lies above f_lo)
     i_lo = math.ceil(f_lo * n / fs)
     n_k = min(n, opts.kurtogram_max_samples // 4)
     xk = sfft.irfft(_above32(white, i_lo), n=n, overwrite_x=True)
     if n_k < n:  # the start only: the rest is not kept while the kurtogram runs
         xk = xk[:n_k].copy()
-    band, kg = _kurtogram_band(xk, white, n, fs, f_max, alpha_max_hz, opts, f_lo)
-    return replace(band, method="kurtogram-cpw"), kg
+    return xk
 
 
 def _z_bonferroni(m: int, alpha: float = 0.01) -> float:
