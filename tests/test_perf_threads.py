@@ -128,6 +128,24 @@ def _nothing():
     return contextlib.nullcontext()
 
 
+def test_once_computes_its_value_once_for_both_threads():
+    """_threads.Once (the whitened kurtogram's input, asked for by the calling thread and by
+    the second thread's piece): the first caller computes it, the other gets that array."""
+    calls = []
+
+    def fn():
+        calls.append(threading.get_ident())
+        return np.arange(5.0)
+
+    once = _threads.Once(fn)
+    got = []
+    t = threading.Thread(target=lambda: got.append(once.get()))
+    t.start()
+    mine = once.get()
+    t.join()
+    assert len(calls) == 1 and got[0] is mine
+
+
 def test_either_runs_where_it_is_reached_first():
     """An Either piece queued behind a busy lane is run by the caller when it asks first (and
     skipped on the lane's thread); one the lane started is waited for; the value and an
