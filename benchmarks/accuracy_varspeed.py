@@ -9,6 +9,9 @@ Run (from the repository root, a few minutes on 2 shared cores)::
     nice -n 10 python benchmarks/accuracy_varspeed.py --only tacholess \\
         --tacholess-seeds 8 9 11 12 --tracker-only
     nice -n 10 python benchmarks/accuracy_varspeed.py --only runs --run-seeds 5 6
+    # a machine whose speed varies: 72 records of 4 s a seed, ~4 min on 2 loaded cores
+    nice -n 10 python benchmarks/accuracy_varspeed.py --only machine --machine-seeds 0 1
+    nice -n 10 python benchmarks/accuracy_varspeed.py --only machine --machine-seeds 2 3  # held out
 
 Every record is simulated by ``bearingdiag.sim.run.simulate`` (SKF 6205, preset ``cwru6205``,
 10 s at 50 kHz) with a varying speed — run-up 600 → 2400 rpm or coast-down 2400 → 600 rpm over
@@ -26,11 +29,22 @@ error against the truth (tacho ≤ 0.1 %; tacholess ≤ 0.5 % on records with th
 and a residual unbalance, shaft harmonics present), and the cost of an order-domain analysis of
 10 s at 50 kHz against the constant-speed analysis of a 10 s record (target ≤ 2×), both timed in
 this process.
+
+The ``machine`` section (session 23) is what a train's or a drive's speed does to a healthy
+machine: 4 s at 50 kHz of an SKF 6205 and an NSK 6203ZZ at 1797 rpm and the railway axlebox
+FAG 807811 at 600 rpm (5000 N, 60 µm), the speed a ramp of +1 / −2 / +3 % or a run-up ±20 %
+about its mean, shaft harmonics along the true shaft angle at the bearing record's RMS
+(imbalance: 1× and the simulator's unbalance force; misalignment: 1×/2×/3× and the record
+modulated at 1×; harmonics 1–10 falling as 1/√k), the rpm stated 0, ±1, ±2 % off the mean, at
+the sensor floor and SNR 0 / −5 dB. Healthy records carry every shaft pattern at every speed; a
+healthy one called faulty is re-run at the constant mean speed, which tells a varying-speed
+false alarm from one the constant-speed analysis raises as well.
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 import time
 from pathlib import Path
@@ -72,7 +86,7 @@ def _curve_error(c: SpeedCurve, truth: SpeedCurve) -> float:
     return float(np.median(np.abs(c.rpm[inside] / truth.rpm_at(c.time_s[inside]) - 1)))
 
 
-SECTIONS = ("runs", "drift", "nonlinear", "tacholess", "cost")
+SECTIONS = ("runs", "drift", "nonlinear", "tacholess", "machine", "cost")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -89,6 +103,9 @@ def main(argv: list[str] | None = None) -> int:
         action="store_true",
         help="tacholess section: the tracker against the truth only, no analysis",
     )
+    ap.add_argument("--machine-seeds", type=int, nargs="+", default=[0],
+                    help="seeds of the machine section (default: 0; development seeds 0 1, "
+                         "held out: 2 3)")  # fmt: skip
     ap.add_argument("--only", choices=SECTIONS, action="append",
                     help="run only this section (repeatable; default: all)")  # fmt: skip
     args = ap.parse_args(argv)
@@ -102,6 +119,8 @@ def main(argv: list[str] | None = None) -> int:
         _nonlinear(args.seeds)
     if "tacholess" in only:
         _tacholess(args.tacholess_seeds, analyse=not args.tracker_only)
+    if "machine" in only:
+        _machine(args.machine_seeds)
     if "cost" in only:
         _cost()
     return 0
@@ -331,6 +350,124 @@ def _tacholess(seeds: list[int], *, analyse: bool = True) -> None:
         wrong = sum(v not in (f, "unknown") for f, v in verdicts)
         print(f"tacholess analyses: {wrong} wrong verdict(s) of {len(verdicts)} "
               "(\"unknown\" is not wrong)")  # fmt: skip
+
+
+#: the machine section's bearings at speeds of their use (the railway axlebox unit at 600 rpm,
+#: ≈ 105 km/h on 0.92 m wheels, loaded as in accuracy_sim's geometry group)
+MACHINE_GEOMETRIES = (
+    ("skf-6205", 1797.0, {}),
+    ("nsk-6203zz", 1797.0, {}),
+    ("fag-807811", 600.0, {"radial_load_n": 5000.0, "clearance_um": 60.0}),
+)
+#: speed over the 4 s record as fractions of the mean: ramps of 1–3 % and a run-up
+MACHINE_PROFILES = (
+    ("ramp +1 %", 0.995, 1.005),
+    ("ramp −2 %", 1.01, 0.99),
+    ("ramp +3 %", 0.985, 1.015),
+    ("run-up ±20 %", 0.8, 1.2),
+)
+#: shaft-synchronous content: relative amplitudes of shaft harmonics 1, 2, … (RMS = the bearing
+#: record's), the unbalance force of the simulator, the once/twice-per-revolution modulation
+MACHINE_SHAFT = {
+    "imbalance": ((1.0,), 5e-3, 0.0),
+    "misalignment": ((0.5, 1.0, 0.3), 0.0, 0.2),
+    "harmonics 1–10": (tuple(1 / math.sqrt(k) for k in range(1, 11)), 0.0, 0.0),
+}
+MACHINE_STATED = (0.0, 0.01, -0.01, 0.02, -0.02)
+#: SNR against the bearing record (None: the simulator's sensor floor only, strong lines)
+MACHINE_SNR = (None, 0.0, -5.0)
+
+
+def _machine_record(geom: int, prof: int, fault: str, shaft: str, snr: float | None, seed: int,
+                    constant: bool = False) -> tuple[np.ndarray, float, float]:  # fmt: skip
+    """One record of the machine section: the simulator's noise-free bearing signal at the
+    profile's speed (or constant at its mean), shaft harmonics along the true shaft angle at
+    the bearing record's RMS, misalignment's modulation of the whole record, white noise at
+    ``snr`` dB against the bearing record (None: the simulator's sensor floor). Returns
+    (x, fs, mean rpm)."""
+    from _sim_groups import shaft_lines
+
+    bearing, rpm, kw = MACHINE_GEOMETRIES[geom]
+    _, a, b = MACHINE_PROFILES[prof]
+    amps, unbalance, depth = MACHINE_SHAFT[shaft]
+    # the mean of a linear a → b ramp is (a + b) / 2 of the nominal rpm
+    mean = rpm * (a + b) / 2
+    r = simulate(bearing, mean, fault, duration_s=4.0, seed=400 + seed,
+                 rpm_profile=None if constant else f"{rpm * a:.4f}:{rpm * b:.4f}",
+                 unbalance_kg_m=unbalance, **({} if snr is None else {"noise_rms": 0.0}),
+                 **kw)  # fmt: skip
+    x = np.asarray(r.x, dtype=float)
+    t = np.arange(x.size) / r.fs
+    theta = t * mean / 60.0 if constant else _curve(r.truth).shaft_angle_rev(t)
+    rng = np.random.default_rng([seed, geom, prof, FAULTS.index(fault), 15, len(amps)])
+    ref = float(np.sqrt(np.mean(x * x)))
+    noise = rng.normal(0.0, 0.0 if snr is None else ref * 10 ** (-snr / 20), x.size)
+    if depth:
+        mod = 1 + depth * np.cos(2 * np.pi * theta + rng.uniform(0, 2 * np.pi))
+        x, noise = x * mod, noise * mod
+    return x + shaft_lines(theta, amps, rng, ref) + noise, float(r.fs), mean
+
+
+def _machine(seeds: list[int]) -> None:
+    """Healthy and faulty bearings on a machine whose speed varies (1–3 % ramps, a run-up)
+    with shaft-synchronous content (imbalance, misalignment, harmonics 1–10) and a stated rpm
+    0, ±1, ±2 % off the mean, at the sensor floor and SNR 0 / −5 dB. Healthy records carry
+    every shaft pattern at every speed; a healthy record called faulty is re-run at the
+    constant mean speed (its twin), which tells a varying-speed alarm from one the constant-speed
+    analysis raises too."""
+    print("\n#### Machine: speed varying within 4 s, shaft harmonics drifting with it, stated rpm "
+          f"off, seed(s) {', '.join(map(str, seeds))}")  # fmt: skip
+    print("| bearing | speed | fault | shaft lines | stated | SNR | verdict | "
+          "constant-speed twin |")  # fmt: skip
+    print("|---|---|---|---|---|---|---|---|")
+    rows = []
+    kw0 = {"severity": {"transmission": "none"}}
+    shafts = tuple(MACHINE_SHAFT)
+    for seed in seeds:
+        for gi, (bearing, _, _) in enumerate(MACHINE_GEOMETRIES):
+            for pi, (plabel, _, _) in enumerate(MACHINE_PROFILES):
+                # healthy with every shaft pattern, each fault with one (cycled over the seeds)
+                cases = [("none", sh) for sh in shafts] + [
+                    (f, shafts[(pi + fi + seed) % len(shafts)]) for fi, f in enumerate(FAULTS[:-1])
+                ]
+                for ci, (fault, shaft) in enumerate(cases):
+                    # every seed covers every stated error and SNR
+                    err = MACHINE_STATED[(2 * gi + pi + 2 * ci + seed) % len(MACHINE_STATED)]
+                    snr = MACHINE_SNR[(gi + pi + ci + seed) % len(MACHINE_SNR)]
+                    x, fs, mean = _machine_record(gi, pi, fault, shaft, snr, seed)
+                    rec = Recording(x=x, fs=fs, unit="m/s^2", source="sim")
+                    v = analyze(rec, bearing, rpm=mean * (1 + err), **kw0).diagnosis.fault
+                    twin = "–"
+                    if fault == "none" and v not in ("none", "unknown"):
+                        xc, _, _ = _machine_record(gi, pi, fault, shaft, snr, seed, True)
+                        recc = Recording(x=xc, fs=fs, unit="m/s^2", source="sim")
+                        twin = analyze(recc, bearing, rpm=mean * (1 + err), **kw0).diagnosis.fault
+                    rows.append((bearing, plabel, fault, v, twin))
+                    print(f"| {bearing} | {plabel} | {fault} | {shaft} | {100 * err:+.0f} % | "
+                          f"{'floor' if snr is None else f'{snr:g} dB'} | {v} | {twin} |",
+                          flush=True)  # fmt: skip
+    print("\n| bearing | fault | right | verdicts |")
+    print("|---|---|---|---|")
+    for bearing, _, _ in MACHINE_GEOMETRIES:
+        for fault in FAULTS:
+            sel = [rw for rw in rows if rw[0] == bearing and rw[2] == fault]
+            ok = sum(rw[3] == fault for rw in sel)
+            verdicts = ", ".join(f"{v} {sum(rw[3] == v for rw in sel)}"
+                                 for v in sorted({rw[3] for rw in sel}))  # fmt: skip
+            print(f"| {bearing} | {fault} | {ok}/{len(sel)} | {verdicts} |")
+    healthy = [rw for rw in rows if rw[2] == "none"]
+    fa = sum(rw[3] not in ("none", "unknown") for rw in healthy)
+    fa_twin = sum(rw[4] not in ("none", "unknown", "–") for rw in healthy)
+    # a false alarm the constant-speed twin also raises is not the varying speed's
+    fa_var = sum(rw[3] not in ("none", "unknown") and rw[4] in ("none", "unknown")
+                 for rw in healthy)  # fmt: skip
+    faulty = [rw for rw in rows if rw[2] != "none"]
+    found = sum(rw[3] == rw[2] for rw in faulty)
+    wrong = sum(rw[3] not in (rw[2], "none", "unknown") for rw in faulty)
+    print(f"\nmachine: false alarms on healthy {fa} of {len(healthy)}, {fa_var} of them where "
+          f"the constant-speed twin says none (target 0; {fa_twin} the twin raises too); "
+          f"faults found {found} of {len(faulty)}, wrong family {wrong}, unknown "
+          f"{sum(rw[3] == 'unknown' for rw in rows)} of {len(rows)}")  # fmt: skip
 
 
 def _cost() -> None:
