@@ -294,11 +294,17 @@ def order_band(
     transformed: the returned Band's ``alpha_hz``/``resolution_hz`` hold orders / the order
     resolution 1/n_rev (so the detector, given shaft frequency 1, reads orders).
 
-    ``whiten`` demodulates the cepstrally pre-whitened spectrum; the callers pass it for the
-    ``cpw`` band only. The ``kurtogram-cpw`` band (whose constant-speed SES is that of the
-    whitened spectrum) is read from the raw spectrum here: whitened, a slow 3 % parabolic
-    drift's ball fault read along the drift found was called "outer" in 2 of 2 seeds against
-    1 of 2 raw (docs/validation.md, variable speed), so the two stay as measured.
+    ``whiten`` demodulates the cepstrally pre-whitened spectrum; the callers
+    (``families.band_stage``, ``streaming``) pass it for the ``cpw`` band only, so the
+    ``kurtogram-cpw`` band, chosen on the whitened spectrum and read whitened at constant speed,
+    is read raw in orders. Session 17 kept that because whitened, a slow 3 % parabolic drift's
+    ball fault was called "outer" in 2 of 2 seeds against 1 of 2 raw (in session 23 both
+    readings find it in 2 of 2, every drift table identical). Session 23 found what
+    the raw reading costs (docs/methods.md §2a, "Which spectrum a band is read from"): below
+    the demodulation floor a healthy loaded bearing's varying-compliance lines dominate the raw
+    band, and the order spectrum of review 22's healthy 2 % ramp holds an FTF series there that
+    is called "ball" (read whitened: "none"; ``tests/test_order_domain_healthy_drift.py``, a
+    strict xfail until the callers pass ``whiten=True`` for it too).
     """
     from bearingdiag.dsp.envelope import _analytic_band_from_rfft
     from bearingdiag.dsp.order import squared_envelope_order_spectrum
