@@ -373,14 +373,16 @@ def test_the_rating_fits_sorted_rows_and_their_fit_is_the_unsorted_rows_fit(monk
     assert beta[0] == pytest.approx(2.0, abs=0.3)
 
 
-def test_a_sideband_no_carrier_makes_does_not_choose_the_band():
+@pytest.mark.parametrize("amplitude", [False, True])
+def test_a_sideband_no_carrier_makes_does_not_choose_the_band(amplitude):
     """review22 finding 5: the rating bounds each sideband by its carrier harmonic as the joint
     test does (joint_lines.bound_sideband; a non-negative modulation never makes a sideband
     stronger than its carrier). Of 8 noise cells, cell 2 holds weak 2·BSF harmonics and a
     line 13 times their amplitude at 2·BSF + FTF, which no modulation of that train makes;
     cell 5 a ball train with its ±FTF sidebands below its harmonics. With the bound the
     rating picks cell 5 in every draw; compared as measured (the rating before), the foreign
-    line chose cell 2 in every draw."""
+    line chose cell 2 in every draw. Both forms of the bound (normalised powers, the default;
+    amplitudes, ``sideband_bound_amplitude``)."""
     from dataclasses import replace as dc_replace
 
     from bearingdiag.diagnose import detect
@@ -393,6 +395,7 @@ def test_a_sideband_no_carrier_makes_does_not_choose_the_band():
     res, n_a = 0.25, 3200
     cfg = AnalysisConfig().detection
     off = dc_replace(cfg, joint=dc_replace(cfg.joint, sideband_bound=False))
+    cfg = dc_replace(cfg, joint=dc_replace(cfg.joint, sideband_bound_amplitude=amplitude))
     none = np.zeros(n_a, dtype=bool)
     for seed in range(8):
         amp = np.random.default_rng(seed).rayleigh(1.0 / np.sqrt(2.0), (8, n_a))  # λ = 1

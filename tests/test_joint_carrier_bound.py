@@ -14,12 +14,13 @@ of the ball family's 2·BSF sat on 2·BSF + FTF and made the ball family the ver
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
 
 from bearingdiag.bearing.geometry import bearing_from_sidecar
-from bearingdiag.diagnose.config import AnalysisConfig
+from bearingdiag.diagnose.config import AnalysisConfig, default_config
 from bearingdiag.diagnose.detect import DetectionConfig
 from bearingdiag.diagnose.joint import JointConfig, joint_test
 from bearingdiag.diagnose.pipeline import analyze
@@ -93,6 +94,76 @@ def test_a_load_zone_modulated_ball_train_keeps_its_sidebands():
     assert on >= off - 1, (on, off)
 
 
+def _two_floors(seed: int, a1: float, q: float = 0.8) -> np.ndarray:
+    """A ball train (harmonics 1–4 of 2·BSF at amplitude ``a1``, their ±FTF sidebands at
+    ``q``·``a1``: a non-negative modulation, |Q_1| ≤ Q_0) over two floors: below 134 Hz an
+    impulsive floor (Weibull magnitudes of shape 0.7, the unit Rayleigh floor's median), above
+    it Gaussian noise. The carrier 2·BSF = 141.09 Hz is normalised by a floor that reaches into
+    the impulsive part (a fitted shape β ≈ 0.9), its upper sideband 153.0 Hz by a Rayleigh
+    floor (β = 2): the two lines' normalised powers (a/λ)^β are on different scales."""
+    rng = np.random.default_rng(seed)
+    f = np.arange(N_BINS) * RES
+    z = (rng.normal(size=N_BINS) + 1j * rng.normal(size=N_BINS)) / math.sqrt(2)
+    low = f < 134.0
+    mag = rng.weibull(0.7, low.sum()) * math.log(2) ** (0.5 - 1 / 0.7)
+    z[low] = mag * np.exp(2j * np.pi * rng.random(low.sum()))
+    for k in (1, 2, 3, 4):
+        for m in (-1, 0, 1):
+            z[round((k * BDF + m * FTF) / RES)] += (
+                a1 * (1.0 if m == 0 else q) * np.exp(2j * np.pi * rng.random())
+            )
+    return np.abs(z)
+
+
+def test_a_modulated_train_keeps_its_sidebands_whatever_the_floors_under_its_lines():
+    """The bound on amplitudes (JointConfig.sideband_bound_amplitude; |Q_1| ≤ Q_0 is on the
+    lines' amplitudes, and each line is normalised by its own floor): a sideband at 0.8 of its
+    carrier's amplitude is within the bound wherever it sits, so in 30 noise draws no sideband
+    of a strong true ball train loses power (the allowance for the two lines' noise fails with
+    probability 1 % a pair). The default rule compares normalised powers — the carrier's
+    compressed by its heavy-tailed floor (z = (a/λ)^β with β < 1), the sideband's not — and
+    removes true sideband power in most draws (23 of 30; review22 finding 4: the carrier in
+    the sideband's normalisation was 0.65–3.12 × the z_c the rule uses)."""
+    off = JointConfig(sideband_bound=False)
+    exact = JointConfig(sideband_bound_amplitude=True)
+    cut = {"amplitude": 0, "normalised": 0}
+    for seed in range(30):
+        amp = _two_floors(200 + seed, a1=20.0)
+        raw = _ball(amp, off)
+        for name, st in (("amplitude", _ball(amp, exact)), ("normalised", _ball(amp))):
+            assert st.passes(P_LEVEL, CFG.joint.confirm_p)
+            pairs = zip(st.lines, raw.lines, strict=True)
+            cut[name] += any(a.power < b.power * (1 - 1e-12) for a, b in pairs)
+    assert cut["amplitude"] <= 1, cut
+    assert cut["normalised"] >= 15, cut  # what the exact form changes
+
+
+def test_the_bound_in_amplitude_is_the_rule_for_equal_gaussian_floors():
+    """Equal Rayleigh floors (β = 2, λ_c = λ_sb = λ: z = a²/λ²): the bound reads
+    √z_sb ≤ 1.11·√z_c + 4.74 at ``confirm_p`` = 0.01 — the carrier's amplitude over its two
+    bins times π/(2√2) (one line midway between bins keeps 8/π² of its power there, one on a
+    bin all of it), plus the two lines' joint noise λ·√(g₄·(1 + 1.11²)), g₄ the 99 % point of
+    Gamma(4, 1) (their four noise bins)."""
+    from bearingdiag.diagnose.joint_lines import SCALLOP_AMPLITUDE, bound_sideband
+    from bearingdiag.diagnose.joint_null import gamma_isf
+
+    lam = 1.7
+    a_c = np.array([[3.0 * lam, 4.0 * lam]])  # √z_c = 5
+    floor = (np.array([lam]), np.array([2.0]))
+    live = np.ones((1, 2), dtype=bool)
+    allow = math.sqrt(gamma_isf(0.01, 4) * (1 + SCALLOP_AMPLITUDE**2))
+    assert allow == pytest.approx(4.74, abs=0.01)
+    want = (SCALLOP_AMPLITUDE * 5.0 + allow) ** 2
+    got = bound_sideband(np.array([1e4]), live, floor, a_c, floor, np.array([True]), 0.01)
+    assert got[0] == pytest.approx(want, rel=0.01)  # (the allowance's maximum bounded above)
+    assert got[0] >= want
+    kept = bound_sideband(np.array([0.9 * want]), live, floor, a_c, floor, np.array([True]), 0.01)
+    assert kept[0] == 0.9 * want
+    # a carrier on shaft bins is no evidence: the sideband is kept as measured
+    free = bound_sideband(np.array([1e4]), live, floor, a_c, floor, np.array([False]), 0.01)
+    assert free[0] == 1e4
+
+
 def _segment(rec: Recording, t0_s: float, t1_s: float) -> Recording:
     a, b = int(t0_s * rec.fs), int(t1_s * rec.fs)
     return Recording(x=rec.x[a:b], fs=rec.fs, unit=rec.unit, channel=rec.channel,
@@ -100,8 +171,29 @@ def _segment(rec: Recording, t0_s: float, t1_s: float) -> Recording:
 
 
 @pytest.mark.realdata
-@pytest.mark.parametrize(("rid", "t0_s"), [("cwru_258_de", 6.0), ("cwru_144_de", 4.0)])
-def test_outer_race_part_is_not_a_ball_fault_from_a_foreign_sideband(real_data_dir, rid, t0_s):
+@pytest.mark.parametrize(
+    ("rid", "t0_s", "amplitude"),
+    [
+        ("cwru_258_de", 6.0, False),
+        ("cwru_144_de", 4.0, False),
+        ("cwru_144_de", 4.0, True),
+        pytest.param(
+            "cwru_258_de",
+            6.0,
+            True,
+            marks=pytest.mark.xfail(
+                strict=True,
+                reason="validation.md, session 23: with the bound on amplitudes the ball "
+                "family's 2·BSF + FTF line keeps 160 of its 223 (its carrier's heavy-tailed "
+                "floor allows that much noise); its series at 12·FTF = (12/Z)·BPFO is where the "
+                "true CWRU ball series are found too, and the verdict does not tell them apart",
+            ),
+        ),
+    ],
+)
+def test_outer_race_part_is_not_a_ball_fault_from_a_foreign_sideband(
+    real_data_dir, rid, t0_s, amplitude
+):
     # CWRU 258 (0.021" outer race at 12:00) and 144 (0.007" at 3:00), Smith & Randall Y2: the
     # whole records are "outer" at 1.00. These 2-s parts were called "ball" (1.00 and 0.50):
     # the ball family's strongest line was a sideband (2·BSF + FTF, 2·2·BSF − FTF) with ~30
@@ -109,12 +201,10 @@ def test_outer_race_part_is_not_a_ball_fault_from_a_foreign_sideband(real_data_d
     # train makes
     rec = read(real_data_dir / f"{rid}.wav")
     bearing = bearing_from_sidecar(rec.meta["bearing"], rid)
-    res = analyze(_segment(rec, t0_s, t0_s + 2.0), bearing)
+    cfg = None
+    if amplitude:  # the shipped configuration with the bound on amplitudes
+        cfg = default_config()
+        joint = replace(cfg.detection.joint, sideband_bound_amplitude=True)
+        cfg = cfg.model_copy(update={"detection": replace(cfg.detection, joint=joint)})
+    res = analyze(_segment(rec, t0_s, t0_s + 2.0), bearing, config=cfg)
     assert res.diagnosis.fault == "outer"
-    ball = next(e for e in res.evidence if e.fault == "ball")
-    for ln in ball.joint.lines:
-        if ln.order != 0 and not ln.masked:
-            carrier = [c for c in ball.joint.lines if c.order == 0 and c.multiple == ln.multiple]
-            if carrier and not carrier[0].masked:  # (lines another family explains are gone)
-                bound = (math.sqrt(carrier[0].power) + 2 * math.sqrt(6.64)) ** 2
-                assert ln.power <= bound * (1 + 1e-9)

@@ -106,6 +106,12 @@ class JointConfig:
         null Gamma(2, 1), the two lines' noise
         (:func:`~bearingdiag.diagnose.joint_lines._carrier_bound`). The fundamental is still
         chosen on the unbounded sum. False: sidebands count as measured.
+    sideband_bound_amplitude : bool
+        The bound compares the two lines' SES amplitudes, each line in its own floor, with
+        the lines' noise allowed jointly and the squared envelope's slope below the carrier
+        (:func:`~bearingdiag.diagnose.joint_lines.bound_sideband`; review22 finding 4: the
+        default compares normalised powers, exact only for equal floors with β = 2). Off by
+        default: measured, it changes one 2-s part of the real records (docs/methods.md §6).
     """
 
     n_harmonics: int = 4
@@ -118,6 +124,7 @@ class JointConfig:
     mirror_ratio: float = 0.25
     mirror_window: float = 0.02
     sideband_bound: bool = True
+    sideband_bound_amplitude: bool = False
 
 
 @dataclass(frozen=True)
@@ -379,8 +386,8 @@ def joint_test(
         contrib, metas, lams = _line_terms(amplitude, specs, geo, avoid | own, shaft, cfg)
         ib = _best(contrib, metas)
     f0 = float(grid[ib])
-    bound_p = cfg.confirm_p if cfg.sideband_bound else None
-    power = _carrier_bound(contrib, metas, lams, geo, amplitude, shaft, bound_p, ib, f0, mod)
+    bound = (cfg.confirm_p, cfg.sideband_bound_amplitude) if cfg.sideband_bound else None
+    power = _carrier_bound(contrib, metas, lams, geo, amplitude, shaft, bound, ib, f0, mod)
     lines = []
     own_at = _own_positions(fault, f0, mod, cfg.n_harmonics)
     side_conf = fault == "inner" and mod > 0 and cfg.sideband_confirm

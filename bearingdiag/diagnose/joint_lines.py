@@ -124,6 +124,132 @@ def _line_terms(
     return [z[j] + z[j + 1] for z, j in zip(zs, geo.j, strict=True)], metas, lams
 
 
+#: The largest ratio of the amplitudes two lines of equal power show over their two straddling
+#: bins: with the SES's rectangular window a line on a bin keeps all its power there, one
+#: midway between two bins 2·sinc²(1/2) = 8/π² of it (the Hann window's ratio, √(1.44/1.25),
+#: is smaller). A carrier midway between bins and its sideband on one differ by this much.
+SCALLOP_AMPLITUDE = math.pi / (2.0 * math.sqrt(2.0))
+
+
+#: fractions u of the two lines' joint noise budget given to the carrier (the allowance's
+#: maximum over u is bounded on 64 intervals, :func:`noise_allowance`)
+_U = np.linspace(0.0, 1.0, 65)
+
+
+def noise_allowance(
+    floor_c: tuple[np.ndarray, np.ndarray],
+    floor_sb: tuple[np.ndarray, np.ndarray],
+    noise_p: float,
+    carrier_gain: np.ndarray | float = SCALLOP_AMPLITUDE,
+) -> np.ndarray:
+    """The amplitude ``carrier_gain``·N_c + N_sb that the noise of a carrier and of its
+    sideband (N: the norm of a line's two noise bins, SES units) exceed together with
+    probability at most ``noise_p``, under each line's own Weibull floor (λ, β ≤ 2).
+
+    Under the fitted floor a bin's magnitude is λ·e^(1/β), e ~ Exp(1)
+    (:func:`~bearingdiag.diagnose.joint_null.weibull_floor`), so a line's noise over its two
+    bins has N = λ·(e₁^(2/β) + e₂^(2/β))^(1/2) ≤ λ·G^(1/β), G = e₁ + e₂ (x^q superadditive
+    for q = 2/β ≥ 1; equality for β = 2). The two lines' four bins are independent, so
+    G_c + G_sb ~ Gamma(4, 1), below its (1 − ``noise_p``) quantile g₄ but with probability
+    ``noise_p``; there G_c ≤ u·g₄ and G_sb ≤ (1 − u)·g₄ for some u in [0, 1], and the
+    allowance is the maximum over u of ``carrier_gain``·λ_c·(u·g₄)^(1/β_c) +
+    λ_sb·((1 − u)·g₄)^(1/β_sb). Both terms are monotone in u, so on each of 64 intervals
+    [u_i, u_i+1] the maximum is at most the carrier's term at u_i+1 plus the sideband's at
+    u_i: the value returned bounds the maximum from above. Gaussian band noise and equal
+    floors (β = 2, λ_c = λ_sb = λ): λ·√(g₄·(1 + ``carrier_gain``²)) = 4.74 λ at 1 %.
+
+    Parameters
+    ----------
+    floor_c, floor_sb : (λ, β), arrays broadcastable to one shape (...)
+    noise_p : float
+    carrier_gain : float or ndarray (...)
+        The factor on the carrier's amplitude (``SCALLOP_AMPLITUDE`` times the ``gain`` of
+        :func:`bound_sideband`).
+
+    Returns
+    -------
+    ndarray (...)
+    """
+    g4 = gamma_isf(noise_p, 4)
+    (lam_c, beta_c), (lam_sb, beta_sb) = (
+        tuple(np.asarray(v, dtype=float)[..., None] for v in f) for f in (floor_c, floor_sb)
+    )
+    with np.errstate(invalid="ignore", divide="ignore"):
+        gain = np.asarray(carrier_gain, dtype=float)[..., None]
+        n_c = gain * lam_c * (_U[1:] * g4) ** (1.0 / beta_c)
+        n_sb = lam_sb * ((1.0 - _U[:-1]) * g4) ** (1.0 / beta_sb)
+    return np.max(n_c + n_sb, axis=-1)
+
+
+def bound_sideband(
+    z_sb: np.ndarray,
+    live_sb: np.ndarray,
+    floor_sb: tuple[np.ndarray, np.ndarray],
+    a_c: np.ndarray,
+    floor_c: tuple[np.ndarray, np.ndarray],
+    carrier_ok: np.ndarray,
+    noise_p: float,
+    gain: np.ndarray | float = 1.0,
+) -> np.ndarray:
+    """Sidebands' normalised powers bounded by their carriers', compared in amplitude: the one
+    rule of the joint test (:func:`_carrier_bound`) and of the targeted band's rating
+    (:func:`bearingdiag.diagnose.targeted._rate`), on arrays of any leading shape (...).
+
+    Parameters
+    ----------
+    z_sb : ndarray (...)
+        The sidebands' normalised powers (two bins, shaft bins counting 1 each).
+    a_c : ndarray (..., 2)
+        The SES amplitudes of the two bins each sideband's carrier is read at.
+    live_sb : ndarray of bool (..., 2)
+        The sideband's bins that are not shaft bins (a shaft bin counts 1 and is not bounded).
+    floor_sb, floor_c : (λ, β), each broadcastable to (...)
+        The Weibull floors the two lines are normalised by (λ NaN: no floor, no bound).
+    carrier_ok : ndarray of bool (...)
+        The carrier is evidence (neither of its bins a shaft bin).
+    noise_p : float
+        Probability that the two lines' noise exceeds its allowance (:func:`noise_allowance`).
+    gain : float or ndarray (...)
+        The largest ratio of the sideband's signal amplitude to the reference line's that the
+        physics allows (1 for a sideband above its carrier; :func:`bound_lines`).
+
+    Returns
+    -------
+    ndarray (...)
+        min(z_sb, z_cap): z_cap the largest normalised power a line of the bound's amplitude
+        has in the sideband's own floor.
+
+    Notes
+    -----
+    |Q_m| ≤ Q_0 (:func:`_carrier_bound`) is on the lines' complex amplitudes L. A line's two
+    bins hold between 8/π² and all of its power, so their amplitude R (the root of the two
+    bins' summed squared magnitudes) satisfies R_sb,signal ≤ |L_sb| ≤ |L_c| ≤
+    ``SCALLOP_AMPLITUDE``·R_c,signal. Measured, each is the signal's plus the floor's noise
+    vector, R_c,signal ≤ R_c + N_c and R_sb ≤ R_sb,signal + N_sb (the triangle inequality),
+    so R_sb ≤ cap = ``SCALLOP_AMPLITUDE``·R_c + (``SCALLOP_AMPLITUDE``·N_c + N_sb), the
+    bracket below :func:`noise_allowance` but with probability ``noise_p``: a true modulated
+    train's sideband is clipped with probability ≤ ``noise_p``, and then only by its noise's
+    excess. In the sideband's floor (λ, β) an amplitude R over n live bins has normalised
+    power Σ(a_i/λ)^β ≤ n^(1−β/2)·(R/λ)^β (equal bins; the power mean, β ≤ 2), so the
+    sideband counts at most that at R = cap, plus 1 for each shaft bin. Each floor
+    normalises its own line only, so the comparison is in the SES's units, whatever λ and β
+    the two floors have; for equal Rayleigh floors (β = 2) it reads
+    √z_sb ≤ 1.11·√z_c + 4.74 at ``noise_p`` = 0.01.
+    """
+    lam_sb, beta_sb = (np.asarray(v, dtype=float) for v in floor_sb)
+    a_c = np.asarray(a_c, dtype=float)
+    r_c = np.sqrt(np.sum(a_c * a_c, axis=-1))
+    k = SCALLOP_AMPLITUDE * np.asarray(gain, dtype=float)
+    cap = k * r_c + noise_allowance(floor_c, floor_sb, noise_p, carrier_gain=k)
+    n_live = np.sum(live_sb, axis=-1)
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        z_cap = (live_sb.shape[-1] - n_live) + n_live ** (1.0 - beta_sb / 2.0) * (
+            cap / lam_sb
+        ) ** beta_sb
+        clip = carrier_ok & (n_live > 0) & (z_sb > z_cap)  # (NaN floors compare False)
+    return np.where(clip, z_cap, z_sb)
+
+
 def _carrier_bound(
     contrib: list[np.ndarray],
     metas: list[tuple[float, int, float, bool]],
@@ -131,23 +257,26 @@ def _carrier_bound(
     geo: _Lines,
     amplitude: np.ndarray,
     shaft: np.ndarray,
-    noise_p: float | None,
+    bound: tuple[float, bool] | None,
     ib: int,
     grid_f0: float = 0.0,
     mod: float = 0.0,
 ) -> list[float]:
     """Each line's normalised power at grid fundamental ``ib``, a sideband's bounded by its
-    carrier's (``noise_p`` None: no bound; :func:`bound_lines`). Read at ``ib`` only: the
-    fundamental is chosen on the unbounded sum, so the bound changes no other grid point's
-    use."""
+    carrier's (:func:`bound_lines`; ``bound``: its noise probability and whether in
+    amplitude, None: no bound). Read at ``ib`` only: the fundamental is chosen on the
+    unbounded sum, so the bound changes no other grid point's use."""
     out = np.array([float(c[ib]) for c in contrib])
-    if noise_p is None or not out.size:  # JointConfig.sideband_bound off: as measured
+    if bound is None or not out.size:  # JointConfig.sideband_bound off: as measured
         return [float(v) for v in out]
+    noise_p, by_amplitude = bound
     at = (np.array(geo.i_lo) + geo.j[:, ib])[:, None] + (0, 1)  # (lines, 2)
     lines = [(m, o) for m, o, _, _ in metas]
     beta = np.array([m[2] for m in metas], dtype=float)
     f0 = float(grid_f0)
-    got = bound_lines(out, lines, amplitude[at], ~shaft[at], np.array(lams), beta, f0, mod, noise_p)
+    got = bound_lines(
+        out, lines, amplitude[at], ~shaft[at], np.array(lams), beta, f0, mod, noise_p, by_amplitude
+    )
     return [float(v) for v in got]
 
 
@@ -161,6 +290,7 @@ def bound_lines(
     f0: np.ndarray | float,
     mod: float,
     noise_p: float,
+    amplitude: bool = False,
 ) -> np.ndarray:
     """A family's line powers with every sideband bounded by its carrier harmonic: the one
     rule of the joint test (:func:`_carrier_bound`) and of the targeted band's rating
@@ -181,8 +311,10 @@ def bound_lines(
     mod : float
         The sideband spacing.
     noise_p : float
-        Probability that a line's noise amplitude exceeds its allowance √g, g the
-        (1 − ``noise_p``) quantile of Gamma(2, 1).
+        Probability that the noise of a sideband and its carrier exceeds their allowance.
+    amplitude : bool
+        ``JointConfig.sideband_bound_amplitude``: compare the two lines' amplitudes, each in
+        its own floor (:func:`bound_sideband`); False: their normalised powers.
 
     Returns
     -------
@@ -190,23 +322,32 @@ def bound_lines(
 
     Notes
     -----
-    A defect's impact train p(t) (lines P_k at k·f) is amplitude-modulated by a periodic,
-    **non-negative** weight q(t) — the load zone, the transmission path; the squared envelope
-    is an energy — so the SES line at k·f + m·f_mod is P_k·Q_m, and |Q_m| ≤ Q_0 for any
-    q ≥ 0 (|∫q·e^(−iωt)dt| ≤ ∫q dt): a sideband is never stronger than its own carrier
-    harmonic (Randall & Antoni, MSSP 25 (2011) 485, §2.1–2.2: the load-zone modulation of an
-    inner race and of a rolling element; McFadden & Smith, JSV 96 (1984) 69). Jitter smears
-    a carrier and its sidebands alike (the line at k·f + m·f_mod carries harmonic k's phase).
-    Measured, each of the two amplitudes carries the floor's noise: √z_sb ≤ √z_c + |n_c| +
-    |n_sb|, and a line's noise amplitude over its two bins exceeds √g with probability
-    ``noise_p``. So a sideband counts at most (√z_c + 2√g)²: power beyond it is another
+    **Default** (``amplitude`` False): a sideband counts at most (√z_c + 2√g)², z_c its
+    carrier's normalised power and g the (1 − ``noise_p``) quantile of a line's null
+    Gamma(2, 1) — each of the two lines' noise amplitude exceeds √g with probability
+    ``noise_p``. This compares normalised powers z = (a/λ)^β, each line in its own floor: it
+    is the physics below only where the two floors are equal and β = 2 (review22 finding 4:
+    where the rule clips, the carrier's amplitude in the sideband's own normalisation is
+    0.65–3.12 × the z_c it uses, 5–95 %). **Amplitude** (``amplitude`` True), the physics:
+    The squared envelope of a train of impacts j at t_j, each of weight q(t_j) ≥ 0 (the load
+    zone, the transmission path; q periodic at f_mod) and each ringing the structure with the
+    same squared-envelope response h(t), is e(t) = [Σ_j q(t_j)·δ(t − t_j)] ∗ h(t): its SES line
+    at α = k·f + m·f_mod is H(α)·P_k·Q_m, and |Q_m| ≤ Q_0 for any q ≥ 0
+    (|∫q·e^(−iωt)dt| ≤ ∫q dt; Randall & Antoni, MSSP 25 (2011) 485, §2.1–2.2: the load-zone
+    modulation of an inner race and of a rolling element; McFadden & Smith, JSV 96 (1984) 69).
+    h is a sum of decaying exponentials (a mode's squared envelope e^(−2σt)), whose spectrum
+    1/(2σ + 2πiα) falls with α, and no faster than 1/α: a sideband above its carrier is at
+    most the carrier, one below it at most k·f/(k·f − |m|·f_mod) times the carrier (the
+    ``gain`` of :func:`bound_sideband`). Jitter smears a carrier and its sidebands alike (the
+    line at k·f + m·f_mod carries harmonic k's phase). The comparison is of the two lines'
+    amplitudes in the SES's units, each line with its own floor and the two lines' noise
+    allowed (:func:`bound_sideband`, :func:`noise_allowance`): normalised powers z = (a/λ)^β
+    of two floors are not comparable (review22 finding 4). Power beyond the bound is another
     line, not the family's — in CWRU outer-race records the rotating-load comb k·BPFO ±
-    m·f_s, one of whose members lies on a ball family's 2·BSF ± FTF. The bound is
-    min(z_sb, ·), stochastically smaller than z_sb, so the Gamma null of the sum stays
-    conservative. Where the carrier's bins are shaft bins (z = 1, no evidence) or the carrier
-    is not read (beyond the SES), its power is unknown and the sideband is kept as it is.
-    (The comparison is of normalised powers z = (a/λ)^β, each line in its own floor: exact
-    only for equal floors with β = 2; review22 finding 4, docs/methods.md §6.)
+    m·f_s, one of whose members lies on a ball family's 2·BSF ± FTF. The bound only lowers a
+    line's power, so the Gamma null of the sum stays conservative. Where the carrier's bins
+    are shaft bins (z = 1, no evidence) or the carrier is not read (beyond the SES), its power
+    is unknown and the sideband is kept as it is.
     """
     out = np.array(power, dtype=float)
     index = {ln: i for i, ln in enumerate(lines)}
@@ -214,7 +355,18 @@ def bound_lines(
     if not pairs:
         return out
     sb, car = (np.array(v) for v in zip(*pairs, strict=True))
-    cap = (np.sqrt(out[car]) + 2.0 * math.sqrt(gamma_isf(noise_p, 2))) ** 2
-    known = live2[car].all(axis=-1)  # the carrier's bins are evidence (not shaft bins)
-    out[sb] = np.where(known, np.minimum(out[sb], cap), out[sb])
+    if not amplitude:
+        cap = (np.sqrt(out[car]) + 2.0 * math.sqrt(gamma_isf(noise_p, 2))) ** 2
+        known = live2[car].all(axis=-1)  # the carrier's bins are evidence (not shaft bins)
+        out[sb] = np.where(known, np.minimum(out[sb], cap), out[sb])
+        return out
+    mult = np.array([lines[i][0] for i in sb], dtype=float).reshape((-1,) + (1,) * np.ndim(f0))
+    order = np.array([lines[i][1] for i in sb], dtype=float).reshape(mult.shape)
+    carrier_hz = mult * np.asarray(f0, dtype=float)
+    # below its carrier the squared envelope's response may lift a sideband by α_c/α_sb
+    gain = np.where(order < 0, carrier_hz / np.maximum(carrier_hz + order * mod, 1e-300), 1.0)
+    out[sb] = bound_sideband(
+        out[sb], live2[sb], (lams[sb], betas[sb]), a2[car], (lams[car], betas[car]),
+        live2[car].all(axis=-1), noise_p, gain,
+    )  # fmt: skip
     return out

@@ -199,9 +199,7 @@ def _rate(
     r_all = np.arange(rows)
     power = c[:, r_all, ib]  # (lines, rows)
     if jc.sideband_bound:
-        power = _bounded(
-            power, amp, at[:, ib], lams, betas, lines, shaft, grid[ib], mod, jc.confirm_p
-        )
+        power = _bounded(power, amp, at[:, ib], lams, betas, lines, shaft, grid[ib], mod, jc)
     s_best = power[~masked].sum(axis=0)
     side_conf = spec.fault == "inner" and mod > 0 and jc.sideband_confirm
     top_cell: tuple[int, float] | None = None  # the strongest cell, confirmed or not
@@ -254,18 +252,21 @@ def _bounded(
     shaft: np.ndarray,
     f0: np.ndarray,
     mod: float,
-    noise_p: float,
+    jc: Any,
 ) -> np.ndarray:
     """The lines' powers (lines, rows) at each cell's fundamental ``f0`` (rows) with every
     sideband bounded as the joint test bounds it
     (:func:`~bearingdiag.diagnose.joint_lines.bound_lines`, all lines and cells at once):
     ``at`` (lines, rows) the first of each line's two bins, ``lams``/``betas`` (lines, rows)
-    its floor in each cell."""
+    its floor in each cell; ``jc`` the JointConfig (its allowance's probability and which
+    form of the bound)."""
     from bearingdiag.diagnose.joint_lines import bound_lines
 
     two = np.stack((at, at + 1), axis=-1)  # (lines, rows, 2)
     a2 = amp[np.arange(power.shape[1])[None, :, None], two]
-    return bound_lines(power, lines, a2, ~shaft[two], lams, betas, f0, mod, noise_p)
+    live2 = ~shaft[two]
+    by_amp = jc.sideband_bound_amplitude
+    return bound_lines(power, lines, a2, live2, lams, betas, f0, mod, jc.confirm_p, by_amp)
 
 
 def select_cell(
