@@ -73,6 +73,7 @@ detection:                 # family detection (physics.md §4.6; docs/methods.md
     mirror_ratio: 0.25     # a line near n*f_s with a mirror image >= 1/4 of its power is the shaft's
     mirror_window: 0.02
     sideband_bound: true   # a sideband counts at most (sqrt(carrier) + noise allowance)^2 (methods.md §6)
+    sideband_bound_amplitude: false  # the bound on the two lines' amplitudes, each in its own floor (methods.md §6)
 
 severity:
   # ---- raw severity: SES content H_{K,M} (physics.md §5.2) -------------------------------
