@@ -60,3 +60,34 @@ def test_sidebands_confirm_needs_more_than_one_sideband():
     jt_two = _summarise(masked + two, 10.0, 80.0)
     assert not sidebands_confirm(jt_one, 1e-4, cfg)
     assert sidebands_confirm(jt_two, 1e-4, cfg)
+
+
+def test_one_share_for_one_ambiguity_on_the_shaft_mask():
+    """A ball series on the shaft mask confirmed by its ±FTF sidebands has one alternative — a
+    shaft comb modulated at the cage rate makes the same lines — whether or not the joint test
+    passed too (on the mask its harmonics count z = 1: what that test adds is the same
+    sidebands): the same share 0.5 both ways, at a refined and at an unconfirmed speed.
+    Before: 1.0 when the joint test passed, 0.5 when only the sideband test did (review22
+    finding 10)."""
+    import numpy as np
+
+    from bearingdiag.diagnose.detect import DetectionConfig, FamilySpec, SESView
+    from bearingdiag.diagnose.joint_evidence import _shaft_comb_check
+
+    cfg = DetectionConfig()
+    view = SESView(np.arange(600.0), np.ones(600), 1.0)
+    spec = FamilySpec("ball", 80.05, 8.0, -1.0)
+    masked = [_line(k, 0, 2.0, masked=True) for k in (1, 2, 3, 4)]
+    two = [_line(1, -1, 40.0), _line(1, 1, 40.0), _line(2, -1, 2.0), _line(2, 1, 2.0)]
+    jt = _summarise(masked + two, 10.0, 80.0)
+    assert sidebands_confirm(jt, 1e-4, cfg.joint)
+    shaft = np.ones(600, dtype=bool)  # every predicted harmonic on the mask
+    for refined in (False, True):
+        got = [
+            _shaft_comb_check(view, spec, jt, det, 1.0, (), shaft=shaft, p_fa=1e-4, cfg=cfg,
+                              speed_refined=refined)
+            for det in (True, False)
+        ]  # fmt: skip
+        assert all(g[0] and not g[3] for g in got)  # detected, called (not shaft-only)
+        assert [g[1] for g in got] == [0.5, 0.5]
+        assert all(SIDEBAND_NOTE in g[2] for g in got)

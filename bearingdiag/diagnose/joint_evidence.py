@@ -69,7 +69,8 @@ def _shaft_comb_check(
     told from the shaft comb at this record's resolution (issue 14.4: ADI's 2xBSF = 3.98x at
     10 Hz, 0.5 Hz bins): its note says so; at an unconfirmed speed a detected one is
     ``shaft_only`` (never called, methods.md §2) unless it is a ball series its ±FTF sidebands
-    confirm; an undetected ball series they confirm is called at half the confidence."""
+    confirm; a ball series they confirm is called at half the confidence, whether or not the
+    joint test passed as well (one ambiguity, one share)."""
     shaft_only = False
     k_pred = [k for k in range(1, cfg.joint.n_harmonics + 1) if k * spec.f_hz < view.alpha[-1]]
     on_shaft = [k for k in k_pred if shaft[min(view.idx(k * spec.f_hz), view.n - 1)]]
@@ -89,11 +90,13 @@ def _shaft_comb_check(
             # never called (verdict.decide: explained by the shaft harmonics)
             shaft_only = True
             notes = (*notes, UNCONFIRMED_NOTE)
-        elif by_sidebands and not det:
+        elif by_sidebands:
             # the ball series read from its ±FTF sidebands (non-integer orders at any speed
             # within a motor's slip: ±0.38 orders from 4×); a shaft comb modulated at the cage
-            # rate makes the same lines around these harmonics: share 0.5 (equal priors). A
-            # detected series they confirm keeps its evidence (as before session 22).
+            # rate makes the same lines around these harmonics: share 0.5 (equal priors). The
+            # same share whether or not the joint test passed too: on the mask the harmonics
+            # count z = 1, so what the joint test adds is the same sidebands (and the equally
+            # masked BSF), not evidence against that alternative (review22 finding 10)
             det, share = True, share * 0.5
             notes = (*notes, SIDEBAND_NOTE)
     return det, share, notes, shaft_only
