@@ -64,17 +64,17 @@ def kernel_vs_twin():
 
 @pytest.fixture
 def multiplicity_spy(monkeypatch):
-    """Record what ``families.with_multiplicity`` returns (the last step of a band's family
+    """Record what ``band_chain.with_multiplicity`` returns (the last step of a band's family
     rule chain) while the test runs: yields the list the spy appends each result to."""
-    from bearingdiag.diagnose import families
+    from bearingdiag.diagnose import band_chain
 
     got: list = []
-    orig = families.with_multiplicity
+    orig = band_chain.with_multiplicity
 
     def spy(ev, *a, **kw):
         out = orig(ev, *a, **kw)
         got.append(out)
         return out
 
-    monkeypatch.setattr(families, "with_multiplicity", spy)
+    monkeypatch.setattr(band_chain, "with_multiplicity", spy)
     return got

@@ -23,7 +23,7 @@ import numpy as np
 import pytest
 import scipy.fft as sfft
 
-from bearingdiag.diagnose import families
+from bearingdiag.diagnose import band_rules, families
 from bearingdiag.diagnose.pipeline import analyze
 from bearingdiag.dsp.envelope import ses_from_rfft
 from bearingdiag.io import Recording
@@ -97,7 +97,7 @@ def test_a_healthy_tapered_roller_units_low_band_series_is_refused_by_the_gate(m
     # below the floor its BPFO series passes every band rule (no first harmonics: not a
     # varying compliance; in the random part; within the slip range) ...
     low = next(e for e in seen["per_band"]["kurtogram-low"] if e.fault == "outer")
-    assert low.detected and low.no_first_harmonics and families._NOT_VC in low.notes, low.notes
+    assert low.detected and low.no_first_harmonics and band_rules._NOT_VC in low.notes, low.notes
     # ... and only §5 refuses it: the band is not impulsive against its M cells' null
     assert seen["bands"]["kurtogram-low"].z < 3.0
     out = next(e for e in res.evidence if e.fault == "outer")

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 import scipy.fft as sfft
 
-from bearingdiag.diagnose import families
+from bearingdiag.diagnose import band_rules, families
 from bearingdiag.diagnose.pipeline import analyze
 from bearingdiag.dsp.whitening import comb_lines_present
 from bearingdiag.io import Recording
@@ -123,7 +123,7 @@ def test_a_wide_outer_spall_with_drift_is_found_below_the_floor_in_orders():
     assert res.fault == "outer", res.diagnosis
     ev = res.family("outer")
     assert abs(ev.found_hz / sim.truth["expected_hz"]["bpfo"] - 1.0) < 0.02
-    assert ev.no_first_harmonics and families._NOT_VC in ev.notes, ev.notes
+    assert ev.no_first_harmonics and band_rules._NOT_VC in ev.notes, ev.notes
 
 
 @pytest.mark.parametrize(("cl_um", "load_n", "snr_db"), [(5.0, 2000.0, -10.0), (50.0, 500.0, 10.0)])

@@ -19,19 +19,15 @@ import numpy as np
 
 from bearingdiag.bearing.geometry import POINT_CONTACT_EXPONENT
 from bearingdiag.diagnose import carrier, detect, verdict
+from bearingdiag.diagnose.band_chain import BandChain, band_evidence
 from bearingdiag.diagnose.band_rules import (
-    _NOT_VC,
-    _has_bpfo_series,
-    _no_first_harmonics,
     _OrderSpectrum,
-    _within_slip,
-    load_zone_rule,
-    random_part_gate,
 )
 from bearingdiag.diagnose.bands import Band, candidate_bands
 from bearingdiag.diagnose.config import AnalysisConfig
 from bearingdiag.diagnose.joint import FrequencyUnit
-from bearingdiag.diagnose.targeted import with_multiplicity
+from bearingdiag.diagnose.joint_evidence import candidate_comb_check
+from bearingdiag.diagnose.prepare import candidates_for
 from bearingdiag.report.result import FamilyEvidence
 
 #: a shaft line this far over its floor is a discrete component (machine.py's criterion)
@@ -134,6 +130,7 @@ def detection_stage(
     sdec: Any = None,
     spec: np.ndarray | None = None,
     load_exponent: float | None = None,
+    shaft_candidates: tuple | None = None,
 ) -> Detection:
     """Families in every band, the verdict (orders documented when in orders), machine hints;
     the evidence and bands come back in Hz (severity and plots read Hz at the mean speed).
@@ -141,19 +138,30 @@ def detection_stage(
     first-harmonics test starts from it). ``load_exponent``: the bearing's Hertz
     load–deflection exponent n (:attr:`~bearingdiag.bearing.geometry.Bearing.load_exponent`;
     None: unknown), which decides where a spall's flat comb below the floor stays detected
-    (:func:`flat_comb_applies`)."""
+    (:func:`flat_comb_applies`). ``shaft_candidates``: the speed stage's
+    (:attr:`~bearingdiag.diagnose.speed_resolution.SpeedResolution.shaft_candidates`); None:
+    those it decided for the record of ``spec`` (:func:`~bearingdiag.diagnose.prepare.
+    candidates_for`)."""
     from bearingdiag.diagnose import order_domain as _od
-    from bearingdiag.diagnose.machine import machine_hints, shaft_lines
+    from bearingdiag.diagnose.machine import machine_hints, shaft_lines_at
 
     in_orders = sdec is not None and sdec.order_domain
     per, bands = bs.per, bs.bands
     fr = freqs.corrected
+    if shaft_candidates is None:
+        shaft_candidates = () if in_orders else candidates_for(spec, float(fr.shaft_hz))
     # the shaft-order lines, read once: the rotating-load test and the machine hints share them
-    # (at constant speed only: a varying speed smears the shaft orders in a plain spectrum)
-    lines = (
-        () if in_orders else shaft_lines(x[: opts.kurtogram_max_samples], fs, float(fr.shaft_hz))
+    # (at constant speed only: a varying speed smears the shaft orders in a plain spectrum);
+    # a shaft comb the record shows at a speed the analysis did not adopt carries the same
+    # rotating load (its 1x-3x lines lie 1-2 bins off the stated orders)
+    combs = [c.f_hz for c in shaft_candidates]
+    every = (
+        shaft_lines_at(x[: opts.kurtogram_max_samples], fs, (float(fr.shaft_hz), *combs))
+        if not in_orders
+        else [()]
     )
-    force = rotating_load(lines, MACHINE_PROMINENT_DB)
+    lines = every[0]
+    force = any(rotating_load(ls, MACHINE_PROMINENT_DB) for ls in every)
     # in orders the first-harmonics test reads the record's order spectrum (the bands' random
     # part, a spectrum in Hz, is dropped there): computed only if a BPFO series asks for it
     lines_in = (
@@ -162,8 +170,8 @@ def detection_stage(
     diagnosis, evidence, win_band = detect_families(
         bands, freqs, test_cage=span.test_cage, resolved=span.resolved, short=span.short,
         refined=refined, opts=opts, per=per, unit="orders" if in_orders else "Hz",
-        floor_hz=bs.f_lo_hz, shaft_force=force,
-        record_spectrum=lines_in, load_exponent=load_exponent,
+        floor_hz=bs.f_lo_hz, shaft_force=force, record_spectrum=lines_in,
+        load_exponent=load_exponent, shaft_candidates=shaft_candidates,
     )  # fmt: skip
     if in_orders and span.resolved and not span.short:
         diagnosis["domain"] = "order"
@@ -199,13 +207,13 @@ def detect_families(
     shaft_force: bool = False,
     record_spectrum: Any = None,
     load_exponent: float | None = None,
+    shaft_candidates: tuple = (),
 ) -> tuple[dict[str, Any], list[FamilyEvidence], str | None]:
     """Every family in every candidate band, then the verdict (``unknown`` when ``short``).
 
-    Over 120 lines: the per-band rule chain (random part, carrier veto, load-zone rule,
-    first harmonics, VC floor, slip, multiplicity) is one ordered sequence whose order is part
-    of the method (docs/methods.md §4); each step is a function in ``band_rules``/``carrier``,
-    and splitting the loop would pass its dozen per-band locals between functions.
+    The per-band rule chain (random part, carrier veto, load-zone rule, first harmonics, VC
+    floor, slip, multiplicity) is one ordered sequence whose order is part of the method
+    (docs/methods.md §4): :func:`~bearingdiag.diagnose.band_chain.band_evidence`.
 
     ``per``, ``unit``: every frequency is divided by ``per`` (1 in Hz, the mean shaft
     frequency in Hz in the order domain) and counted in ``unit`` ("Hz" or "orders"; the notes
@@ -216,7 +224,8 @@ def detect_families(
     ``record_spectrum``: in the order domain (``unit`` "orders"), a callable returning the record's
     order spectrum as ``(rfft, n, samples per rev)`` for the first-harmonics test
     (:func:`_no_first_harmonics`); in Hz the bands' random part carries the record's spectrum.
-    ``load_exponent``: the bearing's Hertz exponent n (:func:`flat_comb_applies`)."""
+    ``load_exponent``: the bearing's Hertz exponent n (:func:`flat_comb_applies`).
+    ``shaft_candidates``: other shaft speeds the record may turn at (Hz; :func:`decide`)."""
     c = freqs.corrected
     specs = detect.family_specs(
         bpfo_hz=float(c.bpfo_hz) / per,
@@ -235,104 +244,15 @@ def detect_families(
     shaft_hz = float(c.shaft_hz) / per
     shaft_unc = shaft_hz * (0.001 if refined else 0.003)
     gated = ("outer", "inner") if shaft_force else ("outer",)
-    per_band: dict[str, list[FamilyEvidence]] = {}
-    for name, band in bands.items() if resolved else ():
-        # a band chosen as the best of M cells by these families' evidence is tested at
-        # p/M (Bonferroni over the cells; its p-values carry the factor, with_multiplicity)
-        p_band = p_eff / band.multiplicity
-        view = detect.SESView(band.alpha_hz, band.amplitude, band.resolution_hz)
-        per_band[name] = [
-            detect.evaluate_family(
-                view,
-                s,
-                other_windows=detect.other_windows(view, specs, s.fault, cfg),
-                shaft_hz=shaft_hz,
-                shaft_unc_hz=shaft_unc,
-                p_fa=p_band,
-                band_method=name,
-                cfg=cfg,
-                speed_refined=refined,
-            )
-            for s in specs
-        ]
-        # below the floor a rotating load's varying compliance makes a dense deterministic
-        # comb (k·BPFO ± m·f_s, k·BPFI ± m·f_s) that lands in every family's windows
-        low = band.center_hz - band.bandwidth_hz / 2 < floor_hz * (1 - 1e-9)
-        gated_b = tuple(s.fault for s in specs) if (shaft_force and low) else gated
-        retest = any(ev.detected and ev.fault in gated_b for ev in per_band[name])
-        if retest and band.random_amplitude is not None:  # computed only when needed
-            per_band[name] = random_part_gate(
-                per_band[name], band, specs, gated=gated_b, shaft_hz=shaft_hz,
-                shaft_unc_hz=shaft_unc, p_fa=p_band, cfg=cfg, speed_refined=refined,
-            )  # fmt: skip
-        # a defect's impacts ring the carriers above the band; varying compliance does not.
-        # The targeted band is chosen *for* a family's series, so a healthy loaded bearing's
-        # load-zone vibration (a BPFO series at low carriers) is chosen there as readily as a
-        # defect's: in it the race families must show that property (a veto), elsewhere it
-        # enters the confidence (carrier.carrier_share)
-        part = band.random_part
-        veto = cfg.carrier_gate or band.method == "targeted"
-        # (in orders the same test in the envelope order spectrum above the band)
-        orders_test = getattr(record_spectrum, "upper_test", None) if in_orders else None
-        if veto and ((part is not None and not in_orders) or orders_test is not None):
-            untested: list[str] = []  # less than an octave of carriers above: no test
-            per_band[name] = carrier.carrier_breadth_gate(
-                per_band[name], band, specs, families=gated, shaft_hz=shaft_hz,
-                shaft_unc_hz=shaft_unc, cfg=cfg, spectrum=None,
-                upper_test=_recording_untested(
-                    orders_test, None if orders_test else part.record_spectrum(), untested),
-            )  # fmt: skip
-            if untested:
-                per_band[name] = [_untested_above(ev, band) if ev.detected and ev.fault in gated
-                                  else ev for ev in per_band[name]]  # fmt: skip
-        # at any carrier: a BPFO series at low carriers only with its first lines in the
-        # record's spectrum is a loaded bearing's varying compliance (load_zone_rule; off:
-        # the series keeps the share 1/2 of its confidence)
-        if not low and _has_bpfo_series(per_band[name]):
-            per_band[name] = load_zone_rule(
-                per_band[name], band, specs, record_spectrum=record_spectrum if in_orders
-                else None, shaft_hz=shaft_hz, shaft_unc_hz=shaft_unc, cfg=cfg, unit=unit,
-            )  # fmt: skip
-        # below the demodulation floor a BPFO series is a loaded bearing's varying compliance;
-        # where the band shows no BPFO series there is none to refuse or to explain lines with
-        # unless the series lacks the first harmonics that are a varying compliance's strongest
-        # lines (a spall's flat comb: _no_first_harmonics)
-        refuse = _has_bpfo_series(per_band[name])
-        own = record_spectrum if in_orders else None
-        if (
-            refuse
-            and low
-            and (not in_orders or own is not None)
-            and (
-                _no_first_harmonics(per_band[name], band, own)
-                if own is not None
-                else _no_first_harmonics(per_band[name], band)
-            )
-        ):
-            refuse = False
-            per_band[name] = [
-                replace(_with_note(ev, _NOT_VC), no_first_harmonics=True)
-                if ev.fault == "outer" else ev
-                for ev in per_band[name]
-            ]  # fmt: skip
-        if refuse:
-            per_band[name] = detect.varying_compliance_rule(
-                per_band[name],
-                band.center_hz - band.bandwidth_hz / 2,
-                floor_hz,
-                band.resolution_hz,
-                cfg,
-            )
-        if low:
-            per_band[name] = [_within_slip(ev, cfg.tolerance) for ev in per_band[name]]
-        if band.multiplicity > 1:
-            per_band[name] = [
-                with_multiplicity(ev, band.multiplicity, p_eff) for ev in per_band[name]
-            ]
+    chain = BandChain(specs, cfg, p_eff, shaft_hz, shaft_unc, refined, gated, shaft_force,
+                      floor_hz, in_orders, record_spectrum, unit)  # fmt: skip
+    per_band = (
+        {name: band_evidence(name, band, chain) for name, band in bands.items()} if resolved else {}
+    )
     if resolved:
         diagnosis, evidence, win_band = decide(
             per_band, bands, specs, opts, gated=gated, shaft_unc_hz=shaft_unc, orders=in_orders,
-            load_exponent=load_exponent,
+            load_exponent=load_exponent, shaft_candidates=shaft_candidates,
         )  # fmt: skip
     else:
         diagnosis, evidence, win_band = {"fault": "none", "also_detected": []}, [], None
@@ -364,13 +284,17 @@ def decide(
     shaft_unc_hz: float = 0.0,
     orders: bool = False,
     load_exponent: float | None = None,
+    shaft_candidates: tuple = (),
 ) -> tuple[dict[str, Any], list[FamilyEvidence], str | None]:
     """Best band per family among impulsive bands; strongest family wins; explain away; the
     winner's share against a healthy bearing's varying compliance (``gated`` families,
     :func:`~bearingdiag.diagnose.carrier.carrier_share`) enters its confidence. ``orders``:
     the bands are in orders, where that share cannot be measured (:func:`_untested_share`).
     ``load_exponent``: the bearing's Hertz exponent n; an outer-race flat comb below the floor
-    stays detected in a band that is not impulsive where :func:`flat_comb_applies`."""
+    stays detected in a band that is not impulsive where :func:`flat_comb_applies`.
+    ``shaft_candidates``: at a speed the record did not confirm, the other shaft speeds it may
+    turn at; a series on one's harmonics is never called (:func:`~bearingdiag.diagnose.
+    joint_evidence.candidate_comb_check`)."""
     spec_of = {s.fault: s for s in specs}
     flat_on = flat_comb_applies(opts.detection.flat_comb_ungated, load_exponent)
     flat_note = _FLAT_NOTE_POINT if is_point_contact(load_exponent) else _FLAT_NOTE
@@ -380,6 +304,11 @@ def decide(
         cands = []
         for name, evs in per_band.items():
             ev = next(e for e in evs if e.fault == fam)
+            if shaft_candidates and ev.detected:
+                ev = candidate_comb_check(
+                    ev, shaft_candidates, resolution_hz=bands[name].resolution_hz,
+                    top_hz=float(bands[name].alpha_hz[-1]), cfg=opts.detection,
+                )  # fmt: skip
             if ev.detected and not bands[name].z >= opts.impulsive_z:
                 z = f"band '{name}' is not impulsive (z = {bands[name].z:.1f})"
                 keep = opts.detection.random_carrier and verdict.random_carrier(ev, bands[name])
@@ -510,42 +439,6 @@ def _untested_share(winner: FamilyEvidence) -> FamilyEvidence:
     )
     share = float(getattr(winner, "share", 1.0)) * _UNTESTED_SHARE
     return replace(winner, share=share, notes=(*winner.notes, note))
-
-
-def _recording_untested(orders_test: Any, spectrum: Any, untested: list[str]) -> Any:
-    """The carrier veto's test above a band (in orders ``orders_test``, else
-    :func:`~bearingdiag.diagnose.carrier.upper_band_test` on the record's ``spectrum``), noting
-    in ``untested`` the families it could not test (less than an octave above the band)."""
-
-    def test(b: Band, s: detect.FamilySpec, sp: list[detect.FamilySpec], **kw: Any) -> Any:
-        got = (
-            orders_test(b, s, sp, **kw)
-            if orders_test is not None
-            else carrier.upper_band_test(b, s, sp, spectrum=spectrum, **kw)
-        )
-        if got is None:
-            untested.append(s.fault)
-        return got
-
-    return test
-
-
-def _untested_above(ev: FamilyEvidence, band: Band) -> FamilyEvidence:
-    """A race series in a vetoed band (the targeted band) with less than an octave of carriers
-    above it (every cell above the floor of a 12 kHz record; the top cells at 50 kHz): the
-    veto has nothing to test, so it neither refuses nor clears the series, and the evidence
-    says so. The detection and its confidence stand (the carrier share has nothing to test
-    either): refusing it would lose every race fault such a band holds, and halving its
-    confidence (the share 0.5 of a series with nothing above it) moved 13 right calls of the
-    quick grid from 1.0 to 0.5 — sharp 0.18 mm outer spalls whose best cell is the top one at
-    50 kHz, far above the low carriers a healthy bearing's load-zone vibration reaches — and
-    removed no false alarm (validation.md, "The targeted band")."""
-    top = band.center_hz + band.bandwidth_hz / 2
-    note = (
-        f"the carriers above the band (from {top:.0f} Hz) span less than an octave below fs/2: "
-        "the carrier veto has nothing to test there"
-    )
-    return replace(ev, notes=(*ev.notes, note))
 
 
 def _resolution(bands: dict[str, Band], best: dict[str, FamilyEvidence]) -> float:

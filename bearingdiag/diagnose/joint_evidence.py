@@ -6,16 +6,19 @@ References: Randall & Antoni, MSSP 25 (2011) 485, §2.1 (slip) and §5.5 (sideba
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from bearingdiag.diagnose import joint
 from bearingdiag.diagnose.joint import JointEvidence, significance_db
-from bearingdiag.report.result import HarmonicTest
+from bearingdiag.diagnose.joint_shaft import on_candidate_comb
+from bearingdiag.report.result import FamilyEvidence, HarmonicTest
 
 if TYPE_CHECKING:
     from bearingdiag.diagnose.detect import DetectionConfig, FamilySpec, SESView
+    from bearingdiag.diagnose.speed_resolution import ShaftCandidate
 
 
 #: the note of a ball series read from its cage-rate sidebands (:func:`_sidebands_confirm`)
@@ -200,3 +203,39 @@ def _joint_evidence(
         p_level=p_fa,
         share=share,
     )
+
+
+def candidate_comb_check(
+    ev: FamilyEvidence,
+    candidates: tuple[ShaftCandidate, ...],
+    *,
+    resolution_hz: float,
+    top_hz: float,
+    cfg: DetectionConfig,
+) -> FamilyEvidence:
+    """A detected series, at a speed the record did not confirm, that is the comb of a shaft
+    speed the record may turn at (``candidates``, :func:`bearingdiag.diagnose.prepare.
+    shaft_candidates`; :func:`~bearingdiag.diagnose.joint_shaft.on_candidate_comb`):
+    ``explained_by`` "shaft harmonics" (never called, verdict.decide), with the reason. Each
+    candidate's harmonics are where shaft lines may be within the width the record gives it
+    (issue 14.3), the shaft-harmonic mask's guard bins at the SES resolution
+    ``resolution_hz`` included. A series off every candidate is decided as before."""
+    jt = ev.joint if isinstance(ev, JointEvidence) else None
+    if not ev.detected or ev.explained_by is not None or jt is None or jt.f0_hz is None:
+        return ev
+    guard = cfg.shaft_guard_bins * resolution_hz
+    for c in candidates:
+        if not on_candidate_comb(
+            jt.f0_hz, top_hz, cfg.joint.n_harmonics, c.f_hz, c.half_width_hz, c.orders, guard
+        ):
+            continue
+        what = (
+            f"the shaft comb the record shows at {c.f_hz:.3f} Hz (σ {c.sigma_hz:.3f} Hz, from "
+            f"orders {', '.join(map(str, c.orders))}) and the analysis did not adopt"
+        )
+        note = (
+            f"undecidable: its series at {jt.f0_hz:.2f} Hz lies on {what}, at this record's "
+            f"resolution (bins of {resolution_hz:.2f} Hz): not called"
+        )
+        return replace(ev, explained_by=SHAFT_HARMONICS, notes=(*ev.notes, note))
+    return ev

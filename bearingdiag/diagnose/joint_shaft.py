@@ -131,3 +131,40 @@ def offset_pattern(
         if mean > 0 and pair(f_mod) > OFFSET_LINE_Z * mean and pair(f_mod) > pair(f_ser):
             return True
     return False
+
+
+def on_candidate_comb(
+    f0_hz: float,
+    top_hz: float,
+    n_harm: int,
+    cand_hz: float,
+    half_width_hz: float,
+    cand_orders: tuple[int, ...],
+    guard_hz: float,
+) -> bool:
+    """True when a series at ``f0_hz`` (harmonics 1…``n_harm`` below ``top_hz``) is, as far
+    as the record can tell, the comb of a shaft turning at ``cand_hz`` ± ``half_width_hz``:
+    its fundamental near the n-th shaft harmonic, its k-th harmonic lies k·|f0 − n·f_c| from
+    the (k·n)-th, and the shaft's (k·n)-th harmonic may lie anywhere within ±(``guard_hz`` +
+    k·n·``half_width_hz``) of k·n·f_c. The series is the shaft's when fewer than two of its
+    harmonics lie beyond that (the rule of the undecidable series, methods.md §6): a bearing
+    series' gap to the shaft comb grows with k as k·|f0 − n·f_c| and leaves the comb unless
+    the candidate's own uncertainty grows as fast.
+
+    A candidate measured only from lines of this series (each of its ``cand_orders`` h at
+    h·f_c within ±(``guard_hz`` + h·``half_width_hz``) of one of the series' harmonics: a
+    fault line read as a shaft harmonic, e.g. a BPFI of 5.4 orders as the 5th harmonic of a
+    speed 8 % high) is the series itself, not another explanation of it: False."""
+    if f0_hz <= 0 or cand_hz <= 0:
+        return False
+    n = round(f0_hz / cand_hz)
+    ks = [k for k in range(1, n_harm + 1) if k * f0_hz < top_hz]
+    if n < 1 or len(ks) < 2:
+        return False
+    own = [k * f0_hz for k in ks]
+    if cand_orders and all(
+        any(abs(h * cand_hz - f) <= guard_hz + h * half_width_hz for f in own) for h in cand_orders
+    ):
+        return False
+    off = sum(abs(k * (f0_hz - n * cand_hz)) > guard_hz + k * n * half_width_hz for k in ks)
+    return off < 2

@@ -38,18 +38,36 @@ def shaft_lines(
     median of ±30 bins around it without ±4 bins (dB). Velocity amplitude = acceleration
     amplitude / (2π f), relative to the 1× line's.
     """
+    return shaft_lines_at(x, fs, (shaft_hz,), max_order)[0]
+
+
+def shaft_lines_at(
+    x: np.ndarray, fs: float, speeds_hz: Sequence[float], max_order: float = 10.0
+) -> list[list[ShaftLine]]:
+    """:func:`shaft_lines` at each of ``speeds_hz`` (Hz), from one spectrum of ``x``: the
+    analysed speed and the other shaft speeds the record may turn at
+    (:func:`bearingdiag.diagnose.prepare.shaft_candidates`)."""
     n = x.size
-    if n < 64 or shaft_hz <= 0:
-        return []
+    if n < 64 or not speeds_hz or max(speeds_hz) <= 0:
+        return [[] for _ in speeds_hz]
     w = hann(n)  # numpy.hanning(n), built once per length
     xw = (x - x.mean()).astype(np.result_type(x.dtype, w.dtype), copy=False)
     xw *= w  # (x − mean)·w, in place
     df = fs / n
     # the magnitudes of the bins the lines and their floors read (orders below
     # max_order + 1/2, ±(1 bin + 0.3 %) and 31 bins a side), not of the whole spectrum
-    top = math.ceil((max_order + 0.25) * shaft_hz * 1.003 / df) + 40
+    top = math.ceil((max_order + 0.25) * max(speeds_hz) * 1.003 / df) + 40
     spec = np.abs(np.fft.rfft(xw)[:top])
     del xw
+    return [_lines_of(spec, df, fs, f_s, max_order) for f_s in speeds_hz]
+
+
+def _lines_of(
+    spec: np.ndarray, df: float, fs: float, shaft_hz: float, max_order: float
+) -> list[ShaftLine]:
+    """:func:`shaft_lines` read from the amplitude spectrum ``spec`` (bins of ``df`` Hz)."""
+    if shaft_hz <= 0:
+        return []
     out = []
     v1 = None
     for order in np.arange(0.5, max_order + 0.25, 0.5):
@@ -127,4 +145,4 @@ def machine_hints(
     return tuple(hints)
 
 
-__all__ = ["MachineHint", "ShaftLine", "machine_hints", "shaft_lines"]
+__all__ = ["MachineHint", "ShaftLine", "machine_hints", "shaft_lines", "shaft_lines_at"]

@@ -7,6 +7,7 @@ its length and sample rate carry the fault frequencies. Method: physics.md §4.5
 
 from __future__ import annotations
 
+import weakref
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -16,7 +17,7 @@ from bearingdiag.bearing.geometry import Bearing
 from bearingdiag.constants import MAX_POLE_PAIRS, SUPPLY_DEVIATION, SUPPLY_FREQUENCIES_HZ
 from bearingdiag.diagnose.config import AnalysisConfig
 from bearingdiag.diagnose.context import Context, Source
-from bearingdiag.diagnose.speed_resolution import SpeedResolution
+from bearingdiag.diagnose.speed_resolution import ShaftCandidate, SpeedResolution
 from bearingdiag.errors import AnalysisError, ParameterError
 
 
@@ -157,6 +158,10 @@ def _supply_comb(f_shaft_hz: float, orders: tuple[int, ...]) -> bool:
     )
 
 
+#: a comb's harmonic h joins it within this many σ of h × the estimate
+#: (:mod:`bearingdiag.dsp.speed_comb`): where the shaft frequency may lie about the estimate
+CANDIDATE_SIGMAS = 3.0
+
 #: the relative uncertainty (σ) a refined speed must have: what the analysis at a refined
 #: speed assumes of it (the shaft-harmonic mask's n × 0.1 % and the slip bound's "speed fixed
 #: by the comb", :func:`bearingdiag.diagnose.families.detect_families`,
@@ -164,6 +169,77 @@ def _supply_comb(f_shaft_hz: float, orders: tuple[int, ...]) -> bool:
 #: from the shaft comb to ~0.05 %"). A comb whose own lines (SpeedEstimate.uncertainty_hz)
 #: leave the speed less certain does not replace the given one.
 REFINED_SPEED_REL = 0.001
+
+
+def shaft_candidates(
+    est: Any, rpm_given: float | None, refined: bool, opts: AnalysisConfig
+) -> tuple[ShaftCandidate, ...]:
+    """The shaft speeds other than the analysed one that the record may turn at, each with
+    how well the record knows it: the one decision of what the shaft comb may be at a speed
+    the record did not confirm (issue 14.3; methods.md §2).
+
+    None where the record fixed the speed (``refined``) or no speed was given (the comb's
+    estimate is then the analysed speed). Otherwise the comb the speed check found and did not
+    adopt — too imprecise to replace the stated speed (σ > :data:`REFINED_SPEED_REL`), too
+    weak, too far off or at a mains synchronous speed — is still a discrete comb of the shaft
+    (or of the supply): ``est.f_shaft_hz`` within 3 σ (``est.uncertainty_hz``, the
+    Cramér–Rao σ of its lines, Birge-scaled; no narrower than a refined speed's), with the
+    orders it was measured from — its 1× line or at least two harmonics: a single line at h ≥ 2
+    is a line whose order is only assumed (on a simulated SKF 6205 inner fault, the loaded
+    bearing's BPFO line at 107.5 Hz read as the 4th harmonic of 26.9 Hz, confidence 0.06, made
+    the inner series at 6.03 of its orders undecidable). With no comb line at all (``est``
+    None or without a line) the record holds no shaft comb for a series to be mistaken for,
+    and there is no candidate: a
+    stated speed's ±``speed_tolerance`` around it then made every family within 1 % of an
+    integer order undecidable on records without a shaft line (the simulated NSK 6203 at
+    1797 rpm, BPFI 4.947 and 2·BSF 3.988 orders: four right calls of the quick grid lost;
+    validation.md)."""
+    if refined or rpm_given is None:
+        return ()
+    used = tuple(est.harmonics_used) if est is not None else ()
+    # a comb is its 1x line or at least two of its harmonics: one line at h >= 2 is a line
+    # whose order is only assumed (a loaded bearing's BPFO line read as a 4th shaft harmonic)
+    if (
+        est is not None
+        and est.f_shaft_hz > 0
+        and (1 in used or len(used) >= 2)
+        and np.isfinite(est.uncertainty_hz)
+    ):
+        f_hz, sigma = float(est.f_shaft_hz), float(est.uncertainty_hz)
+        # the comb's lines join within 3 σ (methods.md §2), and no speed is known better
+        # than a refined one
+        half = max(CANDIDATE_SIGMAS * sigma, REFINED_SPEED_REL * f_hz)
+        orders = tuple(int(h) for h in used)
+        return (ShaftCandidate(f_hz, half, sigma, orders),)
+    return ()
+
+
+#: the speed stage's shaft candidates by the record's spectrum (``Prepared.spectrum``), the
+#: object the speed stage and the detection stage are both given: the analysis pipeline passes
+#: the detection no speed, so the candidates reach it through the data it shares with the
+#: speed stage (:func:`candidates_for`). Weak references: an entry lives as long as its record.
+_CANDIDATES: dict[int, tuple[weakref.ref, float, tuple[ShaftCandidate, ...]]] = {}
+
+
+def _remember(spec: np.ndarray | None, f_used_hz: float, cands: tuple) -> None:
+    if spec is None:
+        return
+    key = id(spec)
+    try:
+        ref = weakref.ref(spec, lambda _r, k=key: _CANDIDATES.pop(k, None))
+    except TypeError:  # an array view that cannot be weakly referenced: nothing carried
+        return
+    _CANDIDATES[key] = (ref, float(f_used_hz), cands)
+
+
+def candidates_for(spec: np.ndarray | None, shaft_hz: float) -> tuple[ShaftCandidate, ...]:
+    """The shaft candidates :func:`resolve_speed` decided for the record whose spectrum is
+    ``spec``, if it analysed it at ``shaft_hz`` (Hz; a speed curve's mean, or a spectrum the
+    speed stage did not see, has none)."""
+    got = _CANDIDATES.get(id(spec)) if spec is not None else None
+    if got is None or got[0]() is not spec:
+        return ()
+    return got[2] if abs(got[1] - shaft_hz) <= 1e-9 * max(shaft_hz, 1.0) else ()
 
 
 def resolve_speed(
@@ -186,6 +262,7 @@ def resolve_speed(
 
     rpm, source = ctx.rpm, ctx.rpm_source
     est = None
+    spec_in = spec
     # A constant speed is resolved to ~0.01 % by 2^19 samples (10 s at 50 kHz) with peak
     # interpolation; longer records only cost memory.
     if x.size > opts.segment_max_samples:
@@ -230,7 +307,7 @@ def resolve_speed(
             f"speed check: could not estimate the speed from the signal "
             f"({note}); the {source} {rpm:g} rpm is not checked"
         )
-        return out
+        return _with_candidates(out, est, opts, spec_in)
     dis = est.rpm / rpm - 1.0
     out = replace(out, rpm_estimated=est.rpm, rpm_disagreement_pct=100 * dis)
     # a comb at a mains synchronous speed beyond the tolerance is ambiguous: the supply's lines
@@ -265,6 +342,15 @@ def resolve_speed(
         # the nominal value refined with the signal's line (physics.md §4.5, §4.7): within a
         # motor's slip of the given value, a confident comb measures what the given one names
         out = replace(out, rpm=est.rpm, rpm_refined=True)
+    return _with_candidates(out, est, opts, spec_in)
+
+
+def _with_candidates(
+    out: SpeedResolution, est: Any, opts: AnalysisConfig, spec: np.ndarray | None
+) -> SpeedResolution:
+    """``out``, its :func:`shaft_candidates` remembered for the detection stage."""
+    cands = shaft_candidates(est, out.rpm_given, out.rpm_refined, opts)
+    _remember(spec, out.rpm / 60.0, cands)
     return out
 
 

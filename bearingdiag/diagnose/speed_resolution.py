@@ -9,6 +9,34 @@ from bearingdiag.report.result import SpeedProfile, ValueSource
 
 
 @dataclass(frozen=True)
+class ShaftCandidate:
+    """A shaft speed the record may turn at besides the one the analysis uses, and how well
+    the record knows it (issue 14.3; :func:`bearingdiag.diagnose.prepare.shaft_candidates`).
+    Not a field of :class:`SpeedResolution`, whose fields are the result's ``operating``
+    block's: the speed stage hands them to the detection through
+    :func:`bearingdiag.diagnose.prepare.candidates_for`.
+
+    Attributes
+    ----------
+    f_hz : float
+        The candidate shaft frequency (Hz).
+    half_width_hz : float
+        Where the shaft frequency may lie about ``f_hz`` (± Hz): 3 σ of the comb's estimate
+        (``SpeedEstimate.uncertainty_hz``, the comb's own consistency rule), no narrower than
+        a refined speed's σ.
+    sigma_hz : float
+        The comb's σ (Hz), for the report.
+    orders : tuple of int
+        The shaft orders whose lines the comb was measured from.
+    """
+
+    f_hz: float
+    half_width_hz: float
+    sigma_hz: float
+    orders: tuple[int, ...] = ()
+
+
+@dataclass(frozen=True)
 class SpeedResolution:
     """The speed part of ``operating``, made by the speed stage
     (:func:`bearingdiag.diagnose.prepare.resolve_speed`,
@@ -47,4 +75,4 @@ class SpeedResolution:
     speed_profile: SpeedProfile | None = None
 
 
-__all__ = ["SpeedResolution"]
+__all__ = ["ShaftCandidate", "SpeedResolution"]

@@ -1,0 +1,121 @@
+"""The shaft comb a record shows at a speed the analysis did not adopt (issue 14.3: a stated speed
+1–2 % off must not make a healthy machine "faulty"; methods.md §2, "Other shaft speeds").
+
+Truths: the kinematics of the ER-10K (BPFI 4.94769 shaft orders, physics.md §1) against the
+integer orders of a shaft comb; a synthetic machine (not in shared/) whose true speed is known —
+shaft lines 1–6 in the spectrum, a rub once per revolution ringing a 3 kHz mode (a comb of
+shaft harmonics in the envelope spectrum), at a drive's mains-synchronous speed that the speed
+check does not adopt — analysed at a stated speed 1–2 % off: the healthy one is never called,
+its inner-race twin (BPFI impacts at the true speed) still is.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from bearingdiag.bearing.geometry import Bearing
+from bearingdiag.bearing.kinematics import characteristic_frequencies
+from bearingdiag.diagnose.config import AnalysisConfig
+from bearingdiag.diagnose.joint_shaft import on_candidate_comb
+from bearingdiag.diagnose.pipeline import analyze
+from bearingdiag.diagnose.prepare import REFINED_SPEED_REL, shaft_candidates
+from bearingdiag.dsp.speed import estimate_shaft_speed
+from bearingdiag.io.recording import Recording
+
+FS, DUR = 20_000.0, 2.0  # an ADI-like 2-s record: 0.5 Hz bins
+RES = 1 / DUR
+#: a 2-pole drive a hair below the synchronous speed of a 50 Hz supply
+F_TRUE = 49.98
+ER10K = Bearing(name="ER-10K", n_elements=8, element_diameter_mm=7.9375, pitch_diameter_mm=33.5026)
+BPFI_ORDERS = float(characteristic_frequencies(ER10K, 60.0).bpfi_hz)  # at 1 Hz shaft
+
+
+def test_er10k_bpfi_is_the_published_multiple():
+    assert BPFI_ORDERS == pytest.approx(4.94769, abs=1e-4)
+
+
+def test_the_true_fifth_shaft_harmonic_is_on_the_comb_and_a_bpfi_series_is_not():
+    """At 0.5 Hz bins: the 5th harmonic of a comb at F (σ 0.01 %) read as a series is the
+    shaft's; a BPFI series at the same speed (4.948 orders, its gap to 5k·F growing as
+    0.052·k·F = 2.6k Hz) is decided; and so is a series with a candidate whose only line
+    is the series' own fundamental (a fault line taken for the comb's 5th harmonic)."""
+    half = 3 * 1e-4 * F_TRUE
+    guard = RES
+    assert on_candidate_comb(5 * F_TRUE, 1000.0, 4, F_TRUE, half, (1, 2, 3), guard)
+    f_bpfi = BPFI_ORDERS * F_TRUE
+    assert not on_candidate_comb(f_bpfi, 1000.0, 4, F_TRUE, half, (1, 2, 3), guard)
+    assert not on_candidate_comb(f_bpfi, 1000.0, 4, f_bpfi / 5, half, (5,), guard)
+    # a candidate the record knows only to ±1 % covers the BPFI series' gap at every k
+    # (0.052·k·F against 1 bin + 5k·1 %·F): undecidable, not called
+    assert on_candidate_comb(f_bpfi, 1000.0, 4, F_TRUE, 0.01 * F_TRUE, (), guard)
+
+
+def test_candidates_come_from_the_comb_and_its_sigma():
+    """The comb found and not adopted carries its own uncertainty (3 σ, no narrower than a
+    refined speed's); a refined speed has no other candidate, nor has a record without a
+    shaft line (no comb to mistake a series for)."""
+    opts = AnalysisConfig()
+    x = machine(None)
+    est = estimate_shaft_speed(x, FS, rpm_nominal=60 * F_TRUE * 1.0104)
+    (c,) = shaft_candidates(est, 60 * F_TRUE * 1.0104, False, opts)
+    assert abs(c.f_hz - F_TRUE) < 0.01 and c.orders[:2] == (1, 2)
+    assert c.half_width_hz == max(3 * est.uncertainty_hz, REFINED_SPEED_REL * c.f_hz)
+    assert shaft_candidates(est, 60 * F_TRUE, True, opts) == ()
+    assert shaft_candidates(None, 3000.0, False, opts) == ()
+
+
+def _ring(times: np.ndarray, f_hz: float, zeta: float, amps: np.ndarray, n: int) -> np.ndarray:
+    x = np.zeros(n)
+    m_len = int(FS * 8 / (2 * np.pi * f_hz * zeta))
+    t = np.arange(m_len) / FS
+    h = np.exp(-2 * np.pi * f_hz * zeta * t) * np.sin(2 * np.pi * f_hz * t)
+    for tk, a in zip(times, amps, strict=True):
+        i = round(tk * FS)
+        if i >= n:
+            break
+        m = min(m_len, n - i)
+        x[i : i + m] += a * h[:m]
+    return x
+
+
+def machine(fault: str | None, seed: int = 0) -> np.ndarray:
+    """Shaft lines 1–6 (imbalance/misalignment), a rub once per revolution ringing a 3 kHz mode
+    (a shaft-synchronous impact train: harmonics of F in the envelope spectrum), white noise;
+    ``fault`` "inner": BPFI impacts at the true speed, load-zone modulated at F, ringing 6.5 kHz."""
+    rng = np.random.default_rng(seed)
+    n = int(FS * DUR)
+    t = np.arange(n) / FS
+    ph = 2 * np.pi * F_TRUE * t
+    x = sum(a * np.sin((h + 1) * ph + h) for h, a in enumerate((1.0, 0.5, 0.2, 0.3, 0.15, 0.1)))
+    rev = np.arange(0, DUR, 1 / F_TRUE)
+    rev = rev + 0.0005 * rng.standard_normal(rev.size)
+    x = x + _ring(rev, 3000.0, 0.05, np.ones(rev.size), n)
+    if fault == "inner":
+        fi = BPFI_ORDERS * F_TRUE
+        tk = np.cumsum((1 + 0.01 * rng.standard_normal(int(DUR * fi) + 5)) / fi)
+        x = x + _ring(tk, 6500.0, 0.03, 0.6 + 0.4 * np.cos(2 * np.pi * F_TRUE * tk), n)
+    return x + 0.3 * rng.standard_normal(n)
+
+
+def _verdict(x: np.ndarray, err: float):
+    rec = Recording(x=x, fs=FS, unit="m/s^2", source="synthetic ADI-like machine")
+    return analyze(rec, ER10K, rpm=60 * F_TRUE * (1 + err), keep_artifacts=False)
+
+
+@pytest.mark.parametrize("err", [0.0104, -0.0104, 0.02, -0.02])
+def test_a_healthy_machine_is_not_faulty_at_a_stated_speed_off_by_err(err):
+    """The comb (confidence 1, σ ≈ 0.002 %) sits at a mains-synchronous speed, so the stated
+    speed is kept (methods.md §2); the rub's envelope harmonics 4×, 5× lie in the ball and inner
+    windows off the stated comb. Before: "ball" at 1.00 at +1.04 %, +2 % and −1.04 %."""
+    res = _verdict(machine(None), err)
+    assert not res.operating.rpm_refined
+    assert res.diagnosis.fault == "none", res.diagnosis
+
+
+@pytest.mark.parametrize("err", [0.0, 0.0104, 0.02, -0.02])
+def test_an_inner_race_fault_off_the_shaft_orders_is_still_found_at_err(err):
+    """The same machine with a BPFI impact train at the true speed: its series' gap to the
+    candidate comb's harmonics grows as 2.6·k Hz, beyond the comb's uncertainty: inner."""
+    res = _verdict(machine("inner"), err)
+    assert res.diagnosis.fault == "inner", res.diagnosis
