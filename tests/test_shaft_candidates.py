@@ -119,3 +119,63 @@ def test_an_inner_race_fault_off_the_shaft_orders_is_still_found_at_err(err):
     candidate comb's harmonics grows as 2.6·k Hz, beyond the comb's uncertainty: inner."""
     res = _verdict(machine("inner"), err)
     assert res.diagnosis.fault == "inner", res.diagnosis
+
+
+@pytest.mark.realdata
+@pytest.mark.parametrize(
+    ("rid", "err"),
+    [
+        ("adi_3000_gob_gs_vhil_wa_00lb_y", 0.01),  # before: outer 0.50
+        ("adi_3000_gob_gs_vhil_wa_00lb_y", 0.02),  # before: ball 1.00
+        ("adi_3000_gob_gs_vhil_wa_00lb_y", -0.02),  # before: outer 1.00
+        ("adi_3000_gob_gs_vlil_wa_11lb_y", 0.02),  # before: ball 1.00
+    ],
+)
+def test_a_healthy_adi_machine_at_a_stated_speed_off_by_err_is_not_faulty(real_data_dir, rid, err):
+    """Healthy ADI records (a good bearing on a rig with a bent shaft or misalignment, 2 s at
+    20 kHz) at a stated speed 1–2 % high or low, like a nameplate value: their comb (confidence
+    1.0, σ 0.01–0.03 %) sits at the 50 Hz synchronous speed and is not adopted, and the lines
+    called before were its harmonics (4×, 5×, 3×): "none"."""
+    from bearingdiag.bearing.geometry import bearing_from_sidecar
+    from bearingdiag.io import read
+
+    rec = read(real_data_dir / f"{rid}.wav")
+    rec.meta["rpm"] = float(rec.meta["rpm"]) * (1 + err)
+    res = analyze(rec, bearing_from_sidecar(rec.meta["bearing"], rid), keep_artifacts=False)
+    assert res.diagnosis.fault == "none", res.diagnosis
+
+
+def _wandering_machine(rpm: float, wander: float, fault: str, dur: float, seed: int) -> np.ndarray:
+    """The reviewer's ADI-like record (review23 finding 1): shaft harmonics 1–8 whose speed
+    wanders sinusoidally by ±``wander`` (the comb then cannot fix the speed: σ of several %),
+    a loaded bearing's BPFO line, noise, and an outer-race impact train at 3.05231 × the
+    instantaneous shaft phase (ER-10K), ringing 4.2 kHz."""
+    rng = np.random.default_rng(seed)
+    n = int(FS * dur)
+    t = np.arange(n) / FS
+    rel = wander * np.sin(2 * np.pi * t / (0.9 * dur) + rng.uniform(0, 6.3))
+    cyc = rpm / 60 * np.cumsum(1 + rel) / FS
+    phase = 2 * np.pi * cyc
+    amps = (1.0, 0.6, 0.4, 0.5, 0.3, 0.25, 0.2, 0.15)
+    x = sum(a * np.cos(k * phase + rng.uniform(0, 6.3)) for k, a in enumerate(amps, 1))
+    x = x + 0.15 * np.cos(3.05231 * phase) + 0.3 * rng.standard_normal(n)
+    if fault == "outer":
+        f_cyc = 3.05231 * cyc
+        hits = np.nonzero(np.diff(np.floor(f_cyc)) > 0)[0]
+        pulses = np.zeros(n)
+        pulses[hits] = 1.5
+        t_h = np.arange(200) / FS
+        x = x + np.convolve(pulses, np.exp(-2 * np.pi * 4200 * 0.04 * t_h)
+                            * np.sin(2 * np.pi * 4200 * t_h))[:n]  # fmt: skip
+    return x
+
+
+def test_an_imprecise_comb_is_no_candidate_an_outer_fault_at_the_exact_speed_is_found():
+    """Stated speed exact (3000 rpm), speed wandering ±1 % over 5 s: the comb's σ is a few %
+    of the speed, so it cannot say which line is an integer order and is no candidate; the
+    outer race at 3.05 orders is called. Before (the first candidate rule, any σ): "none"
+    ("undecidable: … lies on the shaft comb … σ 3.2 Hz")."""
+    x = _wandering_machine(3000.0, 0.010, "outer", 5.0, 3000 + 7 * 5 + 5)
+    rec = Recording(x=x, fs=FS, unit="m/s^2", source="synthetic wandering ADI-like machine")
+    res = analyze(rec, ER10K, rpm=3000.0, keep_artifacts=False)
+    assert res.diagnosis.fault == "outer", res.diagnosis

@@ -182,15 +182,22 @@ def shaft_candidates(
     estimate is then the analysed speed). Otherwise the comb the speed check found and did not
     adopt — too imprecise to replace the stated speed (σ > :data:`REFINED_SPEED_REL`), too
     weak, too far off or at a mains synchronous speed — is still a discrete comb of the shaft
-    (or of the supply): ``est.f_shaft_hz`` within 3 σ (``est.uncertainty_hz``, the
-    Cramér–Rao σ of its lines, Birge-scaled; no narrower than a refined speed's), with the
-    orders it was measured from — its 1× line or at least two harmonics: a single line at h ≥ 2
-    is a line whose order is only assumed (on a simulated SKF 6205 inner fault, the loaded
-    bearing's BPFO line at 107.5 Hz read as the 4th harmonic of 26.9 Hz, confidence 0.06, made
-    the inner series at 6.03 of its orders undecidable). With no comb line at all (``est``
-    None or without a line) the record holds no shaft comb for a series to be mistaken for,
-    and there is no candidate: a
-    stated speed's ±``speed_tolerance`` around it then made every family within 1 % of an
+    (or of the supply): ``est.f_shaft_hz`` within 3 σ (``est.uncertainty_hz``, the Cramér–Rao
+    σ of its lines, Birge-scaled; no narrower than a refined speed's), with the orders it was
+    measured from. It is a candidate when
+
+    - it is a comb: its 1× line or at least two harmonics (one line at h ≥ 2 is a line whose
+      order is only assumed: on a simulated SKF 6205 inner fault the loaded bearing's BPFO
+      line at 107.5 Hz, read as the 4th harmonic of 26.9 Hz, made the inner series at 6.03 of
+      its orders undecidable);
+    - it differs from the stated speed by more than its 3 σ (within them it is the stated
+      speed's comb, already masked);
+    - it places its harmonics better than the stated speed is trusted, 3 σ ≤
+      ``speed_tolerance`` (1 %): a comb known to ±6 % covers every order from the 3rd on
+      (review23 finding 1: right calls lost with the stated speed exact).
+
+    With no comb line at all there is no shaft comb for a series to be mistaken for, and no
+    candidate: the stated speed at ±``speed_tolerance`` made every family within 1 % of an
     integer order undecidable on records without a shaft line (the simulated NSK 6203 at
     1797 rpm, BPFI 4.947 and 2·BSF 3.988 orders: four right calls of the quick grid lost;
     validation.md)."""
@@ -209,8 +216,13 @@ def shaft_candidates(
         # the comb's lines join within 3 σ (methods.md §2), and no speed is known better
         # than a refined one
         half = max(CANDIDATE_SIGMAS * sigma, REFINED_SPEED_REL * f_hz)
-        orders = tuple(int(h) for h in used)
-        return (ShaftCandidate(f_hz, half, sigma, orders),)
+        differs = abs(f_hz - float(rpm_given) / 60.0) > half
+        # a comb that places its harmonics no better than the stated speed is trusted
+        # (±speed_tolerance) says nothing about which lines are integer orders
+        informative = half <= opts.speed_tolerance * f_hz
+        if differs and informative:
+            orders = tuple(int(h) for h in used)
+            return (ShaftCandidate(f_hz, half, sigma, orders),)
     return ()
 
 
