@@ -28,17 +28,6 @@ def _analyse(fault: str):
     return r, analyze(rec, "skf-6205", rpm_profile=curve_from_meta(r.truth))
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason=(
-        "the kurtogram-cpw band, chosen on the pre-whitened spectrum, is read raw in orders "
-        "(families.band_stage passes whiten=name == 'cpw'): the healthy bearing's varying-"
-        "compliance lines k·BPFO dominate that 781-1563 Hz band, and an FTF series among them "
-        "(4·FTF 13 dB) is called 'ball' from its cage-rate modulation alone "
-        "(verdict_cage.ball_from_cage). Read whitened, as at constant speed, the record is "
-        "'none' (the change is families.py's, engineer mask14; docs/validation.md)"
-    ),
-)
 def test_healthy_two_percent_ramp_is_none_in_orders():
     _, res = _analyse("none")
     assert res.diagnosis.domain == "order"

@@ -23,7 +23,7 @@ from bearingdiag.diagnose.band_chain import BandChain, band_evidence
 from bearingdiag.diagnose.band_rules import (
     _OrderSpectrum,
 )
-from bearingdiag.diagnose.bands import Band, candidate_bands
+from bearingdiag.diagnose.bands import WHITENED_METHODS, Band, candidate_bands
 from bearingdiag.diagnose.config import AnalysisConfig
 from bearingdiag.diagnose.joint import FrequencyUnit
 from bearingdiag.diagnose.joint_evidence import candidate_comb_check
@@ -111,8 +111,9 @@ def band_stage(
         if spec is None:
             spec = sfft.rfft(x)
         for name in list(bands):
+            white = name in WHITENED_METHODS
             bands[name] = _od.order_band(
-                bands[name], spec, x.size, fs, sdec.curve, max_order, whiten=name == "cpw"
+                bands[name], spec, x.size, fs, sdec.curve, max_order, whiten=white
             )
         del spec
     return BandStage(bands, kg, f_lo, per)

@@ -88,10 +88,6 @@ def open_long(
     )
 
 
-#: Band methods whose SES is that of the pre-whitened spectrum (X/|X|).
-_WHITENED = ("cpw", "kurtogram-cpw")
-
-
 class _Pooled:
     """Sums over the whole record for the pooled time-domain indicators."""
 
@@ -191,7 +187,7 @@ class _Averager:
             self.n_blocks += 1
 
     def __call__(self, bands: dict[str, Any], fs: float) -> dict[str, Any]:
-        from bearingdiag.diagnose.bands import whiten
+        from bearingdiag.diagnose.bands import WHITENED_METHODS, whiten
         from bearingdiag.dsp.envelope import ses_from_rfft
 
         n = self.block
@@ -199,7 +195,8 @@ class _Averager:
         dcs = dict.fromkeys(bands, 0.0)
         kurt = dict.fromkeys(bands, 0.0)
         for _start, spec in self._blocks(fs):
-            white = whiten(spec) if any(b.method in _WHITENED for b in bands.values()) else None
+            wanted = any(b.method in WHITENED_METHODS for b in bands.values())
+            white = whiten(spec) if wanted else None
             for name, b in bands.items():
                 lo, hi = b.center_hz - b.bandwidth_hz / 2, b.center_hz + b.bandwidth_hz / 2
                 # each band's SES from the spectrum it was chosen on, as on a single record:
@@ -227,6 +224,7 @@ class _Averager:
         """The pipeline's order-domain hook (a speed profile given): each block's squared
         envelope order spectrum along its own stretch of the profile, averaged over every block
         on the first block's order axis (the lines sit at the same orders in every block)."""
+        from bearingdiag.diagnose.bands import WHITENED_METHODS
         from bearingdiag.diagnose.order_domain import order_band
 
         n = self.block
@@ -235,7 +233,7 @@ class _Averager:
         for start, spec in self._blocks(fs):
             curve = shift_curve(self.curve, start / fs)
             for name, b in bands.items():
-                ob = order_band(b, spec, n, fs, curve, max_order, whiten=name == "cpw")
+                ob = order_band(b, spec, n, fs, curve, max_order, whiten=name in WHITENED_METHODS)
                 if name not in out:
                     out[name] = ob
                     sums[name] = np.zeros(ob.alpha_hz.size)
