@@ -34,8 +34,10 @@ def severity_options(
 def operating_block(speed: SpeedResolution, ctx: Context, freqs: Any) -> rr.Operating:
     """The operating point the analysis used: speed (and its check), loads, clearance.
 
-    Every field of :class:`SpeedResolution` is a field of :class:`Operating` of the same name."""
-    resolved = {f.name: getattr(speed, f.name) for f in fields(speed)}
+    Every field of :class:`SpeedResolution` but those marked ``metadata={"operating": False}``
+    (the detection's shaft candidates) is a field of :class:`Operating` of the same name."""
+    shown = (f for f in fields(speed) if f.metadata.get("operating", True))
+    resolved = {f.name: getattr(speed, f.name) for f in shown}
     resolved.update(rpm=float(speed.rpm), rpm_refined=bool(speed.rpm_refined))
     return rr.Operating(
         **resolved,

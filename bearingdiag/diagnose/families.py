@@ -27,7 +27,6 @@ from bearingdiag.diagnose.bands import WHITENED_METHODS, Band, candidate_bands
 from bearingdiag.diagnose.config import AnalysisConfig
 from bearingdiag.diagnose.joint import FrequencyUnit
 from bearingdiag.diagnose.joint_evidence import candidate_comb_check
-from bearingdiag.diagnose.prepare import candidates_for
 from bearingdiag.report.result import FamilyEvidence
 
 #: a shaft line this far over its floor is a discrete component (machine.py's criterion)
@@ -131,7 +130,7 @@ def detection_stage(
     sdec: Any = None,
     spec: np.ndarray | None = None,
     load_exponent: float | None = None,
-    shaft_candidates: tuple | None = None,
+    shaft_candidates: tuple = (),
 ) -> Detection:
     """Families in every band, the verdict (orders documented when in orders), machine hints;
     the evidence and bands come back in Hz (severity and plots read Hz at the mean speed).
@@ -140,17 +139,16 @@ def detection_stage(
     load–deflection exponent n (:attr:`~bearingdiag.bearing.geometry.Bearing.load_exponent`;
     None: unknown), which decides where a spall's flat comb below the floor stays detected
     (:func:`flat_comb_applies`). ``shaft_candidates``: the speed stage's
-    (:attr:`~bearingdiag.diagnose.speed_resolution.SpeedResolution.shaft_candidates`); None:
-    those it decided for the record of ``spec`` (:func:`~bearingdiag.diagnose.prepare.
-    candidates_for`)."""
+    (:attr:`~bearingdiag.diagnose.speed_resolution.SpeedResolution.shaft_candidates`; not
+    read in orders)."""
     from bearingdiag.diagnose import order_domain as _od
     from bearingdiag.diagnose.machine import machine_hints, shaft_lines_at
 
     in_orders = sdec is not None and sdec.order_domain
     per, bands = bs.per, bs.bands
     fr = freqs.corrected
-    if shaft_candidates is None:
-        shaft_candidates = () if in_orders else candidates_for(spec, float(fr.shaft_hz))
+    if in_orders:
+        shaft_candidates = ()
     # the shaft-order lines, read once: the rotating-load test and the machine hints share them
     # (at constant speed only: a varying speed smears the shaft orders in a plain spectrum);
     # a shaft comb the record shows at a speed the analysis did not adopt carries the same

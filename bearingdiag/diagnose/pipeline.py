@@ -339,7 +339,8 @@ def _analyze_at_speed(
     try:
         det = detection_stage(bs, freqs, span, refined=bool(speed.rpm_refined), opts=opts,
                               x=x, fs=fs, sdec=sdec, spec=prep.spectrum,
-                              load_exponent=b.load_exponent)  # fmt: skip
+                              load_exponent=b.load_exponent,
+                              shaft_candidates=speed.shaft_candidates)  # fmt: skip
     except BaseException:
         side.join()
         if seg_spec is not None:

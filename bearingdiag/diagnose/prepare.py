@@ -7,7 +7,6 @@ its length and sample rate carry the fault frequencies. Method: physics.md §4.5
 
 from __future__ import annotations
 
-import weakref
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -226,34 +225,6 @@ def shaft_candidates(
     return ()
 
 
-#: the speed stage's shaft candidates by the record's spectrum (``Prepared.spectrum``), the
-#: object the speed stage and the detection stage are both given: the analysis pipeline passes
-#: the detection no speed, so the candidates reach it through the data it shares with the
-#: speed stage (:func:`candidates_for`). Weak references: an entry lives as long as its record.
-_CANDIDATES: dict[int, tuple[weakref.ref, float, tuple[ShaftCandidate, ...]]] = {}
-
-
-def _remember(spec: np.ndarray | None, f_used_hz: float, cands: tuple) -> None:
-    if spec is None:
-        return
-    key = id(spec)
-    try:
-        ref = weakref.ref(spec, lambda _r, k=key: _CANDIDATES.pop(k, None))
-    except TypeError:  # an array view that cannot be weakly referenced: nothing carried
-        return
-    _CANDIDATES[key] = (ref, float(f_used_hz), cands)
-
-
-def candidates_for(spec: np.ndarray | None, shaft_hz: float) -> tuple[ShaftCandidate, ...]:
-    """The shaft candidates :func:`resolve_speed` decided for the record whose spectrum is
-    ``spec``, if it analysed it at ``shaft_hz`` (Hz; a speed curve's mean, or a spectrum the
-    speed stage did not see, has none)."""
-    got = _CANDIDATES.get(id(spec)) if spec is not None else None
-    if got is None or got[0]() is not spec:
-        return ()
-    return got[2] if abs(got[1] - shaft_hz) <= 1e-9 * max(shaft_hz, 1.0) else ()
-
-
 def resolve_speed(
     x: np.ndarray,
     fs: float,
@@ -274,7 +245,6 @@ def resolve_speed(
 
     rpm, source = ctx.rpm, ctx.rpm_source
     est = None
-    spec_in = spec
     # A constant speed is resolved to ~0.01 % by 2^19 samples (10 s at 50 kHz) with peak
     # interpolation; longer records only cost memory.
     if x.size > opts.segment_max_samples:
@@ -319,7 +289,7 @@ def resolve_speed(
             f"speed check: could not estimate the speed from the signal "
             f"({note}); the {source} {rpm:g} rpm is not checked"
         )
-        return _with_candidates(out, est, opts, spec_in)
+        return _with_candidates(out, est, opts)
     dis = est.rpm / rpm - 1.0
     out = replace(out, rpm_estimated=est.rpm, rpm_disagreement_pct=100 * dis)
     # a comb at a mains synchronous speed beyond the tolerance is ambiguous: the supply's lines
@@ -354,16 +324,13 @@ def resolve_speed(
         # the nominal value refined with the signal's line (physics.md §4.5, §4.7): within a
         # motor's slip of the given value, a confident comb measures what the given one names
         out = replace(out, rpm=est.rpm, rpm_refined=True)
-    return _with_candidates(out, est, opts, spec_in)
+    return _with_candidates(out, est, opts)
 
 
-def _with_candidates(
-    out: SpeedResolution, est: Any, opts: AnalysisConfig, spec: np.ndarray | None
-) -> SpeedResolution:
-    """``out``, its :func:`shaft_candidates` remembered for the detection stage."""
+def _with_candidates(out: SpeedResolution, est: Any, opts: AnalysisConfig) -> SpeedResolution:
+    """``out`` with its :func:`shaft_candidates` for the detection stage."""
     cands = shaft_candidates(est, out.rpm_given, out.rpm_refined, opts)
-    _remember(spec, out.rpm / 60.0, cands)
-    return out
+    return replace(out, shaft_candidates=cands)
 
 
 def record_span(prep: Prepared, fr: Any, sdec: Any, opts: AnalysisConfig) -> RecordSpan:

@@ -3,7 +3,7 @@ issue 15): the speed the analysis uses and how it was reached."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from bearingdiag.report.result import SpeedProfile, ValueSource
 
@@ -12,9 +12,8 @@ from bearingdiag.report.result import SpeedProfile, ValueSource
 class ShaftCandidate:
     """A shaft speed the record may turn at besides the one the analysis uses, and how well
     the record knows it (issue 14.3; :func:`bearingdiag.diagnose.prepare.shaft_candidates`).
-    Not a field of :class:`SpeedResolution`, whose fields are the result's ``operating``
-    block's: the speed stage hands them to the detection through
-    :func:`bearingdiag.diagnose.prepare.candidates_for`.
+    Carried to the detection stage on :attr:`SpeedResolution.shaft_candidates`, the one field
+    of the speed decision that is not shown in the result's ``operating`` block.
 
     Attributes
     ----------
@@ -62,6 +61,10 @@ class SpeedResolution:
         (estimate or curve mean) against the given speed (%).
     speed_profile : SpeedProfile or None
         The speed over the record (flat at constant speed).
+    shaft_candidates : tuple of ShaftCandidate
+        At a speed the record did not confirm, the other shaft speeds it may turn at
+        (:func:`bearingdiag.diagnose.prepare.shaft_candidates`), read by the detection stage;
+        not a field of ``operating`` (``metadata={"operating": False}``).
     """
 
     rpm: float
@@ -73,6 +76,7 @@ class SpeedResolution:
     rpm_estimate_note: str | None = None
     rpm_disagreement_pct: float | None = None
     speed_profile: SpeedProfile | None = None
+    shaft_candidates: tuple[ShaftCandidate, ...] = field(default=(), metadata={"operating": False})
 
 
 __all__ = ["ShaftCandidate", "SpeedResolution"]
