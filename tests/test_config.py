@@ -54,6 +54,11 @@ def test_the_shipped_yaml_holds_the_code_defaults():
         # diagnosis could run, so it is a configuration error, not a crash mid-analysis
         ("bands: []\n", "bands: Value error"),
         ("bands: [targeted]\n", "bands: Value error"),
+        # the amplitude bound's noise allowance holds for floor shapes β ≤ 2 only (methods.md §6)
+        (
+            "detection:\n  joint:\n    beta_max: 3.0\n    sideband_bound_amplitude: true\n",
+            "needs beta_max <= 2",
+        ),
     ],
 )
 def test_unknown_or_bad_keys_are_one_line_config_errors(tmp_path, text, needle):

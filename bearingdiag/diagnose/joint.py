@@ -126,6 +126,15 @@ class JointConfig:
     sideband_bound: bool = True
     sideband_bound_amplitude: bool = False
 
+    def __post_init__(self) -> None:
+        # the amplitude bound's noise allowance and its power-mean cap both need β ≤ 2
+        # (methods.md §6, "The bound on amplitudes"; review23 finding 5)
+        if self.sideband_bound_amplitude and self.beta_max > 2.0:
+            raise ValueError(
+                f"sideband_bound_amplitude needs beta_max <= 2 (got {self.beta_max:g}): its "
+                "noise allowance holds for floors of Weibull shape up to 2 only"
+            )
+
 
 @dataclass(frozen=True)
 class LineTerm:
