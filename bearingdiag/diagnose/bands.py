@@ -177,12 +177,6 @@ def candidate_bands(
 
 _BAND_METHODS = ("kurtogram", "kurtogram-low", "kurtogram-cpw", "cpw", "targeted")
 
-#: the bands chosen on the pre-whitened spectrum (discrete part removed): their squared envelope
-#: is read from that spectrum wherever it is read, in Hz or in orders (methods.md §2a, "Which
-#: spectrum a band is read from in orders"): a band's impulsiveness and its lines must be measured
-#: on the same signal
-WHITENED_METHODS = ("cpw", "kurtogram-cpw")
-
 
 #: the side pieces in the order they are queued on the second thread (diagnose/_threads.py)
 _SIDE_ORDER = ("cpw", "targeted", "kurtogram-cpw")

@@ -28,6 +28,12 @@ from bearingdiag.errors import ConfigError
 #: The ``schema`` key of an analysis YAML.
 CONFIG_SCHEMA = "bearingdiag.analysis/1"
 
+#: the band methods chosen on the pre-whitened spectrum (discrete part removed): their squared
+#: envelope is read from that spectrum wherever it is read, in Hz or in orders (methods.md §2a,
+#: "Which spectrum a band is read from in orders"): a band's impulsiveness and its lines must be
+#: measured on the same signal
+WHITENED_METHODS = ("cpw", "kurtogram-cpw")
+
 
 @dataclass(frozen=True)
 class StreamConfig:

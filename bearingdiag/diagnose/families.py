@@ -23,8 +23,8 @@ from bearingdiag.diagnose.band_chain import BandChain, band_evidence
 from bearingdiag.diagnose.band_rules import (
     _OrderSpectrum,
 )
-from bearingdiag.diagnose.bands import WHITENED_METHODS, Band, candidate_bands
-from bearingdiag.diagnose.config import AnalysisConfig
+from bearingdiag.diagnose.bands import Band, candidate_bands
+from bearingdiag.diagnose.config import WHITENED_METHODS, AnalysisConfig
 from bearingdiag.diagnose.joint import FrequencyUnit
 from bearingdiag.diagnose.joint_evidence import candidate_comb_check
 from bearingdiag.report.result import FamilyEvidence

@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from bearingdiag.diagnose.config import AnalysisConfig, StreamConfig
+from bearingdiag.diagnose.config import WHITENED_METHODS, AnalysisConfig, StreamConfig
 from bearingdiag.io.blocks import BlockSource, open_blocks
 from bearingdiag.io.dropout import RunTracker
 from bearingdiag.report import result as rr
@@ -187,7 +187,7 @@ class _Averager:
             self.n_blocks += 1
 
     def __call__(self, bands: dict[str, Any], fs: float) -> dict[str, Any]:
-        from bearingdiag.diagnose.bands import WHITENED_METHODS, whiten
+        from bearingdiag.diagnose.bands import whiten
         from bearingdiag.dsp.envelope import ses_from_rfft
 
         n = self.block
@@ -224,7 +224,6 @@ class _Averager:
         """The pipeline's order-domain hook (a speed profile given): each block's squared
         envelope order spectrum along its own stretch of the profile, averaged over every block
         on the first block's order axis (the lines sit at the same orders in every block)."""
-        from bearingdiag.diagnose.bands import WHITENED_METHODS
         from bearingdiag.diagnose.order_domain import order_band
 
         n = self.block
