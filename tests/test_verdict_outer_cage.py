@@ -25,9 +25,9 @@ def _ev(fault: str, f_hz: float, score_db: float) -> FamilyEvidence:
 
 
 def test_a_cage_series_beside_an_outer_race_winner_is_explained_by_it():
-    from bearingdiag.diagnose.verdict import _outer_cage
+    from bearingdiag.diagnose.verdict_cage import outer_cage
 
-    cage = _outer_cage(_ev("cage", FTF_HZ, 30.0))
+    cage = outer_cage(_ev("cage", FTF_HZ, 30.0))
     assert not cage.detected and cage.explained_by == "outer"
     assert any("BPFO = Z·FTF" in n for n in cage.notes)
 

@@ -18,7 +18,7 @@ import numpy as np
 from bearingdiag.diagnose.joint import JointEvidence, significance_db
 from bearingdiag.diagnose.joint_evidence import SHAFT_HARMONICS
 from bearingdiag.diagnose.joint_null import rival_posterior
-from bearingdiag.diagnose.verdict_cage import ball_from_cage
+from bearingdiag.diagnose.verdict_cage import ball_from_cage, outer_cage
 from bearingdiag.report.result import FamilyEvidence
 
 if TYPE_CHECKING:
@@ -337,7 +337,7 @@ def decide(
             if ev.detected and fam in explained_by:
                 ev = replace(ev, detected=False, score_db=0.0, explained_by=explained_by[fam])
             if ev.detected and fam == "cage" and winner.fault == "outer":
-                ev = _outer_cage(ev)
+                ev = outer_cage(ev)
         final[fam] = ev
     if winner.fault == "cage" and "ball" in final and cfg.statistic == "joint":
         # the ball evidence of the band the cage series was found in, so that the winner's
@@ -353,17 +353,6 @@ def decide(
             winner = won
     also = [f for f, e in final.items() if e.detected and f != winner.fault]
     return {"fault": winner.fault, "also_detected": also}, [final[f] for f in spec_of], winner
-
-
-def _outer_cage(cage: FamilyEvidence) -> FamilyEvidence:
-    """A cage series beside an outer-race winner is that fault's own: the fixed ring's spall
-    is struck by the Z rolling elements in turn and the train repeats once per cage revolution
-    (BPFO = Z·FTF, physics.md §1.1), so elements of unequal load or size make its lines at every
-    k·FTF (issue 14.4–5: no "also" call on lines another family explains). Not for an inner
-    race, whose defect meets the elements at f_s − FTF."""
-    note = "the cage-rate series is the outer-race fault's own (BPFO = Z·FTF): not a cage fault"
-    return replace(cage, detected=False, score_db=0.0, explained_by="outer",
-                   notes=(*cage.notes, note))  # fmt: skip
 
 
 def shared_line_verdicts(

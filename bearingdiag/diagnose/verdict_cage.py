@@ -1,5 +1,6 @@
 """A cage-rate series alone read as a rolling-element defect's modulation (issue 14.4): the
-verdict is "ball", never "cage" (:func:`ball_from_cage`). Moved out of
+verdict is "ball", never "cage" (:func:`ball_from_cage`); a cage-rate series beside an
+outer-race winner is that fault's own (:func:`outer_cage`). Moved out of
 :mod:`bearingdiag.diagnose.verdict` (size rule), which still exposes the name.
 References: Randall, *Vibration-based Condition Monitoring* (2011) §5.5; Smith & Randall,
 MSSP 64–65 (2015) 100.
@@ -62,4 +63,15 @@ def ball_from_cage(
     return won, won, cage_out
 
 
-__all__ = ["ball_from_cage"]
+def outer_cage(cage: FamilyEvidence) -> FamilyEvidence:
+    """A cage series beside an outer-race winner is that fault's own: the fixed ring's spall
+    is struck by the Z rolling elements in turn and the train repeats once per cage revolution
+    (BPFO = Z·FTF, physics.md §1.1), so elements of unequal load or size make its lines at every
+    k·FTF (issue 14.4–5: no "also" call on lines another family explains). Not for an inner
+    race, whose defect meets the elements at f_s − FTF."""
+    note = "the cage-rate series is the outer-race fault's own (BPFO = Z·FTF): not a cage fault"
+    return replace(cage, detected=False, score_db=0.0, explained_by="outer",
+                   notes=(*cage.notes, note))  # fmt: skip
+
+
+__all__ = ["ball_from_cage", "outer_cage"]
