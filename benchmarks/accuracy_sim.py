@@ -134,21 +134,38 @@ def _freq_err(verdict: str, evs: list[dict], classical: dict, corrected: dict) -
 
 
 def parse_options(items: list[str] | None) -> dict[str, Any]:
-    """``KEY=VALUE`` pairs (VALUE parsed as YAML) for ``analyze(**options)`` ablations;
-    ``detection.FIELD=VALUE`` sets a field of the DetectionConfig."""
+    """``KEY=VALUE`` pairs (VALUE parsed as YAML) for ``analyze(**options)`` ablations.
+
+    ``detection.FIELD=VALUE`` sets a field of the DetectionConfig and
+    ``detection.joint.FIELD=VALUE`` one of its JointConfig (any depth): the dotted keys become
+    the nested mapping a configuration YAML holds, validated by the library's own
+    configuration (unset fields keep their defaults; a misspelt or bad one is one line).
+    """
     import yaml
 
+    from bearingdiag.diagnose.config import AnalysisConfig
+    from bearingdiag.errors import ConfigError
+
     out: dict[str, Any] = {}
+    det: dict[str, Any] = {}
     for it in items or []:
         k, sep, v = it.partition("=")
         if not sep:
             raise SystemExit(f"--opt {it!r}: expected KEY=VALUE")
-        out[k.strip()] = yaml.safe_load(v)
-    det = {k[len("detection.") :]: out.pop(k) for k in list(out) if k.startswith("detection.")}
+        head, _, rest = k.strip().partition(".")
+        if head != "detection" or not rest:
+            out[k.strip()] = yaml.safe_load(v)
+            continue
+        *path, leaf = rest.split(".")
+        node = det
+        for part in path:
+            node = node.setdefault(part, {})
+        node[leaf] = yaml.safe_load(v)
     if det:
-        from bearingdiag.diagnose.detect import DetectionConfig
-
-        out["detection"] = DetectionConfig(**det)
+        try:
+            out["detection"] = AnalysisConfig().override(detection=det).detection
+        except ConfigError as exc:
+            raise SystemExit(f"--opt: {exc}") from None
     return out
 
 

@@ -230,3 +230,18 @@ def test_band_scan_finds_a_known_outer_race_fault(real_data_dir):
     scan = det.band_scan(rec, default["cwru_130_de"], "outer")
     assert scan["cells"] == 126 and len(scan["passed"]) >= 10
     assert scan["margins_db"][0] > scan["threshold_db"]
+
+
+def test_benchmark_options_reach_a_nested_detection_field():
+    """``--opt detection.joint.FIELD=…`` sets that field of the analysis (it was refused: the
+    benchmark built ``DetectionConfig(**flat)``, which has no dotted names), and a bad value is
+    the library's one-line configuration error."""
+    sim = benchmod.load("accuracy_sim")
+    opts = sim.parse_options(
+        ["detection.joint.sideband_bound_amplitude=true", "detection.p_fa=0.02", "nlevel=5"]
+    )
+    det = opts["detection"]
+    assert det.joint.sideband_bound_amplitude is True and det.p_fa == 0.02 and opts["nlevel"] == 5
+    assert det.joint.beta_max == type(det.joint)().beta_max  # unset fields keep their defaults
+    with pytest.raises(SystemExit, match=r"detection\.joint\.no_such_field: unknown key"):
+        sim.parse_options(["detection.joint.no_such_field=1"])
