@@ -45,7 +45,7 @@ import time
 import traceback
 import zlib
 from pathlib import Path
-from typing import Any
+from typing import Any, NoReturn
 
 import numpy as np
 
@@ -151,7 +151,7 @@ def parse_options(items: list[str] | None) -> dict[str, Any]:
     for it in items or []:
         k, sep, v = it.partition("=")
         if not sep:
-            raise SystemExit(f"--opt {it!r}: expected KEY=VALUE")
+            _bad_option(f"--opt {it!r}: expected KEY=VALUE")
         head, _, rest = k.strip().partition(".")
         if head != "detection" or not rest:
             out[k.strip()] = yaml.safe_load(v)
@@ -165,8 +165,14 @@ def parse_options(items: list[str] | None) -> dict[str, Any]:
         try:
             out["detection"] = AnalysisConfig().override(detection=det).detection
         except ConfigError as exc:
-            raise SystemExit(f"--opt: {exc}") from None
+            _bad_option(f"--opt: {exc}")
     return out
+
+
+def _bad_option(message: str) -> NoReturn:
+    """Bad input: one line on stderr and exit code 2 (the project's rule for every command)."""
+    print(message, file=sys.stderr)
+    raise SystemExit(2)
 
 
 def run_case(case: dict[str, Any]) -> dict[str, Any]:

@@ -232,7 +232,7 @@ def test_band_scan_finds_a_known_outer_race_fault(real_data_dir):
     assert scan["margins_db"][0] > scan["threshold_db"]
 
 
-def test_benchmark_options_reach_a_nested_detection_field():
+def test_benchmark_options_reach_a_nested_detection_field(capsys):
     """``--opt detection.joint.FIELD=…`` sets that field of the analysis (it was refused: the
     benchmark built ``DetectionConfig(**flat)``, which has no dotted names), and a bad value is
     the library's one-line configuration error."""
@@ -243,5 +243,12 @@ def test_benchmark_options_reach_a_nested_detection_field():
     det = opts["detection"]
     assert det.joint.sideband_bound_amplitude is True and det.p_fa == 0.02 and opts["nlevel"] == 5
     assert det.joint.beta_max == type(det.joint)().beta_max  # unset fields keep their defaults
-    with pytest.raises(SystemExit, match=r"detection\.joint\.no_such_field: unknown key"):
-        sim.parse_options(["detection.joint.no_such_field=1"])
+    for bad, needle in (
+        ("detection.joint.no_such_field=1", "detection.joint.no_such_field: unknown key"),
+        ("detection.p_fa", "expected KEY=VALUE"),
+    ):
+        with pytest.raises(SystemExit) as ei:
+            sim.parse_options([bad])
+        assert ei.value.code == 2  # bad input: exit code 2 ...
+        err = capsys.readouterr().err
+        assert needle in err and err.count("\n") == 1  # ... and one line naming the problem
