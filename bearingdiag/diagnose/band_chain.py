@@ -48,6 +48,9 @@ class BandChain:
     record_spectrum : Any
         In orders, the record's order spectrum for the first-harmonics test, else None.
     unit : str
+    shaft_candidates_hz : tuple of float
+        Shaft combs the record shows at speeds the analysis did not adopt (the frequency
+        unit's), read by the random-part test.
     """
 
     specs: list
@@ -62,6 +65,7 @@ class BandChain:
     in_orders: bool
     record_spectrum: Any
     unit: str
+    shaft_candidates_hz: tuple[float, ...] = ()
 
 
 def band_evidence(name: str, band: Band, ch: BandChain) -> list[FamilyEvidence]:
@@ -101,6 +105,7 @@ def band_evidence(name: str, band: Band, ch: BandChain) -> list[FamilyEvidence]:
         evs = random_part_gate(
             evs, band, specs, gated=gated_b, shaft_hz=shaft_hz,
             shaft_unc_hz=shaft_unc, p_fa=p_band, cfg=cfg, speed_refined=refined,
+            other_shaft_hz=ch.shaft_candidates_hz,
         )  # fmt: skip
     # a defect's impacts ring the carriers above the band; varying compliance does not.
     # The targeted band is chosen *for* a family's series, so a healthy loaded bearing's

@@ -39,6 +39,7 @@ def random_part_gate(
     p_fa: float,
     cfg: detect.DetectionConfig,
     speed_refined: bool = False,
+    other_shaft_hz: tuple[float, ...] = (),
 ) -> list[FamilyEvidence]:
     """A race family is a fault only if its series is also in the record's random part.
 
@@ -56,6 +57,17 @@ def random_part_gate(
     If they do not, the family is not detected, and the lines it explains are no evidence of a
     weaker family (as
     :func:`~bearingdiag.diagnose.detect.varying_compliance_rule` does below the floor).
+
+    ``other_shaft_hz``: the shaft combs the record shows at speeds the analysis did not adopt
+    (:attr:`~bearingdiag.diagnose.speed_resolution.SpeedResolution.shaft_candidates`). The
+    re-test masks a line near a shaft harmonic that carries a modulation's mirror
+    (:func:`~bearingdiag.diagnose.joint_shaft.shaft_mirror`), and which harmonics those are
+    depends on the speed: a comb the record shows is as much the record's discrete part at its
+    own speed as at the analysed one, so the series must survive the re-test at every speed the
+    record may turn at (the largest p). Session 24: with the stated speed 1 % high, a healthy
+    ADI record's line series at 247.7 Hz (0.9 % below the true 5th shaft harmonic, whose mirror
+    masks it at the true speed) survived the re-test at the stated speed only and became
+    "inner" (review 23, finding 6).
     """
     view = detect.SESView(band.alpha_hz, band.random_amplitude, band.resolution_hz)
     spec_of = {s.fault: s for s in specs}
@@ -65,19 +77,23 @@ def random_part_gate(
         s = spec_of[ev.fault]
         if not (ev.detected and ev.fault in gated):
             continue
-        again = detect.evaluate_family(
-            view,
-            s,
-            other_windows=detect.other_windows(view, specs, s.fault, cfg),
-            shaft_hz=shaft_hz,
-            shaft_unc_hz=shaft_unc_hz,
-            p_fa=p_fa,
-            band_method=ev.band_method,
-            cfg=cfg,
-            speed_refined=speed_refined,
-        )
-        jt = getattr(again, "joint", None)
-        p_h = jt.p_harmonics if jt is not None else (0.0 if again.detected else 1.0)
+        p_h = 0.0
+        for f_s in (shaft_hz, *other_shaft_hz):
+            again = detect.evaluate_family(
+                view,
+                s,
+                other_windows=detect.other_windows(view, specs, s.fault, cfg),
+                shaft_hz=f_s,
+                shaft_unc_hz=shaft_unc_hz * f_s / shaft_hz,
+                p_fa=p_fa,
+                band_method=ev.band_method,
+                cfg=cfg,
+                speed_refined=speed_refined,
+            )
+            jt = getattr(again, "joint", None)
+            p_h = max(p_h, jt.p_harmonics if jt is not None else (0.0 if again.detected else 1.0))
+            if p_h >= cfg.joint.confirm_p:
+                break
         if p_h < cfg.joint.confirm_p:
             if isinstance(ev, detect.JointEvidence):  # a random carrier (verdict.random_carrier)
                 out[i] = replace(out[i], random_carrier=True)

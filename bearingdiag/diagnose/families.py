@@ -244,7 +244,8 @@ def detect_families(
     shaft_unc = shaft_hz * (0.001 if refined else 0.003)
     gated = ("outer", "inner") if shaft_force else ("outer",)
     chain = BandChain(specs, cfg, p_eff, shaft_hz, shaft_unc, refined, gated, shaft_force,
-                      floor_hz, in_orders, record_spectrum, unit)  # fmt: skip
+                      floor_hz, in_orders, record_spectrum, unit,
+                      tuple(float(c.f_hz) / per for c in shaft_candidates))  # fmt: skip
     per_band = (
         {name: band_evidence(name, band, chain) for name, band in bands.items()} if resolved else {}
     )
