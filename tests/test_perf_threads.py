@@ -63,10 +63,10 @@ def test_an_analysis_runs_its_side_work_on_one_second_thread(monkeypatch):
     seen = _record_threads(monkeypatch)
     res = pipeline.analyze(rec, b, rpm=1797)
     assert res.fault == "inner"
-    # the indicators, the drift search, the three side bands (each queued there, and run
+    # the indicators, the drift search, the four side bands (each queued there, and run
     # there or, when the calling thread reached it first, skipped there), the other
     # record-only stages, the spectrum of the plots' signal, the plots' signal
-    assert len(seen) == 8
+    assert len(seen) == 9
     assert threading.get_ident() not in {ident for ident, _, _ in seen}
     assert len({ident for ident, _, _ in seen}) == 1
     pieces = sorted(seen, key=lambda p: p[1])
@@ -92,7 +92,7 @@ def test_no_side_thread_when_only_the_raw_kurtogram_band_is_asked(monkeypatch):
     pipeline.analyze(rec, b, rpm=1797, bands=("kurtogram",))
     assert started == []
     pipeline.analyze(rec, b, rpm=1797)
-    assert started == ["cpw", "targeted", "kurtogram-cpw"]
+    assert started == ["cpw", "targeted", "kurtogram-cpw", "kurtogram-low"]
 
 
 def test_the_whitened_spectrum_is_computed_once_ahead_and_read_by_the_band_stage(monkeypatch):

@@ -1,8 +1,8 @@
 """Work of one analysis on a second core: :class:`SideThread` and where it runs inline.
 
 An analysis holds independent pieces of work — the indicators beside the record's spectrum,
-the speed's drift search beside its frame check, the pre-whitened and targeted candidate bands
-beside the raw and low ones, the ISO zone and the widest trend bands beside the detection, and
+the speed's drift search beside its frame check, the pre-whitened, targeted and low candidate
+bands beside the raw one, the ISO zone and the widest trend bands beside the detection, and
 :class:`Deferred` pieces (the other trend bands) run where the calling thread would wait
 (:func:`fill`). numpy and scipy.fft release the GIL, so on a second core
 they run at the same time, with the same values (each piece is the same code on the same

@@ -126,10 +126,10 @@ def candidate_bands(
             f"unknown band method {unknown[0]!r} (kurtogram, kurtogram-low, kurtogram-cpw, cpw, "
             "targeted)"
         )
-    # the pre-whitened and targeted bands queued on the second core while the raw kurtogram
-    # band is computed here, then the low one; this thread, done with those, takes the side
-    # pieces not started yet (diagnose/_threads.py's Either). The same code on the same inputs
-    # wherever a piece runs, so the same values (issue 16)
+    # the pre-whitened, targeted and low bands queued on the second core while the raw
+    # kurtogram band is computed here; this thread, done with it, takes the side pieces not
+    # started yet, the last queued first (diagnose/_threads.py's Either). The same code on the
+    # same inputs wherever a piece runs, so the same values (issue 16)
     side_args = (spec, n, fs, f_max, shaft_hz, alpha_max, f_lo, f_lo_cpw, opts, families)
     white = _shared_white(spec) if {"kurtogram-cpw", "cpw"} & set(opts.bands) else None
     w_input = (Once(lambda: _whitened_input(white.get(), n, fs, f_lo_cpw, opts))
@@ -150,10 +150,6 @@ def candidate_bands(
                 xk, spec, n, fs, f_max, alpha_max, opts, f_lo
             )
             del xk
-        if "kurtogram-low" in opts.bands:
-            low = low_kurtogram_band(spec, n, fs, f_max, shaft_hz, alpha_max, f_lo, opts)
-            if low is not None:
-                raw["kurtogram-low"] = low
         fill()  # the caller's deferred pieces, if any are left, before the side pieces
         side_bands: dict[str, Band] = {}
         for nm, piece in reversed(side):  # the last queued first: the lane works from the front
@@ -178,8 +174,10 @@ def candidate_bands(
 _BAND_METHODS = ("kurtogram", "kurtogram-low", "kurtogram-cpw", "cpw", "targeted")
 
 
-#: the side pieces in the order they are queued on the second thread (diagnose/_threads.py)
-_SIDE_ORDER = ("cpw", "targeted", "kurtogram-cpw")
+#: the side pieces in the order they are queued on the second thread (diagnose/_threads.py):
+#: the low band last, taken by the first thread free (the calling thread's raw kurtogram
+#: outlasted the second thread's three pieces by ~12 ms of CPU; session 24's timeline)
+_SIDE_ORDER = ("cpw", "targeted", "kurtogram-cpw", "kurtogram-low")
 
 
 class _SharedWhite:
@@ -256,9 +254,9 @@ def _side_band(
     families: list[Any] | None = None,
     w_input: Once | None = None,
 ) -> tuple[Band | None, Any]:
-    """A band of :func:`candidate_bands` but the raw and low ones (``kurtogram-cpw``,
-    ``cpw``, ``targeted``), and the whitened kurtogram for ``kurtogram-cpw`` (else None);
-    ``white``, ``w_input``: the shared whitened spectrum and kurtogram input."""
+    """A band of :func:`candidate_bands` but the raw one (``kurtogram-cpw``, ``cpw``,
+    ``targeted``, ``kurtogram-low``), and the whitened kurtogram for ``kurtogram-cpw`` (else
+    None); ``white``, ``w_input``: the shared whitened spectrum and kurtogram input."""
     if name == "kurtogram-cpw":
         # the kurtogram of the pre-whitened signal (discrete part removed): every band
         # above the cyclic frequencies examined is eligible (issue 14.2, methods.md §4)
@@ -268,6 +266,8 @@ def _side_band(
         return _cpw_band(spec, n, fs, f_lo_cpw, alpha_max, white=white.get()), None
     if name == "targeted" and families:
         return targeted_band(spec, n, fs, families, f_lo, alpha_max, shaft_hz, opts), None
+    if name == "kurtogram-low":
+        return low_kurtogram_band(spec, n, fs, f_max, shaft_hz, alpha_max, f_lo, opts), None
     return None, None
 
 
