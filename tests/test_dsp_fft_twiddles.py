@@ -40,3 +40,29 @@ def test_kept_twiddles_are_read_only_and_bounded():
     a = _fft._twiddles(4 * big, big, np.complex64, True)
     assert a[0] is not _fft._twiddles(4 * big, big, np.complex64, True)[0]  # not kept
     assert _fft._twiddles_kept.cache_info().currsize == 1
+
+
+@pytest.mark.parametrize("mm,keep", [(243_000, 7_700), (200_475, 2_000), (54_675, 1_000)])
+@pytest.mark.parametrize("ctype", [np.complex128, np.complex64])
+def test_the_ends_of_a_transform_by_interleaved_parts_are_the_fft_bins(mm, keep, ctype):
+    """dsp/_fft.py's _fft_ends (P interleaved parts, Horner's rule in W^k) gives the first
+    and last bins of the M-point FFT, and _ifft_ends the inverse of a spectrum holding only
+    those bins, to the transform's rounding (the split is taken on these lengths)."""
+    import scipy.fft as sfft
+
+    assert _fft._split(mm, keep) is not None
+    rng = np.random.default_rng(mm)
+    z = (rng.standard_normal(mm) + 1j * rng.standard_normal(mm)).astype(ctype)
+    ref = sfft.fft(z.astype(np.complex128))
+    lo, top = _fft._fft_ends(z, keep)
+    tol = (1e-6 if ctype is np.complex64 else 1e-13) * np.abs(ref).max()
+    assert lo.dtype == ctype and lo.shape == (keep,) and top.shape == (keep - 1,)
+    np.testing.assert_allclose(lo, ref[:keep], rtol=0, atol=tol)
+    np.testing.assert_allclose(top, ref[mm - keep + 1 :], rtol=0, atol=tol)
+    spec = np.zeros(mm, dtype=np.complex128)
+    spec[:keep], spec[mm - keep + 1 :] = ref[:keep], ref[mm - keep + 1 :]
+    want = sfft.ifft(spec)
+    back = _fft._ifft_ends(lo, top, mm)
+    assert back.dtype == ctype
+    eps = 2e-6 if ctype is np.complex64 else 1e-13  # the precision's rounding, a few ulp
+    np.testing.assert_allclose(back, want, rtol=0, atol=eps * np.abs(want).max())

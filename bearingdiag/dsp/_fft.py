@@ -9,7 +9,12 @@ sequence x is the complex sequence z[t] = x[2t] + i·x[2t+1] of half the
 length (a view, no copy); one complex FFT of z and an O(K) untangling give the first K bins
 of rfft(x), and the inverse way round, a K-bin spectrum's irfft (issue 16). The values equal
 scipy's to rounding (the same transform, another factorisation). Odd and short lengths go to
-``scipy.fft`` unchanged.
+``scipy.fft`` unchanged. When only a few bins are wanted (or given), the half-length complex
+transform itself is taken as P interleaved parts of M/P points, transformed in one batched
+call (pocketfft's vector registers hold 4 rows) and summed at the wanted bins only
+(:func:`_fft_ends`, :func:`_ifft_ends`; decimation in time): the pre-whitened band's
+envelope spectrum (486 000 points, 7 700 bins) 4.8 → 2.8 ms, the widest trend band's
+400 950-point envelope 1.8 → 1.1 ms each way (session 24).
 
 :func:`fast_len` is the length to pad a transform to: ``scipy.fft.next_fast_len`` (11-smooth)
 in double; in single precision the smallest 5-smooth length, as pocketfft's complex64 passes
@@ -126,10 +131,15 @@ def rfft_head(x: np.ndarray, keep: int, *, overwrite: bool = False) -> np.ndarra
         return sfft.rfft(x, overwrite_x=overwrite)[:keep]
     half = m // 2
     z = np.ascontiguousarray(x).view(ctype)  # z[t] = x[2t] + i x[2t+1]
-    zf = sfft.fft(z, overwrite_x=overwrite)
-    k = np.arange(keep)
-    a = zf[k % half]
-    b = np.conj(zf[(half - k) % half])
+    if 4 * keep <= half:  # the bins 0..keep − 1 and half − keep + 1..half − 1 of fft(z)
+        lo, top = _fft_ends(z, keep, overwrite)
+        a = lo
+        b = np.conj(np.concatenate((lo[:1], top[::-1])))
+    else:
+        zf = sfft.fft(z, overwrite_x=overwrite)
+        k = np.arange(keep)
+        a = zf[k % half]
+        b = np.conj(zf[(half - k) % half])
     even = 0.5 * (a + b)  # the DFT of x[0::2]
     odd = -0.5j * (a - b)  # the DFT of x[1::2]
     return even + _twiddles(m, keep, ctype, False)[0] * odd
@@ -163,14 +173,101 @@ def irfft_head(head: np.ndarray, m: int) -> np.ndarray:
     h = head.astype(ctype)  # a copy: bin 0 is set below
     h[0] = h[0].real  # irfft reads bin 0 (and the Nyquist bin) as real
     tw, twj = _twiddles(m, kk, ctype, True)  # W^-k, k < K, and W^-(M − j), 0 < j < K
-    zf = np.zeros(half, dtype=ctype)
     # Z[k] = E[k] + i·O[k] with E[k] = (X[k] + X*[M − k])/2, O[k] = (X[k] − X*[M − k])·W^-k/2;
     # X is zero from bin K on, so only k < K (X[k]) and k > M − K (X*[M − k]) are non-zero
-    zf[:kk] = 0.5 * h * (1.0 + 1j * tw)
-    j = np.arange(1, kk)  # k = M − j
-    zf[half - j] += 0.5 * np.conj(h[1:]) * (1.0 - 1j * twj)
-    z = sfft.ifft(zf, overwrite_x=True)
+    lo = 0.5 * h * (1.0 + 1j * tw)
+    top = (0.5 * np.conj(h[1:]) * (1.0 - 1j * twj))[::-1]  # bins M − K + 1 .. M − 1
+    z = _ifft_ends(lo, top, half)
     return z.view(np.float32 if ctype is np.complex64 else np.float64)  # x[2t] = Re z[t] …
+
+
+def _split(mm: int, keep: int) -> int | None:
+    """The number P of interleaved parts an ``mm``-point complex FFT whose first and last
+    ``keep`` bins only are wanted is taken as (:func:`_fft_ends`): a divisor of ``mm`` from
+    4 to 16 leaving each part at least 4·``keep`` points, the first of :data:`_PARTS`; None
+    for short transforms or when none fits (the whole transform then)."""
+    if mm < _SPLIT_MIN:
+        return None
+    for p in _PARTS:
+        if mm % p == 0 and 4 * keep * p <= mm:
+            return p
+    return None
+
+
+#: the parts tried by :func:`_split`, the fastest first (pocketfft transforms 4 rows at a
+#: time in its vector registers; session 24's timings of 54 675 to 243 000 points)
+_PARTS = (8, 9, 6, 5, 10, 12, 4, 16)
+#: below this many points the whole transform is as fast
+_SPLIT_MIN = 2**15
+
+
+def _fft_ends(z: np.ndarray, keep: int, overwrite: bool = False):
+    """Bins 0..keep − 1 and M − keep + 1..M − 1 of ``scipy.fft.fft(z)`` (M = z.size), the
+    rest not computed: Z[k] = Σ_p W_M^(pk)·Y_p[k mod Q] with Y_p the Q-point FFT of the p-th
+    of P interleaved parts z[p::P] (M = PQ; decimation in time, Brigham §8), the P parts in
+    one batched call and the sum by Horner's rule in W_M^k — fewer passes over the data than
+    the M-point transform, the same bins to rounding (a few units of the last place)."""
+    mm = z.size
+    p = _split(mm, keep)
+    if p is None:
+        zf = sfft.fft(z, overwrite_x=overwrite)
+        return zf[:keep], zf[mm - keep + 1 :]
+    q = mm // p
+    y = sfft.fft(z.reshape(q, p).T, axis=-1)  # (P, Q): y[r] is the FFT of z[r::P]
+    ends = np.concatenate((y[:, :keep], y[:, q - keep + 1 :]), axis=1)
+    del y
+    w = _end_twiddles(mm, keep, ends.dtype.type, False)
+    acc = ends[p - 1].copy()
+    for r in range(p - 2, -1, -1):
+        acc *= w
+        acc += ends[r]
+    return acc[:keep], acc[keep:]
+
+
+def _ifft_ends(lo: np.ndarray, top: np.ndarray, mm: int) -> np.ndarray:
+    """``scipy.fft.ifft`` of the ``mm``-point spectrum whose bins 0..K − 1 are ``lo``,
+    M − K + 1..M − 1 ``top`` (K − 1 of them) and the others 0: z[p + Pt] = (1/P)·IFFT_Q(A_p)[t]
+    with A_p[k mod Q] = Z[k]·W_M^(−pk) (the inverse of :func:`_fft_ends`: P batched Q-point
+    transforms and one pass to interleave them), the same samples to rounding."""
+    kk = lo.size
+    p = _split(mm, kk)
+    if p is None:
+        zf = np.zeros(mm, dtype=lo.dtype)
+        zf[:kk] = lo
+        zf[mm - kk + 1 :] = top
+        return sfft.ifft(zf, overwrite_x=True)
+    q = mm // p
+    w = _end_twiddles(mm, kk, lo.dtype.type, True)
+    a = np.zeros((p, q), dtype=lo.dtype)
+    a[0, :kk] = lo
+    a[0, q - kk + 1 :] = top
+    for r in range(1, p):
+        np.multiply(a[r - 1, :kk], w[:kk], out=a[r, :kk])
+        np.multiply(a[r - 1, q - kk + 1 :], w[kk:], out=a[r, q - kk + 1 :])
+    b = sfft.ifft(a, axis=-1, overwrite_x=True)
+    del a
+    z = np.empty(mm, dtype=lo.dtype)
+    np.multiply(b.T, lo.real.dtype.type(1.0 / p), out=z.reshape(q, p))
+    return z
+
+
+def _end_twiddles(mm: int, keep: int, ctype, inverse: bool) -> np.ndarray:
+    """W_M^k (W_M^(−k) with ``inverse``), W_M = e^(−2πi/M), for k = 0..keep − 1 and
+    M − keep + 1..M − 1, in ``ctype``; kept as :func:`_twiddles` keeps its own."""
+    if keep > _TW_KEEP_MAX:
+        return _end_twiddles_of(mm, keep, ctype, inverse)
+    return _end_twiddles_kept(mm, keep, ctype, inverse)
+
+
+def _end_twiddles_of(mm: int, keep: int, ctype, inverse: bool) -> np.ndarray:
+    k = np.concatenate((np.arange(keep), np.arange(mm - keep + 1, mm)))
+    sign = 1.0 if inverse else -1.0
+    out = np.exp(sign * 2j * np.pi * k / mm).astype(ctype, copy=False)
+    out.setflags(write=False)
+    return out
+
+
+_end_twiddles_kept = lru_cache(maxsize=16)(_end_twiddles_of)
 
 
 #: twiddles of at most this many bins are kept (:func:`_twiddles`: ≤ 16 × 3 MB)
