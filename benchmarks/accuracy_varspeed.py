@@ -12,6 +12,9 @@ Run (from the repository root, a few minutes on 2 shared cores)::
     # a machine whose speed varies: 72 records of 4 s a seed, ~4 min on 2 loaded cores
     nice -n 10 python benchmarks/accuracy_varspeed.py --only machine --machine-seeds 0 1
     nice -n 10 python benchmarks/accuracy_varspeed.py --only machine --machine-seeds 2 3  # held out
+    # a speed wandering ±0.2–1 % within 2-s / 10-s records (benchmarks/_wander.py): 64 a seed
+    nice -n 10 python benchmarks/accuracy_varspeed.py --only wander --wander-seeds 0 1
+    nice -n 10 python benchmarks/accuracy_varspeed.py --only wander --wander-seeds 2 3  # held out
 
 Every record is simulated by ``bearingdiag.sim.run.simulate`` (SKF 6205, preset ``cwru6205``,
 10 s at 50 kHz) with a varying speed — run-up 600 → 2400 rpm or coast-down 2400 → 600 rpm over
@@ -86,7 +89,7 @@ def _curve_error(c: SpeedCurve, truth: SpeedCurve) -> float:
     return float(np.median(np.abs(c.rpm[inside] / truth.rpm_at(c.time_s[inside]) - 1)))
 
 
-SECTIONS = ("runs", "drift", "nonlinear", "tacholess", "machine", "cost")
+SECTIONS = ("runs", "drift", "nonlinear", "tacholess", "machine", "wander", "cost")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -106,6 +109,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--machine-seeds", type=int, nargs="+", default=[0],
                     help="seeds of the machine section (default: 0; development seeds 0 1, "
                          "held out: 2 3)")  # fmt: skip
+    ap.add_argument("--wander-seeds", type=int, nargs="+", default=[0],
+                    help="seeds of the wander section (default: 0; development seeds 0 1, "
+                         "held out: 2 3)")  # fmt: skip
     ap.add_argument("--only", choices=SECTIONS, action="append",
                     help="run only this section (repeatable; default: all)")  # fmt: skip
     args = ap.parse_args(argv)
@@ -121,6 +127,10 @@ def main(argv: list[str] | None = None) -> int:
         _tacholess(args.tacholess_seeds, analyse=not args.tracker_only)
     if "machine" in only:
         _machine(args.machine_seeds)
+    if "wander" in only:
+        from _wander import run as _wander
+
+        _wander(args.wander_seeds)
     if "cost" in only:
         _cost()
     return 0

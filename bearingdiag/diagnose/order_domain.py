@@ -390,6 +390,27 @@ def _bearing_orders(bearing: Any) -> FaultOrders:
     )
 
 
+def _wander_curve(speed: SpeedResolution, opts: SpeedOptions) -> SpeedCurve | None:
+    """The speed curve of the record's wander (:attr:`SpeedResolution.wander`, the phase of
+    two shaft harmonics; methods.md §2a), or None: the curve of a speed the record shows
+    wandering beyond a refined speed's 0.1 % about its comb's mean, where the speed is left
+    to the vibration (``tacholess`` "auto"). The tracker's 0.5-s frames resolve a 30 Hz shaft
+    to 7 %, a wander of 0.3–0.7 % not at all (on a 2-s record it followed a constant 1765
+    rpm for a shaft wandering ±0.3 % about 1799 rpm), while the shaft lines' phase follows it
+    to ~0.05 %. :func:`decide_speed` then says whether it smears the lines read."""
+    from bearingdiag.diagnose.prepare import REFINED_SPEED_REL
+
+    w = speed.wander
+    if w is None or opts.tacholess != "auto" or speed.rpm_estimated is None:
+        return None
+    if w.curve_noise_rel > REFINED_SPEED_REL:
+        # a curve noisier than a refined speed smears what it would sharpen (a 10-s CWRU
+        # record: ±0.18 % of wander at correlation 0.37, a curve spanning ±0.8 %): the
+        # record stays at one speed, its wander widening the shaft mask (prepare.py)
+        return None
+    return w.curve(float(speed.rpm_estimated) / 60.0)
+
+
 def resolve(
     recording: Any,
     x: np.ndarray,
@@ -454,9 +475,21 @@ def resolve(
     else:
         from bearingdiag.diagnose.speed_vibration import from_vibration
 
-        speed, curve = from_vibration(
-            x, fs, constant(), orders, dur, hi_order, opts, warnings, spec=spec
-        )
+        speed = constant()
+        curve = _wander_curve(speed, opts)
+        if curve is None:
+            speed, curve = from_vibration(
+                x, fs, speed, orders, dur, hi_order, opts, warnings, spec=spec
+            )
+        else:
+            from bearingdiag.report.result import ValueSource
+
+            speed = replace(
+                speed,
+                rpm=curve.stats(dur)["mean_rpm"],
+                rpm_source=speed.rpm_source if speed.rpm_refined else ValueSource.ESTIMATED,
+                rpm_estimate_note="mean of the speed curve from the shaft harmonics' phase",
+            )
         if curve is None:
             return speed, None
     dec = decide_speed(curve, dur, hi_order, slow_order)

@@ -171,7 +171,11 @@ REFINED_SPEED_REL = 0.001
 
 
 def shaft_candidates(
-    est: Any, rpm_given: float | None, refined: bool, opts: AnalysisConfig
+    est: Any,
+    rpm_given: float | None,
+    refined: bool,
+    opts: AnalysisConfig,
+    wander_rel: float = 0.0,
 ) -> tuple[ShaftCandidate, ...]:
     """The shaft speeds other than the analysed one that the record may turn at, each with
     how well the record knows it: the one decision of what the shaft comb may be at a speed
@@ -199,29 +203,43 @@ def shaft_candidates(
     candidate: the stated speed at ±``speed_tolerance`` made every family within 1 % of an
     integer order undecidable on records without a shaft line (the simulated NSK 6203 at
     1797 rpm, BPFI 4.947 and 2·BSF 3.988 orders: four right calls of the quick grid lost;
-    validation.md)."""
-    if refined or rpm_given is None:
-        return ()
+    validation.md).
+
+    ``wander_rel``: the speed's half-range δ within the record about the comb's mean
+    (:func:`bearingdiag.dsp.speed_wander.speed_wander`). A speed that wanders by ±δ spreads
+    the shaft-synchronous lines of order n over n·f·(1 ± δ) (a rub's or looseness' envelope
+    comb as much as the shaft harmonics), while the mean's σ is that of a stationary tone and
+    the shaft mask assumes n × 0.1 % (refined) or n × 0.3 %. Beyond the refined speed's
+    0.1 %, the comb is a candidate of half-width max(3 σ, δ·f) even where it is the analysed
+    speed (refined, or estimated with no speed given) or the stated one: a series the wander's
+    spread covers is as undecidable as one on an unconfirmed comb (issue 14.3/14.4; methods.md
+    §2, "The speed's wander within the record")."""
     used = tuple(est.harmonics_used) if est is not None else ()
     # a comb is its 1x line or at least two of its harmonics: one line at h >= 2 is a line
     # whose order is only assumed (a loaded bearing's BPFO line read as a 4th shaft harmonic)
-    if (
+    if not (
         est is not None
         and est.f_shaft_hz > 0
         and (1 in used or len(used) >= 2)
         and np.isfinite(est.uncertainty_hz)
     ):
-        f_hz, sigma = float(est.f_shaft_hz), float(est.uncertainty_hz)
-        # the comb's lines join within 3 σ (methods.md §2), and no speed is known better
-        # than a refined one
-        half = max(CANDIDATE_SIGMAS * sigma, REFINED_SPEED_REL * f_hz)
-        differs = abs(f_hz - float(rpm_given) / 60.0) > half
-        # a comb that places its harmonics no better than the stated speed is trusted
-        # (±speed_tolerance) says nothing about which lines are integer orders
-        informative = half <= opts.speed_tolerance * f_hz
-        if differs and informative:
-            orders = tuple(int(h) for h in used)
-            return (ShaftCandidate(f_hz, half, sigma, orders),)
+        return ()
+    f_hz, sigma = float(est.f_shaft_hz), float(est.uncertainty_hz)
+    orders = tuple(int(h) for h in used)
+    wanders = wander_rel > REFINED_SPEED_REL
+    # the comb's lines join within 3 σ (methods.md §2), and no speed is known better than a
+    # refined one; a wander spreads its lines wider than that
+    placed = max(CANDIDATE_SIGMAS * sigma, REFINED_SPEED_REL * f_hz)
+    half = max(placed, wander_rel * f_hz)
+    if refined or rpm_given is None:
+        # the analysed speed is the comb's: a candidate only for the width its wander adds
+        return (ShaftCandidate(f_hz, half, sigma, orders),) if wanders else ()
+    differs = abs(f_hz - float(rpm_given) / 60.0) > half
+    # a comb that places its harmonics no better than the stated speed is trusted
+    # (±speed_tolerance) says nothing about which lines are integer orders
+    informative = placed <= opts.speed_tolerance * f_hz
+    if (differs or wanders) and informative:
+        return (ShaftCandidate(f_hz, half, sigma, orders),)
     return ()
 
 
@@ -278,9 +296,8 @@ def resolve_speed(
             f"shaft speed estimated from the signal: {est.rpm:.1f} rpm "
             f"(confidence {est.confidence:.2f}); pass --rpm to override"
         )
-        return SpeedResolution(
-            est.rpm, Source.ESTIMATED, rpm_estimated=est.rpm, rpm_confidence=conf
-        )
+        out = SpeedResolution(est.rpm, Source.ESTIMATED, rpm_estimated=est.rpm, rpm_confidence=conf)
+        return _with_candidates(out, est, opts, record_wander(x, fs, est, spec, warnings))
     out = SpeedResolution(
         float(rpm), source, rpm_given=rpm, rpm_confidence=conf, rpm_estimate_note=note
     )
@@ -324,13 +341,41 @@ def resolve_speed(
         # the nominal value refined with the signal's line (physics.md §4.5, §4.7): within a
         # motor's slip of the given value, a confident comb measures what the given one names
         out = replace(out, rpm=est.rpm, rpm_refined=True)
-    return _with_candidates(out, est, opts)
+    return _with_candidates(out, est, opts, record_wander(x, fs, est, spec, warnings))
 
 
-def _with_candidates(out: SpeedResolution, est: Any, opts: AnalysisConfig) -> SpeedResolution:
-    """``out`` with its :func:`shaft_candidates` for the detection stage."""
-    cands = shaft_candidates(est, out.rpm_given, out.rpm_refined, opts)
-    return replace(out, shaft_candidates=cands)
+def _with_candidates(out: SpeedResolution, est: Any, opts: AnalysisConfig, wander: Any = None):
+    """``out`` with its :func:`shaft_candidates` for the detection stage and the record's
+    ``wander`` (:func:`record_wander`) for the speed stage."""
+    rel = 0.0 if wander is None else float(wander.half_range_rel)
+    cands = shaft_candidates(est, out.rpm_given, out.rpm_refined, opts, rel)
+    return replace(out, shaft_candidates=cands, wander=wander)
+
+
+def record_wander(
+    x: np.ndarray, fs: float, est: Any, spec: np.ndarray | None, warnings: list[str]
+) -> Any:
+    """The speed's wander within the record about the confident comb ``est``
+    (:class:`~bearingdiag.dsp.speed_wander.SpeedWander`), or None when not measured or not
+    beyond a refined speed's :data:`REFINED_SPEED_REL` (a warning then says it). ``spec``:
+    ``scipy.fft.rfft(x)`` if the caller has it (only read)."""
+    import scipy.fft as sfft
+
+    from bearingdiag.dsp.speed_wander import speed_wander
+
+    if est is None or not est.f_shaft_hz > 0:
+        return None
+    spec = sfft.rfft(x) if spec is None else spec
+    w = speed_wander(spec, x.size, fs, est.f_shaft_hz, est.harmonics_used, est.prominence_db)
+    if w is None or w.half_range_rel <= REFINED_SPEED_REL:
+        return None
+    warnings.append(
+        f"speed wanders by ±{100 * w.half_range_rel:.2f} % within the record about "
+        f"{est.rpm:.1f} rpm (shaft orders {w.orders[0]} and {w.orders[1]}, correlation "
+        f"{w.correlation:.2f}): a series within that spread of the shaft harmonics is "
+        "undecidable"
+    )
+    return w
 
 
 def record_span(prep: Prepared, fr: Any, sdec: Any, opts: AnalysisConfig) -> RecordSpan:

@@ -4,6 +4,7 @@ issue 15): the speed the analysis uses and how it was reached."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 from bearingdiag.report.result import SpeedProfile, ValueSource
 
@@ -65,6 +66,11 @@ class SpeedResolution:
         At a speed the record did not confirm, the other shaft speeds it may turn at
         (:func:`bearingdiag.diagnose.prepare.shaft_candidates`), read by the detection stage;
         not a field of ``operating`` (``metadata={"operating": False}``).
+    wander : SpeedWander or None
+        The speed's wander within the record about the comb's mean, where the record shows one
+        beyond a refined speed's 0.1 % (:func:`bearingdiag.diagnose.prepare.record_wander`),
+        read by the speed stage (:func:`bearingdiag.diagnose.order_domain.resolve`); not a
+        field of ``operating``.
     """
 
     rpm: float
@@ -77,6 +83,7 @@ class SpeedResolution:
     rpm_disagreement_pct: float | None = None
     speed_profile: SpeedProfile | None = None
     shaft_candidates: tuple[ShaftCandidate, ...] = field(default=(), metadata={"operating": False})
+    wander: Any = field(default=None, metadata={"operating": False})
 
 
 __all__ = ["ShaftCandidate", "SpeedResolution"]
