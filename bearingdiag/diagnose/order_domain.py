@@ -484,10 +484,15 @@ def resolve(
         else:
             from bearingdiag.report.result import ValueSource
 
+            # as a tracked curve's: the mean alone was refined, the lines read along the curve
+            # are only as sharp as the curve (its ends extrapolated), so no line counts as a
+            # non-integer order by the refined mask's 0.1 % (K_adi1800w5s2: "inner" from the
+            # shaft orders' smear at the ends; "none" unrefined, and with the true curve)
             speed = replace(
                 speed,
                 rpm=curve.stats(dur)["mean_rpm"],
-                rpm_source=speed.rpm_source if speed.rpm_refined else ValueSource.ESTIMATED,
+                rpm_source=ValueSource.ESTIMATED,
+                rpm_refined=False,
                 rpm_estimate_note="mean of the speed curve from the shaft harmonics' phase",
             )
         if curve is None:
