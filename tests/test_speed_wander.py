@@ -132,3 +132,38 @@ def test_its_inner_race_twin_is_still_found(rpm, err):
     x, _ = wandering(rpm, 0.005, 1.3, "inner", seed=21)
     res = _verdict(x, rpm * (1 + err))
     assert res.diagnosis.fault == "inner", res.diagnosis
+
+
+def _near_integer_inner_race(rpm: float, dur_s: float, seed: int) -> tuple[np.ndarray, Bearing]:
+    """A constant-speed machine (shaft harmonics 1–8) with an inner-race fault whose BPFI lies
+    0.4 % above the 5th shaft order (Z = 8, d/D = 0.255: BPFI = Z/2·(1 + d/D) = 5.020 orders,
+    physics.md §1) and whose shaft-rate load-zone modulation shows in the raw spectrum as
+    lines at BPFI + j orders — one offset from every shaft harmonic."""
+    b = Bearing(name="Z8", n_elements=8, element_diameter_mm=8.5425, pitch_diameter_mm=33.5)
+    bpfi = 4 * (1 + 8.5425 / 33.5)
+    rng = np.random.default_rng(seed)
+    n = int(FS * dur_s)
+    theta = rpm / 60.0 * np.arange(n) / FS
+    amps = (1.0, 0.6, 0.4, 0.4, 0.35, 0.25, 0.2, 0.15)
+    x = sum(a * np.cos(2 * np.pi * k * theta + rng.uniform(0, 6.3)) for k, a in enumerate(amps, 1))
+    x = x + 0.3 * rng.standard_normal(n)
+    ph0, dph = rng.uniform(0, 6.3, 2)
+    for j in range(-4, 4):
+        x = x + 0.3 * 0.6 ** abs(j + 0.5) * np.cos(2 * np.pi * (bpfi + j) * theta + ph0 + j * dph)
+    hits = _hits(theta, bpfi * 0.998)
+    th = np.interp(hits, np.arange(n) / FS, theta)
+    return x + _ring(hits, 0.6 + 0.4 * np.cos(2 * np.pi * th), 6500.0, n), b
+
+
+def test_a_faults_own_sidebands_are_no_wander_and_the_fault_is_found():
+    """At a constant speed, the inner race's lines at BPFI + j orders beat with the shaft
+    harmonics beside them and correlate two harmonics' phases (review24 finding 4: δ read
+    0.11–0.33 % at r 0.5–0.8 where the truth is 0, and the widened mask made this inner race
+    "undecidable"). A wander moves every harmonic by the same relative amount; the beats do
+    not, so what the two agree on beyond their difference (``agreed_rel``) is no wander, and
+    the fault is called."""
+    x, b = _near_integer_inner_race(1500.0, 5.0, 1000)
+    rec = Recording(x=x, fs=FS, unit="m/s^2", source="synthetic near-integer inner race")
+    res = analyze(rec, b, rpm=1500.0, keep_artifacts=False)
+    assert res.diagnosis.fault == "inner", res.diagnosis
+    assert not [w for w in res.warnings if "speed wanders" in w]  # the speed is constant

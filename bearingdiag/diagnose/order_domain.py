@@ -403,10 +403,10 @@ def _wander_curve(speed: SpeedResolution, opts: SpeedOptions) -> SpeedCurve | No
     w = speed.wander
     if w is None or opts.tacholess != "auto" or speed.rpm_estimated is None:
         return None
-    if w.half_range_rel <= REFINED_SPEED_REL or 3.0 * w.curve_noise_rel > w.half_range_rel:
+    if w.agreed_rel <= REFINED_SPEED_REL:
         # a curve whose noise is not well below the wander it follows smears what it would
         # sharpen (a 10-s CWRU record: ±0.28 % of wander at correlation 0.37, curve noise
-        # 0.18 %): the record stays at one speed, its wander widening the shaft mask
+        # 0.18 %): the record stays at one speed (SpeedWander.agreed_rel, the one rule)
         return None
     return w.curve(float(speed.rpm_estimated) / 60.0)
 

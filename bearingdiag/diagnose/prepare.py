@@ -8,7 +8,7 @@ its length and sample rate carry the fault frequencies. Method: physics.md §4.5
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -18,6 +18,9 @@ from bearingdiag.diagnose.config import AnalysisConfig
 from bearingdiag.diagnose.context import Context, Source
 from bearingdiag.diagnose.speed_resolution import ShaftCandidate, SpeedResolution
 from bearingdiag.errors import AnalysisError, ParameterError
+
+if TYPE_CHECKING:
+    from bearingdiag.dsp.speed_wander import SpeedWander
 
 
 @dataclass
@@ -318,11 +321,13 @@ def resolve_speed(
     supply = abs(dis) > opts.speed_tolerance and _supply_comb(est.f_shaft_hz, est.harmonics_used)
     # the refined speed is one the record fixes to the precision the analysis then assumes
     precise = est.uncertainty_hz <= REFINED_SPEED_REL * est.f_shaft_hz
-    refine = (
-        est.confidence >= opts.speed_confidence_refine
-        and precise
-        and (abs(dis) <= opts.speed_tolerance or (abs(dis) <= opts.speed_refine_max and not supply))
+    # the comb the speed check accepts as the shaft's, whatever its mean's precision: its
+    # wander's curve may carry the analysis (a wander smears the lines, so the mean of a
+    # wandering comb is never "precise"); a comb it refuses is only a candidate
+    accepted = est.confidence >= opts.speed_confidence_refine and (
+        abs(dis) <= opts.speed_tolerance or (abs(dis) <= opts.speed_refine_max and not supply)
     )
+    refine = accepted and precise
     if abs(dis) > opts.speed_tolerance:
         said = "analysed at the signal's speed" if refine else f"analysed at the {source} speed"
         if not precise and est.confidence >= opts.speed_confidence_refine:
@@ -341,20 +346,32 @@ def resolve_speed(
         # the nominal value refined with the signal's line (physics.md §4.5, §4.7): within a
         # motor's slip of the given value, a confident comb measures what the given one names
         out = replace(out, rpm=est.rpm, rpm_refined=True)
-    return _with_candidates(out, est, opts, record_wander(x, fs, est, spec, warnings))
+    wander = record_wander(x, fs, est, spec, warnings)
+    return _with_candidates(out, est, opts, wander, curve=accepted)
 
 
-def _with_candidates(out: SpeedResolution, est: Any, opts: AnalysisConfig, wander: Any = None):
+def _with_candidates(
+    out: SpeedResolution,
+    est: Any,
+    opts: AnalysisConfig,
+    wander: SpeedWander | None = None,
+    *,
+    curve: bool = True,
+) -> SpeedResolution:
     """``out`` with its :func:`shaft_candidates` for the detection stage and the record's
-    ``wander`` (:func:`record_wander`) for the speed stage."""
-    rel = 0.0 if wander is None else float(wander.half_range_rel)
+    ``wander`` (:func:`record_wander`), which widens the candidate comb's mask in any case and
+    goes to the speed stage (whose curve it may become) only where the speed check accepted
+    the comb as the shaft's (``curve``): a refused comb's curve would adopt it by the back
+    door (review24 finding 8: a stated 1761 rpm analysed on a 1797-rpm curve of a comb at
+    confidence 0.44)."""
+    rel = 0.0 if wander is None else float(wander.agreed_rel)
     cands = shaft_candidates(est, out.rpm_given, out.rpm_refined, opts, rel)
-    return replace(out, shaft_candidates=cands, wander=wander)
+    return replace(out, shaft_candidates=cands, wander=wander if curve else None)
 
 
 def record_wander(
     x: np.ndarray, fs: float, est: Any, spec: np.ndarray | None, warnings: list[str]
-) -> Any:
+) -> SpeedWander | None:
     """The speed's wander within the record about the confident comb ``est``
     (:class:`~bearingdiag.dsp.speed_wander.SpeedWander`), or None when not measured or not
     beyond a refined speed's :data:`REFINED_SPEED_REL` (a warning then says it). ``spec``:
@@ -367,10 +384,12 @@ def record_wander(
         return None
     spec = sfft.rfft(x) if spec is None else spec
     w = speed_wander(spec, x.size, fs, est.f_shaft_hz, est.harmonics_used, est.prominence_db)
-    if w is None or w.half_range_rel <= REFINED_SPEED_REL:
+    # only what the two harmonics agree on counts (SpeedWander.agreed_rel): a fault's own
+    # sidebands beside the harmonics correlate their phases at a constant speed too
+    if w is None or w.agreed_rel <= REFINED_SPEED_REL:
         return None
     warnings.append(
-        f"speed wanders by ±{100 * w.half_range_rel:.2f} % within the record about "
+        f"speed wanders by ±{100 * w.agreed_rel:.2f} % within the record about "
         f"{est.rpm:.1f} rpm (shaft orders {w.orders[0]} and {w.orders[1]}, correlation "
         f"{w.correlation:.2f}): a series within that spread of the shaft harmonics is "
         "undecidable"

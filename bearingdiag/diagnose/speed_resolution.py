@@ -4,9 +4,12 @@ issue 15): the speed the analysis uses and how it was reached."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING
 
 from bearingdiag.report.result import SpeedProfile, ValueSource
+
+if TYPE_CHECKING:
+    from bearingdiag.dsp.speed_wander import SpeedWander
 
 
 @dataclass(frozen=True)
@@ -67,10 +70,11 @@ class SpeedResolution:
         (:func:`bearingdiag.diagnose.prepare.shaft_candidates`), read by the detection stage;
         not a field of ``operating`` (``metadata={"operating": False}``).
     wander : SpeedWander or None
-        The speed's wander within the record about the comb's mean, where the record shows one
-        beyond a refined speed's 0.1 % (:func:`bearingdiag.diagnose.prepare.record_wander`),
-        read by the speed stage (:func:`bearingdiag.diagnose.order_domain.resolve`); not a
-        field of ``operating``.
+        The speed's wander within the record about the comb's mean, where the two harmonics
+        agree on one beyond a refined speed's 0.1 %
+        (:func:`bearingdiag.diagnose.prepare.record_wander`) and the speed check accepted
+        the comb as the shaft's, read by the speed stage
+        (:func:`bearingdiag.diagnose.order_domain.resolve`); not a field of ``operating``.
     """
 
     rpm: float
@@ -83,7 +87,7 @@ class SpeedResolution:
     rpm_disagreement_pct: float | None = None
     speed_profile: SpeedProfile | None = None
     shaft_candidates: tuple[ShaftCandidate, ...] = field(default=(), metadata={"operating": False})
-    wander: Any = field(default=None, metadata={"operating": False})
+    wander: SpeedWander | None = field(default=None, metadata={"operating": False})
 
 
 __all__ = ["ShaftCandidate", "SpeedResolution"]

@@ -71,6 +71,17 @@ class SpeedWander:
     duration_s: float = 0.0
     curve_noise_rel: float = 0.0
 
+    @property
+    def agreed_rel(self) -> float:
+        """The part of δ the two harmonics agree on beyond what they do not: δ less 3 × the
+        curve's noise, at least 0. A speed wander moves every harmonic by the same relative
+        amount; a line beside harmonic h at Δ (a fault's shaft-rate sidebands at BPFI + j
+        orders keep one offset from every harmonic) moves its phase by (a_c/a_h)·Δ/h, a
+        different amount per harmonic, and two such beats can still correlate (review24
+        finding 4: a constant-speed inner race 0.4 % off the 5th order read δ 0.11–0.33 % at
+        r 0.5–0.8, noise/δ 0.3–0.5; the true wanders of 0.3–0.7 % read noise/δ ≤ 0.06)."""
+        return max(self.half_range_rel - 3.0 * self.curve_noise_rel, 0.0)
+
     def curve(self, f_mean_hz: float) -> SpeedCurve:
         """The speed curve the two harmonics' phases give (tacholess; confidence: their
         correlation, the share of their deviation that is common)."""
