@@ -101,3 +101,23 @@ def stage_split(
     marks = [t0, *(st[k] for k in stages), t1]
     names = ("interpreter", *stages[1:], "exit")
     return {n: b - a for n, a, b in zip(names, marks[:-1], marks[1:], strict=True)}
+
+
+def varspeed_summary(section: str, rows: list[tuple[Any, ...]]) -> str:
+    """The closing line of a varying-speed section of ``accuracy_varspeed.py``: rows hold
+    (…, truth, verdict, constant-speed twin's verdict) at indices 2–4 (the twin "–" where the
+    record was not re-run). A false alarm the constant-speed twin also raises is not the
+    varying speed's."""
+    quiet = ("none", "unknown")
+    healthy = [r for r in rows if r[2] == "none"]
+    fa = sum(r[3] not in quiet for r in healthy)
+    fa_var = sum(r[3] not in quiet and r[4] in quiet for r in healthy)
+    faulty = [r for r in rows if r[2] != "none"]
+    found = sum(r[3] == r[2] for r in faulty)
+    wrong = sum(r[3] not in (r[2], *quiet) for r in faulty)
+    unknown = sum(r[3] == "unknown" for r in rows)
+    return (
+        f"{section}: false alarms on healthy {fa} of {len(healthy)}, {fa_var} of them where the "
+        f"constant-speed twin says none (target 0; {fa - fa_var} the twin raises too); faults "
+        f"found {found} of {len(faulty)}, wrong family {wrong}, unknown {unknown} of {len(rows)}"
+    )

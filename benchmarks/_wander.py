@@ -23,6 +23,7 @@ import math
 from typing import Any
 
 import numpy as np
+from _common import varspeed_summary
 
 from bearingdiag.bearing.geometry import Bearing, load_bearing
 from bearingdiag.bearing.kinematics import characteristic_frequencies
@@ -151,13 +152,4 @@ def run(seeds: list[int]) -> None:
                     f"{v} {sum(r[3] == v for r in sel)}" for v in sorted({r[3] for r in sel})
                 )
                 print(f"| {label} | {dur:g} | {fault} | {ok}/{len(sel)} | {vs} |")
-    healthy = [r for r in rows if r[2] == "none"]
-    fa = sum(r[3] not in ("none", "unknown") for r in healthy)
-    fa_var = sum(r[3] not in ("none", "unknown") and r[4] in ("none", "unknown") for r in healthy)
-    faulty = [r for r in rows if r[2] != "none"]
-    found = sum(r[3] == r[2] for r in faulty)
-    wrong = sum(r[3] not in (r[2], "none", "unknown") for r in faulty)
-    print(f"\nwander: false alarms on healthy {fa} of {len(healthy)}, {fa_var} of them where the "
-          f"constant-speed twin says none (target 0; {fa - fa_var} the twin raises too); faults "
-          f"found {found} of {len(faulty)}, wrong family {wrong}, unknown "
-          f"{sum(r[3] == 'unknown' for r in rows)} of {len(rows)}")  # fmt: skip
+    print("\n" + varspeed_summary("wander", rows))

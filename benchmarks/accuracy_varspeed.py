@@ -59,7 +59,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 sys.path.insert(0, str(ROOT))
 
-from _common import git_commit  # noqa: E402
+from _common import git_commit, varspeed_summary  # noqa: E402
 
 from bearingdiag.diagnose.pipeline import analyze  # noqa: E402
 from bearingdiag.dsp.speed import SpeedCurve, parse_rpm_spec, track_speed  # noqa: E402
@@ -465,19 +465,7 @@ def _machine(seeds: list[int]) -> None:
             verdicts = ", ".join(f"{v} {sum(rw[3] == v for rw in sel)}"
                                  for v in sorted({rw[3] for rw in sel}))  # fmt: skip
             print(f"| {bearing} | {fault} | {ok}/{len(sel)} | {verdicts} |")
-    healthy = [rw for rw in rows if rw[2] == "none"]
-    fa = sum(rw[3] not in ("none", "unknown") for rw in healthy)
-    fa_twin = sum(rw[4] not in ("none", "unknown", "–") for rw in healthy)
-    # a false alarm the constant-speed twin also raises is not the varying speed's
-    fa_var = sum(rw[3] not in ("none", "unknown") and rw[4] in ("none", "unknown")
-                 for rw in healthy)  # fmt: skip
-    faulty = [rw for rw in rows if rw[2] != "none"]
-    found = sum(rw[3] == rw[2] for rw in faulty)
-    wrong = sum(rw[3] not in (rw[2], "none", "unknown") for rw in faulty)
-    print(f"\nmachine: false alarms on healthy {fa} of {len(healthy)}, {fa_var} of them where "
-          f"the constant-speed twin says none (target 0; {fa_twin} the twin raises too); "
-          f"faults found {found} of {len(faulty)}, wrong family {wrong}, unknown "
-          f"{sum(rw[3] == 'unknown' for rw in rows)} of {len(rows)}")  # fmt: skip
+    print("\n" + varspeed_summary("machine", rows))
 
 
 def _cost() -> None:
