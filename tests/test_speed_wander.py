@@ -167,3 +167,15 @@ def test_a_faults_own_sidebands_are_no_wander_and_the_fault_is_found():
     res = analyze(rec, b, rpm=1500.0, keep_artifacts=False)
     assert res.diagnosis.fault == "inner", res.diagnosis
     assert not [w for w in res.warnings if "speed wanders" in w]  # the speed is constant
+
+
+@pytest.mark.parametrize("seed", [32, 36])
+def test_the_curve_is_decided_on_the_curve_not_on_the_smeared_combs_peak(seed):
+    """A ±0.7 % wander about 3000 rpm smears the comb: its peak lies at ~2991 rpm, 1.1 % from
+    a stated 3024 (beyond the 1 % tolerance), while the curve's own mean (the shaft's
+    revolutions over the record) is within it. The curve carries the analysis (review24
+    finding 9); at the stated speed alone the smeared rub comb was called "inner"."""
+    x, _ = wandering(3000.0, 0.007, 1.3, None, seed=seed)
+    res = _verdict(x, 3024.0)
+    assert res.diagnosis.fault in ("none", "unknown"), res.diagnosis
+    assert res.operating.speed_profile.method.startswith("phase of shaft orders")

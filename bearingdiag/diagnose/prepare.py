@@ -321,13 +321,11 @@ def resolve_speed(
     supply = abs(dis) > opts.speed_tolerance and _supply_comb(est.f_shaft_hz, est.harmonics_used)
     # the refined speed is one the record fixes to the precision the analysis then assumes
     precise = est.uncertainty_hz <= REFINED_SPEED_REL * est.f_shaft_hz
-    # the comb the speed check accepts as the shaft's, whatever its mean's precision: its
-    # wander's curve may carry the analysis (a wander smears the lines, so the mean of a
-    # wandering comb is never "precise"); a comb it refuses is only a candidate
-    accepted = est.confidence >= opts.speed_confidence_refine and (
-        abs(dis) <= opts.speed_tolerance or (abs(dis) <= opts.speed_refine_max and not supply)
+    refine = (
+        est.confidence >= opts.speed_confidence_refine
+        and precise
+        and (abs(dis) <= opts.speed_tolerance or (abs(dis) <= opts.speed_refine_max and not supply))
     )
-    refine = accepted and precise
     if abs(dis) > opts.speed_tolerance:
         said = "analysed at the signal's speed" if refine else f"analysed at the {source} speed"
         if not precise and est.confidence >= opts.speed_confidence_refine:
@@ -347,7 +345,23 @@ def resolve_speed(
         # motor's slip of the given value, a confident comb measures what the given one names
         out = replace(out, rpm=est.rpm, rpm_refined=True)
     wander = record_wander(x, fs, est, spec, warnings)
-    return _with_candidates(out, est, opts, wander, curve=accepted)
+    return _with_candidates(out, est, opts, wander, curve=_curve_agrees(wander, est, rpm, opts))
+
+
+def _curve_agrees(wander: SpeedWander | None, est: Any, rpm: float, opts: AnalysisConfig) -> bool:
+    """Whether the wander's phase curve may carry an analysis at the stated ``rpm``: its own
+    mean (the shaft's revolutions over the record) within ``speed_tolerance`` of it. The curve
+    is decided on the curve, not on the comb's peak: a wander smears the comb, lowering its
+    confidence and moving its peak (review24 finding 9: a ±0.7 % wander about 3000 rpm put
+    the peak at 2990.9, 1.09 % from a stated 3024, and a ±0.8 % one dropped a comb to
+    confidence 0.48, while their harmonics agreed on the wander at r 1.00 — the curve's
+    confidence, ``SpeedWander.agreed_rel``). A curve farther off is a speed the record does
+    not confirm at the stated one, and only widens the candidate's mask (finding 8: a stated
+    1761 rpm and a curve about 1797)."""
+    if wander is None or wander.speed_rel.size == 0:
+        return False
+    curve_rpm = float(est.rpm) * float(np.mean(wander.speed_rel))
+    return abs(curve_rpm / float(rpm) - 1.0) <= opts.speed_tolerance
 
 
 def _with_candidates(
@@ -360,10 +374,9 @@ def _with_candidates(
 ) -> SpeedResolution:
     """``out`` with its :func:`shaft_candidates` for the detection stage and the record's
     ``wander`` (:func:`record_wander`), which widens the candidate comb's mask in any case and
-    goes to the speed stage (whose curve it may become) only where the speed check accepted
-    the comb as the shaft's (``curve``): a refused comb's curve would adopt it by the back
-    door (review24 finding 8: a stated 1761 rpm analysed on a 1797-rpm curve of a comb at
-    confidence 0.44)."""
+    goes to the speed stage (whose curve it may become) only where ``curve``
+    (:func:`_curve_agrees`): a curve far from the stated speed would adopt an unconfirmed speed
+    by the back door (review24 finding 8: a stated 1761 rpm analysed on a 1797-rpm curve)."""
     rel = 0.0 if wander is None else float(wander.agreed_rel)
     cands = shaft_candidates(est, out.rpm_given, out.rpm_refined, opts, rel)
     return replace(out, shaft_candidates=cands, wander=wander if curve else None)
