@@ -142,8 +142,8 @@ def candidate_bands(
     raw: dict[str, Band] = {}
     kg_raw = kg_w = None
     try:
-        if w_input is not None:  # here: the second thread reaches its piece last, and this
-            w_input.get()  # one had ~10 ms to spare after the raw and low trees (session 23)
+        if w_input is not None:  # here: the second thread reaches its piece last (the low
+            w_input.get()  # tree is a side piece since session 24, so either thread may take it)
         if "kurtogram" in opts.bands:
             xk = _raw_kurtogram_input(spec, n, fs, f_lo, opts)
             raw["kurtogram"], kg_raw = _kurtogram_band(

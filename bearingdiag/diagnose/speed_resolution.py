@@ -72,8 +72,8 @@ class SpeedResolution:
     wander : SpeedWander or None
         The speed's wander within the record about the comb's mean, where the two harmonics
         agree on one beyond a refined speed's 0.1 %
-        (:func:`bearingdiag.diagnose.prepare.record_wander`) and the speed check accepted
-        the comb as the shaft's, read by the speed stage
+        (:func:`bearingdiag.diagnose.prepare.record_wander`) and its curve agrees with the
+        stated speed (``prepare._curve_agrees``), read by the speed stage
         (:func:`bearingdiag.diagnose.order_domain.resolve`); not a field of ``operating``.
     """
 
