@@ -49,7 +49,6 @@ from __future__ import annotations
 
 import argparse
 import itertools
-import math
 import sys
 import time
 import zlib
@@ -71,28 +70,14 @@ Z = 2.33  # one-sided 1 %
 
 def envelope_sn(spec: np.ndarray, n: int, fs: float, band: tuple[float, float], f0: float):
     """K, σ_K and ρ of the band's complex envelope (the SES's FFT band method), the lines
-    read at k·f0 (±1 bin) for every harmonic inside the envelope's bandwidth."""
-    lo, hi = band
-    df = fs / n
-    i0, i1 = max(math.ceil(lo / df), 1), min(math.floor(hi / df), spec.size - 1)
-    m = i1 - i0 + 1
-    # base-band complex envelope over T, oversampled by 2 so that |z|² (bandwidth B) is not
-    # aliased: its SES reaches the envelope's whole bandwidth
-    z = sfft.ifft(spec[i0 : i1 + 1], n=2 * m)
-    e = np.abs(z) ** 2
-    dc = float(e.mean())
-    k_env = float(np.mean(e * e) / dc**2 - 2.0)
-    amp = 2.0 * np.abs(sfft.rfft(e - dc)) / e.size  # one-sided SES, bins of 1/T
-    p = amp**2
-    rho = 0.0
-    k = 1
-    while k * f0 < hi - lo and round(k * f0 / df) + 40 < amp.size:
-        c = round(k * f0 / df)
-        fl = np.concatenate((p[max(c - 40, 1) : c - 2], p[c + 3 : c + 41]))
-        noise = float(np.median(fl)) / math.log(2.0)  # mean of an Exp bin from its median
-        rho += max(float(p[c - 1 : c + 2].max()) - noise, 0.0) / 2.0
-        k += 1
-    return k_env, 2.0 / math.sqrt(m), rho / dc**2
+    read at k·f0 (±1 bin) for every harmonic inside the envelope's bandwidth: the library's
+    :func:`bearingdiag.dsp.envelope.envelope_shape`, which the load-zone rule reads."""
+    from bearingdiag.dsp.envelope import envelope_shape
+
+    sh = envelope_shape(spec, n, fs, band, f0)
+    if sh is None:
+        return float("nan"), float("nan"), float("nan")
+    return sh.kurtosis, sh.kurtosis_sigma, sh.line_power_rel
 
 
 def band_spectrum(name: str, spec, n, fs, shaft_hz, hi, p_line):

@@ -21,6 +21,7 @@ from bearingdiag.diagnose import carrier, detect, verdict
 from bearingdiag.diagnose.bands import Band
 from bearingdiag.diagnose.joint import FrequencyUnit
 from bearingdiag.diagnose.upper_prediction import expected_upper_p
+from bearingdiag.dsp.envelope import EnvelopeShape, envelope_shape
 from bearingdiag.report.result import FamilyEvidence, UpperCarrierTest
 
 
@@ -78,11 +79,12 @@ def random_part_gate(
         if not (ev.detected and ev.fault in gated):
             continue
         p_h = 0.0
+        others = detect.other_windows(view, specs, s.fault, cfg)  # the same at every speed
         for f_s in (shaft_hz, *other_shaft_hz):
             again = detect.evaluate_family(
                 view,
                 s,
-                other_windows=detect.other_windows(view, specs, s.fault, cfg),
+                other_windows=others,
                 shaft_hz=f_s,
                 shaft_unc_hz=shaft_unc_hz * f_s / shaft_hz,
                 p_fa=p_fa,
@@ -470,11 +472,10 @@ def load_zone_rule(
     lo, hi = lz.upper_hz
     ks = ", ".join(f"{k}×{f0:.3g}" for k in lz.firsts)
     seen = lz.p_expected is not None and lz.p_expected < cfg.joint.confirm_p
-    smooth = None if (cfg.load_zone_rule and seen) else _smooth_envelope(band, f0)
-    if smooth is not None:
-        k_env, sig, rho = smooth
-        seen = True  # the band's own envelope refutes the impacts: refused as below
-    if not (cfg.load_zone_rule and seen) and smooth is None:
+    by_rule = cfg.load_zone_rule and seen
+    # the band's own envelope refuting the impacts refuses it too, option or not
+    smooth = None if by_rule else _smooth_envelope(band, f0)
+    if not by_rule and smooth is None:
         # kept; a varying compliance explains the same evidence as well (its first lines are
         # there, and nothing above tells them apart): the verdict keeps the share 1/2. With
         # the rule off the prediction is not computed (it would change this note only)
@@ -501,8 +502,9 @@ def load_zone_rule(
     why = (
         f"expected p {lz.p_expected:.1e} had its impacts rung them"
         if smooth is None
-        else f"and the band's envelope is no impact train: kurtosis {k_env:.2g} ≤ "
-        f"{_SMOOTH_Z} σ ({sig:.2g}) and below the {rho:.2g} its SES lines imply"
+        else f"and the band's envelope is no impact train: kurtosis {smooth.kurtosis:.2g} ≤ "
+        f"{_SMOOTH_Z} σ ({smooth.kurtosis_sigma:.2g}) and below the "
+        f"{smooth.line_power_rel:.2g} its SES lines imply"
     )
     out[i] = _with_note(
         replace(ev, detected=False, score_db=0.0, load_zone="refused"),
@@ -522,19 +524,18 @@ def load_zone_rule(
 _SMOOTH_Z = 2.33
 
 
-def _smooth_envelope(band: Band, f0_hz: float) -> tuple[float, float, float] | None:
-    """(K, σ_K, ρ) of the band's complex envelope when it reads as a **smooth** periodic
-    source, else None (also when the record's spectrum is not at hand).
+def _smooth_envelope(band: Band, f0_hz: float) -> EnvelopeShape | None:
+    """The band's envelope shape (:func:`~bearingdiag.dsp.envelope.envelope_shape`) when it
+    reads as a **smooth** periodic source, else None (also when the record's spectrum is not
+    at hand).
 
-    With c = s + n, n circular Gaussian noise, K = E|c|⁴/(E|c|²)² − 2 = ρ + ν − (S/(S + N))²,
-    ρ the power of the squared envelope's lines at k·f₀ over its mean squared (what the SES
-    measures), ν ≥ 0 (Antoni 2006, *MSSP* 20:282; methods.md §5). An impact train of small duty
-    d gives K ≥ ρ(1 − 2d) at every S/N, a smooth modulation (a point contact's C¹ varying
-    compliance, Hertz Q ∝ δ^{3/2}) K ≤ 0. The envelope is smooth when its kurtosis refutes the
-    impact train its SES measures (K < ρ − z σ_K) and does not refute a smooth source
-    (K ≤ z σ_K), z the one-sided 1 % of the null spread σ_K = 2/√m of m independent complex
-    samples. Read in the band's own spectrum (the record's; whitened for the whitened
-    bands), the FFT band, not the kurtogram's selected cell.
+    An impact train of small duty d gives K ≥ ρ(1 − 2d) at every S/N, a smooth modulation (a
+    point contact's C¹ varying compliance, Hertz Q ∝ δ^{3/2}) K ≤ 0 (Antoni 2006, *MSSP*
+    20:282; methods.md §5). The envelope is smooth when its kurtosis refutes the impact train
+    its SES measures (K < ρ − z σ_K) and does not refute a smooth source (K ≤ z σ_K), z the
+    one-sided 1 % of the null spread σ_K = 2/√m of m ≥ 64 independent complex samples. Read
+    in the band's own spectrum (the record's; whitened for the whitened bands), the FFT band,
+    not the kurtogram's selected cell.
     """
     part = band.random_part
     if part is None or not f0_hz or not math.isfinite(f0_hz):
@@ -546,27 +547,11 @@ def _smooth_envelope(band: Band, f0_hz: float) -> tuple[float, float, float] | N
         spec = whiten(spec)
     elif band.method == "kurtogram-low":  # its spectrum is the record's without shaft lines
         return None
-    lo, hi = band.center_hz - band.bandwidth_hz / 2, band.center_hz + band.bandwidth_hz / 2
-    df = fs / n
-    i0, i1 = max(math.ceil(lo / df), 1), min(math.floor(hi / df), spec.size - 1)
-    m = i1 - i0 + 1
-    if m < 64:
+    half = band.bandwidth_hz / 2
+    sh = envelope_shape(spec, n, fs, (band.center_hz - half, band.center_hz + half), f0_hz)
+    if sh is None or sh.samples < 64:
         return None
-    e = np.abs(np.fft.ifft(spec[i0 : i1 + 1], n=2 * m)) ** 2  # |z|², oversampled: not aliased
-    dc = float(e.mean())
-    if not dc > 0:
-        return None
-    k_env = float(np.mean(e * e) / dc**2 - 2.0)
-    p = (2.0 * np.abs(np.fft.rfft(e - dc)) / e.size) ** 2  # one-sided SES power, bins of df
-    rho, k = 0.0, 1
-    while k * f0_hz < hi - lo and round(k * f0_hz / df) + 40 < p.size:
-        c = round(k * f0_hz / df)
-        fl = np.concatenate((p[max(c - 40, 1) : c - 2], p[c + 3 : c + 41]))
-        noise = float(np.median(fl)) / math.log(2.0)  # an Exp bin's mean from its median
-        rho += max(float(p[c - 1 : c + 2].max()) - noise, 0.0) / 2.0
-        k += 1
-    rho /= dc**2
-    sig = 2.0 / math.sqrt(m)
-    if k_env <= _SMOOTH_Z * sig and k_env < rho - _SMOOTH_Z * sig:
-        return k_env, sig, rho
+    z_sig = _SMOOTH_Z * sh.kurtosis_sigma
+    if sh.kurtosis <= z_sig and sh.kurtosis < sh.line_power_rel - z_sig:
+        return sh
     return None

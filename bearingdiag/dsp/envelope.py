@@ -422,4 +422,87 @@ def bandpass_envelope(x, fs: float, fc_hz: float, bw_hz: float) -> tuple[np.ndar
     return z, fs_z
 
 
-__all__ = ["SES", "bandpass_envelope", "ses_from_envelope", "squared_envelope_spectrum"]
+@dataclass(frozen=True)
+class EnvelopeShape:
+    """The shape of a band's complex envelope against the lines its SES holds.
+
+    Attributes
+    ----------
+    kurtosis : float
+        K = E|c|⁴/(E|c|²)² − 2 of the complex envelope c (0 for circular Gaussian noise).
+    kurtosis_sigma : float
+        σ_K = 2/√m, the null spread of K over m independent complex samples.
+    line_power_rel : float
+        ρ: the power of the squared envelope's lines at k·f₀ (each ±1 bin, less its local
+        floor) over the squared envelope's mean squared — what the SES measures.
+    samples : int
+        m, the band's bins (the envelope's independent samples).
+    """
+
+    kurtosis: float
+    kurtosis_sigma: float
+    line_power_rel: float
+    samples: int
+
+
+def envelope_shape(
+    spec: np.ndarray, n: int, fs: float, band_hz: tuple[float, float], f0_hz: float
+) -> EnvelopeShape | None:
+    """K, σ_K and ρ of the complex envelope of the band ``band_hz`` of a record's rfft.
+
+    Parameters
+    ----------
+    spec : ndarray
+        rfft of the record (``n`` samples at ``fs`` Hz; whitened for a whitened band).
+    n : int
+    fs : float
+        Sampling rate (Hz).
+    band_hz : (float, float)
+        The band (Hz).
+    f0_hz : float
+        The series' fundamental (Hz): ρ sums its harmonics inside the envelope's bandwidth.
+
+    Returns
+    -------
+    EnvelopeShape or None
+        None when the band holds no power.
+
+    Notes
+    -----
+    The base-band envelope is the band's bins transformed back over the record, oversampled
+    by 2 so that |c|² (bandwidth B) is not aliased (the FFT band method, Randall & Antoni
+    2011). With c = s + n, n circular Gaussian noise, K = ρ + ν − (S/(S + N))², ν ≥ 0 (Antoni
+    2006, *MSSP* 20:282; methods.md §5): an impact train of small duty d gives K ≥ ρ(1 − 2d)
+    at every S/N, a smooth modulation K ≤ 0. Each line's floor is the median of the 76 bins
+    beside it (±3–40 bins), an exponential bin's mean from its median (÷ ln 2).
+    """
+    lo, hi = band_hz
+    df = fs / n
+    i0, i1 = max(math.ceil(lo / df), 1), min(math.floor(hi / df), spec.size - 1)
+    m = i1 - i0 + 1
+    if m < 2:
+        return None
+    e = np.abs(np.fft.ifft(spec[i0 : i1 + 1], n=2 * m)) ** 2
+    dc = float(e.mean())
+    if not dc > 0:
+        return None
+    k_env = float(np.mean(e * e) / dc**2 - 2.0)
+    p = (2.0 * np.abs(np.fft.rfft(e - dc)) / e.size) ** 2  # one-sided SES power, bins of df
+    rho, k = 0.0, 1
+    while k * f0_hz < hi - lo and round(k * f0_hz / df) + 40 < p.size:
+        c = round(k * f0_hz / df)
+        fl = np.concatenate((p[max(c - 40, 1) : c - 2], p[c + 3 : c + 41]))
+        noise = float(np.median(fl)) / math.log(2.0)
+        rho += max(float(p[c - 1 : c + 2].max()) - noise, 0.0) / 2.0
+        k += 1
+    return EnvelopeShape(k_env, 2.0 / math.sqrt(m), rho / dc**2, m)
+
+
+__all__ = [
+    "SES",
+    "EnvelopeShape",
+    "bandpass_envelope",
+    "envelope_shape",
+    "ses_from_envelope",
+    "squared_envelope_spectrum",
+]
