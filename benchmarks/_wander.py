@@ -25,12 +25,12 @@ from typing import Any
 import numpy as np
 from _common import varspeed_summary
 
-from bearingdiag.bearing.geometry import Bearing, load_bearing
+from bearingdiag.bearing.geometry import load_bearing
 from bearingdiag.bearing.kinematics import characteristic_frequencies
 from bearingdiag.diagnose.pipeline import analyze
 from bearingdiag.io.recording import Recording
 
-ER10K = Bearing(name="ER-10K", n_elements=8, element_diameter_mm=7.9375, pitch_diameter_mm=33.5026)
+ER10K = load_bearing("er-10k")  # the ADI rig's, from the cited catalog (configs/bearings)
 #: (label, bearing, mean rpm per record index)
 GEOMETRIES = (
     ("ER-10K", ER10K, (1800.0, 2400.0, 3000.0)),

@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from bearingdiag.bearing.geometry import Bearing
+from bearingdiag.bearing.geometry import load_bearing
 from bearingdiag.bearing.kinematics import characteristic_frequencies
 from bearingdiag.diagnose.config import AnalysisConfig
 from bearingdiag.diagnose.joint_shaft import on_candidate_comb
@@ -27,7 +27,7 @@ FS, DUR = 20_000.0, 2.0  # an ADI-like 2-s record: 0.5 Hz bins
 RES = 1 / DUR
 #: a 2-pole drive a hair below the synchronous speed of a 50 Hz supply
 F_TRUE = 49.98
-ER10K = Bearing(name="ER-10K", n_elements=8, element_diameter_mm=7.9375, pitch_diameter_mm=33.5026)
+ER10K = load_bearing("er-10k")  # the ADI rig's, from the cited catalog (configs/bearings)
 BPFI_ORDERS = float(characteristic_frequencies(ER10K, 60.0).bpfi_hz)  # at 1 Hz shaft
 
 

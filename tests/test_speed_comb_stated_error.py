@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 from scipy.ndimage import median_filter
 
-from bearingdiag.bearing.geometry import Bearing
+from bearingdiag.bearing.geometry import load_bearing
 from bearingdiag.diagnose.pipeline import analyze
 from bearingdiag.dsp.speed_comb import (
     _hann_spectrum,
@@ -29,7 +29,7 @@ FS = 20_000.0
 DUR = 2.0  # an ADI-like 2-s record: 0.5 Hz bins
 F_TRUE = 40.0
 #: the SpectraQuest MFS bearing (MB ER-10K) of the ADI records: BPFO 3.05×, BPFI 4.95×
-ER10K = Bearing(name="ER-10K", n_elements=8, element_diameter_mm=7.9375, pitch_diameter_mm=33.5026)
+ER10K = load_bearing("er-10k")  # the ADI rig's, from the cited catalog (configs/bearings)
 
 
 def healthy_machine(seed: int = 0, wander: float = 1e-3) -> np.ndarray:

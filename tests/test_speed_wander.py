@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 import scipy.fft as sfft
 
-from bearingdiag.bearing.geometry import Bearing
+from bearingdiag.bearing.geometry import Bearing, load_bearing
 from bearingdiag.bearing.kinematics import characteristic_frequencies
 from bearingdiag.diagnose.config import AnalysisConfig
 from bearingdiag.diagnose.joint_shaft import on_candidate_comb
@@ -25,7 +25,7 @@ from bearingdiag.dsp.speed_wander import speed_wander
 from bearingdiag.io.recording import Recording
 
 FS, DUR = 20_000.0, 2.0  # an ADI-like 2-s record: 0.5 Hz bins
-ER10K = Bearing(name="ER-10K", n_elements=8, element_diameter_mm=7.9375, pitch_diameter_mm=33.5026)
+ER10K = load_bearing("er-10k")  # the ADI rig's, from the cited catalog (configs/bearings)
 _ORD = characteristic_frequencies(ER10K, 60.0)
 BPFI_ORDERS = float(_ORD.bpfi_hz)
 BALL_ORDERS = float(_ORD.bdf_hz)

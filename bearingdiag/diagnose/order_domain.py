@@ -398,15 +398,10 @@ def _wander_curve(speed: SpeedResolution, opts: SpeedOptions) -> SpeedCurve | No
     to 7 %, a wander of 0.3–0.7 % not at all (on a 2-s record it followed a constant 1765
     rpm for a shaft wandering ±0.3 % about 1799 rpm), while the shaft lines' phase follows it
     to ~0.05 %. :func:`decide_speed` then says whether it smears the lines read."""
-    from bearingdiag.diagnose.prepare import REFINED_SPEED_REL
-
+    # the speed stage sets ``wander`` only where the harmonics agree on one beyond 0.1 % and
+    # its curve agrees with the stated speed (prepare.record_wander, prepare._curve_agrees)
     w = speed.wander
     if w is None or opts.tacholess != "auto" or speed.rpm_estimated is None:
-        return None
-    if w.agreed_rel <= REFINED_SPEED_REL:
-        # a curve whose noise is not well below the wander it follows smears what it would
-        # sharpen (a 10-s CWRU record: ±0.28 % of wander at correlation 0.37, curve noise
-        # 0.18 %): the record stays at one speed (SpeedWander.agreed_rel, the one rule)
         return None
     return w.curve(float(speed.rpm_estimated) / 60.0)
 

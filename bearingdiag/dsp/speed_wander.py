@@ -38,7 +38,7 @@ MEAN_AGREEMENT_REL = 0.001
 WANDER_SIGMAS = 3.0
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # holds arrays: compared by identity, as SES
 class SpeedWander:
     """The speed's spread within the record about its mean.
 
