@@ -158,12 +158,12 @@ def test_record_only_stages_on_a_second_thread_give_the_inline_result(monkeypatc
     res_t = pipeline.analyze(rec, b, rpm=1797)
     with pipeline.inline_side_stages():  # as a serial batch runs it
         res_i = pipeline.analyze(rec, b, rpm=1797)
-    # the main thread's analysis took the second thread nine times (the indicators, the
-    # speed's drift search, the four side bands, each queued there and run by the first free
-    # thread, the other record-only stages, the spectrum of the plots' band-passed signal and
-    # that signal), the serial batch's none (its drift search and side bands are no pieces:
-    # they run in turn)
-    assert sides == [True] * 9 + [False] * 4
+    # the main thread's analysis took the second thread ten times (the indicators, the
+    # spectrum of the plots' band-passed signal, the ISO zone, the speed's drift search, the
+    # four side bands, each queued there and run by the first free thread, the widest trend
+    # bands and that signal), the serial batch's none (its drift search and side bands are
+    # no pieces: they run in turn)
+    assert sides == [True] * 10 + [False] * 5
     np.testing.assert_array_equal(res_t.artifacts.filtered, res_i.artifacts.filtered)
     assert res_t.artifacts.filtered_band_hz == res_i.artifacts.filtered_band_hz
     threaded, inline = res_t.to_dict(), res_i.to_dict()

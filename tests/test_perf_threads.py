@@ -63,10 +63,10 @@ def test_an_analysis_runs_its_side_work_on_one_second_thread(monkeypatch):
     seen = _record_threads(monkeypatch)
     res = pipeline.analyze(rec, b, rpm=1797)
     assert res.fault == "inner"
-    # the indicators, the drift search, the four side bands (each queued there, and run
-    # there or, when the calling thread reached it first, skipped there), the other
-    # record-only stages, the spectrum of the plots' signal, the plots' signal
-    assert len(seen) == 9
+    # the indicators, the spectrum of the plots' signal, the ISO zone, the drift search, the
+    # four side bands (each queued there, and run there or, when the calling thread reached
+    # it first, skipped there), the widest trend bands, the plots' signal
+    assert len(seen) == 10
     assert threading.get_ident() not in {ident for ident, _, _ in seen}
     assert len({ident for ident, _, _ in seen}) == 1
     pieces = sorted(seen, key=lambda p: p[1])

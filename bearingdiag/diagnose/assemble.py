@@ -121,10 +121,12 @@ def side_stages(
     x_sev: np.ndarray | None,
     *,
     indicators: rr.Indicators | None = None,
+    iso: rr.IsoZone | None = None,
 ) -> SideStages:
-    """Indicators (``indicators`` if already computed: :func:`indicator_block`), ISO zone and
-    (for ``trend_bands_hz``) the trend bands of ``x_sev`` (the start of ``x`` the severity
-    reads; its rfft is ``spec`` when it is the whole record)."""
+    """Indicators and ISO zone (``indicators``, ``iso`` if already computed:
+    :func:`indicator_block`, :func:`iso_block`) and (for ``trend_bands_hz``) the trend bands
+    of ``x_sev`` (the start of ``x`` the severity reads; its rfft is ``spec`` when it is the
+    whole record)."""
     from bearingdiag.diagnose.severity.content import envelope_trend_bands
 
     trend = None
@@ -132,7 +134,8 @@ def side_stages(
         x_spec = spec if x_sev.size == x.size else None
         trend = envelope_trend_bands(x_sev, fs, trend_bands_hz, x_spec)
     ind = indicator_block(x, fs, relative) if indicators is None else indicators
-    return SideStages(ind, iso_block(x, fs, opts, relative, spec), trend)
+    iso = iso_block(x, fs, opts, relative, spec) if iso is None else iso
+    return SideStages(ind, iso, trend)
 
 
 def artifacts(

@@ -153,14 +153,7 @@ def analyze(
     # one second thread for the analysis: the record-only stages, then the bands' side work
     # queued behind them (diagnose/_threads.py); the lane ends with the analysis
     with side_lane():
-        # the indicators read the samples only: on the second thread while the record's
-        # spectrum is computed here, before that thread reads it too
-        ind = _Side(asm.indicator_block, prep.x, prep.fs, prep.relative)
-        try:
-            prep.spectrum  # noqa: B018
-        except BaseException:
-            ind.join()
-            raise
+        ind, seg, iso = ahead = _record_pieces(prep, opts)
         # the band stage's whitened spectrum: computed here where this thread waits for the
         # speed stage's drift search (a Deferred piece, beside the trend bands' part)
         white = (whitened_ahead(prep.spectrum) if {"cpw", "kurtogram-cpw"} & set(opts.bands)
@@ -175,10 +168,38 @@ def analyze(
                                      tacholess)  # fmt: skip
                 return _analyze_at_speed(recording, prep, context, opts, speed, sdec, t0,
                                          severity=severity, ses_average=ses_average,
-                                         ind=ind, trend=(bands_hz, rest))  # fmt: skip
+                                         ind=ind, trend=(bands_hz, rest),
+                                         iso=iso, seg_spec=seg)  # fmt: skip
         except BaseException:
-            ind.join()  # not left running on the record beside the caller's next analysis
+            _join(ahead)  # not left running on the record beside the caller's next analysis
             raise
+
+
+def _record_pieces(prep: Prepared, opts: AnalysisConfig) -> list[Any]:
+    """The indicators, the plots' band-passed signal's spectrum (None unless
+    ``opts.keep_artifacts``) and the ISO zone, started on the second thread (in a lane).
+
+    The first two read the samples only: they run there while the record's spectrum is
+    computed here (:attr:`Prepared.spectrum`, computed by this call), the ISO zone then on
+    that spectrum; all three before the speed stage's drift search, which this thread queues
+    there only after its own first steps (the second thread was idle ~6 ms in between, the
+    plots' spectrum and the ISO zone ran beside the detection and the severity; session 25's
+    thread-CPU timeline)."""
+    ind = SideThread(asm.indicator_block, prep.x, prep.fs, prep.relative)
+    seg = SideThread(asm.band_signal_spectrum, prep.x, opts) if opts.keep_artifacts else None
+    try:
+        iso = SideThread(asm.iso_block, prep.x, prep.fs, opts, prep.relative, prep.spectrum)
+    except BaseException:
+        _join([ind, seg])
+        raise
+    return [ind, seg, iso]
+
+
+def _join(pieces: list[SideThread | None]) -> None:
+    """Wait for every piece of ``pieces`` (None: none) to end (a caller leaving early)."""
+    for piece in pieces:
+        if piece is not None:
+            piece.join()
 
 
 #: the record-only stages' thread (kept under its former name)
@@ -191,16 +212,19 @@ def _side_stages(
     severity: SeverityOptions | Mapping[str, Any] | None,
     ind: SideThread | None = None,
     bands_hz: Mapping[str, tuple[float, float]] | str | None = "all",
+    iso: SideThread | None = None,
 ) -> asm.SideStages:
     """:func:`~bearingdiag.diagnose.assemble.side_stages` of the prepared record, with the
     trend bands ``bands_hz`` (default: all those of the severity configuration this call
-    resolves to, :func:`_trend_bands`); ``ind``: the indicators started ahead
-    (:func:`~bearingdiag.diagnose.assemble.indicator_block`)."""
+    resolves to, :func:`_trend_bands`); ``ind``, ``iso``: the indicators and the ISO zone
+    started ahead (:func:`~bearingdiag.diagnose.assemble.indicator_block`,
+    :func:`~bearingdiag.diagnose.assemble.iso_block`)."""
     if isinstance(bands_hz, str):
         bands_hz = _trend_bands(severity, opts)
     x_sev = None if prep.relative else prep.x[: opts.segment_max_samples]
     return asm.side_stages(prep.x, prep.fs, opts, prep.relative, prep.spectrum, bands_hz, x_sev,
-                           indicators=None if ind is None else ind.result())  # fmt: skip
+                           indicators=None if ind is None else ind.result(),
+                           iso=None if iso is None else iso.result())  # fmt: skip
 
 
 def _trend_bands(
@@ -300,16 +324,23 @@ def _analyze_at_speed(
     ses_average: Any,
     ind: _Side | None = None,
     trend: tuple[Any, Deferred] | None = None,
+    iso: _Side | None = None,
+    seg_spec: _Side | None = None,
 ) -> rr.Result:
     """Frequencies, record span, bands, families, indicators, severity, result (timed);
-    ``ind``: the indicators started ahead (:func:`~bearingdiag.diagnose.assemble.indicator_block`
-    on a :class:`_Side`), else computed with the other record-only stages; ``trend``: the
+    ``ind``, ``iso``: the indicators and the ISO zone started ahead
+    (:func:`~bearingdiag.diagnose.assemble.indicator_block`,
+    :func:`~bearingdiag.diagnose.assemble.iso_block` on a :class:`_Side`), else computed with
+    the other record-only stages; ``seg_spec``: the piece computing
+    :func:`~bearingdiag.diagnose.assemble.band_signal_spectrum` started ahead (else, when
+    ``opts.keep_artifacts``, it is started after the band stage); ``trend``: the
     trend bands resolved ahead (:func:`_trend_bands`) and the :class:`Deferred` trend of all
     but the widest ones (:func:`_trend_part`), else all computed with the other record-only
     stages.
 
-    The other record-only stages (ISO zone, the widest trend bands) start on the second thread
-    once the bands are chosen: the detection then runs here beside them, while that thread
+    The other record-only stages (the widest trend bands; the ISO zone unless started ahead)
+    start on the second thread once the bands are chosen: the detection then runs here
+    beside them, while that thread
     would otherwise be idle (during the speed stage it searches the speed's drift, during the
     band stage it computes the side bands; diagnose/_threads.py)."""
     timings: dict[str, float] = {"speed": time.perf_counter() - t0}
@@ -328,13 +359,14 @@ def _analyze_at_speed(
                     ses_average=ses_average, spec=prep.spectrum, fault_hz=fr)  # fmt: skip
     timings["bands"] = time.perf_counter() - t1
     if trend is None:
-        side = _Side(_side_stages, prep, opts, severity, ind)
+        side = _Side(_side_stages, prep, opts, severity, ind, "all", iso)
     else:
         side = _Side(_side_stages, prep, opts, severity, ind,
-                     _trend_part(trend[0], fs, widest=True))  # fmt: skip
-    # the plots' band-passed signal's spectrum (no band needed) behind them, where the second
-    # thread has time while the detection runs here
-    seg_spec = _Side(asm.band_signal_spectrum, x, opts) if opts.keep_artifacts else None
+                     _trend_part(trend[0], fs, widest=True), iso)  # fmt: skip
+    if seg_spec is None and opts.keep_artifacts:
+        # the plots' band-passed signal's spectrum (no band needed) behind them, where the
+        # second thread has time while the detection runs here
+        seg_spec = _Side(asm.band_signal_spectrum, x, opts)
     t2 = time.perf_counter()
     try:
         det = detection_stage(bs, freqs, span, refined=bool(speed.rpm_refined), opts=opts,
