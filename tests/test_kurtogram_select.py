@@ -116,3 +116,42 @@ def test_level_responses_are_the_responses_on_each_levels_bins(n, dtype):
             for b, name in enumerate(names):
                 ref = resp.get(name, k, scale, out=np.empty(n // 2**k, dtype=dtype))
                 assert np.array_equal(got[b], ref), (kind, k, name)
+
+
+def test_inverse_transforms_by_halves_are_the_even_and_odd_samples():
+    """_by_halves (decimation in frequency): the inverse transforms of its rows 2i and 2i + 1
+    are the even and the odd samples, ×2, of row i's inverse transform; in place too."""
+    from bearingdiag.dsp import _kurtogram_tree as T
+
+    rng = np.random.default_rng(3)
+    rows = (rng.standard_normal((3, 8640)) + 1j * rng.standard_normal((3, 8640))).astype(
+        np.complex64
+    )
+    ref = np.fft.ifft(rows.astype(np.complex128), axis=-1)
+    for out in (None, rows.copy()):
+        got = np.fft.ifft(T._by_halves(rows, out=out).astype(np.complex128), axis=-1)
+        for i in range(3):
+            scale = np.abs(ref[i]).max()
+            np.testing.assert_allclose(got[2 * i], 2 * ref[i, 0::2], atol=1e-6 * scale)
+            np.testing.assert_allclose(got[2 * i + 1], 2 * ref[i, 1::2], atol=1e-6 * scale)
+
+
+def test_level_zero_by_halves_gives_the_direct_kurtosis(monkeypatch):
+    """The single tree's level 0 (its binary split's 2 nodes, its ternary split's 3) taken by
+    halves gives every cell's K within float32 rounding of the direct transforms' (the same
+    samples in another order, the same first ones dropped), and the same winner; a cell with
+    no power (below the floor) stays 0."""
+    from bearingdiag.dsp import _kurtogram_tree as T
+
+    x = impulses_through_resonance(2**17, seed=4, sigma=1.0)
+    x[:: 2**14] += 30.0  # impacts among the first samples a node drops weigh on K
+    halves = K._kurtogram(x, FS, 5, None, "kurt2", 1, single=True)
+    monkeypatch.setattr(T, "_HALVES_BELOW", 0)
+    direct = K._kurtogram(x, FS, 5, None, "kurt2", 1, single=True)
+    np.testing.assert_allclose(halves.kwav[:3], direct.kwav[:3], rtol=2e-6, atol=2e-6)
+    assert not np.array_equal(halves.kwav[1:3], direct.kwav[1:3])  # it did go by halves
+    np.testing.assert_array_equal(halves.kwav[3:] == 0, direct.kwav[3:] == 0)
+    assert (halves.best_level, halves.best_fc_hz) == (direct.best_level, direct.best_fc_hz)
+    for opt in ("kurt2", "kurt1"):  # a node with no power: 0 by halves as directly
+        z = np.zeros((2, 4096), dtype=np.complex64)
+        assert np.array_equal(T._kurt_halves(z[0:1], z[1:2], opt, 1e-20), [0.0])

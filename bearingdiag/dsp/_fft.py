@@ -81,7 +81,9 @@ def fast_len(n: int, dtype=np.complex128) -> int:
 _NUMPY_SINGLE = int(np.__version__.split(".")[0]) >= 2
 
 
-def ifft_rows(a: np.ndarray, workers: int | None = None, *, overwrite: bool = False) -> np.ndarray:
+def ifft_rows(
+    a: np.ndarray, workers: int | None = None, *, overwrite: bool = False, in_place: bool = False
+) -> np.ndarray:
     """``scipy.fft.ifft(a, axis=-1, workers=workers)`` of complex rows (module docstring).
 
     Parameters
@@ -92,6 +94,9 @@ def ifft_rows(a: np.ndarray, workers: int | None = None, *, overwrite: bool = Fa
         Threads, as for :mod:`scipy.fft`; more than one goes to ``scipy.fft``.
     overwrite : bool
         ``a`` may be overwritten (``scipy.fft``'s ``overwrite_x``; numpy does not use it).
+    in_place : bool
+        Where numpy transforms them, into ``a`` itself (C-contiguous), returned (the same
+        values); elsewhere as ``overwrite``.
 
     Returns
     -------
@@ -99,7 +104,10 @@ def ifft_rows(a: np.ndarray, workers: int | None = None, *, overwrite: bool = Fa
         The inverse transforms of the rows, in ``a``'s precision, equal to scipy's.
     """
     if _NUMPY_SINGLE and (workers is None or workers == 1) and a.dtype in _NUMPY_TYPES:
+        if in_place and a.flags.c_contiguous:
+            return np.fft.ifft(a, axis=-1, out=a)
         return np.fft.ifft(a, axis=-1)
+    overwrite = overwrite or in_place
     return sfft.ifft(a, axis=-1, workers=workers, overwrite_x=overwrite)
 
 

@@ -8,6 +8,7 @@ J. Antoni, "Fast computation of the kurtogram for the detection of transient fau
 
 from __future__ import annotations
 
+from functools import lru_cache
 from typing import ClassVar
 
 import numpy as np
@@ -65,6 +66,82 @@ def _kurt_rows(c: np.ndarray, opt: str, floor: float, *, inplace: bool = False) 
     with np.errstate(divide="ignore", invalid="ignore"):
         k = m / (e * e) - off
     return np.where(e > floor, k, 0.0)
+
+
+#: below this many rows an inverse transform of single-precision node spectra is taken by
+#: halves (:func:`_by_halves`): pocketfft transforms 4 rows at once in its vector registers,
+#: so 2 rows of 129 600 points took 2.8 ms and 4 rows of 64 800 1.5 ms (session 25; the tree's
+#: level 0: its binary split's 2 rows and its ternary split's 3)
+_HALVES_BELOW = 4
+
+
+def _halves_apply(rows: np.ndarray) -> bool:
+    """Whether the inverse transforms of ``rows`` are taken by halves (:func:`_by_halves`)."""
+    return (
+        rows.dtype == np.complex64
+        and rows.shape[0] < _HALVES_BELOW
+        and rows.shape[-1] % 2 == 0
+        and rows.shape[-1] >= 2**12
+    )
+
+
+@lru_cache(maxsize=16)
+def _half_twiddles(m: int) -> np.ndarray:
+    """e^{2πik/m} for k < m/2 in single precision (read-only)."""
+    w = np.exp(2j * np.pi * np.arange(m // 2) / m).astype(np.complex64)
+    w.flags.writeable = False
+    return w
+
+
+def _by_halves(rows: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+    """The spectra whose inverse transforms are the even and the odd samples of those of
+    ``rows`` (m points each, m even): row i's become rows 2i (samples 0, 2, 4, …) and 2i + 1
+    (samples 1, 3, …) of m/2 points, both ×2 (decimation in frequency, Brigham 1988 §8.2:
+    X[k] + X[k + m/2] and (X[k] − X[k + m/2])·e^{2πik/m}). ``out``: an array of ``rows``'
+    size to write them in (``rows`` itself: in place), else a new one."""
+    n_rows, m = rows.shape
+    h = m // 2
+    b = np.empty((2 * n_rows, h), dtype=rows.dtype) if out is None else out.reshape(2 * n_rows, h)
+    w = _half_twiddles(m)
+    tmp = np.empty(h, dtype=rows.dtype)
+    for i in range(n_rows):
+        lo, hi = rows[i, :h], rows[i, h:]
+        np.subtract(lo, hi, out=tmp)
+        np.add(lo, hi, out=b[2 * i])  # in place: b[2i] is lo, read before it is written
+        np.multiply(tmp, w, out=b[2 * i + 1])
+    return b
+
+
+def _kurt_halves(ev: np.ndarray, od: np.ndarray, opt: str, floor: float) -> np.ndarray:
+    """Antoni's ``kurt`` (complex, as :func:`_kurt_rows`) of each node whose samples, ×2, are
+    the rows of ``ev`` and ``od`` together (:func:`_by_halves`; its first samples already
+    dropped from both); the rows are mean-removed in place. The moments are those of the
+    node's samples in another order: the same statistic, summed in another order (float32
+    rounding). Its temporaries are those of :func:`_kurt_rows` on the node's samples (their
+    sizes and order decide which pages an analysis touches afresh: docs/architecture.md)."""
+    le = ev.shape[-1]
+    n = le + od.shape[-1]
+    mu = (np.sum(ev, axis=-1).astype(np.complex128) + np.sum(od, axis=-1)) / n
+    mu = mu.astype(ev.dtype)[:, None]
+    ev -= mu
+    od -= mu
+    a = np.empty((ev.shape[0], n), dtype=np.float32)
+    np.abs(ev, out=a[:, :le])
+    np.abs(od, out=a[:, le:])
+    p = a * a
+    if opt == "kurt2":
+        e = np.sum(p, axis=-1).astype(np.float64) / n
+        np.multiply(p, p, out=a)
+        m = np.sum(a, axis=-1).astype(np.float64) / n
+    else:
+        e = np.sum(a, axis=-1).astype(np.float64) / n
+        m = np.sum(p, axis=-1).astype(np.float64) / n
+    off = 2.0 if opt == "kurt2" else 1.27
+    # the samples are ×2: their mean power (kurt2) ×4, their mean modulus (kurt1) ×2
+    floor2 = floor * (4.0 if opt == "kurt2" else 2.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        k = m / (e * e) - off
+    return np.where(e > floor2, k, 0.0)
 
 
 def _full_from_half(half: np.ndarray, n: int, dtype=np.complex128) -> np.ndarray:
@@ -290,9 +367,19 @@ def _binary_level(
     spec_next = ad.reshape(2 * nodes, m)
     if not lean:
         floor = _unit_floor(floor, opt, lf, 0.5 ** (k + 1))
-        c = ifft_rows(spec_next, workers)
-        ka = _kurt_rows(c[0::2, 16:], opt, floor, inplace=True)
-        kd = _kurt_rows(c[1::2, 15:], opt, floor, inplace=True)
+        if _halves_apply(spec_next) and workers in (None, 1):
+            # level 0's two nodes by halves (four rows; the spectra are kept for level 1):
+            # each node's first 16 (approximation) or 15 (detail) samples are its first 8
+            # even ones and 8 or 7 odd ones
+            # (transformed in place: no array beside them that the direct way had not)
+            c = ifft_rows(_by_halves(spec_next), workers, in_place=True)
+            c = c.reshape(nodes, 2, 2, m // 2)
+            ka = _kurt_halves(c[:, 0, 0, 8:], c[:, 0, 1, 8:], opt, floor)
+            kd = _kurt_halves(c[:, 1, 0, 8:], c[:, 1, 1, 7:], opt, floor)
+        else:
+            c = ifft_rows(spec_next, workers)
+            ka = _kurt_rows(c[0::2, 16:], opt, floor, inplace=True)
+            kd = _kurt_rows(c[1::2, 15:], opt, floor, inplace=True)
         del c
     else:
         ka = _kurt_spectra(spec_next[0::2], 16, opt, floor, workers)
@@ -323,8 +410,12 @@ def _ternary_level(
                 resp.get(f, k, 1 / 3, out=r[b])
         t = _fold(s3, r if lf is not None else r.reshape(3, 3, m))
         del r
-        c = ifft_rows(t.reshape(3 * nodes, m), workers, overwrite=True)
+        t = t.reshape(3 * nodes, m)
         floor = _unit_floor(floor, opt, lf, 0.5**k / 3)
+        if _halves_apply(t) and workers in (None, 1):  # level 0's three nodes by halves
+            c = ifft_rows(_by_halves(t, out=t), workers, overwrite=True)
+            return _kurt_halves(c[0::2, 8:], c[1::2, 8:], opt, floor)
+        c = ifft_rows(t, workers, overwrite=True)
         return _kurt_rows(c[:, 16:], opt, floor, inplace=True)
     kq = np.empty((nodes, 3))
     t = np.empty((nodes, m), dtype=np.complex128)
