@@ -8,7 +8,6 @@ J. Antoni, "Fast computation of the kurtogram for the detection of transient fau
 
 from __future__ import annotations
 
-from functools import lru_cache
 from typing import ClassVar
 
 import numpy as np
@@ -30,20 +29,7 @@ def _kurt_rows(c: np.ndarray, opt: str, floor: float, *, inplace: bool = False) 
     else:
         c = c - mu
     if c.dtype == np.complex64:  # single precision: pairwise float32 sums (error ~1e-7)
-        a = np.abs(c)
-        p = a * a
-        n = p.shape[-1]
-        if opt == "kurt2":
-            e = np.sum(p, axis=-1).astype(np.float64) / n
-            np.multiply(p, p, out=a)
-            m = np.sum(a, axis=-1).astype(np.float64) / n
-        else:
-            e = np.sum(a, axis=-1).astype(np.float64) / n
-            m = np.sum(p, axis=-1).astype(np.float64) / n
-        off = 2.0 if opt == "kurt2" else 1.27
-        with np.errstate(divide="ignore", invalid="ignore"):
-            k = m / (e * e) - off
-        return np.where(e > floor, k, 0.0)
+        return _kurt_of_moduli(np.abs(c), opt, floor)
     if np.iscomplexobj(c):
         v = c.view(np.float64) if c.flags.c_contiguous or c.strides[-1] == 16 else None
         if v is None:  # pragma: no cover - rows of our arrays are always unit-stride
@@ -85,12 +71,22 @@ def _halves_apply(rows: np.ndarray) -> bool:
     )
 
 
-@lru_cache(maxsize=16)
+#: the twiddles of :func:`_half_twiddles` are products of two tables of this many entries
+_TWIDDLE_B = 256
+
+
 def _half_twiddles(m: int) -> np.ndarray:
-    """e^{2πik/m} for k < m/2 in single precision (read-only)."""
-    w = np.exp(2j * np.pi * np.arange(m // 2) / m).astype(np.complex64)
-    w.flags.writeable = False
-    return w
+    """e^{2πik/m} for k < m/2 in single precision, as the products e^{2πi·aB/m}·e^{2πi·b/m}
+    (k = aB + b, B = :data:`_TWIDDLE_B`) of two short tables in double (~0.1 ms for m/2 of
+    6·10⁴, against 1.5 ms for one exponential per k; equal after the rounding to complex64 but
+    for ~1e-16 on the components nearest 0). Computed per call: kept beside the tree (an
+    lru_cache), these arrays split the heap where its temporaries went, and each analysis
+    then touched ~3 000 pages afresh (docs/architecture.md)."""
+    h = m // 2
+    a = -(-h // _TWIDDLE_B)
+    coarse = np.exp(2j * np.pi * (np.arange(a) * _TWIDDLE_B) / m)
+    fine = np.exp(2j * np.pi * np.arange(_TWIDDLE_B) / m)
+    return np.multiply.outer(coarse, fine).astype(np.complex64).ravel()[:h]
 
 
 def _by_halves(rows: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
@@ -128,7 +124,16 @@ def _kurt_halves(ev: np.ndarray, od: np.ndarray, opt: str, floor: float) -> np.n
     a = np.empty((ev.shape[0], n), dtype=np.float32)
     np.abs(ev, out=a[:, :le])
     np.abs(od, out=a[:, le:])
+    # the samples are ×2: their mean power (kurt2) ×4, their mean modulus (kurt1) ×2
+    return _kurt_of_moduli(a, opt, floor * (4.0 if opt == "kurt2" else 2.0))
+
+
+def _kurt_of_moduli(a: np.ndarray, opt: str, floor: float) -> np.ndarray:
+    """Antoni's complex ``kurt`` of each row from its samples' moduli ``a`` (float32, the mean
+    removed; overwritten): pairwise float32 sums, divided in double; 0 where the mean power
+    (kurt2: E|c|²; kurt1: E|c|) is not above ``floor``."""
     p = a * a
+    n = p.shape[-1]
     if opt == "kurt2":
         e = np.sum(p, axis=-1).astype(np.float64) / n
         np.multiply(p, p, out=a)
@@ -137,11 +142,9 @@ def _kurt_halves(ev: np.ndarray, od: np.ndarray, opt: str, floor: float) -> np.n
         e = np.sum(a, axis=-1).astype(np.float64) / n
         m = np.sum(p, axis=-1).astype(np.float64) / n
     off = 2.0 if opt == "kurt2" else 1.27
-    # the samples are ×2: their mean power (kurt2) ×4, their mean modulus (kurt1) ×2
-    floor2 = floor * (4.0 if opt == "kurt2" else 2.0)
     with np.errstate(divide="ignore", invalid="ignore"):
         k = m / (e * e) - off
-    return np.where(e > floor2, k, 0.0)
+    return np.where(e > floor, k, 0.0)
 
 
 def _full_from_half(half: np.ndarray, n: int, dtype=np.complex128) -> np.ndarray:
