@@ -20,7 +20,7 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
-from bearingdiag.constants import MIN_CAGE_PERIODS
+from bearingdiag.constants import MIN_CAGE_PERIODS, SUPPLY_FREQUENCIES_HZ
 from bearingdiag.diagnose.detect import DetectionConfig
 from bearingdiag.diagnose.severity.config import SeverityConfig, config_path
 from bearingdiag.errors import ConfigError
@@ -103,6 +103,14 @@ class AnalysisConfig(BaseModel):
         a ratio of this one).
     speed_search_max_rpm : float
         Highest speed the tacholess search considers.
+    mains_hz : tuple of float
+        The supply frequencies the machine may run on (Hz): a fault series on their harmonics
+        (within the supply's steady-state deviation, :data:`~bearingdiag.constants.
+        SUPPLY_DEVIATION`, and the record's resolution) is electrical or undecidable, never a
+        bearing call, and a shaft comb at one's synchronous speed may be the supply's lines
+        (methods.md §2, §6, "Electrical lines"). Default both 50 and 60 Hz (the supply is
+        rarely known with the recording); ``(50.0,)`` or ``(60.0,)`` where it is, ``()`` for a
+        machine with no AC supply near it (battery, DC, hydraulic drive).
     min_periods : int
         Periods of the slowest race fault frequency a verdict needs (and of the cage frequency
         for the cage family to be tested).
@@ -149,6 +157,7 @@ class AnalysisConfig(BaseModel):
     speed_confidence_refine: float = Field(0.5, ge=0.0, le=1.0)
     speed_refine_max: float = Field(0.05, gt=0.0, lt=0.5)
     speed_search_max_rpm: float = Field(6000.0, gt=0.0)
+    mains_hz: tuple[float, ...] = SUPPLY_FREQUENCIES_HZ
     min_periods: int = Field(MIN_CAGE_PERIODS, ge=1)
     min_resolved_periods: int = Field(5, ge=1)
     fs_per_fault: float = Field(12.0, gt=2.0)
@@ -168,6 +177,13 @@ class AnalysisConfig(BaseModel):
         # must always be there for the diagnosis to have one
         if not set(v) - {"targeted"}:
             raise ValueError("needs at least one of kurtogram, kurtogram-low, kurtogram-cpw, cpw")
+        return v
+
+    @field_validator("mains_hz")
+    @classmethod
+    def _supply_frequencies_positive(cls, v: tuple[float, ...]) -> tuple[float, ...]:
+        if any(not f > 0 for f in v):
+            raise ValueError("supply frequencies must be > 0 Hz (give () for none)")
         return v
 
     def override(self, **changes: Any) -> AnalysisConfig:

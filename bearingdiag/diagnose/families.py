@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 
 from bearingdiag.bearing.geometry import POINT_CONTACT_EXPONENT
+from bearingdiag.constants import SUPPLY_DEVIATION
 from bearingdiag.diagnose import carrier, detect, verdict
 from bearingdiag.diagnose.band_chain import BandChain, band_evidence
 from bearingdiag.diagnose.band_rules import (
@@ -27,6 +28,7 @@ from bearingdiag.diagnose.bands import Band, candidate_bands
 from bearingdiag.diagnose.config import WHITENED_METHODS, AnalysisConfig
 from bearingdiag.diagnose.joint import FrequencyUnit
 from bearingdiag.diagnose.joint_evidence import candidate_comb_check
+from bearingdiag.diagnose.joint_shaft import SUPPLY_HARMONICS, on_supply_comb, supply_note
 from bearingdiag.report.result import FamilyEvidence
 
 #: a shaft line this far over its floor is a discrete component (machine.py's criterion)
@@ -267,6 +269,28 @@ def detect_families(
     return diagnosis, evidence, win_band
 
 
+def supply_comb_check(ev: FamilyEvidence, band: Band, opts: AnalysisConfig) -> FamilyEvidence:
+    """A detected series on the harmonics of a supply frequency (``opts.mains_hz``) at the
+    SES resolution of ``band``: ``explained_by`` "supply harmonics" with the reason (never
+    called, :func:`bearingdiag.diagnose.verdict.decide`); any other series unchanged. One
+    decision for every record, whatever its speed, stated or refined
+    (:func:`~bearingdiag.diagnose.joint_shaft.on_supply_comb`; methods.md §6, "Electrical
+    lines"). In Hz only: a varying speed's order spectrum smears the supply's fixed lines."""
+    jt = getattr(ev, "joint", None)
+    f0 = None if jt is None else jt.f0_hz
+    if not ev.detected or ev.explained_by is not None or f0 is None:
+        return ev
+    res = float(band.resolution_hz)
+    cfg = opts.detection
+    guard = cfg.shaft_guard_bins * res
+    top = float(band.alpha_hz[-1])
+    f_sup = on_supply_comb(f0, top, cfg.joint.n_harmonics, opts.mains_hz, SUPPLY_DEVIATION, guard)
+    if f_sup is None:
+        return ev
+    note = supply_note(f0, f_sup, SUPPLY_DEVIATION, res)
+    return replace(ev, explained_by=SUPPLY_HARMONICS, notes=(*ev.notes, note))
+
+
 def rotating_load(lines, prominent_db: float) -> bool:
     """True when the record carries a shaft-synchronous force: one of the orders 1–3 (the
     imbalance, bent-shaft and misalignment orders, ISO 13373-3) stands ``prominent_db`` over
@@ -294,7 +318,8 @@ def decide(
     stays detected in a band that is not impulsive where :func:`flat_comb_applies`.
     ``shaft_candidates``: at a speed the record did not confirm, the other shaft speeds it may
     turn at; a series on one's harmonics is never called (:func:`~bearingdiag.diagnose.
-    joint_evidence.candidate_comb_check`)."""
+    joint_evidence.candidate_comb_check`). A series on the supply's harmonics is never called
+    either, at any speed (:func:`supply_comb_check`)."""
     spec_of = {s.fault: s for s in specs}
     flat_on = flat_comb_applies(opts.detection.flat_comb_ungated, load_exponent)
     flat_note = _FLAT_NOTE_POINT if is_point_contact(load_exponent) else _FLAT_NOTE
@@ -309,6 +334,8 @@ def decide(
                     ev, shaft_candidates, resolution_hz=bands[name].resolution_hz,
                     top_hz=float(bands[name].alpha_hz[-1]), cfg=opts.detection,
                 )  # fmt: skip
+            if opts.mains_hz and ev.detected and not orders:
+                ev = supply_comb_check(ev, bands[name], opts)
             if ev.detected and not bands[name].z >= opts.impulsive_z:
                 z = f"band '{name}' is not impulsive (z = {bands[name].z:.1f})"
                 keep = opts.detection.random_carrier and verdict.random_carrier(ev, bands[name])

@@ -168,3 +168,51 @@ def on_candidate_comb(
         return False
     off = sum(abs(k * (f0_hz - n * cand_hz)) > guard_hz + k * n * half_width_hz for k in ks)
     return off < 2
+
+
+#: ``explained_by`` of a series on the supply's harmonics (:func:`on_supply_comb`): electrical
+#: lines, never a bearing call (verdict.decide treats it as the shaft comb's)
+SUPPLY_HARMONICS = "supply harmonics"
+
+
+def on_supply_comb(
+    f0_hz: float,
+    top_hz: float,
+    n_harm: int,
+    mains_hz: tuple[float, ...],
+    deviation: float,
+    guard_hz: float,
+) -> float | None:
+    """The supply frequency (Hz, one of ``mains_hz``) on whose harmonics a series at ``f0_hz``
+    lies as far as the record can tell, or None (issue 14.2; methods.md §6, "Electrical
+    lines").
+
+    An AC machine's electrical forces — the magnetic pull at twice the line frequency, a
+    drive's or a rectifier's ripple, a ground loop's pick-up — put lines at harmonics m·f of
+    the supply f, and an envelope spectrum demodulates them as it does a bearing's impacts.
+    They do not move with the shaft: at a stated speed 1 % off, the shaft-synchronous test
+    moves the shaft comb and leaves them, and a series on them is then read as a non-integer
+    order (ADI at 600 rpm: 50, 100, 150, 200 Hz as an "inner race" at 4.95 × 10.1 Hz). The
+    supply's own frequency is known only to its steady-state deviation (``deviation``,
+    :data:`~bearingdiag.constants.SUPPLY_DEVIATION`), so its m-th harmonic lies anywhere within
+    ±(``guard_hz`` + m·deviation·f) of m·f. That is the comb of a "shaft" at f with that
+    half-width, and the series is the supply's by the rule of the undecidable series
+    (:func:`on_candidate_comb`, no orders of its own): fewer than two of its harmonics
+    1…``n_harm`` below ``top_hz`` lie beyond it. A bearing series near a supply harmonic
+    leaves it as k·|f0 − n·f| grows with k (ADI's BPFI at 600 rpm, 49.5 Hz, is resolved from
+    50 Hz by its 2nd harmonic in a 2-s record); one that stays within the supply's
+    uncertainty is indistinguishable from it at the record's resolution."""
+    for f in mains_hz:
+        if f > 0 and on_candidate_comb(f0_hz, top_hz, n_harm, f, deviation * f, (), guard_hz):
+            return float(f)
+    return None
+
+
+def supply_note(f0_hz: float, supply_hz: float, deviation: float, resolution_hz: float) -> str:
+    """The reason a series on the supply's harmonics is not called (:func:`on_supply_comb`)."""
+    return (
+        f"electrical or undecidable: its series at {f0_hz:.2f} Hz lies on the harmonics of the "
+        f"{supply_hz:g} Hz supply (±{100 * deviation:.1f} %) at this record's resolution (bins of "
+        f"{resolution_hz:.2f} Hz): an AC machine's electrical lines, which do not move with the "
+        "shaft speed; not called"
+    )

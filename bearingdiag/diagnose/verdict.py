@@ -18,6 +18,7 @@ import numpy as np
 from bearingdiag.diagnose.joint import JointEvidence, significance_db
 from bearingdiag.diagnose.joint_evidence import SHAFT_HARMONICS
 from bearingdiag.diagnose.joint_null import rival_posterior
+from bearingdiag.diagnose.joint_shaft import SUPPLY_HARMONICS
 from bearingdiag.diagnose.verdict_cage import ball_from_cage, outer_cage
 from bearingdiag.report.result import FamilyEvidence
 
@@ -256,8 +257,10 @@ def _with_note(ev: FamilyEvidence, note: str) -> FamilyEvidence:
 
 def _shaft_only(ev: FamilyEvidence) -> bool:
     """A series detected on lines the shaft comb may make at a speed the record did not
-    confirm (:func:`~bearingdiag.diagnose.joint_evidence._joint_evidence`)."""
-    return ev.explained_by == SHAFT_HARMONICS
+    confirm (:func:`~bearingdiag.diagnose.joint_evidence._joint_evidence`), or on the
+    supply's harmonics (:func:`~bearingdiag.diagnose.families.supply_comb_check`): lines of
+    the machine, not of the bearing."""
+    return ev.explained_by in (SHAFT_HARMONICS, SUPPLY_HARMONICS)
 
 
 def decide(
@@ -308,7 +311,7 @@ def decide(
     explained_by = shared_line_verdicts(detected, spec_of, resolution_hz, cfg, ftf)
     # a series on what may be the shaft comb at an unconfirmed speed explains, is never called
     on_shaft = {e.fault for e in detected if _shaft_only(e)}
-    explained_by.update(dict.fromkeys(on_shaft, SHAFT_HARMONICS))
+    explained_by.update({e.fault: e.explained_by for e in detected if e.fault in on_shaft})
     for b_ev in detected:
         for a_ev in detected:
             if a_ev is b_ev or explained_by.get(a_ev.fault) == b_ev.fault:
