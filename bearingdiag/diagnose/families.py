@@ -144,7 +144,7 @@ def detection_stage(
     (:attr:`~bearingdiag.diagnose.speed_resolution.SpeedResolution.shaft_candidates`; not
     read in orders)."""
     from bearingdiag.diagnose import order_domain as _od
-    from bearingdiag.diagnose.machine import machine_hints, shaft_lines_at
+    from bearingdiag.diagnose.machine import machine_hints, record_lines
 
     in_orders = sdec is not None and sdec.order_domain
     per, bands = bs.per, bs.bands
@@ -155,12 +155,14 @@ def detection_stage(
     # (at constant speed only: a varying speed smears the shaft orders in a plain spectrum);
     # a shaft comb the record shows at a speed the analysis did not adopt carries the same
     # rotating load (its 1x-3x lines lie 1-2 bins off the stated orders)
+    # and the supplies whose lines the record shows (supply_comb_check), from the same spectrum
     combs = [c.f_hz for c in shaft_candidates]
-    every = (
-        shaft_lines_at(x[: opts.kurtogram_max_samples], fs, (float(fr.shaft_hz), *combs))
+    every, supply = (
+        record_lines(x[: opts.kurtogram_max_samples], fs, (float(fr.shaft_hz), *combs),
+                     opts.mains_hz)
         if not in_orders
-        else [()]
-    )
+        else ([()], ())
+    )  # fmt: skip
     lines = every[0]
     force = any(rotating_load(ls, MACHINE_PROMINENT_DB) for ls in every)
     # in orders the first-harmonics test reads the record's order spectrum (the bands' random
@@ -172,7 +174,7 @@ def detection_stage(
         bands, freqs, test_cage=span.test_cage, resolved=span.resolved, short=span.short,
         refined=refined, opts=opts, per=per, unit="orders" if in_orders else "Hz",
         floor_hz=bs.f_lo_hz, shaft_force=force, record_spectrum=lines_in,
-        load_exponent=load_exponent, shaft_candidates=shaft_candidates,
+        load_exponent=load_exponent, shaft_candidates=shaft_candidates, supply_hz=supply,
     )  # fmt: skip
     if in_orders and span.resolved and not span.short:
         diagnosis["domain"] = "order"
@@ -209,6 +211,7 @@ def detect_families(
     record_spectrum: Any = None,
     load_exponent: float | None = None,
     shaft_candidates: tuple = (),
+    supply_hz: tuple[float, ...] = (),
 ) -> tuple[dict[str, Any], list[FamilyEvidence], str | None]:
     """Every family in every candidate band, then the verdict (``unknown`` when ``short``).
 
@@ -226,7 +229,8 @@ def detect_families(
     order spectrum as ``(rfft, n, samples per rev)`` for the first-harmonics test
     (:func:`_no_first_harmonics`); in Hz the bands' random part carries the record's spectrum.
     ``load_exponent``: the bearing's Hertz exponent n (:func:`flat_comb_applies`).
-    ``shaft_candidates``: other shaft speeds the record may turn at (Hz; :func:`decide`)."""
+    ``shaft_candidates``: other shaft speeds the record may turn at (Hz; :func:`decide`).
+    ``supply_hz``: the supply frequencies whose lines the record shows (:func:`decide`)."""
     c = freqs.corrected
     specs = detect.family_specs(
         bpfo_hz=float(c.bpfo_hz) / per,
@@ -255,6 +259,7 @@ def detect_families(
         diagnosis, evidence, win_band = decide(
             per_band, bands, specs, opts, gated=gated, shaft_unc_hz=shaft_unc, orders=in_orders,
             load_exponent=load_exponent, shaft_candidates=shaft_candidates,
+            supply_hz=supply_hz,
         )  # fmt: skip
     else:
         diagnosis, evidence, win_band = {"fault": "none", "also_detected": []}, [], None
@@ -269,11 +274,14 @@ def detect_families(
     return diagnosis, evidence, win_band
 
 
-def supply_comb_check(ev: FamilyEvidence, band: Band, opts: AnalysisConfig) -> FamilyEvidence:
-    """A detected series on the harmonics of a supply frequency (``opts.mains_hz``) at the
-    SES resolution of ``band``: ``explained_by`` "supply harmonics" with the reason (never
-    called, :func:`bearingdiag.diagnose.verdict.decide`); any other series unchanged. One
-    decision for every record, whatever its speed, stated or refined
+def supply_comb_check(
+    ev: FamilyEvidence, band: Band, supply_hz: tuple[float, ...], opts: AnalysisConfig
+) -> FamilyEvidence:
+    """A detected series on the harmonics of a supply frequency the record shows
+    (``supply_hz``, of ``opts.mains_hz``: :func:`~bearingdiag.diagnose.machine.supply_seen`)
+    at the SES resolution of ``band``: ``explained_by`` "supply harmonics" with the reason
+    (never called, :func:`bearingdiag.diagnose.verdict.decide`); any other series unchanged.
+    One decision for every record, whatever its speed, stated or refined
     (:func:`~bearingdiag.diagnose.joint_shaft.on_supply_comb`; methods.md §6, "Electrical
     lines"). In Hz only: a varying speed's order spectrum smears the supply's fixed lines."""
     jt = getattr(ev, "joint", None)
@@ -284,7 +292,7 @@ def supply_comb_check(ev: FamilyEvidence, band: Band, opts: AnalysisConfig) -> F
     cfg = opts.detection
     guard = cfg.shaft_guard_bins * res
     top = float(band.alpha_hz[-1])
-    f_sup = on_supply_comb(f0, top, cfg.joint.n_harmonics, opts.mains_hz, SUPPLY_DEVIATION, guard)
+    f_sup = on_supply_comb(f0, top, cfg.joint.n_harmonics, supply_hz, SUPPLY_DEVIATION, guard)
     if f_sup is None:
         return ev
     note = supply_note(f0, f_sup, SUPPLY_DEVIATION, res)
@@ -309,6 +317,7 @@ def decide(
     orders: bool = False,
     load_exponent: float | None = None,
     shaft_candidates: tuple = (),
+    supply_hz: tuple[float, ...] = (),
 ) -> tuple[dict[str, Any], list[FamilyEvidence], str | None]:
     """Best band per family among impulsive bands; strongest family wins; explain away; the
     winner's share against a healthy bearing's varying compliance (``gated`` families,
@@ -318,8 +327,9 @@ def decide(
     stays detected in a band that is not impulsive where :func:`flat_comb_applies`.
     ``shaft_candidates``: at a speed the record did not confirm, the other shaft speeds it may
     turn at; a series on one's harmonics is never called (:func:`~bearingdiag.diagnose.
-    joint_evidence.candidate_comb_check`). A series on the supply's harmonics is never called
-    either, at any speed (:func:`supply_comb_check`)."""
+    joint_evidence.candidate_comb_check`). ``supply_hz``: the supply frequencies whose lines
+    the record shows (:func:`~bearingdiag.diagnose.machine.supply_seen`); a series on one's
+    harmonics is never called either, at any speed (:func:`supply_comb_check`)."""
     spec_of = {s.fault: s for s in specs}
     flat_on = flat_comb_applies(opts.detection.flat_comb_ungated, load_exponent)
     flat_note = _FLAT_NOTE_POINT if is_point_contact(load_exponent) else _FLAT_NOTE
@@ -334,8 +344,8 @@ def decide(
                     ev, shaft_candidates, resolution_hz=bands[name].resolution_hz,
                     top_hz=float(bands[name].alpha_hz[-1]), cfg=opts.detection,
                 )  # fmt: skip
-            if opts.mains_hz and ev.detected and not orders:
-                ev = supply_comb_check(ev, bands[name], opts)
+            if supply_hz and ev.detected and not orders:
+                ev = supply_comb_check(ev, bands[name], supply_hz, opts)
             if ev.detected and not bands[name].z >= opts.impulsive_z:
                 z = f"band '{name}' is not impulsive (z = {bands[name].z:.1f})"
                 keep = opts.detection.random_carrier and verdict.random_carrier(ev, bands[name])
@@ -348,8 +358,10 @@ def decide(
                 else:
                     ev = _with_note(replace(ev, detected=False, score_db=0.0), z)
             cands.append(ev)
-        # a series refused as the load zone's varying compliance is the one shown (its note)
-        cands.sort(key=lambda e: (e.detected, e.score_db, e.load_zone == "refused",
+        # a series refused as the load zone's varying compliance is the one shown (its note);
+        # the supply's comb is no evidence of the family: another band's series comes first
+        cands.sort(key=lambda e: (e.detected and e.explained_by != SUPPLY_HARMONICS,
+                                  e.detected, e.score_db, e.load_zone == "refused",
                                   e.margin_db), reverse=True)  # fmt: skip
         best[fam] = cands[0]
     ball_by_band = {name: e for name, evs in per_band.items() for e in evs if e.fault == "ball"}

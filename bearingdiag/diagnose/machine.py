@@ -24,6 +24,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from bearingdiag.constants import SUPPLY_DEVIATION
 from bearingdiag.dsp._windows import hann
 from bearingdiag.report.result import MachineHint, ShaftLine
 
@@ -47,19 +48,81 @@ def shaft_lines_at(
     """:func:`shaft_lines` at each of ``speeds_hz`` (Hz), from one spectrum of ``x``: the
     analysed speed and the other shaft speeds the record may turn at
     (:func:`bearingdiag.diagnose.prepare.shaft_candidates`)."""
+    return record_lines(x, fs, speeds_hz, (), max_order)[0]
+
+
+#: the supply's harmonics 1…4 are looked for in the record's spectrum (:func:`supply_seen`):
+#: the fundamental, the magnetic pull's 2× and the next two
+SUPPLY_HARMONICS_READ = 4
+#: family-wise probability that noise alone shows a supply line (:func:`supply_seen`)
+SUPPLY_LINE_P = 0.01
+
+
+def record_lines(
+    x: np.ndarray,
+    fs: float,
+    speeds_hz: Sequence[float],
+    mains_hz: Sequence[float],
+    max_order: float = 10.0,
+    deviation: float = SUPPLY_DEVIATION,
+) -> tuple[list[list[ShaftLine]], tuple[float, ...]]:
+    """:func:`shaft_lines` at each of ``speeds_hz`` and the supply frequencies of
+    ``mains_hz`` whose lines the record shows (:func:`supply_seen`), from one Hann spectrum of
+    ``x``."""
     n = x.size
-    if n < 64 or not speeds_hz or max(speeds_hz) <= 0:
-        return [[] for _ in speeds_hz]
+    shafts = bool(speeds_hz) and max(speeds_hz, default=0.0) > 0
+    if n < 64 or not (shafts or mains_hz):
+        return [[] for _ in speeds_hz], ()
     w = hann(n)  # numpy.hanning(n), built once per length
     xw = (x - x.mean()).astype(np.result_type(x.dtype, w.dtype), copy=False)
     xw *= w  # (x − mean)·w, in place
     df = fs / n
     # the magnitudes of the bins the lines and their floors read (orders below
-    # max_order + 1/2, ±(1 bin + 0.3 %) and 31 bins a side), not of the whole spectrum
-    top = math.ceil((max_order + 0.25) * max(speeds_hz) * 1.003 / df) + 40
-    spec = np.abs(np.fft.rfft(xw)[:top])
+    # max_order + 1/2, ±(1 bin + 0.3 %) and 31 bins a side; the supply's harmonics read,
+    # ± its deviation and 31 bins a side), not of the whole spectrum
+    f_top = max(
+        (max_order + 0.25) * max(speeds_hz, default=0.0) * 1.003,
+        SUPPLY_HARMONICS_READ * max(mains_hz, default=0.0) * (1 + deviation),
+    )
+    spec = np.abs(np.fft.rfft(xw)[: math.ceil(f_top / df) + 40])
     del xw
-    return [_lines_of(spec, df, fs, f_s, max_order) for f_s in speeds_hz]
+    lines = [_lines_of(spec, df, fs, f_s, max_order) if shafts else [] for f_s in speeds_hz]
+    return lines, supply_seen(spec, df, mains_hz, deviation)
+
+
+def supply_seen(
+    spec: np.ndarray, df: float, mains_hz: Sequence[float], deviation: float = SUPPLY_DEVIATION
+) -> tuple[float, ...]:
+    """The supply frequencies of ``mains_hz`` whose lines the record shows: one of harmonics
+    1…:data:`SUPPLY_HARMONICS_READ` of f, anywhere within m·f·(1 ± ``deviation``), stands
+    out of its floor beyond what noise gives with probability :data:`SUPPLY_LINE_P` over every
+    bin, harmonic and supply searched (``spec``: Hann amplitude spectrum, bins of ``df`` Hz).
+
+    An electrical line needs an electrical source: an AC machine's supply shows in its
+    vibration at f and 2f (the magnetic pull), at the harmonics a drive's rectifier adds, or
+    as pick-up on the sensor's cable (Randall, *Vibration-based Condition Monitoring*, Wiley
+    2011, §3.6). Its power over the floor's mean (the median of ±30 bins without ±4, over
+    ln 2: an exponential floor) is tested against ln(W·H·S/p), W the window's bins, H the
+    harmonics and S the supplies: the p-level of the largest of W·H·S exponential bins. A
+    bearing series on a supply harmonic in a record without any supply line is not
+    electrical (the independent signal model has none: five right calls there sat within
+    its tolerance of 50/60 Hz harmonics by chance)."""
+    seen = []
+    n_tests = SUPPLY_HARMONICS_READ * max(len(mains_hz), 1)
+    for f in mains_hz:
+        for m in range(1, SUPPLY_HARMONICS_READ + 1):
+            lo = max(1, math.floor(m * f * (1 - deviation) / df))
+            hi = math.ceil(m * f * (1 + deviation) / df)
+            if hi + 31 >= spec.size:
+                break
+            k = lo + int(np.argmax(spec[lo : hi + 1]))
+            nb = np.r_[spec[max(1, k - 30) : max(1, k - 4)], spec[k + 5 : k + 31]]
+            mean = float(np.median(nb.astype(float) ** 2)) / math.log(2) if nb.size else 0.0
+            level = math.log((hi - lo + 1) * n_tests / SUPPLY_LINE_P)
+            if mean > 0 and float(spec[k]) ** 2 / mean >= level:
+                seen.append(float(f))
+                break
+    return tuple(seen)
 
 
 def _lines_of(
@@ -145,4 +208,12 @@ def machine_hints(
     return tuple(hints)
 
 
-__all__ = ["MachineHint", "ShaftLine", "machine_hints", "shaft_lines", "shaft_lines_at"]
+__all__ = [
+    "MachineHint",
+    "ShaftLine",
+    "machine_hints",
+    "record_lines",
+    "shaft_lines",
+    "shaft_lines_at",
+    "supply_seen",
+]

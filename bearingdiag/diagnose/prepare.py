@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from bearingdiag.bearing.geometry import Bearing
-from bearingdiag.constants import MAX_POLE_PAIRS, SUPPLY_DEVIATION, SUPPLY_FREQUENCIES_HZ
+from bearingdiag.constants import MAX_POLE_PAIRS, SUPPLY_DEVIATION
 from bearingdiag.diagnose.config import AnalysisConfig
 from bearingdiag.diagnose.context import Context, Source
 from bearingdiag.diagnose.speed_resolution import ShaftCandidate, SpeedResolution
@@ -146,16 +146,17 @@ def check_fs_for_any_speed(b: Bearing, fs: float, n: int, src: str, fs_per_fault
         )
 
 
-def _supply_comb(f_shaft_hz: float, orders: tuple[int, ...]) -> bool:
+def _supply_comb(f_shaft_hz: float, orders: tuple[int, ...], mains_hz: tuple[float, ...]) -> bool:
     """Whether a comb at ``f_shaft_hz`` with lines at ``orders`` could be the mains' own: at the
-    synchronous speed f/p of a p = 1…MAX_POLE_PAIRS pole-pair machine on a 50 or 60 Hz supply
-    (within the supply's deviation), every found order a multiple of p (the supply's harmonics
+    synchronous speed f/p of a p = 1…MAX_POLE_PAIRS pole-pair machine on a supply of
+    ``mains_hz`` (``AnalysisConfig.mains_hz``, 50 and 60 Hz by default; within the supply's
+    deviation), every found order a multiple of p (the supply's harmonics
     lie at k·f = k·p × f/p). A loaded induction motor runs below that speed by its slip, so such
     a comb that disagrees with the given speed by more than the tolerance is not taken for the
     shaft's; an order that is not a multiple of p (a 4-pole machine's 1× line) is the shaft's."""
     return any(
         abs(f_shaft_hz * p / f_line - 1.0) <= SUPPLY_DEVIATION and all(h % p == 0 for h in orders)
-        for f_line in SUPPLY_FREQUENCIES_HZ
+        for f_line in mains_hz
         for p in range(1, MAX_POLE_PAIRS + 1)
     )
 
@@ -318,7 +319,9 @@ def resolve_speed(
     # drive's set-point is rarely stated 1-5 % off while a motor's nameplate often is: the
     # given speed is kept (review22 finding 3: a 2-pole 60 Hz motor at 3540 rpm with the
     # supply's lines and no shaft comb lost its right inner call when refined to 3600 rpm)
-    supply = abs(dis) > opts.speed_tolerance and _supply_comb(est.f_shaft_hz, est.harmonics_used)
+    supply = abs(dis) > opts.speed_tolerance and _supply_comb(
+        est.f_shaft_hz, est.harmonics_used, opts.mains_hz
+    )
     # the refined speed is one the record fixes to the precision the analysis then assumes
     precise = est.uncertainty_hz <= REFINED_SPEED_REL * est.f_shaft_hz
     refine = (
