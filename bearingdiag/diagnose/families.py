@@ -18,7 +18,6 @@ from typing import Any
 import numpy as np
 
 from bearingdiag.bearing.geometry import POINT_CONTACT_EXPONENT
-from bearingdiag.constants import SUPPLY_DEVIATION
 from bearingdiag.diagnose import carrier, detect, verdict
 from bearingdiag.diagnose.band_chain import BandChain, band_evidence
 from bearingdiag.diagnose.band_rules import (
@@ -174,7 +173,7 @@ def detection_stage(
         bands, freqs, test_cage=span.test_cage, resolved=span.resolved, short=span.short,
         refined=refined, opts=opts, per=per, unit="orders" if in_orders else "Hz",
         floor_hz=bs.f_lo_hz, shaft_force=force, record_spectrum=lines_in,
-        load_exponent=load_exponent, shaft_candidates=shaft_candidates, supply_hz=supply,
+        load_exponent=load_exponent, shaft_candidates=shaft_candidates, supply_lines=supply,
     )  # fmt: skip
     if in_orders and span.resolved and not span.short:
         diagnosis["domain"] = "order"
@@ -211,7 +210,7 @@ def detect_families(
     record_spectrum: Any = None,
     load_exponent: float | None = None,
     shaft_candidates: tuple = (),
-    supply_hz: tuple[float, ...] = (),
+    supply_lines: tuple = (),
 ) -> tuple[dict[str, Any], list[FamilyEvidence], str | None]:
     """Every family in every candidate band, then the verdict (``unknown`` when ``short``).
 
@@ -230,7 +229,7 @@ def detect_families(
     (:func:`_no_first_harmonics`); in Hz the bands' random part carries the record's spectrum.
     ``load_exponent``: the bearing's Hertz exponent n (:func:`flat_comb_applies`).
     ``shaft_candidates``: other shaft speeds the record may turn at (Hz; :func:`decide`).
-    ``supply_hz``: the supply frequencies whose lines the record shows (:func:`decide`)."""
+    ``supply_lines``: the supply's lines the record shows (:func:`decide`)."""
     c = freqs.corrected
     specs = detect.family_specs(
         bpfo_hz=float(c.bpfo_hz) / per,
@@ -259,7 +258,7 @@ def detect_families(
         diagnosis, evidence, win_band = decide(
             per_band, bands, specs, opts, gated=gated, shaft_unc_hz=shaft_unc, orders=in_orders,
             load_exponent=load_exponent, shaft_candidates=shaft_candidates,
-            supply_hz=supply_hz,
+            supply_lines=supply_lines,
         )  # fmt: skip
     else:
         diagnosis, evidence, win_band = {"fault": "none", "also_detected": []}, [], None
@@ -275,13 +274,13 @@ def detect_families(
 
 
 def supply_comb_check(
-    ev: FamilyEvidence, band: Band, supply_hz: tuple[float, ...], opts: AnalysisConfig
+    ev: FamilyEvidence, band: Band, supply_lines: tuple, opts: AnalysisConfig
 ) -> FamilyEvidence:
-    """A detected series on the harmonics of a supply frequency the record shows
-    (``supply_hz``, of ``opts.mains_hz``: :func:`~bearingdiag.diagnose.machine.supply_seen`)
-    at the SES resolution of ``band``: ``explained_by`` "supply harmonics" with the reason
-    (never called, :func:`bearingdiag.diagnose.verdict.decide`); any other series unchanged.
-    One decision for every record, whatever its speed, stated or refined
+    """A detected series on the harmonics of a supply the record shows by a line that is not
+    the series' own (``supply_lines``, of ``opts.mains_hz``: :func:`~bearingdiag.diagnose.
+    machine.supply_seen`) at the SES resolution of ``band``: ``explained_by`` "supply
+    harmonics" with the reason (never called, :func:`bearingdiag.diagnose.verdict.decide`);
+    any other series unchanged. One decision for every record, whatever its speed, stated or refined
     (:func:`~bearingdiag.diagnose.joint_shaft.on_supply_comb`; methods.md §6, "Electrical
     lines"). In Hz only: a varying speed's order spectrum smears the supply's fixed lines."""
     jt = getattr(ev, "joint", None)
@@ -292,10 +291,10 @@ def supply_comb_check(
     cfg = opts.detection
     guard = cfg.shaft_guard_bins * res
     top = float(band.alpha_hz[-1])
-    f_sup = on_supply_comb(f0, top, cfg.joint.n_harmonics, supply_hz, SUPPLY_DEVIATION, guard)
+    f_sup = on_supply_comb(f0, top, cfg.joint.n_harmonics, supply_lines, guard)
     if f_sup is None:
         return ev
-    note = supply_note(f0, f_sup, SUPPLY_DEVIATION, res)
+    note = supply_note(f0, f_sup, res)
     return replace(ev, explained_by=SUPPLY_HARMONICS, notes=(*ev.notes, note))
 
 
@@ -317,7 +316,7 @@ def decide(
     orders: bool = False,
     load_exponent: float | None = None,
     shaft_candidates: tuple = (),
-    supply_hz: tuple[float, ...] = (),
+    supply_lines: tuple = (),
 ) -> tuple[dict[str, Any], list[FamilyEvidence], str | None]:
     """Best band per family among impulsive bands; strongest family wins; explain away; the
     winner's share against a healthy bearing's varying compliance (``gated`` families,
@@ -327,9 +326,9 @@ def decide(
     stays detected in a band that is not impulsive where :func:`flat_comb_applies`.
     ``shaft_candidates``: at a speed the record did not confirm, the other shaft speeds it may
     turn at; a series on one's harmonics is never called (:func:`~bearingdiag.diagnose.
-    joint_evidence.candidate_comb_check`). ``supply_hz``: the supply frequencies whose lines
-    the record shows (:func:`~bearingdiag.diagnose.machine.supply_seen`); a series on one's
-    harmonics is never called either, at any speed (:func:`supply_comb_check`)."""
+    joint_evidence.candidate_comb_check`). ``supply_lines``: the supply's lines the record
+    shows (:func:`~bearingdiag.diagnose.machine.supply_seen`); a series on the harmonics of
+    one that is not its own is never called either, at any speed (:func:`supply_comb_check`)."""
     spec_of = {s.fault: s for s in specs}
     flat_on = flat_comb_applies(opts.detection.flat_comb_ungated, load_exponent)
     flat_note = _FLAT_NOTE_POINT if is_point_contact(load_exponent) else _FLAT_NOTE
@@ -344,8 +343,8 @@ def decide(
                     ev, shaft_candidates, resolution_hz=bands[name].resolution_hz,
                     top_hz=float(bands[name].alpha_hz[-1]), cfg=opts.detection,
                 )  # fmt: skip
-            if supply_hz and ev.detected and not orders:
-                ev = supply_comb_check(ev, bands[name], supply_hz, opts)
+            if supply_lines and ev.detected and not orders:
+                ev = supply_comb_check(ev, bands[name], supply_lines, opts)
             if ev.detected and not bands[name].z >= opts.impulsive_z:
                 z = f"band '{name}' is not impulsive (z = {bands[name].z:.1f})"
                 keep = opts.detection.random_carrier and verdict.random_carrier(ev, bands[name])

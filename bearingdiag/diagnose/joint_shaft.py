@@ -179,40 +179,49 @@ def on_supply_comb(
     f0_hz: float,
     top_hz: float,
     n_harm: int,
-    mains_hz: tuple[float, ...],
-    deviation: float,
+    lines: tuple,
     guard_hz: float,
-) -> float | None:
-    """The supply frequency (Hz, one of ``mains_hz``) on whose harmonics a series at ``f0_hz``
-    lies as far as the record can tell, or None (issue 14.2; methods.md §6, "Electrical
-    lines").
+) -> tuple[float, float] | None:
+    """The supply frequency (Hz) and its half-width on whose harmonics a series at ``f0_hz``
+    lies as far as the record can tell, measured from a supply line the record shows that is
+    not the series' own, or None (issue 14.2; methods.md §6, "Electrical lines"). ``lines``:
+    :class:`~bearingdiag.diagnose.machine.SupplyLine` of :func:`~bearingdiag.diagnose.
+    machine.supply_seen`.
 
     An AC machine's electrical forces — the magnetic pull at twice the line frequency, a
-    drive's or a rectifier's ripple, a ground loop's pick-up — put lines at harmonics m·f of
-    the supply f, and an envelope spectrum demodulates them as it does a bearing's impacts.
-    They do not move with the shaft: at a stated speed 1 % off, the shaft-synchronous test
-    moves the shaft comb and leaves them, and a series on them is then read as a non-integer
-    order (ADI at 600 rpm: 50, 100, 150, 200 Hz as an "inner race" at 4.95 × 10.1 Hz). The
-    supply's own frequency is known only to its steady-state deviation (``deviation``,
-    :data:`~bearingdiag.constants.SUPPLY_DEVIATION`), so its m-th harmonic lies anywhere within
-    ±(``guard_hz`` + m·deviation·f) of m·f. That is the comb of a "shaft" at f with that
-    half-width, and the series is the supply's by the rule of the undecidable series
-    (:func:`on_candidate_comb`, no orders of its own): fewer than two of its harmonics
-    1…``n_harm`` below ``top_hz`` lie beyond it. A bearing series near a supply harmonic
-    leaves it as k·|f0 − n·f| grows with k (ADI's BPFI at 600 rpm, 49.5 Hz, is resolved from
-    50 Hz by its 2nd harmonic in a 2-s record); one that stays within the supply's
-    uncertainty is indistinguishable from it at the record's resolution."""
-    for f in mains_hz:
-        if f > 0 and on_candidate_comb(f0_hz, top_hz, n_harm, f, deviation * f, (), guard_hz):
-            return float(f)
+    drive's or a rectifier's ripple, a cable's pick-up — put lines at harmonics m·f of the
+    supply f, and an envelope spectrum demodulates them as it does a bearing's impacts. They do
+    not move with the shaft: at a stated speed 1 % off, the shaft-synchronous test moves the
+    shaft comb and leaves them, and a series on them is then read as a non-integer order.
+
+    The evidence that a supply is there must not be the series itself: a fault's first
+    harmonics are lines of the raw spectrum too (a spall's entry is a step in the contact's
+    deflection; review25 finding 2: a simulated SKF 6205 outer race at BPFO 100.4 Hz "showed"
+    a 50 Hz supply by its own line). For a series near the n-th harmonic of f (n =
+    round(f0/f)), a supply line at harmonic m speaks only where m is not a multiple of n:
+    there the series has no harmonic. A series at the supply's own frequency (n = 1) thus
+    never has independent evidence and is decided as any other.
+
+    The line measures the supply: f = line / m ± half a bin / m, within the nominal ± its
+    deviation (:meth:`~bearingdiag.diagnose.machine.SupplyLine.frequency_hz`). The series is
+    the supply's comb by the rule of the undecidable series (:func:`on_candidate_comb`, no
+    orders of its own): fewer than two of its harmonics 1…``n_harm`` below ``top_hz`` lie
+    beyond ±(``guard_hz`` + k·n·half-width) of k·n·f."""
+    for ln in lines:
+        f_sup, half = ln.frequency_hz()
+        n = round(f0_hz / f_sup) if f_sup > 0 else 0
+        if n < 1 or ln.harmonic % n == 0:
+            continue
+        if on_candidate_comb(f0_hz, top_hz, n_harm, f_sup, half, (), guard_hz):
+            return f_sup, half
     return None
 
 
-def supply_note(f0_hz: float, supply_hz: float, deviation: float, resolution_hz: float) -> str:
+def supply_note(f0_hz: float, supply: tuple[float, float], resolution_hz: float) -> str:
     """The reason a series on the supply's harmonics is not called (:func:`on_supply_comb`)."""
     return (
         f"electrical or undecidable: its series at {f0_hz:.2f} Hz lies on the harmonics of the "
-        f"{supply_hz:g} Hz supply (±{100 * deviation:.1f} %) at this record's resolution (bins of "
-        f"{resolution_hz:.2f} Hz): an AC machine's electrical lines, which do not move with the "
-        "shaft speed; not called"
+        f"supply the record shows at {supply[0]:.2f} ± {supply[1]:.2f} Hz, at this record's "
+        f"resolution (bins of {resolution_hz:.2f} Hz): an AC machine's electrical lines, which "
+        "do not move with the shaft speed; not called"
     )

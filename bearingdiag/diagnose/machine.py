@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -65,10 +66,9 @@ def record_lines(
     mains_hz: Sequence[float],
     max_order: float = 10.0,
     deviation: float = SUPPLY_DEVIATION,
-) -> tuple[list[list[ShaftLine]], tuple[float, ...]]:
-    """:func:`shaft_lines` at each of ``speeds_hz`` and the supply frequencies of
-    ``mains_hz`` whose lines the record shows (:func:`supply_seen`), from one Hann spectrum of
-    ``x``."""
+) -> tuple[list[list[ShaftLine]], tuple[SupplyLine, ...]]:
+    """:func:`shaft_lines` at each of ``speeds_hz`` and the lines of the supplies
+    ``mains_hz`` that the record shows (:func:`supply_seen`), from one Hann spectrum of ``x``."""
     n = x.size
     shafts = bool(speeds_hz) and max(speeds_hz, default=0.0) > 0
     if n < 64 or not (shafts or mains_hz):
@@ -90,23 +90,56 @@ def record_lines(
     return lines, supply_seen(spec, df, mains_hz, deviation)
 
 
+@dataclass(frozen=True)
+class SupplyLine:
+    """A line of the supply the record shows (:func:`supply_seen`).
+
+    Attributes
+    ----------
+    supply_hz : float
+        The nominal supply frequency (one of ``AnalysisConfig.mains_hz``).
+    harmonic : int
+        Which harmonic m of it the line is.
+    line_hz : float
+        The line's frequency: its spectrum's peak bin (Hz).
+    half_width_hz : float
+        Where the line may lie about ``line_hz`` (± half a bin, Hz).
+    """
+
+    supply_hz: float
+    harmonic: int
+    line_hz: float
+    half_width_hz: float
+
+    def frequency_hz(self, deviation: float = SUPPLY_DEVIATION) -> tuple[float, float]:
+        """The supply frequency this line measures and its half-width (Hz): ``line_hz`` / m
+        ± ``half_width_hz`` / m, within the nominal ± ``deviation``."""
+        m = self.harmonic
+        lo = max(self.line_hz / m - self.half_width_hz / m, self.supply_hz * (1 - deviation))
+        hi = min(self.line_hz / m + self.half_width_hz / m, self.supply_hz * (1 + deviation))
+        if hi < lo:  # (the peak bin at the window's edge) the nominal window
+            lo, hi = self.supply_hz * (1 - deviation), self.supply_hz * (1 + deviation)
+        return 0.5 * (lo + hi), 0.5 * (hi - lo)
+
+
 def supply_seen(
     spec: np.ndarray, df: float, mains_hz: Sequence[float], deviation: float = SUPPLY_DEVIATION
-) -> tuple[float, ...]:
-    """The supply frequencies of ``mains_hz`` whose lines the record shows: one of harmonics
-    1…:data:`SUPPLY_HARMONICS_READ` of f, anywhere within m·f·(1 ± ``deviation``), stands
-    out of its floor beyond what noise gives with probability :data:`SUPPLY_LINE_P` over every
-    bin, harmonic and supply searched (``spec``: Hann amplitude spectrum, bins of ``df`` Hz).
+) -> tuple[SupplyLine, ...]:
+    """The lines of the supplies ``mains_hz`` that the record shows: each of harmonics
+    1…:data:`SUPPLY_HARMONICS_READ` of f whose highest bin within m·f·(1 ± ``deviation``)
+    stands out of its floor beyond what noise gives with probability :data:`SUPPLY_LINE_P`
+    over every bin, harmonic and supply searched (``spec``: Hann amplitude spectrum, bins of
+    ``df`` Hz).
 
     An electrical line needs an electrical source: an AC machine's supply shows in its
     vibration at f and 2f (the magnetic pull), at the harmonics a drive's rectifier adds, or
     as pick-up on the sensor's cable (Randall, *Vibration-based Condition Monitoring*, Wiley
     2011, §3.6). Its power over the floor's mean (the median of ±30 bins without ±4, over
     ln 2: an exponential floor) is tested against ln(W·H·S/p), W the window's bins, H the
-    harmonics and S the supplies: the p-level of the largest of W·H·S exponential bins. A
-    bearing series on a supply harmonic in a record without any supply line is not
-    electrical (the independent signal model has none: five right calls there sat within
-    its tolerance of 50/60 Hz harmonics by chance)."""
+    harmonics and S the supplies: the p-level of the largest of W·H·S exponential bins. Which
+    of them may speak for a series is the caller's to decide: a fault's own first harmonics
+    are lines of the raw spectrum too (:func:`~bearingdiag.diagnose.joint_shaft.
+    on_supply_comb`)."""
     seen = []
     n_tests = SUPPLY_HARMONICS_READ * max(len(mains_hz), 1)
     for f in mains_hz:
@@ -120,8 +153,7 @@ def supply_seen(
             mean = float(np.median(nb.astype(float) ** 2)) / math.log(2) if nb.size else 0.0
             level = math.log((hi - lo + 1) * n_tests / SUPPLY_LINE_P)
             if mean > 0 and float(spec[k]) ** 2 / mean >= level:
-                seen.append(float(f))
-                break
+                seen.append(SupplyLine(float(f), m, k * df, 0.5 * df))
     return tuple(seen)
 
 
@@ -211,6 +243,7 @@ def machine_hints(
 __all__ = [
     "MachineHint",
     "ShaftLine",
+    "SupplyLine",
     "machine_hints",
     "record_lines",
     "shaft_lines",
