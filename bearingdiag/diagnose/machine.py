@@ -52,9 +52,11 @@ def shaft_lines_at(
     return record_lines(x, fs, speeds_hz, (), max_order)[0]
 
 
-#: the supply's harmonics 1…4 are looked for in the record's spectrum (:func:`supply_seen`):
-#: the fundamental, the magnetic pull's 2× and the next two
-SUPPLY_HARMONICS_READ = 4
+#: the supply's lines looked for in the record's spectrum (:func:`supply_seen`): its own
+#: frequency f (pick-up, the current's unbalance) and 2f (the magnetic pull, which goes with the
+#: square of the current); higher harmonics are where a fault's own lines and the shaft's
+#: crowd, and a drive's ripple that makes them also makes 2f
+SUPPLY_HARMONICS_READ = 2
 #: family-wise probability that noise alone shows a supply line (:func:`supply_seen`)
 SUPPLY_LINE_P = 0.01
 
@@ -117,9 +119,7 @@ class SupplyLine:
         m = self.harmonic
         lo = max(self.line_hz / m - self.half_width_hz / m, self.supply_hz * (1 - deviation))
         hi = min(self.line_hz / m + self.half_width_hz / m, self.supply_hz * (1 + deviation))
-        if hi < lo:  # (the peak bin at the window's edge) the nominal window
-            lo, hi = self.supply_hz * (1 - deviation), self.supply_hz * (1 + deviation)
-        return 0.5 * (lo + hi), 0.5 * (hi - lo)
+        return 0.5 * (lo + hi), 0.5 * max(hi - lo, 0.0)
 
 
 def supply_seen(
@@ -152,7 +152,10 @@ def supply_seen(
             nb = np.r_[spec[max(1, k - 30) : max(1, k - 4)], spec[k + 5 : k + 31]]
             mean = float(np.median(nb.astype(float) ** 2)) / math.log(2) if nb.size else 0.0
             level = math.log((hi - lo + 1) * n_tests / SUPPLY_LINE_P)
-            if mean > 0 and float(spec[k]) ** 2 / mean >= level:
+            # the peak bin's own span (± half a bin) must reach the supply's window: the
+            # window's edge bins are read whole, and a line centred beyond it is not the supply's
+            near = abs(k * df - m * f) <= m * f * deviation + 0.5 * df
+            if near and mean > 0 and float(spec[k]) ** 2 / mean >= level:
                 seen.append(SupplyLine(float(f), m, k * df, 0.5 * df))
     return tuple(seen)
 
