@@ -18,6 +18,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from test_shaft_candidates import FS as RING_FS
+from test_shaft_candidates import _ring  # the same damped-mode impact train
 
 from bearingdiag.bearing.geometry import load_bearing
 from bearingdiag.bearing.kinematics import characteristic_frequencies
@@ -30,25 +32,12 @@ from bearingdiag.errors import ConfigError
 from bearingdiag.io.recording import Recording
 
 FS, DUR = 20_000.0, 2.0
+assert RING_FS == FS  # _ring rings at the sample rate of that module
 RES = 1 / DUR
 F_SHAFT = 20.0  # 1200 rpm
 F_SUPPLY = 50.0
 ER10K = load_bearing("er-10k")
 BPFI_ORDERS = float(characteristic_frequencies(ER10K, 60.0).bpfi_hz)
-
-
-def _ring(times: np.ndarray, f_hz: float, zeta: float, amps: np.ndarray, n: int) -> np.ndarray:
-    x = np.zeros(n)
-    m_len = int(FS * 8 / (2 * np.pi * f_hz * zeta))
-    t = np.arange(m_len) / FS
-    h = np.exp(-2 * np.pi * f_hz * zeta * t) * np.sin(2 * np.pi * f_hz * t)
-    for tk, a in zip(times, amps, strict=False):
-        i = round(tk * FS)
-        if i >= n:
-            break
-        m = min(m_len, n - i)
-        x[i : i + m] += a * h[:m]
-    return x
 
 
 def machine(fault: str | None, supply: float, seed: int = 0) -> np.ndarray:
@@ -163,3 +152,21 @@ def test_a_simulated_outer_race_whose_own_lines_sit_on_supply_harmonics_is_found
     rec = Recording(x=np.asarray(r.x, float), fs=r.fs, unit="m/s^2", source="simulated outer race")
     res = analyze(rec, skf, rpm=rpm, keep_artifacts=False)
     assert res.diagnosis.fault == "outer", res.diagnosis
+
+
+@pytest.mark.realdata
+def test_a_healthy_adi_record_whose_series_lies_on_its_supply_line_is_not_faulty(real_data_dir):
+    """ADI 3000 rpm `gob_bs` (a good bearing, bent shaft; 2 s at 20 kHz), stated +2 %: its
+    shaft comb (confidence 0.91) sits at the 50 Hz synchronous speed and is not adopted, and
+    the "ball" series at 200.9 Hz called at 1.00 before lies on the harmonics of the 50 Hz line
+    the record shows (n = 4, the line at m = 1): none."""
+    from bearingdiag.bearing.geometry import bearing_from_sidecar
+    from bearingdiag.io import read
+
+    rid = "adi_3000_gob_bs_balo_wa_00lb_y"
+    rec = read(real_data_dir / f"{rid}.wav")
+    rec.meta["rpm"] = float(rec.meta["rpm"]) * 1.02
+    res = analyze(rec, bearing_from_sidecar(rec.meta["bearing"], rid), keep_artifacts=False)
+    assert res.diagnosis.fault == "none", res.diagnosis
+    ball = next(e for e in res.evidence if e.fault == "ball")
+    assert ball.explained_by == SUPPLY_HARMONICS
