@@ -5,6 +5,7 @@ Run (from the repository root)::
     python benchmarks/detectability.py          # the tool's misses in ../shared/data/real
     python benchmarks/detectability.py --ids adi_1800_hbf_gs_balo_wa_00lb_y
     python benchmarks/detectability.py --data DIR --pfa 1e-3 1e-2 0.1 0.3
+    python benchmarks/detectability.py --wide dev --twin outer --rpm-min 2000   # wide twins
 
 For a miss the question is whether the rule is too strict or the recording does not carry the
 fault's signature. The script answers it with the tool's own pieces:
@@ -212,13 +213,79 @@ def raw_lines(rec, f_hz: float, f_mod_hz: float | None, shaft_hz: float) -> dict
     return {k: db(v) for k, v in lines.items()}
 
 
+def _miss_class(tool: str, fault: str, notes: str, base_found: bool, cells: int) -> str:
+    """The class of a missed twin (validation.md, "Spalls missed beyond the grid at high
+    speed"), read from the tool's notes on the family, the baseline and the band scan."""
+    rules = (("varying compliance", "(c) VC rule below the floor"),
+             ("not impulsive (z = 0.0)", "(c) raw full band, z 0 by default"),
+             ("not impulsive", "(c) impulsiveness gate"), ("deterministic", "(c) random part"),
+             ("undecidable", "(c) undecidable"))  # fmt: skip
+    if tool not in ("none", "unknown"):
+        return f"(d) called {tool}"
+    for key, cls in rules:
+        if key in notes:
+            return cls
+    if not base_found:
+        return "(a) absent / below any method" if cells <= 2 else f"(a?) {cells} cells pass"
+    return "(b) tool miss"
+
+
+def wide_misses(which: str, fault: str, rpm_min: float) -> list[str]:
+    """One markdown row per twin of the wide sweep (``null_calibration.py --wide``) at
+    ``rpm_min`` and above that the tool misses: the tool's verdict, its family's p, band and
+    notes, the baseline (same record, the tool's corrected frequencies at the stated speed)
+    and the band scan's passing cells (:func:`band_scan`, no multiplicity)."""
+    import null_calibration as nc
+
+    from bearingdiag.diagnose.pipeline import analyze
+    from bearingdiag.io import Recording
+
+    rows = []
+    for i, c in enumerate(nc.wide_cases(which, 160)):
+        if c["rpm"] < rpm_min:
+            continue
+        x, fs, unit = nc.wide_record(c, fault)
+        rec = Recording(x=x, fs=fs, unit=unit, source=f"sim {c['bearing']}")
+        res = analyze(rec, c["bearing"], rpm=c["rpm"], radial_load_n=c["load_n"],
+                      clearance_um=c["clearance_um"], keep_artifacts=False)  # fmt: skip
+        if res.fault == fault:
+            continue
+        fc = vars(res.frequencies.corrected)
+        freqs = {k: float(fc[k]) for k in ("shaft_hz", "ftf_hz", "bpfo_hz", "bpfi_hz", "bdf_hz")}
+        b = bl.baseline_diagnose(x, fs, freqs)
+        be = b.family(fault)
+        scan = band_scan(rec, res, fault)
+        ev = res.family(fault)
+        notes = " ".join(ev.notes) if ev else ""
+        found = bool(be and be.detected)
+        cls = _miss_class(res.fault, fault, notes, found, len(scan["passed"]))
+        rows.append(
+            f"| {fault} {i} | {nc.wide_label(c)} | {res.fault} {res.diagnosis.confidence:.2f} | "
+            f"{ev.p_value:.0e} ({ev.band_method}) | {'finds' if found else 'misses'}"
+            f"{'' if b.fault == fault else f' (calls {b.fault})'} | {len(scan['passed'])} | "
+            f"{cls} | {'; '.join(n[:90] for n in ev.notes) or '–'} |"
+        )
+    return rows
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--data", type=Path, help="folder laid out like ../shared/data/real")
     ap.add_argument("--ids", nargs="*", help="records to examine (default: the tool's misses)")
     ap.add_argument("--pfa", nargs="+", type=float, default=[1e-3, 1e-2, 3e-2, 0.1, 0.3])
     ap.add_argument("--event-factor", type=float, default=10.0)
+    ap.add_argument("--wide", choices=("dev",), help="the wide sweep's missed twins instead")
+    ap.add_argument("--twin", choices=("outer", "inner", "ball"), default="outer")
+    ap.add_argument("--rpm-min", type=float, default=2000.0)
     args = ap.parse_args(argv)
+    if args.wide:
+        print(f"# git {git_commit()}: {args.wide} {args.twin} twins at >= {args.rpm_min:g} rpm "
+              "missed by the tool\n")  # fmt: skip
+        print("| twin | record | tool | family p (band) | baseline | cells | class | notes |")
+        print("|---|---|---|---|---|---|---|---|")
+        for row in wide_misses(args.wide, args.twin, args.rpm_min):
+            print(row, flush=True)
+        return 0
     data = args.data or default_data_dir()
     if not (data / "index.csv").is_file():
         ap.error(f"--data {data}: no index.csv")
