@@ -439,6 +439,12 @@ def evaluate_family(
     )
 
 
+_VC_CAGE_NOTE = (
+    "the cage-rate series is the BPFO series' own (BPFO = Z·FTF), which this band refuses as a "
+    "varying compliance: no rolling-element defect's modulation"
+)
+
+
 def varying_compliance_rule(
     evidence: list[FamilyEvidence],
     band_lo_hz: float,
@@ -450,10 +456,11 @@ def varying_compliance_rule(
 
     A loaded healthy bearing's varying-compliance vibration repeats at the outer-race ball
     pass rate (Z·FTF = BPFO) and, with clearance, is sharp enough to look impulsive in the low
-    bands that the pre-whitened kurtogram may choose; it produces no BPFI, BDF or cage
-    periodicity. Below ``floor_hz`` (``min_band_factor`` × the highest fault frequency) a
-    BPFO series is therefore not a fault (Sawalhi & Randall 2008, §3 of physics.md), while
-    the other families keep their evidence.
+    bands that the pre-whitened kurtogram may choose; it produces no BPFI or BDF periodicity,
+    and its cage-rate lines (elements of unequal load or size, BPFO = Z·FTF) are its own. Below
+    ``floor_hz`` (``min_band_factor`` × the highest fault frequency) a BPFO series is therefore
+    not a fault (Sawalhi & Randall 2008, §3 of physics.md), nor its cage-rate series a rolling
+    element's modulation, while the other families keep the evidence it does not explain.
     """
     if band_lo_hz >= floor_hz * (1 - 1e-9):
         return evidence
@@ -464,7 +471,14 @@ def varying_compliance_rule(
     )
     out = []
     for ev in evidence:
-        if ev.fault != "outer" and ev.detected and outer is not None:
+        if ev.fault == "cage" and ev.detected and outer is not None and outer.detected:
+            # the BPFO series' own cage-rate lines: its Z elements pass the load zone in turn
+            # and the train repeats once per cage turn (BPFO = Z·FTF), so elements of unequal
+            # load or size put lines at every k·FTF (verdict_cage.outer_cage's reason); refused
+            # with the series, they are no rolling-element defect's modulation either
+            ev = replace(ev, detected=False, score_db=0.0, explained_by="varying compliance",
+                         notes=(*ev.notes, _VC_CAGE_NOTE))  # fmt: skip
+        elif ev.fault != "outer" and ev.detected and outer is not None:
             # the other families' lines that the BPFO series explains are not their evidence
             if isinstance(ev, JointEvidence) and ev.joint is not None:
                 from bearingdiag.diagnose.verdict import _explain_away_joint
