@@ -346,8 +346,9 @@ def _shaft_lines_before(x, fs, shaft_hz, max_order=10.0):
 
 def test_shaft_lines_read_from_the_spectrum_head_are_the_whole_spectrums():
     """A shaft comb (1x, 2x, 3x) in noise: the same lines, levels and prominences from the
-    magnitudes of the bins they read as from the whole spectrum's, at any speed, record
-    length, precision and highest order."""
+    magnitudes of the bins they read (``rfft_head``'s transform in parts: the whole
+    spectrum's values to rounding, not bit for bit) as from the whole spectrum's, at any
+    speed, record length, precision and highest order."""
     from bearingdiag.diagnose.machine import shaft_lines
 
     rng = np.random.default_rng(1)
@@ -360,7 +361,12 @@ def test_shaft_lines_read_from_the_spectrum_head_are_the_whole_spectrums():
             x = x.astype(np.float32)
         top = float(rng.choice([10.0, 10.3, 4.0, 20.1]))
         want = _shaft_lines_before(x, fs, f_s, top)
-        assert shaft_lines(x, fs, f_s, top) == want
+        got = shaft_lines(x, fs, f_s, top)
+        assert [(g.order, g.frequency_hz) for g in got] == [(w.order, w.frequency_hz) for w in want]
+        for g, w in zip(got, want, strict=True):
+            # prominence is shown to 0.01 dB: a value on a rounding edge may land either side
+            assert abs(g.prominence_db - w.prominence_db) <= 0.01 + 1e-9
+            assert g.velocity_rel_1x == pytest.approx(w.velocity_rel_1x, rel=1e-9)
         if want and fs / n < 0.1 * f_s:  # resolved: the 1x line is found at the shaft rate
             one = next(ln for ln in want if ln.order == 1.0)
             assert abs(one.frequency_hz - f_s) <= 2 * fs / n + 0.003 * f_s

@@ -26,6 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from bearingdiag.constants import SUPPLY_DEVIATION
+from bearingdiag.dsp._fft import rfft_head
 from bearingdiag.dsp._windows import hann
 from bearingdiag.report.result import MachineHint, ShaftLine
 
@@ -86,7 +87,9 @@ def record_lines(
         (max_order + 0.25) * max(speeds_hz, default=0.0) * 1.003,
         SUPPLY_HARMONICS_READ * max(mains_hz, default=0.0) * (1 + deviation),
     )
-    spec = np.abs(np.fft.rfft(xw)[: math.ceil(f_top / df) + 40])
+    # the few low bins by the half-length transform in parts (rfft_head: rfft's values to
+    # rounding); xw is this function's own temporary
+    spec = np.abs(rfft_head(xw, math.ceil(f_top / df) + 40, overwrite=True))
     del xw
     lines = [_lines_of(spec, df, fs, f_s, max_order) if shafts else [] for f_s in speeds_hz]
     return lines, supply_seen(spec, df, mains_hz, deviation)
