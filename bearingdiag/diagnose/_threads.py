@@ -266,6 +266,12 @@ def inline_side_stages() -> Iterator[None]:
         _INLINE.reset(token)
 
 
+def on_lane() -> bool:
+    """True where a piece started here queues on the current analysis' second thread (inside
+    :func:`side_lane`, and not where :func:`run_inline` says so)."""
+    return not run_inline() and _LANE.get() is not None
+
+
 def run_inline() -> bool:
     """True where an analysis must not take a second thread: inside
     :func:`inline_side_stages`, off the main thread (a thread pool's worker, or a
@@ -284,6 +290,7 @@ __all__ = [
     "SideThread",
     "fill",
     "inline_side_stages",
+    "on_lane",
     "run_inline",
     "side_lane",
 ]

@@ -23,6 +23,7 @@ from bearingdiag.dsp.speed_given import GIVEN_BAND
 from bearingdiag.errors import ParameterError
 
 if TYPE_CHECKING:
+    from bearingdiag.diagnose._threads import Either
     from bearingdiag.diagnose.order_domain import FaultOrders, SpeedOptions
     from bearingdiag.diagnose.speed_resolution import SpeedResolution
     from bearingdiag.dsp.speed_comb import SpeedEstimate
@@ -418,11 +419,21 @@ def from_vibration(
     hi = min(r0 * 3.0, fs / 2 / (2.1 * orders.bpfo_orders) * 60.0)
     frames_note = ""
     halves = None
+    early = None
     if mode != "force":
-        dec = decimated_for_comb(x, fs, r0, spec=spec)
-        halves = halves_speeds(x, fs, r0, decimated=dec)
+        # queued before the halves are read, so the second thread starts it ~2-3 ms sooner
+        # (it bounds the speed phase; issue 16); dropped or left to end when they differ
+        early = _drift_search(x, fs, r0, orders, dur, opts, spec)
+        try:
+            dec = decimated_for_comb(x, fs, r0, spec=spec)
+            halves = halves_speeds(x, fs, r0, decimated=dec)
+        except BaseException:
+            _drop(early)
+            raise
         if not _halves_differ(halves, tol):
-            drift, check = _drift_and_frames(x, fs, r0, orders, dur, opts, dec, (lo, hi), spec)
+            drift, check = _drift_and_frames(
+                x, fs, r0, orders, dur, opts, dec, (lo, hi), spec, early
+            )
             if drift is not None:
                 return speed, drift
             if check is None or not check.varies:
@@ -444,6 +455,8 @@ def from_vibration(
     except ParameterError as exc:
         warnings.append(f"speed seems to vary but cannot be tracked: {exc}")
         return flat_profile(speed, dur, f"speed seems to vary but cannot be tracked: {exc}"), None
+    finally:
+        _drop(early)  # the halves differ: its value is not read (a no-op once it was read)
     if frames_note:
         curve = replace(curve, method=curve.method + frames_note)
     curve = _or_halves_ramp(curve, halves, tol, speed, dur, warnings)
@@ -479,6 +492,37 @@ def from_vibration(
     return speed, curve
 
 
+def _drift_search(
+    x: np.ndarray,
+    fs: float,
+    rpm: float,
+    orders: FaultOrders,
+    dur: float,
+    opts: SpeedOptions,
+    spec: np.ndarray | None,
+) -> Either | None:
+    """The drift search (:func:`drift_curve` on :func:`drift_envelope`) queued on the
+    analysis' second thread as an :class:`~bearingdiag.diagnose._threads.Either` (the
+    calling thread takes it if it gets there first), or None where the analysis runs inline
+    or outside a lane (:func:`_drift_and_frames` then decides where it runs)."""
+    from bearingdiag.diagnose._threads import Either, on_lane
+
+    if not on_lane():
+        return None
+
+    def drift_of() -> SpeedCurve | None:
+        env = drift_envelope(x, fs, rpm, orders, dur, opts, spec=spec)
+        return drift_curve(x, fs, rpm, orders, dur, opts, spec=spec, env=env)
+
+    return Either(drift_of)
+
+
+def _drop(job: Either | None) -> None:
+    """Drop the queued drift search ``job`` if no thread has started it, else wait for it."""
+    if job is not None:
+        job.join(run=False)
+
+
 def _drift_and_frames(
     x: np.ndarray,
     fs: float,
@@ -489,6 +533,7 @@ def _drift_and_frames(
     dec: tuple[np.ndarray, float],
     rpm_range: tuple[float, float],
     spec: np.ndarray | None,
+    early: Either | None = None,
 ) -> tuple[SpeedCurve | None, FrameSpeedCheck | None]:
     """:func:`drift_curve` and, when it finds no drift, :func:`frame_check` (None otherwise).
 
@@ -496,7 +541,8 @@ def _drift_and_frames(
     (diagnose/_threads.py: the same code on the same inputs, so the same values; issue 16);
     where the analysis runs inline, the frame check is computed only when no drift was found,
     as it is read only then. The caller's :class:`~bearingdiag.diagnose._threads.Deferred`
-    pieces run here too, before the wait for the drift search."""
+    pieces run here too, before the wait for the drift search. ``early``: the drift search
+    already queued (:func:`_drift_search`)."""
     from bearingdiag.diagnose._threads import SideThread, fill, run_inline
 
     def drift_of() -> SpeedCurve | None:
@@ -508,7 +554,7 @@ def _drift_and_frames(
         return drift, None if drift is not None else frame_check(
             x, fs, dec, orders, rpm_range, spec=spec
         )
-    job = SideThread(drift_of)
+    job = early if early is not None else SideThread(drift_of)
     try:
         check = frame_check(x, fs, dec, orders, rpm_range, spec=spec)
         fill()  # the caller's deferred pieces, while the drift search runs on
