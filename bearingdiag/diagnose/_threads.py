@@ -108,7 +108,7 @@ class Deferred:
 
     For work that may run at any time before its result is needed: a fill point is where the
     calling thread would otherwise wait for a :class:`SideThread` (the drift search of the
-    speed stage: diagnose/speed_vibration.py), so the piece takes that thread's idle time
+    speed stage: diagnose/speed_drift_search.py), so the piece takes that thread's idle time
     instead of a later stage's. Within :func:`side_lane` it is registered for the lane's
     :func:`fill` points; elsewhere it runs at :meth:`result`. The same code on the same
     inputs, so the same values wherever it runs."""
