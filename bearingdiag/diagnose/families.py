@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -29,6 +29,9 @@ from bearingdiag.diagnose.joint import FrequencyUnit
 from bearingdiag.diagnose.joint_evidence import candidate_comb_check
 from bearingdiag.diagnose.joint_shaft import SUPPLY_HARMONICS, on_supply_comb, supply_note
 from bearingdiag.report.result import FamilyEvidence
+
+if TYPE_CHECKING:
+    from bearingdiag.diagnose.machine import SupplyLine
 
 #: a shaft line this far over its floor is a discrete component (machine.py's criterion)
 MACHINE_PROMINENT_DB = 20.0
@@ -210,7 +213,7 @@ def detect_families(
     record_spectrum: Any = None,
     load_exponent: float | None = None,
     shaft_candidates: tuple = (),
-    supply_lines: tuple = (),
+    supply_lines: tuple[SupplyLine, ...] = (),
 ) -> tuple[dict[str, Any], list[FamilyEvidence], str | None]:
     """Every family in every candidate band, then the verdict (``unknown`` when ``short``).
 
@@ -274,7 +277,7 @@ def detect_families(
 
 
 def supply_comb_check(
-    ev: FamilyEvidence, band: Band, supply_lines: tuple, opts: AnalysisConfig
+    ev: FamilyEvidence, band: Band, supply_lines: tuple[SupplyLine, ...], opts: AnalysisConfig
 ) -> FamilyEvidence:
     """A detected series on the harmonics of a supply the record shows by a line that is not
     the series' own (``supply_lines``, of ``opts.mains_hz``: :func:`~bearingdiag.diagnose.
@@ -316,7 +319,7 @@ def decide(
     orders: bool = False,
     load_exponent: float | None = None,
     shaft_candidates: tuple = (),
-    supply_lines: tuple = (),
+    supply_lines: tuple[SupplyLine, ...] = (),
 ) -> tuple[dict[str, Any], list[FamilyEvidence], str | None]:
     """Best band per family among impulsive bands; strongest family wins; explain away; the
     winner's share against a healthy bearing's varying compliance (``gated`` families,

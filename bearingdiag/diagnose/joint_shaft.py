@@ -8,8 +8,12 @@ symmetric partner (methods.md §6).
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from bearingdiag.diagnose.machine import SupplyLine
 
 LN2 = math.log(2.0)
 
@@ -179,7 +183,7 @@ def on_supply_comb(
     f0_hz: float,
     top_hz: float,
     n_harm: int,
-    lines: tuple,
+    lines: tuple[SupplyLine, ...],
     guard_hz: float,
 ) -> tuple[float, float] | None:
     """The supply frequency (Hz) and its half-width on whose harmonics a series at ``f0_hz``
