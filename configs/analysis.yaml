@@ -32,6 +32,7 @@ speed_confidence_min: 0.3      # an estimate is trusted from this comb confidenc
 speed_confidence_refine: 0.5   # ... and refines an agreeing given speed from this one
 speed_refine_max: 0.05         # ... up to this disagreement (a motor's slip, 1-5 %); beyond, the given one
 speed_search_max_rpm: 6000.0   # the tacholess search spans [max(120, 3 bins), 6000] rpm
+mains_hz: [50.0, 60.0]         # supplies whose lines may be electrical: [50.0] / [60.0] / 16.7 where known, [] for none
 
 # ---- what a record must hold ----------------------------------------------------------------
 min_periods: 20            # a verdict needs 20 periods of the slowest race frequency (cage: of FTF)

@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 import pytest
+import yaml
 
 from bearingdiag.diagnose.config import AnalysisConfig, load_analysis_config
 from bearingdiag.diagnose.detect import DetectionConfig
@@ -38,6 +39,25 @@ def test_the_shipped_yaml_holds_the_code_defaults():
     # the file documents the numbers the code uses: every key present, every value the same
     _same(load_analysis_config(SHIPPED).model_dump(), AnalysisConfig().model_dump())
     assert isinstance(load_analysis_config(SHIPPED).detection, DetectionConfig)
+    # every top-level setting is in the file itself, not only filled in from the code's default
+    # (review25 finding 7: mains_hz was missing, so nobody would find it)
+    written = set(yaml.safe_load(SHIPPED.read_text(encoding="utf-8")))
+    fields = {f.alias or name for name, f in AnalysisConfig.model_fields.items()}
+    assert fields == written
+
+
+def test_the_supply_frequencies_take_a_number_a_list_or_none(tmp_path):
+    # a 50 Hz machine, a 16.7 Hz railway traction supply, no AC supply at all
+    assert AnalysisConfig(mains_hz=50).mains_hz == (50.0,)
+    assert AnalysisConfig(mains_hz=[16.7]).mains_hz == (16.7,)
+    p = tmp_path / "a.yaml"
+    p.write_text("mains_hz: []\n")
+    assert load_analysis_config(p).mains_hz == ()
+    # no AC supply runs at 5 kHz: one line that says what is accepted
+    p.write_text("mains_hz: [5000]\n")
+    with pytest.raises(ConfigError) as ei:
+        load_analysis_config(p)
+    assert "give [] for none" in str(ei.value) and "\n" not in str(ei.value)
 
 
 @pytest.mark.parametrize(

@@ -53,6 +53,11 @@ class StreamConfig:
     block_samples: int = 2**19
 
 
+#: the supply frequencies ``mains_hz`` accepts (Hz), a margin around those that exist: 16.7 Hz
+#: railway traction … 400 Hz aircraft and ship supplies
+MAINS_RANGE_HZ = (10.0, 1000.0)
+
+
 class AnalysisConfig(BaseModel):
     """Every parameter of :func:`bearingdiag.diagnose.pipeline.analyze`.
 
@@ -109,8 +114,10 @@ class AnalysisConfig(BaseModel):
         SUPPLY_DEVIATION`, and the record's resolution) is electrical or undecidable, never a
         bearing call, and a shaft comb at one's synchronous speed may be the supply's lines
         (methods.md §2, §6, "Electrical lines"). Default both 50 and 60 Hz (the supply is
-        rarely known with the recording); ``(50.0,)`` or ``(60.0,)`` where it is, ``()`` for a
-        machine with no AC supply near it (battery, DC, hydraulic drive).
+        rarely known with the recording); ``[50.0]`` or ``[60.0]`` (or ``16.7`` for railway
+        traction) where it is, ``[]`` for a machine with no AC supply near it (battery, DC,
+        hydraulic drive). A single number is a list of one; each within
+        :data:`MAINS_RANGE_HZ`.
     min_periods : int
         Periods of the slowest race fault frequency a verdict needs (and of the cage frequency
         for the cage family to be tested).
@@ -179,11 +186,21 @@ class AnalysisConfig(BaseModel):
             raise ValueError("needs at least one of kurtogram, kurtogram-low, kurtogram-cpw, cpw")
         return v
 
+    @field_validator("mains_hz", mode="before")
+    @classmethod
+    def _one_supply_is_a_list_of_one(cls, v: Any) -> Any:
+        # `mains_hz: 50` in a YAML file (or --opt mains_hz=50) means the 50 Hz supply alone
+        return (v,) if isinstance(v, int | float) and not isinstance(v, bool) else v
+
     @field_validator("mains_hz")
     @classmethod
-    def _supply_frequencies_positive(cls, v: tuple[float, ...]) -> tuple[float, ...]:
-        if any(not f > 0 for f in v):
-            raise ValueError("supply frequencies must be > 0 Hz (give () for none)")
+    def _supply_frequencies_exist(cls, v: tuple[float, ...]) -> tuple[float, ...]:
+        # AC supplies run from 16.7 Hz (railway traction) to 400 Hz (aircraft, ships)
+        if any(not MAINS_RANGE_HZ[0] <= f <= MAINS_RANGE_HZ[1] for f in v):
+            raise ValueError(
+                f"supply frequencies must lie within {MAINS_RANGE_HZ[0]:g}-{MAINS_RANGE_HZ[1]:g} "
+                "Hz (give [] for none)"
+            )
         return v
 
     def override(self, **changes: Any) -> AnalysisConfig:
@@ -224,11 +241,18 @@ def load_analysis_config(path: str | Path | None = None) -> AnalysisConfig:
     p = Path(path) if path is not None else config_path()
     if p is None:
         return AnalysisConfig()
-    return _load(str(p.resolve()))
+    try:  # a file edited since it was read is read again (the cache knows it by these)
+        st = p.stat()
+        stamp = (st.st_mtime_ns, st.st_size)
+    except OSError:
+        stamp = (0, -1)  # _load reports the unreadable file
+    return _load(str(p.resolve()), *stamp)
 
 
 @lru_cache(maxsize=8)
-def _load(path: str) -> AnalysisConfig:
+def _load(path: str, mtime_ns: int = 0, size: int = -1) -> AnalysisConfig:
+    """The configuration in ``path``, parsed once per version of the file (``mtime_ns``,
+    ``size``: its stamp, which keys the cache only)."""
     from bearingdiag.bearing.geometry import safe_load_yaml
 
     doc = safe_load_yaml(path)
