@@ -68,7 +68,6 @@ def record_lines(
     speeds_hz: Sequence[float],
     mains_hz: Sequence[float],
     max_order: float = 10.0,
-    deviation: float = SUPPLY_DEVIATION,
 ) -> tuple[list[list[ShaftLine]], tuple[SupplyLine, ...]]:
     """:func:`shaft_lines` at each of ``speeds_hz`` and the lines of the supplies
     ``mains_hz`` that the record shows (:func:`supply_seen`), from one Hann spectrum of ``x``."""
@@ -85,14 +84,14 @@ def record_lines(
     # ± its deviation and 31 bins a side), not of the whole spectrum
     f_top = max(
         (max_order + 0.25) * max(speeds_hz, default=0.0) * 1.003,
-        SUPPLY_HARMONICS_READ * max(mains_hz, default=0.0) * (1 + deviation),
+        SUPPLY_HARMONICS_READ * max(mains_hz, default=0.0) * (1 + SUPPLY_DEVIATION),
     )
     # the few low bins by the half-length transform in parts (rfft_head: rfft's values to
     # rounding); xw is this function's own temporary
     spec = np.abs(rfft_head(xw, math.ceil(f_top / df) + 40, overwrite=True))
     del xw
     lines = [_lines_of(spec, df, fs, f_s, max_order) if shafts else [] for f_s in speeds_hz]
-    return lines, supply_seen(spec, df, mains_hz, deviation)
+    return lines, supply_seen(spec, df, mains_hz)
 
 
 @dataclass(frozen=True)
@@ -116,20 +115,20 @@ class SupplyLine:
     line_hz: float
     half_width_hz: float
 
-    def frequency_hz(self, deviation: float = SUPPLY_DEVIATION) -> tuple[float, float]:
+    def frequency_hz(self) -> tuple[float, float]:
         """The supply frequency this line measures and its half-width (Hz): ``line_hz`` / m
-        ± ``half_width_hz`` / m, within the nominal ± ``deviation``."""
-        m = self.harmonic
+        ± ``half_width_hz`` / m, within the nominal ± its steady-state deviation
+        (:data:`~bearingdiag.constants.SUPPLY_DEVIATION`)."""
+        m, deviation = self.harmonic, SUPPLY_DEVIATION
         lo = max(self.line_hz / m - self.half_width_hz / m, self.supply_hz * (1 - deviation))
         hi = min(self.line_hz / m + self.half_width_hz / m, self.supply_hz * (1 + deviation))
         return 0.5 * (lo + hi), 0.5 * max(hi - lo, 0.0)
 
 
-def supply_seen(
-    spec: np.ndarray, df: float, mains_hz: Sequence[float], deviation: float = SUPPLY_DEVIATION
-) -> tuple[SupplyLine, ...]:
+def supply_seen(spec: np.ndarray, df: float, mains_hz: Sequence[float]) -> tuple[SupplyLine, ...]:
     """The lines of the supplies ``mains_hz`` that the record shows: each of harmonics
-    1…:data:`SUPPLY_HARMONICS_READ` of f whose highest bin within m·f·(1 ± ``deviation``)
+    1…:data:`SUPPLY_HARMONICS_READ` of f whose highest bin within m·f·(1 ± its deviation,
+    :data:`~bearingdiag.constants.SUPPLY_DEVIATION`)
     stands out of its floor beyond what noise gives with probability :data:`SUPPLY_LINE_P`
     over every bin, harmonic and supply searched (``spec``: Hann amplitude spectrum, bins of
     ``df`` Hz).
@@ -144,6 +143,7 @@ def supply_seen(
     are lines of the raw spectrum too (:func:`~bearingdiag.diagnose.joint_shaft.
     on_supply_comb`)."""
     seen = []
+    deviation = SUPPLY_DEVIATION
     n_tests = SUPPLY_HARMONICS_READ * max(len(mains_hz), 1)
     for f in mains_hz:
         for m in range(1, SUPPLY_HARMONICS_READ + 1):
@@ -151,8 +151,7 @@ def supply_seen(
             hi = math.ceil(m * f * (1 + deviation) / df)
             if hi + 31 >= spec.size:
                 break
-            k = lo + int(np.argmax(spec[lo : hi + 1]))
-            nb = np.r_[spec[max(1, k - 30) : max(1, k - 4)], spec[k + 5 : k + 31]]
+            k, nb = _peak_and_neighbours(spec, lo, hi)
             mean = float(np.median(nb.astype(float) ** 2)) / math.log(2) if nb.size else 0.0
             level = math.log((hi - lo + 1) * n_tests / SUPPLY_LINE_P)
             # the peak bin's own span (± half a bin) must reach the supply's window: the
@@ -161,6 +160,13 @@ def supply_seen(
             if near and mean > 0 and float(spec[k]) ** 2 / mean >= level:
                 seen.append(SupplyLine(float(f), m, k * df, 0.5 * df))
     return tuple(seen)
+
+
+def _peak_and_neighbours(spec: np.ndarray, lo: int, hi: int) -> tuple[int, np.ndarray]:
+    """The highest bin k of ``spec[lo..hi]`` and the bins its floor is read from: ±30 bins
+    around it without ±4 (the line's own leakage; shaft and supply lines alike)."""
+    k = lo + int(np.argmax(spec[lo : hi + 1]))
+    return k, np.r_[spec[max(1, k - 30) : max(1, k - 4)], spec[k + 5 : k + 31]]
 
 
 def _lines_of(
@@ -177,8 +183,7 @@ def _lines_of(
             break
         half = 1 + 0.003 * f / df
         lo, hi = max(1, math.floor(f / df - half)), math.ceil(f / df + half)
-        k = lo + int(np.argmax(spec[lo : hi + 1]))
-        nb = np.r_[spec[max(1, k - 30) : max(1, k - 4)], spec[k + 5 : k + 31]]
+        k, nb = _peak_and_neighbours(spec, lo, hi)
         floor = float(np.median(nb)) if nb.size else 0.0
         prom = 20 * math.log10(spec[k] / floor) if floor > 0 and spec[k] > 0 else 0.0
         vel = spec[k] / (2 * math.pi * max(k * df, df))
