@@ -256,14 +256,15 @@ def wide_misses(which: str, fault: str, rpm_min: float) -> list[str]:
         be = b.family(fault)
         scan = band_scan(rec, res, fault)
         ev = res.family(fault)
-        notes = " ".join(ev.notes) if ev else ""
+        notes = () if ev is None else ev.notes
         found = bool(be and be.detected)
-        cls = _miss_class(res.fault, fault, notes, found, len(scan["passed"]))
+        cls = _miss_class(res.fault, fault, " ".join(notes), found, len(scan["passed"]))
+        p_band = "–" if ev is None else f"{ev.p_value:.0e} ({ev.band_method})"
         rows.append(
             f"| {fault} {i} | {nc.wide_label(c)} | {res.fault} {res.diagnosis.confidence:.2f} | "
-            f"{ev.p_value:.0e} ({ev.band_method}) | {'finds' if found else 'misses'}"
+            f"{p_band} | {'finds' if found else 'misses'}"
             f"{'' if b.fault == fault else f' (calls {b.fault})'} | {len(scan['passed'])} | "
-            f"{cls} | {'; '.join(n[:90] for n in ev.notes) or '–'} |"
+            f"{cls} | {'; '.join(n[:90] for n in notes) or '–'} |"
         )
     return rows
 
