@@ -91,6 +91,44 @@ def test_the_load_integral_is_the_adaptive_quadrature_of_its_definition(n):
         assert load_integral_jr(0.5) == pytest.approx(0.22883, rel=2e-5)
 
 
+@pytest.mark.parametrize("n", [1.5, 10.0 / 9.0])
+def test_the_golub_welsch_rule_is_scipys_gauss_jacobi_rule(n):
+    """The load integral's rule (Golub & Welsch 1969 by numpy.linalg.eigh) against
+    scipy.special.roots_jacobi (weight (1 − x)ⁿ, 64 nodes) to 1e-12, and exact, as a 64-node
+    Gauss rule is up to degree 127, on the moments ∫(1 − x)ⁿ(1 + x)ᵐ dx = 2ⁿ⁺ᵐ⁺¹·B(n + 1, m + 1)."""
+    from scipy.special import beta, roots_jacobi
+
+    from bearingdiag.bearing.contact import _JR_NODES, _jacobi_rule
+
+    x, w = _jacobi_rule(n)
+    xr, wr = roots_jacobi(_JR_NODES, n, 0.0)
+    assert np.max(np.abs(x - xr)) < 1e-12
+    assert np.max(np.abs(w - wr)) < 1e-12
+    assert np.allclose(w, wr, rtol=1e-11, atol=0.0)
+    for m in (0, 1, 2, 7, 30, 63, 100, 127):
+        exact = 2.0 ** (n + m + 1) * beta(n + 1, m + 1)
+        assert float(np.dot(w, (1.0 + x) ** m)) == pytest.approx(exact, rel=1e-13), m
+
+
+def test_the_load_distribution_does_not_import_scipy_linalg():
+    """Issue 16: an outer-race severity reads the load distribution; in a fresh interpreter that
+    imported the analysis (which loads scipy.special but not scipy.linalg), the load zones of a
+    ball and a line contact import no scipy module (scipy.special.roots_jacobi imported
+    scipy.linalg for the rule until session 27: 0.03–0.06 s of a first outer-race analysis)."""
+    code = (
+        "import sys\n"
+        "import bearingdiag.diagnose.pipeline\n"
+        "from bearingdiag.bearing.contact import radial_load_distribution\n"
+        "before = set(sys.modules)\n"
+        "lz = [radial_load_distribution(9, 9.28e9, 1000.0, 20.0, n=n) for n in (1.5, 10 / 9)]\n"
+        "assert all(0.0 < z.epsilon < 1.0 for z in lz), lz\n"
+        "print(sorted(m for m in set(sys.modules) - before if m.startswith('scipy')))\n"
+    )
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip().splitlines()[-1] == "[]"
+
+
 def test_the_load_zone_solution_balances_the_radial_load():
     """F_r = Z·K·(δ_r − P_d/2)ⁿ·J_r(ε) at the bisected δ_r (Harris Ch. 7), to the root's
     tolerance, with clearance and with preload."""

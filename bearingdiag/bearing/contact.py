@@ -214,9 +214,29 @@ _JR_NODES = 64
 
 @lru_cache(maxsize=4)
 def _jacobi_rule(n: float) -> tuple[np.ndarray, np.ndarray]:
-    from scipy.special import roots_jacobi  # scipy.special is loaded by any analysis already
+    """Gauss–Jacobi nodes and weights for the weight (1 − x)ⁿ on [−1, 1], ``_JR_NODES`` of them.
 
-    return roots_jacobi(_JR_NODES, n, 0.0)
+    Golub & Welsch, *Math. Comp.* 23 (1969) 221–230: the nodes are the eigenvalues of the
+    symmetric tridiagonal Jacobi matrix of the orthonormal Jacobi polynomials (α = n, β = 0),
+    the weights μ₀·v₀² from the first components of its eigenvectors, with
+    μ₀ = ∫(1 − x)ⁿ dx = 2ⁿ⁺¹/(n + 1). Recurrence coefficients in closed form (Gautschi,
+    *Orthogonal Polynomials*, 2004, Table 1.1, orthonormalised): with s = 2k + α + β,
+    a_k = (β² − α²)/(s(s + 2)) and b_k² = 4k(k + α)(k + β)(k + α + β)/(s²(s + 1)(s − 1)).
+    By ``numpy.linalg.eigh`` (loaded with numpy): ``scipy.special.roots_jacobi`` gives the
+    same rule to 2e-12 relative but imports scipy.linalg (0.03–0.06 s of a first outer-race
+    analysis).
+    """
+    alpha, beta = float(n), 0.0
+    k = np.arange(_JR_NODES, dtype=float)
+    s = 2.0 * k + alpha + beta
+    diag = (beta * beta - alpha * alpha) / (s * (s + 2.0))  # α + β > 0: s > 0 at k = 0
+    k, s = k[1:], s[1:]
+    off = np.sqrt(
+        4.0 * k * (k + alpha) * (k + beta) * (k + alpha + beta) / (s * s * (s + 1.0) * (s - 1.0))
+    )
+    x, v = np.linalg.eigh(np.diag(diag) + np.diag(off, 1) + np.diag(off, -1))
+    mu0 = 2.0 ** (alpha + 1.0) / (alpha + 1.0)
+    return x, mu0 * v[0] ** 2
 
 
 @lru_cache(maxsize=256)
@@ -227,7 +247,7 @@ def load_integral_jr(eps: float, n: float = 1.5) -> float:
     is (cos ψ − cos ψ_l)/(2ε) = sin((ψ_l+ψ)/2)·sin((ψ_l−ψ)/2)/ε, which vanishes like
     (ψ_l − ψ)ⁿ at the zone's edge: a Gauss–Jacobi rule with the weight (1 − x)ⁿ on
     ψ = ψ_l(1 + x)/2 integrates the rest, which is smooth, to rounding (Golub & Welsch,
-    *Math. Comp.* 23 (1969) 221–230; nodes from ``scipy.special.roots_jacobi``). The product
+    *Math. Comp.* 23 (1969) 221–230; :func:`_jacobi_rule`). The product
     form and ψ_l = 2·asin(√ε) keep small load zones free of the cancellation in 1 − cos ψ. A
     whole ring in contact (ε ≥ 1) has a smooth integrand over [0, π]: Gauss–Legendre. No
     adaptive quadrature: scipy.integrate and scipy.optimize are not imported by an analysis.
