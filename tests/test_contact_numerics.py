@@ -91,23 +91,50 @@ def test_the_load_integral_is_the_adaptive_quadrature_of_its_definition(n):
         assert load_integral_jr(0.5) == pytest.approx(0.22883, rel=2e-5)
 
 
-@pytest.mark.parametrize("n", [1.5, 10.0 / 9.0])
-def test_the_golub_welsch_rule_is_scipys_gauss_jacobi_rule(n):
-    """The load integral's rule (Golub & Welsch 1969 by numpy.linalg.eigh) against
-    scipy.special.roots_jacobi (weight (1 − x)ⁿ, 64 nodes) to 1e-12, and exact, as a 64-node
-    Gauss rule is up to degree 127, on the moments ∫(1 − x)ⁿ(1 + x)ᵐ dx = 2ⁿ⁺ᵐ⁺¹·B(n + 1, m + 1)."""
+@pytest.mark.parametrize("n", [1.5, 10.0 / 9.0, 0.0])
+def test_the_load_integrals_rule_is_the_gauss_jacobi_rule(n):
+    """The load integral's rule (Newton on P_64^(n,0)) against scipy.special.roots_jacobi
+    (weight (1 − x)ⁿ, 64 nodes; n = 0 also against numpy's Gauss–Legendre) to 1e-12, and
+    exact, as a 64-node Gauss rule is up to degree 127, on the moments
+    ∫(1 − x)ⁿ(1 + x)ᵐ dx = 2ⁿ⁺ᵐ⁺¹·B(n + 1, m + 1)."""
     from scipy.special import beta, roots_jacobi
 
     from bearingdiag.bearing.contact import _JR_NODES, _jacobi_rule
 
     x, w = _jacobi_rule(n)
-    xr, wr = roots_jacobi(_JR_NODES, n, 0.0)
-    assert np.max(np.abs(x - xr)) < 1e-12
-    assert np.max(np.abs(w - wr)) < 1e-12
-    assert np.allclose(w, wr, rtol=1e-11, atol=0.0)
+    refs = [roots_jacobi(_JR_NODES, n, 0.0)]
+    if n == 0.0:
+        refs.append(np.polynomial.legendre.leggauss(_JR_NODES))
+    for xr, wr in refs:
+        assert np.max(np.abs(x - xr)) < 1e-12
+        assert np.max(np.abs(w - wr)) < 1e-12
+        assert np.allclose(w, wr, rtol=5e-12, atol=0.0)
     for m in (0, 1, 2, 7, 30, 63, 100, 127):
         exact = 2.0 ** (n + m + 1) * beta(n + 1, m + 1)
         assert float(np.dot(w, (1.0 + x) ** m)) == pytest.approx(exact, rel=1e-13), m
+
+
+def test_the_load_integral_calls_no_lapack(monkeypatch):
+    """No eigensolver (nor any numpy.linalg routine) on the load integral's path: a LAPACK
+    call wakes OpenBLAS's thread pool, which spins a second core for 20–70 ms after it
+    (review27 finding 1; fails on the Golub–Welsch rule by numpy.linalg.eigh and on
+    numpy's leggauss, which calls eigvalsh)."""
+    from bearingdiag.bearing import contact
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("numpy.linalg called")
+
+    for name in ("eig", "eigh", "eigvals", "eigvalsh", "solve", "lstsq", "svd", "inv"):
+        monkeypatch.setattr(np.linalg, name, refuse)
+    contact._jacobi_rule.cache_clear()
+    contact.load_integral_jr.cache_clear()
+    try:
+        for n in (1.5, 10.0 / 9.0):
+            for eps in (0.05, 0.5, 1.2):
+                assert 0.0 < contact.load_integral_jr(eps, n) < 1.0
+    finally:
+        contact._jacobi_rule.cache_clear()
+        contact.load_integral_jr.cache_clear()
 
 
 def test_the_load_distribution_does_not_import_scipy_linalg():

@@ -212,31 +212,51 @@ def hertz_constants(
 _JR_NODES = 64
 
 
+def _jacobi_p(x: np.ndarray, n: float) -> tuple[np.ndarray, np.ndarray]:
+    """The Jacobi polynomial P_N^(n,0) (N = ``_JR_NODES``) and its derivative at ``x``, by the
+    three-term recurrence (Abramowitz & Stegun 22.7.1) and its derivative."""
+    a, b = float(n), 0.0
+    p0, d0 = np.ones_like(x), np.zeros_like(x)
+    p1, d1 = 0.5 * ((a + b + 2.0) * x + (a - b)), np.full_like(x, 0.5 * (a + b + 2.0))
+    for k in range(2, _JR_NODES + 1):
+        s = 2.0 * k + a + b
+        c = 2.0 * k * (k + a + b) * (s - 2.0)
+        slope = (s - 1.0) * s * (s - 2.0) / c
+        lin = slope * x + (s - 1.0) * (a * a - b * b) / c
+        back = 2.0 * (k + a - 1.0) * (k + b - 1.0) * s / c
+        p2 = lin * p1 - back * p0
+        d2 = lin * d1 + slope * p1 - back * d0
+        p0, p1, d0, d1 = p1, p2, d1, d2
+    return p1, d1
+
+
 @lru_cache(maxsize=4)
 def _jacobi_rule(n: float) -> tuple[np.ndarray, np.ndarray]:
-    """Gauss–Jacobi nodes and weights for the weight (1 − x)ⁿ on [−1, 1], ``_JR_NODES`` of them.
+    """Gauss–Jacobi nodes and weights for the weight (1 − x)ⁿ on [−1, 1], ``_JR_NODES`` of them
+    (n = 0: Gauss–Legendre), ascending.
 
-    Golub & Welsch, *Math. Comp.* 23 (1969) 221–230: the nodes are the eigenvalues of the
-    symmetric tridiagonal Jacobi matrix of the orthonormal Jacobi polynomials (α = n, β = 0),
-    the weights μ₀·v₀² from the first components of its eigenvectors, with
-    μ₀ = ∫(1 − x)ⁿ dx = 2ⁿ⁺¹/(n + 1). Recurrence coefficients in closed form (Gautschi,
-    *Orthogonal Polynomials*, 2004, Table 1.1, orthonormalised): with s = 2k + α + β,
-    a_k = (β² − α²)/(s(s + 2)) and b_k² = 4k(k + α)(k + β)(k + α + β)/(s²(s + 1)(s − 1)).
-    By ``numpy.linalg.eigh`` (loaded with numpy): ``scipy.special.roots_jacobi`` gives the
-    same rule to 2e-12 relative but imports scipy.linalg (0.03–0.06 s of a first outer-race
-    analysis).
+    The nodes are the zeros of P_N^(n,0): Newton's iteration on the polynomial by its
+    three-term recurrence (:func:`_jacobi_p`), from Szegő's asymptotic zeros
+    θ_k = (k + n/2 − 1/4)π/(N + (n + 1)/2) (*Orthogonal Polynomials*, 1975, §8.9); the
+    weights w_k = 2ⁿ⁺¹/((1 − x_k²)·P′_N(x_k)²), Abramowitz & Stegun 25.4.33 with β = 0
+    (where its Γ(N + α + 1)Γ(N + β + 1)/(Γ(N + α + β + 1)·N!) is 1). Golub & Welsch, *Math.
+    Comp.* 23 (1969) 221–230, give the same rule as the eigenvalues of the Jacobi matrix, but
+    a LAPACK eigensolver wakes OpenBLAS's thread pool, which spins a second core for
+    20–70 ms after the call (review27 finding 1), and ``scipy.special.roots_jacobi`` imports
+    scipy.linalg (0.03–0.06 s of a first outer-race analysis): elementwise numpy only.
+    Equal to roots_jacobi's rule to 1e-15 (nodes) and 3e-12 relative (weights), exact on
+    the Jacobi moments to 1e-13 (tests/test_contact_numerics.py).
     """
-    alpha, beta = float(n), 0.0
-    k = np.arange(_JR_NODES, dtype=float)
-    s = 2.0 * k + alpha + beta
-    diag = (beta * beta - alpha * alpha) / (s * (s + 2.0))  # α + β > 0: s > 0 at k = 0
-    k, s = k[1:], s[1:]
-    off = np.sqrt(
-        4.0 * k * (k + alpha) * (k + beta) * (k + alpha + beta) / (s * s * (s + 1.0) * (s - 1.0))
-    )
-    x, v = np.linalg.eigh(np.diag(diag) + np.diag(off, 1) + np.diag(off, -1))
-    mu0 = 2.0 ** (alpha + 1.0) / (alpha + 1.0)
-    return x, mu0 * v[0] ** 2
+    k = np.arange(_JR_NODES, 0, -1, dtype=float)
+    x = np.cos((k - 0.25 + 0.5 * n) * math.pi / (_JR_NODES + 0.5 * (n + 1.0)))
+    for _ in range(50):  # 3–6 steps from these starts
+        p, d = _jacobi_p(x, n)
+        step = p / d
+        x = x - step
+        if float(np.max(np.abs(step))) <= 4e-16:
+            break
+    _, d = _jacobi_p(x, n)
+    return x, 2.0 ** (n + 1.0) / ((1.0 - x * x) * d * d)
 
 
 @lru_cache(maxsize=256)
@@ -246,8 +266,8 @@ def load_integral_jr(eps: float, n: float = 1.5) -> float:
     J_r(0.5) = 0.22883 for balls (Harris & Kotzalas Ch. 7). Inside the load zone the bracket
     is (cos ψ − cos ψ_l)/(2ε) = sin((ψ_l+ψ)/2)·sin((ψ_l−ψ)/2)/ε, which vanishes like
     (ψ_l − ψ)ⁿ at the zone's edge: a Gauss–Jacobi rule with the weight (1 − x)ⁿ on
-    ψ = ψ_l(1 + x)/2 integrates the rest, which is smooth, to rounding (Golub & Welsch,
-    *Math. Comp.* 23 (1969) 221–230; :func:`_jacobi_rule`). The product
+    ψ = ψ_l(1 + x)/2 integrates the rest, which is smooth, to rounding (the rule by Newton's
+    iteration on the Jacobi polynomial, :func:`_jacobi_rule`). The product
     form and ψ_l = 2·asin(√ε) keep small load zones free of the cancellation in 1 − cos ψ. A
     whole ring in contact (ε ≥ 1) has a smooth integrand over [0, π]: Gauss–Legendre. No
     adaptive quadrature: scipy.integrate and scipy.optimize are not imported by an analysis.
@@ -255,7 +275,7 @@ def load_integral_jr(eps: float, n: float = 1.5) -> float:
     if eps <= 0:
         return 0.0
     if eps >= 1.0:
-        x, w = np.polynomial.legendre.leggauss(_JR_NODES)
+        x, w = _jacobi_rule(0.0)  # Gauss–Legendre
         psi = 0.5 * math.pi * (1.0 + x)
         v = (np.cos(psi) - (1.0 - 2.0 * eps)) / (2.0 * eps)
         return 0.5 * float(np.dot(w, v**n * np.cos(psi)))
