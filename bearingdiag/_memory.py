@@ -22,6 +22,9 @@ from typing import Any
 M_TRIM_THRESHOLD, M_MMAP_THRESHOLD = -1, -3
 #: the mmap threshold :func:`limit_heap_growth` fixes
 THRESHOLD_BYTES = 1 << 20
+#: records longer than this (samples; 21 s at 50 kHz) are analysed under
+#: :func:`limit_heap_growth` by the applications (the CLI's ``analyze``, a batch worker)
+LONG_RECORD_SAMPLES = 1 << 20
 #: the thresholds :func:`keep_freed_memory` sets
 MMAP_THRESHOLD_BYTES = 32 * 2**20
 TRIM_THRESHOLD_BYTES = 64 * 2**20
@@ -55,6 +58,22 @@ def limit_heap_growth() -> bool:
         return False
     _ALLOCATOR_SET = False
     return bool(libc.mallopt(M_MMAP_THRESHOLD, THRESHOLD_BYTES))
+
+
+def limit_heap_growth_for(n_samples: int | None) -> bool:
+    """:func:`limit_heap_growth` for a process about to analyse one record of ``n_samples``
+    samples (None: streamed block-wise) — the CLI's ``analyze``; returns True when applied.
+
+    Applied to a streamed record and to one longer than :data:`LONG_RECORD_SAMPLES`, whose
+    arrays would fragment the heap under glibc's adaptive thresholds (a 60 s, 50 kHz record
+    peaked at ~2× its live arrays); a shorter one keeps the adaptive thresholds. On the 10 s,
+    50 kHz record the 1 MiB limit cost a CLI ``analyze --json`` ~101 000 page faults and
+    0.17–0.22 s of system time against ~40 000 and 0.09–0.11 s, for a peak RSS of 1.06× the
+    floor process against 1.12× (target ≤ 1.2×; session 27, 3 alternating runs at load 3–4).
+    """
+    if n_samples is not None and n_samples <= LONG_RECORD_SAMPLES:
+        return False
+    return limit_heap_growth()
 
 
 def keep_freed_memory() -> bool:

@@ -19,8 +19,9 @@ another commit, run with ``PYTHONPATH=DIR``) alternates them with the same child
 tree, so that both see the same minutes; it prints every run and, per tree, the median and
 the worst ratio and how many runs are within 1.5×. These children call the library's
 ``analyze`` as a program embedding it does (no ``pipeline.tables_ahead()``); ``--cli`` adds,
-per run, a child whose first call is made as the CLI's ``analyze`` makes it (its heap limit
-and the raw kurtogram's tables built ahead), against the library child's warm call.
+per run, a child whose first call is made as the CLI's ``analyze`` makes it (its heap policy
+— since session 27 the 1 MiB limit only for a long or streamed record, before it for every
+record — and the raw kurtogram's tables built ahead), against the library child's warm call.
 
 A fresh machine: README's main command (``analyze sample_data/outer.wav --json``) with an
 empty severity cache, against the same with a filled one, and with the shipped cache entries
@@ -86,11 +87,15 @@ IN_PROCESS_FAULTS = """\
 import json, os, resource, sys, time
 from bearingdiag.diagnose.pipeline import analyze
 from bearingdiag.io import read
-if sys.argv[2:] == ["cli"]:  # the CLI's settings: its heap limit, the tables built ahead
-    from bearingdiag._memory import limit_heap_growth
-    from bearingdiag.diagnose.pipeline import tables_ahead  # (an older tree: this child fails)
-    limit_heap_growth(); tables_ahead()
 rec = read(sys.argv[1])
+if sys.argv[2:] == ["cli"]:  # the CLI's settings: its heap policy, the tables built ahead
+    from bearingdiag import _memory
+    from bearingdiag.diagnose.pipeline import tables_ahead  # (an older tree: this child fails)
+    if hasattr(_memory, "limit_heap_growth_for"):  # the limit for long or streamed records
+        _memory.limit_heap_growth_for(rec.n_samples)
+    else:  # before session 27 the CLI fixed it for every record
+        _memory.limit_heap_growth()
+    tables_ahead()
 def one():
     r0 = resource.getrusage(resource.RUSAGE_SELF); t0 = time.perf_counter()
     analyze(rec, "skf-6205", rpm=1797.0)
@@ -186,7 +191,7 @@ def _pairs(n: int, against: str | None, cli: bool = False) -> None:
     """``--pairs``: ``n`` fresh children of :data:`IN_PROCESS_FAULTS` (alternating with the
     tree ``against``, if given); every run, then per tree the median and worst ratio. With
     ``cli`` each run also times, in another fresh child, the first call as the CLI's
-    ``analyze`` makes it (its heap limit and ``pipeline.tables_ahead()``; the CLI analyses one
+    ``analyze`` makes it (its heap policy and ``pipeline.tables_ahead()``; the CLI analyses one
     record, so only its first call is read), against the library child's warm call."""
     import os
 
@@ -240,7 +245,7 @@ def _pairs(n: int, against: str | None, cli: bool = False) -> None:
         cli_r = sorted(r["cli_first"]["wall"] / r["warm"]["wall"] for r in rs if r.get("cli_first"))
         if cli_r:
             print(
-                f"  CLI path (limit_heap_growth + tables_ahead, first call only): median "
+                f"  CLI path (its heap policy + tables_ahead, first call only): median "
                 f"{statistics.median(cli_r):.2f}x the library's warm call, worst {cli_r[-1]:.2f}x"
             )
 

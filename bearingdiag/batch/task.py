@@ -13,6 +13,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from bearingdiag._memory import LONG_RECORD_SAMPLES as _LONG_RECORD_SAMPLES
 from bearingdiag.batch.discover import _abs
 from bearingdiag.batch.manifest import Manifest, Params
 from bearingdiag.errors import (
@@ -27,8 +28,10 @@ from bearingdiag.errors import (
 if TYPE_CHECKING:
     from bearingdiag.diagnose.context import Overrides
 
-#: Records longer than this switch their worker to bounded heap growth (21 s at 50 kHz).
-LONG_RECORD_SAMPLES = 1 << 20
+#: Records longer than this switch their worker to bounded heap growth (21 s at 50 kHz;
+#: the applications' one rule, :data:`bearingdiag._memory.LONG_RECORD_SAMPLES`).
+LONG_RECORD_SAMPLES = _LONG_RECORD_SAMPLES
+
 
 #: ``analyzer(recording, *, context, **options) -> Result``: the analysis a task runs.
 Analyzer = Callable[..., Any]

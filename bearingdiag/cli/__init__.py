@@ -86,9 +86,10 @@ def main(argv: list[str] | None = None) -> None:
         # installed distribution that the first model or option adapter would run (pydantic's
         # documented switch; a value the user set is kept)
         os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
-    from bearingdiag._memory import limit_heap_growth
+    if _command(argv) != "analyze":  # analyze decides per record (its length, streamed)
+        from bearingdiag._memory import limit_heap_growth
 
-    limit_heap_growth()
+        limit_heap_growth()
     try:
         code = app(args=argv, prog_name="bearingdiag", standalone_mode=False)
     except click_exc.NoArgsIsHelpError as exc:
@@ -108,6 +109,11 @@ def main(argv: list[str] | None = None) -> None:
     finally:
         if ending:
             _leave_to_the_os()
+
+
+def _command(argv: list[str]) -> str | None:
+    """The command word of ``argv`` (the first word that is not an option), or None."""
+    return next((a for a in argv if not a.startswith("-")), None)
 
 
 def _leave_to_the_os() -> None:
