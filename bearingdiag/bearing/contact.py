@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from bearingdiag.bearing._gauss_jacobi import gauss_jacobi
 from bearingdiag.bearing.geometry import Bearing
 from bearingdiag.errors import ParameterError
 
@@ -212,51 +213,11 @@ def hertz_constants(
 _JR_NODES = 64
 
 
-def _jacobi_p(x: np.ndarray, n: float) -> tuple[np.ndarray, np.ndarray]:
-    """The Jacobi polynomial P_N^(n,0) (N = ``_JR_NODES``) and its derivative at ``x``, by the
-    three-term recurrence (Abramowitz & Stegun 22.7.1) and its derivative."""
-    a, b = float(n), 0.0
-    p0, d0 = np.ones_like(x), np.zeros_like(x)
-    p1, d1 = 0.5 * ((a + b + 2.0) * x + (a - b)), np.full_like(x, 0.5 * (a + b + 2.0))
-    for k in range(2, _JR_NODES + 1):
-        s = 2.0 * k + a + b
-        c = 2.0 * k * (k + a + b) * (s - 2.0)
-        slope = (s - 1.0) * s * (s - 2.0) / c
-        lin = slope * x + (s - 1.0) * (a * a - b * b) / c
-        back = 2.0 * (k + a - 1.0) * (k + b - 1.0) * s / c
-        p2 = lin * p1 - back * p0
-        d2 = lin * d1 + slope * p1 - back * d0
-        p0, p1, d0, d1 = p1, p2, d1, d2
-    return p1, d1
-
-
 @lru_cache(maxsize=4)
 def _jacobi_rule(n: float) -> tuple[np.ndarray, np.ndarray]:
-    """Gauss–Jacobi nodes and weights for the weight (1 − x)ⁿ on [−1, 1], ``_JR_NODES`` of them
-    (n = 0: Gauss–Legendre), ascending.
-
-    The nodes are the zeros of P_N^(n,0): Newton's iteration on the polynomial by its
-    three-term recurrence (:func:`_jacobi_p`), from Szegő's asymptotic zeros
-    θ_k = (k + n/2 − 1/4)π/(N + (n + 1)/2) (*Orthogonal Polynomials*, 1975, §8.9); the
-    weights w_k = 2ⁿ⁺¹/((1 − x_k²)·P′_N(x_k)²), Abramowitz & Stegun 25.4.33 with β = 0
-    (where its Γ(N + α + 1)Γ(N + β + 1)/(Γ(N + α + β + 1)·N!) is 1). Golub & Welsch, *Math.
-    Comp.* 23 (1969) 221–230, give the same rule as the eigenvalues of the Jacobi matrix, but
-    a LAPACK eigensolver wakes OpenBLAS's thread pool, which spins a second core for
-    20–70 ms after the call (review27 finding 1), and ``scipy.special.roots_jacobi`` imports
-    scipy.linalg (0.03–0.06 s of a first outer-race analysis): elementwise numpy only.
-    Equal to roots_jacobi's rule to 1e-15 (nodes) and 3e-12 relative (weights), exact on
-    the Jacobi moments to 1e-13 (tests/test_contact_numerics.py).
-    """
-    k = np.arange(_JR_NODES, 0, -1, dtype=float)
-    x = np.cos((k - 0.25 + 0.5 * n) * math.pi / (_JR_NODES + 0.5 * (n + 1.0)))
-    for _ in range(50):  # 3–6 steps from these starts
-        p, d = _jacobi_p(x, n)
-        step = p / d
-        x = x - step
-        if float(np.max(np.abs(step))) <= 4e-16:
-            break
-    _, d = _jacobi_p(x, n)
-    return x, 2.0 ** (n + 1.0) / ((1.0 - x * x) * d * d)
+    """The load integral's rule: :func:`~bearingdiag.bearing._gauss_jacobi.gauss_jacobi` with
+    ``_JR_NODES`` nodes for the weight (1 − x)ⁿ (n = 0: Gauss–Legendre)."""
+    return gauss_jacobi(_JR_NODES, n)
 
 
 @lru_cache(maxsize=256)
