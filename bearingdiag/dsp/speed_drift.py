@@ -146,7 +146,8 @@ def estimate_drift(
     shaft-locked lines.
 
     The function is long for its documentation (this docstring is ~65 of its lines); the
-    reading along a speed curve is :class:`_AngleReader`, the evidence :func:`_evidence`.
+    reading along a speed curve is :class:`_AngleReader`, the evidence :func:`_evidence`, the
+    bend :func:`_bend`.
 
     Parameters
     ----------
@@ -231,23 +232,11 @@ def estimate_drift(
     best, o_line, gain = _evidence(spectra(np.array([k_d])), p0, o_ax, wins, floors)
     g_hat = 0.0
     if curved:
-        # γ at that δ; a unit of γ moves a line's phase by at most 0.0160 T of the order's
-        # periods, a unit of δ by T/8: the step in γ is larger by their ratio
-        step_g = step * 0.125 / BEND_PHASE
-        kg_half = max(1, math.ceil(4 * max_drift / step_g))
-        k_g = _best_drift(lambda kg: _conc_gamma(concentration, k_d, kg * step_g), kg_half)
-        # δ again at that γ, searched finely around the first δ
-        k_d2 = _best_drift(
-            lambda kd: concentration(kd, k_g * step_g), COARSE, center=round(k_d),
-            lo=-k_half, hi=k_half,
-        )  # fmt: skip
-        n_steps = int(n_steps * (2 * kg_half + 1))
-        ev = _evidence(spectra(np.array([k_d2]), k_g * step_g), p0, o_ax, wins, floors)
-        # the bend is kept only when it sharpens the line beyond what the sub-bin position
-        # of a line alone changes (BEND_GAIN_DB): a straight ramp stays straight
-        if 10 * math.log10(max(ev[2], 1e-300) / max(gain, 1e-300)) >= BEND_GAIN_DB:
-            k_d, g_hat = k_d2, k_g * step_g
-            best, o_line, gain = ev
+        n_steps, bent = _bend(
+            rd, k_d, k_half, step, max_drift, n_steps, gain, (p0, o_ax, wins, floors)
+        )
+        if bent is not None:
+            k_d, g_hat, (best, o_line, gain) = bent
     d_hat = k_d * step
     thr = math.log(max(n_bins, 1) * n_steps / p_fa) / math.log(2.0)
     return DriftEstimate(
@@ -260,6 +249,35 @@ def estimate_drift(
         n_steps=n_steps,
         curvature=g_hat,
     )
+
+
+def _bend(
+    rd: _AngleReader, k_d: float, k_half: int, step: float, max_drift: float, n_steps: int,
+    gain: float, ev_args: tuple,
+) -> tuple[int, tuple[float, float, tuple[float, float, float]] | None]:  # fmt: skip
+    """:func:`estimate_drift`'s bend: γ at the drift ``k_d`` (steps of ``step``), then δ
+    again near it at that γ; the number of hypotheses with the γ grid counted, and
+    ``(k_d, γ, evidence)`` when the bend sharpens the line by ``BEND_GAIN_DB`` over
+    ``gain`` (the straight ramp's), else None. ``ev_args``: :func:`_evidence`'s other
+    arguments (the constant-speed spectrum, the order axis, the windows and floors)."""
+    concentration = rd.concentration
+    # γ at that δ; a unit of γ moves a line's phase by at most 0.0160 T of the order's
+    # periods, a unit of δ by T/8: the step in γ is larger by their ratio
+    step_g = step * 0.125 / BEND_PHASE
+    kg_half = max(1, math.ceil(4 * max_drift / step_g))
+    k_g = _best_drift(lambda kg: _conc_gamma(concentration, k_d, kg * step_g), kg_half)
+    # δ again at that γ, searched finely around the first δ
+    k_d2 = _best_drift(
+        lambda kd: concentration(kd, k_g * step_g), COARSE, center=round(k_d),
+        lo=-k_half, hi=k_half,
+    )  # fmt: skip
+    n_steps = int(n_steps * (2 * kg_half + 1))
+    ev = _evidence(rd.spectra(np.array([k_d2]), k_g * step_g), *ev_args)
+    # the bend is kept only when it sharpens the line beyond what the sub-bin position
+    # of a line alone changes (BEND_GAIN_DB): a straight ramp stays straight
+    if 10 * math.log10(max(ev[2], 1e-300) / max(gain, 1e-300)) >= BEND_GAIN_DB:
+        return n_steps, (k_d2, k_g * step_g, ev)
+    return n_steps, None
 
 
 class _AngleReader:

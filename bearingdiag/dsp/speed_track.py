@@ -32,6 +32,12 @@ class _Given:
     df: float
     shaft: np.ndarray
 
+    @classmethod
+    def of(cls, rpm_given: float, ords: np.ndarray, pks: list[np.ndarray], df: float) -> _Given:
+        """From the given speed (rpm, validated), the comb's orders and the prominences."""
+        shaft = ords[np.isclose(ords, np.rint(ords))]
+        return cls(V.positive(rpm_given, "rpm_given"), np.maximum.reduce(pks), df, shaft)
+
 
 def _decimate_for(x: np.ndarray, fs: float, f_top: float) -> tuple[np.ndarray, float]:
     """Low-pass and decimate so that ``f_top`` stays below 0.2 of the new rate (so that the
@@ -91,6 +97,21 @@ def _track_inputs(x, fs, orders, rpm_range):
             f"order {ords.max():g} at {r_hi:g} rpm lies above fs/2 = {fs / 2:g} Hz"
         )
     return x, fs, ords, f_lo, f_hi, f_top
+
+
+def _scored(x, fs, orders, rpm_range, frame_s, envelope):
+    """Notes 1, 2 and 5 of :func:`track_speed` on its validated inputs: (orders, lowest speed
+    (Hz), frame (s; default 8 cycles of the slowest speed within 0.25–0.5 s and at most 1/8
+    of the record), decimated record and its rate, its envelope or None, :func:`_comb_score`)."""
+    x, fs, ords, f_lo, f_hi, f_top = _track_inputs(x, fs, orders, rpm_range)
+    dur = x.size / fs
+    if frame_s is None:
+        frame_s = min(0.5, max(0.25, 8.0 / (f_lo * float(ords.min()))), dur / 8)
+    frame_s = V.positive(frame_s, "frame_s")
+    xd, fsd = _decimate_for(x - np.mean(x), fs, f_top)
+    ed = high_band_envelope(x, fs, xd.size, f_top) if envelope else None
+    comb = _comb_score(xd, fsd, frame_s, dur, ords, f_lo, f_hi, ed)
+    return ords, f_lo, frame_s, xd, fsd, ed, comb
 
 
 def _comb_score(
@@ -378,26 +399,26 @@ def track_speed(
     Q. Leclère, J. Antoni et al., MSSP 129 (2019) 407-436 (review of tacholess IFE);
     S. Schmidt, P.S. Heyns, J.P. de Villiers, MSSP 100 (2018) 630-646; physics.md §4.7.
     """
-    x, fs, ords, f_lo, f_hi, f_top = _track_inputs(x, fs, orders, rpm_range)
-    dur = x.size / fs
-    if frame_s is None:
-        frame_s = min(0.5, max(0.25, 8.0 / (f_lo * float(ords.min()))), dur / 8)
-    frame_s = V.positive(frame_s, "frame_s")
-    xd, fsd = _decimate_for(x - np.mean(x), fs, f_top)
-    ed = high_band_envelope(x, fs, xd.size, f_top) if envelope else None
-    t_fr, grid, score, slip_free, hop, pks, df = _comb_score(
-        xd, fsd, frame_s, dur, ords, f_lo, f_hi, ed
-    )
-    given = None
-    if rpm_given is not None:
-        shaft = ords[np.isclose(ords, np.rint(ords))]
-        given = _Given(V.positive(rpm_given, "rpm_given"), np.maximum.reduce(pks), df, shaft)
+    ords, f_lo, frame_s, xd, fsd, ed, comb = _scored(x, fs, orders, rpm_range, frame_s, envelope)
+    t_fr, grid, score, slip_free, hop, pks, df = comb
+    given = None if rpm_given is None else _Given.of(rpm_given, ords, pks, df)
     curve = _ridge_curve(t_fr, grid, score, slip_free, hop / fsd, max_rate_per_s, f_lo, given=given)
     note = f"tacholess ridge, orders {', '.join(f'{o:g}' for o in ords)}, {frame_s:.3g} s frames"
     curve = replace(curve, method=note + curve.method)
     if curve.lost.all() or not refine:
         return curve
     signals = [xd] if ed is None else [xd, ed]
+    ridge = (t_fr, grid, score, hop / fsd, max_rate_per_s, f_lo, given)
+    return _refine_and_confirm(signals, fsd, curve, ords, (pks, df), ridge, note)
+
+
+def _refine_and_confirm(signals, fsd, curve, ords, peaks, ridge, note) -> SpeedCurve:
+    """Notes 4, 7 and 8 of :func:`track_speed`: the ridge's ``curve`` refined by phase (two
+    passes), followed again on the comb of the lines the record shows along it (``peaks``:
+    the frames' peak prominences and their bin width; ``ridge``: the first ridge's frame
+    times, speed grid, score, step, rate limit, lowest speed and given speed) and refined
+    again, then confirmed by coherent windows; ``note`` begins the curve's method."""
+    t_fr, grid, score, dt, max_rate_per_s, f_lo, given = ridge
     for _ in range(2):
         curve = refine_phase(signals, fsd, curve, ords) or curve
     # Notes 7: the comb of the lines the record shows along the refined curve
@@ -405,9 +426,9 @@ def track_speed(
 
     kept = orders_shown(signals, fsd, curve, ords)
     if kept is not None:
-        score2, slip2 = selected_score(pks, df, grid, kept)
+        score2, slip2 = selected_score(*peaks, grid, kept)
         second = _ridge_curve(
-            t_fr, grid, score2, slip2, hop / fsd, max_rate_per_s, f_lo, judge=score, given=given
+            t_fr, grid, score2, slip2, dt, max_rate_per_s, f_lo, judge=score, given=given
         )
         if not second.lost.all():
             shown = "; ".join(
