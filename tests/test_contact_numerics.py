@@ -114,6 +114,19 @@ def test_the_load_integrals_rule_is_the_gauss_jacobi_rule(n):
         assert float(np.dot(w, (1.0 + x) ** m)) == pytest.approx(exact, rel=1e-13), m
 
 
+def test_a_gauss_jacobi_rule_that_lost_a_node_is_refused():
+    """Szegő's starts hold for the exponents used (0, 10/9, 3/2; every α ≤ 4 here) but at
+    α = 5 two of them converge to one zero (review27): refused, not a silent wrong J_r."""
+    from bearingdiag.bearing._gauss_jacobi import gauss_jacobi
+
+    for alpha in (0.0, 0.5, 2.0, 3.0, 4.0):
+        x, w = gauss_jacobi(64, alpha)
+        assert np.unique(x).size == 64
+        assert float(np.sum(w)) == pytest.approx(2.0 ** (alpha + 1) / (alpha + 1), rel=1e-12)
+    with pytest.raises(ValueError, match="did not converge"):
+        gauss_jacobi(64, 5.0)
+
+
 def test_the_load_integral_calls_no_lapack(monkeypatch):
     """No eigensolver (nor any numpy.linalg routine) on the load integral's path: a LAPACK
     call wakes OpenBLAS's thread pool, which spins a second core for 20–70 ms after it

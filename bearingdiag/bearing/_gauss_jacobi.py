@@ -66,12 +66,17 @@ def gauss_jacobi(n_nodes: int, alpha: float) -> tuple[np.ndarray, np.ndarray]:
     n_nodes : int
         N ≥ 2.
     alpha : float
-        The weight's exponent, 0 ≤ α ≤ 3 (tested range).
+        The weight's exponent, 0 ≤ α ≤ 4 (tested range).
 
     Returns
     -------
     tuple of numpy.ndarray
         Nodes and weights.
+
+    Raises
+    ------
+    ValueError
+        When the iteration lost a node (seen for α = 5 with 64 nodes, outside the range).
     """
     k = np.arange(n_nodes, 0, -1, dtype=float)
     x = np.cos((k - 0.25 + 0.5 * alpha) * math.pi / (n_nodes + 0.5 * (alpha + 1.0)))
@@ -82,7 +87,16 @@ def gauss_jacobi(n_nodes: int, alpha: float) -> tuple[np.ndarray, np.ndarray]:
         if float(np.max(np.abs(step))) <= 4e-16:
             break
     _, d = jacobi_p(x, n_nodes, alpha)
-    return x, 2.0 ** (alpha + 1.0) / ((1.0 - x * x) * d * d)
+    w = 2.0 ** (alpha + 1.0) / ((1.0 - x * x) * d * d)
+    # the starts are Szegő's first-order zeros: far outside the tested range two of them can
+    # converge to one zero (α = 5: 63 distinct nodes, review27); refuse a rule that lost one
+    # (distinct ascending nodes, weights summing to ∫(1 − x)^α dx = 2^(α+1)/(α + 1))
+    if not (
+        np.all(np.diff(x) > 0)
+        and abs(float(np.sum(w)) * (alpha + 1.0) / 2.0 ** (alpha + 1.0) - 1.0) < 1e-10
+    ):
+        raise ValueError(f"Gauss-Jacobi rule for alpha = {alpha:g} did not converge")  # internal
+    return x, w
 
 
 __all__ = ["gauss_jacobi", "jacobi_p"]
