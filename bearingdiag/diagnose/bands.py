@@ -75,6 +75,7 @@ def candidate_bands(
     *,
     spec: np.ndarray | None = None,
     families: list[Any] | None = None,
+    gate: bool = False,
 ) -> tuple[dict[str, Band], Any, float, float]:
     """The candidate envelope bands of a record and their squared envelope spectra.
 
@@ -94,6 +95,8 @@ def candidate_bands(
     families : list of FamilySpec, optional
         The fault families the ``targeted`` band is chosen for
         (:func:`~bearingdiag.diagnose.detect.family_specs`); without them it is not computed.
+    gate : bool
+        Gate transients out of the ``targeted`` band (:mod:`bearingdiag.dsp.transients`).
 
     Returns
     -------
@@ -130,7 +133,7 @@ def candidate_bands(
     # kurtogram band is computed here; this thread, done with it, takes the side pieces not
     # started yet, the last queued first (diagnose/_threads.py's Either). The same code on the
     # same inputs wherever a piece runs, so the same values (issue 16)
-    side_args = (spec, n, fs, f_max, shaft_hz, alpha_max, f_lo, f_lo_cpw, opts, families)
+    side_args = (spec, n, fs, f_max, shaft_hz, alpha_max, f_lo, f_lo_cpw, opts, families, gate)
     white = _shared_white(spec) if {"kurtogram-cpw", "cpw"} & set(opts.bands) else None
     w_input = (Once(lambda: _whitened_input(white.get(), n, fs, f_lo_cpw, opts))
                if "kurtogram-cpw" in opts.bands else None)  # fmt: skip
@@ -252,6 +255,7 @@ def _side_band(
     f_lo_cpw: float,
     opts: AnalysisConfig,
     families: list[Any] | None = None,
+    gate: bool = False,
     w_input: Once | None = None,
 ) -> tuple[Band | None, Any]:
     """A band of :func:`candidate_bands` but the raw one (``kurtogram-cpw``, ``cpw``,
@@ -265,7 +269,7 @@ def _side_band(
     if name == "cpw":
         return _cpw_band(spec, n, fs, f_lo_cpw, alpha_max, white=white.get()), None
     if name == "targeted" and families:
-        return targeted_band(spec, n, fs, families, f_lo, alpha_max, shaft_hz, opts), None
+        return targeted_band(spec, n, fs, families, f_lo, alpha_max, shaft_hz, opts, gate), None
     if name == "kurtogram-low":
         return low_kurtogram_band(spec, n, fs, f_max, shaft_hz, alpha_max, f_lo, opts), None
     return None, None
@@ -280,6 +284,7 @@ def targeted_band(
     alpha_max_hz: float,
     shaft_hz: float,
     opts: AnalysisConfig,
+    gate: bool = False,
 ) -> Band | None:
     """The cell of the raw kurtogram's tree (above the floor ``f_lo``) whose SES holds the most
     significant series of one of ``families``, and its SES over the whole record
@@ -293,12 +298,12 @@ def targeted_band(
 
     pick = select_cell(
         spec, n, fs, families, f_lo_hz=f_lo, alpha_max_hz=alpha_max_hz, shaft_hz=shaft_hz,
-        shaft_unc_hz=0.003 * shaft_hz, cfg=opts.detection,
+        shaft_unc_hz=0.003 * shaft_hz, cfg=opts.detection, gate=gate,
     )  # fmt: skip
     if pick is None:
         return None
     (lo, hi), m, _fam, _lp = pick
-    ses = ses_from_rfft(spec, n, fs, (lo, hi), alpha_max_hz=alpha_max_hz)
+    ses = ses_from_rfft(spec, n, fs, (lo, hi), alpha_max_hz=alpha_max_hz, gate=gate)
     return _band_of_ses("targeted", ses, lo, hi, n, fs, multiplicity=m)
 
 

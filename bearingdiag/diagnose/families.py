@@ -88,9 +88,12 @@ def band_stage(
             bdf_hz=float(fault_hz.bdf_hz), ftf_hz=float(fault_hz.ftf_hz), shaft_hz=shaft_hz,
             test_cage=False,
         )  # fmt: skip
+    # the targeted band gated where its SES is what is read (diagnose/bands.py, methods.md §4
+    # item 6: the order-domain and block-averaged readings are not gated)
     bands, kg, f_lo, alpha_max = candidate_bands(
-        x, fs, f_max_hz, shaft_hz, opts, spec=spec, families=fams
-    )
+        x, fs, f_max_hz, shaft_hz, opts, spec=spec, families=fams,
+        gate=not in_orders and ses_average is None,
+    )  # fmt: skip
     if ses_average is not None and not in_orders:  # a long record: SES averaged over blocks
         # the low band keeps this block's SES: the block average is taken on the raw spectra,
         # which still hold the shaft-synchronous lines its SES must be without

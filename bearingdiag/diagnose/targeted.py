@@ -36,7 +36,13 @@ MIN_WIDTH_FACTOR = 2.0
 
 
 def _tree_ses(
-    spec: np.ndarray, n: int, fs: float, f_lo_hz: float, n_alpha: int, min_width_hz: float
+    spec: np.ndarray,
+    n: int,
+    fs: float,
+    f_lo_hz: float,
+    n_alpha: int,
+    min_width_hz: float,
+    gate: bool = False,
 ) -> tuple[list[tuple[float, float]], np.ndarray]:
     """The eligible cells of the fast kurtogram's tree at least ``min_width_hz`` wide and
     their |SES| up to bin ``n_alpha``, as ``(edges in Hz, amplitudes (cells × n_alpha))``.
@@ -59,7 +65,7 @@ def _tree_ses(
         nb = base * 2 ** (k if base == 1 else k - 1)
         if half / nb < min_width_hz:
             continue
-        c = _cell_ses(spec, n, fs, f_lo_hz, nb, n_alpha)
+        c = _cell_ses(spec, n, fs, f_lo_hz, nb, n_alpha, gate)
         while nb >= (2 if base == 1 else 3):
             bw = half / nb
             rows = [
@@ -78,7 +84,7 @@ def _tree_ses(
 
 
 def _cell_ses(
-    spec: np.ndarray, n: int, fs: float, f_lo_hz: float, nb: int, n_alpha: int
+    spec: np.ndarray, n: int, fs: float, f_lo_hz: float, nb: int, n_alpha: int, gate: bool = False
 ) -> np.ndarray:
     """Complex SES, bins 0…``n_alpha`` − 1, of each of the ``nb`` equal cells of [0, fs/2]
     (the part below ``f_lo_hz`` zeroed; cells wholly below it are zero): the FFT band method,
@@ -86,6 +92,7 @@ def _cell_ses(
     import scipy.fft as sfft
 
     from bearingdiag.dsp._fft import fast_len
+    from bearingdiag.dsp.transients import GATE_WINDOW_CYCLES, gate_transients
 
     df = fs / n
     n_half = spec.size - 1
@@ -105,6 +112,9 @@ def _cell_ses(
     e = z.real**2
     e += z.imag**2
     del z
+    if gate:  # isolated transients gated out as in the band's own SES (windows of 4/α_max:
+        # n_alpha ≈ α_max·T bins over m samples per T)
+        gate_transients(e, round(GATE_WINDOW_CYCLES * m / n_alpha))
     e -= e.mean(axis=-1, keepdims=True)
     out = np.zeros((nb, n_alpha), dtype=np.complex64)
     out[live] = sfft.rfft(e, axis=-1)[:, :n_alpha]
@@ -280,6 +290,7 @@ def select_cell(
     shaft_hz: float,
     shaft_unc_hz: float,
     cfg: Any,
+    gate: bool = False,
 ) -> tuple[tuple[float, float], int, str, float] | None:
     """The cell of the kurtogram's tree whose squared envelope spectrum holds the most
     significant series of any family in ``specs``.
@@ -303,7 +314,7 @@ def select_cell(
     n_alpha = min(int(alpha_max_hz / res) + 2, n // 2)
     if n_alpha < 64:
         return None
-    edges, amp = _tree_ses(spec, n, fs, f_lo_hz, n_alpha, MIN_WIDTH_FACTOR * alpha_max_hz)
+    edges, amp = _tree_ses(spec, n, fs, f_lo_hz, n_alpha, MIN_WIDTH_FACTOR * alpha_max_hz, gate)
     if not edges:
         return None
     view = SESView(np.arange(n_alpha) * res, np.zeros(n_alpha), res)

@@ -1,0 +1,129 @@
+"""The transient gate on the squared envelope (issue 14: faults missed under random impacts;
+methods.md §4 item 6, ``dsp.envelope.gate_transients``).
+
+Poisson impacts — a rail joint, a switch, a knock — are few, large and not periodic: their
+squared envelope's shot noise raises the SES floor under every fault line, in every band. A
+fault's bursts recur once per fault period, so in windows shorter than that period they stand
+in a large share of the windows; a window whose peak exceeds 4× the 90 % quantile of the window
+peaks (twice it in amplitude) is no burst of a periodic train and is gated out."""
+
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from bearingdiag.bearing.geometry import load_bearing
+from bearingdiag.diagnose.pipeline import analyze
+from bearingdiag.dsp.transients import gate_transients
+from bearingdiag.io import Recording
+
+
+def _band_noise(rng: np.random.Generator, n: int) -> np.ndarray:
+    return (rng.standard_normal(n) + 1j * rng.standard_normal(n)) / math.sqrt(2.0)
+
+
+def test_gaussian_noise_is_left_as_it_is():
+    """A band of Gaussian noise has an exponential squared envelope: a window's peak of w
+    samples lies near ln w, its 90 % quantile ≈ ln w + 2.25, and 4× that is exceeded with
+    probability ~e^-21 per sample — the gate practically never acts on a record without
+    transients, so every healthy record's SES stays as it was."""
+    for seed in range(20):
+        e = np.abs(_band_noise(np.random.default_rng(seed), 40_000)) ** 2
+        before = e.copy()
+        assert gate_transients(e, 20) == 0
+        np.testing.assert_array_equal(e, before)
+
+
+def _train_with_impacts(n_impacts: int, seed: int = 0):
+    """A band's complex envelope: a burst train at 97 Hz (fs_env 4 kHz, 10 s; load-zone
+    modulation at 9 Hz, ±25 % random amplitudes) in noise, plus ``n_impacts`` Poisson
+    impacts 3–4× a burst's amplitude that ring 8× longer (another, lightly damped mode)."""
+    rng = np.random.default_rng(seed)
+    fs, dur, f0 = 4000.0, 10.0, 97.0
+    n = round(fs * dur)
+    t = np.arange(n) / fs
+    z = 0.3 * _band_noise(rng, n)
+    tk = np.arange(0.0, dur, 1.0 / f0)
+    q = 0.6 + 0.4 * np.cos(2 * math.pi * 9.0 * tk)
+    amp = q * (1.0 + 0.25 * rng.standard_normal(tk.size))
+    for tau, a, decay in [(tk, amp, 1.5e-3)] + [
+        (np.array([ti]), np.array([rng.uniform(3.0, 4.0)]), 12e-3)
+        for ti in rng.uniform(0.5, dur - 0.5, n_impacts)
+    ]:
+        for ti, ai in zip(tau, a, strict=True):
+            i = int(ti * fs)
+            m = min(n - i, int(8 * decay * fs))
+            z[i : i + m] += ai * np.exp(-t[:m] / decay) * np.exp(1j * rng.uniform(0, 2 * math.pi))
+    return np.abs(z) ** 2, fs, f0
+
+
+def _line_over_floor(e: np.ndarray, fs: float, f0: float) -> float:
+    amp = np.abs(np.fft.rfft(e - e.mean()))
+    df = fs / e.size
+    k = round(f0 / df)
+    floor = np.median(np.r_[amp[k - 60 : k - 3], amp[k + 4 : k + 61]])
+    return float(amp[k - 2 : k + 3].max() / floor)
+
+
+def test_isolated_impacts_are_gated_and_the_periodic_train_is_kept():
+    """The gate removes the impacts' windows (and their ringing) and hardly any of the
+    train's: the SES line at the train's rate stands higher over its floor than before, and
+    a record of the train alone is not touched (its load-zone modulation and random
+    amplitudes stay below twice its top decile)."""
+    e, fs, f0 = _train_with_impacts(30)
+    before = _line_over_floor(e, fs, f0)
+    w = round(4000.0 / (1.2 * f0))  # shorter than the fault period, as 4/α_max is
+    gated = gate_transients(e, w)
+    assert 30 <= gated <= 30 * 6  # each impact: its window and its ringing
+    after = _line_over_floor(e, fs, f0)
+    assert after > 2.0 * before, (before, after)
+    clean, fs, f0 = _train_with_impacts(0)
+    assert gate_transients(clean, w) == 0
+
+
+def _phenom_ball_with_impacts(fault: str) -> tuple[Recording, float]:
+    """The independent model (``benchmarks/_phenom.py``, development seed 2 of the quick
+    design, not the checked seed 0): an NSK 7314B ball fault at +10 dB, 1337 rpm, 12 kHz,
+    3.9 s, with Poisson impacts (1–4× a fault impact); ``fault`` "none" is its healthy twin
+    (the same speed, structure, impacts and noise)."""
+    from dataclasses import replace
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    import _phenom as ph
+
+    p = ph.Params(
+        bearing="nsk-7314b", fault="ball", rpm_mean=1336.7952255873788, fs=12000.0,
+        duration_s=3.87, snr_db=10.0, interference="impacts", drift=-0.02867570731410253,
+        drift_shape="linear", mean_slip=0.006222833154757256, jitter=0.019251957513033026,
+        resonances_hz=(2005.390938728626, 2034.222629604834),
+        damping=(0.08599541140405356, 0.024786369698287222),
+        resonance_gains=(1.0, 0.6553885243559805), load_eps=0.3549816133134574,
+        amp_cv=0.26001094489266674, inner_hit_ratio=0.6345933788113801,
+        interference_db=6.618976647387893, seed=1682628912,
+    )  # fmt: skip
+    rec = ph.generate(replace(p, fault=fault))
+    return Recording(x=rec.x, fs=rec.fs, unit="m/s^2", source=f"phenom {fault}"), rec.truth[
+        "rpm_mean"
+    ]
+
+
+def test_a_ball_fault_at_plus_10_db_under_poisson_impacts_is_found():
+    """Model truth: a ball fault at +10 dB. The impacts take every kurtosis-chosen band and
+    their shot noise hides the 2·BSF series in every cell of the tree; with them gated out
+    the targeted band holds it (main 7c654f1: "none")."""
+    rec, rpm = _phenom_ball_with_impacts("ball")
+    res = analyze(rec, load_bearing("nsk-7314b"), rpm=rpm, keep_artifacts=False)
+    assert res.diagnosis.fault == "ball", (res.diagnosis.fault, res.band.method)
+
+
+@pytest.mark.parametrize("fault", ["none"])
+def test_its_healthy_twin_stays_healthy(fault):
+    """Model truth: no defect (the same record without the ball fault): the gate finds no
+    periodic series under the impacts, and nothing is called."""
+    rec, rpm = _phenom_ball_with_impacts(fault)
+    res = analyze(rec, load_bearing("nsk-7314b"), rpm=rpm, keep_artifacts=False)
+    assert res.diagnosis.fault == "none"
