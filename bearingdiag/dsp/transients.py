@@ -75,8 +75,13 @@ def gate_transients(
     nw = rows.shape[1] // w if w >= 1 else 0
     if nw < GATE_MIN_WINDOWS:
         return 0
-    pk = rows[:, : nw * w].reshape(rows.shape[0], nw, w).max(axis=2)
-    ref = np.quantile(pk, quantile, axis=1)
+    # each window's peak: w passes of a strided maximum (the same values as a reshape's max
+    # over its short last axis, which numpy reduces several times slower)
+    whole = rows[:, : nw * w]
+    pk = whole[:, 0::w].copy()
+    for k in range(1, w):
+        np.maximum(pk, whole[:, k::w], out=pk)
+    ref = _quantile_rows(pk, quantile)
     hit = pk > factor * ref[:, None]
     gated = 0
     for r in np.flatnonzero(hit.any(axis=1)):
@@ -89,6 +94,20 @@ def gate_transients(
         row[mask] = float(np.mean(row[~mask], dtype=np.float64))
         gated += len(spans)
     return gated
+
+
+def _quantile_rows(pk: np.ndarray, q: float) -> np.ndarray:
+    """``numpy.quantile(pk, q, axis=1)`` (its default linear method and its interpolation
+    formula) from a partial sort: the same values at ~1/15 of the time on 10⁴ windows."""
+    m = pk.shape[1]
+    pos = q * (m - 1)
+    lo = int(np.floor(pos))
+    hi = min(lo + 1, m - 1)
+    part = np.partition(pk, (lo, hi), axis=1)
+    a, b = part[:, lo], part[:, hi]
+    t = np.asarray(pos - lo, dtype=pk.dtype)
+    d = b - a
+    return b - d * (1.0 - t) if t >= 0.5 else a + d * t
 
 
 def _transient_span(row: np.ndarray, peak: int, w: int, level: float) -> tuple[int, int]:
