@@ -38,6 +38,40 @@ def test_gaussian_noise_is_left_as_it_is():
         np.testing.assert_array_equal(e, before)
 
 
+def test_the_band_filters_burst_at_the_record_ends_is_gated_too():
+    """The FFT band method filters circularly: where a record's two ends do not meet (here a
+    drift of 40 noise σ over 4 s), the step between its last and first sample rings the band
+    at both ends — a transient too, and no bearing's. The gate takes it (at the record's
+    ends, nowhere else); the same noise whose ends meet is left as it is."""
+    import scipy.fft as sfft
+
+    import bearingdiag.dsp.transients as tr
+    from bearingdiag.dsp.envelope import _analytic_band_from_rfft, _squared_envelope
+
+    fs, n = 12_000.0, 48_000
+    noise = np.random.default_rng(3).standard_normal(n)
+    spans: list[tuple[int, int]] = []
+    orig = tr._transient_span
+
+    def spy(row, peak, w, level):
+        spans.append(orig(row, peak, w, level))
+        return spans[-1]
+
+    for drift, expect in ((40.0, True), (0.0, False)):
+        x = noise + np.linspace(0.0, drift, n)
+        z, fs_z, _ = _analytic_band_from_rfft(sfft.rfft(x - x.mean()), n, fs, (3000, 4500), True)
+        e = _squared_envelope(z)
+        w = round(4 * fs_z / 400.0)  # α_max = 400 Hz
+        spans.clear()
+        tr._transient_span = spy
+        try:
+            gated = gate_transients(e, w)
+        finally:
+            tr._transient_span = orig
+        assert (gated > 0) == expect
+        assert all(a < w or b > e.size - w for a, b in spans), spans
+
+
 def _train_with_impacts(n_impacts: int, seed: int = 0):
     """A band's complex envelope: a burst train at 97 Hz (fs_env 4 kHz, 10 s; load-zone
     modulation at 9 Hz, ±25 % random amplitudes) in noise, plus ``n_impacts`` Poisson

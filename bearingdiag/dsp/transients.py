@@ -47,7 +47,10 @@ def gate_transients(
     samples. The transients' shot noise, which raises the squared envelope spectrum's floor
     under every line, goes; a periodic train loses the gated share of its windows.
     Gaussian noise's squared envelope (exponential) practically never reaches 4× its 90 %
-    window-peak level, so a record without transients is left as it is.
+    window-peak level, so stationary noise is left as it is. The gate also takes the burst
+    the FFT band method makes at a record's two ends where they do not meet (the band filter
+    is circular: the step from the last sample to the first rings the band at both ends), in
+    most real records — a transient too, and no bearing's.
 
     Parameters
     ----------
