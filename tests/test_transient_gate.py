@@ -161,3 +161,49 @@ def test_its_healthy_twin_stays_healthy(fault):
     rec, rpm = _phenom_ball_with_impacts(fault)
     res = analyze(rec, load_bearing("nsk-7314b"), rpm=rpm, keep_artifacts=False)
     assert res.diagnosis.fault == "none"
+
+
+def test_a_healthy_loaded_bearing_behind_impacts_stays_healthy():
+    """Review26 finding 5: a healthy loaded bearing's varying compliance (VC) makes a BPFO comb,
+    and Poisson impacts hide it as they hide a spall's. Gating them out of the targeted band
+    unmasks it there, at 12 kHz in a cell whose carriers above span less than an octave
+    (nothing for the carrier veto or the load-zone rule to test): the gate on every family
+    called this record "outer" at 1.00. The outer race — the family a healthy bearing's
+    vibration mimics on any record (``targeted.mimicked_families``) — is rated and read as the
+    record is, and tested on that same reading, so the record stays "none". The independent
+    model (``benchmarks/_phenom.py``): an NSK 7314B, healthy, VC at −5.7 dB re the shaft line
+    with clearance (ε 0.35), 1641 rpm, 12 kHz, 4 s, +10 dB, impacts 2.3 dB — the configuration
+    of finding 5's record with draws of its own (seed 1, not the healthy-VC design's)."""
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    import _phenom as ph
+
+    p = ph.Params(
+        bearing="nsk-7314b", fault="none", rpm_mean=1641.493557906218, fs=12000.0,
+        duration_s=4.0, snr_db=10.0, interference="impacts", drift=0.0, drift_shape="cosine",
+        mean_slip=0.006345984446230152, jitter=0.01911848874151283,
+        resonances_hz=(3450.6482583893676,), damping=(0.07661638566909691,),
+        resonance_gains=(1.0,), load_eps=0.3234362520718954, amp_cv=0.17626561255842704,
+        inner_hit_ratio=0.5986929896569833, interference_db=2.3325070729398147, seed=1,
+        vc_db=-5.724620432023649, vc_eps=0.3529015089774373, vc_rolloff=0.5,
+    )  # fmt: skip
+    rec = ph.generate(p)
+    res = analyze(
+        Recording(x=rec.x, fs=rec.fs, unit="m/s^2", source="x"),
+        load_bearing(p.bearing),
+        rpm=rec.truth["rpm_mean"],
+    )
+    assert res.diagnosis.fault == "none", (res.diagnosis, res.band.method)
+
+
+def test_the_outer_race_is_rated_on_the_record_and_the_others_through_the_gate():
+    """The one decision of which families read the gate (``targeted.reads_gated``): not the
+    outer race (a healthy bearing's VC repeats at BPFO under any fixed load), the ball (no
+    healthy mechanism repeats at 2·BSF) and the inner race through it; under a rotating load
+    the inner race is among the families the VC tests gate and the band chain reads it
+    without the gate."""
+    from bearingdiag.diagnose.targeted import mimicked_families, reads_gated
+
+    assert not reads_gated("outer")
+    assert reads_gated("ball") and reads_gated("inner")
+    assert mimicked_families(False) == ("outer",)
+    assert set(mimicked_families(True)) == {"outer", "inner"}

@@ -25,6 +25,7 @@ from bearingdiag.diagnose.random_part import (  # noqa: F401 (re-exported)
     remove_discrete_lines,
     whiten,
 )
+from bearingdiag.diagnose.targeted import targeted_band
 from bearingdiag.dsp.whitening import without_shaft_lines
 from bearingdiag.errors import ParameterError
 
@@ -52,6 +53,9 @@ class Band:
     #: the band is the best of this many cells by its families' own evidence (the targeted
     #: band, :mod:`~bearingdiag.diagnose.targeted`): its p-values are multiplied by it
     multiplicity: int = 1
+    #: the targeted band's SES has isolated transients gated out: its exact edges, where the
+    #: families a healthy bearing's vibration mimics are read without (targeted.reads_gated)
+    gated_cell_hz: tuple[float, float] | None = None
 
     @property
     def z(self) -> float:
@@ -273,38 +277,6 @@ def _side_band(
     if name == "kurtogram-low":
         return low_kurtogram_band(spec, n, fs, f_max, shaft_hz, alpha_max, f_lo, opts), None
     return None, None
-
-
-def targeted_band(
-    spec: np.ndarray,
-    n: int,
-    fs: float,
-    families: list[Any],
-    f_lo: float,
-    alpha_max_hz: float,
-    shaft_hz: float,
-    opts: AnalysisConfig,
-    gate: bool = False,
-) -> Band | None:
-    """The cell of the raw kurtogram's tree (above the floor ``f_lo``) whose SES holds the most
-    significant series of one of ``families``, and its SES over the whole record
-    (:func:`~bearingdiag.diagnose.targeted.select_cell`; Smith et al. 2019's targeted
-    selectors). ``Band.multiplicity`` is the number of cells the choice was made among. Its
-    impulsiveness is the band's complex-envelope kurtosis against the Gaussian null of one
-    band (σ = 2/√N, N = bandwidth × duration): the band is not chosen for its kurtosis, so
-    no maximum over cells enters that null. None when no cell is eligible."""
-    from bearingdiag.diagnose.targeted import select_cell
-    from bearingdiag.dsp.envelope import ses_from_rfft
-
-    pick = select_cell(
-        spec, n, fs, families, f_lo_hz=f_lo, alpha_max_hz=alpha_max_hz, shaft_hz=shaft_hz,
-        shaft_unc_hz=0.003 * shaft_hz, cfg=opts.detection, gate=gate,
-    )  # fmt: skip
-    if pick is None:
-        return None
-    (lo, hi), m, _fam, _lp = pick
-    ses = ses_from_rfft(spec, n, fs, (lo, hi), alpha_max_hz=alpha_max_hz, gate=gate)
-    return _band_of_ses("targeted", ses, lo, hi, n, fs, multiplicity=m)
 
 
 def _raw_kurtogram_input(

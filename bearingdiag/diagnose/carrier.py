@@ -151,11 +151,7 @@ def upper_band_ses(
     from bearingdiag.diagnose.bands import whiten
     from bearingdiag.dsp.envelope import ses_from_rfft
 
-    # isolated transients gated out, as in the targeted band whose series this test vetoes
-    # (they ring the carriers above too: methods.md §4 item 6)
-    ses = ses_from_rfft(
-        whiten(spec_rfft), n, fs, upper, alpha_max_hz=alpha_max, dtype=np.complex64, gate=True
-    )
+    ses = ses_from_rfft(whiten(spec_rfft), n, fs, upper, alpha_max_hz=alpha_max, dtype=np.complex64)
     return upper, ses
 
 

@@ -28,6 +28,7 @@ from bearingdiag.diagnose.config import WHITENED_METHODS, AnalysisConfig
 from bearingdiag.diagnose.joint import FrequencyUnit
 from bearingdiag.diagnose.joint_evidence import candidate_comb_check
 from bearingdiag.diagnose.joint_shaft import SUPPLY_HARMONICS, on_supply_comb, supply_note
+from bearingdiag.diagnose.targeted import mimicked_families
 from bearingdiag.report.result import FamilyEvidence
 
 if TYPE_CHECKING:
@@ -253,7 +254,7 @@ def detect_families(
     p_eff = cfg.p_fa / (len(specs) * len(bands))
     shaft_hz = float(c.shaft_hz) / per
     shaft_unc = shaft_hz * (0.001 if refined else 0.003)
-    gated = ("outer", "inner") if shaft_force else ("outer",)
+    gated = mimicked_families(shaft_force)
     chain = BandChain(specs, cfg, p_eff, shaft_hz, shaft_unc, refined, gated, shaft_force,
                       floor_hz, in_orders, record_spectrum, unit,
                       tuple(float(c.f_hz) / per for c in shaft_candidates))  # fmt: skip

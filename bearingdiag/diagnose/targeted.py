@@ -35,6 +35,69 @@ from bearingdiag.diagnose.joint_null import significance_db
 MIN_WIDTH_FACTOR = 2.0
 
 
+def mimicked_families(shaft_force: bool) -> tuple[str, ...]:
+    """The race families a healthy bearing's own deterministic vibration mimics: its varying
+    compliance repeats at BPFO under any fixed load, and under a load that turns with the shaft
+    (``shaft_force``, :func:`~bearingdiag.diagnose.families.rotating_load`) at BPFI with ±f_s
+    sidebands (methods.md §4 item 4). The one decision of which families the tests against that
+    vibration gate (random part, carrier veto) and which are read without the transient gate
+    (:func:`reads_gated`)."""
+    return ("outer", "inner") if shaft_force else ("outer",)
+
+
+def reads_gated(fault: str) -> bool:
+    """Whether family ``fault`` is rated and read in the targeted band with isolated transients
+    gated out (:func:`~bearingdiag.dsp.transients.gate_transients`; methods.md §4 item 6).
+
+    The gate takes out what hid a fault's series, and a healthy loaded bearing's varying
+    compliance with it: behind Poisson impacts its BPFO comb is as hidden as a spall's, and the
+    tests that refuse it (the carrier veto, the load-zone rule) have nothing to test in a band
+    near fs/2 — on the independent model's healthy loaded bearings with impacts the gated
+    reading alarmed where the record's did not (review26 finding 5). So a family of
+    :func:`mimicked_families` on any record (the outer race) is read as the record is, and
+    tested on the same reading; the others (ball, whose 2·BSF no healthy mechanism makes, and
+    the inner race, whose rotating-load mimic the band chain reads without the gate:
+    :func:`~bearingdiag.diagnose.band_chain.band_evidence`) through the gate."""
+    return fault not in mimicked_families(False)
+
+
+def targeted_band(
+    spec: np.ndarray,
+    n: int,
+    fs: float,
+    families: list[Any],
+    f_lo: float,
+    alpha_max_hz: float,
+    shaft_hz: float,
+    opts: Any,
+    gate: bool = False,
+) -> Any:
+    """The cell of the raw kurtogram's tree (above the floor ``f_lo``) whose SES holds the most
+    significant series of one of ``families``, and its SES over the whole record
+    (:func:`select_cell`; Smith et al. 2019's targeted selectors), a
+    :class:`~bearingdiag.diagnose.bands.Band`, or None when no cell is eligible.
+    ``Band.multiplicity`` is the number of cells the choice was made among. Its impulsiveness is
+    the band's complex-envelope kurtosis against the Gaussian null of one band (σ = 2/√N,
+    N = bandwidth × duration): the band is not chosen for its kurtosis, so no maximum over cells
+    enters that null. With ``gate``, a cell chosen for a family that :func:`reads_gated` has its
+    SES taken with isolated transients gated out, and where the gate took any the band keeps
+    its exact edges (``Band.gated_cell_hz``) for the families read without it."""
+    from bearingdiag.diagnose.bands import _band_of_ses
+    from bearingdiag.dsp.envelope import ses_from_rfft
+
+    pick = select_cell(
+        spec, n, fs, families, f_lo_hz=f_lo, alpha_max_hz=alpha_max_hz, shaft_hz=shaft_hz,
+        shaft_unc_hz=0.003 * shaft_hz, cfg=opts.detection, gate=gate,
+    )  # fmt: skip
+    if pick is None:
+        return None
+    (lo, hi), m, fam, _lp = pick
+    gated = gate and reads_gated(fam)
+    ses = ses_from_rfft(spec, n, fs, (lo, hi), alpha_max_hz=alpha_max_hz, gate=gated)
+    band = _band_of_ses("targeted", ses, lo, hi, n, fs, multiplicity=m)
+    return replace(band, gated_cell_hz=(lo, hi)) if ses.gated_windows else band
+
+
 def _tree_ses(
     spec: np.ndarray,
     n: int,
@@ -45,7 +108,9 @@ def _tree_ses(
     gate: bool = False,
 ) -> tuple[list[tuple[float, float]], np.ndarray]:
     """The eligible cells of the fast kurtogram's tree at least ``min_width_hz`` wide and
-    their |SES| up to bin ``n_alpha``, as ``(edges in Hz, amplitudes (cells × n_alpha))``.
+    their |SES| up to bin ``n_alpha``, as ``(edges in Hz, amplitudes (R × cells × n_alpha))``:
+    R = 1, the record's reading; with ``gate`` R = 2, the record's and the reading with
+    isolated transients gated out (:func:`_cell_ses`).
 
     The tree's binary (2^k cells) and ternary (3·2^(k−1) cells) levels, k ≥ 1 (Antoni 2007).
     A cell is eligible when at least half of it lies above ``f_lo_hz``; its band is clipped
@@ -73,14 +138,14 @@ def _tree_ses(
             ]
             edges += [(max(i * bw, f_lo_hz), min((i + 1) * bw, half)) for i in rows]
             if rows:  # the level's |SES| in one pass (the same values row by row)
-                amps.append(np.abs(c[rows]))
+                amps.append(np.abs(c[:, rows]))
             if nb % 2:
                 break
-            c = c[0::2] + c[1::2]
+            c = c[:, 0::2] + c[:, 1::2]
             nb //= 2
     if not amps:
-        return [], np.zeros((0, n_alpha))
-    return edges, np.concatenate(amps)
+        return [], np.zeros((2 if gate else 1, 0, n_alpha))
+    return edges, np.concatenate(amps, axis=1)
 
 
 def _cell_ses(
@@ -88,7 +153,9 @@ def _cell_ses(
 ) -> np.ndarray:
     """Complex SES, bins 0…``n_alpha`` − 1, of each of the ``nb`` equal cells of [0, fs/2]
     (the part below ``f_lo_hz`` zeroed; cells wholly below it are zero): the FFT band method,
-    batched, in single precision (a rating only)."""
+    batched, in single precision (a rating only), shape (R, nb, n_alpha). R = 1; with
+    ``gate`` R = 2: the second reading with isolated transients gated out as in the band's own
+    SES (a cell the gate leaves as it is shares the first reading's row)."""
     import scipy.fft as sfft
 
     from bearingdiag.dsp._fft import fast_len
@@ -112,12 +179,20 @@ def _cell_ses(
     e = z.real**2
     e += z.imag**2
     del z
+    out = np.zeros((2 if gate else 1, nb, n_alpha), dtype=np.complex64)
     if gate:  # isolated transients gated out as in the band's own SES (windows of 4/α_max:
-        # n_alpha ≈ α_max·T bins over m samples per T)
-        gate_transients(e, round(GATE_WINDOW_CYCLES * m / n_alpha))
+        # n_alpha ≈ α_max·T bins over m samples per T); only the rows it changed are redone
+        eg = e.copy()
+        gate_transients(eg, round(GATE_WINDOW_CYCLES * m / n_alpha))
+        moved = np.flatnonzero((eg != e).any(axis=-1))
+        eg = eg[moved]
+        eg -= eg.mean(axis=-1, keepdims=True)
     e -= e.mean(axis=-1, keepdims=True)
-    out = np.zeros((nb, n_alpha), dtype=np.complex64)
-    out[live] = sfft.rfft(e, axis=-1)[:, :n_alpha]
+    out[0, live] = sfft.rfft(e, axis=-1)[:, :n_alpha]
+    if gate:
+        out[1] = out[0]
+        if moved.size:
+            out[1, np.asarray(live)[moved]] = sfft.rfft(eg, axis=-1)[:, :n_alpha]
     return out
 
 
@@ -293,7 +368,9 @@ def select_cell(
     gate: bool = False,
 ) -> tuple[tuple[float, float], int, str, float] | None:
     """The cell of the kurtogram's tree whose squared envelope spectrum holds the most
-    significant series of any family in ``specs``.
+    significant series of any family in ``specs``; with ``gate``, each family rated on the
+    reading it is decided on: with isolated transients gated out, but the families a healthy
+    bearing's deterministic vibration mimics (:func:`reads_gated`).
 
     Cells: the binary and ternary splits of [0, fs/2] at least ``MIN_WIDTH_FACTOR`` ×
     ``alpha_max_hz`` wide and at least half above ``f_lo_hz`` (the raw kurtogram band's
@@ -314,7 +391,7 @@ def select_cell(
     n_alpha = min(int(alpha_max_hz / res) + 2, n // 2)
     if n_alpha < 64:
         return None
-    edges, amp = _tree_ses(spec, n, fs, f_lo_hz, n_alpha, MIN_WIDTH_FACTOR * alpha_max_hz, gate)
+    edges, amps = _tree_ses(spec, n, fs, f_lo_hz, n_alpha, MIN_WIDTH_FACTOR * alpha_max_hz, gate)
     if not edges:
         return None
     view = SESView(np.arange(n_alpha) * res, np.zeros(n_alpha), res)
@@ -323,6 +400,8 @@ def select_cell(
     strongest: tuple[float, int, str] = (0.0, 0, "")
     for s in specs:
         avoid = other_windows(view, specs, s.fault, cfg) | shaft
+        # each family rated on the reading it is decided on (reads_gated)
+        amp = amps[-1] if reads_gated(s.fault) else amps[0]
         j, lp, top = _rate(amp, res, s, cfg, avoid, shaft, shaft_hz, bound=best[0])
         if lp < best[0]:
             best = (lp, j, s.fault)
@@ -359,4 +438,11 @@ def with_multiplicity(ev: Any, m: int, p_level: float) -> Any:
     )
 
 
-__all__ = ["MIN_WIDTH_FACTOR", "select_cell", "with_multiplicity"]
+__all__ = [
+    "MIN_WIDTH_FACTOR",
+    "mimicked_families",
+    "reads_gated",
+    "select_cell",
+    "targeted_band",
+    "with_multiplicity",
+]
