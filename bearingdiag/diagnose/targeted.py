@@ -55,7 +55,9 @@ def reads_gated(fault: str) -> bool:
     near fs/2 — on the independent model's healthy loaded bearings with impacts the gated
     reading alarmed where the record's did not (review26 finding 5). So a family of
     :func:`mimicked_families` on any record (the outer race) is read as the record is, and
-    tested on the same reading; the others (ball, whose 2·BSF no healthy mechanism makes, and
+    tested on the same reading: a cell the gated rating chooses for it gives way to the
+    record's own rating (:func:`select_cell`), and in a gated cell it is read on the cell's
+    ungated SES. The others (ball, whose 2·BSF no healthy mechanism makes, and
     the inner race, whose rotating-load mimic the band chain reads without the gate:
     :func:`~bearingdiag.diagnose.band_chain.band_evidence`) through the gate."""
     return fault not in mimicked_families(False)
@@ -368,9 +370,11 @@ def select_cell(
     gate: bool = False,
 ) -> tuple[tuple[float, float], int, str, float] | None:
     """The cell of the kurtogram's tree whose squared envelope spectrum holds the most
-    significant series of any family in ``specs``; with ``gate``, each family rated on the
-    reading it is decided on: with isolated transients gated out, but the families a healthy
-    bearing's deterministic vibration mimics (:func:`reads_gated`).
+    significant series of any family in ``specs``. With ``gate``, the cells are rated with
+    isolated transients gated out; a cell that reading chooses for a family a healthy
+    bearing's deterministic vibration mimics (:func:`reads_gated`: the outer race) gives way to
+    the cell the record's own (ungated) rating chooses, so that family is read, and tested, on
+    the band it is found in without the gate.
 
     Cells: the binary and ternary splits of [0, fs/2] at least ``MIN_WIDTH_FACTOR`` ×
     ``alpha_max_hz`` wide and at least half above ``f_lo_hz`` (the raw kurtogram band's
@@ -396,13 +400,30 @@ def select_cell(
         return None
     view = SESView(np.arange(n_alpha) * res, np.zeros(n_alpha), res)
     shaft = _shaft_mask(view, shaft_hz, shaft_unc_hz, cfg)
+    avoid = [other_windows(view, specs, s.fault, cfg) | shaft for s in specs]
+    # the gated reading first; a cell it chooses for a family a healthy bearing's vibration
+    # mimics gives way to the record's own rating (reads_gated)
+    fam, j, lp = _pick(amps[-1], res, specs, cfg, avoid, shaft, shaft_hz)
+    if gate and not reads_gated(fam):
+        fam, j, lp = _pick(amps[0], res, specs, cfg, avoid, shaft, shaft_hz)
+    return edges[j], len(edges), fam, lp
+
+
+def _pick(
+    amp: np.ndarray,
+    res: float,
+    specs: list[Any],
+    cfg: Any,
+    avoid: list[np.ndarray],
+    shaft: np.ndarray,
+    shaft_hz: float,
+) -> tuple[str, int, float]:
+    """The best confirmed (family, cell, log10 p) over the cells of ``amp`` × ``specs``
+    (:func:`_rate`; ``avoid`` per family)."""
     best: tuple[float, int, str] = (0.0, 0, "")
     strongest: tuple[float, int, str] = (0.0, 0, "")
-    for s in specs:
-        avoid = other_windows(view, specs, s.fault, cfg) | shaft
-        # each family rated on the reading it is decided on (reads_gated)
-        amp = amps[-1] if reads_gated(s.fault) else amps[0]
-        j, lp, top = _rate(amp, res, s, cfg, avoid, shaft, shaft_hz, bound=best[0])
+    for s, av in zip(specs, avoid, strict=True):
+        j, lp, top = _rate(amp, res, s, cfg, av, shaft, shaft_hz, bound=best[0])
         if lp < best[0]:
             best = (lp, j, s.fault)
         if top is not None and top[1] < strongest[0]:
@@ -411,7 +432,7 @@ def select_cell(
     # maximum over the same M cells, so the Bonferroni factor holds); the first cell when no
     # family has any
     pick = best if best[2] else strongest
-    return edges[pick[1]], len(edges), pick[2], pick[0]
+    return pick[2], pick[1], pick[0]
 
 
 def with_multiplicity(ev: Any, m: int, p_level: float) -> Any:
