@@ -25,7 +25,6 @@ from bearingdiag.diagnose.random_part import (  # noqa: F401 (re-exported)
     remove_discrete_lines,
     whiten,
 )
-from bearingdiag.diagnose.targeted import targeted_band
 from bearingdiag.dsp.whitening import without_shaft_lines
 from bearingdiag.errors import ParameterError
 
@@ -277,6 +276,29 @@ def _side_band(
     if name == "kurtogram-low":
         return low_kurtogram_band(spec, n, fs, f_max, shaft_hz, alpha_max, f_lo, opts), None
     return None, None
+
+
+def targeted_band(
+    spec: np.ndarray,
+    n: int,
+    fs: float,
+    families: list[Any],
+    f_lo: float,
+    alpha_max_hz: float,
+    shaft_hz: float,
+    opts: AnalysisConfig,
+    gate: bool = False,
+) -> Band | None:
+    """:func:`~bearingdiag.diagnose.targeted.targeted_cell` as a band: ``multiplicity`` M, its
+    kurtosis against one band's null (not chosen for it), ``gated_cell_hz`` if gated."""
+    from bearingdiag.diagnose.targeted import targeted_cell
+
+    got = targeted_cell(spec, n, fs, families, f_lo, alpha_max_hz, shaft_hz, opts.detection, gate)
+    if got is None:
+        return None
+    (lo, hi), m, ses = got
+    band = _band_of_ses("targeted", ses, lo, hi, n, fs, multiplicity=m)
+    return replace(band, gated_cell_hz=(lo, hi)) if ses.gated_windows else band
 
 
 def _raw_kurtogram_input(

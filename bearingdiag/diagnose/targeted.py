@@ -63,7 +63,7 @@ def reads_gated(fault: str) -> bool:
     return fault not in mimicked_families(False)
 
 
-def targeted_band(
+def targeted_cell(
     spec: np.ndarray,
     n: int,
     fs: float,
@@ -71,33 +71,25 @@ def targeted_band(
     f_lo: float,
     alpha_max_hz: float,
     shaft_hz: float,
-    opts: Any,
+    cfg: Any,
     gate: bool = False,
-) -> Any:
-    """The cell of the raw kurtogram's tree (above the floor ``f_lo``) whose SES holds the most
-    significant series of one of ``families``, and its SES over the whole record
-    (:func:`select_cell`; Smith et al. 2019's targeted selectors), a
-    :class:`~bearingdiag.diagnose.bands.Band`, or None when no cell is eligible.
-    ``Band.multiplicity`` is the number of cells the choice was made among. Its impulsiveness is
-    the band's complex-envelope kurtosis against the Gaussian null of one band (σ = 2/√N,
-    N = bandwidth × duration): the band is not chosen for its kurtosis, so no maximum over cells
-    enters that null. With ``gate``, a cell chosen for a family that :func:`reads_gated` has its
-    SES taken with isolated transients gated out, and where the gate took any the band keeps
-    its exact edges (``Band.gated_cell_hz``) for the families read without it."""
-    from bearingdiag.diagnose.bands import _band_of_ses
+) -> tuple[tuple[float, float], int, Any] | None:
+    """The targeted band's cell (above the floor ``f_lo``), the number of cells M it was
+    chosen among and its SES over the whole record (:func:`select_cell`; Smith et al. 2019's
+    targeted selectors), or None when no cell is eligible. With ``gate``, a cell chosen for a
+    family that :func:`reads_gated` has its SES taken with isolated transients gated out
+    (``SES.gated_windows`` says whether the gate took any)."""
     from bearingdiag.dsp.envelope import ses_from_rfft
 
     pick = select_cell(
         spec, n, fs, families, f_lo_hz=f_lo, alpha_max_hz=alpha_max_hz, shaft_hz=shaft_hz,
-        shaft_unc_hz=0.003 * shaft_hz, cfg=opts.detection, gate=gate,
+        shaft_unc_hz=0.003 * shaft_hz, cfg=cfg, gate=gate,
     )  # fmt: skip
     if pick is None:
         return None
     (lo, hi), m, fam, _lp = pick
     gated = gate and reads_gated(fam)
-    ses = ses_from_rfft(spec, n, fs, (lo, hi), alpha_max_hz=alpha_max_hz, gate=gated)
-    band = _band_of_ses("targeted", ses, lo, hi, n, fs, multiplicity=m)
-    return replace(band, gated_cell_hz=(lo, hi)) if ses.gated_windows else band
+    return (lo, hi), m, ses_from_rfft(spec, n, fs, (lo, hi), alpha_max_hz=alpha_max_hz, gate=gated)
 
 
 def _tree_ses(
@@ -464,6 +456,6 @@ __all__ = [
     "mimicked_families",
     "reads_gated",
     "select_cell",
-    "targeted_band",
+    "targeted_cell",
     "with_multiplicity",
 ]
