@@ -153,7 +153,7 @@ def _cell_ses(
     import scipy.fft as sfft
 
     from bearingdiag.dsp._fft import fast_len
-    from bearingdiag.dsp.transients import GATE_WINDOW_CYCLES, gate_transients
+    from bearingdiag.dsp.transients import GATE_WINDOW_CYCLES, gate_transients, transient_rows
 
     df = fs / n
     n_half = spec.size - 1
@@ -176,10 +176,10 @@ def _cell_ses(
     out = np.zeros((2 if gate else 1, nb, n_alpha), dtype=np.complex64)
     if gate:  # isolated transients gated out as in the band's own SES (windows of 4/α_max:
         # n_alpha ≈ α_max·T bins over m samples per T); only the rows it changed are redone
-        eg = e.copy()
-        gate_transients(eg, round(GATE_WINDOW_CYCLES * m / n_alpha))
-        moved = np.flatnonzero((eg != e).any(axis=-1))
-        eg = eg[moved]
+        w = round(GATE_WINDOW_CYCLES * m / n_alpha)
+        moved = transient_rows(e, w)
+        eg = e[moved]  # a copy
+        gate_transients(eg, w)
         eg -= eg.mean(axis=-1, keepdims=True)
     e -= e.mean(axis=-1, keepdims=True)
     out[0, live] = sfft.rfft(e, axis=-1)[:, :n_alpha]

@@ -75,17 +75,10 @@ def gate_transients(
     """
     rows = e.reshape(-1, e.shape[-1])
     w = int(window)
-    nw = rows.shape[1] // w if w >= 1 else 0
-    if nw < GATE_MIN_WINDOWS:
+    got = _hits(rows, w, quantile, factor)
+    if got is None:
         return 0
-    # each window's peak: w passes of a strided maximum (the same values as a reshape's max
-    # over its short last axis, which numpy reduces several times slower)
-    whole = rows[:, : nw * w]
-    pk = whole[:, 0::w].copy()
-    for k in range(1, w):
-        np.maximum(pk, whole[:, k::w], out=pk)
-    ref = _quantile_rows(pk, quantile)
-    hit = pk > factor * ref[:, None]
+    ref, hit = got
     gated = 0
     for r in np.flatnonzero(hit.any(axis=1)):
         row, lvl = rows[r], float(ref[r])
@@ -97,6 +90,33 @@ def gate_transients(
         row[mask] = float(np.mean(row[~mask], dtype=np.float64))
         gated += len(spans)
     return gated
+
+
+def transient_rows(
+    e: np.ndarray, window: int, *, quantile: float = GATE_QUANTILE, factor: float = GATE_FACTOR
+) -> np.ndarray:
+    """The rows of ``e`` (2-D) that :func:`gate_transients` would change (its test only; ``e``
+    is not modified)."""
+    got = _hits(e, int(window), quantile, factor)
+    return np.zeros(0, dtype=int) if got is None else np.flatnonzero(got[1].any(axis=1))
+
+
+def _hits(
+    rows: np.ndarray, w: int, quantile: float, factor: float
+) -> tuple[np.ndarray, np.ndarray] | None:
+    """Each row's reference level (the ``quantile`` of its window peaks) and which windows
+    exceed ``factor`` × it; None when a row holds fewer than GATE_MIN_WINDOWS windows."""
+    nw = rows.shape[1] // w if w >= 1 else 0
+    if nw < GATE_MIN_WINDOWS:
+        return None
+    # each window's peak: w passes of a strided maximum (the same values as a reshape's max
+    # over its short last axis, which numpy reduces several times slower)
+    whole = rows[:, : nw * w]
+    pk = whole[:, 0::w].copy()
+    for k in range(1, w):
+        np.maximum(pk, whole[:, k::w], out=pk)
+    ref = _quantile_rows(pk, quantile)
+    return ref, pk > factor * ref[:, None]
 
 
 def _quantile_rows(pk: np.ndarray, q: float) -> np.ndarray:
@@ -141,4 +161,10 @@ def _transient_span(row: np.ndarray, peak: int, w: int, level: float) -> tuple[i
     return ends[1], ends[0]
 
 
-__all__ = ["GATE_FACTOR", "GATE_QUANTILE", "GATE_WINDOW_CYCLES", "gate_transients"]
+__all__ = [
+    "GATE_FACTOR",
+    "GATE_QUANTILE",
+    "GATE_WINDOW_CYCLES",
+    "gate_transients",
+    "transient_rows",
+]
