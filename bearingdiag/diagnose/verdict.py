@@ -17,8 +17,14 @@ import numpy as np
 
 from bearingdiag.diagnose.joint import JointEvidence, significance_db
 from bearingdiag.diagnose.joint_evidence import SHAFT_HARMONICS
-from bearingdiag.diagnose.joint_null import rival_posterior
 from bearingdiag.diagnose.joint_shaft import SUPPLY_HARMONICS
+from bearingdiag.diagnose.significance import (
+    SUPPORTED_DB,
+    line_level_db,
+    share_against,
+    strength,
+    supported_db,
+)
 from bearingdiag.diagnose.verdict_cage import ball_from_cage, outer_cage
 from bearingdiag.report.result import FamilyEvidence
 
@@ -70,7 +76,7 @@ def explains(
     # defect under a fixed load is always modulated by the shaft (physics.md §4.6 rule 5).
     pattern_wins = a.sidebands_confirmed and bool(b.sidebands) and not b.sidebands_confirmed
     if (
-        a.score_db < b.score_db
+        strength(a) < strength(b)
         and not (a.fault == "ball" and b.fault == "cage")
         and not (pattern_wins)
     ):
@@ -209,7 +215,7 @@ def release_refused_lines(
         same = REFUSAL_TESTS.get(reason, (True, reason))[0] and same_series(
             other, refused, resolution_hz, cfg
         )
-        if other.score_db <= refused.score_db or same:
+        if strength(other) <= strength(refused) or same:
             kept = _explain_away_joint(other, refused, lines, resolution_hz, cfg)
             if not kept.detected:
                 kept = replace(kept, explained_by=reason)
@@ -305,7 +311,7 @@ def decide(
     # the joint statistic's explanation also covers cage-rate sidebands of every family
     ftf = next((s.f_mod_hz for s in specs if s.fault == "ball"), None)
     ftf = ftf if cfg.statistic == "joint" else None
-    detected = sorted((e for e in best.values() if e.detected), key=lambda e: -e.score_db)
+    detected = sorted((e for e in best.values() if e.detected), key=strength, reverse=True)
     if not detected:
         return {"fault": "none", "also_detected": []}, [best[f] for f in spec_of], None
     explained_by = shared_line_verdicts(detected, spec_of, resolution_hz, cfg, ftf)
@@ -350,7 +356,7 @@ def decide(
         winner, final["ball"], final["cage"] = ball_from_cage(ball, winner, unit=unit)
     if cfg.statistic == "joint":
         won = coincident_share(winner, specs, resolution_hz, cfg)
-        won = rival_share(won, best, final, resolution_hz, cfg)
+        won = rival_share(won, best, final, resolution_hz, cfg, spec_of=spec_of, ftf_hz=ftf)
         if won is not winner:
             final[winner.fault] = won if final.get(winner.fault) is winner else final[winner.fault]
             winner = won
@@ -457,6 +463,9 @@ def rival_share(
     final: dict[str, FamilyEvidence],
     resolution_hz: float,
     cfg: DetectionConfig,
+    *,
+    spec_of: dict[str, FamilySpec] | None = None,
+    ftf_hz: float | None = None,
 ) -> FamilyEvidence:
     """The winner's share against a family it removed through its sideband comb only.
 
@@ -507,13 +516,27 @@ def rival_share(
     ]
     if not rivals:
         return winner
-    r = max(rivals, key=lambda e: e.score_db)
-    post = rival_posterior(r.score_db - winner.score_db)
+    r = max(rivals, key=strength)
+    explains_w = None
+    if spec_of is not None and r.fault in spec_of:
+        lines = np.array(family_lines(r, spec_of[r.fault], ftf_hz=ftf_hz))
+        tol = cfg.guard_bins * resolution_hz + 0.005 * f_w
+        explains_w = bool(lines.size and np.min(np.abs(lines - f_w)) <= tol)
+    post = share_against(winner, r, explains_w)
+    by_lines = ""
+    if supported_db(winner.score_db) >= SUPPORTED_DB:
+        by_lines = (
+            f"; beyond the p the null supports (1e-16) the lines decide: {r.fault}'s do not "
+            f"explain this family's series"
+            if explains_w is False
+            else f"; beyond the p the null supports (1e-16) the lines decide: "
+            f"{line_level_db(r):.1f} dB against {line_level_db(winner):.1f} dB over the floor"
+        )
     note = (
         f"{r.fault} was detected too (log10 p {-r.score_db / 10:.1f} against "
-        f"{-winner.score_db / 10:.1f}) and is removed only by lines of this family's sideband "
-        f"comb, not by its harmonics: the shared lines decide nothing: share {post:.4f} of the "
-        "confidence"
+        f"{-winner.score_db / 10:.1f}{by_lines}) and is removed only by lines of this family's "
+        f"sideband comb, not by its harmonics: the shared lines decide nothing: share "
+        f"{post:.4f} of the confidence"
     )
     return replace(winner, share=winner.share * post, notes=(*winner.notes, note))
 
