@@ -28,7 +28,7 @@ from bearingdiag.diagnose.config import WHITENED_METHODS, AnalysisConfig
 from bearingdiag.diagnose.joint import FrequencyUnit
 from bearingdiag.diagnose.joint_evidence import candidate_comb_check
 from bearingdiag.diagnose.joint_shaft import SUPPLY_HARMONICS, on_supply_comb, supply_note
-from bearingdiag.diagnose.significance import as_compared, band_key, tied_bands
+from bearingdiag.diagnose.significance import band_key, posterior_at_the_cap, tied_caveat
 from bearingdiag.report.result import FamilyEvidence
 
 if TYPE_CHECKING:
@@ -364,8 +364,7 @@ def decide(
             cands.append(ev)
         # a series refused as the load zone's varying compliance is the one shown (its note);
         # the supply's comb is no evidence of the family: another band's series comes first
-        known = _known_shares(cands, flat_kept, orders, fam in gated, bands, opts)
-        cands.sort(key=lambda e: band_key(e, known[id(e)]), reverse=True)
+        cands.sort(key=band_key, reverse=True)
         best[fam], cands_of[fam] = cands[0], cands
     ball_by_band = {name: e for name, evs in per_band.items() for e in evs if e.fault == "ball"}
     res_hz = _resolution(bands, best)
@@ -383,19 +382,17 @@ def decide(
             shaft_unc_hz=shaft_unc_hz, cfg=opts.detection,
         )  # fmt: skip
 
-    if winner.fault in gated and not orders:  # beyond the p the null supports (tied_bands)
-        diag, final, winner, best = _reread_tied(
-            (diag, final, winner), best, cands_of[winner.fault], share_of, bands, specs, res_hz,
-            opts, lambda e: _known_share(e, flat_kept, orders), ball_by_band,
-        )  # fmt: skip
     others = [e for e in final if e.fault in diag["also_detected"]]
     if isinstance(winner, detect.JointEvidence):
         won = share_of(winner)
         if orders:
             won = _untested_share(won)
+        won = tied_caveat(  # beyond the p the null supports, every tied band's caveat
+            won, cands_of[won.fault], lambda e: _band_share(e, share_of, flat_kept, orders)
+        )
         final = [won if e is winner else e for e in final]
         winner = won
-        diag["confidence"] = detect.confidence(winner, as_compared(winner, others))
+        diag["confidence"] = posterior_at_the_cap(winner, others, detect.confidence)
     else:
         diag["confidence"] = confidence(winner, others)
         if orders and winner.no_first_harmonics:
@@ -405,61 +402,27 @@ def decide(
     return diag, final, winner.band_method
 
 
-def _testable(ev: FamilyEvidence, band: Band, opts: AnalysisConfig) -> bool:
-    """Whether the carriers above ``band`` can show ``ev``'s series (an octave of them below
-    fs/2, :func:`~bearingdiag.diagnose.carrier.upper_band_hz`, or the load-zone rule's test
-    made: ``load_zone`` set): where they cannot, the carrier share's 1 is the absence of a
-    test."""
-    if ev.load_zone is not None or getattr(ev, "carriers_above", None) is not None:
-        return True  # the load-zone rule made the test (in orders too, where no part is kept)
-    part = band.random_part
-    return (
-        part is not None
-        and carrier.upper_band_hz(
-            band, part.record_spectrum()[2], opts.detection.carrier_gap_octave
-        )
-        is not None
-    )
-
-
-def _reread_tied(got, best, cands, share_of, bands, specs, res_hz, opts, known_of, ball_by_band):
-    """The verdict read again with a gated winner's band chosen by its carrier share where its
-    bands are tied beyond the p the null supports (:func:`~bearingdiag.diagnose.significance.
-    tied_bands`); ``got`` = (diagnosis, evidence, winner) as they stand, returned with ``best``
-    when nothing is tied or the verdict would change family."""
-    diag, final, winner = got
-    alt = tied_bands(cands, known_of, share_of, lambda e: _testable(e, bands[e.band_method], opts))
-    if alt is not None and alt is not best[winner.fault]:
-        best2 = {**best, winner.fault: alt}
-        got2 = verdict.decide(best2, specs, res_hz, opts.detection, ball_by_band=ball_by_band)
-        if got2[2] is not None and got2[2].fault == winner.fault:
-            return (*got2, best2)
-    return diag, final, winner, best
-
-
-def _known_shares(cands, flat_kept, orders, gated, bands, opts) -> dict[int, float]:
-    """Each band's known share (:func:`_known_share`) as the band order reads it beyond the p
-    the null supports (:func:`~bearingdiag.diagnose.significance.band_key`): for a gated family
-    a band whose carriers above cannot be tested (:func:`_testable`) has no precedence from its
-    share — it counts at most the best share among the bands where the test can be made (its
-    share of 1 is the absence of a test; review26 finding 8)."""
-    own = {id(e): _known_share(e, flat_kept, orders) for e in cands}
-    if not gated:
-        return own
-    tested = [e for e in cands if e.detected and _testable(e, bands[e.band_method], opts)]
-    if not tested:
-        return own
-    top = max(own[id(e)] for e in tested)
-    return {k: (v if any(id(e) == k for e in tested) else min(v, top)) for k, v in own.items()}
+def _band_share(ev, share_of, flat_kept, orders) -> tuple[float, str | None]:
+    """A band's share of the confidence by its own tests (:func:`~bearingdiag.diagnose.
+    significance.tied_caveat`): the known share (:func:`_known_share`) times the carrier
+    share there (``share_of``, :func:`~bearingdiag.diagnose.carrier.carrier_share`), with the
+    carrier test's note where it cut the share."""
+    known = _known_share(ev, flat_kept, orders)
+    if not isinstance(ev, detect.JointEvidence):
+        return known, None
+    tested = share_of(ev)
+    own = max(float(ev.share), 1e-12)
+    factor = min(float(tested.share) / own, 1.0)
+    why = tested.notes[-1] if factor < 1.0 and len(tested.notes) > len(ev.notes) else None
+    return known * factor, why
 
 
 def _known_share(ev: FamilyEvidence, flat_kept: set[tuple[str, str]], orders: bool) -> float:
     """The share of its confidence a family's series keeps in its band by what the band stage
-    knows (:func:`~bearingdiag.diagnose.significance.band_key`): its own ``share`` (the
-    load-zone rule's 1/2), the flat comb's cap in a band that is not impulsive, and in orders
-    the untested carriers of a series below the floor (:func:`_untested_share`); none where
-    another explanation is named (``explained_by``: the shaft's or the supply's comb, never
-    called)."""
+    knows (:func:`_band_share`): its own ``share`` (the load-zone rule's 1/2), the flat comb's
+    cap in a band that is not impulsive, and in orders the untested carriers of a series below
+    the floor (:func:`_untested_share`); none where another explanation is named
+    (``explained_by``: the shaft's or the supply's comb, never called)."""
     if ev.explained_by is not None:
         return 0.0
     share = float(getattr(ev, "share", 1.0))

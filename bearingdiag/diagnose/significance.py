@@ -1,21 +1,26 @@
 """Comparisons of two significances on the scale the null supports (issue 14; methods.md §6,
 "What the null supports").
 
-Two decisions compare families' or bands' p-values: which band a family is read in
-(:func:`band_key`, :func:`~bearingdiag.diagnose.families.decide`) and which family is the
-stronger explanation and by how much (:func:`strength`, :func:`share_against`,
-:func:`as_compared`; :mod:`~bearingdiag.diagnose.verdict`). A p-value is a statement of the
-fitted null, and below :data:`P_SUPPORTED` the null's floor shows nothing of its law: every
-comparison caps the significance there (:func:`supported_db`), and at the cap decides by what
-is not a p-value — for a band, the shares its confidence keeps there; for a rival's share, the
-lines (whether the rival's explain the winner's series, the power of the harmonics). The
-families' order stays the score's (:func:`strength`). All of it is decided here.
+Three decisions compare families' or bands' p-values: which band a family is read in
+(:func:`band_key`, :func:`~bearingdiag.diagnose.families.decide`), which family is the stronger
+(:func:`strength`; :mod:`~bearingdiag.diagnose.verdict`) and by how much (:func:`share_against`,
+:func:`as_compared`, :func:`posterior_at_the_cap`). A p-value is a statement of the fitted
+null, and below :data:`P_SUPPORTED` the null's floor shows nothing of its law: two readings
+beyond it are tied (:func:`supported_db`). **A tie may add a caveat, never remove one.** The
+family, its band and the secondary calls stay those the scores give (the statistic's own
+order: every other order tried lost right calls, validation.md session 26), and the
+confidence is the smallest that the tied readings give: a family read beyond the cap in
+several bands keeps the smallest share any of them shows (:func:`tied_caveat`: the
+load-zone rule's 1/2, the carrier share, a flat comb's or an untested series' 1/2), and a
+winner's share against a rival, or its posterior against the strongest other family, is the
+smaller of the scores' and the lines' reading (the rival's lines, the power of the
+harmonics). All of it is decided here.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import replace
 from typing import TYPE_CHECKING
 
@@ -101,8 +106,8 @@ def strength(ev: FamilyEvidence) -> tuple[float, float]:
     or without the fewer lines first for two families on one series, turned the quick grid's
     NSK 6203 inner race at −10 dB into "none", two paper-train records' right family into the
     other, and ADI's 600-rpm outer race into "inner" 0.5 (validation.md, session 26). So the
-    order of the families is the score's; what the cap changes is how much a rival takes
-    (:func:`share_against`) and which band a family is read in (:func:`band_key`)."""
+    order of the families is the score's; what the cap changes is the confidence, and only
+    down (:func:`share_against`, :func:`tied_caveat`, :func:`posterior_at_the_cap`)."""
     return (supported_db(ev.score_db), float(ev.score_db))
 
 
@@ -113,13 +118,16 @@ def share_against(
 
     Below the cap (:data:`P_SUPPORTED`) both p-values are read as log-likelihood ratios against
     the null (:func:`rival_posterior`). A winner beyond the cap is known only to be at least
-    that significant, so what is not a p-value decides: where the rival's lines do not
-    explain the winner's series (``rival_explains`` False: the winner's fundamental lies on
-    none of the rival's harmonics and sidebands, while the rival stands on the winner's
-    comb) the winner explains more than the rival and keeps its share, and so does a winner
-    whose harmonics are at least as strong as the rival's (:func:`line_level_db`). Otherwise
-    the winner counts at the cap against the rival's supported significance (at the cap too:
-    1/2, equal priors).
+    that significant, so the lines are read as well: where the rival's lines do not explain
+    the winner's series (``rival_explains`` False: the winner's fundamental lies on none of
+    the rival's harmonics and sidebands, while the rival stands on the winner's comb), or the
+    winner's harmonics are at least as strong as the rival's (:func:`line_level_db`), the
+    lines give the winner its whole share; otherwise they give the share of the supported
+    significances (at the cap 1/2, equal priors). A tie beyond the cap may add a caveat,
+    never remove one: the share is the smaller of this reading and the scores'. A real ADI
+    inner race at a stated speed 1 % low (``adi_2400_hir``, called outer at 10^-19.9 beside a
+    ball series at 10^-98.6 on its sideband comb) kept the scores' share 0.0000; the lines
+    alone had given it 1.0.
 
     Parameters
     ----------
@@ -134,12 +142,13 @@ def share_against(
     float
         The share in [0, 1].
     """
+    by_scores = rival_posterior(float(rival.score_db) - float(winner.score_db))
     sw, sr = supported_db(winner.score_db), supported_db(rival.score_db)
     if sw >= SUPPORTED_DB and (
         rival_explains is False or line_level_db(winner) >= line_level_db(rival)
     ):
-        return 1.0
-    return rival_posterior(sr - sw)
+        return by_scores
+    return min(by_scores, rival_posterior(sr - sw))
 
 
 #: the significance of :data:`P_SUPPORTED` (dB)
@@ -148,82 +157,95 @@ SUPPORTED_DB = significance_db(math.log10(P_SUPPORTED))
 _LINE_PRESENT = float(gammainccinv(2, 0.01))
 
 
-def band_key(
-    ev: FamilyEvidence, known_share: float
-) -> tuple[bool, bool, float, float, float, bool, float]:
+def band_key(ev: FamilyEvidence) -> tuple[bool, bool, float, float, bool, float]:
     """The order in which a family's bands are read (the first is its evidence): detected and
     not on the supply's comb, detected, the significance the null supports
-    (:func:`supported_db`), then — where bands are tied beyond the cap — the share of its
-    confidence the series keeps there by what the band stage knows (``known_share``: the
-    load-zone rule's 1/2, a flat comb's cap, untested carriers in orders, none for a series on
-    another comb; for a gated family a band whose carriers above cannot be tested counts at
-    most the best share of those where they can; :func:`~bearingdiag.diagnose.families.
-    decide`), then the score, a load-zone refusal shown before another undetected band, and
-    the first harmonic's margin. For a gated winner the carrier share then chooses among the
-    bands still tied (:func:`tied_bands`)."""
+    (:func:`supported_db`), then the score, a load-zone refusal shown before another
+    undetected band, and the first harmonic's margin. Bands tied beyond the cap keep the
+    scores' order, so the band, and with it the verdict, is the one the statistic reads; a
+    caveat another tied band shows enters the confidence (:func:`tied_caveat`)."""
     s = supported_db(ev.score_db) if ev.detected else 0.0
-    known = known_share if ev.detected and s >= SUPPORTED_DB else 1.0
-    return (ev.detected and ev.explained_by != SUPPLY_HARMONICS, ev.detected, s, known,
+    return (ev.detected and ev.explained_by != SUPPLY_HARMONICS, ev.detected, s,
             ev.score_db, ev.load_zone == "refused", ev.margin_db)  # fmt: skip
 
 
-def tied_bands(
-    cands: list[FamilyEvidence],
-    known_of: Callable[[FamilyEvidence], float],
-    share_of: Callable[[FamilyEvidence], FamilyEvidence],
-    tested_of: Callable[[FamilyEvidence], bool],
-) -> FamilyEvidence | None:
-    """The band a gated winner is read in where its first bands are tied beyond the p the null
-    supports: among those whose carriers above can be tested, the one whose carrier share is
-    largest.
+def tied_caveat(
+    winner: FamilyEvidence,
+    cands: Sequence[FamilyEvidence],
+    band_share: Callable[[FamilyEvidence], tuple[float, str | None]],
+) -> FamilyEvidence:
+    """The winner with the caveat of every band its family is read in beyond the p the null
+    supports: the smallest share a tied band shows.
 
-    The share of its confidence a race series keeps against a healthy bearing's varying
-    compliance is read from the carriers above its band (:func:`~bearingdiag.diagnose.
-    carrier.carrier_share`), so it depends on the band, and the p-values cannot weigh the bands
-    there. A band with less than an octave above it (``tested_of`` False: the full-band CPW, a
-    band at the top of the record) cannot show the series there or its absence; its share of
-    1 is no evidence, so it neither is chosen for it nor is left for another band when it is
-    the first. ``cands`` are the family's bands in :func:`band_key`'s order, ``known_of`` their
-    known shares (as given to :func:`band_key`), ``share_of`` the carrier test (the evidence
-    with its share multiplied). Ties of the share keep the order.
+    A family's series read beyond :data:`P_SUPPORTED` in two bands is read there equally well:
+    the p-values cannot say which band's reading is the record's. What each band's tests find
+    beside the p-value — the load-zone rule's 1/2, the carrier share (the series absent from
+    the whitened carriers above the band, what a healthy loaded bearing's varying compliance
+    makes; :func:`~bearingdiag.diagnose.carrier.carrier_share`), a flat comb's or an untested
+    series' 1/2 — is evidence about the record, so a caveat found in one of them stands: the
+    confidence keeps the smallest share among them. A band whose test could not be made
+    (its share 1 is the absence of a test, review26 finding 8) brings no precedence, since
+    only the smallest share counts. The band and the verdict are the scores'
+    (:func:`band_key`); only the confidence moves, and only down. Choosing the band with the
+    largest share instead (session 26) raised four healthy 5-DOF alarms of the held-out sweep
+    from 0.50-0.88 to 1.00: read in the band below the floor, whose carriers above hold the
+    varying compliance's own lines.
+
+    Parameters
+    ----------
+    winner : FamilyEvidence
+        The verdict's family as the verdict left it (its ``share`` already holds the caveats
+        of its own band and the rivals).
+    cands : sequence of FamilyEvidence
+        The family's evidence in every band (``band_method`` names the band).
+    band_share : callable
+        A band's share by its own tests and the note that says why (None where it is whole).
 
     Returns
     -------
-    FamilyEvidence or None
-        The band's evidence; None where the first stands.
+    FamilyEvidence
+        ``winner``, its share multiplied by the smallest tied share over its own band's, with
+        a note naming that band, where that is smaller.
     """
-    first = cands[0] if cands else None
-    if first is None or not (first.detected and supported_db(first.score_db) >= SUPPORTED_DB):
-        return None
-    if not tested_of(first):
-        return None
-    k0 = known_of(first)
+    own = next((c for c in cands if c.band_method == winner.band_method), None)
+    if own is None or not (own.detected and supported_db(own.score_db) >= SUPPORTED_DB):
+        return winner
     tied = [
         c
         for c in cands
-        if c.detected
-        and c.explained_by != SUPPLY_HARMONICS
+        if c is not own
+        and c.detected
+        and c.explained_by is None
         and supported_db(c.score_db) >= SUPPORTED_DB
-        and known_of(c) == k0
-        and tested_of(c)
     ]
-    if len(tied) < 2:
-        return None
-    own = [max(float(getattr(c, "share", 1.0)), 1e-12) for c in tied]
-    factor = [float(getattr(share_of(c), "share", 1.0)) / w for c, w in zip(tied, own, strict=True)]
-    return tied[max(range(len(tied)), key=lambda i: (factor[i], -i))]
+    if not tied:
+        return winner
+    f_own = band_share(own)[0]
+    got = [(*band_share(c), c) for c in tied]
+    f, why, c = min(got, key=lambda g: g[0])
+    if not f_own > 0.0 or f >= f_own - 1e-9:
+        return winner
+    note = (
+        f"read beyond the p the null supports (1e-16) in band '{c.band_method}' too (log10 p "
+        f"{-c.score_db / 10:.1f} against {-own.score_db / 10:.1f} here), which the p-values "
+        f"cannot tell from this band's reading: its caveat stands"
+        + (f" ({why})" if why else "")
+        + f": share {f:.2f} there against {f_own:.2f} here, {f / f_own:.2f} of the confidence"
+    )
+    share = float(getattr(winner, "share", 1.0)) * f / f_own
+    return replace(winner, share=share, notes=(*winner.notes, note))
 
 
 def as_compared(winner: FamilyEvidence, others: list[FamilyEvidence]) -> list[FamilyEvidence]:
-    """The other families as the winner's confidence weighs them
+    """The other families as the winner's confidence weighs them by the lines
     (:func:`~bearingdiag.diagnose.detect.confidence`: its posterior share against the
     strongest of them, from the difference of their significances), on the scale the null
     supports: each one's significance set to the winner's plus the difference of their
     supported significances (:func:`supported_db`), so that the share is
-    :func:`share_against`'s; beside a winner beyond the cap, one whose harmonics are no
-    stronger than the winner's (:func:`line_level_db`) is no alternative and is left out
-    (the share itself is computed by :func:`~bearingdiag.diagnose.detect.confidence`; the
-    comparison is made here, in one place)."""
+    :func:`share_against`'s lines' reading; beside a winner beyond the cap, one whose
+    harmonics are no stronger than the winner's (:func:`line_level_db`) is no alternative and
+    is left out. :func:`posterior_at_the_cap` takes the smaller of this reading and the
+    scores'."""
     out = []
     sw = supported_db(winner.score_db)
     for o in others:
@@ -234,14 +256,28 @@ def as_compared(winner: FamilyEvidence, others: list[FamilyEvidence]) -> list[Fa
     return out
 
 
+def posterior_at_the_cap(
+    winner: FamilyEvidence,
+    others: list[FamilyEvidence],
+    confidence: Callable[[FamilyEvidence, list[FamilyEvidence]], float],
+) -> float:
+    """The winner's confidence against the other detected families
+    (:func:`~bearingdiag.diagnose.detect.confidence`, which computes the posterior) as the
+    smaller of the scores' reading (``others`` as they are) and the lines' reading beyond the
+    cap (:func:`as_compared`): a tie beyond :data:`P_SUPPORTED` may add a caveat, never remove
+    one."""
+    return min(confidence(winner, others), confidence(winner, as_compared(winner, others)))
+
+
 __all__ = [
     "P_SUPPORTED",
     "SUPPORTED_DB",
     "as_compared",
     "band_key",
     "line_level_db",
+    "posterior_at_the_cap",
     "share_against",
     "strength",
     "supported_db",
-    "tied_bands",
+    "tied_caveat",
 ]

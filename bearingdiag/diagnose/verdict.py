@@ -17,14 +17,9 @@ import numpy as np
 
 from bearingdiag.diagnose.joint import JointEvidence, significance_db
 from bearingdiag.diagnose.joint_evidence import SHAFT_HARMONICS
+from bearingdiag.diagnose.joint_null import rival_posterior
 from bearingdiag.diagnose.joint_shaft import SUPPLY_HARMONICS
-from bearingdiag.diagnose.significance import (
-    SUPPORTED_DB,
-    line_level_db,
-    share_against,
-    strength,
-    supported_db,
-)
+from bearingdiag.diagnose.significance import line_level_db, share_against, strength
 from bearingdiag.diagnose.verdict_cage import ball_from_cage, outer_cage
 from bearingdiag.report.result import FamilyEvidence
 
@@ -524,13 +519,11 @@ def rival_share(
         explains_w = bool(lines.size and np.min(np.abs(lines - f_w)) <= tol)
     post = share_against(winner, r, explains_w)
     by_lines = ""
-    if supported_db(winner.score_db) >= SUPPORTED_DB:
+    if post < rival_posterior(r.score_db - winner.score_db) - 5e-5:  # the lines' caveat
         by_lines = (
-            f"; beyond the p the null supports (1e-16) the lines decide: {r.fault}'s do not "
-            f"explain this family's series"
-            if explains_w is False
-            else f"; beyond the p the null supports (1e-16) the lines decide: "
-            f"{line_level_db(r):.1f} dB against {line_level_db(winner):.1f} dB over the floor"
+            f"; beyond the p the null supports (1e-16) the two are tied, and the lines do not "
+            f"favour this family: {line_level_db(r):.1f} dB against "
+            f"{line_level_db(winner):.1f} dB over the floor"
         )
     note = (
         f"{r.fault} was detected too (log10 p {-r.score_db / 10:.1f} against "
