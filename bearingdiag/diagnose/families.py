@@ -388,7 +388,7 @@ def decide(
         if orders:
             won = _untested_share(won)
         won = tied_caveat(  # beyond the p the null supports, every tied band's caveat
-            won, cands_of[won.fault], lambda e: _band_share(e, share_of, flat_kept, orders)
+            won, cands_of[won.fault], lambda e: _band_share(e, share_of)
         )
         final = [won if e is winner else e for e in final]
         winner = won
@@ -402,35 +402,24 @@ def decide(
     return diag, final, winner.band_method
 
 
-def _band_share(ev, share_of, flat_kept, orders) -> tuple[float, str | None]:
-    """A band's share of the confidence by its own tests (:func:`~bearingdiag.diagnose.
-    significance.tied_caveat`): the known share (:func:`_known_share`) times the carrier
-    share there (``share_of``, :func:`~bearingdiag.diagnose.carrier.carrier_share`), with the
-    carrier test's note where it cut the share."""
-    known = _known_share(ev, flat_kept, orders)
+def _band_share(ev: FamilyEvidence, share_of) -> tuple[float, str | None]:
+    """A band's share of the confidence by the tests made there (:func:`~bearingdiag.diagnose.
+    significance.tied_caveat`), with the note of the test that cut it: its own ``share`` (the
+    load-zone rule's 1/2 where it found the varying compliance's first lines, the slip window's
+    1/2) times the carrier share (``share_of``, :func:`~bearingdiag.diagnose.carrier.
+    carrier_share`: the series absent from the carriers above the band). A share that stands
+    for a test not made — a flat comb kept in a band that is not impulsive, the order domain's
+    untested carriers (:func:`_untested_share`), carriers above less than an octave — is the
+    band's own reading and no evidence about the record: it does not count here."""
+    known = float(getattr(ev, "share", 1.0)) if ev.explained_by is None else 0.0
+    why = next((n for n in reversed(ev.notes) if "share" in n), None) if known < 1.0 else None
     if not isinstance(ev, detect.JointEvidence):
-        return known, None
+        return known, why
     tested = share_of(ev)
-    own = max(float(ev.share), 1e-12)
-    factor = min(float(tested.share) / own, 1.0)
-    why = tested.notes[-1] if factor < 1.0 and len(tested.notes) > len(ev.notes) else None
+    factor = min(float(tested.share) / max(float(ev.share), 1e-12), 1.0)
+    if factor < 1.0 and len(tested.notes) > len(ev.notes):
+        why = tested.notes[-1]
     return known * factor, why
-
-
-def _known_share(ev: FamilyEvidence, flat_kept: set[tuple[str, str]], orders: bool) -> float:
-    """The share of its confidence a family's series keeps in its band by what the band stage
-    knows (:func:`_band_share`): its own ``share`` (the load-zone rule's 1/2), the flat comb's
-    cap in a band that is not impulsive, and in orders the untested carriers of a series below
-    the floor (:func:`_untested_share`); none where another explanation is named
-    (``explained_by``: the shaft's or the supply's comb, never called)."""
-    if ev.explained_by is not None:
-        return 0.0
-    share = float(getattr(ev, "share", 1.0))
-    if (ev.fault, ev.band_method) in flat_kept:
-        share *= _FLAT_CAP
-    if orders and ev.fault == "outer" and ev.no_first_harmonics:
-        share *= _UNTESTED_SHARE
-    return share
 
 
 def is_point_contact(load_exponent: float | None) -> bool:

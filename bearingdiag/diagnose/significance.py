@@ -10,8 +10,8 @@ beyond it are tied (:func:`supported_db`). **A tie may add a caveat, never remov
 family, its band and the secondary calls stay those the scores give (the statistic's own
 order: every other order tried lost right calls, validation.md session 26), and the
 confidence is the smallest that the tied readings give: a family read beyond the cap in
-several bands keeps the smallest share any of them shows (:func:`tied_caveat`: the
-load-zone rule's 1/2, the carrier share, a flat comb's or an untested series' 1/2), and a
+several bands keeps the smallest share a test made in any of them shows (:func:`tied_caveat`:
+the load-zone rule's 1/2, the carrier share, the slip window's 1/2), and a
 winner's share against a rival, or its posterior against the strongest other family, is the
 smaller of the scores' and the lines' reading (the rival's lines, the power of the
 harmonics). All of it is decided here.
@@ -181,11 +181,13 @@ def tied_caveat(
     the p-values cannot say which band's reading is the record's. What each band's tests find
     beside the p-value — the load-zone rule's 1/2, the carrier share (the series absent from
     the whitened carriers above the band, what a healthy loaded bearing's varying compliance
-    makes; :func:`~bearingdiag.diagnose.carrier.carrier_share`), a flat comb's or an untested
-    series' 1/2 — is evidence about the record, so a caveat found in one of them stands: the
-    confidence keeps the smallest share among them. A band whose test could not be made
-    (its share 1 is the absence of a test, review26 finding 8) brings no precedence, since
-    only the smallest share counts. The band and the verdict are the scores'
+    makes; :func:`~bearingdiag.diagnose.carrier.carrier_share`), the slip window's 1/2 — is
+    evidence about the record, so a caveat found in one of them stands: the confidence keeps
+    the smallest share among them. A share that stands for a test not made is no evidence,
+    either way: a band whose carriers above cannot be tested (its share 1, review26 finding 8)
+    brings no precedence, since only the smallest share counts, and the 1/2 of a flat comb in
+    a band that is not impulsive or of the order domain's untested carriers stays that band's
+    own (``band_share`` leaves it out). The band and the verdict are the scores'
     (:func:`band_key`); only the confidence moves, and only down. Choosing the band with the
     largest share instead (session 26) raised four healthy 5-DOF alarms of the held-out sweep
     from 0.50-0.88 to 1.00: read in the band below the floor, whose carriers above hold the
