@@ -145,3 +145,20 @@ def test_a_wide_spall_keeps_the_scores_band_and_verdict():
     res = analyze(rec, "skf-6205", rpm=1797.0, radial_load_n=2000.0, clearance_um=50.0,
                   keep_artifacts=False)  # fmt: skip
     assert res.fault == "outer"
+
+
+def test_a_tied_band_beyond_the_modes_is_no_caveat_where_the_series_rang_above_its_own():
+    """The quick grid's 0.53 mm outer spall at 0 dB with 5 µm clearance and 500 N (5-DOF
+    simulator, seed 1794872454): read at 10^-214 below the floor, whose carrier test finds the
+    series in the whitened carriers above the band (impacts ring them; a varying compliance
+    does not), and beyond the cap in the kurtogram band too, whose carriers above (4167-25000
+    Hz) lie beyond the mode the spall rings and hold nothing of it (p 1.0). That silence is no
+    caveat: the spall keeps its confidence (review27 finding 2; 0.50 when every tied band's
+    carrier share counted)."""
+    sim = simulate("skf-6205", 1797.0, "outer", clearance_um=5.0, radial_load_n=500.0,
+                   duration_s=1.0, snr_db=0.0, seed=1794872454, defect_width_mm=0.5334)  # fmt: skip
+    rec = Recording(x=sim.x, fs=sim.fs, unit=sim.unit, source="sim outer")
+    res = analyze(rec, "skf-6205", rpm=1797.0, radial_load_n=500.0, clearance_um=5.0,
+                  keep_artifacts=False)  # fmt: skip
+    assert res.fault == "outer"
+    assert res.diagnosis.confidence >= 0.9

@@ -376,20 +376,34 @@ def decide(
         return diag, final, None
     shaft = next((s.f_mod_hz for s in specs if s.fault == "inner"), None) or 0.0
 
+    tested: dict[int, FamilyEvidence] = {}  # each evidence's carrier test, made once
+
     def share_of(ev: FamilyEvidence) -> FamilyEvidence:
-        return carrier.carrier_share(
-            ev, bands[ev.band_method], specs, families=gated, shaft_hz=shaft,
-            shaft_unc_hz=shaft_unc_hz, cfg=opts.detection,
-        )  # fmt: skip
+        if id(ev) not in tested:
+            tested[id(ev)] = carrier.carrier_share(
+                ev, bands[ev.band_method], specs, families=gated, shaft_hz=shaft,
+                shaft_unc_hz=shaft_unc_hz, cfg=opts.detection,
+            )  # fmt: skip
+        return tested[id(ev)]
 
     others = [e for e in final if e.fault in diag["also_detected"]]
     if isinstance(winner, detect.JointEvidence):
         won = share_of(winner)
         if orders:
             won = _untested_share(won)
-        won = tied_caveat(  # beyond the p the null supports, every tied band's caveat
-            won, cands_of[won.fault], lambda e: _band_share(e, share_of)
-        )
+        own_ev = next((c for c in cands_of[won.fault] if c.band_method == won.band_method), None)
+        above: list[bool] = []  # the own band's carrier test found the series (only if tied)
+
+        def band_share(e: FamilyEvidence) -> tuple[float, str | None]:
+            if e is not own_ev and not above:
+                above.append(
+                    own_ev is not None and won.fault in gated and not orders
+                    and _found_above(own_ev, bands[own_ev.band_method], share_of, opts)
+                )  # fmt: skip
+            return _band_share(e, share_of, carriers=e is own_ev or not above[0])
+
+        # beyond the p the null supports, the caveat of every tied band's test
+        won = tied_caveat(won, cands_of[won.fault], band_share)
         final = [won if e is winner else e for e in final]
         winner = won
         diag["confidence"] = posterior_at_the_cap(winner, others, detect.confidence)
@@ -402,7 +416,27 @@ def decide(
     return diag, final, winner.band_method
 
 
-def _band_share(ev: FamilyEvidence, share_of) -> tuple[float, str | None]:
+def _found_above(ev, band: Band, share_of, opts: AnalysisConfig) -> bool:
+    """Whether the carrier test of ``ev``'s band was made and found its series in the whitened
+    carriers above the band (share kept whole, :func:`~bearingdiag.diagnose.carrier.
+    carrier_share`): impacts ring them, a varying compliance does not. Then another tied
+    band's carriers above, higher up, that hold nothing of the series are no caveat: they lie
+    beyond the modes the impacts ring (:func:`~bearingdiag.diagnose.significance.tied_caveat`;
+    review27 finding 2: the quick grid's wide 0.53 mm spalls at 0 dB, 1.00 -> 0.50 on the
+    kurtogram band's carriers 4167-25000 Hz, above the mode)."""
+    if not isinstance(ev, detect.JointEvidence) or ev.load_zone == "kept":
+        return False
+    part = band.random_part
+    if ev.carriers_above is None and (
+        part is None
+        or carrier.upper_band_hz(band, part.record_spectrum()[2], opts.detection.carrier_gap_octave)
+        is None
+    ):
+        return False
+    return float(share_of(ev).share) >= 0.99 * float(ev.share)
+
+
+def _band_share(ev: FamilyEvidence, share_of, carriers: bool = True) -> tuple[float, str | None]:
     """A band's share of the confidence by the tests made there (:func:`~bearingdiag.diagnose.
     significance.tied_caveat`), with the note of the test that cut it: its own ``share`` (the
     load-zone rule's 1/2 where it found the varying compliance's first lines, the slip window's
@@ -410,10 +444,12 @@ def _band_share(ev: FamilyEvidence, share_of) -> tuple[float, str | None]:
     carrier_share`: the series absent from the carriers above the band). A share that stands
     for a test not made — a flat comb kept in a band that is not impulsive, the order domain's
     untested carriers (:func:`_untested_share`), carriers above less than an octave — is the
-    band's own reading and no evidence about the record: it does not count here."""
+    band's own reading and no evidence about the record: it does not count here. ``carriers``
+    False: the carrier share is left out (the winner's own band found the series above it,
+    :func:`_found_above`)."""
     known = float(getattr(ev, "share", 1.0)) if ev.explained_by is None else 0.0
     why = next((n for n in reversed(ev.notes) if "share" in n), None) if known < 1.0 else None
-    if not isinstance(ev, detect.JointEvidence):
+    if not isinstance(ev, detect.JointEvidence) or not carriers:
         return known, why
     tested = share_of(ev)
     factor = min(float(tested.share) / max(float(ev.share), 1e-12), 1.0)

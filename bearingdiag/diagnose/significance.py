@@ -187,7 +187,11 @@ def tied_caveat(
     either way: a band whose carriers above cannot be tested (its share 1, review26 finding 8)
     brings no precedence, since only the smallest share counts, and the 1/2 of a flat comb in
     a band that is not impulsive or of the order domain's untested carriers stays that band's
-    own (``band_share`` leaves it out). The band and the verdict are the scores'
+    own (``band_share`` leaves it out), and where the winner's own band found its series in
+    the carriers above it (impacts ring them, a varying compliance does not), a higher tied
+    band's carriers above that hold nothing lie beyond the modes the impacts ring: no caveat
+    either (``band_share`` leaves its carrier share out; review27 finding 2, the quick grid's
+    wide 0.53 mm spalls). The band and the verdict are the scores'
     (:func:`band_key`); only the confidence moves, and only down. Choosing the band with the
     largest share instead (session 26) raised four healthy 5-DOF alarms of the held-out sweep
     from 0.50-0.88 to 1.00: read in the band below the floor, whose carriers above hold the
