@@ -69,7 +69,34 @@ class BandChain:
 
 
 def band_evidence(name: str, band: Band, ch: BandChain) -> list[FamilyEvidence]:
-    """Every family's evidence in the band ``name``, through the rule chain in its order."""
+    """Every family's evidence in the band ``name``, through the rule chain in its order.
+
+    In a band whose SES has isolated transients gated out (``Band.gated_cell_hz``: the
+    targeted band chosen for a family read through the gate, methods.md §4 item 6), the
+    families the tests against a healthy bearing's own vibration gate (``ch.gated``:
+    :func:`~bearingdiag.diagnose.targeted.mimicked_families`) are read, and tested, on the same
+    cell's SES without the gate: the gate takes out what hid a varying compliance as well as
+    what hid a spall, so those tests and the series they test must read one record
+    (review26 finding 5)."""
+    evs = _chain(name, band, ch)
+    if band.gated_cell_hz is None or band.random_part is None:
+        return evs
+    if not any(ev.fault in ch.gated for ev in evs):
+        return evs
+    from bearingdiag.dsp.envelope import ses_from_rfft
+
+    spec, n, fs, alpha_max = band.random_part.record_spectrum()
+    lo, hi = band.gated_cell_hz
+    ses = ses_from_rfft(spec, n, fs, (lo, hi), alpha_max_hz=alpha_max)
+    plain = replace(
+        band, amplitude=ses.amplitude, dc=ses.dc, alpha_hz=ses.alpha_hz, gated_cell_hz=None
+    )
+    again = {ev.fault: ev for ev in _chain(name, plain, ch)}
+    return [again[ev.fault] if ev.fault in ch.gated else ev for ev in evs]
+
+
+def _chain(name: str, band: Band, ch: BandChain) -> list[FamilyEvidence]:
+    """:func:`band_evidence` on one reading of the band."""
     specs, cfg, p_eff, shaft_hz = ch.specs, ch.cfg, ch.p_eff, ch.shaft_hz
     shaft_unc, refined, gated, shaft_force = ch.shaft_unc_hz, ch.refined, ch.gated, ch.shaft_force
     floor_hz, in_orders, record_spectrum, unit = (

@@ -52,6 +52,9 @@ class Band:
     #: the band is the best of this many cells by its families' own evidence (the targeted
     #: band, :mod:`~bearingdiag.diagnose.targeted`): its p-values are multiplied by it
     multiplicity: int = 1
+    #: the targeted band's SES has isolated transients gated out: its exact edges, where the
+    #: families a healthy bearing's vibration mimics are read without (targeted.reads_gated)
+    gated_cell_hz: tuple[float, float] | None = None
 
     @property
     def z(self) -> float:
@@ -75,6 +78,7 @@ def candidate_bands(
     *,
     spec: np.ndarray | None = None,
     families: list[Any] | None = None,
+    gate: bool = False,
 ) -> tuple[dict[str, Band], Any, float, float]:
     """The candidate envelope bands of a record and their squared envelope spectra.
 
@@ -94,6 +98,8 @@ def candidate_bands(
     families : list of FamilySpec, optional
         The fault families the ``targeted`` band is chosen for
         (:func:`~bearingdiag.diagnose.detect.family_specs`); without them it is not computed.
+    gate : bool
+        Gate transients out of the ``targeted`` band (:mod:`bearingdiag.dsp.transients`).
 
     Returns
     -------
@@ -130,7 +136,7 @@ def candidate_bands(
     # kurtogram band is computed here; this thread, done with it, takes the side pieces not
     # started yet, the last queued first (diagnose/_threads.py's Either). The same code on the
     # same inputs wherever a piece runs, so the same values (issue 16)
-    side_args = (spec, n, fs, f_max, shaft_hz, alpha_max, f_lo, f_lo_cpw, opts, families)
+    side_args = (spec, n, fs, f_max, shaft_hz, alpha_max, f_lo, f_lo_cpw, opts, families, gate)
     white = _shared_white(spec) if {"kurtogram-cpw", "cpw"} & set(opts.bands) else None
     w_input = (Once(lambda: _whitened_input(white.get(), n, fs, f_lo_cpw, opts))
                if "kurtogram-cpw" in opts.bands else None)  # fmt: skip
@@ -252,6 +258,7 @@ def _side_band(
     f_lo_cpw: float,
     opts: AnalysisConfig,
     families: list[Any] | None = None,
+    gate: bool = False,
     w_input: Once | None = None,
 ) -> tuple[Band | None, Any]:
     """A band of :func:`candidate_bands` but the raw one (``kurtogram-cpw``, ``cpw``,
@@ -265,7 +272,7 @@ def _side_band(
     if name == "cpw":
         return _cpw_band(spec, n, fs, f_lo_cpw, alpha_max, white=white.get()), None
     if name == "targeted" and families:
-        return targeted_band(spec, n, fs, families, f_lo, alpha_max, shaft_hz, opts), None
+        return targeted_band(spec, n, fs, families, f_lo, alpha_max, shaft_hz, opts, gate), None
     if name == "kurtogram-low":
         return low_kurtogram_band(spec, n, fs, f_max, shaft_hz, alpha_max, f_lo, opts), None
     return None, None
@@ -280,26 +287,18 @@ def targeted_band(
     alpha_max_hz: float,
     shaft_hz: float,
     opts: AnalysisConfig,
+    gate: bool = False,
 ) -> Band | None:
-    """The cell of the raw kurtogram's tree (above the floor ``f_lo``) whose SES holds the most
-    significant series of one of ``families``, and its SES over the whole record
-    (:func:`~bearingdiag.diagnose.targeted.select_cell`; Smith et al. 2019's targeted
-    selectors). ``Band.multiplicity`` is the number of cells the choice was made among. Its
-    impulsiveness is the band's complex-envelope kurtosis against the Gaussian null of one
-    band (σ = 2/√N, N = bandwidth × duration): the band is not chosen for its kurtosis, so
-    no maximum over cells enters that null. None when no cell is eligible."""
-    from bearingdiag.diagnose.targeted import select_cell
-    from bearingdiag.dsp.envelope import ses_from_rfft
+    """:func:`~bearingdiag.diagnose.targeted.targeted_cell` as a band: ``multiplicity`` M, its
+    kurtosis against one band's null (not chosen for it), ``gated_cell_hz`` if gated."""
+    from bearingdiag.diagnose.targeted import targeted_cell
 
-    pick = select_cell(
-        spec, n, fs, families, f_lo_hz=f_lo, alpha_max_hz=alpha_max_hz, shaft_hz=shaft_hz,
-        shaft_unc_hz=0.003 * shaft_hz, cfg=opts.detection,
-    )  # fmt: skip
-    if pick is None:
+    got = targeted_cell(spec, n, fs, families, f_lo, alpha_max_hz, shaft_hz, opts.detection, gate)
+    if got is None:
         return None
-    (lo, hi), m, _fam, _lp = pick
-    ses = ses_from_rfft(spec, n, fs, (lo, hi), alpha_max_hz=alpha_max_hz)
-    return _band_of_ses("targeted", ses, lo, hi, n, fs, multiplicity=m)
+    (lo, hi), m, ses = got
+    band = _band_of_ses("targeted", ses, lo, hi, n, fs, multiplicity=m)
+    return replace(band, gated_cell_hz=(lo, hi)) if ses.gated_windows else band
 
 
 def _raw_kurtogram_input(

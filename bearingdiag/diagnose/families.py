@@ -29,6 +29,7 @@ from bearingdiag.diagnose.joint import FrequencyUnit
 from bearingdiag.diagnose.joint_evidence import candidate_comb_check
 from bearingdiag.diagnose.joint_shaft import SUPPLY_HARMONICS, on_supply_comb, supply_note
 from bearingdiag.diagnose.significance import band_key, posterior_at_the_cap, tied_caveat
+from bearingdiag.diagnose.targeted import mimicked_families
 from bearingdiag.report.result import FamilyEvidence
 
 if TYPE_CHECKING:
@@ -89,9 +90,12 @@ def band_stage(
             bdf_hz=float(fault_hz.bdf_hz), ftf_hz=float(fault_hz.ftf_hz), shaft_hz=shaft_hz,
             test_cage=False,
         )  # fmt: skip
+    # the targeted band gated where its SES is what is read (diagnose/bands.py, methods.md §4
+    # item 6: the order-domain and block-averaged readings are not gated)
     bands, kg, f_lo, alpha_max = candidate_bands(
-        x, fs, f_max_hz, shaft_hz, opts, spec=spec, families=fams
-    )
+        x, fs, f_max_hz, shaft_hz, opts, spec=spec, families=fams,
+        gate=not in_orders and ses_average is None,
+    )  # fmt: skip
     if ses_average is not None and not in_orders:  # a long record: SES averaged over blocks
         # the low band keeps this block's SES: the block average is taken on the raw spectra,
         # which still hold the shaft-synchronous lines its SES must be without
@@ -251,7 +255,7 @@ def detect_families(
     p_eff = cfg.p_fa / (len(specs) * len(bands))
     shaft_hz = float(c.shaft_hz) / per
     shaft_unc = shaft_hz * (0.001 if refined else 0.003)
-    gated = ("outer", "inner") if shaft_force else ("outer",)
+    gated = mimicked_families(shaft_force)
     chain = BandChain(specs, cfg, p_eff, shaft_hz, shaft_unc, refined, gated, shaft_force,
                       floor_hz, in_orders, record_spectrum, unit,
                       tuple(float(c.f_hz) / per for c in shaft_candidates))  # fmt: skip

@@ -35,11 +35,76 @@ from bearingdiag.diagnose.joint_null import significance_db
 MIN_WIDTH_FACTOR = 2.0
 
 
+def mimicked_families(shaft_force: bool) -> tuple[str, ...]:
+    """The race families a healthy bearing's own deterministic vibration mimics: its varying
+    compliance repeats at BPFO under any fixed load, and under a load that turns with the shaft
+    (``shaft_force``, :func:`~bearingdiag.diagnose.families.rotating_load`) at BPFI with ±f_s
+    sidebands (methods.md §4 item 4). The one decision of which families the tests against that
+    vibration gate (random part, carrier veto) and which are read without the transient gate
+    (:func:`reads_gated`)."""
+    return ("outer", "inner") if shaft_force else ("outer",)
+
+
+def reads_gated(fault: str) -> bool:
+    """Whether family ``fault`` is rated and read in the targeted band with isolated transients
+    gated out (:func:`~bearingdiag.dsp.transients.gate_transients`; methods.md §4 item 6).
+
+    The gate takes out what hid a fault's series, and a healthy loaded bearing's varying
+    compliance with it: behind Poisson impacts its BPFO comb is as hidden as a spall's, and the
+    tests that refuse it (the carrier veto, the load-zone rule) have nothing to test in a band
+    near fs/2 — on the independent model's healthy loaded bearings with impacts the gated
+    reading alarmed where the record's did not (review26 finding 5). So a family of
+    :func:`mimicked_families` on any record (the outer race) is read as the record is, and
+    tested on the same reading: a cell the gated rating chooses for it gives way to the
+    record's own rating (:func:`select_cell`), and in a gated cell it is read on the cell's
+    ungated SES. The others (ball, whose 2·BSF no healthy mechanism makes, and
+    the inner race, whose rotating-load mimic the band chain reads without the gate:
+    :func:`~bearingdiag.diagnose.band_chain.band_evidence`) through the gate."""
+    return fault not in mimicked_families(False)
+
+
+def targeted_cell(
+    spec: np.ndarray,
+    n: int,
+    fs: float,
+    families: list[Any],
+    f_lo: float,
+    alpha_max_hz: float,
+    shaft_hz: float,
+    cfg: Any,
+    gate: bool = False,
+) -> tuple[tuple[float, float], int, Any] | None:
+    """The targeted band's cell (above the floor ``f_lo``), the number of cells M it was
+    chosen among and its SES over the whole record (:func:`select_cell`; Smith et al. 2019's
+    targeted selectors), or None when no cell is eligible. With ``gate``, a cell chosen for a
+    family that :func:`reads_gated` has its SES taken with isolated transients gated out
+    (``SES.gated_windows`` says whether the gate took any)."""
+    from bearingdiag.dsp.envelope import ses_from_rfft
+
+    pick = select_cell(
+        spec, n, fs, families, f_lo_hz=f_lo, alpha_max_hz=alpha_max_hz, shaft_hz=shaft_hz,
+        shaft_unc_hz=0.003 * shaft_hz, cfg=cfg, gate=gate,
+    )  # fmt: skip
+    if pick is None:
+        return None
+    (lo, hi), m, fam, _lp = pick
+    gated = gate and reads_gated(fam)
+    return (lo, hi), m, ses_from_rfft(spec, n, fs, (lo, hi), alpha_max_hz=alpha_max_hz, gate=gated)
+
+
 def _tree_ses(
-    spec: np.ndarray, n: int, fs: float, f_lo_hz: float, n_alpha: int, min_width_hz: float
+    spec: np.ndarray,
+    n: int,
+    fs: float,
+    f_lo_hz: float,
+    n_alpha: int,
+    min_width_hz: float,
+    gate: bool = False,
 ) -> tuple[list[tuple[float, float]], np.ndarray]:
     """The eligible cells of the fast kurtogram's tree at least ``min_width_hz`` wide and
-    their |SES| up to bin ``n_alpha``, as ``(edges in Hz, amplitudes (cells × n_alpha))``.
+    their |SES| up to bin ``n_alpha``, as ``(edges in Hz, amplitudes (R × cells × n_alpha))``:
+    R = 1, the record's reading; with ``gate`` R = 2, the record's and the reading with
+    isolated transients gated out (:func:`_cell_ses`).
 
     The tree's binary (2^k cells) and ternary (3·2^(k−1) cells) levels, k ≥ 1 (Antoni 2007).
     A cell is eligible when at least half of it lies above ``f_lo_hz``; its band is clipped
@@ -59,7 +124,7 @@ def _tree_ses(
         nb = base * 2 ** (k if base == 1 else k - 1)
         if half / nb < min_width_hz:
             continue
-        c = _cell_ses(spec, n, fs, f_lo_hz, nb, n_alpha)
+        c = _cell_ses(spec, n, fs, f_lo_hz, nb, n_alpha, gate)
         while nb >= (2 if base == 1 else 3):
             bw = half / nb
             rows = [
@@ -67,25 +132,28 @@ def _tree_ses(
             ]
             edges += [(max(i * bw, f_lo_hz), min((i + 1) * bw, half)) for i in rows]
             if rows:  # the level's |SES| in one pass (the same values row by row)
-                amps.append(np.abs(c[rows]))
+                amps.append(np.abs(c[:, rows]))
             if nb % 2:
                 break
-            c = c[0::2] + c[1::2]
+            c = c[:, 0::2] + c[:, 1::2]
             nb //= 2
     if not amps:
-        return [], np.zeros((0, n_alpha))
-    return edges, np.concatenate(amps)
+        return [], np.zeros((2 if gate else 1, 0, n_alpha))
+    return edges, np.concatenate(amps, axis=1)
 
 
 def _cell_ses(
-    spec: np.ndarray, n: int, fs: float, f_lo_hz: float, nb: int, n_alpha: int
+    spec: np.ndarray, n: int, fs: float, f_lo_hz: float, nb: int, n_alpha: int, gate: bool = False
 ) -> np.ndarray:
     """Complex SES, bins 0…``n_alpha`` − 1, of each of the ``nb`` equal cells of [0, fs/2]
     (the part below ``f_lo_hz`` zeroed; cells wholly below it are zero): the FFT band method,
-    batched, in single precision (a rating only)."""
+    batched, in single precision (a rating only), shape (R, nb, n_alpha). R = 1; with
+    ``gate`` R = 2: the second reading with isolated transients gated out as in the band's own
+    SES (a cell the gate leaves as it is shares the first reading's row)."""
     import scipy.fft as sfft
 
     from bearingdiag.dsp._fft import fast_len
+    from bearingdiag.dsp.transients import GATE_WINDOW_CYCLES, gate_transients, transient_rows
 
     df = fs / n
     n_half = spec.size - 1
@@ -105,9 +173,20 @@ def _cell_ses(
     e = z.real**2
     e += z.imag**2
     del z
+    out = np.zeros((2 if gate else 1, nb, n_alpha), dtype=np.complex64)
+    if gate:  # isolated transients gated out as in the band's own SES (windows of 4/α_max:
+        # n_alpha ≈ α_max·T bins over m samples per T); only the rows it changed are redone
+        w = round(GATE_WINDOW_CYCLES * m / n_alpha)
+        moved = transient_rows(e, w)
+        eg = e[moved]  # a copy
+        gate_transients(eg, w)
+        eg -= eg.mean(axis=-1, keepdims=True)
     e -= e.mean(axis=-1, keepdims=True)
-    out = np.zeros((nb, n_alpha), dtype=np.complex64)
-    out[live] = sfft.rfft(e, axis=-1)[:, :n_alpha]
+    out[0, live] = sfft.rfft(e, axis=-1)[:, :n_alpha]
+    if gate:
+        out[1] = out[0]
+        if moved.size:
+            out[1, np.asarray(live)[moved]] = sfft.rfft(eg, axis=-1)[:, :n_alpha]
     return out
 
 
@@ -280,9 +359,14 @@ def select_cell(
     shaft_hz: float,
     shaft_unc_hz: float,
     cfg: Any,
+    gate: bool = False,
 ) -> tuple[tuple[float, float], int, str, float] | None:
     """The cell of the kurtogram's tree whose squared envelope spectrum holds the most
-    significant series of any family in ``specs``.
+    significant series of any family in ``specs``. With ``gate``, the cells are rated with
+    isolated transients gated out; a cell that reading chooses for a family a healthy
+    bearing's deterministic vibration mimics (:func:`reads_gated`: the outer race) gives way to
+    the cell the record's own (ungated) rating chooses, so that family is read, and tested, on
+    the band it is found in without the gate.
 
     Cells: the binary and ternary splits of [0, fs/2] at least ``MIN_WIDTH_FACTOR`` ×
     ``alpha_max_hz`` wide and at least half above ``f_lo_hz`` (the raw kurtogram band's
@@ -303,16 +387,35 @@ def select_cell(
     n_alpha = min(int(alpha_max_hz / res) + 2, n // 2)
     if n_alpha < 64:
         return None
-    edges, amp = _tree_ses(spec, n, fs, f_lo_hz, n_alpha, MIN_WIDTH_FACTOR * alpha_max_hz)
+    edges, amps = _tree_ses(spec, n, fs, f_lo_hz, n_alpha, MIN_WIDTH_FACTOR * alpha_max_hz, gate)
     if not edges:
         return None
     view = SESView(np.arange(n_alpha) * res, np.zeros(n_alpha), res)
     shaft = _shaft_mask(view, shaft_hz, shaft_unc_hz, cfg)
+    avoid = [other_windows(view, specs, s.fault, cfg) | shaft for s in specs]
+    # the gated reading first; a cell it chooses for a family a healthy bearing's vibration
+    # mimics gives way to the record's own rating (reads_gated)
+    fam, j, lp = _pick(amps[-1], res, specs, cfg, avoid, shaft, shaft_hz)
+    if gate and not reads_gated(fam):
+        fam, j, lp = _pick(amps[0], res, specs, cfg, avoid, shaft, shaft_hz)
+    return edges[j], len(edges), fam, lp
+
+
+def _pick(
+    amp: np.ndarray,
+    res: float,
+    specs: list[Any],
+    cfg: Any,
+    avoid: list[np.ndarray],
+    shaft: np.ndarray,
+    shaft_hz: float,
+) -> tuple[str, int, float]:
+    """The best confirmed (family, cell, log10 p) over the cells of ``amp`` × ``specs``
+    (:func:`_rate`; ``avoid`` per family)."""
     best: tuple[float, int, str] = (0.0, 0, "")
     strongest: tuple[float, int, str] = (0.0, 0, "")
-    for s in specs:
-        avoid = other_windows(view, specs, s.fault, cfg) | shaft
-        j, lp, top = _rate(amp, res, s, cfg, avoid, shaft, shaft_hz, bound=best[0])
+    for s, av in zip(specs, avoid, strict=True):
+        j, lp, top = _rate(amp, res, s, cfg, av, shaft, shaft_hz, bound=best[0])
         if lp < best[0]:
             best = (lp, j, s.fault)
         if top is not None and top[1] < strongest[0]:
@@ -321,7 +424,7 @@ def select_cell(
     # maximum over the same M cells, so the Bonferroni factor holds); the first cell when no
     # family has any
     pick = best if best[2] else strongest
-    return edges[pick[1]], len(edges), pick[2], pick[0]
+    return pick[2], pick[1], pick[0]
 
 
 def with_multiplicity(ev: Any, m: int, p_level: float) -> Any:
@@ -348,4 +451,11 @@ def with_multiplicity(ev: Any, m: int, p_level: float) -> Any:
     )
 
 
-__all__ = ["MIN_WIDTH_FACTOR", "select_cell", "with_multiplicity"]
+__all__ = [
+    "MIN_WIDTH_FACTOR",
+    "mimicked_families",
+    "reads_gated",
+    "select_cell",
+    "targeted_cell",
+    "with_multiplicity",
+]

@@ -14,6 +14,7 @@ import scipy.fft as sfft
 from bearingdiag.dsp import _validate as V
 from bearingdiag.dsp._fft import fast_len, rfft_head
 from bearingdiag.dsp._windows import hann
+from bearingdiag.dsp.transients import GATE_WINDOW_CYCLES, gate_transients
 from bearingdiag.errors import ParameterError
 
 WINDOWS = ("rect", "hann")
@@ -42,6 +43,9 @@ class SES:
         Sampling rate of the squared envelope the SES was taken from (Hz).
     envelope_kurtosis : float
         E|z|⁴/(E|z|²)² − 2 of the band's complex envelope (:func:`ses_from_rfft` only).
+    gated_windows : int
+        Transients gated out of the squared envelope before its spectrum (:func:`ses_from_rfft`
+        with ``gate``; 0: the SES is the band's as it is).
     """
 
     alpha_hz: np.ndarray
@@ -52,6 +56,7 @@ class SES:
     window: str = "rect"
     fs_env: float = field(default=float("nan"))
     envelope_kurtosis: float = field(default=float("nan"))
+    gated_windows: int = 0
 
     @property
     def normalised(self) -> np.ndarray:
@@ -212,6 +217,7 @@ def ses_from_rfft(
     alpha_max_hz: float | None = None,
     window: str = "rect",
     dtype: type = np.complex128,
+    gate: bool = False,
 ) -> SES:
     """Squared envelope spectrum of a band from a record's precomputed rfft.
 
@@ -234,6 +240,11 @@ def ses_from_rfft(
     dtype : {numpy.complex128, numpy.complex64}
         Precision of the band signal; complex64 halves the memory of very wide bands
         (relative error ~1e-7).
+    gate : bool
+        With ``alpha_max_hz``: gate isolated transients out of the squared envelope before its
+        spectrum (:func:`bearingdiag.dsp.transients.gate_transients`, windows of
+        4/``alpha_max_hz``). The kurtosis is the ungated envelope's (the band's
+        impulsiveness is the record's).
 
     Returns
     -------
@@ -253,6 +264,11 @@ def ses_from_rfft(
     dc0 = float(np.mean(e))
     # Σe² by einsum: one pass, no product array beside e (and no BLAS: diagnose/_threads.py)
     k_env = float(np.einsum("i,i->", e, e) / e.size / (dc0 * dc0) - 2.0) if dc0 > 0 else 0.0
+    gated = 0
+    if gate and alpha_max_hz is not None:
+        gated = gate_transients(e, round(GATE_WINDOW_CYCLES * fs_z / alpha_max_hz))
+        if gated:
+            dc0 = float(np.mean(e))
     keep = None
     if alpha_max_hz is not None:
         keep = min(e.size // 2 + 1, int(alpha_max_hz * n / fs) + 2)
@@ -270,6 +286,7 @@ def ses_from_rfft(
         window=window,
         fs_env=fs_z,
         envelope_kurtosis=k_env,
+        gated_windows=gated,
     )
 
 

@@ -1,0 +1,209 @@
+"""The transient gate on the squared envelope (issue 14: faults missed under random impacts;
+methods.md §4 item 6, ``dsp.envelope.gate_transients``).
+
+Poisson impacts — a rail joint, a switch, a knock — are few, large and not periodic: their
+squared envelope's shot noise raises the SES floor under every fault line, in every band. A
+fault's bursts recur once per fault period, so in windows shorter than that period they stand
+in a large share of the windows; a window whose peak exceeds 4× the 90 % quantile of the window
+peaks (twice it in amplitude) is no burst of a periodic train and is gated out."""
+
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from bearingdiag.bearing.geometry import load_bearing
+from bearingdiag.diagnose.pipeline import analyze
+from bearingdiag.dsp.transients import gate_transients
+from bearingdiag.io import Recording
+
+
+def _band_noise(rng: np.random.Generator, n: int) -> np.ndarray:
+    return (rng.standard_normal(n) + 1j * rng.standard_normal(n)) / math.sqrt(2.0)
+
+
+def test_gaussian_noise_is_left_as_it_is():
+    """A band of Gaussian noise has an exponential squared envelope: a window's peak of w
+    samples lies near ln w, its 90 % quantile ≈ ln w + 2.25, and 4× that is exceeded with
+    probability ~e^-21 per sample — the gate practically never acts on a record without
+    transients, so every healthy record's SES stays as it was."""
+    for seed in range(20):
+        e = np.abs(_band_noise(np.random.default_rng(seed), 40_000)) ** 2
+        before = e.copy()
+        assert gate_transients(e, 20) == 0
+        np.testing.assert_array_equal(e, before)
+
+
+def test_the_band_filters_burst_at_the_record_ends_is_gated_too():
+    """The FFT band method filters circularly: where a record's two ends do not meet (here a
+    drift of 40 noise σ over 4 s), the step between its last and first sample rings the band
+    at both ends — a transient too, and no bearing's. The gate takes it (at the record's
+    ends, nowhere else); the same noise whose ends meet is left as it is."""
+    import scipy.fft as sfft
+
+    import bearingdiag.dsp.transients as tr
+    from bearingdiag.dsp.envelope import _analytic_band_from_rfft, _squared_envelope
+
+    fs, n = 12_000.0, 48_000
+    noise = np.random.default_rng(3).standard_normal(n)
+    spans: list[tuple[int, int]] = []
+    orig = tr._transient_span
+
+    def spy(row, peak, w, level):
+        spans.append(orig(row, peak, w, level))
+        return spans[-1]
+
+    for drift, expect in ((40.0, True), (0.0, False)):
+        x = noise + np.linspace(0.0, drift, n)
+        z, fs_z, _ = _analytic_band_from_rfft(sfft.rfft(x - x.mean()), n, fs, (3000, 4500), True)
+        e = _squared_envelope(z)
+        w = round(4 * fs_z / 400.0)  # α_max = 400 Hz
+        spans.clear()
+        tr._transient_span = spy
+        try:
+            gated = gate_transients(e, w)
+        finally:
+            tr._transient_span = orig
+        assert (gated > 0) == expect
+        assert all(a < w or b > e.size - w for a, b in spans), spans
+
+
+def _train_with_impacts(n_impacts: int, seed: int = 0):
+    """A band's complex envelope: a burst train at 97 Hz (fs_env 4 kHz, 10 s; load-zone
+    modulation at 9 Hz, ±25 % random amplitudes) in noise, plus ``n_impacts`` Poisson
+    impacts 3–4× a burst's amplitude that ring 8× longer (another, lightly damped mode)."""
+    rng = np.random.default_rng(seed)
+    fs, dur, f0 = 4000.0, 10.0, 97.0
+    n = round(fs * dur)
+    t = np.arange(n) / fs
+    z = 0.3 * _band_noise(rng, n)
+    tk = np.arange(0.0, dur, 1.0 / f0)
+    q = 0.6 + 0.4 * np.cos(2 * math.pi * 9.0 * tk)
+    amp = q * (1.0 + 0.25 * rng.standard_normal(tk.size))
+    for tau, a, decay in [(tk, amp, 1.5e-3)] + [
+        (np.array([ti]), np.array([rng.uniform(3.0, 4.0)]), 12e-3)
+        for ti in rng.uniform(0.5, dur - 0.5, n_impacts)
+    ]:
+        for ti, ai in zip(tau, a, strict=True):
+            i = int(ti * fs)
+            m = min(n - i, int(8 * decay * fs))
+            z[i : i + m] += ai * np.exp(-t[:m] / decay) * np.exp(1j * rng.uniform(0, 2 * math.pi))
+    return np.abs(z) ** 2, fs, f0
+
+
+def _line_over_floor(e: np.ndarray, fs: float, f0: float) -> float:
+    amp = np.abs(np.fft.rfft(e - e.mean()))
+    df = fs / e.size
+    k = round(f0 / df)
+    floor = np.median(np.r_[amp[k - 60 : k - 3], amp[k + 4 : k + 61]])
+    return float(amp[k - 2 : k + 3].max() / floor)
+
+
+def test_isolated_impacts_are_gated_and_the_periodic_train_is_kept():
+    """The gate removes the impacts' windows (and their ringing) and hardly any of the
+    train's: the SES line at the train's rate stands higher over its floor than before, and
+    a record of the train alone is not touched (its load-zone modulation and random
+    amplitudes stay below twice its top decile)."""
+    e, fs, f0 = _train_with_impacts(30)
+    before = _line_over_floor(e, fs, f0)
+    w = round(4000.0 / (1.2 * f0))  # shorter than the fault period, as 4/α_max is
+    gated = gate_transients(e, w)
+    assert 30 <= gated <= 30 * 6  # each impact: its window and its ringing
+    after = _line_over_floor(e, fs, f0)
+    assert after > 2.0 * before, (before, after)
+    clean, fs, f0 = _train_with_impacts(0)
+    assert gate_transients(clean, w) == 0
+
+
+def _phenom_ball_with_impacts(fault: str) -> tuple[Recording, float]:
+    """The independent model (``benchmarks/_phenom.py``, development seed 2 of the quick
+    design, not the checked seed 0): an NSK 7314B ball fault at +10 dB, 1337 rpm, 12 kHz,
+    3.9 s, with Poisson impacts (1–4× a fault impact); ``fault`` "none" is its healthy twin
+    (the same speed, structure, impacts and noise)."""
+    from dataclasses import replace
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    import _phenom as ph
+
+    p = ph.Params(
+        bearing="nsk-7314b", fault="ball", rpm_mean=1336.7952255873788, fs=12000.0,
+        duration_s=3.87, snr_db=10.0, interference="impacts", drift=-0.02867570731410253,
+        drift_shape="linear", mean_slip=0.006222833154757256, jitter=0.019251957513033026,
+        resonances_hz=(2005.390938728626, 2034.222629604834),
+        damping=(0.08599541140405356, 0.024786369698287222),
+        resonance_gains=(1.0, 0.6553885243559805), load_eps=0.3549816133134574,
+        amp_cv=0.26001094489266674, inner_hit_ratio=0.6345933788113801,
+        interference_db=6.618976647387893, seed=1682628912,
+    )  # fmt: skip
+    rec = ph.generate(replace(p, fault=fault))
+    return Recording(x=rec.x, fs=rec.fs, unit="m/s^2", source=f"phenom {fault}"), rec.truth[
+        "rpm_mean"
+    ]
+
+
+def test_a_ball_fault_at_plus_10_db_under_poisson_impacts_is_found():
+    """Model truth: a ball fault at +10 dB. The impacts take every kurtosis-chosen band and
+    their shot noise hides the 2·BSF series in every cell of the tree; with them gated out
+    the targeted band holds it (main 7c654f1: "none")."""
+    rec, rpm = _phenom_ball_with_impacts("ball")
+    res = analyze(rec, load_bearing("nsk-7314b"), rpm=rpm, keep_artifacts=False)
+    assert res.diagnosis.fault == "ball", (res.diagnosis.fault, res.band.method)
+
+
+@pytest.mark.parametrize("fault", ["none"])
+def test_its_healthy_twin_stays_healthy(fault):
+    """Model truth: no defect (the same record without the ball fault): the gate finds no
+    periodic series under the impacts, and nothing is called."""
+    rec, rpm = _phenom_ball_with_impacts(fault)
+    res = analyze(rec, load_bearing("nsk-7314b"), rpm=rpm, keep_artifacts=False)
+    assert res.diagnosis.fault == "none"
+
+
+def test_a_healthy_loaded_bearing_behind_impacts_stays_healthy():
+    """Review26 finding 5: a healthy loaded bearing's varying compliance (VC) makes a BPFO comb,
+    and Poisson impacts hide it as they hide a spall's. Gating them out of the targeted band
+    unmasks it there, at 12 kHz in a cell whose carriers above span less than an octave
+    (nothing for the carrier veto or the load-zone rule to test): the gate on every family
+    called this record "outer" at 1.00. The outer race — the family a healthy bearing's
+    vibration mimics on any record (``targeted.mimicked_families``) — is rated and read as the
+    record is, and tested on that same reading, so the record stays "none". The independent
+    model (``benchmarks/_phenom.py``): an NSK 7314B, healthy, VC at −5.7 dB re the shaft line
+    with clearance (ε 0.35), 1641 rpm, 12 kHz, 4 s, +10 dB, impacts 2.3 dB — the configuration
+    of finding 5's record with draws of its own (seed 1, not the healthy-VC design's)."""
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    import _phenom as ph
+
+    p = ph.Params(
+        bearing="nsk-7314b", fault="none", rpm_mean=1641.493557906218, fs=12000.0,
+        duration_s=4.0, snr_db=10.0, interference="impacts", drift=0.0, drift_shape="cosine",
+        mean_slip=0.006345984446230152, jitter=0.01911848874151283,
+        resonances_hz=(3450.6482583893676,), damping=(0.07661638566909691,),
+        resonance_gains=(1.0,), load_eps=0.3234362520718954, amp_cv=0.17626561255842704,
+        inner_hit_ratio=0.5986929896569833, interference_db=2.3325070729398147, seed=1,
+        vc_db=-5.724620432023649, vc_eps=0.3529015089774373, vc_rolloff=0.5,
+    )  # fmt: skip
+    rec = ph.generate(p)
+    res = analyze(
+        Recording(x=rec.x, fs=rec.fs, unit="m/s^2", source="x"),
+        load_bearing(p.bearing),
+        rpm=rec.truth["rpm_mean"],
+    )
+    assert res.diagnosis.fault == "none", (res.diagnosis, res.band.method)
+
+
+def test_the_outer_race_is_rated_on_the_record_and_the_others_through_the_gate():
+    """The one decision of which families read the gate (``targeted.reads_gated``): not the
+    outer race (a healthy bearing's VC repeats at BPFO under any fixed load), the ball (no
+    healthy mechanism repeats at 2·BSF) and the inner race through it; under a rotating load
+    the inner race is among the families the VC tests gate and the band chain reads it
+    without the gate."""
+    from bearingdiag.diagnose.targeted import mimicked_families, reads_gated
+
+    assert not reads_gated("outer")
+    assert reads_gated("ball") and reads_gated("inner")
+    assert mimicked_families(False) == ("outer",)
+    assert set(mimicked_families(True)) == {"outer", "inner"}
