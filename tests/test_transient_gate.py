@@ -195,15 +195,46 @@ def test_a_healthy_loaded_bearing_behind_impacts_stays_healthy():
     assert res.diagnosis.fault == "none", (res.diagnosis, res.band.method)
 
 
-def test_the_outer_race_is_rated_on_the_record_and_the_others_through_the_gate():
-    """The one decision of which families read the gate (``targeted.reads_gated``): not the
-    outer race (a healthy bearing's VC repeats at BPFO under any fixed load), the ball (no
-    healthy mechanism repeats at 2·BSF) and the inner race through it; under a rotating load
-    the inner race is among the families the VC tests gate and the band chain reads it
-    without the gate."""
-    from bearingdiag.diagnose.targeted import mimicked_families, reads_gated
+def test_the_families_read_without_the_gate_are_the_mimicked_ones_and_their_twins():
+    """The one decision of which families are read without the gate
+    (``targeted.read_ungated``): the outer race (a healthy bearing's VC repeats at BPFO under
+    any fixed load), the inner race too under a rotating load, and any family whose predicted
+    frequency lies within the slip window of theirs (it reads the same lines); the ball (no
+    healthy mechanism repeats at 2·BSF) and the inner race otherwise through the gate."""
+    from bearingdiag.diagnose.config import AnalysisConfig
+    from bearingdiag.diagnose.detect import family_specs
+    from bearingdiag.diagnose.targeted import mimicked_families, read_ungated
 
-    assert not reads_gated("outer")
-    assert reads_gated("ball") and reads_gated("inner")
+    cfg = AnalysisConfig().detection
+    far = family_specs(bpfo_hz=107.4, bpfi_hz=162.2, bdf_hz=141.2, ftf_hz=11.9, shaft_hz=29.95)
+    assert read_ungated(far, False, 0.1, cfg) == ("outer",)
+    assert set(read_ungated(far, True, 0.1, cfg)) == {"outer", "inner"}
+    # a paper-train unit: BDF 0.9 % below BPFO (review27 finding 6)
+    near = family_specs(bpfo_hz=29.46, bpfi_hz=41.3, bdf_hz=29.20, ftf_hz=2.1, shaft_hz=5.06)
+    assert set(read_ungated(near, False, 0.2, cfg)) == {"outer", "ball"}
     assert mimicked_families(False) == ("outer",)
-    assert set(mimicked_families(True)) == {"outer", "inner"}
+
+
+def test_an_outer_spall_whose_ball_twin_coincides_stays_outer():
+    """Review27 finding 6: a paper-train unit's BDF (29.20 Hz) lies 0.9 % from its BPFO
+    (29.46 Hz). With the ball read through the gate and the outer race without it, the gated
+    rating gave the cell to the ball and the ball's cleaner reading of the outer spall's own
+    lines won ("ball" 0.50). A family indistinguishable from a mimicked one is read with it,
+    so the call is main's: outer (at 0.50, the coincidence's share). The reviewer's set-X
+    configuration (5-DOF simulator, ``null_calibration.wide_record``; generator seed of its
+    own, not the dev or held-out sweep's): 303.7 rpm, 1630 N, 36.5 µm, 25.6 kHz, 5 s,
+    misalignment, a 0.18 mm outer spall."""
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    import null_calibration as nc
+
+    case = {
+        "bearing": "paper-train", "rpm": 303.7, "load_n": 1630.0, "clearance_um": 36.5,
+        "fs": 25600.0, "resonance_hz": 8710.0, "duration_s": 5.0, "snr_db": None,
+        "interference": "misalignment", "seed": 27027032,
+    }  # fmt: skip
+    x, fs, unit = nc.wide_record(case, "outer")
+    res = analyze(
+        Recording(x=x, fs=fs, unit=unit, source="x"), case["bearing"], rpm=case["rpm"],
+        radial_load_n=case["load_n"], clearance_um=case["clearance_um"],
+    )  # fmt: skip
+    assert res.diagnosis.fault == "outer", (res.diagnosis, res.band.method)

@@ -20,7 +20,7 @@ from bearingdiag.diagnose.band_rules import (
     random_part_gate,
 )
 from bearingdiag.diagnose.bands import Band
-from bearingdiag.diagnose.targeted import with_multiplicity
+from bearingdiag.diagnose.targeted import read_ungated, with_multiplicity
 from bearingdiag.report.result import FamilyEvidence
 
 
@@ -74,15 +74,15 @@ def band_evidence(name: str, band: Band, ch: BandChain) -> list[FamilyEvidence]:
     In a band whose SES has isolated transients gated out (``Band.gated_cell_hz``: the
     targeted band chosen for a family read through the gate, methods.md §4 item 6), the
     families the tests against a healthy bearing's own vibration gate (``ch.gated``:
-    :func:`~bearingdiag.diagnose.targeted.mimicked_families`) are read, and tested, on the same
-    cell's SES without the gate: the gate takes out what hid a varying compliance as well as
-    what hid a spall, so those tests and the series they test must read one record
-    (review26 finding 5)."""
+    :func:`~bearingdiag.diagnose.targeted.mimicked_families`), and those indistinguishable
+    from them (:func:`~bearingdiag.diagnose.targeted.read_ungated`), are read, and tested, on
+    the same cell's SES without the gate: the gate takes out what hid a varying compliance
+    as well as what hid a spall, so those tests and the series they test must read one
+    record (review26 finding 5)."""
     evs = _chain(name, band, ch)
     if band.gated_cell_hz is None or band.random_part is None:
         return evs
-    if not any(ev.fault in ch.gated for ev in evs):
-        return evs
+    plain_of = read_ungated(ch.specs, ch.shaft_force, band.resolution_hz, ch.cfg)
     from bearingdiag.dsp.envelope import ses_from_rfft
 
     spec, n, fs, alpha_max = band.random_part.record_spectrum()
@@ -92,7 +92,7 @@ def band_evidence(name: str, band: Band, ch: BandChain) -> list[FamilyEvidence]:
         band, amplitude=ses.amplitude, dc=ses.dc, alpha_hz=ses.alpha_hz, gated_cell_hz=None
     )
     again = {ev.fault: ev for ev in _chain(name, plain, ch)}
-    return [again[ev.fault] if ev.fault in ch.gated else ev for ev in evs]
+    return [again[ev.fault] if ev.fault in plain_of else ev for ev in evs]
 
 
 def _chain(name: str, band: Band, ch: BandChain) -> list[FamilyEvidence]:

@@ -53,7 +53,7 @@ class Band:
     #: band, :mod:`~bearingdiag.diagnose.targeted`): its p-values are multiplied by it
     multiplicity: int = 1
     #: the targeted band's SES has isolated transients gated out: its exact edges, where the
-    #: families a healthy bearing's vibration mimics are read without (targeted.reads_gated)
+    #: families a healthy bearing's vibration mimics are read without (targeted.read_ungated)
     gated_cell_hz: tuple[float, float] | None = None
 
     @property

@@ -41,26 +41,42 @@ def mimicked_families(shaft_force: bool) -> tuple[str, ...]:
     (``shaft_force``, :func:`~bearingdiag.diagnose.families.rotating_load`) at BPFI with ±f_s
     sidebands (methods.md §4 item 4). The one decision of which families the tests against that
     vibration gate (random part, carrier veto) and which are read without the transient gate
-    (:func:`reads_gated`)."""
+    (:func:`read_ungated`)."""
     return ("outer", "inner") if shaft_force else ("outer",)
 
 
-def reads_gated(fault: str) -> bool:
-    """Whether family ``fault`` is rated and read in the targeted band with isolated transients
-    gated out (:func:`~bearingdiag.dsp.transients.gate_transients`; methods.md §4 item 6).
+def read_ungated(
+    specs: list[Any], shaft_force: bool, resolution_hz: float, cfg: Any
+) -> tuple[str, ...]:
+    """The families rated and read in the targeted band as the record is, not through the
+    transient gate (:func:`~bearingdiag.dsp.transients.gate_transients`; methods.md §4
+    item 6): those of :func:`mimicked_families`, and every family whose predicted frequency
+    lies within the slip window of one of theirs (:func:`~bearingdiag.diagnose.verdict.
+    within_slip`: the two read the same lines).
 
     The gate takes out what hid a fault's series, and a healthy loaded bearing's varying
     compliance with it: behind Poisson impacts its BPFO comb is as hidden as a spall's, and the
     tests that refuse it (the carrier veto, the load-zone rule) have nothing to test in a band
     near fs/2 — on the independent model's healthy loaded bearings with impacts the gated
-    reading alarmed where the record's did not (review26 finding 5). So a family of
-    :func:`mimicked_families` on any record (the outer race) is read as the record is, and
-    tested on the same reading: a cell the gated rating chooses for it gives way to the
-    record's own rating (:func:`select_cell`), and in a gated cell it is read on the cell's
-    ungated SES. The others (ball, whose 2·BSF no healthy mechanism makes, and
-    the inner race, whose rotating-load mimic the band chain reads without the gate:
-    :func:`~bearingdiag.diagnose.band_chain.band_evidence`) through the gate."""
-    return fault not in mimicked_families(False)
+    reading alarmed where the record's did not (review26 finding 5). So the outer race (and
+    the inner race under a rotating load) is read as the record is and tested on that
+    reading: a cell the gated rating chooses for it gives way to the record's own rating
+    (:func:`select_cell`), and in a gated cell it is read on the cell's ungated SES
+    (:func:`~bearingdiag.diagnose.band_chain.band_evidence`). A family whose series is
+    indistinguishable from theirs goes with them: read through the gate, it would take the
+    same lines on a cleaner reading and win against them (review27 finding 6: a paper-train
+    unit's outer spall, BDF 0.9 % from BPFO, became "ball"), or take a VC comb no VC test
+    looks at. The others — the ball (no healthy mechanism repeats at 2·BSF) and the inner
+    race without a rotating load — are read through the gate."""
+    from bearingdiag.diagnose.verdict import within_slip
+
+    mim = mimicked_families(shaft_force)
+    ref = [float(s.f_hz) for s in specs if s.fault in mim]
+    return tuple(
+        s.fault
+        for s in specs
+        if s.fault in mim or any(within_slip(float(s.f_hz), r, resolution_hz, cfg) for r in ref)
+    )
 
 
 def targeted_cell(
@@ -77,7 +93,7 @@ def targeted_cell(
     """The targeted band's cell (above the floor ``f_lo``), the number of cells M it was
     chosen among and its SES over the whole record (:func:`select_cell`; Smith et al. 2019's
     targeted selectors), or None when no cell is eligible. With ``gate``, a cell chosen for a
-    family that :func:`reads_gated` has its SES taken with isolated transients gated out
+    family not in :func:`read_ungated` has its SES taken with isolated transients gated out
     (``SES.gated_windows`` says whether the gate took any)."""
     from bearingdiag.dsp.envelope import ses_from_rfft
 
@@ -88,7 +104,7 @@ def targeted_cell(
     if pick is None:
         return None
     (lo, hi), m, fam, _lp = pick
-    gated = gate and reads_gated(fam)
+    gated = gate and fam not in read_ungated(families, False, fs / n, cfg)
     return (lo, hi), m, ses_from_rfft(spec, n, fs, (lo, hi), alpha_max_hz=alpha_max_hz, gate=gated)
 
 
@@ -364,7 +380,7 @@ def select_cell(
     """The cell of the kurtogram's tree whose squared envelope spectrum holds the most
     significant series of any family in ``specs``. With ``gate``, the cells are rated with
     isolated transients gated out; a cell that reading chooses for a family a healthy
-    bearing's deterministic vibration mimics (:func:`reads_gated`: the outer race) gives way to
+    bearing's deterministic vibration mimics (:func:`read_ungated`: the outer race) gives way to
     the cell the record's own (ungated) rating chooses, so that family is read, and tested, on
     the band it is found in without the gate.
 
@@ -394,9 +410,9 @@ def select_cell(
     shaft = _shaft_mask(view, shaft_hz, shaft_unc_hz, cfg)
     avoid = [other_windows(view, specs, s.fault, cfg) | shaft for s in specs]
     # the gated reading first; a cell it chooses for a family a healthy bearing's vibration
-    # mimics gives way to the record's own rating (reads_gated)
+    # mimics, or for one indistinguishable from it, gives way to the record's own rating
     fam, j, lp = _pick(amps[-1], res, specs, cfg, avoid, shaft, shaft_hz)
-    if gate and not reads_gated(fam):
+    if gate and fam in read_ungated(specs, False, res, cfg):
         fam, j, lp = _pick(amps[0], res, specs, cfg, avoid, shaft, shaft_hz)
     return edges[j], len(edges), fam, lp
 
@@ -454,7 +470,7 @@ def with_multiplicity(ev: Any, m: int, p_level: float) -> Any:
 __all__ = [
     "MIN_WIDTH_FACTOR",
     "mimicked_families",
-    "reads_gated",
+    "read_ungated",
     "select_cell",
     "targeted_cell",
     "with_multiplicity",
