@@ -13,7 +13,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from bearingdiag._memory import LONG_RECORD_SAMPLES as _LONG_RECORD_SAMPLES
+from bearingdiag._memory import LONG_RECORD_SAMPLES as LONG_RECORD_SAMPLES  # re-export
 from bearingdiag.batch.discover import _abs
 from bearingdiag.batch.manifest import Manifest, Params
 from bearingdiag.errors import (
@@ -27,10 +27,6 @@ from bearingdiag.errors import (
 
 if TYPE_CHECKING:
     from bearingdiag.diagnose.context import Overrides
-
-#: Records longer than this switch their worker to bounded heap growth (21 s at 50 kHz;
-#: the applications' one rule, :data:`bearingdiag._memory.LONG_RECORD_SAMPLES`).
-LONG_RECORD_SAMPLES = _LONG_RECORD_SAMPLES
 
 
 #: ``analyzer(recording, *, context, **options) -> Result``: the analysis a task runs.
@@ -255,27 +251,23 @@ def _analyze(task: Task, base: dict[str, Any]) -> Row:
 
         cfg = options.get("config") or AnalysisConfig()
         src = open_long(task.file, fs=p.fs, channel=channel, unit=p.unit, stream=cfg.stream)
+    from bearingdiag._memory import keep_freed_memory, limit_heap_growth_for
+
     if src is not None:
-        from bearingdiag._memory import limit_heap_growth
         from bearingdiag.diagnose.streaming import analyze_blocks
 
-        limit_heap_growth()
+        limit_heap_growth_for(None)  # streamed: bounded heap growth, as analyze does
         with src:
             context = resolve_context(src.head, _overrides(task.given), _overrides(task.manifest))
             result = analyze_blocks(src, context=context, **options)
         meta = src.head.meta
     else:
         rec = read(task.file, fs=p.fs, channel=channel, unit=p.unit)
-        if rec.n_samples > LONG_RECORD_SAMPLES:
-            from bearingdiag._memory import limit_heap_growth
-
-            # a long record's arrays would otherwise fragment the heap (~1.5x peak RSS); short
-            # ones reuse the heap, which is what lets two workers scale
-            limit_heap_growth()
-        else:
-            from bearingdiag._memory import keep_freed_memory
-
-            keep_freed_memory()  # a worker analyses many: no page faults for each one's temporaries
+        # a long record's arrays would otherwise fragment the heap (~1.5x peak RSS); short
+        # ones reuse the heap, which is what lets two workers scale: a worker analyses many,
+        # so no page faults for each one's temporaries (the rule: _memory.limit_heap_growth_for)
+        if not limit_heap_growth_for(rec.n_samples):
+            keep_freed_memory()
         context = resolve_context(rec, _overrides(task.given), _overrides(task.manifest))
         if task.analyzer is None:
             from bearingdiag.diagnose.pipeline import analyze
