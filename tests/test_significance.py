@@ -48,7 +48,6 @@ def _family(log10_p: float, lines: list[tuple[float, int, float]]) -> SimpleName
 def test_below_the_cap_the_share_is_the_p_values():
     w, r = _family(-12.0, [(1, 0, 30.0)]), _family(-10.0, [(1, 0, 40.0)])
     assert sg.share_against(w, r) == pytest.approx(rival_posterior(r.score_db - w.score_db))
-    assert sg.strength(w) == (significance_db(-12.0), significance_db(-12.0))
 
 
 def test_the_tie_beyond_the_cap_never_removes_the_scores_caveat():

@@ -3,19 +3,18 @@
 
 Three decisions compare families' or bands' p-values: which band a family is read in
 (:func:`band_key`, :func:`~bearingdiag.diagnose.families.decide`), which family is the stronger
-(:func:`strength`; :mod:`~bearingdiag.diagnose.verdict`) and by how much (:func:`share_against`,
-:func:`as_compared`, :func:`posterior_at_the_cap`). A p-value is a statement of the fitted
-null, and below :data:`P_SUPPORTED` the null's floor shows nothing of its law: two readings
-beyond it are tied (:func:`supported_db`). **A tie may add a caveat, never remove one.** The
-family, its band and the secondary calls stay those the scores give (the statistic's own
-order: every other order tried lost right calls, validation.md session 26), and the
-confidence is the smallest that the tied readings give: a family read beyond the cap in
-several bands keeps the smallest share a test made in any of them shows (:func:`tied_caveat`:
-the load-zone rule's 1/2, the carrier share, the slip window's 1/2), and a
-winner's share against a rival, or its posterior against the strongest other family, is the
-smaller of the scores' and the lines' reading (the rival's lines, the power of the
-harmonics). All of it is decided here.
-"""
+(the score itself; :mod:`~bearingdiag.diagnose.verdict`) and by how much
+(:func:`share_against`, :func:`as_compared`, :func:`posterior_at_the_cap`). A p-value is a
+statement of the fitted null, and below :data:`P_SUPPORTED` the null's floor shows nothing of
+its law: two readings beyond it are tied (:func:`supported_db`). **A tie may add a caveat,
+never remove one.** The family, its band and the secondary calls stay those the scores give
+(the statistic's own order: every other order tried lost right calls, validation.md session
+26), and the confidence is the smallest that the tied readings give: a family read beyond the
+cap in several bands keeps the smallest share a test made in any of them shows
+(:func:`tied_caveat`: the load-zone rule's 1/2, the carrier share, the slip window's 1/2), and
+a winner's share against a rival, or its posterior against the strongest other family, is the
+smaller of the scores' and the lines' reading (the rival's lines, the power of the harmonics).
+All of it is decided here."""
 
 from __future__ import annotations
 
@@ -94,23 +93,6 @@ def line_level_db(ev: FamilyEvidence) -> float:
     return 10.0 * math.log10(total) if total > 0 else 0.0
 
 
-def strength(ev: FamilyEvidence) -> tuple[float, float]:
-    """The key the verdict orders families by (:mod:`~bearingdiag.diagnose.verdict`: the
-    strongest family, "explains", a refused series): the significance the null supports
-    (:func:`supported_db`), then the significance itself as a score.
-
-    Beyond the cap the p-values are not probabilities the null supports, but −log p is still
-    the statistic's measure of the lines' power over their fitted floors less a term per line
-    (−ln p ≈ S − (2L − 1)·ln S + ln Γ(2L) for S ≫ 2L), and every order tried that leaves it
-    out lost right calls: the harmonics' power over their floors (:func:`line_level_db`), with
-    or without the fewer lines first for two families on one series, turned the quick grid's
-    NSK 6203 inner race at −10 dB into "none", two paper-train records' right family into the
-    other, and ADI's 600-rpm outer race into "inner" 0.5 (validation.md, session 26). So the
-    order of the families is the score's; what the cap changes is the confidence, and only
-    down (:func:`share_against`, :func:`tied_caveat`, :func:`posterior_at_the_cap`)."""
-    return (supported_db(ev.score_db), float(ev.score_db))
-
-
 def share_against(
     winner: FamilyEvidence, rival: FamilyEvidence, rival_explains: bool | None = None
 ) -> float:
@@ -157,16 +139,27 @@ SUPPORTED_DB = significance_db(math.log10(P_SUPPORTED))
 _LINE_PRESENT = float(gammainccinv(2, 0.01))
 
 
-def band_key(ev: FamilyEvidence) -> tuple[bool, bool, float, float, bool, float]:
+def band_key(ev: FamilyEvidence) -> tuple[bool, bool, float, bool, float]:
     """The order in which a family's bands are read (the first is its evidence): detected and
-    not on the supply's comb, detected, the significance the null supports
-    (:func:`supported_db`), then the score, a load-zone refusal shown before another
+    not on the supply's comb, detected, the score, a load-zone refusal shown before another
     undetected band, and the first harmonic's margin. Bands tied beyond the cap keep the
-    scores' order, so the band, and with it the verdict, is the one the statistic reads; a
-    caveat another tied band shows enters the confidence (:func:`tied_caveat`)."""
-    s = supported_db(ev.score_db) if ev.detected else 0.0
-    return (ev.detected and ev.explained_by != SUPPLY_HARMONICS, ev.detected, s,
-            ev.score_db, ev.load_zone == "refused", ev.margin_db)  # fmt: skip
+    scores' order (the capped significance, :func:`supported_db`, rises with the score, so it
+    orders no differently), so the band, and with it the verdict, is the one the statistic
+    reads; a caveat another tied band shows enters the confidence (:func:`tied_caveat`).
+
+    The families are ordered by the score too (:mod:`~bearingdiag.diagnose.verdict`: the
+    strongest family, "explains", a refused series). Beyond the cap the p-values are not
+    probabilities the null supports, but −log p is still the statistic's measure of the
+    lines' power over their fitted floors less a term per line (−ln p ≈ S − (2L − 1)·ln S +
+    ln Γ(2L) for S ≫ 2L), and every order tried that leaves it out lost right calls: the
+    harmonics' power over their floors (:func:`line_level_db`), with or without the fewer
+    lines first for two families on one series, turned the quick grid's NSK 6203 inner race
+    at −10 dB into "none", two paper-train records' right family into the other, and ADI's
+    600-rpm outer race into "inner" 0.5 (validation.md, session 26). What the cap changes is
+    the confidence, and only down (:func:`share_against`, :func:`tied_caveat`,
+    :func:`posterior_at_the_cap`)."""
+    return (ev.detected and ev.explained_by != SUPPLY_HARMONICS, ev.detected, ev.score_db,
+            ev.load_zone == "refused", ev.margin_db)  # fmt: skip
 
 
 def tied_caveat(
@@ -283,7 +276,6 @@ __all__ = [
     "line_level_db",
     "posterior_at_the_cap",
     "share_against",
-    "strength",
     "supported_db",
     "tied_caveat",
 ]

@@ -19,7 +19,7 @@ from bearingdiag.diagnose.joint import JointEvidence, significance_db
 from bearingdiag.diagnose.joint_evidence import SHAFT_HARMONICS
 from bearingdiag.diagnose.joint_null import rival_posterior
 from bearingdiag.diagnose.joint_shaft import SUPPLY_HARMONICS
-from bearingdiag.diagnose.significance import line_level_db, share_against, strength
+from bearingdiag.diagnose.significance import line_level_db, share_against
 from bearingdiag.diagnose.verdict_cage import ball_from_cage, outer_cage
 from bearingdiag.report.result import FamilyEvidence
 
@@ -71,7 +71,7 @@ def explains(
     # defect under a fixed load is always modulated by the shaft (physics.md §4.6 rule 5).
     pattern_wins = a.sidebands_confirmed and bool(b.sidebands) and not b.sidebands_confirmed
     if (
-        strength(a) < strength(b)
+        a.score_db < b.score_db
         and not (a.fault == "ball" and b.fault == "cage")
         and not (pattern_wins)
     ):
@@ -210,7 +210,7 @@ def release_refused_lines(
         same = REFUSAL_TESTS.get(reason, (True, reason))[0] and same_series(
             other, refused, resolution_hz, cfg
         )
-        if strength(other) <= strength(refused) or same:
+        if other.score_db <= refused.score_db or same:
             kept = _explain_away_joint(other, refused, lines, resolution_hz, cfg)
             if not kept.detected:
                 kept = replace(kept, explained_by=reason)
@@ -306,7 +306,7 @@ def decide(
     # the joint statistic's explanation also covers cage-rate sidebands of every family
     ftf = next((s.f_mod_hz for s in specs if s.fault == "ball"), None)
     ftf = ftf if cfg.statistic == "joint" else None
-    detected = sorted((e for e in best.values() if e.detected), key=strength, reverse=True)
+    detected = sorted((e for e in best.values() if e.detected), key=lambda e: -e.score_db)
     if not detected:
         return {"fault": "none", "also_detected": []}, [best[f] for f in spec_of], None
     explained_by = shared_line_verdicts(detected, spec_of, resolution_hz, cfg, ftf)
@@ -511,7 +511,7 @@ def rival_share(
     ]
     if not rivals:
         return winner
-    r = max(rivals, key=strength)
+    r = max(rivals, key=lambda e: e.score_db)
     explains_w = None
     if spec_of is not None and r.fault in spec_of:
         lines = np.array(family_lines(r, spec_of[r.fault], ftf_hz=ftf_hz))
