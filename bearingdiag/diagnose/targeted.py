@@ -119,8 +119,8 @@ def _tree_ses(
 ) -> tuple[list[tuple[float, float]], np.ndarray]:
     """The eligible cells of the fast kurtogram's tree at least ``min_width_hz`` wide and
     their |SES| up to bin ``n_alpha``, as ``(edges in Hz, amplitudes (R × cells × n_alpha))``:
-    R = 1, the record's reading; with ``gate`` R = 2, the record's and the reading with
-    isolated transients gated out (:func:`_cell_ses`).
+    R = 1, the record's reading; with ``gate`` R = 2 where the gate changed a cell, the
+    record's and the reading with isolated transients gated out (:func:`_cell_ses`).
 
     The tree's binary (2^k cells) and ternary (3·2^(k−1) cells) levels, k ≥ 1 (Antoni 2007).
     A cell is eligible when at least half of it lies above ``f_lo_hz``; its band is clipped
@@ -131,7 +131,7 @@ def _tree_ses(
     cyclic frequency α (a third at α_max for the finest parents, less above): a rating, at
     the cost of two passes over the spectrum instead of one per level."""
     edges: list[tuple[float, float]] = []
-    amps: list[np.ndarray] = []
+    levels: list[np.ndarray] = []
     half = fs / 2
     for base in (1, 3):  # binary, ternary
         k = 1
@@ -148,14 +148,15 @@ def _tree_ses(
             ]
             edges += [(max(i * bw, f_lo_hz), min((i + 1) * bw, half)) for i in rows]
             if rows:  # the level's |SES| in one pass (the same values row by row)
-                amps.append(np.abs(c[:, rows]))
+                levels.append(np.abs(c[:, rows]))
             if nb % 2:
                 break
             c = c[:, 0::2] + c[:, 1::2]
             nb //= 2
-    if not amps:
-        return [], np.zeros((2 if gate else 1, 0, n_alpha))
-    return edges, np.concatenate(amps, axis=1)
+    if not levels:
+        return [], np.zeros((1, 0, n_alpha))
+    r = max(a.shape[0] for a in levels)  # a level the gate left as it is: its one reading twice
+    return edges, np.concatenate([np.broadcast_to(a, (r, *a.shape[1:])) for a in levels], axis=1)
 
 
 def _cell_ses(
@@ -164,8 +165,9 @@ def _cell_ses(
     """Complex SES, bins 0…``n_alpha`` − 1, of each of the ``nb`` equal cells of [0, fs/2]
     (the part below ``f_lo_hz`` zeroed; cells wholly below it are zero): the FFT band method,
     batched, in single precision (a rating only), shape (R, nb, n_alpha). R = 1; with
-    ``gate`` R = 2: the second reading with isolated transients gated out as in the band's own
-    SES (a cell the gate leaves as it is shares the first reading's row)."""
+    ``gate`` R = 2 where the gate changed a cell: the second reading with isolated transients
+    gated out as in the band's own SES (a cell the gate leaves as it is shares the first
+    reading's row; where it changed none, the one reading is both)."""
     import scipy.fft as sfft
 
     from bearingdiag.dsp._fft import fast_len
@@ -189,7 +191,7 @@ def _cell_ses(
     e = z.real**2
     e += z.imag**2
     del z
-    out = np.zeros((2 if gate else 1, nb, n_alpha), dtype=np.complex64)
+    moved = np.zeros(0, dtype=np.intp)
     if gate:  # isolated transients gated out as in the band's own SES (windows of 4/α_max:
         # n_alpha ≈ α_max·T bins over m samples per T); only the rows it changed are redone
         w = round(GATE_WINDOW_CYCLES * m / n_alpha)
@@ -197,12 +199,12 @@ def _cell_ses(
         eg = e[moved]  # a copy
         gate_transients(eg, w)
         eg -= eg.mean(axis=-1, keepdims=True)
+    out = np.zeros((2 if moved.size else 1, nb, n_alpha), dtype=np.complex64)
     e -= e.mean(axis=-1, keepdims=True)
     out[0, live] = sfft.rfft(e, axis=-1)[:, :n_alpha]
-    if gate:
+    if moved.size:
         out[1] = out[0]
-        if moved.size:
-            out[1, np.asarray(live)[moved]] = sfft.rfft(eg, axis=-1)[:, :n_alpha]
+        out[1, np.asarray(live)[moved]] = sfft.rfft(eg, axis=-1)[:, :n_alpha]
     return out
 
 
@@ -412,7 +414,7 @@ def select_cell(
     # the gated reading first; a cell it chooses for a family a healthy bearing's vibration
     # mimics, or for one indistinguishable from it, gives way to the record's own rating
     fam, j, lp = _pick(amps[-1], res, specs, cfg, avoid, shaft, shaft_hz)
-    if gate and fam in read_ungated(specs, False, res, cfg):
+    if len(amps) > 1 and fam in read_ungated(specs, False, res, cfg):  # the gate changed a cell
         fam, j, lp = _pick(amps[0], res, specs, cfg, avoid, shaft, shaft_hz)
     return edges[j], len(edges), fam, lp
 
