@@ -14,9 +14,13 @@ CLI, batch workers) call these; the library never changes process-wide state on 
 from __future__ import annotations
 
 import ctypes
+import mmap
 import os
 import sys
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    import numpy as np
 
 #: glibc's mallopt parameters (malloc.h)
 M_TRIM_THRESHOLD, M_MMAP_THRESHOLD = -1, -3
@@ -32,6 +36,50 @@ TRIM_THRESHOLD_BYTES = 64 * 2**20
 _MALLOC_ENV = ("MALLOC_MMAP_THRESHOLD_", "MALLOC_TRIM_THRESHOLD_", "MALLOC_TOP_PAD_",
                "MALLOC_MMAP_MAX_", "GLIBC_TUNABLES")  # fmt: skip
 _ALLOCATOR_SET = False
+
+
+#: arrays :func:`mapped_empty` maps by themselves (smaller ones: ``numpy.empty``)
+MAPPED_MIN_BYTES = 1 << 20
+
+
+def mapped_empty(shape: tuple[int, ...], dtype: Any) -> np.ndarray:
+    """An uninitialised, writeable array in an anonymous private mapping of its own, without
+    numpy's huge-page advice: for a large array made once and kept (a cache's table).
+
+    numpy advises the kernel to back every allocation of 4 MiB or more with transparent huge
+    pages (``madvise(MADV_HUGEPAGE)``, ``NUMPY_MADVISE_HUGEPAGE``); where THP is ``madvise``
+    the first touch of such an array then takes 2 MiB pages, and on a virtual machine whose
+    host backs freed memory again on first touch (free page reporting) one such fault took
+    7-20 ms against ~1 µs per 4 KiB page (a fresh process's 64 MiB ``numpy.ones``: 0.24-0.62 s
+    with the advice, 31-48 ms without; issue 16, docs/architecture.md). The mapping here takes
+    the kernel's own default for anonymous memory (4 KiB pages where THP is ``madvise``), and
+    this array alone: numpy's process-wide switch (``_set_madvise_hugepage``) is not touched,
+    nor the C allocator (glibc would have mapped a block this size by itself, outside its
+    heaps, so its thresholds see the same). The mapping is released with the array. Smaller
+    arrays than :data:`MAPPED_MIN_BYTES`, and systems without ``MAP_PRIVATE`` (Windows), get
+    ``numpy.empty``.
+
+    Parameters
+    ----------
+    shape : tuple of int
+        The array's shape.
+    dtype : numpy dtype
+        Its element type.
+
+    Returns
+    -------
+    numpy.ndarray
+        C-contiguous, page-aligned, writeable; its contents are zero (a fresh mapping) but
+        callers treat it as uninitialised.
+    """
+    import numpy as np  # here: the CLI imports this module before it needs numpy
+
+    dt = np.dtype(dtype)
+    nbytes = int(np.prod(shape, dtype=np.int64)) * dt.itemsize
+    if nbytes < MAPPED_MIN_BYTES or not hasattr(mmap, "MAP_PRIVATE"):
+        return np.empty(shape, dtype=dt)
+    buf = mmap.mmap(-1, nbytes, flags=mmap.MAP_PRIVATE | mmap.MAP_ANONYMOUS)
+    return np.frombuffer(buf, dtype=dt).reshape(shape)
 
 
 def _libc() -> Any:

@@ -12,6 +12,8 @@ from functools import lru_cache
 import numpy as np
 import scipy.fft as sfft
 
+from bearingdiag._memory import mapped_empty
+
 # Antoni's fixed prototype low-passes, MATLAB fir1(16, 0.4) and fir1(24, 2/3·0.4)
 # (= scipy.signal.firwin(17, 0.4) and firwin(25, 0.8/3)). Stored, not designed at run
 # time, so the analysis path never imports scipy.signal (~0.4 s of CLI start-up);
@@ -113,7 +115,10 @@ class _Responses:
         lp = FIR1_16
         lp1 = FIR1_24
         self.n = n
-        self.half = np.empty((3, n // 2 + 1), dtype=np.complex128)
+        # the tables are kept (cached): in mappings of their own, without numpy's huge-page
+        # advice, whose 2 MiB first-touch faults cost a first analysis up to ~20 ms of system
+        # time per table on a virtual machine (_memory.mapped_empty; issue 16)
+        self.half = mapped_empty((3, n // 2 + 1), np.complex128)
         z = np.zeros(n)
         for i, (taps, adv) in enumerate(((lp, 1), (lp[15::-1], 1), (lp1, 2))):
             z[:] = 0.0
@@ -132,7 +137,7 @@ class _Responses:
         (:class:`~bearingdiag.dsp._kurtogram_tree._LevelFilters`)."""
         if self._full32 is None:
             n, nh = self.n, self.n // 2
-            full = np.empty((3, n), dtype=np.complex64)
+            full = mapped_empty((3, n), np.complex64)
             full[:, : nh + 1] = self.half
             full[:, nh + 1 :] = np.conj(self.half[:, 1 : n - nh][:, ::-1])
             full.setflags(write=False)
