@@ -38,8 +38,9 @@ _MALLOC_ENV = ("MALLOC_MMAP_THRESHOLD_", "MALLOC_TRIM_THRESHOLD_", "MALLOC_TOP_P
 _ALLOCATOR_SET = False
 
 
-#: arrays :func:`mapped_empty` maps by themselves (smaller ones: ``numpy.empty``)
-MAPPED_MIN_BYTES = 1 << 20
+#: arrays :func:`mapped_empty` maps by themselves: numpy's threshold for its huge-page advice
+#: (``numpy/_core/src/multiarray/alloc.c``: 4 MiB); smaller ones are ``numpy.empty``'s, as before
+MAPPED_MIN_BYTES = 1 << 22
 
 
 def mapped_empty(shape: tuple[int, ...], dtype: Any) -> np.ndarray:
@@ -55,9 +56,10 @@ def mapped_empty(shape: tuple[int, ...], dtype: Any) -> np.ndarray:
     the kernel's own default for anonymous memory (4 KiB pages where THP is ``madvise``), and
     this array alone: numpy's process-wide switch (``_set_madvise_hugepage``) is not touched,
     nor the C allocator (glibc would have mapped a block this size by itself, outside its
-    heaps, so its thresholds see the same). The mapping is released with the array. Smaller
-    arrays than :data:`MAPPED_MIN_BYTES`, and systems without ``MAP_PRIVATE`` (Windows), get
-    ``numpy.empty``.
+    heaps, so its thresholds see the same; in a fresh process's first analysis it did, for
+    the kurtogram's 6.2 MB tables). The mapping is released with the array. Arrays smaller
+    than :data:`MAPPED_MIN_BYTES` (which numpy does not advise) and systems without
+    ``MAP_PRIVATE`` (Windows) get ``numpy.empty``, and the C heap sees them as before.
 
     Parameters
     ----------

@@ -12,7 +12,7 @@ from functools import lru_cache
 import numpy as np
 import scipy.fft as sfft
 
-from bearingdiag._memory import mapped_empty
+from bearingdiag._memory import MAPPED_MIN_BYTES, mapped_empty
 
 # Antoni's fixed prototype low-passes, MATLAB fir1(16, 0.4) and fir1(24, 2/3·0.4)
 # (= scipy.signal.firwin(17, 0.4) and firwin(25, 0.8/3)). Stored, not designed at run
@@ -139,7 +139,21 @@ class _Responses:
             n, nh = self.n, self.n // 2
             full = mapped_empty((3, n), np.complex64)
             full[:, : nh + 1] = self.half
-            full[:, nh + 1 :] = np.conj(self.half[:, 1 : n - nh][:, ::-1])
+            # the mirrored half's conjugate through a temporary of numpy's size (6.2 MB on
+            # the 10 s, 50 kHz record) taken from the C heap as a bytearray, not from numpy's
+            # allocator: numpy would advise huge pages for it, whose first-touch faults are
+            # what this table avoids (_memory.mapped_empty). glibc sees the same block
+            # allocated and freed as before, and its adaptive thresholds rise as before: this
+            # free is what keeps later warm analyses fault-free (docs/architecture.md)
+            mirror = self.half[:, 1 : n - nh][:, ::-1]
+            if mirror.nbytes >= MAPPED_MIN_BYTES:  # (below it numpy does not advise)
+                buf = bytearray(mirror.nbytes)
+                conj = np.frombuffer(buf, dtype=mirror.dtype).reshape(mirror.shape)
+                np.conjugate(mirror, out=conj)
+            else:
+                conj = np.conj(mirror)
+            full[:, nh + 1 :] = conj
+            del conj
             full.setflags(write=False)
             self._full32 = full
         return self._full32
