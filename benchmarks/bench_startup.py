@@ -16,8 +16,12 @@ with its CPU time split into user and system time and its minor page faults (the
 touches ~90 MB of fresh memory, ~24 000 faults, the warm ones ~10: its system time is where
 the spread comes from, docs/architecture.md), and with ``--against DIR`` (an export of
 another commit, run with ``PYTHONPATH=DIR``) alternates them with the same children of that
-tree, so that both see the same minutes; it prints every run and, per tree, the median and
-the worst ratio and how many runs are within 1.5×. These children call the library's
+tree, so that both see the same minutes; it prints every run (with its CPU-time ratio beside
+the wall ratio, and the transparent huge pages the child holds after its first call: numpy
+advises them for arrays of 4 MiB or more, and on a virtual machine a 2 MiB first-touch fault
+can cost 7-20 ms) and, per tree, the median and the worst ratio and how many runs are within
+1.5×, and the same of the CPU ratios (on a loaded machine the wall ratio is the scheduler's
+as much as the call's). These children call the library's
 ``analyze`` as a program embedding it does (no ``pipeline.tables_ahead()``); ``--cli`` adds,
 per run, a child whose first call is made as the CLI's ``analyze`` makes it (its heap policy
 — since session 27 the 1 MiB limit only for a long or streamed record, before it for every
@@ -102,7 +106,14 @@ def one():
     t1 = time.perf_counter(); r1 = resource.getrusage(resource.RUSAGE_SELF)
     return {"wall": t1 - t0, "user": r1.ru_utime - r0.ru_utime, "sys": r1.ru_stime - r0.ru_stime,
             "faults": r1.ru_minflt - r0.ru_minflt}
+def huge_mb():  # transparent huge pages this process holds (numpy advises them, >= 4 MiB)
+    try:
+        with open("/proc/self/smaps_rollup") as f:
+            return sum(int(l.split()[1]) for l in f if l.startswith("AnonHugePages:")) / 1024
+    except OSError:
+        return None
 first = one()
+first["huge_mb"] = huge_mb()
 warm = sorted((one() for _ in range(5)), key=lambda d: d["wall"])[2]
 print(json.dumps({"first": first, "warm": warm, "load": os.getloadavg()[0]}))
 """
@@ -200,8 +211,8 @@ def _pairs(n: int, against: str | None, cli: bool = False) -> None:
     with tempfile.TemporaryDirectory() as d:
         wav = Path(d) / "rec.wav"
         subprocess.run([sys.executable, "-c", MAKE, str(wav), str(ROOT / "tests")], check=True)
-        print("run  tree        first/warm  first ms (user+sys, sys)   warm ms (user+sys)  "
-              "faults first / warm  [load]")  # fmt: skip
+        print("run  tree        first/warm (CPU)  first ms (user+sys, sys)   warm ms (user+sys)  "
+              "faults first / warm  THP MB  [load]")  # fmt: skip
         for i in range(n):
             for name, path in trees:
                 env = dict(os.environ)
@@ -220,12 +231,13 @@ def _pairs(n: int, against: str | None, cli: bool = False) -> None:
                     r["cli_first"] = json.loads(lines[-1])["first"] if out.returncode == 0 else None
                 runs[name].append(r)
                 f, w = r["first"], r["warm"]
+                hp = f.get("huge_mb")
                 print(
-                    f"{i + 1:3d}  {name[-10:]:10s}  {f['wall'] / w['wall']:5.2f}x     "
-                    f"{1e3 * f['wall']:6.1f} ({1e3 * (f['user'] + f['sys']):6.1f}, "
+                    f"{i + 1:3d}  {name[-10:]:10s}  {f['wall'] / w['wall']:5.2f}x "
+                    f"({_cpu(f) / _cpu(w):4.2f}x)  {1e3 * f['wall']:6.1f} ({1e3 * _cpu(f):6.1f}, "
                     f"{1e3 * f['sys']:5.1f})      {1e3 * w['wall']:6.1f} "
-                    f"({1e3 * (w['user'] + w['sys']):6.1f})    {f['faults']:6d} / {w['faults']:5d}"
-                    f"       [{r['load']:.2f}]"
+                    f"({1e3 * _cpu(w):6.1f})    {f['faults']:6d} / {w['faults']:5d}"
+                    f"  {'  -' if hp is None else f'{hp:4.0f}'}    [{r['load']:.2f}]"
                 )
                 c = r.get("cli_first")
                 if c is not None:
@@ -236,11 +248,18 @@ def _pairs(n: int, against: str | None, cli: bool = False) -> None:
                     )
     for name, rs in runs.items():
         ratios = sorted(r["first"]["wall"] / r["warm"]["wall"] for r in rs)
+        cpu_r = sorted(_cpu(r["first"]) / _cpu(r["warm"]) for r in rs)
         extra_sys = statistics.median(r["first"]["sys"] - r["warm"]["sys"] for r in rs)
+        extra = statistics.median(_cpu(r["first"]) - _cpu(r["warm"]) for r in rs)
         print(
             f"{name}: first/warm median {statistics.median(ratios):.2f}x, worst "
             f"{ratios[-1]:.2f}x, {sum(q <= 1.5 for q in ratios)} of {len(ratios)} runs ≤ 1.5x; "
             f"the first call's extra system time (median) {1e3 * extra_sys:.1f} ms"
+        )
+        print(
+            f"  CPU time (user+sys) first/warm median {statistics.median(cpu_r):.2f}x, worst "
+            f"{cpu_r[-1]:.2f}x; the first call's extra CPU (median) {1e3 * extra:.1f} ms "
+            "(the wall ratio on a loaded machine is the scheduler's as much as the call's)"
         )
         cli_r = sorted(r["cli_first"]["wall"] / r["warm"]["wall"] for r in rs if r.get("cli_first"))
         if cli_r:
@@ -248,6 +267,11 @@ def _pairs(n: int, against: str | None, cli: bool = False) -> None:
                 f"  CLI path (its heap policy + tables_ahead, first call only): median "
                 f"{statistics.median(cli_r):.2f}x the library's warm call, worst {cli_r[-1]:.2f}x"
             )
+
+
+def _cpu(call: dict) -> float:
+    """A call's CPU time (user + system, s) from :data:`IN_PROCESS_FAULTS`'s figures."""
+    return call["user"] + call["sys"]
 
 
 def main() -> None:
