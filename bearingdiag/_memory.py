@@ -44,8 +44,9 @@ MAPPED_MIN_BYTES = 1 << 22
 
 
 def mapped_empty(shape: tuple[int, ...], dtype: Any) -> np.ndarray:
-    """An uninitialised, writeable array in an anonymous private mapping of its own, without
-    numpy's huge-page advice: for a large array made once and kept (a cache's table).
+    """An uninitialised, writeable array in an anonymous private ``mmap`` (made for it, not
+    from the C heap) without numpy's huge-page advice: for a large array made once and kept
+    (a cache's table).
 
     numpy advises the kernel to back every allocation of 4 MiB or more with transparent huge
     pages (``madvise(MADV_HUGEPAGE)``, ``NUMPY_MADVISE_HUGEPAGE``); where THP is ``madvise``
@@ -57,7 +58,8 @@ def mapped_empty(shape: tuple[int, ...], dtype: Any) -> np.ndarray:
     this array alone: numpy's process-wide switch (``_set_madvise_hugepage``) is not touched,
     nor the C allocator (glibc would have mapped a block this size by itself, outside its
     heaps, so its thresholds see the same; in a fresh process's first analysis it did, for
-    the kurtogram's 6.2 MB tables). The mapping is released with the array. Arrays smaller
+    the kurtogram's 6.2 MB tables). The kernel may merge the mapping with an adjacent one of
+    the same flags (it never adds the advice to it); it is unmapped with the array. Arrays smaller
     than :data:`MAPPED_MIN_BYTES` (which numpy does not advise) and systems without
     ``MAP_PRIVATE`` (Windows) get ``numpy.empty``, and the C heap sees them as before.
 

@@ -1,7 +1,7 @@
-"""The kurtogram's cached filter tables in mappings of their own, without numpy's huge-page
-advice (_memory.mapped_empty; issue 16, the first call): on a virtual machine whose host backs
-freed memory again on first touch a 2 MiB fault took 7-20 ms, and the tables were the only
-huge-page memory a first analysis touched (docs/architecture.md)."""
+"""The kurtogram's cached filter tables in anonymous mappings made for them, without numpy's
+huge-page advice (_memory.mapped_empty; issue 16, the first call): on a virtual machine whose
+host backs freed memory again on first touch a 2 MiB fault took 7-20 ms, and the tables were
+the only huge-page memory a first analysis kept (docs/architecture.md)."""
 
 from __future__ import annotations
 
@@ -19,7 +19,7 @@ linux = pytest.mark.skipif(not sys.platform.startswith("linux"), reason="/proc/s
 def _mappings_of(a: np.ndarray) -> list[tuple[int, int, set[str]]]:
     """(start, end, VmFlags) of every mapping overlapping ``a``'s bytes, from
     /proc/self/smaps (numpy advises only the 2 MiB-aligned interior of a block, which the
-    kernel then keeps as a mapping of its own)."""
+    kernel then splits off as a mapping with the ``hg`` flag)."""
     lo_a = a.__array_interface__["data"][0]
     hi_a = lo_a + a.nbytes
     out, cur = [], None
@@ -45,17 +45,19 @@ def test_a_mapped_array_is_an_ordinary_writeable_array():
 
 
 @linux
-def test_a_mapped_array_has_its_own_mapping_without_huge_page_advice():
-    """Its mapping starts at its first byte and spans it (no heap, no neighbour) and has no
-    ``hg`` flag (MADV_HUGEPAGE), whatever numpy's process-wide advice."""
+def test_a_mapped_array_has_no_huge_page_advice():
+    """No mapping overlapping it has the ``hg`` flag (MADV_HUGEPAGE), whatever numpy's
+    process-wide advice; it is page-aligned (an mmap made for it: the kernel may merge it
+    with a neighbour of the same flags, so its mapping's bounds are not asserted; review28
+    finding 1)."""
     n = 6 * 2**20 // 8  # above numpy's 4 MiB huge-page size
     a = _memory.mapped_empty((n,), np.float64)
+    start = a.__array_interface__["data"][0]
+    assert start % 4096 == 0
     maps = _mappings_of(a)
-    assert len(maps) == 1
-    lo, hi, flags = maps[0]
-    assert lo == a.__array_interface__["data"][0]
-    assert hi - lo >= a.nbytes
-    assert "hg" not in flags
+    covered = sum(min(hi, start + a.nbytes) - max(lo, start) for lo, hi, _ in maps)
+    assert covered == a.nbytes  # the array's bytes, all mapped
+    assert all("hg" not in flags for _, _, flags in maps)
 
 
 @linux

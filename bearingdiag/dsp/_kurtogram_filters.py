@@ -115,9 +115,9 @@ class _Responses:
         lp = FIR1_16
         lp1 = FIR1_24
         self.n = n
-        # the tables are kept (cached): in mappings of their own, without numpy's huge-page
-        # advice, whose 2 MiB first-touch faults cost a first analysis up to ~20 ms of system
-        # time per table on a virtual machine (_memory.mapped_empty; issue 16)
+        # the tables are kept (cached): in anonymous mappings made for them, without numpy's
+        # huge-page advice, whose 2 MiB first-touch faults cost a first analysis up to ~20 ms
+        # of system time per table on a virtual machine (_memory.mapped_empty; issue 16)
         self.half = mapped_empty((3, n // 2 + 1), np.complex128)
         z = np.zeros(n)
         for i, (taps, adv) in enumerate(((lp, 1), (lp[15::-1], 1), (lp1, 2))):
