@@ -238,3 +238,38 @@ def test_an_outer_spall_whose_ball_twin_coincides_stays_outer():
         radial_load_n=case["load_n"], clearance_um=case["clearance_um"],
     )  # fmt: skip
     assert res.diagnosis.fault == "outer", (res.diagnosis, res.band.method)
+
+
+def test_a_family_read_through_the_gate_counts_both_readings_in_its_factor(monkeypatch):
+    """Review27 finding 4: Bonferroni's bound P(p ≤ α/K) ≤ α holds for a p-value chosen by any
+    rule among K candidates, so K must count every reading the reported p-value can come
+    from. Where the gate changes a cell of the tree (this record's impacts), the ball — read
+    through the gate — is read on the chosen cell's gated SES or, where the outer race chose
+    the cell, on its ungated one: one of M cells × 2 readings, factor 2M (main: M). The
+    outer race is read on the record's own SES whichever cell is chosen: one of M, factor M."""
+    from bearingdiag.diagnose import band_chain, families
+
+    got: dict[str, int] = {}
+    bands: list = []
+    orig_m, orig_b = band_chain.with_multiplicity, band_chain.band_evidence
+
+    def spy_m(ev, m, *a, **kw):
+        got[ev.fault] = m
+        return orig_m(ev, m, *a, **kw)
+
+    def spy_b(name, band, ch):
+        if name == "targeted":
+            bands.append(band)
+        return orig_b(name, band, ch)
+
+    monkeypatch.setattr(band_chain, "with_multiplicity", spy_m)
+    monkeypatch.setattr(families, "band_evidence", spy_b)
+    rec, rpm = _phenom_ball_with_impacts("ball")
+    res = analyze(rec, load_bearing("nsk-7314b"), rpm=rpm, keep_artifacts=False)
+    assert res.diagnosis.fault == "ball"
+    (band,) = bands
+    assert band.gated_cell_hz is not None and band.multiplicity >= 2
+    m = band.multiplicity
+    assert got["ball"] == 2 * m
+    assert got["inner"] == 2 * m  # no rotating load: read through the gate too
+    assert got["outer"] == m

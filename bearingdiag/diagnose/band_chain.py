@@ -20,7 +20,7 @@ from bearingdiag.diagnose.band_rules import (
     random_part_gate,
 )
 from bearingdiag.diagnose.bands import Band
-from bearingdiag.diagnose.targeted import read_ungated, with_multiplicity
+from bearingdiag.diagnose.targeted import read_ungated, searched, with_multiplicity
 from bearingdiag.report.result import FamilyEvidence
 
 
@@ -106,8 +106,9 @@ def _chain(name: str, band: Band, ch: BandChain) -> list[FamilyEvidence]:
         ch.unit,
     )
     # a band chosen as the best of M cells by these families' evidence is tested at
-    # p/M (Bonferroni over the cells; its p-values carry the factor, with_multiplicity)
-    p_band = p_eff / band.multiplicity
+    # p/M (Bonferroni over the cells; its p-values carry the factor, with_multiplicity), a
+    # family read through the transient gate where it changed a cell at p/2M (searched)
+    mult = searched(band, specs, shaft_force, cfg)
     view = detect.SESView(band.alpha_hz, band.amplitude, band.resolution_hz)
     evs = [
         detect.evaluate_family(
@@ -116,7 +117,7 @@ def _chain(name: str, band: Band, ch: BandChain) -> list[FamilyEvidence]:
             other_windows=detect.other_windows(view, specs, s.fault, cfg),
             shaft_hz=shaft_hz,
             shaft_unc_hz=shaft_unc,
-            p_fa=p_band,
+            p_fa=p_eff / mult[s.fault],
             band_method=name,
             cfg=cfg,
             speed_refined=refined,
@@ -128,6 +129,9 @@ def _chain(name: str, band: Band, ch: BandChain) -> list[FamilyEvidence]:
     low = band.center_hz - band.bandwidth_hz / 2 < floor_hz * (1 - 1e-9)
     gated_b = tuple(s.fault for s in specs) if (shaft_force and low) else gated
     retest = any(ev.detected and ev.fault in gated_b for ev in evs)
+    # the re-test's level: the largest factor of the families it re-tests (in the targeted
+    # band they are read as the record is, factor M)
+    p_band = p_eff / max((mult[f] for f in gated_b if f in mult), default=band.multiplicity)
     if retest and band.random_amplitude is not None:  # computed only when needed
         evs = random_part_gate(
             evs, band, specs, gated=gated_b, shaft_hz=shaft_hz,
@@ -195,7 +199,7 @@ def _chain(name: str, band: Band, ch: BandChain) -> list[FamilyEvidence]:
     if low:
         evs = [_within_slip(ev, cfg.tolerance) for ev in evs]
     if band.multiplicity > 1:
-        evs = [with_multiplicity(ev, band.multiplicity, p_eff) for ev in evs]
+        evs = [with_multiplicity(ev, mult[ev.fault], p_eff, band.multiplicity) for ev in evs]
     return evs
 
 

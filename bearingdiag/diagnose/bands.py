@@ -55,6 +55,7 @@ class Band:
     #: the targeted band's SES has isolated transients gated out: its exact edges, where the
     #: families a healthy bearing's vibration mimics are read without (targeted.read_ungated)
     gated_cell_hz: tuple[float, float] | None = None
+    readings: int = 1  #: 2 where the transient gate changed a cell (targeted.searched)
 
     @property
     def z(self) -> float:
@@ -296,8 +297,8 @@ def targeted_band(
     got = targeted_cell(spec, n, fs, families, f_lo, alpha_max_hz, shaft_hz, opts.detection, gate)
     if got is None:
         return None
-    (lo, hi), m, ses = got
-    band = _band_of_ses("targeted", ses, lo, hi, n, fs, multiplicity=m)
+    (lo, hi), m, ses, readings = got
+    band = replace(_band_of_ses("targeted", ses, lo, hi, n, fs, multiplicity=m), readings=readings)
     return replace(band, gated_cell_hz=(lo, hi)) if ses.gated_windows else band
 
 

@@ -14,9 +14,11 @@ squared envelope spectrum, and the best cell over cells × families is the band.
 
 The selection is a maximum over M cells, so the band carries ``multiplicity`` = M and every
 family's p-value in it is multiplied by M (Bonferroni over the cells,
-:func:`with_multiplicity`): the family-wise false-alarm rate the user sets holds whatever the
-rating chose. Every later rule (impulsiveness, random-part re-test, explanation between
-families, shaft synchronism) applies to the band as to any other.
+:func:`with_multiplicity`) — by 2M for a family read through the transient gate where the
+gate changed a cell (its p-value is then one of M cells × two readings: :func:`searched`):
+the family-wise false-alarm rate the user sets holds whatever the rating chose. Every later
+rule (impulsiveness, random-part re-test, explanation between families, shaft synchronism)
+applies to the band as to any other.
 """
 
 from __future__ import annotations
@@ -89,10 +91,11 @@ def targeted_cell(
     shaft_hz: float,
     cfg: Any,
     gate: bool = False,
-) -> tuple[tuple[float, float], int, Any] | None:
+) -> tuple[tuple[float, float], int, Any, int] | None:
     """The targeted band's cell (above the floor ``f_lo``), the number of cells M it was
-    chosen among and its SES over the whole record (:func:`select_cell`; Smith et al. 2019's
-    targeted selectors), or None when no cell is eligible. With ``gate``, a cell chosen for a
+    chosen among, its SES over the whole record (:func:`select_cell`; Smith et al. 2019's
+    targeted selectors) and the number of readings (1, or 2 where the gate changed a cell:
+    :func:`searched`), or None when no cell is eligible. With ``gate``, a cell chosen for a
     family not in :func:`read_ungated` has its SES taken with isolated transients gated out
     (``SES.gated_windows`` says whether the gate took any)."""
     from bearingdiag.dsp.envelope import ses_from_rfft
@@ -103,9 +106,11 @@ def targeted_cell(
     )  # fmt: skip
     if pick is None:
         return None
-    (lo, hi), m, fam, _lp = pick
+    (lo, hi), m, fam, _lp, readings = pick
     gated = gate and fam not in read_ungated(families, False, fs / n, cfg)
-    return (lo, hi), m, ses_from_rfft(spec, n, fs, (lo, hi), alpha_max_hz=alpha_max_hz, gate=gated)
+    ses = ses_from_rfft(spec, n, fs, (lo, hi), alpha_max_hz=alpha_max_hz, gate=gated)
+    # the band's own gate acting where the rating's did not is a second reading as well
+    return (lo, hi), m, ses, 2 if ses.gated_windows else readings
 
 
 def _tree_ses(
@@ -378,7 +383,7 @@ def select_cell(
     shaft_unc_hz: float,
     cfg: Any,
     gate: bool = False,
-) -> tuple[tuple[float, float], int, str, float] | None:
+) -> tuple[tuple[float, float], int, str, float, int] | None:
     """The cell of the kurtogram's tree whose squared envelope spectrum holds the most
     significant series of any family in ``specs``. With ``gate``, the cells are rated with
     isolated transients gated out; a cell that reading chooses for a family a healthy
@@ -395,9 +400,10 @@ def select_cell(
 
     Returns
     -------
-    ((lo, hi) Hz, M, family, log10 p) or None
+    ((lo, hi) Hz, M, family, log10 p, readings) or None
         The band (clipped at ``f_lo_hz``), the number of cells M the maximum was taken over,
-        the family that chose it and its rating; None when no cell is eligible.
+        the family that chose it, its rating and the number of readings the cells were rated
+        on (2 where the gate changed a cell, else 1); None when no cell is eligible.
     """
     from bearingdiag.diagnose.detect import SESView, _shaft_mask, other_windows
 
@@ -416,7 +422,7 @@ def select_cell(
     fam, j, lp = _pick(amps[-1], res, specs, cfg, avoid, shaft, shaft_hz)
     if len(amps) > 1 and fam in read_ungated(specs, False, res, cfg):  # the gate changed a cell
         fam, j, lp = _pick(amps[0], res, specs, cfg, avoid, shaft, shaft_hz)
-    return edges[j], len(edges), fam, lp
+    return edges[j], len(edges), fam, lp, len(amps)
 
 
 def _pick(
@@ -445,20 +451,50 @@ def _pick(
     return pick[2], pick[1], pick[0]
 
 
-def with_multiplicity(ev: Any, m: int, p_level: float) -> Any:
-    """A family's evidence from a band chosen as the best of ``m`` cells: its p-value × m
-    (Bonferroni), its significance and its joint statistic's grid factor accordingly, tested at
-    the family-wise level ``p_level`` (the caller tested it at ``p_level / m``, the same
-    decision)."""
+def searched(band: Any, specs: list[Any], shaft_force: bool, cfg: Any) -> dict[str, int]:
+    """Each family's Bonferroni factor in ``band``: the number of (cell, reading) pairs its
+    evidence there is one of — the one decision of the targeted band's multiplicity
+    (review27 finding 4; methods.md §4 item 6).
+
+    Bonferroni's bound P(p_chosen ≤ α/K) ≤ Σ_c P(p_c ≤ α/K) ≤ α holds for *any* rule that
+    chooses the reported p-value among K candidates, each a valid p-value under the null —
+    however the choice was made. So the factor counts the readings a family's reported
+    p-value can come from, not the ratings that chose the cell. A family of
+    :func:`read_ungated` (``shaft_force`` the record's) is read on the record's own SES of
+    whichever cell is chosen (:func:`select_cell` and
+    :func:`~bearingdiag.diagnose.band_chain.band_evidence`): one of M candidates, M exact
+    even though the gated rating took part in the choice. Every other family is read on the
+    chosen cell's SES as the band is — gated when a family read through the gate chose the
+    cell, the record's when one of :func:`read_ungated` did — so where the gate changed a
+    cell (``band.readings`` = 2: the rating's two readings differ, or the band's own gate
+    took windows) its p-value is one of 2M, and where it changed none the two readings are
+    one and M is exact. (The gate's decision reads the envelope's window peaks against their
+    own 90 % quantile, not the SES lines the families test.)"""
+    m = int(band.multiplicity)
+    if m <= 1 or getattr(band, "readings", 1) <= 1:
+        return {s.fault: m for s in specs}
+    plain = read_ungated(specs, shaft_force, band.resolution_hz, cfg)
+    return {s.fault: m if s.fault in plain else m * int(band.readings) for s in specs}
+
+
+def with_multiplicity(ev: Any, m: int, p_level: float, cells: int | None = None) -> Any:
+    """A family's evidence from a band chosen as the best of ``m`` (cell, reading) pairs
+    (:func:`searched`; ``cells`` the band's cells, ``m`` when the readings are one): its
+    p-value × m (Bonferroni), its significance and its joint statistic's grid factor
+    accordingly, tested at the family-wise level ``p_level`` (the caller tested it at
+    ``p_level / m``, the same decision)."""
     jt = getattr(ev, "joint", None)
     if m <= 1 or jt is None:
         return ev
     lp = min(0.0, jt.log10_p + math.log10(m))
     jt2 = replace(jt, n_eff=jt.n_eff * m, p_value=min(1.0, jt.p_value * m), log10_p=lp)
     notes = ev.notes
+    of = f"{m} cells" if cells is None or cells == m else (
+        f"{cells} cells x {m // cells} readings (the record's and with isolated transients "
+        "gated out)")  # fmt: skip
     if ev.detected:
-        notes = (*notes, f"in the targeted band, the best of {m} cells by the families' own "
-                 f"series: p-value x {m} (Bonferroni over the cells)")  # fmt: skip
+        notes = (*notes, f"in the targeted band, the best of {of} by the families' own "
+                 f"series: p-value x {m} (Bonferroni over what was searched)")  # fmt: skip
     return replace(
         ev,
         joint=jt2,
@@ -473,6 +509,7 @@ __all__ = [
     "MIN_WIDTH_FACTOR",
     "mimicked_families",
     "read_ungated",
+    "searched",
     "select_cell",
     "targeted_cell",
     "with_multiplicity",
