@@ -104,8 +104,11 @@ def test_the_choice_over_m_cells_keeps_the_false_alarm_rate(multiplicity_spy):
 
 
 def test_the_targeted_bands_p_values_carry_the_cells_searched():
-    """The family's p-value in the targeted band is M × its joint test's: the statistic's
-    Bonferroni factor is the slip grid's (the bin positions its 4th harmonic visits) × M."""
+    """The family's p-value in the targeted band is M × 2 × its joint test's: the statistic's
+    Bonferroni factor is the slip grid's (the bin positions its 4th harmonic visits) × the
+    (cell, reading) pairs its reading is one of — M cells, each read as the record is and with
+    the isolated transients gated out, since the record's impacts (40× the train) are gated
+    and the ball is read through the gate (``targeted.searched``; review27 finding 4)."""
     x, bdf, _ = _ball_record(1)
     res = analyze(Recording(x, FS, "m/s^2"), load_bearing("skf-6205"), rpm=RPM, bands=WITH,
                   keep_artifacts=False)  # fmt: skip
@@ -116,7 +119,7 @@ def test_the_targeted_bands_p_values_carry_the_cells_searched():
     grid = 4 * (2 * cfg.tolerance * bdf + 2 * cfg.guard_bins * res_hz) / res_hz + 1
     m = _cells(x, FS, RPM)
     assert m >= 2
-    assert ev.joint.n_eff == pytest.approx(grid * m, rel=1e-6)
+    assert ev.joint.n_eff == pytest.approx(grid * m * 2, rel=1e-6)
 
 
 def _cells(x: np.ndarray, fs: float, rpm: float) -> int:
