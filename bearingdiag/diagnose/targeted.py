@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -35,6 +35,42 @@ from bearingdiag.diagnose.joint_null import significance_db
 #: squared envelope of a band B wide carries cyclic frequencies up to B only, from the B − α
 #: bin pairs α apart, so at 2·α_max every line examined is the beat of at least half its bins
 MIN_WIDTH_FACTOR = 2.0
+
+
+class CellPick(NamedTuple):
+    """The targeted band's cell as :func:`select_cell` chose it.
+
+    Attributes
+    ----------
+    band_hz : (float, float)
+        The cell's edges (clipped at the floor).
+    cells : int
+        M, the number of cells the maximum was taken over.
+    family : str
+        The family whose rating chose it ("" when no family has a line in any cell).
+    log10_p : float
+        Its rating there (0.0 when nothing is confirmed or present).
+    readings : int
+        The readings the cells were rated on: 2 where the gate changed a cell, else 1.
+    gated : bool
+        The band's SES is to be taken through the gate: the gate is on and the family that
+        chose the cell is read through it (not in :func:`read_ungated`).
+    """
+
+    band_hz: tuple[float, float]
+    cells: int
+    family: str
+    log10_p: float
+    readings: int
+    gated: bool
+
+
+class _Rated(NamedTuple):
+    """A family's rating in one cell of the tree (:func:`_pick`)."""
+
+    log10_p: float
+    cell: int
+    family: str
 
 
 def mimicked_families(shaft_force: bool) -> tuple[str, ...]:
@@ -106,11 +142,9 @@ def targeted_cell(
     )  # fmt: skip
     if pick is None:
         return None
-    (lo, hi), m, fam, _lp, readings = pick
-    gated = gate and fam not in read_ungated(families, False, fs / n, cfg)
-    ses = ses_from_rfft(spec, n, fs, (lo, hi), alpha_max_hz=alpha_max_hz, gate=gated)
+    ses = ses_from_rfft(spec, n, fs, pick.band_hz, alpha_max_hz=alpha_max_hz, gate=pick.gated)
     # the band's own gate acting where the rating's did not is a second reading as well
-    return (lo, hi), m, ses, 2 if ses.gated_windows else readings
+    return pick.band_hz, pick.cells, ses, 2 if ses.gated_windows else pick.readings
 
 
 def _tree_ses(
@@ -176,7 +210,7 @@ def _cell_ses(
     import scipy.fft as sfft
 
     from bearingdiag.dsp._fft import fast_len
-    from bearingdiag.dsp.transients import GATE_WINDOW_CYCLES, gate_transients, transient_rows
+    from bearingdiag.dsp.transients import GATE_WINDOW_CYCLES, gated_rows
 
     df = fs / n
     n_half = spec.size - 1
@@ -200,9 +234,7 @@ def _cell_ses(
     if gate:  # isolated transients gated out as in the band's own SES (windows of 4/α_max:
         # n_alpha ≈ α_max·T bins over m samples per T); only the rows it changed are redone
         w = round(GATE_WINDOW_CYCLES * m / n_alpha)
-        moved = transient_rows(e, w)
-        eg = e[moved]  # a copy
-        gate_transients(eg, w)
+        moved, eg = gated_rows(e, w)  # the changed rows gated, a copy
         eg -= eg.mean(axis=-1, keepdims=True)
     out = np.zeros((2 if moved.size else 1, nb, n_alpha), dtype=np.complex64)
     e -= e.mean(axis=-1, keepdims=True)
@@ -383,7 +415,7 @@ def select_cell(
     shaft_unc_hz: float,
     cfg: Any,
     gate: bool = False,
-) -> tuple[tuple[float, float], int, str, float, int] | None:
+) -> CellPick | None:
     """The cell of the kurtogram's tree whose squared envelope spectrum holds the most
     significant series of any family in ``specs``. With ``gate``, the cells are rated with
     isolated transients gated out; a cell that reading chooses for a family a healthy
@@ -400,10 +432,12 @@ def select_cell(
 
     Returns
     -------
-    ((lo, hi) Hz, M, family, log10 p, readings) or None
+    CellPick or None
         The band (clipped at ``f_lo_hz``), the number of cells M the maximum was taken over,
-        the family that chose it, its rating and the number of readings the cells were rated
-        on (2 where the gate changed a cell, else 1); None when no cell is eligible.
+        the family that chose it, its rating, the number of readings the cells were rated on
+        (2 where the gate changed a cell, else 1) and whether the band's SES is taken through
+        the gate — the one decision, from the same :func:`read_ungated` as the fallback; None
+        when no cell is eligible.
     """
     from bearingdiag.diagnose.detect import SESView, _shaft_mask, other_windows
 
@@ -419,10 +453,17 @@ def select_cell(
     avoid = [other_windows(view, specs, s.fault, cfg) | shaft for s in specs]
     # the gated reading first; a cell it chooses for a family a healthy bearing's vibration
     # mimics, or for one indistinguishable from it, gives way to the record's own rating
-    fam, j, lp = _pick(amps[-1], res, specs, cfg, avoid, shaft, shaft_hz)
-    if len(amps) > 1 and fam in read_ungated(specs, False, res, cfg):  # the gate changed a cell
-        fam, j, lp = _pick(amps[0], res, specs, cfg, avoid, shaft, shaft_hz)
-    return edges[j], len(edges), fam, lp, len(amps)
+    # (the rotating load is the detection stage's finding, after the bands: the selection
+    # reads the inner race through the gate on every record, and the band chain reads it
+    # without under a rotating load, band_chain.band_evidence)
+    plain = read_ungated(specs, False, res, cfg)
+    got = _pick(amps[-1], res, specs, cfg, avoid, shaft, shaft_hz)
+    if len(amps) > 1 and got.family in plain:  # the gate changed a cell
+        got = _pick(amps[0], res, specs, cfg, avoid, shaft, shaft_hz)
+    return CellPick(
+        band_hz=edges[got.cell], cells=len(edges), family=got.family, log10_p=got.log10_p,
+        readings=len(amps), gated=gate and got.family not in plain,
+    )  # fmt: skip
 
 
 def _pick(
@@ -433,22 +474,20 @@ def _pick(
     avoid: list[np.ndarray],
     shaft: np.ndarray,
     shaft_hz: float,
-) -> tuple[str, int, float]:
-    """The best confirmed (family, cell, log10 p) over the cells of ``amp`` × ``specs``
+) -> _Rated:
+    """The best confirmed family's rating over the cells of ``amp`` × ``specs``
     (:func:`_rate`; ``avoid`` per family)."""
-    best: tuple[float, int, str] = (0.0, 0, "")
-    strongest: tuple[float, int, str] = (0.0, 0, "")
+    best = strongest = _Rated(0.0, 0, "")
     for s, av in zip(specs, avoid, strict=True):
-        j, lp, top = _rate(amp, res, s, cfg, av, shaft, shaft_hz, bound=best[0])
-        if lp < best[0]:
-            best = (lp, j, s.fault)
-        if top is not None and top[1] < strongest[0]:
-            strongest = (top[1], top[0], s.fault)
+        j, lp, top = _rate(amp, res, s, cfg, av, shaft, shaft_hz, bound=best.log10_p)
+        if lp < best.log10_p:
+            best = _Rated(lp, j, s.fault)
+        if top is not None and top[1] < strongest.log10_p:
+            strongest = _Rated(top[1], top[0], s.fault)
     # nothing confirmed anywhere: the cell of the strongest series, confirmed or not (the
     # maximum over the same M cells, so the Bonferroni factor holds); the first cell when no
     # family has any
-    pick = best if best[2] else strongest
-    return pick[2], pick[1], pick[0]
+    return best if best.family else strongest
 
 
 def searched(band: Any, specs: list[Any], shaft_force: bool, cfg: Any) -> dict[str, int]:
@@ -507,6 +546,7 @@ def with_multiplicity(ev: Any, m: int, p_level: float, cells: int | None = None)
 
 __all__ = [
     "MIN_WIDTH_FACTOR",
+    "CellPick",
     "mimicked_families",
     "read_ungated",
     "searched",

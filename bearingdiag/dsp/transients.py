@@ -76,9 +76,29 @@ def gate_transients(
     rows = e.reshape(-1, e.shape[-1])
     w = int(window)
     got = _hits(rows, w, quantile, factor)
+    return 0 if got is None else _gate(rows, w, *got)
+
+
+def gated_rows(
+    e: np.ndarray, window: int, *, quantile: float = GATE_QUANTILE, factor: float = GATE_FACTOR
+) -> tuple[np.ndarray, np.ndarray]:
+    """The rows of ``e`` (2-D) that :func:`gate_transients` changes, and those rows gated (a
+    copy; ``e`` is not modified): the same values as ``gate_transients(e[rows], window)``, from
+    one pass of window peaks (each row's test reads that row alone)."""
+    w = int(window)
+    got = _hits(e, w, quantile, factor)
     if got is None:
-        return 0
+        return np.zeros(0, dtype=np.intp), e[:0].copy()
     ref, hit = got
+    moved = np.flatnonzero(hit.any(axis=1))
+    eg = e[moved]  # a copy
+    _gate(eg, w, ref[moved], hit[moved])
+    return moved, eg
+
+
+def _gate(rows: np.ndarray, w: int, ref: np.ndarray, hit: np.ndarray) -> int:
+    """:func:`gate_transients` on ``rows`` (2-D, in place) given their reference levels and hit
+    windows (:func:`_hits`); the number of windows gated."""
     gated = 0
     for r in np.flatnonzero(hit.any(axis=1)):
         row, lvl = rows[r], float(ref[r])
@@ -90,15 +110,6 @@ def gate_transients(
         row[mask] = float(np.mean(row[~mask], dtype=np.float64))
         gated += len(spans)
     return gated
-
-
-def transient_rows(
-    e: np.ndarray, window: int, *, quantile: float = GATE_QUANTILE, factor: float = GATE_FACTOR
-) -> np.ndarray:
-    """The rows of ``e`` (2-D) that :func:`gate_transients` would change (its test only; ``e``
-    is not modified)."""
-    got = _hits(e, int(window), quantile, factor)
-    return np.zeros(0, dtype=int) if got is None else np.flatnonzero(got[1].any(axis=1))
 
 
 def _hits(
@@ -121,13 +132,17 @@ def _hits(
 
 def _quantile_rows(pk: np.ndarray, q: float) -> np.ndarray:
     """``numpy.quantile(pk, q, axis=1)`` (its default linear method and its interpolation
-    formula) from a partial sort: the same values at ~1/15 of the time on 10⁴ windows."""
+    formula) from a partial sort: the same values, bit for bit. One selection (the order
+    statistic ``hi``), and ``lo`` = ``hi`` − 1 as the largest value left of it: 0.04 ms on
+    15 × 1944 float32 windows where numpy's quantile takes 0.28 ms and a partition at both
+    ranks 0.25 ms (numpy 2, one core; the tree's two readings of bench_analyze's record)."""
     m = pk.shape[1]
     pos = q * (m - 1)
     lo = int(np.floor(pos))
     hi = min(lo + 1, m - 1)
-    part = np.partition(pk, (lo, hi), axis=1)
-    a, b = part[:, lo], part[:, hi]
+    part = np.partition(pk, hi, axis=1)
+    b = part[:, hi]
+    a = part[:, :hi].max(axis=1) if lo < hi else b
     t = np.asarray(pos - lo, dtype=pk.dtype)
     d = b - a
     return b - d * (1.0 - t) if t >= 0.5 else a + d * t
@@ -166,5 +181,5 @@ __all__ = [
     "GATE_QUANTILE",
     "GATE_WINDOW_CYCLES",
     "gate_transients",
-    "transient_rows",
+    "gated_rows",
 ]
