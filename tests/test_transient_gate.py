@@ -307,3 +307,56 @@ def test_the_tree_s_gated_rows_are_the_gate_s_own():
     want = e[moved]
     gate_transients(want, w)
     np.testing.assert_array_equal(eg, want)
+
+
+def test_in_orders_the_targeted_band_is_read_as_the_record_is_and_carries_m():
+    """Review28 finding 2 asked whether a record read in orders keeps the factor 2M on a reading
+    that is not gated. It cannot: the gate acts only where the targeted band's SES is what is
+    read (``families.band_stage``: not in orders, nor on a long record's block average), so
+    there the cells are rated on one reading and every family's p-value is one of M. The
+    independent model (``benchmarks/_phenom.py``, development seed 2 of the quick impacts
+    design, record 16): a TRB 32208 inner race, 1101 rpm with a −1.1 % drift (read in orders),
+    12 kHz, 7.2 s, Poisson impacts."""
+    from bearingdiag.diagnose import band_chain, families
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    import _phenom as ph
+
+    p = ph.Params(
+        bearing="trb-32208", fault="inner", rpm_mean=1100.6229123804087, fs=12000.0,
+        duration_s=7.22, snr_db=10.0, interference="impacts", drift=-0.011277164323220503,
+        drift_shape="cosine", mean_slip=0.0008447306577963099, jitter=0.012812749696853516,
+        resonances_hz=(3534.1334114212996, 3893.0341919353345),
+        damping=(0.05334495428633221, 0.05386459210182794),
+        resonance_gains=(1.0, 0.6125668879951226), load_eps=0.3634648719383493,
+        amp_cv=0.2086331487255692, inner_hit_ratio=0.5835284665729641,
+        interference_db=9.156475938290425, seed=779894140,
+    )  # fmt: skip
+    got: dict[str, int] = {}
+    bands: list = []
+    orig_m, orig_b = band_chain.with_multiplicity, band_chain.band_evidence
+
+    def spy_m(ev, m, *a, **kw):
+        got[ev.fault] = m
+        return orig_m(ev, m, *a, **kw)
+
+    def spy_b(name, band, ch):
+        if name == "targeted":
+            bands.append(band)
+        return orig_b(name, band, ch)
+
+    monkeypatch = pytest.MonkeyPatch()
+    with monkeypatch.context() as mp:
+        mp.setattr(band_chain, "with_multiplicity", spy_m)
+        mp.setattr(families, "band_evidence", spy_b)
+        rec = ph.generate(p)
+        res = analyze(
+            Recording(x=rec.x, fs=rec.fs, unit="m/s^2", source="x"),
+            load_bearing(p.bearing),
+            rpm=rec.truth["rpm_mean"],
+            keep_artifacts=False,
+        )
+    assert res.operating.speed_profile.domain == "order" and res.diagnosis.fault == "inner"
+    (band,) = bands
+    assert band.readings == 1 and band.gated_cell_hz is None
+    assert got["inner"] == got["ball"] == got["outer"] == band.multiplicity >= 2
