@@ -141,7 +141,9 @@ class BandCandidate(Block):
 
     ``cells_searched`` is the number of cells the band was chosen among for its families'
     series (the targeted band, methods.md §4 item 6): every family p-value found in it is
-    multiplied by it (Bonferroni over the cells). 1 for the bands not chosen by a series.
+    multiplied by it (Bonferroni over the cells), and by 2 more for a family read through the
+    transient gate where the gate changed a cell (one of the cells × two readings; its
+    evidence note says so: ``targeted.searched``). 1 for the bands not chosen by a series.
     """
 
     method: str
