@@ -7,6 +7,7 @@ the cell whose envelope spectrum holds a family's series, its p-values × the ce
 
 from __future__ import annotations
 
+import benchmod
 import numpy as np
 import pytest
 from synth import impulse_train
@@ -185,12 +186,9 @@ def _drifting_vc_record(fault: str) -> tuple[Recording, float]:
     with clearance (its varying compliance: lines at k·BPFO, Sunnersjö 1978), 1147 rpm drifting
     by −1.2 % over the record, 50 kHz, +10 dB: analysed in orders. ``fault`` "outer" adds a
     spall to the same record (the same seed: speed, drift, mode, noise)."""
-    import sys
     from dataclasses import replace
-    from pathlib import Path
 
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
-    import _phenom as ph
+    ph = benchmod.load("_phenom")
 
     p = ph.Params(
         bearing="trb-32208", fault=fault, rpm_mean=1147.0804935558235, fs=50_000.0,

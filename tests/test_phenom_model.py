@@ -5,15 +5,13 @@ numpy only."""
 
 from __future__ import annotations
 
-import sys
 from dataclasses import replace
-from pathlib import Path
 
+import benchmod
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
-import _phenom as ph
+ph = benchmod.load("_phenom")
 
 
 def _params(**kw) -> ph.Params:
@@ -96,7 +94,7 @@ def test_every_interference_kind_meets_every_fault_and_snr_cell(design):
     kind occurs ⌊n/6⌋ or ⌈n/6⌉ times over the cell's n records (and likewise per (bearing,
     fault)), so per-SNR and per-fault rates compare like with like; healthy records cross every
     kind with every bearing and healthy SNR."""
-    import accuracy_model as am
+    am = benchmod.load("accuracy_model")
 
     d = am.DESIGNS[design]
     params = [c["params"] for c in am.make_cases(d, seed=3)]
@@ -182,7 +180,7 @@ def test_healthy_vc_set_is_assigned_and_paired():
     """The healthy-VC set: every (tier, clearance, SNR) cell holds the 4 bearings × 2 reps with
     each interference kind once or twice; every healthy record has an outer twin with the same
     parameters; no VC record is a record of the quick design."""
-    import accuracy_model as am
+    am = benchmod.load("accuracy_model")
 
     cases = am.make_vc_cases(seed=3)
     healthy = [c for c in cases if c["params"].fault == "none"]

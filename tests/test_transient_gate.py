@@ -10,9 +10,8 @@ peaks (twice it in amplitude) is no burst of a periodic train and is gated out."
 from __future__ import annotations
 
 import math
-import sys
-from pathlib import Path
 
+import benchmod
 import numpy as np
 import pytest
 
@@ -126,8 +125,7 @@ def _phenom_ball_with_impacts(fault: str) -> tuple[Recording, float]:
     (the same speed, structure, impacts and noise)."""
     from dataclasses import replace
 
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
-    import _phenom as ph
+    ph = benchmod.load("_phenom")
 
     p = ph.Params(
         bearing="nsk-7314b", fault="ball", rpm_mean=1336.7952255873788, fs=12000.0,
@@ -174,8 +172,7 @@ def test_a_healthy_loaded_bearing_behind_impacts_stays_healthy():
     model (``benchmarks/_phenom.py``): an NSK 7314B, healthy, VC at −5.7 dB re the shaft line
     with clearance (ε 0.35), 1641 rpm, 12 kHz, 4 s, +10 dB, impacts 2.3 dB — the configuration
     of finding 5's record with draws of its own (seed 1, not the healthy-VC design's)."""
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
-    import _phenom as ph
+    ph = benchmod.load("_phenom")
 
     p = ph.Params(
         bearing="nsk-7314b", fault="none", rpm_mean=1641.493557906218, fs=12000.0,
@@ -215,7 +212,7 @@ def test_the_families_read_without_the_gate_are_the_mimicked_ones_and_their_twin
     assert mimicked_families(False) == ("outer",)
 
 
-def test_an_outer_spall_whose_ball_twin_coincides_stays_outer():
+def test_an_outer_spall_whose_ball_twin_coincides_stays_outer(monkeypatch):
     """Review27 finding 6: a paper-train unit's BDF (29.20 Hz) lies 0.9 % from its BPFO
     (29.46 Hz). With the ball read through the gate and the outer race without it, the gated
     rating gave the cell to the ball and the ball's cleaner reading of the outer spall's own
@@ -224,8 +221,8 @@ def test_an_outer_spall_whose_ball_twin_coincides_stays_outer():
     configuration (5-DOF simulator, ``null_calibration.wide_record``; generator seed of its
     own, not the dev or held-out sweep's): 303.7 rpm, 1630 N, 36.5 µm, 25.6 kHz, 5 s,
     misalignment, a 0.18 mm outer spall."""
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
-    import null_calibration as nc
+    nc = benchmod.load("null_calibration")
+    monkeypatch.syspath_prepend(str(benchmod.BENCH))  # wide_record imports its siblings
 
     case = {
         "bearing": "paper-train", "rpm": 303.7, "load_n": 1630.0, "clearance_um": 36.5,
@@ -319,8 +316,7 @@ def test_in_orders_the_targeted_band_is_read_as_the_record_is_and_carries_m():
     12 kHz, 7.2 s, Poisson impacts."""
     from bearingdiag.diagnose import band_chain, families
 
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
-    import _phenom as ph
+    ph = benchmod.load("_phenom")
 
     p = ph.Params(
         bearing="trb-32208", fault="inner", rpm_mean=1100.6229123804087, fs=12000.0,

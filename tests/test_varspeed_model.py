@@ -5,16 +5,13 @@ model's fault and speed)."""
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
+import benchmod
 import pytest
 
 from bearingdiag.diagnose.pipeline import analyze
 from bearingdiag.io import Recording
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
-import _phenom as ph
+ph = benchmod.load("_phenom")
 
 _RECORDS = {  # drawn by the model (accuracy_model.py --quick --seed 0: records 17, 105, 36)
     "skf-inner-looseness-drift": dict(

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 
+import benchmod
 import numpy as np
 import pytest
 
@@ -352,11 +353,8 @@ def test_a_steady_record_with_shaft_lines_is_analysed_at_its_given_speed(kind):
     # zig-zags (494-854 rpm about 784 rpm) or drifts like a random walk (330 -> 755 rpm
     # about 916 rpm): it was taken for a speed change, tracked, and the fault lost to
     # "unknown". No monotone trend carries it: the record stays in the time domain
-    import sys
-    from pathlib import Path
 
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
-    import _phenom as ph
+    ph = benchmod.load("_phenom")
 
     p = ph.Params(fault="outer", interference=kind, drift=0.0, drift_shape="linear",
                   resonance_gains=(1.0,), **_STEADY[kind])  # fmt: skip
