@@ -18,6 +18,15 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from bearingdiag.diagnose._threads import Deferred, Either, Once, fill
+from bearingdiag.diagnose.band_cells import (
+    _above32,
+    _any_cell,
+    _cell_rule,
+    _fast_half,
+    _raw_kurtogram_input,
+    _tree_levels,
+    _z_bonferroni,
+)
 from bearingdiag.diagnose.config import AnalysisConfig
 from bearingdiag.diagnose.random_part import (  # noqa: F401 (re-exported)
     RandomPart,
@@ -152,9 +161,18 @@ def candidate_bands(
         if w_input is not None:  # here: the second thread reaches its piece last (the low
             w_input.get()  # tree is a side piece since session 24, so either thread may take it)
         if "kurtogram" in opts.bands:
-            xk = _raw_kurtogram_input(spec, n, fs, f_lo, opts)
+            n_k = min(n, opts.kurtogram_max_samples)
+            levels = None if opts.keep_artifacts else _tree_levels(n_k, fs, opts.nlevel, f_max)
+            # a fast shaft's floor (capped at 0.4 fs) may leave the tree no eligible cell: then
+            # neither its input nor its map is computed (the band is the same: the whole
+            # spectrum, no impulsiveness measured); the map is kept for the plots
+            xk = (
+                np.empty(n_k, dtype=np.float32)
+                if levels is not None and not _any_cell(levels, _cell_rule(fs, f_lo, None))
+                else _raw_kurtogram_input(spec, n, fs, f_lo, opts)
+            )
             raw["kurtogram"], kg_raw = _kurtogram_band(
-                xk, spec, n, fs, f_max, alpha_max, opts, f_lo
+                xk, spec, n, fs, f_max, alpha_max, opts, f_lo, skip_empty=not opts.keep_artifacts
             )
             del xk
         fill()  # the caller's deferred pieces, if any are left, before the side pieces
@@ -237,15 +255,6 @@ def _shared_white(spec: np.ndarray) -> _SharedWhite:
     return ahead[1] if ahead is not None and ahead[0] is spec else _SharedWhite(spec)
 
 
-def _above32(spec: np.ndarray, i_lo: int) -> np.ndarray:
-    """``spec`` in single precision with its bins below ``i_lo`` zeroed, in one pass (a new
-    array: ``spec`` is only read) — a kurtogram's input, whose map is single precision."""
-    out = np.empty(spec.shape, dtype=np.complex64)
-    out[:i_lo] = 0.0
-    out[i_lo:] = spec[i_lo:]
-    return out
-
-
 def _side_band(
     name: str,
     white: _SharedWhite | None,
@@ -302,29 +311,6 @@ def targeted_band(
     return replace(band, gated_cell_hz=(lo, hi)) if ses.gated_windows else band
 
 
-def _raw_kurtogram_input(
-    spec: np.ndarray, n: int, fs: float, f_hp: float, opts: AnalysisConfig
-) -> np.ndarray:
-    """The raw kurtogram's input: the record high-passed at ``f_hp`` (ideal FFT filter), at
-    most ``kurtogram_max_samples`` long, after DRS when ``opts.drs``."""
-    import scipy.fft as sfft
-
-    n_k = min(n, opts.kurtogram_max_samples)
-    i_hp = math.ceil(f_hp * n / fs)
-    # the bins from i_hp on copied, the others zeroed: one pass, in single precision (the
-    # kurtogram's map is computed in single precision, dsp/kurtogram_select.py: the input's
-    # rounding, ~1e-7 of its rms, is below the map's own; a full-length irfft in complex64
-    # takes half the time of one in complex128)
-    xk = sfft.irfft(_above32(spec, i_hp), n=n, overwrite_x=True)
-    if n_k < n:  # the start only: the rest is not kept while the kurtogram runs
-        xk = xk[:n_k].copy()
-    if opts.drs:
-        from bearingdiag.dsp.whitening import discrete_random_separation
-
-        xk = discrete_random_separation(xk, fs)
-    return xk
-
-
 def low_kurtogram_band(
     spec: np.ndarray,
     n: int,
@@ -357,11 +343,13 @@ def low_kurtogram_band(
     [``alpha_max_hz``, ``floor_hz``] (ideal FFT filter) and decimated by the Fourier method by
     the largest 2^m that keeps the Nyquist frequency ≥ 1.25 × ``floor_hz`` (so its cells are
     those of the full-rate tree's low branch): the band above the floor keeps its own kurtogram
-    unchanged, and this one costs a fraction of it. Eligible cells lie at least half
-    in [``alpha_max_hz``, ``floor_hz``) and touch neither 0 nor the Nyquist frequency; no fault
-    line examined lies inside them. The cell's impulsiveness is judged against the Bonferroni
-    z over the tree's own M cells, as the kurtogram band's is. None when the region is empty
-    or holds no eligible cell.
+    unchanged, and this one costs a fraction of it; above fs/5 (a fast shaft) no 2^m ≥ 2 does,
+    and the record is resampled to the shortest fast length whose Nyquist frequency is
+    ≥ 1.25 × ``floor_hz`` (the full rate where the floor is capped at 0.4 fs). Eligible cells
+    lie at least half in [``alpha_max_hz``, ``floor_hz``) and touch neither 0 nor the Nyquist
+    frequency; no fault line examined lies
+    inside them. The cell's impulsiveness is judged against the Bonferroni z over the tree's
+    own M cells, as the kurtogram band's is. None if the region is empty or has no eligible cell.
 
     References
     ----------
@@ -373,12 +361,17 @@ def low_kurtogram_band(
     if not alpha_max_hz < floor_hz:
         return None
     df = fs / n
-    # decimate by 2^m, the largest that keeps the Nyquist frequency ≥ 1.25 × the floor: the
-    # tree is then the low branch of the full-rate tree, with the same cells
+    # decimate by 2^m, the largest that keeps the Nyquist frequency ≥ 1.25 × the floor (the
+    # full-rate tree's low branch); above fs/5 no 2^m ≥ 2 does, and the record is resampled
+    # to the shortest fast even length that does (at most the full rate): the modes no other
+    # raw band reaches, at the cost of the band they lie in
     m = math.floor(math.log2(fs / 2 / (1.25 * floor_hz)))
-    i_nyq = round(n / 2 ** (m + 1))
-    if m < 1 or i_nyq >= spec.size - 1:
-        return None
+    if m >= 1:
+        i_nyq = round(n / 2 ** (m + 1))
+        if i_nyq >= spec.size - 1:
+            return None
+    else:
+        i_nyq = min(_fast_half(math.ceil(1.25 * floor_hz / df)), spec.size - 1)
     n_d = 2 * i_nyq  # the decimated record: same duration, Nyquist at bin i_nyq
     fs_d = n_d * df
     lp = np.zeros(i_nyq + 1, dtype=spec.dtype)
@@ -410,6 +403,7 @@ def _kurtogram_band(
     ses_spec: Any = None,
     fs_tree: float | None = None,
     nlevel: int | str | None = "opts",
+    skip_empty: bool = False,
 ) -> tuple[Any, Any]:
     """The fast-kurtogram band (Antoni 2007) and its SES, with the band's impulsiveness.
 
@@ -425,30 +419,25 @@ def _kurtogram_band(
     ``f_hi`` bounds the eligible region from above as ``f_lo`` does from below (None when no
     cell is eligible then); ``fs_tree`` is the sampling rate of ``xk`` when it was decimated
     (default ``fs``), ``nlevel`` the tree depth (default ``opts.nlevel``), ``ses_spec(hi)``
-    the spectrum to demodulate instead of ``spec``.
+    the spectrum to demodulate instead of ``spec``. ``skip_empty``: where no cell of the
+    tree is eligible the map is not computed (the Kurtogram returned is None; the band is the
+    whole spectrum with no impulsiveness measured, as with the map).
     """
     from bearingdiag.dsp.envelope import ses_from_rfft
     from bearingdiag.dsp.kurtogram_select import kurtogram_select
 
     fs_k = fs if fs_tree is None else fs_tree
     depth = opts.nlevel if nlevel == "opts" else nlevel
-    top = fs_k / 2 if f_hi is None else f_hi
-
-    # The record was high-passed at f_lo: only cells at least half above f_lo are eligible
-    # (below it there is nothing but rounding noise), and the part below f_lo is cut off.
-    # Cells touching 0 or fs/2 (but the full band) are not eligible either: Antoni's filters
-    # are only quasi-analytic, a band at either edge of the spectrum mixes in its mirror
-    # image, its coefficients are partly real and its kurtosis is biased (+0.07–0.2 on white
-    # noise, 4–8 of its null σ), so it would win the kurtogram on noise alone.
-    def eligible(lv: float, i: int, nb: int) -> bool:
-        bw = fs_k / 2 / nb
-        if (nb > 1 or f_hi is not None) and i in (0, nb - 1):
-            return False
-        return min((i + 1) * bw, top) - max(i * bw, f_lo) >= 0.5 * bw
-
-    # the map in single precision, the most impulsive eligible cell and its K in double
-    # (identical to the double-precision map's choice: dsp/kurtogram_select.py)
-    kg, best = kurtogram_select(xk, fs_k, depth, max_fault_hz=f_max, eligible=eligible)
+    eligible = _cell_rule(fs_k, f_lo, f_hi)
+    levels = _tree_levels(xk.size, fs_k, depth, f_max) if skip_empty else None
+    if levels is not None and not _any_cell(levels, eligible):
+        # no cell can be chosen (a fast shaft's floor at 0.4 fs): the map is not computed
+        kg, best = None, None
+    else:
+        # the map in single precision, the most impulsive eligible cell and its K in double
+        # (identical to the double-precision map's choice: dsp/kurtogram_select.py)
+        kg, best = kurtogram_select(xk, fs_k, depth, max_fault_hz=f_max, eligible=eligible)
+        levels = kg.levels
     best_k, best_lv, lo, hi = -1.0, 0.0, 0.0, fs_k / 2
     if best is not None:
         best_lv, i, best_k = best
@@ -466,7 +455,7 @@ def _kurtogram_band(
     if ses_spec is not None:
         spec = ses_spec(hi)
     ses = ses_from_rfft(spec, n, fs, (lo, hi), alpha_max_hz=alpha_max_hz)
-    n_cells = int(sum(round(2.0**lv) for lv in kg.levels))
+    n_cells = int(sum(round(2.0**lv) for lv in levels))
     sigma = 2.0 * math.sqrt(2.0 / n_node)
     band = Band(
         method=method,
@@ -545,12 +534,6 @@ def _whitened_input(
     if n_k < n:  # the start only: the rest is not kept while the kurtogram runs
         xk = xk[:n_k].copy()
     return xk
-
-
-def _z_bonferroni(m: int, alpha: float = 0.01) -> float:
-    from scipy.special import ndtri
-
-    return float(-ndtri(alpha / max(m, 1)))
 
 
 def _cpw_band(

@@ -30,6 +30,7 @@ from bearingdiag.diagnose.joint_evidence import candidate_comb_check
 from bearingdiag.diagnose.joint_shaft import SUPPLY_HARMONICS, on_supply_comb, supply_note
 from bearingdiag.diagnose.significance import band_key, posterior_at_the_cap, tied_caveat
 from bearingdiag.diagnose.targeted import mimicked_families
+from bearingdiag.diagnose.turning_zone import turning_zone_check
 from bearingdiag.report.result import FamilyEvidence
 
 if TYPE_CHECKING:
@@ -172,6 +173,7 @@ def detection_stage(
     )  # fmt: skip
     lines = every[0]
     force = any(rotating_load(ls, MACHINE_PROMINENT_DB) for ls in every)
+    turning = any(rotating_load(ls, MACHINE_PROMINENT_DB, orders=(1.0,)) for ls in every)
     # in orders the first-harmonics test reads the record's order spectrum (the bands' random
     # part, a spectrum in Hz, is dropped there): computed only if a BPFO series asks for it
     lines_in = (
@@ -180,7 +182,7 @@ def detection_stage(
     diagnosis, evidence, win_band = detect_families(
         bands, freqs, test_cage=span.test_cage, resolved=span.resolved, short=span.short,
         refined=refined, opts=opts, per=per, unit="orders" if in_orders else "Hz",
-        floor_hz=bs.f_lo_hz, shaft_force=force, record_spectrum=lines_in,
+        floor_hz=bs.f_lo_hz, shaft_force=force, turning_load=turning, record_spectrum=lines_in,
         load_exponent=load_exponent, shaft_candidates=shaft_candidates, supply_lines=supply,
     )  # fmt: skip
     if in_orders and span.resolved and not span.short:
@@ -215,6 +217,7 @@ def detect_families(
     unit: FrequencyUnit = "Hz",
     floor_hz: float = 0.0,
     shaft_force: bool = False,
+    turning_load: bool = False,
     record_spectrum: Any = None,
     load_exponent: float | None = None,
     shaft_candidates: tuple = (),
@@ -266,7 +269,7 @@ def detect_families(
         diagnosis, evidence, win_band = decide(
             per_band, bands, specs, opts, gated=gated, shaft_unc_hz=shaft_unc, orders=in_orders,
             load_exponent=load_exponent, shaft_candidates=shaft_candidates,
-            supply_lines=supply_lines,
+            supply_lines=supply_lines, turning_floor_hz=floor_hz if turning_load else None,
         )  # fmt: skip
     else:
         diagnosis, evidence, win_band = {"fault": "none", "also_detected": []}, [], None
@@ -306,11 +309,13 @@ def supply_comb_check(
     return replace(ev, explained_by=SUPPLY_HARMONICS, notes=(*ev.notes, note))
 
 
-def rotating_load(lines, prominent_db: float) -> bool:
-    """True when the record carries a shaft-synchronous force: one of the orders 1–3 (the
+def rotating_load(lines, prominent_db: float, orders: tuple[float, ...] = (1.0, 2.0, 3.0)) -> bool:
+    """True when the record carries a shaft-synchronous force: one of the ``orders`` (1–3: the
     imbalance, bent-shaft and misalignment orders, ISO 13373-3) stands ``prominent_db`` over
-    its floor (``lines``: :func:`~bearingdiag.diagnose.machine.shaft_lines`)."""
-    return any(ln.prominence_db >= prominent_db for ln in lines if ln.order in (1.0, 2.0, 3.0))
+    its floor (``lines``: :func:`~bearingdiag.diagnose.machine.shaft_lines`). With ``orders``
+    (1,): a force that turns with the shaft (imbalance, a bent shaft), which carries the load
+    zone round with the inner ring (:func:`turning_zone_check`)."""
+    return any(ln.prominence_db >= prominent_db for ln in lines if ln.order in orders)
 
 
 def decide(
@@ -325,6 +330,7 @@ def decide(
     load_exponent: float | None = None,
     shaft_candidates: tuple = (),
     supply_lines: tuple[SupplyLine, ...] = (),
+    turning_floor_hz: float | None = None,
 ) -> tuple[dict[str, Any], list[FamilyEvidence], str | None]:
     """Best band per family among impulsive bands; strongest family wins; explain away; the
     winner's share against a healthy bearing's varying compliance (``gated`` families,
@@ -336,7 +342,10 @@ def decide(
     turn at; a series on one's harmonics is never called (:func:`~bearingdiag.diagnose.
     joint_evidence.candidate_comb_check`). ``supply_lines``: the supply's lines the record
     shows (:func:`~bearingdiag.diagnose.machine.supply_seen`); a series on the harmonics of
-    one that is not its own is never called either, at any speed (:func:`supply_comb_check`)."""
+    one that is not its own is never called either, at any speed (:func:`supply_comb_check`).
+    ``turning_floor_hz``: the demodulation floor when the record shows a force turning with
+    the shaft (its 1× line; None otherwise): an inner-race series in the band below it on a
+    line-contact bearing is not evidence (:func:`turning_zone_check`)."""
     spec_of = {s.fault: s for s in specs}
     flat_on = flat_comb_applies(opts.detection.flat_comb_ungated, load_exponent)
     flat_note = _FLAT_NOTE_POINT if is_point_contact(load_exponent) else _FLAT_NOTE
@@ -354,6 +363,8 @@ def decide(
                 )  # fmt: skip
             if supply_lines and ev.detected and not orders:
                 ev = supply_comb_check(ev, bands[name], supply_lines, opts)
+            if turning_floor_hz is not None and ev.detected and fam == "inner":
+                ev = turning_zone_check(ev, bands[name], turning_floor_hz, load_exponent)
             if ev.detected and not bands[name].z >= opts.impulsive_z:
                 z = f"band '{name}' is not impulsive (z = {bands[name].z:.1f})"
                 keep = opts.detection.random_carrier and verdict.random_carrier(ev, bands[name])
