@@ -42,3 +42,34 @@ def test_an_inner_spall_of_a_ball_bearing_under_imbalance_is_still_found():
     assert (case["bearing"], case["interference"]) == ("paderborn-61806", "imbalance")
     assert res.fault == "inner", res.diagnosis
     assert res.diagnosis.confidence >= 0.9
+
+
+def _set_w(seed: int, fault: str, interference: str | None, monkeypatch):
+    """A configuration of review26's sets W/Wi: the wide sweep's draw with generator seed
+    25025 (a set no rule was developed on), analysed as the reviewer did (the stated speed)."""
+    monkeypatch.setitem(NC.WIDE_SEEDS, "w", 25_025)
+    case = next(c for c in NC.wide_cases("w", 400) if c["seed"] == seed)
+    if interference is not None:
+        case = dict(case, interference=interference)
+    x, fs, unit = NC.wide_record(case, fault)
+    rec = Recording(x=x, fs=fs, unit=unit, source=f"sim {case['bearing']}")
+    return case, analyze(rec, case["bearing"], rpm=case["rpm"], keep_artifacts=False)
+
+
+def test_the_refused_series_lines_are_no_ball_fault(monkeypatch):
+    """Set Wi's FAG 807811 (4342 rpm, 270 N, 50 kHz, 3 s, 0 dB, a turning load): the refused
+    BPFI series (702.45 Hz, ±f_s sidebands) explains the ball family read on 485.33 Hz =
+    BPFI − 3·f_s, however significant (review26 finding 7: "ball 1.00" before)."""
+    case, res = _set_w(25_025_033, "none", "imbalance", monkeypatch)
+    assert case["bearing"] == "fag-807811"
+    assert res.fault == "none", res.diagnosis
+
+
+def test_a_high_order_shaft_sideband_is_no_secondary_ball(monkeypatch):
+    """Set W's TRB 32208 inner race (5988 rpm, 400 N, 50 kHz, 3 s, 0 dB): a line contact at a
+    fast shaft, a narrow load zone, sidebands of high order; the ball family read on 586.4 Hz
+    = BPFI − 4·f_s is the inner race's modulation, not an "also: ball" (review26 finding 4)."""
+    case, res = _set_w(25_025_079, "inner", None, monkeypatch)
+    assert case["bearing"] == "trb-32208"
+    assert res.fault == "inner", res.diagnosis
+    assert "ball" not in res.diagnosis.also_detected

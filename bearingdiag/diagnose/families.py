@@ -30,7 +30,7 @@ from bearingdiag.diagnose.joint_evidence import candidate_comb_check
 from bearingdiag.diagnose.joint_shaft import SUPPLY_HARMONICS, on_supply_comb, supply_note
 from bearingdiag.diagnose.significance import band_key, posterior_at_the_cap, tied_caveat
 from bearingdiag.diagnose.targeted import mimicked_families
-from bearingdiag.diagnose.turning_zone import turning_zone_check
+from bearingdiag.diagnose.turning_zone import release_turning_zone
 from bearingdiag.report.result import FamilyEvidence
 
 if TYPE_CHECKING:
@@ -314,7 +314,8 @@ def rotating_load(lines, prominent_db: float, orders: tuple[float, ...] = (1.0, 
     imbalance, bent-shaft and misalignment orders, ISO 13373-3) stands ``prominent_db`` over
     its floor (``lines``: :func:`~bearingdiag.diagnose.machine.shaft_lines`). With ``orders``
     (1,): a force that turns with the shaft (imbalance, a bent shaft), which carries the load
-    zone round with the inner ring (:func:`turning_zone_check`)."""
+    zone round with the inner ring (:func:`~bearingdiag.diagnose.turning_zone.
+    turning_zone_check`)."""
     return any(ln.prominence_db >= prominent_db for ln in lines if ln.order in orders)
 
 
@@ -345,7 +346,12 @@ def decide(
     one that is not its own is never called either, at any speed (:func:`supply_comb_check`).
     ``turning_floor_hz``: the demodulation floor when the record shows a force turning with
     the shaft (its 1× line; None otherwise): an inner-race series in the band below it on a
-    line-contact bearing is not evidence (:func:`turning_zone_check`)."""
+    line-contact bearing is not evidence, nor are its lines for another family there
+    (:func:`~bearingdiag.diagnose.turning_zone.release_turning_zone`)."""
+    if turning_floor_hz is not None:
+        per_band = release_turning_zone(
+            per_band, bands, turning_floor_hz, load_exponent, specs, opts.detection
+        )
     spec_of = {s.fault: s for s in specs}
     flat_on = flat_comb_applies(opts.detection.flat_comb_ungated, load_exponent)
     flat_note = _FLAT_NOTE_POINT if is_point_contact(load_exponent) else _FLAT_NOTE
@@ -363,8 +369,6 @@ def decide(
                 )  # fmt: skip
             if supply_lines and ev.detected and not orders:
                 ev = supply_comb_check(ev, bands[name], supply_lines, opts)
-            if turning_floor_hz is not None and ev.detected and fam == "inner":
-                ev = turning_zone_check(ev, bands[name], turning_floor_hz, load_exponent)
             if ev.detected and not bands[name].z >= opts.impulsive_z:
                 z = f"band '{name}' is not impulsive (z = {bands[name].z:.1f})"
                 keep = opts.detection.random_carrier and verdict.random_carrier(ev, bands[name])

@@ -11,7 +11,12 @@ from bearingdiag.bearing.geometry import LINE_CONTACT_EXPONENT
 
 if TYPE_CHECKING:
     from bearingdiag.diagnose.bands import Band
+    from bearingdiag.diagnose.config import DetectionConfig
+    from bearingdiag.diagnose.detect import FamilySpec
     from bearingdiag.report.result import FamilyEvidence
+
+#: the refusal's reason (:data:`~bearingdiag.diagnose.verdict.REFUSAL_TESTS`)
+TURNING_ZONE = "turning load zone"
 
 
 def turning_zone_check(
@@ -69,4 +74,64 @@ def turning_zone_check(
     return replace(ev, detected=False, score_db=0.0, notes=(*ev.notes, note))
 
 
-__all__ = ["turning_zone_check"]
+def release_turning_zone(
+    per_band: dict[str, list[FamilyEvidence]],
+    bands: dict[str, Band],
+    floor_hz: float,
+    load_exponent: float | None,
+    specs: list[FamilySpec],
+    cfg: DetectionConfig,
+) -> dict[str, list[FamilyEvidence]]:
+    """Every band's evidence with the inner-race series :func:`turning_zone_check` refuses,
+    and its lines taken from the other families of that band.
+
+    A refused series' lines are evidence for no other family, as for the load-zone and the
+    carrier refusals (:func:`~bearingdiag.diagnose.verdict.release_refused_lines`, reason
+    :data:`TURNING_ZONE`): the entering rollers' BPFI comb and its ±f_s sidebands are the
+    healthy bearing's kinematics, present whatever the inner family's statistic reads, so its
+    lines are taken from every family, a stronger one too (a ball family read on the comb's
+    sideband may pass at a smaller p than the comb's own series: more lines), and a ball
+    family read on BPFI − 3·f_s is no ball fault (review26
+    finding 7: set Wi's healthy FAG 807811 at 4342 rpm under imbalance, and its inner twin,
+    "ball 1.00" on 485.3 Hz = BPFI − 3·f_s before; "none" now).
+
+    Parameters
+    ----------
+    per_band : dict
+        Band name → the families' evidence there.
+    bands : dict
+        Band name → :class:`~bearingdiag.diagnose.bands.Band`.
+    floor_hz, load_exponent
+        As :func:`turning_zone_check`.
+    specs : list of FamilySpec
+        The families searched (the inner race's spec and the cage rate).
+    cfg : DetectionConfig
+
+    Returns
+    -------
+    dict
+        ``per_band`` with the refused series and the lines released (a new dict).
+    """
+    from bearingdiag.diagnose import verdict
+
+    spec = next((s for s in specs if s.fault == "inner"), None)
+    if spec is None:
+        return per_band
+    ftf = next((s.f_mod_hz for s in specs if s.fault == "ball"), None)
+    ftf = ftf if cfg.statistic == "joint" else None
+    out = {}
+    for name, evs in per_band.items():
+        inner = next((e for e in evs if e.fault == "inner"), None)
+        refused = None if inner is None else turning_zone_check(inner, bands[name], floor_hz,
+                                                                  load_exponent)  # fmt: skip
+        if refused is None or refused is inner:
+            out[name] = evs
+            continue
+        evs = verdict.release_refused_lines(
+            evs, inner, spec, bands[name].resolution_hz, cfg, ftf, TURNING_ZONE, any_strength=True
+        )
+        out[name] = [refused if e.fault == "inner" else e for e in evs]
+    return out
+
+
+__all__ = ["TURNING_ZONE", "release_turning_zone", "turning_zone_check"]

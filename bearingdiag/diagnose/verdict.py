@@ -21,31 +21,16 @@ from bearingdiag.diagnose.joint_null import rival_posterior
 from bearingdiag.diagnose.joint_shaft import SUPPLY_HARMONICS
 from bearingdiag.diagnose.significance import line_level_db, share_against
 from bearingdiag.diagnose.verdict_cage import ball_from_cage, outer_cage
+from bearingdiag.diagnose.verdict_lines import (
+    SECONDARY_SIDEBAND_ORDERS,
+    family_lines,
+    within_slip,
+)
 from bearingdiag.report.result import FamilyEvidence
 
 if TYPE_CHECKING:
     from bearingdiag.diagnose.bands import Band
     from bearingdiag.diagnose.detect import DetectionConfig, FamilySpec
-
-
-def family_lines(
-    ev: FamilyEvidence, spec: FamilySpec, k_max: int = 6, ftf_hz: float | None = None
-) -> list[float]:
-    """Frequencies a detected family explains: harmonics and their ±1..3 sidebands.
-
-    A ball defect rides the cage in and out of the load zone, so the ball family also
-    explains the cage frequency and its first harmonics (physics.md §1.1).
-    """
-    f = ev.found_hz if ev.found_hz else spec.f_hz
-    lines = [k * f for k in range(1, k_max + 1)]
-    if ftf_hz:
-        # cage-rate modulation (load, cage unbalance) puts ±m·FTF sidebands on any family
-        lines += [k * f + m * ftf_hz for k in range(1, 4) for m in (-3, -2, -1, 1, 2, 3)]
-    if spec.f_mod_hz:
-        lines += [k * f + m * spec.f_mod_hz for k in range(1, 4) for m in (-3, -2, -1, 1, 2, 3)]
-        if spec.fault == "ball":
-            lines += [k * spec.f_mod_hz for k in range(1, 4)]
-    return lines
 
 
 def explains(
@@ -88,14 +73,16 @@ def explain_away(
     resolution_hz: float,
     cfg: DetectionConfig,
     ftf_hz: float | None = None,
+    m_max: int = 3,
 ) -> FamilyEvidence:
-    """Drop harmonics of ``weaker`` that coincide with lines of ``stronger`` (§4.6 rule 6).
+    """Drop harmonics of ``weaker`` that coincide with lines of ``stronger`` (§4.6 rule 6;
+    ``m_max``: :func:`family_lines`).
 
     A harmonic whose found peak lies within ``guard_bins`` bins (plus 0.5 % of its frequency)
     of a line the stronger family explains is not independent evidence; the harmonic rule is
     then re-applied to what remains.
     """
-    lines = np.array(family_lines(stronger, stronger_spec, ftf_hz=ftf_hz))
+    lines = np.array(family_lines(stronger, stronger_spec, ftf_hz=ftf_hz, m_max=m_max))
     return _explain_away_lines(weaker, stronger, lines, resolution_hz, cfg)
 
 
@@ -174,6 +161,11 @@ REFUSAL_TESTS: dict[str, tuple[bool, str]] = {
     "low carriers": (True, "the carrier veto (nothing of it rings above the band)"),
     "varying compliance": (True, "the load-zone rule (nothing above, its first lines there)"),
     "deterministic": (False, "the random-part gate (the race family's harmonics only)"),
+    "turning load zone": (
+        True,
+        "the turning-zone rule (a BPFI series below the floor under a "
+        "turning force; its rollers' entries)",
+    ),
 }
 
 
@@ -185,8 +177,12 @@ def release_refused_lines(
     cfg: DetectionConfig,
     ftf_hz: float | None,
     reason: str,
+    *,
+    any_strength: bool = False,
 ) -> list[FamilyEvidence]:
-    """``evs`` with the lines of a refused series taken from the weaker families that read them.
+    """``evs`` with the lines of a refused series taken from the weaker families that read them
+    (from every family with ``any_strength``: the refused comb is the machine's, known
+    whatever its statistic, e.g. :data:`~bearingdiag.diagnose.turning_zone.TURNING_ZONE`).
 
     When a gate refuses a detected series (a healthy bearing's varying compliance, a
     deterministic series), its lines are not evidence for another family either: as between
@@ -210,7 +206,7 @@ def release_refused_lines(
         same = REFUSAL_TESTS.get(reason, (True, reason))[0] and same_series(
             other, refused, resolution_hz, cfg
         )
-        if other.score_db <= refused.score_db or same:
+        if any_strength or other.score_db <= refused.score_db or same:
             kept = _explain_away_joint(other, refused, lines, resolution_hz, cfg)
             if not kept.detected:
                 kept = replace(kept, explained_by=reason)
@@ -218,18 +214,6 @@ def release_refused_lines(
                     kept = _with_note(kept, _undecidable_note(other, refused, reason, spec))
             out[j] = kept
     return out
-
-
-def within_slip(f: float, ref: float, resolution_hz: float, cfg: DetectionConfig) -> bool:
-    """True when frequency ``f`` lies within the slip window of ``ref``: |f − ref| ≤
-    ``tolerance``·ref + ``guard_bins`` SES bins.
-
-    Rolling elements slip by 1–2 %, so a kinematic frequency is known to that tolerance only
-    (Randall & Antoni 2011, §2.1), and a line is located to a bin or two of the SES. Two
-    families this close explain the same lines. The one test for it (coincident share, the
-    veto's families on a race series, a refused series); all in one unit (Hz or orders).
-    """
-    return abs(f - ref) <= cfg.tolerance * abs(ref) + cfg.guard_bins * resolution_hz
 
 
 def same_series(
@@ -337,7 +321,8 @@ def decide(
     final = {}
     for fam, ev in best.items():
         if fam != winner.fault and ev.detected:
-            ev = explain_away(ev, winner, spec_of[winner.fault], resolution_hz, cfg, ftf)
+            ev = explain_away(ev, winner, spec_of[winner.fault], resolution_hz, cfg, ftf,
+                              m_max=SECONDARY_SIDEBAND_ORDERS)  # fmt: skip
             if ev.detected and fam in explained_by:
                 ev = replace(ev, detected=False, score_db=0.0, explained_by=explained_by[fam])
             if ev.detected and fam == "cage" and winner.fault == "outer":
