@@ -95,15 +95,14 @@ def test_the_low_band_exists_when_the_floor_lies_above_a_fifth_of_fs():
     assert band.z >= opts.impulsive_z
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="session 27's cap keeps the scores' caveat at a tie "
-    "(W02: rival share 0 by the scores); "
-    "the band needs a rule on the lines, not a tie (validation.md, session 27)",
-)
 def test_an_inner_race_at_3749_rpm_keeps_its_confidence_against_its_own_sidebands():
     """The review's set-W record W02 (er-10k 3749.2 rpm, 540 N, 31.5 µm, 12 kHz, mode 2.46 kHz,
-    3 s, the simulator's default sensor noise): inner 1.00 on main, inner 0.00 here."""
+    3 s, the simulator's default sensor noise): inner 1.00 on main, inner 0.00 with the band
+    and session 27's cap. In the low band a ball series stands at 10^-15097 beside the inner
+    race's 10^-10717, its harmonics k·(BPFI − f_s) = k·BPFI − k·f_s (k = 1…4): the inner
+    race's own ±f_s sidebands, each weaker than the harmonic it flanks, the modulation of a
+    spall turning through the load zone (McFadden & Smith 1984), so not a rival
+    (verdict_lines.is_modulation). Fails without the rule (confidence 0.0000)."""
     sim = simulate("er-10k", 3749.2, "inner", radial_load_n=540.0, clearance_um=31.5,
                    duration_s=3.0, fs=12_000.0, seed=25025006, defect_width_mm=0.1778,
                    **_mode(2460.0))  # fmt: skip
@@ -112,6 +111,9 @@ def test_an_inner_race_at_3749_rpm_keeps_its_confidence_against_its_own_sideband
                   keep_artifacts=False)  # fmt: skip
     assert res.fault == "inner"
     assert res.diagnosis.confidence >= 0.5
+    inner = res.family("inner")
+    assert any("modulation, not a second fault" in n for n in inner.notes), inner.notes
+    assert res.diagnosis.also_detected == ()
 
 
 @pytest.mark.xfail(

@@ -349,9 +349,8 @@ def decide(
     line-contact bearing is not evidence, nor are its lines for another family there
     (:func:`~bearingdiag.diagnose.turning_zone.release_turning_zone`)."""
     if turning_floor_hz is not None:
-        per_band = release_turning_zone(
-            per_band, bands, turning_floor_hz, load_exponent, specs, opts.detection
-        )
+        per_band = release_turning_zone(per_band, bands, turning_floor_hz, load_exponent,
+                                        specs, opts.detection)  # fmt: skip
     spec_of = {s.fault: s for s in specs}
     flat_on = flat_comb_applies(opts.detection.flat_comb_ungated, load_exponent)
     flat_note = _FLAT_NOTE_POINT if is_point_contact(load_exponent) else _FLAT_NOTE

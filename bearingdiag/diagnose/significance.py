@@ -29,6 +29,7 @@ from bearingdiag.diagnose.joint_null import LN2, rival_posterior, significance_d
 from bearingdiag.diagnose.joint_shaft import SUPPLY_HARMONICS
 
 if TYPE_CHECKING:
+    from bearingdiag.diagnose.joint import LineTerm
     from bearingdiag.report.result import FamilyEvidence
 
 #: The smallest family p-value the null supports (methods.md §6, "What the null supports").
@@ -82,15 +83,17 @@ def line_level_db(ev: FamilyEvidence) -> float:
         m = float(getattr(ev, "margin_db", 0.0))
         return m if math.isfinite(m) else 0.0
     total = sum(
-        (ln.power / LN2) ** (2.0 / ln.beta)
+        line_over_floor(ln)
         for ln in jt.lines
-        if ln.order == 0
-        and ln.multiple >= 1
-        and not ln.masked
-        and ln.power >= _LINE_PRESENT
-        and ln.beta > 0
+        if ln.order == 0 and ln.multiple >= 1 and not ln.masked and ln.power >= LINE_PRESENT
     )
     return 10.0 * math.log10(total) if total > 0 else 0.0
+
+
+def line_over_floor(ln: LineTerm) -> float:
+    """One joint line's power over the median of its floor, (z/ln 2)^(2/β) (0 without a
+    fitted floor): the measurement :func:`line_level_db` sums, the same for any line."""
+    return (ln.power / LN2) ** (2.0 / ln.beta) if ln.beta > 0 else 0.0
 
 
 def share_against(
@@ -136,7 +139,7 @@ def share_against(
 #: the significance of :data:`P_SUPPORTED` (dB)
 SUPPORTED_DB = significance_db(math.log10(P_SUPPORTED))
 #: a line is present when its two bins' normalised power passes the 1 % point of Gamma(2, 1)
-_LINE_PRESENT = float(gammainccinv(2, 0.01))
+LINE_PRESENT = float(gammainccinv(2, 0.01))
 
 
 def band_key(ev: FamilyEvidence) -> tuple[bool, bool, float, bool, float]:
@@ -269,11 +272,13 @@ def posterior_at_the_cap(
 
 
 __all__ = [
+    "LINE_PRESENT",
     "P_SUPPORTED",
     "SUPPORTED_DB",
     "as_compared",
     "band_key",
     "line_level_db",
+    "line_over_floor",
     "posterior_at_the_cap",
     "share_against",
     "supported_db",

@@ -24,6 +24,7 @@ from bearingdiag.diagnose.verdict_cage import ball_from_cage, outer_cage
 from bearingdiag.diagnose.verdict_lines import (
     SECONDARY_SIDEBAND_ORDERS,
     family_lines,
+    is_modulation,
     within_slip,
 )
 from bearingdiag.report.result import FamilyEvidence
@@ -51,6 +52,8 @@ def explains(
     """
     if b.found_hz is None:
         return False
+    if is_modulation(a, a_spec, b, resolution_hz, cfg):
+        return True  # whatever the two scores: b stands on a's own modulation's lines
     # A family that shows its own modulation pattern (±f_s for an inner race, ±FTF for a
     # ball) explains a stronger line of a family whose pattern is missing: an inner-race
     # defect under a fixed load is always modulated by the shaft (physics.md §4.6 rule 5).
@@ -494,6 +497,11 @@ def rival_share(
         and not final[fam].detected
         and _explain_away_lines(ev, winner, harmonics, resolution_hz, cfg).detected
     ]
+    w_spec = (spec_of or {}).get(winner.fault)
+    own = [r for r in rivals if w_spec and is_modulation(winner, w_spec, r, resolution_hz, cfg)]
+    if own:  # the winner's own modulation sidebands are its evidence, not a rival's
+        rivals = [r for r in rivals if r not in own]
+        winner = _with_note(winner, _modulation_note(own, w_spec))
     if not rivals:
         return winner
     r = max(rivals, key=lambda e: e.score_db)
@@ -517,6 +525,16 @@ def rival_share(
         f"{post:.4f} of the confidence"
     )
     return replace(winner, share=winner.share * post, notes=(*winner.notes, note))
+
+
+def _modulation_note(own: list[FamilyEvidence], spec: FamilySpec) -> str:
+    """Why the families ``own`` are no rival of the winner (:func:`is_modulation`)."""
+    return (
+        f"{', '.join(e.fault for e in own)} was detected too, on lines that are this family's "
+        f"harmonics and its own ±m·{spec.fmt(spec.f_mod_hz)} sidebands (m ≤ "
+        f"{SECONDARY_SIDEBAND_ORDERS}), none stronger than the harmonic it flanks: this "
+        "family's modulation, not a second fault (no rival)"
+    )
 
 
 #: appended to "band … is not impulsive" when :func:`random_carrier` keeps the series

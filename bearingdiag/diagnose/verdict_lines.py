@@ -6,6 +6,8 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from bearingdiag.diagnose.significance import LINE_PRESENT, line_over_floor
+
 if TYPE_CHECKING:
     from bearingdiag.diagnose.config import DetectionConfig
     from bearingdiag.diagnose.detect import FamilySpec
@@ -57,4 +59,93 @@ def within_slip(f: float, ref: float, resolution_hz: float, cfg: DetectionConfig
     return abs(f - ref) <= cfg.tolerance * abs(ref) + cfg.guard_bins * resolution_hz
 
 
-__all__ = ["SECONDARY_SIDEBAND_ORDERS", "family_lines", "within_slip"]
+def modulation_lines(
+    carrier: FamilyEvidence,
+    carrier_spec: FamilySpec,
+    other: FamilyEvidence,
+    resolution_hz: float,
+    cfg: DetectionConfig,
+) -> frozenset[int]:
+    """The lines of ``other``'s joint test that are ``carrier``'s own modulation: each on a
+    harmonic k·f of ``carrier``'s found series or on one of its sidebands k·f ± m·f_mod
+    (``carrier_spec.f_mod_hz``: f_s for an inner race, FTF for a ball; 1 ≤ |m| ≤
+    :data:`SECONDARY_SIDEBAND_ORDERS`; k a harmonic ``carrier``'s joint test reads), within
+    the tolerance "explains" uses (``guard_bins`` bins + 0.5 %), and — a sideband — no
+    stronger over its floor than the harmonic it flanks (the nearest in m; both as
+    ``carrier``'s test reads them where it reads that line, else the sideband as ``other``'s
+    does: :func:`~bearingdiag.diagnose.significance.line_over_floor`).
+
+    A defect whose impacts are amplitude-modulated — an inner-race spall turning through the
+    load zone at f_s, a ball carried through it by the cage at FTF — puts that modulation's
+    sidebands round every harmonic of its series (McFadden & Smith, JSV 96 (1984) 69; Randall
+    & Antoni, MSSP 25 (2011) 485, §2), of many orders where the load zone is narrow (a line
+    contact at a fast shaft). A sideband of an amplitude modulation is bounded by its carrier
+    (methods.md §6): a line that stands over its carrier is not that modulation. Returns the
+    indices in ``other.joint.lines``; empty where either family has no joint test or
+    ``carrier`` no modulation.
+    """
+    jo, jc = getattr(other, "joint", None), getattr(carrier, "joint", None)
+    f, f_mod = carrier.found_hz, carrier_spec.f_mod_hz
+    if jo is None or jc is None or not f or not f_mod:
+        return frozenset()
+    own = [ln for ln in jc.lines if not ln.masked and ln.at_hz is not None]
+    carriers = {
+        int(ln.multiple): line_over_floor(ln)
+        for ln in own
+        if ln.order == 0 and float(ln.multiple).is_integer() and ln.multiple >= 1
+    }
+    out = set()
+    for i, ln in enumerate(jo.lines):
+        if ln.masked or ln.at_hz is None:
+            continue
+        tol = cfg.guard_bins * resolution_hz + 0.005 * ln.at_hz
+        near = []
+        for k, level in carriers.items():
+            m = round((ln.at_hz - k * f) / f_mod)
+            if abs(m) <= SECONDARY_SIDEBAND_ORDERS and abs(ln.at_hz - k * f - m * f_mod) <= tol:
+                near.append((abs(m), -level))
+        if not near:
+            continue
+        m_abs, minus_level = min(near)
+        read = [line_over_floor(c) for c in own if c.order and abs(c.at_hz - ln.at_hz) <= tol]
+        if m_abs == 0 or (read[0] if read else line_over_floor(ln)) <= -minus_level:
+            out.add(i)
+    return frozenset(out)
+
+
+def is_modulation(
+    carrier: FamilyEvidence,
+    carrier_spec: FamilySpec,
+    other: FamilyEvidence,
+    resolution_hz: float,
+    cfg: DetectionConfig,
+) -> bool:
+    """True when family ``other`` is ``carrier``'s own modulation, not a fault of its own:
+    every line of its joint test that is present (its normalised power over the 1 % point of
+    a line's null, :data:`~bearingdiag.diagnose.significance.LINE_PRESENT`) is one of
+    ``carrier``'s harmonics or modulation sidebands (:func:`modulation_lines`), and without
+    them its test no longer passes. The one test of it, for every pair of families
+    (:func:`~bearingdiag.diagnose.verdict.explains`, the rival of
+    :func:`~bearingdiag.diagnose.verdict.rival_share`), at any significance: it reads the
+    lines, not the p-values (set W's ER-10K inner race at 3749 rpm, 12 kHz: a ball series at
+    10^-15097 on BPFI − k·f_s, k = 1…4, beside the inner race's 10^-10717)."""
+    drop = modulation_lines(carrier, carrier_spec, other, resolution_hz, cfg)
+    if not drop:
+        return False
+    present = {
+        i
+        for i, ln in enumerate(other.joint.lines)
+        if not ln.masked and ln.at_hz is not None and ln.power >= LINE_PRESENT
+    }
+    if not present or not present <= drop:
+        return False
+    return not other.joint.without(set(drop)).passes(other.p_level, cfg.joint.confirm_p)
+
+
+__all__ = [
+    "SECONDARY_SIDEBAND_ORDERS",
+    "family_lines",
+    "is_modulation",
+    "modulation_lines",
+    "within_slip",
+]
