@@ -89,3 +89,35 @@ def test_an_outer_race_has_no_modulation_of_its_own():
     cfg = DetectionConfig()
     outer = replace(_inner(), fault="outer")
     assert not is_modulation(outer, FamilySpec("outer", BPFI, None, -1.0), _ball(), RES, cfg)
+
+
+def test_an_inner_race_beside_a_ball_defect_stays_a_secondary_call():
+    """Both faults at once (the independent signal model, benchmarks/_phenom.py: an inner-race
+    train and a ball train of equal RMS on one NSK 6203ZZ at 1404 rpm, 12 kHz, 0 dB, under
+    imbalance; the reviewer's set H record H08, generator seed 28030): both are the truth.
+    The ball wins; the inner race's 2nd harmonic lies on 3·2BSF − 5·FTF and BPFI + f_s near
+    2·2BSF − 5·FTF, so a ±6·FTF comb took it ("also" lost, review28 finding 3); a ball's
+    cage-rate comb explains ±1…3 orders only (verdict_lines.sideband_orders)."""
+    import numpy as np
+    from benchmod import load
+
+    from bearingdiag.diagnose.pipeline import analyze
+    from bearingdiag.io import Recording
+
+    ph = load("_phenom")
+    rng = np.random.default_rng(28030)
+    bearings = ["er-10k", "skf-6203", "nsk-6203zz", "paderborn-6203", "trb-32208", "fag-807811"]
+    for i in range(9):  # the set's draws in order; the 9th is H08
+        fs = float(rng.choice([12000.0, 50000.0]))
+        p = ph.draw_params(rng, bearing=bearings[i % 6], fault="inner", rpm_range=(900.0, 4000.0),
+                           fs=fs, snr_db=float(rng.choice([10.0, 0.0, -5.0])),
+                           interference=str(rng.choice(["clean", "clean", "imbalance",
+                                                        "misalignment"])),
+                           drift=False, duration_range=(2.0, 6.0), seed=28030000 + i)  # fmt: skip
+    assert (p.bearing, fs, p.interference) == ("nsk-6203zz", 12000.0, "imbalance")
+    x_inner, _ = ph.fault_signal(p, np.random.default_rng([p.seed, 11]))
+    x_ball, _ = ph.fault_signal(replace(p, fault="ball"), np.random.default_rng([p.seed, 12]))
+    x = ph.generate(replace(p, fault="none")).x + x_inner + x_ball
+    res = analyze(Recording(x=x, fs=fs, unit="m/s^2", source="inner+ball"), p.bearing,
+                  rpm=p.rpm_mean, keep_artifacts=False)  # fmt: skip
+    assert {res.fault, *res.diagnosis.also_detected} == {"ball", "inner"}, res.diagnosis

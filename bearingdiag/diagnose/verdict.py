@@ -22,9 +22,9 @@ from bearingdiag.diagnose.joint_shaft import SUPPLY_HARMONICS
 from bearingdiag.diagnose.significance import line_level_db, share_against
 from bearingdiag.diagnose.verdict_cage import ball_from_cage, outer_cage
 from bearingdiag.diagnose.verdict_lines import (
-    SECONDARY_SIDEBAND_ORDERS,
     family_lines,
     is_modulation,
+    sideband_orders,
     within_slip,
 )
 from bearingdiag.report.result import FamilyEvidence
@@ -324,8 +324,8 @@ def decide(
     final = {}
     for fam, ev in best.items():
         if fam != winner.fault and ev.detected:
-            ev = explain_away(ev, winner, spec_of[winner.fault], resolution_hz, cfg, ftf,
-                              m_max=SECONDARY_SIDEBAND_ORDERS)  # fmt: skip
+            w_spec = spec_of[winner.fault]
+            ev = explain_away(ev, winner, w_spec, resolution_hz, cfg, ftf, sideband_orders(w_spec))
             if ev.detected and fam in explained_by:
                 ev = replace(ev, detected=False, score_db=0.0, explained_by=explained_by[fam])
             if ev.detected and fam == "cage" and winner.fault == "outer":
@@ -532,7 +532,7 @@ def _modulation_note(own: list[FamilyEvidence], spec: FamilySpec) -> str:
     return (
         f"{', '.join(e.fault for e in own)} was detected too, on lines that are this family's "
         f"harmonics and its own ±m·{spec.fmt(spec.f_mod_hz)} sidebands (m ≤ "
-        f"{SECONDARY_SIDEBAND_ORDERS}), none stronger than the harmonic it flanks: this "
+        f"{sideband_orders(spec)}), none stronger than the harmonic it flanks: this "
         "family's modulation, not a second fault (no rival)"
     )
 

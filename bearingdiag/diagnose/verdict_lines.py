@@ -21,6 +21,22 @@ if TYPE_CHECKING:
 SECONDARY_SIDEBAND_ORDERS = 6
 
 
+def sideband_orders(spec: FamilySpec) -> int:
+    """The highest order m of a winner's own ±m·f_mod sidebands that are its lines (for a
+    secondary call, :func:`modulation_lines`): :data:`SECONDARY_SIDEBAND_ORDERS` for an inner
+    race, 3 (the ±1…3 of :func:`family_lines`) for every other family.
+
+    An inner-race spall is carried by the shaft through a load zone fixed in space, so its
+    impacts' amplitude samples the load distribution once per turn: a narrow zone (a line
+    contact at a fast shaft) gives shaft-rate sidebands of high order (review26 finding 4:
+    BPFI − 4·f_s). A ball's defect crosses the zone at FTF while it spins, striking either
+    race at no fixed orientation, so its cage-rate modulation is no such sampling; and a ±6·FTF
+    comb (FTF ≈ 0.4 f_s) round each harmonic covers lines ~FTF apart, among them a real inner
+    race's (review28 finding 3: an inner race beside a ball defect lost its "also: inner").
+    """
+    return SECONDARY_SIDEBAND_ORDERS if spec.fault == "inner" else 3
+
+
 def family_lines(
     ev: FamilyEvidence,
     spec: FamilySpec,
@@ -29,7 +45,7 @@ def family_lines(
     m_max: int = 3,
 ) -> list[float]:
     """Frequencies a detected family explains: harmonics and their ±1..3 sidebands (of its
-    own modulation ±1..``m_max``: :data:`SECONDARY_SIDEBAND_ORDERS` for a secondary call).
+    own modulation ±1..``m_max``: :func:`sideband_orders` for a secondary call).
 
     A ball defect rides the cage in and out of the load zone, so the ball family also
     explains the cage frequency and its first harmonics (physics.md §1.1).
@@ -69,7 +85,7 @@ def modulation_lines(
     """The lines of ``other``'s joint test that are ``carrier``'s own modulation: each on a
     harmonic k·f of ``carrier``'s found series or on one of its sidebands k·f ± m·f_mod
     (``carrier_spec.f_mod_hz``: f_s for an inner race, FTF for a ball; 1 ≤ |m| ≤
-    :data:`SECONDARY_SIDEBAND_ORDERS`; k a harmonic ``carrier``'s joint test reads), within
+    :func:`sideband_orders`; k a harmonic ``carrier``'s joint test reads), within
     the tolerance "explains" uses (``guard_bins`` bins + 0.5 %), and — a sideband — no
     stronger over its floor than the harmonic it flanks (the nearest in m; both as
     ``carrier``'s test reads them where it reads that line, else the sideband as ``other``'s
@@ -94,7 +110,7 @@ def modulation_lines(
         for ln in own
         if ln.order == 0 and float(ln.multiple).is_integer() and ln.multiple >= 1
     }
-    out = set()
+    m_max, out = sideband_orders(carrier_spec), set()
     for i, ln in enumerate(jo.lines):
         if ln.masked or ln.at_hz is None:
             continue
@@ -102,7 +118,7 @@ def modulation_lines(
         near = []
         for k, level in carriers.items():
             m = round((ln.at_hz - k * f) / f_mod)
-            if abs(m) <= SECONDARY_SIDEBAND_ORDERS and abs(ln.at_hz - k * f - m * f_mod) <= tol:
+            if abs(m) <= m_max and abs(ln.at_hz - k * f - m * f_mod) <= tol:
                 near.append((abs(m), -level))
         if not near:
             continue
@@ -147,5 +163,6 @@ __all__ = [
     "family_lines",
     "is_modulation",
     "modulation_lines",
+    "sideband_orders",
     "within_slip",
 ]
