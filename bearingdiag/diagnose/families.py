@@ -19,6 +19,7 @@ import numpy as np
 
 from bearingdiag.bearing.geometry import POINT_CONTACT_EXPONENT
 from bearingdiag.diagnose import carrier, detect, verdict
+from bearingdiag.diagnose import turning_zone as tz
 from bearingdiag.diagnose.band_chain import BandChain, band_evidence
 from bearingdiag.diagnose.band_rules import (
     _OrderSpectrum,
@@ -30,7 +31,6 @@ from bearingdiag.diagnose.joint_evidence import candidate_comb_check
 from bearingdiag.diagnose.joint_shaft import SUPPLY_HARMONICS, on_supply_comb, supply_note
 from bearingdiag.diagnose.significance import band_key, posterior_at_the_cap, tied_caveat
 from bearingdiag.diagnose.targeted import mimicked_families
-from bearingdiag.diagnose.turning_zone import release_turning_zone
 from bearingdiag.report.result import FamilyEvidence
 
 if TYPE_CHECKING:
@@ -313,9 +313,7 @@ def rotating_load(lines, prominent_db: float, orders: tuple[float, ...] = (1.0, 
     """True when the record carries a shaft-synchronous force: one of the ``orders`` (1–3: the
     imbalance, bent-shaft and misalignment orders, ISO 13373-3) stands ``prominent_db`` over
     its floor (``lines``: :func:`~bearingdiag.diagnose.machine.shaft_lines`). With ``orders``
-    (1,): a force that turns with the shaft (imbalance, a bent shaft), which carries the load
-    zone round with the inner ring (:func:`~bearingdiag.diagnose.turning_zone.
-    turning_zone_check`)."""
+    (1,): a force turning with the shaft (:mod:`~bearingdiag.diagnose.turning_zone`)."""
     return any(ln.prominence_db >= prominent_db for ln in lines if ln.order in orders)
 
 
@@ -345,12 +343,7 @@ def decide(
     shows (:func:`~bearingdiag.diagnose.machine.supply_seen`); a series on the harmonics of
     one that is not its own is never called either, at any speed (:func:`supply_comb_check`).
     ``turning_floor_hz``: the demodulation floor when the record shows a force turning with
-    the shaft (its 1× line; None otherwise): an inner-race series in the band below it on a
-    line-contact bearing is not evidence, nor are its lines for another family there
-    (:func:`~bearingdiag.diagnose.turning_zone.release_turning_zone`)."""
-    if turning_floor_hz is not None:
-        per_band = release_turning_zone(per_band, bands, turning_floor_hz, load_exponent,
-                                        specs, opts.detection)  # fmt: skip
+    the shaft (None otherwise: :func:`~bearingdiag.diagnose.turning_zone.turning_zone_caveat`)."""
     spec_of = {s.fault: s for s in specs}
     flat_on = flat_comb_applies(opts.detection.flat_comb_ungated, load_exponent)
     flat_note = _FLAT_NOTE_POINT if is_point_contact(load_exponent) else _FLAT_NOTE
@@ -422,6 +415,9 @@ def decide(
 
         # beyond the p the null supports, the caveat of every tied band's test
         won = tied_caveat(won, cands_of[won.fault], band_share)
+        if turning_floor_hz is not None:
+            won = tz.turning_zone_caveat(won, bands[won.band_method], turning_floor_hz,
+                                         load_exponent)  # fmt: skip
         final = [won if e is winner else e for e in final]
         winner = won
         diag["confidence"] = posterior_at_the_cap(winner, others, detect.confidence)
@@ -429,6 +425,9 @@ def decide(
         diag["confidence"] = confidence(winner, others)
         if orders and winner.no_first_harmonics:
             diag["confidence"] = float(round(diag["confidence"] * _UNTESTED_SHARE, 4))
+        turning = turning_floor_hz is not None and winner.fault == "inner"
+        if turning and tz.turning_zone_applies(bands[winner.band_method], load_exponent):
+            diag["confidence"] = float(round(diag["confidence"] * tz.TURNING_SHARE, 4))
     if (winner.fault, winner.band_method) in flat_kept:
         diag["confidence"] = min(diag["confidence"], _FLAT_CAP)
     return diag, final, winner.band_method

@@ -11,46 +11,53 @@ from bearingdiag.bearing.geometry import LINE_CONTACT_EXPONENT
 
 if TYPE_CHECKING:
     from bearingdiag.diagnose.bands import Band
-    from bearingdiag.diagnose.config import DetectionConfig
-    from bearingdiag.diagnose.detect import FamilySpec
     from bearingdiag.report.result import FamilyEvidence
 
-#: the refusal's reason (:data:`~bearingdiag.diagnose.verdict.REFUSAL_TESTS`)
-TURNING_ZONE = "turning load zone"
+#: the share of the confidence an inner-race series keeps where the rule applies: a healthy
+#: roller's turning load zone and a spall are equally likely on what the record shows
+TURNING_SHARE = 0.5
 
 
-def turning_zone_check(
-    ev: FamilyEvidence, band: Band, floor_hz: float, load_exponent: float | None
+def turning_zone_applies(band: Band, load_exponent: float | None) -> bool:
+    """True where :func:`turning_zone_caveat` weighs the turning load zone: the band read below
+    the demodulation floor (``kurtogram-low``) on a line-contact bearing."""
+    line = load_exponent is not None and abs(load_exponent - LINE_CONTACT_EXPONENT) < 1e-9
+    return line and band.method == "kurtogram-low"
+
+
+def turning_zone_caveat(
+    winner: FamilyEvidence, band: Band, floor_hz: float, load_exponent: float | None
 ) -> FamilyEvidence:
-    """An inner-race series below the demodulation floor, on a line-contact bearing whose
-    record shows a force turning with the shaft: what the healthy bearing's load zone makes.
+    """An inner-race winner read below the demodulation floor, on a line-contact bearing whose
+    record shows a force turning with the shaft, keeps the share :data:`TURNING_SHARE` of its
+    confidence: what a healthy bearing's load zone makes there too.
 
     A force that turns with the shaft (imbalance, a bent shaft: the record's 1× line) and
     outweighs the static load carries the load zone round with the inner ring; the rolling
     elements then enter it at Z·(f_s − FTF) = BPFI, as they enter a fixed zone at BPFO under a
-    fixed load. Under a fixed load a BPFO series below the floor is no evidence (it is the
-    varying compliance's, :func:`~bearingdiag.diagnose.detect.varying_compliance_rule`);
-    under a turning load the same holds for the BPFI series — for a line contact (rollers,
-    Q ∝ δ^(10/9)) without exception: its entering element's stiffness ∝ δ^(1/9) switches on
-    almost as a step, so each entry is an impact that rings the structure's low modes and
-    makes the band impulsive (the load-zone entry of
-    :func:`~bearingdiag.diagnose.families.flat_comb_applies`), where a ball bearing's smooth
-    entry (∝ δ^(1/2)) does not pass the impulsiveness gate. Whether the
-    turning force outweighs the static load the record does not say (the 1× line's force
-    needs the structure's transfer), so the series is refused wherever the record's 1× line
-    stands out, in the band read below the floor (``kurtogram-low``: what passes its gate is
-    impulsive, and impulsive is what the entering rollers are; it has no carrier test above
-    it where the floor is capped at 0.4 fs). In the bands above, and in those that reach
-    below the floor from above it, the same alternative is weighed by the carrier share (the
-    inner race is gated under a shaft-synchronous force, :func:`decide`); on a point contact
-    the series stays evidence. Deciding by the contact and the band, not by the force, is
-    what the record allows (validation.md, session 26).
+    fixed load. For a line contact (rollers, Q ∝ δ^(10/9)) the entering element's stiffness
+    ∝ δ^(1/9) switches on almost as a step, so each entry is an impact that rings the
+    structure's low modes and makes the band below the floor impulsive (the load-zone entry
+    of :func:`~bearingdiag.diagnose.families.flat_comb_applies`), where a ball bearing's smooth
+    entry (∝ δ^(1/2)) does not pass the impulsiveness gate. Whether the turning force
+    outweighs the static load the record does not say (the 1× line's force needs the
+    structure's transfer), and a real inner spall under the same imbalance makes the same
+    series (the independent signal model's TRB 32208 at 1207 rpm, 50 kHz, inner 1.00 on main,
+    was refused by the rule of session 27): the record does not choose between the two, so the
+    series is a caveat, not a refusal — as the outer race's load-zone entry on a line contact
+    (``families._FLAT_CAP``): the verdict stands at even odds at most, with the note. In the
+    bands above, and in those that reach below the floor from above it, the same alternative
+    is weighed by the carrier share (the inner race is gated under a shaft-synchronous force);
+    on a point contact the series is evidence. The share is the winner's band's own (a prior
+    on what the band cannot test, like the order domain's untested carriers), not a tied
+    band's caveat (:func:`~bearingdiag.diagnose.significance.tied_caveat`).
 
     Parameters
     ----------
-    ev : FamilyEvidence
-        The inner-race family in ``band``.
+    winner : FamilyEvidence
+        The verdict's family (with a ``share``: a joint statistic's; else returned as it is).
     band : Band
+        The band it was read in.
     floor_hz : float
         The demodulation floor (``min_band_factor`` × the highest fault frequency).
     load_exponent : float or None
@@ -59,79 +66,24 @@ def turning_zone_check(
     Returns
     -------
     FamilyEvidence
-        ``ev``, or a copy refused (not detected, score 0) with a note.
+        ``winner``, or a copy with its share times :data:`TURNING_SHARE` and a note.
     """
+    if not (
+        winner.fault == "inner"
+        and winner.detected
+        and hasattr(winner, "share")
+        and turning_zone_applies(band, load_exponent)
+    ):
+        return winner
     lo = band.center_hz - band.bandwidth_hz / 2
-    line = load_exponent is not None and abs(load_exponent - LINE_CONTACT_EXPONENT) < 1e-9
-    if not (ev.detected and line and band.method == "kurtogram-low"):
-        return ev
     note = (
         f"band starts at {lo:.0f} Hz, below {floor_hz:.0f} Hz, and the record's 1x shaft line "
-        "shows a force turning with the shaft: a BPFI series there is what a healthy "
-        "line-contact bearing makes when its load zone turns with the inner ring (the rollers "
-        "enter it at BPFI, each entry an impact)"
+        "shows a force turning with the shaft: possibly a healthy roller's turning load zone "
+        "(a line-contact bearing's rollers enter a load zone turning with the inner ring at "
+        f"BPFI, each entry an impact): share {TURNING_SHARE:.2f} of the confidence"
     )
-    return replace(ev, detected=False, score_db=0.0, notes=(*ev.notes, note))
+    share = float(winner.share) * TURNING_SHARE
+    return replace(winner, share=share, notes=(*winner.notes, note))
 
 
-def release_turning_zone(
-    per_band: dict[str, list[FamilyEvidence]],
-    bands: dict[str, Band],
-    floor_hz: float,
-    load_exponent: float | None,
-    specs: list[FamilySpec],
-    cfg: DetectionConfig,
-) -> dict[str, list[FamilyEvidence]]:
-    """Every band's evidence with the inner-race series :func:`turning_zone_check` refuses,
-    and its lines taken from the other families of that band.
-
-    A refused series' lines are evidence for no other family, as for the load-zone and the
-    carrier refusals (:func:`~bearingdiag.diagnose.verdict.release_refused_lines`, reason
-    :data:`TURNING_ZONE`): the entering rollers' BPFI comb and its ±f_s sidebands are the
-    healthy bearing's kinematics, present whatever the inner family's statistic reads, so its
-    lines are taken from every family, a stronger one too (a ball family read on the comb's
-    sideband may pass at a smaller p than the comb's own series: more lines), and a ball
-    family read on BPFI − 3·f_s is no ball fault (review26
-    finding 7: set Wi's healthy FAG 807811 at 4342 rpm under imbalance, and its inner twin,
-    "ball 1.00" on 485.3 Hz = BPFI − 3·f_s before; "none" now).
-
-    Parameters
-    ----------
-    per_band : dict
-        Band name → the families' evidence there.
-    bands : dict
-        Band name → :class:`~bearingdiag.diagnose.bands.Band`.
-    floor_hz, load_exponent
-        As :func:`turning_zone_check`.
-    specs : list of FamilySpec
-        The families searched (the inner race's spec and the cage rate).
-    cfg : DetectionConfig
-
-    Returns
-    -------
-    dict
-        ``per_band`` with the refused series and the lines released (a new dict).
-    """
-    from bearingdiag.diagnose import verdict
-
-    spec = next((s for s in specs if s.fault == "inner"), None)
-    if spec is None:
-        return per_band
-    ftf = next((s.f_mod_hz for s in specs if s.fault == "ball"), None)
-    ftf = ftf if cfg.statistic == "joint" else None
-    out = {}
-    for name, evs in per_band.items():
-        inner = next((e for e in evs if e.fault == "inner"), None)
-        refused = None if inner is None else turning_zone_check(inner, bands[name], floor_hz,
-                                                                  load_exponent)  # fmt: skip
-        if refused is None or refused is inner:
-            out[name] = evs
-            continue
-        evs = verdict.release_refused_lines(
-            evs, inner, spec, bands[name].resolution_hz, cfg, ftf, TURNING_ZONE, any_strength=True
-        )
-        out[name] = [refused if e.fault == "inner" else e for e in evs]
-    return out
-
-
-__all__ = ["TURNING_ZONE", "release_turning_zone", "turning_zone_check"]
+__all__ = ["TURNING_SHARE", "turning_zone_applies", "turning_zone_caveat"]

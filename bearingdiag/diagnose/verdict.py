@@ -164,11 +164,6 @@ REFUSAL_TESTS: dict[str, tuple[bool, str]] = {
     "low carriers": (True, "the carrier veto (nothing of it rings above the band)"),
     "varying compliance": (True, "the load-zone rule (nothing above, its first lines there)"),
     "deterministic": (False, "the random-part gate (the race family's harmonics only)"),
-    "turning load zone": (
-        True,
-        "the turning-zone rule (a BPFI series below the floor under a "
-        "turning force; its rollers' entries)",
-    ),
 }
 
 
@@ -180,12 +175,8 @@ def release_refused_lines(
     cfg: DetectionConfig,
     ftf_hz: float | None,
     reason: str,
-    *,
-    any_strength: bool = False,
 ) -> list[FamilyEvidence]:
-    """``evs`` with the lines of a refused series taken from the weaker families that read them
-    (from every family with ``any_strength``: the refused comb is the machine's, known
-    whatever its statistic, e.g. :data:`~bearingdiag.diagnose.turning_zone.TURNING_ZONE`).
+    """``evs`` with the lines of a refused series taken from the weaker families that read them.
 
     When a gate refuses a detected series (a healthy bearing's varying compliance, a
     deterministic series), its lines are not evidence for another family either: as between
@@ -209,7 +200,7 @@ def release_refused_lines(
         same = REFUSAL_TESTS.get(reason, (True, reason))[0] and same_series(
             other, refused, resolution_hz, cfg
         )
-        if any_strength or other.score_db <= refused.score_db or same:
+        if other.score_db <= refused.score_db or same:
             kept = _explain_away_joint(other, refused, lines, resolution_hz, cfg)
             if not kept.detected:
                 kept = replace(kept, explained_by=reason)
