@@ -6,8 +6,11 @@ dev``). A force turning with the shaft that outweighs the static load carries th
 round with the inner ring, and the rolling elements enter it at BPFI: for a line contact each
 entry is an impact (stiffness ∝ δ^(1/9) switches on almost as a step), which the band below
 the demodulation floor, read for its impulsiveness, finds. The healthy TRB 32208 at 3724 rpm
-(270 N static, an unbalance of 760 N) was called "inner" at 1.00 there; a ball bearing's inner
-spall under imbalance (its entry is smooth) must still be found.
+(270 N static, an unbalance of 760 N) was called "inner" at 1.00 there. A real inner spall under
+the same imbalance makes the same series, and the record does not say which it is, so the
+series is a caveat (share 1/2), not a refusal (session 28: a refusal cost the independent
+model's TRB 32208 inner race at 1207 rpm its right call); a ball bearing's inner spall under
+imbalance (its entry is smooth) keeps its whole confidence.
 """
 
 from __future__ import annotations
@@ -29,12 +32,15 @@ def _run(index: int, fault: str):
                          clearance_um=case["clearance_um"], keep_artifacts=False)  # fmt: skip
 
 
-def test_a_healthy_roller_bearing_whose_load_zone_turns_is_not_an_inner_race():
+def test_a_healthy_roller_bearing_whose_load_zone_turns_is_an_inner_race_at_even_odds_at_most():
     case, res = _run(139, "none")
     assert (case["bearing"], case["interference"]) == ("trb-32208", "imbalance")
-    # the full-rate low band found its rollers' entry at BPFI (p 3e-196) and called it inner
-    assert res.fault == "none", res.diagnosis
-    assert not res.family("inner").detected
+    # the full-rate low band finds its rollers' entry at BPFI (p 3e-196): called inner at 1.00
+    # without the caveat; the record cannot tell it from a spall, so even odds at most
+    assert res.fault in ("none", "inner"), res.diagnosis
+    if res.fault == "inner":
+        assert res.diagnosis.confidence <= 0.5
+        assert any("turning load zone" in n for n in res.family("inner").notes)
 
 
 def test_an_inner_spall_of_a_ball_bearing_under_imbalance_is_still_found():
@@ -56,13 +62,15 @@ def _set_w(seed: int, fault: str, interference: str | None, monkeypatch):
     return case, analyze(rec, case["bearing"], rpm=case["rpm"], keep_artifacts=False)
 
 
-def test_the_refused_series_lines_are_no_ball_fault(monkeypatch):
-    """Set Wi's FAG 807811 (4342 rpm, 270 N, 50 kHz, 3 s, 0 dB, a turning load): the refused
-    BPFI series (702.45 Hz, ±f_s sidebands) explains the ball family read on 485.33 Hz =
-    BPFI − 3·f_s, however significant (review26 finding 7: "ball 1.00" before)."""
+def test_the_turning_zones_lines_are_no_ball_fault(monkeypatch):
+    """Set Wi's FAG 807811 (4342 rpm, 270 N, 50 kHz, 3 s, 0 dB, a turning load): the BPFI
+    series (702.45 Hz, ±f_s sidebands) explains the ball family read on 485.33 Hz =
+    BPFI − 3·f_s (review26 finding 7: "ball 1.00" before); the inner series itself is the
+    turning zone's caveat (at most even odds)."""
     case, res = _set_w(25_025_033, "none", "imbalance", monkeypatch)
     assert case["bearing"] == "fag-807811"
-    assert res.fault == "none", res.diagnosis
+    assert res.fault != "ball", res.diagnosis
+    assert res.fault == "none" or res.diagnosis.confidence <= 0.5, res.diagnosis
 
 
 def test_a_high_order_shaft_sideband_is_no_secondary_ball(monkeypatch):
