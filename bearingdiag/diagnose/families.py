@@ -416,7 +416,7 @@ def decide(
         # beyond the p the null supports, the caveat of every tied band's test
         won = tied_caveat(won, cands_of[won.fault], band_share)
         if turning_floor_hz is not None:
-            won = tz.turning_zone_caveat(won, bands[won.band_method], turning_floor_hz,
+            won = tz.turning_zone_caveat(won, bands, cands_of["inner"], turning_floor_hz,
                                          load_exponent)  # fmt: skip
         final = [won if e is winner else e for e in final]
         winner = won
@@ -425,9 +425,9 @@ def decide(
         diag["confidence"] = confidence(winner, others)
         if orders and winner.no_first_harmonics:
             diag["confidence"] = float(round(diag["confidence"] * _UNTESTED_SHARE, 4))
-        turning = turning_floor_hz is not None and winner.fault == "inner"
-        if turning and tz.turning_zone_applies(bands[winner.band_method], load_exponent):
-            diag["confidence"] = float(round(diag["confidence"] * tz.TURNING_SHARE, 4))
+        if turning_floor_hz is not None and winner.fault == "inner":
+            share = tz.turning_zone_share(winner, bands, cands_of["inner"], load_exponent)
+            diag["confidence"] = float(round(diag["confidence"] * share, 4))
     if (winner.fault, winner.band_method) in flat_kept:
         diag["confidence"] = min(diag["confidence"], _FLAT_CAP)
     return diag, final, winner.band_method

@@ -4,6 +4,7 @@ shaft."""
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import replace
 from typing import TYPE_CHECKING
 
@@ -25,8 +26,36 @@ def turning_zone_applies(band: Band, load_exponent: float | None) -> bool:
     return line and band.method == "kurtogram-low"
 
 
+def turning_zone_share(
+    winner: FamilyEvidence,
+    bands: dict[str, Band],
+    cands: Sequence[FamilyEvidence],
+    load_exponent: float | None,
+) -> float:
+    """The share of the confidence :func:`turning_zone_caveat` leaves an inner-race winner:
+    :data:`TURNING_SHARE` where it is read in a band the caveat applies to
+    (:func:`turning_zone_applies`) and its series passes in no band it does not apply to
+    (``cands``: the inner family's evidence in every band), else 1. A band above the floor
+    where the same series passes tests the alternative there (the carrier share), so the low
+    band's prior is not the record's only reading (review28 finding 7: set J's and T2's
+    line-contact inner races under imbalance, 1.00 in ``kurtogram-cpw`` on main, halved when
+    read in ``kurtogram-low``)."""
+    if not (winner.fault == "inner" and winner.detected):
+        return 1.0
+    if not turning_zone_applies(bands[winner.band_method], load_exponent):
+        return 1.0
+    elsewhere = any(
+        c.detected and not turning_zone_applies(bands[c.band_method], load_exponent) for c in cands
+    )
+    return 1.0 if elsewhere else TURNING_SHARE
+
+
 def turning_zone_caveat(
-    winner: FamilyEvidence, band: Band, floor_hz: float, load_exponent: float | None
+    winner: FamilyEvidence,
+    bands: dict[str, Band],
+    cands: Sequence[FamilyEvidence],
+    floor_hz: float,
+    load_exponent: float | None,
 ) -> FamilyEvidence:
     """An inner-race winner read below the demodulation floor, on a line-contact bearing whose
     record shows a force turning with the shaft, keeps the share :data:`TURNING_SHARE` of its
@@ -50,14 +79,17 @@ def turning_zone_caveat(
     is weighed by the carrier share (the inner race is gated under a shaft-synchronous force);
     on a point contact the series is evidence. The share is the winner's band's own (a prior
     on what the band cannot test, like the order domain's untested carriers), not a tied
-    band's caveat (:func:`~bearingdiag.diagnose.significance.tied_caveat`).
+    band's caveat (:func:`~bearingdiag.diagnose.significance.tied_caveat`), and it is not
+    taken where the series passes in a band above the floor too (:func:`turning_zone_share`).
 
     Parameters
     ----------
     winner : FamilyEvidence
         The verdict's family (with a ``share``: a joint statistic's; else returned as it is).
-    band : Band
-        The band it was read in.
+    bands : dict
+        Band name → :class:`~bearingdiag.diagnose.bands.Band`.
+    cands : sequence of FamilyEvidence
+        The inner family's evidence in every band.
     floor_hz : float
         The demodulation floor (``min_band_factor`` × the highest fault frequency).
     load_exponent : float or None
@@ -68,13 +100,9 @@ def turning_zone_caveat(
     FamilyEvidence
         ``winner``, or a copy with its share times :data:`TURNING_SHARE` and a note.
     """
-    if not (
-        winner.fault == "inner"
-        and winner.detected
-        and hasattr(winner, "share")
-        and turning_zone_applies(band, load_exponent)
-    ):
+    if not hasattr(winner, "share") or turning_zone_share(winner, bands, cands, load_exponent) >= 1:
         return winner
+    band = bands[winner.band_method]
     lo = band.center_hz - band.bandwidth_hz / 2
     note = (
         f"band starts at {lo:.0f} Hz, below {floor_hz:.0f} Hz, and the record's 1x shaft line "
@@ -86,4 +114,4 @@ def turning_zone_caveat(
     return replace(winner, share=share, notes=(*winner.notes, note))
 
 
-__all__ = ["TURNING_SHARE", "turning_zone_applies", "turning_zone_caveat"]
+__all__ = ["TURNING_SHARE", "turning_zone_applies", "turning_zone_caveat", "turning_zone_share"]
