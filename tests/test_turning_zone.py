@@ -81,3 +81,33 @@ def test_a_high_order_shaft_sideband_is_no_secondary_ball(monkeypatch):
     assert case["bearing"] == "trb-32208"
     assert res.fault == "inner", res.diagnosis
     assert "ball" not in res.diagnosis.also_detected
+
+
+def test_an_inner_race_read_above_the_floor_too_keeps_its_whole_confidence():
+    """A TRB 32208 inner race at 2162 rpm, 12 kHz, under imbalance (the independent signal
+    model, benchmarks/_phenom.py; the reviewer's set J record J20, generator seed 28032): its
+    series passes in ``kurtogram-low`` (below the floor, the turning zone's band) and in
+    ``kurtogram-cpw``, a band above it where the carrier share weighs the same alternative;
+    main called it inner 1.00 there. The low band's larger score picks it, and the caveat
+    halved the call (review28 finding 7); the caveat is the low band's prior only where no
+    other band reads the series."""
+    from dataclasses import replace
+
+    import numpy as np
+
+    ph = load("_phenom")
+    rng = np.random.default_rng(28032)
+    bearings = ["trb-32208", "fag-807811", "uos-nj204", "fag-nu2205"]
+    for i in range(21):  # the set's draws in order; the 21st is J20
+        fs = float(rng.choice([12000.0, 25600.0, 50000.0]))
+        p = ph.draw_params(rng, bearing=bearings[i % 4], fault="inner", rpm_range=(700.0, 2500.0),
+                           fs=fs, snr_db=float(rng.choice([10.0, 0.0, -5.0])),
+                           interference=str(rng.choice(["imbalance", "imbalance", "misalignment"])),
+                           drift=bool(i % 4 != 3), duration_range=(3.0, 9.0),
+                           seed=28032000 + i)  # fmt: skip
+    assert (p.bearing, fs, p.interference) == ("trb-32208", 12000.0, "imbalance")
+    rec = ph.generate(replace(p, fault="inner"))
+    res = analyze(Recording(x=rec.x, fs=fs, unit="m/s^2", source="J20"), p.bearing,
+                  rpm=rec.truth["rpm_mean"], keep_artifacts=False)  # fmt: skip
+    assert res.fault == "inner", res.diagnosis
+    assert res.diagnosis.confidence >= 0.9
