@@ -237,13 +237,9 @@ def test_an_outer_spall_whose_ball_twin_coincides_stays_outer(monkeypatch):
     assert res.diagnosis.fault == "outer", (res.diagnosis, res.band.method)
 
 
-def test_a_family_read_through_the_gate_counts_both_readings_in_its_factor(monkeypatch):
-    """Review27 finding 4: Bonferroni's bound P(p ≤ α/K) ≤ α holds for a p-value chosen by any
-    rule among K candidates, so K must count every reading the reported p-value can come
-    from. Where the gate changes a cell of the tree (this record's impacts), the ball — read
-    through the gate — is read on the chosen cell's gated SES or, where the outer race chose
-    the cell, on its ungated one: one of M cells × 2 readings, factor 2M (main: M). The
-    outer race is read on the record's own SES whichever cell is chosen: one of M, factor M."""
+def _spy_factors(monkeypatch) -> tuple[dict[str, int], list]:
+    """Record each family's Bonferroni factor (``band_chain.with_multiplicity``) and the
+    targeted band (``families.band_evidence``) of the next analysis."""
     from bearingdiag.diagnose import band_chain, families
 
     got: dict[str, int] = {}
@@ -261,6 +257,17 @@ def test_a_family_read_through_the_gate_counts_both_readings_in_its_factor(monke
 
     monkeypatch.setattr(band_chain, "with_multiplicity", spy_m)
     monkeypatch.setattr(families, "band_evidence", spy_b)
+    return got, bands
+
+
+def test_a_family_read_through_the_gate_counts_both_readings_in_its_factor(monkeypatch):
+    """Review27 finding 4: Bonferroni's bound P(p ≤ α/K) ≤ α holds for a p-value chosen by any
+    rule among K candidates, so K must count every reading the reported p-value can come
+    from. Where the gate changes a cell of the tree (this record's impacts), the ball — read
+    through the gate — is read on the chosen cell's gated SES or, where the outer race chose
+    the cell, on its ungated one: one of M cells × 2 readings, factor 2M (main: M). The
+    outer race is read on the record's own SES whichever cell is chosen: one of M, factor M."""
+    got, bands = _spy_factors(monkeypatch)
     rec, rpm = _phenom_ball_with_impacts("ball")
     res = analyze(rec, load_bearing("nsk-7314b"), rpm=rpm, keep_artifacts=False)
     assert res.diagnosis.fault == "ball"
@@ -306,7 +313,7 @@ def test_the_tree_s_gated_rows_are_the_gate_s_own():
     np.testing.assert_array_equal(eg, want)
 
 
-def test_in_orders_the_targeted_band_is_read_as_the_record_is_and_carries_m():
+def test_in_orders_the_targeted_band_is_read_as_the_record_is_and_carries_m(monkeypatch):
     """Review28 finding 2 asked whether a record read in orders keeps the factor 2M on a reading
     that is not gated. It cannot: the gate acts only where the targeted band's SES is what is
     read (``families.band_stage``: not in orders, nor on a long record's block average), so
@@ -314,8 +321,6 @@ def test_in_orders_the_targeted_band_is_read_as_the_record_is_and_carries_m():
     independent model (``benchmarks/_phenom.py``, development seed 2 of the quick impacts
     design, record 16): a TRB 32208 inner race, 1101 rpm with a −1.1 % drift (read in orders),
     12 kHz, 7.2 s, Poisson impacts."""
-    from bearingdiag.diagnose import band_chain, families
-
     ph = benchmod.load("_phenom")
 
     p = ph.Params(
@@ -328,30 +333,14 @@ def test_in_orders_the_targeted_band_is_read_as_the_record_is_and_carries_m():
         amp_cv=0.2086331487255692, inner_hit_ratio=0.5835284665729641,
         interference_db=9.156475938290425, seed=779894140,
     )  # fmt: skip
-    got: dict[str, int] = {}
-    bands: list = []
-    orig_m, orig_b = band_chain.with_multiplicity, band_chain.band_evidence
-
-    def spy_m(ev, m, *a, **kw):
-        got[ev.fault] = m
-        return orig_m(ev, m, *a, **kw)
-
-    def spy_b(name, band, ch):
-        if name == "targeted":
-            bands.append(band)
-        return orig_b(name, band, ch)
-
-    monkeypatch = pytest.MonkeyPatch()
-    with monkeypatch.context() as mp:
-        mp.setattr(band_chain, "with_multiplicity", spy_m)
-        mp.setattr(families, "band_evidence", spy_b)
-        rec = ph.generate(p)
-        res = analyze(
-            Recording(x=rec.x, fs=rec.fs, unit="m/s^2", source="x"),
-            load_bearing(p.bearing),
-            rpm=rec.truth["rpm_mean"],
-            keep_artifacts=False,
-        )
+    got, bands = _spy_factors(monkeypatch)
+    rec = ph.generate(p)
+    res = analyze(
+        Recording(x=rec.x, fs=rec.fs, unit="m/s^2", source="x"),
+        load_bearing(p.bearing),
+        rpm=rec.truth["rpm_mean"],
+        keep_artifacts=False,
+    )
     assert res.operating.speed_profile.domain == "order" and res.diagnosis.fault == "inner"
     (band,) = bands
     assert band.readings == 1 and band.gated_cell_hz is None
