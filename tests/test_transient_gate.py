@@ -279,23 +279,6 @@ def test_a_family_read_through_the_gate_counts_both_readings_in_its_factor(monke
     assert got["outer"] == m
 
 
-def test_the_window_peaks_reference_level_is_numpys_quantile():
-    """The gate's reference level is the 0.9 quantile of each row's window peaks as
-    ``numpy.quantile`` defines it (linear interpolation between the order statistics at
-    floor and ceil of 0.9 (m − 1)), bit for bit, in both precisions the gate reads."""
-    from bearingdiag.dsp.transients import _quantile_rows
-
-    rng = np.random.default_rng(28)
-    for shape in [(15, 1944), (11, 1920), (1, 50), (2, 51), (3, 10_001)]:
-        for dtype in (np.float32, np.float64):
-            pk = (rng.exponential(size=shape) ** rng.uniform(0.5, 2.0)).astype(dtype)
-            pk[0, :5] = pk[0, 5]  # ties
-            got = _quantile_rows(pk, 0.9)
-            want = np.quantile(pk, 0.9, axis=1)
-            assert got.dtype == want.dtype
-            np.testing.assert_array_equal(got, want)
-
-
 def test_the_tree_s_gated_rows_are_the_gate_s_own():
     """``gated_rows`` (the tree's rating: which cells the gate changes, and those cells gated,
     from one pass of window peaks) gives exactly what ``gate_transients`` does to the same

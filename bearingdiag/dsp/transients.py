@@ -126,26 +126,8 @@ def _hits(
     pk = whole[:, 0::w].copy()
     for k in range(1, w):
         np.maximum(pk, whole[:, k::w], out=pk)
-    ref = _quantile_rows(pk, quantile)
+    ref = np.quantile(pk, quantile, axis=1)
     return ref, pk > factor * ref[:, None]
-
-
-def _quantile_rows(pk: np.ndarray, q: float) -> np.ndarray:
-    """``numpy.quantile(pk, q, axis=1)`` (its default linear method and its interpolation
-    formula) from a partial sort: the same values, bit for bit. One selection (the order
-    statistic ``hi``), and ``lo`` = ``hi`` − 1 as the largest value left of it: 0.04 ms on
-    15 × 1944 float32 windows where numpy's quantile takes 0.28 ms and a partition at both
-    ranks 0.25 ms (numpy 2, one core; the tree's two readings of bench_analyze's record)."""
-    m = pk.shape[1]
-    pos = q * (m - 1)
-    lo = int(np.floor(pos))
-    hi = min(lo + 1, m - 1)
-    part = np.partition(pk, hi, axis=1)
-    b = part[:, hi]
-    a = part[:, :hi].max(axis=1) if lo < hi else b
-    t = np.asarray(pos - lo, dtype=pk.dtype)
-    d = b - a
-    return b - d * (1.0 - t) if t >= 0.5 else a + d * t
 
 
 def _transient_span(row: np.ndarray, peak: int, w: int, level: float) -> tuple[int, int]:
