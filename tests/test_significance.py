@@ -132,17 +132,24 @@ def test_tied_bands_keep_the_smallest_share_and_the_scores_band():
     assert sg.tied_caveat(own, [own, below], lambda e: (e.own_share, None)) is own
 
 
+def _wide_spall(*, clearance_um: float, radial_load_n: float, seed: int):
+    """The quick grid's 0.53 mm outer spall on an SKF 6205 at 1797 rpm, 0 dB, 1 s (5-DOF
+    simulator), analysed with its stated clearance and load."""
+    sim = simulate("skf-6205", 1797.0, "outer", clearance_um=clearance_um,
+                   radial_load_n=radial_load_n, duration_s=1.0, snr_db=0.0, seed=seed,
+                   defect_width_mm=0.5334)  # fmt: skip
+    rec = Recording(x=sim.x, fs=sim.fs, unit=sim.unit, source="sim outer")
+    return analyze(rec, "skf-6205", rpm=1797.0, radial_load_n=radial_load_n,
+                   clearance_um=clearance_um, keep_artifacts=False)  # fmt: skip
+
+
 def test_a_wide_spall_keeps_the_scores_band_and_verdict():
     """The quick grid's 0.53 mm outer spall (SKF 6205, 1797 rpm, 50 µm, 2000 N, 0 dB, 1 s): its
     series stands beyond 10^-16 in four bands (10^-258 in the raw kurtogram band, 10^-204 below
     the floor, 10^-87 whitened). The cap's old tie-break read it in the band whose carrier
     share was whole (0.50 -> 1.00), the same rule that raised healthy alarms to 1.00; the
     band and the verdict are now the scores' at any significance, and the call is right."""
-    sim = simulate("skf-6205", 1797.0, "outer", clearance_um=50.0, radial_load_n=2000.0,
-                   duration_s=1.0, snr_db=0.0, seed=583799288, defect_width_mm=0.5334)  # fmt: skip
-    rec = Recording(x=sim.x, fs=sim.fs, unit=sim.unit, source="sim outer")
-    res = analyze(rec, "skf-6205", rpm=1797.0, radial_load_n=2000.0, clearance_um=50.0,
-                  keep_artifacts=False)  # fmt: skip
+    res = _wide_spall(clearance_um=50.0, radial_load_n=2000.0, seed=583799288)
     assert res.fault == "outer"
 
 
@@ -154,10 +161,6 @@ def test_a_tied_band_beyond_the_modes_is_no_caveat_where_the_series_rang_above_i
     Hz) lie beyond the mode the spall rings and hold nothing of it (p 1.0). That silence is no
     caveat: the spall keeps its confidence (review27 finding 2; 0.50 when every tied band's
     carrier share counted)."""
-    sim = simulate("skf-6205", 1797.0, "outer", clearance_um=5.0, radial_load_n=500.0,
-                   duration_s=1.0, snr_db=0.0, seed=1794872454, defect_width_mm=0.5334)  # fmt: skip
-    rec = Recording(x=sim.x, fs=sim.fs, unit=sim.unit, source="sim outer")
-    res = analyze(rec, "skf-6205", rpm=1797.0, radial_load_n=500.0, clearance_um=5.0,
-                  keep_artifacts=False)  # fmt: skip
+    res = _wide_spall(clearance_um=5.0, radial_load_n=500.0, seed=1794872454)
     assert res.fault == "outer"
     assert res.diagnosis.confidence >= 0.9
