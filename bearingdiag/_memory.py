@@ -86,6 +86,31 @@ def mapped_empty(shape: tuple[int, ...], dtype: Any) -> np.ndarray:
     return np.frombuffer(buf, dtype=dt).reshape(shape)
 
 
+def freed_block(nbytes: int) -> None:
+    """``malloc`` a block of ``nbytes`` and ``free`` it at once, none of its pages touched:
+    the C allocator's adaptive thresholds see the block (glibc raises its mmap threshold to
+    the size of a freed mapped block and its trim threshold to twice that, mallopt(3)) as
+    they would see a temporary of this size, without the first-touch fault of every page
+    that writing one costs (docs/architecture.md, session 29). Where the C library cannot
+    be called (not Linux), a ``bytearray`` of the size, as before, so that the C heap sees
+    the same.
+
+    Parameters
+    ----------
+    nbytes : int
+        The block's size in bytes.
+    """
+    libc = _libc()
+    malloc, free = (getattr(libc, f, None) for f in ("malloc", "free"))
+    if malloc is None or free is None:
+        block = bytearray(int(nbytes))  # made, zero-filled and freed
+        del block
+        return
+    malloc.argtypes, malloc.restype = [ctypes.c_size_t], ctypes.c_void_p
+    free.argtypes, free.restype = [ctypes.c_void_p], None
+    free(malloc(int(nbytes) + 1))  # + 1: a bytearray's buffer of nbytes and its terminator
+
+
 def _libc() -> Any:
     """The process's own C library with ``mallopt`` typed (Linux only), or None."""
     if not sys.platform.startswith("linux"):

@@ -49,9 +49,9 @@ def _spy(monkeypatch) -> tuple[list[int], list[int]]:
         ahead.append(n)
         real_ahead(n)
 
-    def responses(n: int):
+    def responses(n: int, *args):
         asked.append(n)
-        return real_responses(n)
+        return real_responses(n, *args)
 
     monkeypatch.setattr(pipeline, "_kurtogram_tables", built)
     monkeypatch.setattr(kurtogram, "_responses", responses)

@@ -290,7 +290,7 @@ def _kurtogram_tables(n_used: int) -> None:
     from bearingdiag.dsp._kurtogram_filters import _responses
 
     with contextlib.suppress(Exception):
-        _responses(n_used).full32()
+        _responses(n_used, True).full32()
 
 
 def _join(pieces: list[SideThread | None]) -> None:

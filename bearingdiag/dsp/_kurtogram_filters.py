@@ -12,7 +12,7 @@ from functools import lru_cache
 import numpy as np
 import scipy.fft as sfft
 
-from bearingdiag._memory import MAPPED_MIN_BYTES, mapped_empty
+from bearingdiag._memory import freed_block, mapped_empty
 
 # Antoni's fixed prototype low-passes, MATLAB fir1(16, 0.4) and fir1(24, 2/3·0.4)
 # (= scipy.signal.firwin(17, 0.4) and firwin(25, 0.8/3)). Stored, not designed at run
@@ -109,26 +109,66 @@ class _Responses:
     same sequence taken every 2^k-th bin. Only the three real half-spectra P_s are stored.
     """
 
-    def __init__(self, n: int):
+    def __init__(self, n: int, single: bool = False):
         if n % 24:
             raise ValueError("n must be a multiple of 24")  # internal invariant
-        lp = FIR1_16
-        lp1 = FIR1_24
         self.n = n
+        self._half: np.ndarray | None = None
+        self._half32: np.ndarray | None = None
+        self._full32: np.ndarray | None = None
+        self._freed = False
         # the tables are kept (cached): in anonymous mappings made for them, without numpy's
         # huge-page advice, whose 2 MiB first-touch faults cost a first analysis up to ~20 ms
-        # of system time per table on a virtual machine (_memory.mapped_empty; issue 16)
-        self.half = mapped_empty((3, n // 2 + 1), np.complex128)
+        # of system time per table on a virtual machine (_memory.mapped_empty; issue 16). A
+        # single-precision tree (``single``) reads only :meth:`full32`, made here from the
+        # transforms themselves: the complex128 half-spectra (6.2 MB on the 10 s, 50 kHz
+        # record; ~1 500 first-touch faults) are made only if a caller asks for them (session
+        # 29: the same tables bit for bit)
+        if single:
+            full = mapped_empty((3, n), np.complex64)
+            self._each_row(lambda i, row: self._fill_full(full[i], row))
+            full.setflags(write=False)
+            self._full32 = full
+        else:
+            self._half = self._make_half()
+
+    def _each_row(self, put) -> None:
+        """``put(i, P_i)`` for the three prototypes' half-spectra P_s (complex128), each its
+        own transform, dropped as ``put`` returns: the C heap sees the same arrays in the
+        same order whichever table they fill."""
+        lp, lp1, n = FIR1_16, FIR1_24, self.n
         z = np.zeros(n)
         for i, (taps, adv) in enumerate(((lp, 1), (lp[15::-1], 1), (lp1, 2))):
             z[:] = 0.0
             z[n - adv :] = taps[:adv]  # the taps advanced by ``adv`` samples (circularly)
             z[: taps.size - adv] = taps[adv:]
-            self.half[i] = sfft.rfft(z)
+            put(i, sfft.rfft(z))
+
+    def _make_half(self) -> np.ndarray:
+        half = mapped_empty((3, self.n // 2 + 1), np.complex128)
+        self._each_row(half.__setitem__)
         # shared by the threads of an analysis (and cached across analyses): only read
-        self.half.setflags(write=False)
-        self._half32: np.ndarray | None = None
-        self._full32: np.ndarray | None = None
+        half.setflags(write=False)
+        return half
+
+    def _fill_full(self, out: np.ndarray, row: np.ndarray) -> None:
+        """One row of :meth:`full32` from its half-spectrum ``row``: bins 0..n/2 rounded to
+        single precision, the rest the mirrored half's conjugate (P[n − j] = conj P[j]),
+        rounded, then conjugated in place: no temporary, and no cast inside a ufunc (whose
+        buffers the C heap would see)."""
+        nh = self.n // 2
+        out[: nh + 1] = row
+        mirror = out[nh + 1 :]
+        mirror[:] = row[1 : self.n - nh][::-1]
+        np.conjugate(mirror, out=mirror)  # (rounding and conjugation commute)
+
+    @property
+    def half(self) -> np.ndarray:
+        """The three prototypes' half-spectra P_s (complex128, rows (3, n/2 + 1)), made once
+        and only read."""
+        if self._half is None:
+            self._half = self._make_half()
+        return self._half
 
     def full32(self) -> np.ndarray:
         """The three prototypes' full n-bin spectra P_s in single precision (complex64, rows
@@ -136,26 +176,20 @@ class _Responses:
         tree multiplies by views of them
         (:class:`~bearingdiag.dsp._kurtogram_tree._LevelFilters`)."""
         if self._full32 is None:
-            n, nh = self.n, self.n // 2
-            full = mapped_empty((3, n), np.complex64)
-            full[:, : nh + 1] = self.half
-            # the mirrored half's conjugate through a temporary of numpy's size (6.2 MB on
-            # the 10 s, 50 kHz record) taken from the C heap as a bytearray, not from numpy's
-            # allocator: numpy would advise huge pages for it, whose first-touch faults are
-            # what this table avoids (_memory.mapped_empty). glibc sees the same block
-            # allocated and freed as before, and its adaptive thresholds rise as before: this
-            # free is what keeps later warm analyses fault-free (docs/architecture.md)
-            mirror = self.half[:, 1 : n - nh][:, ::-1]
-            if mirror.nbytes >= MAPPED_MIN_BYTES:  # (below it numpy does not advise)
-                buf = bytearray(mirror.nbytes)
-                conj = np.frombuffer(buf, dtype=mirror.dtype).reshape(mirror.shape)
-                np.conjugate(mirror, out=conj)
-            else:
-                conj = np.conj(mirror)
-            full[:, nh + 1 :] = conj
-            del conj
+            full = mapped_empty((3, self.n), np.complex64)
+            for i in range(3):
+                self._fill_full(full[i], self.half[i])
             full.setflags(write=False)
             self._full32 = full
+        if not self._freed:
+            # until session 29 the mirrored half's conjugate went through a temporary of the
+            # half-spectra's size (6.2 MB on the 10 s, 50 kHz record) here, whose free raises
+            # glibc's adaptive mmap and trim thresholds before the band stage: that free is
+            # what keeps later warm analyses fault-free (docs/architecture.md). The C heap
+            # sees a block of that size allocated and freed here still, none of its pages
+            # touched (~1 500 on that record; _memory.freed_block)
+            self._freed = True
+            freed_block(3 * (self.n - self.n // 2 - 1) * np.dtype(np.complex128).itemsize)
         return self._full32
 
     def _halves(self, dtype) -> np.ndarray:
@@ -226,18 +260,19 @@ class _Responses:
 
 
 @lru_cache(maxsize=4)
-def _responses_cached(n: int) -> _Responses:
-    return _Responses(n)
+def _responses_cached(n: int, single: bool) -> _Responses:
+    return _Responses(n, single)
 
 
-def _responses(n: int) -> _Responses:
+def _responses(n: int, single: bool = False) -> _Responses:
     """Filter responses for length n, cached for the last four lengths up to 2^20 samples
-    (≤ 25 MB each).
+    (≤ 25 MB each); ``single``: made for a single-precision tree (its :meth:`full32` made at
+    once, the complex128 half-spectra only if asked for).
 
     An analysis takes up to three kurtograms of three lengths (the raw record, the whitened
     one, the decimated low band: :mod:`bearingdiag.diagnose.bands`); with room for only two
     lengths each of them rebuilt its responses on every call."""
-    return _responses_cached(n) if n <= 2**20 else _Responses(n)
+    return _responses_cached(n, bool(single)) if n <= 2**20 else _Responses(n, single)
 
 
 __all__ = ["FIR1_16", "FIR1_24"]

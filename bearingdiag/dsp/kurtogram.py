@@ -220,8 +220,8 @@ def _kurtogram(x, fs, nlevel, max_fault_hz, opt, workers, *, single: bool) -> Ku
     n_used = tree_length(n, big_l)
     xs = x[:n_used] - np.mean(x[:n_used])
     p_rec = max(float(np.mean(xs * xs)), np.finfo(float).tiny)
-    resp = _responses(n_used)
     single = single and _tree._SINGLE_MIN <= n_used <= _tree._STACK_MAX
+    resp = _responses(n_used, single)
     floor = np.finfo(float).eps * p_rec
 
     kd = [_kurt_rows(xs[None, :], opt, floor)]  # level 0: the raw (real) signal
