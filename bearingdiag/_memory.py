@@ -87,28 +87,25 @@ def mapped_empty(shape: tuple[int, ...], dtype: Any) -> np.ndarray:
 
 
 def freed_block(nbytes: int) -> None:
-    """``malloc`` a block of ``nbytes`` and ``free`` it at once, none of its pages touched:
-    the C allocator's adaptive thresholds see the block (glibc raises its mmap threshold to
-    the size of a freed mapped block and its trim threshold to twice that, mallopt(3)) as
-    they would see a temporary of this size, without the first-touch fault of every page
-    that writing one costs (docs/architecture.md, session 29). Where the C library cannot
-    be called (not Linux), a ``bytearray`` of the size, as before, so that the C heap sees
-    the same.
+    """Allocate a block of ``nbytes`` from the C heap and free it at once, none of its pages
+    touched: the C allocator's adaptive thresholds see the block (glibc raises its mmap
+    threshold to the size of a freed mapped block and its trim threshold to twice that,
+    mallopt(3)) as they would see a temporary of this size, without the first-touch fault
+    of every page that writing one costs (docs/architecture.md, session 29).
+
+    ``numpy.empty`` is ``malloc`` without initialisation (numpy's advice of huge pages for
+    a block this size only marks the mapping); no C library is opened and no allocator
+    setting changed (the library leaves the process's allocator alone, review22 finding 6).
 
     Parameters
     ----------
     nbytes : int
         The block's size in bytes.
     """
-    libc = _libc()
-    malloc, free = (getattr(libc, f, None) for f in ("malloc", "free"))
-    if malloc is None or free is None:
-        block = bytearray(int(nbytes))  # made, zero-filled and freed
-        del block
-        return
-    malloc.argtypes, malloc.restype = [ctypes.c_size_t], ctypes.c_void_p
-    free.argtypes, free.restype = [ctypes.c_void_p], None
-    free(malloc(int(nbytes) + 1))  # + 1: a bytearray's buffer of nbytes and its terminator
+    import numpy as np  # here: the CLI imports this module before it needs numpy
+
+    block = np.empty(int(nbytes) + 1, dtype=np.uint8)  # + 1: a bytearray's terminator
+    del block
 
 
 def _libc() -> Any:
