@@ -106,7 +106,9 @@ class _Responses:
     h3 = lp1·e^{j2πνn} with ν = 1/12, 3/12, 5/12. Keeping MATLAB sample s+1 of every q
     (s = q − 1) multiplies the spectrum by e^{j2πsl/n}, i.e. advances p by s samples. So on n
     bins F[l]·e^{j2πsl/n} = C·e^{j2πsν}·P_s[l − νn], and on the n/2^k bins of level k it is the
-    same sequence taken every 2^k-th bin. Only the three real half-spectra P_s are stored.
+    same sequence taken every 2^k-th bin. Only the three prototypes' spectra P_s are stored:
+    their half-spectra in double precision, or for a single-precision tree their full n bins
+    in single precision (:meth:`full32`).
     """
 
     def __init__(self, n: int, single: bool = False):
