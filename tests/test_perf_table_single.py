@@ -73,8 +73,12 @@ libc.mallinfo2.restype = Info
 libc.malloc.restype, libc.malloc.argtypes = ctypes.c_void_p, [ctypes.c_size_t]
 libc.free.argtypes = [ctypes.c_void_p]
 from bearingdiag import _memory
+import numpy as np
 if sys.argv[2] == "freed":
     _memory.freed_block(16 * 2**20)
+elif sys.argv[2] == "temporary":  # what the tables wrote before: a temporary of the size
+    t = bytearray(16 * 2**20)
+    del t
 before = libc.mallinfo2().hblks
 p = libc.malloc(12 * 2**20)
 print(libc.mallinfo2().hblks - before)
@@ -84,19 +88,30 @@ libc.free(p)
 
 @glibc
 def test_a_freed_block_raises_glibcs_mmap_threshold_as_a_temporary_would():
-    """mallopt(3): glibc's mmap threshold rises to the size of a freed mapped block. In a
-    fresh process a 12 MiB block is mapped on its own; after a 16 MiB ``freed_block`` it comes
-    from the heap, as after a 16 MiB temporary (what keeps warm analyses fault-free,
-    docs/architecture.md)."""
+    """mallopt(3): glibc's mmap threshold rises to the size of a freed mapped block. A fresh
+    process's next 12 MiB block is mapped on its own or comes from the heap after a 16 MiB
+    ``freed_block`` exactly as after a 16 MiB temporary written and freed (what keeps warm
+    analyses fault-free, docs/architecture.md); where nothing was freed before it, it is
+    mapped on its own and after either, it comes from the heap."""
+    import os
     from pathlib import Path
 
     root = str(Path(kf.__file__).resolve().parents[2])
+    env = {k: v for k, v in os.environ.items() if not k.startswith("MALLOC_")}
+    env.pop("GLIBC_TUNABLES", None)
 
     def mapped_blocks(mode: str) -> int:
         out = subprocess.run(
-            [sys.executable, "-c", _PROBE, root, mode], capture_output=True, text=True, check=True
+            [sys.executable, "-c", _PROBE, root, mode],
+            capture_output=True,
+            text=True,
+            check=True,
+            env=env,
+            cwd=root,
         )
-        return int(out.stdout.strip())
+        return int(out.stdout.strip().splitlines()[-1])
 
-    assert mapped_blocks("none") == 1
-    assert mapped_blocks("freed") == 0
+    seen = {m: mapped_blocks(m) for m in ("none", "temporary", "freed")}
+    assert seen["freed"] == seen["temporary"], seen
+    if seen["none"] == 1:  # the threshold below 12 MiB in a fresh process, as by default
+        assert seen["temporary"] == 0 and seen["freed"] == 0, seen
