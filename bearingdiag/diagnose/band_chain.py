@@ -20,6 +20,7 @@ from bearingdiag.diagnose.band_rules import (
     random_part_gate,
 )
 from bearingdiag.diagnose.bands import Band
+from bearingdiag.diagnose.race_comb import race_modulation_rule
 from bearingdiag.diagnose.targeted import read_ungated, searched, with_multiplicity
 from bearingdiag.report.result import FamilyEvidence
 
@@ -198,6 +199,9 @@ def _chain(name: str, band: Band, ch: BandChain) -> list[FamilyEvidence]:
         )
     if low:
         evs = [_within_slip(ev, cfg.tolerance) for ev in evs]
+    # a ball series on an undecidable race series' own comb, no stronger than its carriers,
+    # is that race's modulation as much as a ball defect: not called (methods.md §7)
+    evs = race_modulation_rule(evs, view, specs, float(band.alpha_hz[-1]), cfg)
     if band.multiplicity > 1:
         evs = [with_multiplicity(ev, mult[ev.fault], p_eff, band.multiplicity) for ev in evs]
     return evs
