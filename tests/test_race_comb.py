@@ -19,7 +19,7 @@ import pytest
 from bearingdiag.diagnose.detect import DetectionConfig
 from bearingdiag.diagnose.joint import JointEvidence, JointStatistic, LineTerm
 from bearingdiag.diagnose.pipeline import analyze
-from bearingdiag.diagnose.race_comb import race_modulation_lines, race_offsets
+from bearingdiag.diagnose.race_comb import RACE_COMB, race_modulation_lines, race_offsets
 from bearingdiag.io import Recording
 
 #: the configuration (a ``null_calibration.wide_record`` case; its own seed, not the sweeps')
@@ -45,7 +45,7 @@ def test_an_outer_spall_on_the_mafaulda_bearing_at_a_fast_shaft_is_not_called_ba
     res = _analyze("outer")
     assert res.fault != "ball"
     ball = next(e for e in res.evidence if e.fault == "ball")
-    assert not ball.detected
+    assert ball.explained_by == RACE_COMB  # never called; it stays a rival of another winner
     assert any("undecidable against outer" in n for n in ball.notes)
 
 

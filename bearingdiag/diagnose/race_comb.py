@@ -1,5 +1,5 @@
-"""A ball series that is an undecidable race series' own modulation (issue 14 item 4; methods.md
-§7, "A race's own modulation where the race is undecidable").
+"""A ball or cage series on an undecidable race series' own comb (issue 14 item 4; methods.md §7,
+"A race's own comb where the race is undecidable").
 
 A race spall is struck by the Z elements in turn. Elements of unequal size, load or pocket
 clearance make the train periodic at the rate one element returns to the spall, not at the
@@ -7,8 +7,9 @@ element-pass rate: FTF for the fixed outer ring (BPFO = Z·FTF), f_s − FTF for
 (BPFI = Z·(f_s − FTF)), whose spall is also carried through the load zone at f_s. Its squared
 envelope holds lines at every k·BPFO + m·FTF (outer), k·BPFI + p·f_s + j·(f_s − FTF) (inner),
 each a Fourier coefficient of a non-negative periodic pattern, so none stronger than the series'
-mean, its carrier k·BPF (McFadden & Smith, JSV 96 (1984) 69, and JSV 98 (1985) 263; Randall &
-Antoni, MSSP 25 (2011) 485, §2). Where 2·D/d lies near an integer N the ball family's lines fall
+mean, its carrier k·BPF (the argument of :func:`~bearingdiag.diagnose.verdict_cage.outer_cage`;
+the inner race's load zone: McFadden & Smith, JSV 96 (1984) 69; Randall & Antoni, MSSP 25
+(2011) 485, §2). Where 2·D/d lies near an integer N the ball family's lines fall
 on that comb (2·BSF = (N + 2)·FTF = (N − 2)·(f_s − FTF)): on the MAFAULDA rig (2D/d = 7.98,
 Z = 8) 2·BSF lies 0.2 % from BPFO + 2·FTF. Where the race's own harmonics lie on the shaft comb
 (MAFAULDA: BPFO = 2.998 f_s, BPFI = 5.002 f_s) the race family is undecidable and never wins,
@@ -31,6 +32,12 @@ from bearingdiag.diagnose.significance import LINE_PRESENT, line_over_floor
 if TYPE_CHECKING:
     from bearingdiag.diagnose.detect import DetectionConfig, FamilySpec, SESView
     from bearingdiag.report.result import FamilyEvidence
+
+#: ``explained_by`` of a ball or cage series on an undecidable race's own comb: like a series on
+#: the shaft comb at an unconfirmed speed, it stays detected (it explains what rides on its
+#: lines and stays a rival of another winner) but is never called (:func:`~bearingdiag.diagnose.
+#: verdict.decide`)
+RACE_COMB = "an undecidable race series' own comb"
 
 #: the load zone's orders p of an inner race's ±p·f_s sidebands (as the winner's own,
 #: :data:`~bearingdiag.diagnose.verdict_lines.SECONDARY_SIDEBAND_ORDERS`)
@@ -113,8 +120,9 @@ def race_modulation_rule(
     cfg: DetectionConfig,
 ) -> list[FamilyEvidence]:
     """``evs`` (one band's families) with a detected ball or cage series that is an undecidable
-    race series' own modulation not detected, and the reason (issue 14 item 4: report
-    undecidable evidence with the reason rather than guessing).
+    race series' own modulation marked never to be called (``explained_by`` :data:`RACE_COMB`),
+    and the reason (issue 14 item 4: report undecidable evidence with the reason rather than
+    guessing).
 
     The rule applies where a race family (outer, inner) is not detected in the band and is
     undecidable there (:func:`undecidable_on_shaft`). Its carriers are read without the shaft
@@ -123,11 +131,15 @@ def race_modulation_rule(
     power over :data:`~bearingdiag.diagnose.significance.LINE_PRESENT`) lies on the race's own
     comb (:func:`race_offsets`) no stronger than the carrier it flanks, and its test no longer
     passes without them (:func:`race_modulation_lines`). The record then cannot tell a ball
-    defect from that race's spall: the series is not called (``explained_by`` the race, the
-    note says why; a cage series so explained is not read as a ball's cage-rate modulation
-    either, :func:`~bearingdiag.diagnose.verdict_cage.ball_from_cage`); the race stays
-    undecidable, as it was. A true ball defect's own carriers k·2·BSF, and its cage-rate
-    lines, stand over the race's: it keeps its call.
+    defect from that race's spall: the series is never called (the note says why; a cage
+    series so marked is not read as a ball's cage-rate modulation either, :func:`~bearingdiag.
+    diagnose.verdict_cage.ball_from_cage`), but it stays detected, as a series on the shaft
+    comb at an unconfirmed speed does: it explains what rides on its lines and stays a rival
+    of another winner (the real ``adi_2400_hir`` at a speed stated 1 % low: an outer call
+    beside such a ball series keeps the share 0 it has on main). A series another reason
+    already keeps from the verdict is left as it is. The race stays undecidable, as it was. A
+    true ball defect's own carriers k·2·BSF, and its cage-rate lines, stand over the race's: it
+    keeps its call.
 
     Parameters
     ----------
@@ -158,8 +170,8 @@ def race_modulation_rule(
     out = list(evs)
     for j, ev in enumerate(out):
         jt = getattr(ev, "joint", None)
-        if ev.fault not in ("ball", "cage") or not ev.detected or jt is None:
-            continue
+        if ev.fault not in ("ball", "cage") or not ev.detected or jt is None or ev.explained_by:
+            continue  # (a series another reason already keeps from the verdict keeps it)
         present = {
             i for i, ln in enumerate(jt.lines)
             if not ln.masked and ln.at_hz is not None and ln.power >= LINE_PRESENT
@@ -175,8 +187,7 @@ def race_modulation_rule(
             if not present <= drop or jt.without(set(drop)).passes(ev.p_level, cfg.joint.confirm_p):
                 continue
             note = _note(ev.fault, race, sp[race], f_race, len(drop))
-            out[j] = replace(ev, detected=False, score_db=0.0, explained_by=race,
-                             notes=(*ev.notes, note))  # fmt: skip
+            out[j] = replace(ev, explained_by=RACE_COMB, notes=(*ev.notes, note))
             break
     return out
 
@@ -195,6 +206,7 @@ def _note(fault: str, race: str, spec: FamilySpec, f_race: float, n: int) -> str
 
 __all__ = [
     "INNER_LOAD_ORDERS",
+    "RACE_COMB",
     "race_carriers",
     "race_modulation_lines",
     "race_modulation_rule",

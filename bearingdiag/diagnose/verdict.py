@@ -19,6 +19,7 @@ from bearingdiag.diagnose.joint import JointEvidence, significance_db
 from bearingdiag.diagnose.joint_evidence import SHAFT_HARMONICS
 from bearingdiag.diagnose.joint_null import rival_posterior
 from bearingdiag.diagnose.joint_shaft import SUPPLY_HARMONICS
+from bearingdiag.diagnose.race_comb import RACE_COMB
 from bearingdiag.diagnose.significance import line_level_db, share_against
 from bearingdiag.diagnose.verdict_cage import ball_from_cage, outer_cage
 from bearingdiag.diagnose.verdict_lines import (
@@ -238,8 +239,9 @@ def _shaft_only(ev: FamilyEvidence) -> bool:
     """A series detected on lines the shaft comb may make at a speed the record did not
     confirm (:func:`~bearingdiag.diagnose.joint_evidence._joint_evidence`), or on the
     supply's harmonics (:func:`~bearingdiag.diagnose.families.supply_comb_check`): lines of
-    the machine, not of the bearing."""
-    return ev.explained_by in (SHAFT_HARMONICS, SUPPLY_HARMONICS)
+    the machine, not of the bearing; or on an undecidable race series' own comb
+    (:func:`~bearingdiag.diagnose.race_comb.race_modulation_rule`): that race's or a ball's."""
+    return ev.explained_by in (SHAFT_HARMONICS, SUPPLY_HARMONICS, RACE_COMB)
 
 
 def decide(
