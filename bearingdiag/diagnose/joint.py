@@ -49,7 +49,7 @@ R.B. Randall, J. Antoni, MSSP 25 (2011) 485–520 (slip, sidebands, SES).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Literal
 
 import numpy as np
@@ -65,7 +65,7 @@ from bearingdiag.diagnose.joint_null import (  # noqa: F401  (names of this modu
     weibull_floor,
 )
 from bearingdiag.diagnose.joint_shaft import _mirrored, _off_comb, offset_pattern, resolved
-from bearingdiag.report.result import FamilyEvidence, clean_json, serialised_items
+from bearingdiag.report.result import INTERNAL, FamilyEvidence, clean_json, serialised_items
 
 if TYPE_CHECKING:
     from bearingdiag.diagnose.detect import DetectionConfig, FamilySpec, SESView
@@ -258,6 +258,11 @@ class JointEvidence(FamilyEvidence):
     #: the series survived the removal of the discrete lines
     #: (:func:`bearingdiag.diagnose.verdict.random_carrier`)
     random_carrier: bool = False
+    #: fewer than two of the family's predicted harmonics lie off the shaft-harmonic mask: its
+    #: series cannot be told from the shaft comb at this resolution ("undecidable", the note of
+    #: :func:`~bearingdiag.diagnose.joint_evidence._shaft_comb_check`; read by
+    #: :mod:`~bearingdiag.diagnose.race_comb`); internal, the note states it
+    on_shaft_comb: bool = field(default=False, compare=False, metadata={INTERNAL: True})
 
     def to_dict(self) -> dict:
         d = {k: v for k, v in serialised_items(self).items() if k != "joint"}

@@ -54,6 +54,15 @@ def _sidebands_confirm(jt: joint.JointStatistic, p_level: float, cfg: joint.Join
     )
 
 
+def on_shaft_comb(view: SESView, spec: FamilySpec, shaft: np.ndarray, cfg: DetectionConfig) -> bool:
+    """True when fewer than two of ``spec``'s predicted harmonics 1…K (at least two in the SES)
+    lie off the shaft-harmonic mask ``shaft``: the series cannot be told from the shaft comb at
+    this record's resolution (issue 14.4; :func:`_shaft_comb_check`'s "undecidable")."""
+    k_pred = [k for k in range(1, cfg.joint.n_harmonics + 1) if k * spec.f_hz < view.alpha[-1]]
+    on_shaft = [k for k in k_pred if shaft[min(view.idx(k * spec.f_hz), view.n - 1)]]
+    return len(k_pred) >= 2 and len(k_pred) - len(on_shaft) < 2
+
+
 def _shaft_comb_check(
     view: SESView,
     spec: FamilySpec,
@@ -75,9 +84,9 @@ def _shaft_comb_check(
     confirm; a ball series they confirm is called at half the confidence, whether or not the
     joint test passed as well (one ambiguity, one share)."""
     shaft_only = False
-    k_pred = [k for k in range(1, cfg.joint.n_harmonics + 1) if k * spec.f_hz < view.alpha[-1]]
-    on_shaft = [k for k in k_pred if shaft[min(view.idx(k * spec.f_hz), view.n - 1)]]
-    if len(k_pred) >= 2 and len(k_pred) - len(on_shaft) < 2:
+    if on_shaft_comb(view, spec, shaft, cfg):
+        k_pred = [k for k in range(1, cfg.joint.n_harmonics + 1) if k * spec.f_hz < view.alpha[-1]]
+        on_shaft = [k for k in k_pred if shaft[min(view.idx(k * spec.f_hz), view.n - 1)]]
         notes = (
             *notes,
             f"undecidable: harmonics {', '.join(map(str, on_shaft))} of {spec.fmt(spec.f_hz)} lie "
@@ -202,6 +211,7 @@ def _joint_evidence(
         joint=jt,
         p_level=p_fa,
         share=share,
+        on_shaft_comb=on_shaft_comb(view, spec, shaft, cfg),
     )
 
 

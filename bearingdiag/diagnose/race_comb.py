@@ -45,15 +45,12 @@ INNER_LOAD_ORDERS = 6
 
 
 def undecidable_on_shaft(ev: FamilyEvidence) -> bool:
-    """True when ``ev``'s harmonics cannot be read as its evidence in its band: of the
-    harmonics its joint test reads (at least two), fewer than two lie off the shaft comb (the
-    test's mask: a shaft harmonic or its mirror; :func:`~bearingdiag.diagnose.joint_evidence.
-    _shaft_comb_check`'s "undecidable")."""
-    jt = getattr(ev, "joint", None)
-    if jt is None:
-        return False
-    harm = [ln for ln in jt.lines if ln.order == 0 and ln.at_hz is not None]
-    return len(harm) >= 2 and sum(not ln.masked for ln in harm) < 2
+    """True when ``ev``'s series is undecidable in its band: fewer than two of its predicted
+    harmonics lie off the shaft-harmonic mask (the evidence's own reading,
+    :func:`~bearingdiag.diagnose.joint_evidence.on_shaft_comb`; the found lines may lie off
+    the mask where the predicted ones do not — review29 note 1: a MAFAULDA outer series found
+    0.65 % below 3·f_s)."""
+    return bool(getattr(ev, "on_shaft_comb", False))
 
 
 def race_offsets(fault: str, z: int, shaft_hz: float, ftf_hz: float) -> np.ndarray:
