@@ -14,9 +14,11 @@ on that comb (2·BSF = (N + 2)·FTF = (N − 2)·(f_s − FTF)): on the MAFAULDA
 Z = 8) 2·BSF lies 0.2 % from BPFO + 2·FTF. Where the race's own harmonics lie on the shaft comb
 (MAFAULDA: BPFO = 2.998 f_s, BPFI = 5.002 f_s) the race family is undecidable and never wins,
 and the ball family, reading the race's sidebands, won ("ball" 1.00 on an outer spall). A true
-ball defect makes the same frequencies, but its carriers are its own harmonics k·2·BSF: its
-lines stand over the race's. So the lines' levels decide, as for the winner's own modulation
-(:func:`~bearingdiag.diagnose.verdict_lines.is_modulation`).
+ball defect makes the same frequencies, and its carriers are usually its own harmonics k·2·BSF,
+standing over the line at BPFO. So the lines' levels decide, as for the winner's own modulation
+(:func:`~bearingdiag.diagnose.verdict_lines.is_modulation`). Not always: a ball defect whose own
+k·FTF comb peaks at 8·FTF = BPFO (review29's M3_027_ball, MAFAULDA at 4011 rpm) has every line
+under that "carrier" and is made undecidable with the outer spalls (methods.md §7).
 """
 
 from __future__ import annotations
@@ -135,8 +137,8 @@ def race_modulation_rule(
     of another winner (the real ``adi_2400_hir`` at a speed stated 1 % low: an outer call
     beside such a ball series keeps the share 0 it has on main). A series another reason
     already keeps from the verdict is left as it is. The race stays undecidable, as it was. A
-    true ball defect's own carriers k·2·BSF, and its cage-rate lines, stand over the race's: it
-    keeps its call.
+    true ball defect whose own carriers k·2·BSF, or cage-rate lines, stand over the line at
+    k·BPF keeps its call; one whose comb peaks at BPFO does not (the module's docstring).
 
     Parameters
     ----------
