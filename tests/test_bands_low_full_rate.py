@@ -116,19 +116,17 @@ def test_an_inner_race_at_3749_rpm_keeps_its_confidence_against_its_own_sideband
     assert res.diagnosis.also_detected == ()
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="session 27's cap keeps the scores' caveat at a tie "
-    "(0.50: the scores' band, untested in orders); "
-    "the band needs a rule on the lines, not a tie (validation.md, session 27)",
-)
 def test_an_outer_race_keeps_the_band_without_caveat_where_both_are_beyond_the_null():
     """The independent model's record 4 of the quick design, seed 0 (SKF 6205 outer race,
-    2472 rpm, 12 kHz, −5 dB, misalignment; analysed in orders): the low band at the full rate
-    holds its series at p = 0.0 (log10 p −376), the targeted band at 10^-238. Read in the low
-    band it took that band's caveat (below the floor, first harmonics absent, carriers above
-    untested in orders: share 1/2); beyond the p the null supports the band whose share is
-    whole is read (methods.md §6, "What the null supports")."""
+    2472 rpm, 12 kHz, −5 dB, misalignment; its modes at 2.51 and 5.03 kHz; analysed in
+    orders): the low band at the full rate (2100–3151 Hz, on the first mode) holds its series
+    at p = 0.0 (log10 p −376), below the floor, kept by the first-harmonics test. Until
+    session 29 the carriers above were not tested in orders: the untested share 1/2
+    (confidence 0.50, a strict xfail). In orders the series is now tested in the near and far
+    halves of the carriers above the band (3151–4575, 4575–6000 Hz): p 10^-4 next to the band,
+    where its own mode's flank lies, 10^-180 in the far half, where the second mode rang —
+    what a spall's broadband impacts do and a mode's monotone flank cannot
+    (order_carrier.order_carrier_share, methods.md §7)."""
     from benchmod import load
 
     am = load("accuracy_model")
@@ -136,14 +134,16 @@ def test_an_outer_race_keeps_the_band_without_caveat_where_both_are_beyond_the_n
     doc = am.run_case(case)
     assert (doc["bearing"], doc["fault"], doc["fs"]) == ("skf-6205", "outer", 12_000.0)
     assert doc["tool"]["verdict"] == "outer"
-    assert doc["tool"]["confidence"] >= 0.9  # 0.50 with the low band and the old comparison
+    assert doc["tool"]["confidence"] >= 0.9  # 0.50 untested in orders (main a02a133)
+    outer = next(e for e in doc["tool"]["evidence"] if e["fault"] == "outer")
+    assert not any("share 0.50" in n for n in outer["notes"]), outer["notes"]
 
 
 @pytest.mark.xfail(
     strict=True,
-    reason="session 27's cap keeps the scores' caveat at a tie "
-    "(0.72: a tied band's carrier share); "
-    "the band needs a rule on the lines, not a tie (validation.md, session 27)",
+    reason="the carrier share's doubt stays (0.72): a line contact (n = 10/9), whose healthy "
+    "rollers' load-zone entry rings one low mode and nothing above as a spall does there; no "
+    "record-based test separates them (validation.md, session 29, share29)",
 )
 def test_an_outer_twin_at_a_low_mode_keeps_its_carrier_share():
     """The wide sweep's dev outer twin 58 (DIRG B1, 1730 rpm, 4500 N, 12 kHz, its mode at

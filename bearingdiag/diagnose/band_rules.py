@@ -240,6 +240,20 @@ class _OrderSpectrum:
         above = replace(band, center_hz=(lo + hi) / 2, bandwidth_hz=hi - lo, random_part=None)
         return upper, order_band(above, full, n, fs, self._curve, float(band.alpha_hz[-1]), True)
 
+    def carriers_ses(self, band: Band, lo_hz: float, hi_hz: float) -> Band:
+        """The envelope order spectrum of the pre-whitened record in the carriers
+        ``lo_hz``–``hi_hz``, up to ``band``'s highest order (an order band)."""
+        from bearingdiag.diagnose.order_domain import order_band
+
+        full, n, fs = self.raw_spectrum()
+        span = replace(band, center_hz=(lo_hz + hi_hz) / 2, bandwidth_hz=hi_hz - lo_hz,
+                       random_part=None)  # fmt: skip
+        return order_band(span, full, n, fs, self._curve, float(band.alpha_hz[-1]), True)
+
+    def max_shaft_hz(self) -> float:
+        """The fastest shaft frequency of the speed curve over the record (Hz)."""
+        return float(self._curve.stats(self._x.size / self._fs)["max_rpm"]) / 60.0
+
     def in_band_ses(self, band: Band, max_order: float) -> Band:
         """``band``'s squared envelope order spectrum of the raw (not whitened) record."""
         from bearingdiag.diagnose.order_domain import order_band

@@ -218,11 +218,22 @@ def carrier_share(
             return winner
         (lo, hi), jt = got
         p_u = jt.p_value
+    return with_upper_p(winner, (lo, hi), p_u)
+
+
+def with_upper_p(
+    winner: FamilyEvidence, upper_hz: tuple[float, float], p_u: float, domain: str = ""
+) -> FamilyEvidence:
+    """``winner`` with the carrier share 1/(1 + p_u) of its confidence (:func:`carrier_share`)
+    for its joint p-value ``p_u`` in the whitened carriers ``upper_hz`` above its band (Hz),
+    and the note that says so (``domain``: how they were read, e.g. " in orders"); unchanged
+    where the share exceeds 0.99 (the series is there)."""
+    lo, hi = upper_hz
     share = 1.0 / (1.0 + min(max(p_u, 0.0), 1.0))
     if share > 0.99:
         return winner
     note = (
-        f"carriers above the band ({lo:.0f}–{hi:.0f} Hz, whitened): p {p_u:.1e}; a "
+        f"carriers above the band ({lo:.0f}–{hi:.0f} Hz, whitened{domain}): p {p_u:.1e}; a "
         "series at low carriers only is what a healthy loaded bearing's varying compliance also "
         f"makes: share {share:.2f} of the confidence"
     )
@@ -339,4 +350,5 @@ __all__ = [
     "upper_band_hz",
     "upper_band_ses",
     "upper_band_test",
+    "with_upper_p",
 ]

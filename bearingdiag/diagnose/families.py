@@ -19,6 +19,7 @@ import numpy as np
 
 from bearingdiag.bearing.geometry import POINT_CONTACT_EXPONENT
 from bearingdiag.diagnose import carrier, detect, verdict
+from bearingdiag.diagnose import order_carrier as oc
 from bearingdiag.diagnose import turning_zone as tz
 from bearingdiag.diagnose.band_chain import BandChain, band_evidence
 from bearingdiag.diagnose.band_rules import (
@@ -270,6 +271,7 @@ def detect_families(
             per_band, bands, specs, opts, gated=gated, shaft_unc_hz=shaft_unc, orders=in_orders,
             load_exponent=load_exponent, shaft_candidates=shaft_candidates,
             supply_lines=supply_lines, turning_floor_hz=floor_hz if turning_load else None,
+            order_spectrum=record_spectrum if in_orders else None,
         )  # fmt: skip
     else:
         diagnosis, evidence, win_band = {"fault": "none", "also_detected": []}, [], None
@@ -330,11 +332,13 @@ def decide(
     shaft_candidates: tuple = (),
     supply_lines: tuple[SupplyLine, ...] = (),
     turning_floor_hz: float | None = None,
+    order_spectrum: Any = None,
 ) -> tuple[dict[str, Any], list[FamilyEvidence], str | None]:
     """Best band per family among impulsive bands; strongest family wins; explain away; the
     winner's share against a healthy bearing's varying compliance (``gated`` families,
     :func:`~bearingdiag.diagnose.carrier.carrier_share`) enters its confidence. ``orders``:
-    the bands are in orders, where that share cannot be measured (:func:`_untested_share`).
+    the bands are in orders, where ``order_spectrum`` (``band_rules._OrderSpectrum``) tests
+    the carriers above (:func:`~bearingdiag.diagnose.order_carrier.order_carrier_share`).
     ``load_exponent``: the bearing's Hertz exponent n; an outer-race flat comb below the floor
     stays detected in a band that is not impulsive where :func:`flat_comb_applies`.
     ``shaft_candidates``: at a speed the record did not confirm, the other shaft speeds it may
@@ -400,8 +404,10 @@ def decide(
     others = [e for e in final if e.fault in diag["also_detected"]]
     if isinstance(winner, detect.JointEvidence):
         won = share_of(winner)
-        if orders:
-            won = _untested_share(won)
+        if orders:  # the carrier test in orders (order_carrier), untested: 1/2
+            won = oc.order_carrier_share(won, bands[won.band_method], specs, order_spectrum,
+                                         shaft_hz=shaft, shaft_unc_hz=shaft_unc_hz,
+                                         cfg=opts.detection)  # fmt: skip
         own_ev = next((c for c in cands_of[won.fault] if c.band_method == won.band_method), None)
         above: list[bool] = []  # the own band's carrier test found the series (only if tied)
 
@@ -424,7 +430,7 @@ def decide(
     else:
         diag["confidence"] = confidence(winner, others)
         if orders and winner.no_first_harmonics:
-            diag["confidence"] = float(round(diag["confidence"] * _UNTESTED_SHARE, 4))
+            diag["confidence"] = float(round(diag["confidence"] * oc.UNTESTED_SHARE, 4))
         if turning_floor_hz is not None and winner.fault == "inner":
             share = tz.turning_zone_share(winner, bands, cands_of["inner"], load_exponent)
             diag["confidence"] = float(round(diag["confidence"] * share, 4))
@@ -460,7 +466,8 @@ def _band_share(ev: FamilyEvidence, share_of, carriers: bool = True) -> tuple[fl
     1/2) times the carrier share (``share_of``, :func:`~bearingdiag.diagnose.carrier.
     carrier_share`: the series absent from the carriers above the band). A share that stands
     for a test not made — a flat comb kept in a band that is not impulsive, the order domain's
-    untested carriers (:func:`_untested_share`), carriers above less than an octave — is the
+    untested carriers (:func:`~bearingdiag.diagnose.order_carrier.untested_share`), carriers
+    above less than an octave — is the
     band's own reading and no evidence about the record: it does not count here. ``carriers``
     False: the carrier share is left out (the winner's own band found the series above it,
     :func:`_found_above`)."""
@@ -535,32 +542,6 @@ _FLAT_NOTE_POINT = (
 #: the carriers above it to confirm impacts (the carrier share's untested case, also 0.5),
 #: so the cap stays: the kept series is a detection, its confidence no more than even.
 _FLAT_CAP = 0.5
-
-#: the carrier share of a series with nothing in the carriers above it (p_u = 1)
-_UNTESTED_SHARE = 0.5
-
-
-def _untested_share(winner: FamilyEvidence) -> FamilyEvidence:
-    """In orders, an outer-race series kept below the floor (:func:`_no_first_harmonics`)
-    keeps the share 0.5 of its confidence that the same series gets in Hz when the carriers
-    above its band hold nothing.
-
-    The carrier share (:func:`~bearingdiag.diagnose.carrier.carrier_share`) reads the record's
-    whitened spectrum in Hz, which the order domain does not carry, so there it is not
-    measured. A series below the floor without first harmonics is what a spall's flat comb
-    makes and also what a healthy loaded bearing's load-zone entry makes (validation.md,
-    "Sensitivity below the floor": the FAG 807811 at 1800 rpm, outer at 1.0 in orders before
-    this, 0.5 in Hz); untested, it keeps the share of the case where the test finds nothing,
-    so the same evidence gets the same confidence in both domains. The verdict stands."""
-    if winner.fault != "outer" or not winner.no_first_harmonics:
-        return winner
-    note = (
-        "in orders the carriers above the band are not tested (the carrier share reads a "
-        f"spectrum in Hz): share {_UNTESTED_SHARE:.2f} of the confidence, as a series below the "
-        "floor with nothing above it gets in Hz"
-    )
-    share = float(getattr(winner, "share", 1.0)) * _UNTESTED_SHARE
-    return replace(winner, share=share, notes=(*winner.notes, note))
 
 
 def _resolution(bands: dict[str, Band], best: dict[str, FamilyEvidence]) -> float:
