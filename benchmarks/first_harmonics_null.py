@@ -7,13 +7,13 @@ Run (from the repository root)::
 
 Below the demodulation floor a BPFO series is refused as a healthy bearing's varying compliance
 unless the record's spectrum lacks its first harmonics k·f₀, k = 1–3
-(``families._no_first_harmonics``; methods.md §4, item 5). This script diagnoses 180 simulated
-healthy records — the null calibration's five bearings × 600/1800/3000 rpm × 500/3000 N ×
-5/40 µm × +10/−5/−10 dB, seeds other than ``null_calibration.py``'s — twice, with the test and
-with the refusal unconditional (the rule before it), and prints every verdict that differs and
-the fault verdicts of each.
+(``band_rules._no_first_harmonics``, read by ``band_chain``; methods.md §4, item 5). This
+script diagnoses 180 simulated healthy records — the null calibration's five bearings ×
+600/1800/3000 rpm × 500/3000 N × 5/40 µm × +10/−5/−10 dB, seeds other than
+``null_calibration.py``'s — twice, with the test and with the refusal unconditional (the rule
+before it), and prints every verdict that differs and the fault verdicts of each.
 
-``--orders``: the same test in the order domain (``families._OrderSpectrum``: the record's order
+``--orders``: the same test in the order domain (``band_rules._OrderSpectrum``: the record's order
 spectrum). 66 simulated healthy records of 3 s whose speed drifts (+2 % at 1800 rpm over the
 five bearings, 500/3000 N, 5/40 µm, +10/−5/−10 dB; −3 % at 600 rpm for the SKF 6205 and the FAG
 807811 at 3000 N, 40 µm), and the quick grid's wide (0.53 mm) outer spalls on the SKF 6205 at
@@ -54,15 +54,15 @@ def orders_cases() -> list[tuple[str, str, float, float, float, float, float, fl
 
 def main_orders(opts: dict | None = None) -> int:
     import bearingdiag
-    from bearingdiag.diagnose import families
+    from bearingdiag.diagnose import band_chain
     from bearingdiag.diagnose.pipeline import analyze
     from bearingdiag.dsp.speed_curve import parse_rpm_spec
     from bearingdiag.io import Recording
     from bearingdiag.sim.run import simulate
 
-    test = families._no_first_harmonics
+    test = band_chain._no_first_harmonics
     t0 = time.perf_counter()
-    rows, count = [], {}
+    rows, count, called = [], {}, []
     todo = orders_cases()
     for kind, b, r, load, cl, snr, d, w, seed in todo:
         prof = f"{r * (1 - d / 2):.4f}:{r * (1 + d / 2):.4f}"
@@ -73,21 +73,23 @@ def main_orders(opts: dict | None = None) -> int:
         rec = Recording(x=sim.x, fs=sim.fs, unit=sim.unit, source=f"sim {kind} {seed}")
         got = []
         for on in (True, False):
-            families._no_first_harmonics = test if on else (lambda evs, band, *a: False)
+            band_chain._no_first_harmonics = test if on else (lambda evs, band, *a: False)
             try:
                 res = analyze(rec, b, rpm_profile=parse_rpm_spec(prof, 3.0), radial_load_n=load,
                               clearance_um=cl, keep_artifacts=False, **(opts or {}))  # fmt: skip
             finally:
-                families._no_first_harmonics = test
+                band_chain._no_first_harmonics = test
             dom = res.operating.speed_profile.domain if res.operating.speed_profile else "?"
             got.append((res.fault, res.diagnosis.confidence, dom))
         c = count.setdefault(kind, [0, 0, 0])
         c[0] += 1
         c[1] += got[0][0] != "none"
         c[2] += got[1][0] != "none"
+        label = f"{b} {r:g} rpm {100 * d:+g} % {load:g} N {cl:g} µm {snr:g} dB seed {seed}"
+        if got[0][0] != "none":
+            called.append((kind, label, got[0]))
         if got[0][0] != got[1][0]:
-            rows.append((kind, f"{b} {r:g} rpm {100 * d:+g} % {load:g} N {cl:g} µm {snr:g} dB",
-                         got))  # fmt: skip
+            rows.append((kind, label, got))
     print(f"# bearingdiag {bearingdiag.__version__} (git {git_commit() or '?'}): {len(todo)} "
           f"records of 3 s in {time.perf_counter() - t0:.0f} s, analysed in orders\n")  # fmt: skip
     print("| set | records | fault verdicts with the test | without |")
@@ -98,6 +100,12 @@ def main_orders(opts: dict | None = None) -> int:
     print("|---|---|---|---|")
     for kind, label, ((f1, c1, d1), (f0, c0, d0)) in rows:
         print(f"| {kind} | {label} | {f1} ({c1}, {d1}) | {f0} ({c0}, {d0}) |")
+    # every fault verdict with the test and its confidence (the calls >= 0.9 are what a
+    # healthy record's alarm costs; session 29's carrier share in orders moves only these)
+    print("\n| set | record | fault verdict with the test (confidence, domain) |")
+    print("|---|---|---|")
+    for kind, label, (f1, c1, d1) in called:
+        print(f"| {kind} | {label} | {f1} ({c1}, {d1}) |")
     return 0
 
 
@@ -107,7 +115,7 @@ def main() -> int:
     from accuracy_sim import parse_options
 
     import bearingdiag
-    from bearingdiag.diagnose import families
+    from bearingdiag.diagnose import band_chain
     from bearingdiag.diagnose.pipeline import analyze
     from bearingdiag.io import Recording
     from bearingdiag.sim.run import simulate
@@ -119,7 +127,7 @@ def main() -> int:
     opts = parse_options(args.opt)
     if args.orders:
         return main_orders(opts)
-    test = families._no_first_harmonics
+    test = band_chain._no_first_harmonics
     grid = list(itertools.product(BEARINGS, (600.0, 1800.0, 3000.0), (500.0, 3000.0),
                                   (5.0, 40.0), (10.0, -5.0, -10.0)))  # fmt: skip
     t0 = time.perf_counter()
@@ -130,12 +138,12 @@ def main() -> int:
         rec = Recording(x=sim.x, fs=sim.fs, unit=sim.unit, source=f"sim healthy {i}")
         got = []
         for on in (True, False):
-            families._no_first_harmonics = test if on else (lambda evs, band, *a: False)
+            band_chain._no_first_harmonics = test if on else (lambda evs, band, *a: False)
             try:
                 r = analyze(rec, b, rpm=rpm, radial_load_n=load, clearance_um=cl,
                             keep_artifacts=False, **opts)  # fmt: skip
             finally:
-                families._no_first_harmonics = test
+                band_chain._no_first_harmonics = test
             got.append((r.fault, r.diagnosis.confidence))
         n_with += got[0][0] != "none"
         n_without += got[1][0] != "none"

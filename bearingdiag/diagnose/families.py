@@ -467,8 +467,8 @@ def _band_share(ev: FamilyEvidence, share_of, carriers: bool = True) -> tuple[fl
     carrier_share`: the series absent from the carriers above the band). A share that stands
     for a test not made — a flat comb kept in a band that is not impulsive, the order domain's
     untested carriers (:func:`~bearingdiag.diagnose.order_carrier.untested_share`), carriers
-    above less than an octave — is the
-    band's own reading and no evidence about the record: it does not count here. ``carriers``
+    above less than an octave — is the band's own reading and no evidence about the record:
+    it does not count here. ``carriers``
     False: the carrier share is left out (the winner's own band found the series above it,
     :func:`_found_above`)."""
     known = float(getattr(ev, "share", 1.0)) if ev.explained_by is None else 0.0

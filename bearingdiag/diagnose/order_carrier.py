@@ -13,15 +13,16 @@ steeply and stays at low carriers. With p_u the series' joint p-value in the car
 the winner keeps the share 1/(1 + p_u).
 
 That test reads the record's spectrum in Hz (``Band.random_part``), which a band in orders
-does not carry. But the order domain has its own reading of the same carriers: the envelope
-*order* spectrum of the pre-whitened record above the band
-(``band_rules._OrderSpectrum.upper_test``, the targeted band's carrier veto in orders since
-session 18), the same statistic on the same carriers, resampled to shaft angle along the speed
-curve. So where that test can be made (at least an octave of carriers above the band,
-:func:`~bearingdiag.diagnose.carrier.upper_band_hz`) it is made and its p-value sets the
-share, as in Hz (:func:`order_carrier_share`); only where it cannot be made does the series
-keep the untested case's 1/2 (:func:`untested_share`), the share the same evidence gets in Hz
-when nothing is above.
+does not carry; until session 29 the series kept the untested share 1/2 there. The order
+domain has its own reading of the same carriers: the envelope *order* spectrum of the
+pre-whitened record (``band_rules._OrderSpectrum.carriers_ses``; the targeted band's carrier
+veto reads it since session 18), resampled to shaft angle along the speed curve. Read from the
+band's edge, as in Hz, it reads the band's own mode's flank, which a healthy roller's entry
+shock fills as a spall does (the FAG 807811 at 1800 rpm ±1 %, seed 955: p 2·10⁻⁴ there, share
+1.00). So :func:`order_carrier_share` reads the carriers above in a near and a far half and
+takes the series as the impacts' evidence only where the far half holds it more than the near
+half, which the band's own mode cannot do; elsewhere the untested 1/2 stays
+(:func:`untested_share`).
 
 References
 ----------
@@ -72,8 +73,9 @@ def untested_share(winner: FamilyEvidence, why: str | None = None) -> FamilyEvid
 def far_carriers(band: Band, fs: float, alpha_hz: float) -> tuple[tuple[float, float], ...]:
     """The carriers above ``band`` (its upper edge → fs/2, Hz) as a near and a far half of
     equal width, or () when a half is narrower than ``alpha_hz``, the highest cyclic
-    frequency the family's test reads (Hz, at the fastest speed): the squared envelope of
-    carriers B wide holds no cyclic frequency above B."""
+    frequency the band's envelope spectrum holds (Hz, at the fastest speed; every family's
+    lines lie below it): the squared envelope of carriers B wide holds no cyclic frequency
+    above B."""
     top = band.center_hz + band.bandwidth_hz / 2
     half = (fs / 2 - top) / 2
     if not (top > 0 and half >= alpha_hz):
