@@ -137,6 +137,7 @@ def test_an_outer_race_keeps_the_band_without_caveat_where_both_are_beyond_the_n
     assert doc["tool"]["confidence"] >= 0.9  # 0.50 untested in orders (main a02a133)
     outer = next(e for e in doc["tool"]["evidence"] if e["fault"] == "outer")
     assert not any("share 0.50" in n for n in outer["notes"]), outer["notes"]
+    assert any("rang a further mode" in n for n in outer["notes"]), outer["notes"]
 
 
 @pytest.mark.xfail(

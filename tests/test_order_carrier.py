@@ -57,7 +57,7 @@ def test_a_healthy_rollers_entry_in_orders_keeps_the_untested_share(healthy_roll
     assert seen, "an outer-race series kept below the floor in orders"
     winner, *_, out = seen[-1]
     assert winner.no_first_harmonics
-    assert any("no stronger in the far half" in n for n in out.notes), out.notes
+    assert any("no more significant in the far half" in n for n in out.notes), out.notes
 
 
 def test_its_series_rings_the_carriers_next_to_the_band_only(healthy_roller):
@@ -96,3 +96,26 @@ def test_the_far_half_must_hold_the_cyclic_frequencies_read():
     near, far = oc.far_carriers(_B(2625.0, 1050.0), 12_000.0, 1170.0)
     assert near == (3150.0, 4575.0) and far == (4575.0, 6000.0)
     assert oc.far_carriers(_B(2625.0, 1050.0), 12_000.0, 1500.0) == ()
+
+
+def test_two_halves_beyond_the_cap_are_tied_and_lift_nothing():
+    """The independent model's seed 0 record 130 (FAG 807811 outer race, 892 rpm, 12 kHz,
+    −5 dB, misalignment; modes 2.05 and 4.66 kHz; in orders, below the floor): near half
+    10^-40, far half 10^-128, both beyond P_SUPPORTED = 10^-16, where the p-values cannot say
+    which reading is the stronger (methods.md §6, "What the null supports"); a line contact,
+    whose healthy entry shock may ring a second mode at such a significance. The untested 1/2
+    stays (review29 finding 4: da10f65 lifted it to 1.00 by the two p-values' order)."""
+    from benchmod import load
+
+    from bearingdiag.diagnose.significance import more_significant
+
+    assert not more_significant(-128.5, -40.4)
+    assert more_significant(-179.9, -3.8)
+    am = load("accuracy_model")
+    case = am.make_cases(am.DESIGNS["quick"], 0)[130]
+    doc = am.run_case(case)
+    assert (doc["bearing"], doc["fault"], doc["fs"]) == ("fag-807811", "outer", 12_000.0)
+    assert doc["tool"]["verdict"] == "outer"
+    assert doc["tool"]["confidence"] <= 0.5
+    outer = next(e for e in doc["tool"]["evidence"] if e["fault"] == "outer")
+    assert any("no more significant in the far half" in n for n in outer["notes"]), outer["notes"]

@@ -34,10 +34,12 @@ tracking).
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 from typing import TYPE_CHECKING, Any
 
 from bearingdiag.diagnose import carrier
+from bearingdiag.diagnose.significance import more_significant
 
 if TYPE_CHECKING:
     from bearingdiag.diagnose.bands import Band
@@ -144,21 +146,32 @@ def order_carrier_share(
     halves = far_carriers(band, fs, alpha_hz)
     if not halves:
         return untested_share(winner, "the carriers above the band are too narrow to test")
-    p = []
+    lg = []
     for lo, hi in halves:
         ses = order_spectrum.carriers_ses(band, lo, hi)
         got = carrier.joint_above(((lo, hi), ses), spec, specs, shaft_hz=shaft_hz,
                                   shaft_unc_hz=shaft_unc_hz, cfg=cfg)  # fmt: skip
-        p.append(float(got[2].p_value))
-    (near, far), (p_near, p_far) = halves, p
-    if p_far < cfg.joint.confirm_p and p_far < p_near:
-        return carrier.with_upper_p(winner, far, p_far, f" in orders; near half p {p_near:.1e}")
-    why = (
-        f"the series is no stronger in the far half of the carriers above the band "
-        f"({far[0]:.0f}–{far[1]:.0f} Hz, p {p_far:.1e}) than in the near half ({near[0]:.0f}–"
-        f"{near[1]:.0f} Hz, p {p_near:.1e}), which the band's own mode fills"
+        lg.append(_log10_p(got[2]))
+    (near, far), (lg_near, lg_far) = halves, lg
+    said = (
+        f"the far half of the carriers above the band ({far[0]:.0f}–{far[1]:.0f} Hz, log10 p "
+        f"{lg_far:.1f}) against the near half ({near[0]:.0f}–{near[1]:.0f} Hz, {lg_near:.1f}), "
+        "which the band's own mode fills"
     )
-    return untested_share(winner, why)
+    if lg_far < math.log10(cfg.joint.confirm_p) and more_significant(lg_far, lg_near):
+        p_far = 10.0**lg_far
+        out = carrier.with_upper_p(winner, far, p_far, " in orders")
+        if out is winner:  # the share is whole: say which test made it so
+            note = f"in orders the series rang a further mode, {said}: share kept"
+            out = replace(winner, notes=(*winner.notes, note))
+        return out
+    return untested_share(winner, f"the series is no more significant in {said}")
+
+
+def _log10_p(jt: Any) -> float:
+    """A joint statistic's log10 p (its ``log10_p`` where the p-value underflows to 0)."""
+    p = float(jt.p_value)
+    return math.log10(p) if p > 0.0 else float(getattr(jt, "log10_p", -400.0))
 
 
 __all__ = ["UNTESTED_SHARE", "far_carriers", "order_carrier_share", "untested_share"]

@@ -142,6 +142,16 @@ SUPPORTED_DB = significance_db(math.log10(P_SUPPORTED))
 LINE_PRESENT = float(gammainccinv(2, 0.01))
 
 
+def more_significant(log10_p_a: float, log10_p_b: float) -> bool:
+    """Whether a reading at log10 p ``log10_p_a`` is more significant than one at
+    ``log10_p_b`` on the scale the null supports (:func:`supported_db`): two readings beyond
+    :data:`P_SUPPORTED` are tied, so neither is (the near and far carriers of
+    :func:`~bearingdiag.diagnose.order_carrier.order_carrier_share`)."""
+    a = supported_db(significance_db(float(log10_p_a)))
+    b = supported_db(significance_db(float(log10_p_b)))
+    return a > b
+
+
 def band_key(ev: FamilyEvidence) -> tuple[bool, bool, float, bool, float]:
     """The order in which a family's bands are read (the first is its evidence): detected and
     not on the supply's comb, detected, the score, a load-zone refusal shown before another
