@@ -72,7 +72,7 @@ def test_one_share_for_one_ambiguity_on_the_shaft_mask():
     import numpy as np
 
     from bearingdiag.diagnose.detect import DetectionConfig, FamilySpec, SESView
-    from bearingdiag.diagnose.joint_evidence import _shaft_comb_check
+    from bearingdiag.diagnose.joint_evidence import _shaft_comb_check, shaft_comb_harmonics
 
     cfg = DetectionConfig()
     view = SESView(np.arange(600.0), np.ones(600), 1.0)
@@ -82,10 +82,11 @@ def test_one_share_for_one_ambiguity_on_the_shaft_mask():
     jt = _summarise(masked + two, 10.0, 80.0)
     assert sidebands_confirm(jt, 1e-4, cfg.joint)
     shaft = np.ones(600, dtype=bool)  # every predicted harmonic on the mask
+    on_shaft = shaft_comb_harmonics(view, spec, shaft, cfg)
     for refined in (False, True):
         got = [
-            _shaft_comb_check(view, spec, jt, det, 1.0, (), shaft=shaft, p_fa=1e-4, cfg=cfg,
-                              speed_refined=refined)
+            _shaft_comb_check(view, spec, jt, det, 1.0, (), on_shaft=on_shaft, p_fa=1e-4,
+                              cfg=cfg, speed_refined=refined)
             for det in (True, False)
         ]  # fmt: skip
         assert all(g[0] and not g[3] for g in got)  # detected, called (not shaft-only)

@@ -218,27 +218,29 @@ class _OrderSpectrum:
             self._out = self._compute()
         return self._out
 
+    @property
+    def fs(self) -> float:
+        """The record's sampling rate (Hz)."""
+        return self._fs
+
     def raw_spectrum(self) -> tuple[np.ndarray, int, float]:
-        """The record's rfft (Hz), its length and fs."""
+        """The record's rfft (Hz; computed once where the bands' was not given), its length
+        and fs."""
         import scipy.fft as sfft
 
-        full = self._spec if self._spec is not None else sfft.rfft(self._x)
-        return full, self._x.size, self._fs
+        if self._spec is None:
+            self._spec = sfft.rfft(self._x)
+        return self._spec, self._x.size, self._fs
 
     def upper_ses(self, band: Band, gap: bool = False) -> tuple[tuple[float, float], Band] | None:
         """The envelope *order* spectrum of the pre-whitened record above ``band`` (its upper
         edge → fs/2, Hz; ``gap``: from an octave above it) and those carriers, as an order
         band; None when less than an octave lies above
         (:func:`~bearingdiag.diagnose.carrier.upper_band_hz`)."""
-        from bearingdiag.diagnose.order_domain import order_band
-
         upper = carrier.upper_band_hz(band, self._fs, gap)
         if upper is None or band.alpha_hz.size == 0:
             return None
-        lo, hi = upper
-        full, n, fs = self.raw_spectrum()
-        above = replace(band, center_hz=(lo + hi) / 2, bandwidth_hz=hi - lo, random_part=None)
-        return upper, order_band(above, full, n, fs, self._curve, float(band.alpha_hz[-1]), True)
+        return upper, self.carriers_ses(band, *upper)
 
     def carriers_ses(self, band: Band, lo_hz: float, hi_hz: float) -> Band:
         """The envelope order spectrum of the pre-whitened record in the carriers

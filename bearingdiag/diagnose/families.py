@@ -332,7 +332,7 @@ def decide(
     shaft_candidates: tuple = (),
     supply_lines: tuple[SupplyLine, ...] = (),
     turning_floor_hz: float | None = None,
-    order_spectrum: Any = None,
+    order_spectrum: _OrderSpectrum | None = None,
 ) -> tuple[dict[str, Any], list[FamilyEvidence], str | None]:
     """Best band per family among impulsive bands; strongest family wins; explain away; the
     winner's share against a healthy bearing's varying compliance (``gated`` families,

@@ -54,13 +54,16 @@ def _sidebands_confirm(jt: joint.JointStatistic, p_level: float, cfg: joint.Join
     )
 
 
-def on_shaft_comb(view: SESView, spec: FamilySpec, shaft: np.ndarray, cfg: DetectionConfig) -> bool:
-    """True when fewer than two of ``spec``'s predicted harmonics 1…K (at least two in the SES)
-    lie off the shaft-harmonic mask ``shaft``: the series cannot be told from the shaft comb at
-    this record's resolution (issue 14.4; :func:`_shaft_comb_check`'s "undecidable")."""
+def shaft_comb_harmonics(
+    view: SESView, spec: FamilySpec, shaft: np.ndarray, cfg: DetectionConfig
+) -> tuple[int, ...] | None:
+    """The predicted harmonics 1…K of ``spec`` that lie on the shaft-harmonic mask ``shaft``
+    where fewer than two of them (at least two in the SES) lie off it — the series cannot be
+    told from the shaft comb at this record's resolution (issue 14.4; :func:`_shaft_comb_check`'s
+    "undecidable", ``JointEvidence.on_shaft_comb``) — else None."""
     k_pred = [k for k in range(1, cfg.joint.n_harmonics + 1) if k * spec.f_hz < view.alpha[-1]]
-    on_shaft = [k for k in k_pred if shaft[min(view.idx(k * spec.f_hz), view.n - 1)]]
-    return len(k_pred) >= 2 and len(k_pred) - len(on_shaft) < 2
+    on_shaft = tuple(k for k in k_pred if shaft[min(view.idx(k * spec.f_hz), view.n - 1)])
+    return on_shaft if len(k_pred) >= 2 and len(k_pred) - len(on_shaft) < 2 else None
 
 
 def _shaft_comb_check(
@@ -71,22 +74,21 @@ def _shaft_comb_check(
     share: float,
     notes: tuple[str, ...],
     *,
-    shaft: np.ndarray,
+    on_shaft: tuple[int, ...] | None,
     p_fa: float,
     cfg: DetectionConfig,
     speed_refined: bool,
 ) -> tuple[bool, float, tuple[str, ...], bool]:
-    """:func:`_joint_evidence`'s test of a series whose predicted harmonics sit on the
-    shaft-harmonic mask ``shaft``: (detected, share, notes, shaft_only). Such a series cannot be
+    """:func:`_joint_evidence`'s test of a series whose predicted harmonics ``on_shaft`` sit on
+    the shaft-harmonic mask (:func:`shaft_comb_harmonics`; None: they do not): (detected,
+    share, notes, shaft_only). Such a series cannot be
     told from the shaft comb at this record's resolution (issue 14.4: ADI's 2xBSF = 3.98x at
     10 Hz, 0.5 Hz bins): its note says so; at an unconfirmed speed a detected one is
     ``shaft_only`` (never called, methods.md §2) unless it is a ball series its ±FTF sidebands
     confirm; a ball series they confirm is called at half the confidence, whether or not the
     joint test passed as well (one ambiguity, one share)."""
     shaft_only = False
-    if on_shaft_comb(view, spec, shaft, cfg):
-        k_pred = [k for k in range(1, cfg.joint.n_harmonics + 1) if k * spec.f_hz < view.alpha[-1]]
-        on_shaft = [k for k in k_pred if shaft[min(view.idx(k * spec.f_hz), view.n - 1)]]
+    if on_shaft is not None:
         notes = (
             *notes,
             f"undecidable: harmonics {', '.join(map(str, on_shaft))} of {spec.fmt(spec.f_hz)} lie "
@@ -183,8 +185,9 @@ def _joint_evidence(
                 where + "moves this family, or the rpm (not confirmed by a shaft comb) is off "
                 "by that much: a call on it would share 0.50 of the confidence",
             )
+    on_shaft = shaft_comb_harmonics(view, spec, shaft, cfg)
     det, share, notes, shaft_only = _shaft_comb_check(
-        view, spec, jt, det, share, notes, shaft=shaft, p_fa=p_fa, cfg=cfg,
+        view, spec, jt, det, share, notes, on_shaft=on_shaft, p_fa=p_fa, cfg=cfg,
         speed_refined=speed_refined,
     )  # fmt: skip
     found = h1.found_hz
@@ -211,7 +214,7 @@ def _joint_evidence(
         joint=jt,
         p_level=p_fa,
         share=share,
-        on_shaft_comb=on_shaft_comb(view, spec, shaft, cfg),
+        on_shaft_comb=on_shaft is not None,
     )
 
 

@@ -36,14 +36,16 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 from bearingdiag.diagnose import carrier
 from bearingdiag.diagnose.significance import more_significant
 
 if TYPE_CHECKING:
+    from bearingdiag.diagnose.band_rules import _OrderSpectrum
     from bearingdiag.diagnose.bands import Band
     from bearingdiag.diagnose.detect import DetectionConfig, FamilySpec
+    from bearingdiag.diagnose.joint import JointStatistic
     from bearingdiag.report.result import FamilyEvidence
 
 #: the carrier share of a series with nothing in the carriers above it (p_u = 1)
@@ -89,7 +91,7 @@ def order_carrier_share(
     winner: FamilyEvidence,
     band: Band,
     specs: list[FamilySpec],
-    order_spectrum: Any,
+    order_spectrum: _OrderSpectrum | None,
     *,
     shaft_hz: float,
     shaft_unc_hz: float,
@@ -124,7 +126,7 @@ def order_carrier_share(
     specs : list of FamilySpec
         The families (in orders).
     order_spectrum : ``band_rules._OrderSpectrum`` or None
-        The record's order-domain spectra (``carriers_ses``, ``max_shaft_hz``). None: no
+        The record's order-domain spectra (``fs``, ``carriers_ses``, ``max_shaft_hz``). None: no
         test (the untested share).
     shaft_hz, shaft_unc_hz : float
         The shaft order (1) and its uncertainty (orders).
@@ -141,7 +143,7 @@ def order_carrier_share(
     spec = next((s for s in specs if s.fault == winner.fault), None)
     if order_spectrum is None or spec is None or band.alpha_hz.size == 0:
         return untested_share(winner)
-    fs = float(order_spectrum.raw_spectrum()[2])
+    fs = order_spectrum.fs
     alpha_hz = float(band.alpha_hz[-1]) * order_spectrum.max_shaft_hz()
     halves = far_carriers(band, fs, alpha_hz)
     if not halves:
@@ -168,10 +170,10 @@ def order_carrier_share(
     return untested_share(winner, f"the series is no more significant in {said}")
 
 
-def _log10_p(jt: Any) -> float:
+def _log10_p(jt: JointStatistic) -> float:
     """A joint statistic's log10 p (its ``log10_p`` where the p-value underflows to 0)."""
     p = float(jt.p_value)
-    return math.log10(p) if p > 0.0 else float(getattr(jt, "log10_p", -400.0))
+    return math.log10(p) if p > 0.0 else float(jt.log10_p)
 
 
 __all__ = ["UNTESTED_SHARE", "far_carriers", "order_carrier_share", "untested_share"]

@@ -29,7 +29,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from bearingdiag.diagnose import joint
-from bearingdiag.diagnose.significance import LINE_PRESENT, line_over_floor
+from bearingdiag.diagnose.significance import line_over_floor
+from bearingdiag.diagnose.verdict_lines import present_lines, rests_on
 
 if TYPE_CHECKING:
     from bearingdiag.diagnose.detect import DetectionConfig, FamilySpec, SESView
@@ -49,7 +50,7 @@ INNER_LOAD_ORDERS = 6
 def undecidable_on_shaft(ev: FamilyEvidence) -> bool:
     """True when ``ev``'s series is undecidable in its band: fewer than two of its predicted
     harmonics lie off the shaft-harmonic mask (the evidence's own reading,
-    :func:`~bearingdiag.diagnose.joint_evidence.on_shaft_comb`; the found lines may lie off
+    :func:`~bearingdiag.diagnose.joint_evidence.shaft_comb_harmonics`; the found lines may lie off
     the mask where the predicted ones do not — review29 note 1: a MAFAULDA outer series found
     0.65 % below 3·f_s)."""
     return bool(getattr(ev, "on_shaft_comb", False))
@@ -98,9 +99,8 @@ def race_modulation_lines(
     (``guard_bins`` bins + 0.5 %), and are no stronger over their floor than that carrier
     (``carriers``)."""
     out = set()
-    for i, ln in enumerate(ball.joint.lines):
-        if ln.masked or ln.at_hz is None or ln.power < LINE_PRESENT:
-            continue
+    for i in present_lines(ball):
+        ln = ball.joint.lines[i]
         k = max(round(ln.at_hz / f_race), 1)
         if k not in carriers:
             continue
@@ -168,22 +168,19 @@ def race_modulation_rule(
     read: dict[str, tuple[float | None, dict[int, float]]] = {}
     out = list(evs)
     for j, ev in enumerate(out):
-        jt = getattr(ev, "joint", None)
-        if ev.fault not in ("ball", "cage") or not ev.detected or jt is None or ev.explained_by:
+        if ev.fault not in ("ball", "cage") or not ev.detected or ev.explained_by:
             continue  # (a series another reason already keeps from the verdict keeps it)
-        present = {
-            i for i, ln in enumerate(jt.lines)
-            if not ln.masked and ln.at_hz is not None and ln.power >= LINE_PRESENT
-        }  # fmt: skip
+        if getattr(ev, "joint", None) is None or not present_lines(ev):
+            continue
         for race in races:
             if race not in read:
                 read[race] = race_carriers(view, sp[race], top_hz, cfg)
             f_race, carriers = read[race]
-            if not f_race or not present:
+            if not f_race:
                 continue
             offsets = race_offsets(race, z, shaft, ftf)
             drop = race_modulation_lines(ev, f_race, carriers, offsets, view.res, cfg)
-            if not present <= drop or jt.without(set(drop)).passes(ev.p_level, cfg.joint.confirm_p):
+            if not rests_on(ev, drop, cfg):
                 continue
             note = _note(ev.fault, race, sp[race], f_race, len(drop))
             out[j] = replace(ev, explained_by=RACE_COMB, notes=(*ev.notes, note))

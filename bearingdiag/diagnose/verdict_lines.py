@@ -146,16 +146,30 @@ def is_modulation(
     lines, not the p-values (set W's ER-10K inner race at 3749 rpm, 12 kHz: a ball series at
     10^-15097 on BPFI − k·f_s, k = 1…4, beside the inner race's 10^-10717)."""
     drop = modulation_lines(carrier, carrier_spec, other, resolution_hz, cfg)
-    if not drop:
-        return False
-    present = {
+    return bool(drop) and rests_on(other, drop, cfg)
+
+
+def present_lines(ev: FamilyEvidence) -> frozenset[int]:
+    """The indices of ``ev``'s joint-test lines that are present: unmasked, found, and of
+    normalised power over the 1 % point of a line's null
+    (:data:`~bearingdiag.diagnose.significance.LINE_PRESENT`)."""
+    return frozenset(
         i
-        for i, ln in enumerate(other.joint.lines)
+        for i, ln in enumerate(ev.joint.lines)
         if not ln.masked and ln.at_hz is not None and ln.power >= LINE_PRESENT
-    }
-    if not present or not present <= drop:
+    )
+
+
+def rests_on(ev: FamilyEvidence, lines: frozenset[int], cfg: DetectionConfig) -> bool:
+    """True when family ``ev`` rests on ``lines`` (indices of its joint test's lines) alone:
+    it has present lines (:func:`present_lines`), every one of them is in ``lines``, and
+    without them its test no longer passes — what :func:`is_modulation` and the race-comb
+    rule (:func:`~bearingdiag.diagnose.race_comb.race_modulation_rule`) ask of the lines
+    another series explains."""
+    present = present_lines(ev)
+    if not present or not present <= lines:
         return False
-    return not other.joint.without(set(drop)).passes(other.p_level, cfg.joint.confirm_p)
+    return not ev.joint.without(set(lines)).passes(ev.p_level, cfg.joint.confirm_p)
 
 
 __all__ = [
@@ -163,6 +177,8 @@ __all__ = [
     "family_lines",
     "is_modulation",
     "modulation_lines",
+    "present_lines",
+    "rests_on",
     "sideband_orders",
     "within_slip",
 ]
